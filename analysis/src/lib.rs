@@ -1,0 +1,1 @@
+//! Dynamics of reduced mechanical models (in progress).

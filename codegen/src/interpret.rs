@@ -1,0 +1,278 @@
+//! The interpreter: a spec read at run time, evaluated from the same kernels the emitter turns
+//! into Rust.
+//!
+//! Each kernel's tape is executed operation by operation into a register file, then assembled
+//! by the same `sleigh_generated::assemble` functions the generated code calls, so an
+//! interpreted model performs exactly the floating-point operations of its compiled twin, in the
+//! same order: the two agree to the last bit, and any difference is a bug in one of them.
+
+use crate::lower::{Input, Kernel, Op, Program};
+use sleigh_generated::assemble::{self, ForceParts};
+use sleigh_generated::{Model, ModelInfo, Parts};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+#[derive(Clone)]
+pub struct Interpreted {
+    program: Arc<Program>,
+    params: Vec<f64>,
+    k: Vec<f64>,
+    parts: Parts,
+}
+
+thread_local! {
+    static REGISTERS: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+}
+
+struct Inputs<'a> {
+    params: &'a [f64],
+    k: &'a [f64],
+    t: f64,
+    x: &'a [f64],
+    group: &'a [f64],
+}
+
+/// Runs `kernel`, writing each output array (zero-filled first) into `outs`, in kernel order.
+fn run(kernel: &Kernel, inputs: &Inputs, outs: &mut [&mut [f64]]) {
+    REGISTERS.with(|cell| {
+        let mut regs = cell.borrow_mut();
+        regs.clear();
+        regs.reserve(kernel.tape.ops.len());
+        for op in &kernel.tape.ops {
+            let r = |v: u32| regs[v as usize];
+            let value = match *op {
+                Op::Input(Input::State(i)) => inputs.x[i as usize],
+                Op::Input(Input::Time) => inputs.t,
+                Op::Input(Input::Group(i)) => inputs.group[i as usize],
+                Op::Input(Input::Param(i)) => inputs.params[i as usize],
+                Op::Input(Input::Constant(i)) => inputs.k.get(i as usize).copied().unwrap_or(f64::NAN),
+                Op::Literal(bits) => f64::from_bits(bits),
+                Op::Add(a, b) => r(a) + r(b),
+                Op::Sub(a, b) => r(a) - r(b),
+                Op::Mul(a, b) => r(a) * r(b),
+                Op::Div(a, b) => r(a) / r(b),
+                Op::Neg(a) => -r(a),
+                Op::Powf(a, bits) => r(a).powf(f64::from_bits(bits)),
+                Op::Sqrt(a) => r(a).sqrt(),
+                Op::Sin(a) => r(a).sin(),
+                Op::Cos(a) => r(a).cos(),
+                Op::Tan(a) => r(a).tan(),
+                Op::Exp(a) => r(a).exp(),
+                Op::Ln(a) => r(a).ln(),
+            };
+            regs.push(value);
+        }
+        for (out, array) in outs.iter_mut().zip(&kernel.outputs) {
+            out[..array.len].fill(0.0);
+            for &(i, v) in &array.entries {
+                out[i] = regs[v as usize];
+            }
+        }
+    })
+}
+
+impl Interpreted {
+    pub fn new(program: Arc<Program>) -> Self {
+        let params = program.info.parameter_defaults.clone();
+        let mut m = Interpreted {
+            k: vec![0.0; program.constant_count],
+            program,
+            params,
+            parts: Parts::ALL,
+        };
+        m.refresh_constants();
+        m
+    }
+
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    fn refresh_constants(&mut self) {
+        let mut k = vec![0.0; self.program.constant_count];
+        let inputs = Inputs {
+            params: &self.params,
+            k: &[],
+            t: 0.0,
+            x: &[],
+            group: &[],
+        };
+        run(&self.program.constants, &inputs, &mut [&mut k]);
+        self.k = k;
+    }
+
+    fn inputs<'a>(&'a self, t: f64, x: &'a [f64], group: &'a [f64]) -> Inputs<'a> {
+        Inputs {
+            params: &self.params,
+            k: &self.k,
+            t,
+            x,
+            group,
+        }
+    }
+
+    /// Runs a kernel whose first five outputs are the force arrays, plus `extra` more of
+    /// `extra_len` each and one tensor of `tensor_len`.
+    fn forces(&self, t: f64, x: &[f64]) -> [Vec<f64>; 5] {
+        let dim = self.program.dim;
+        let mut a = [
+            vec![0.0; dim * dim],
+            vec![0.0; dim],
+            vec![0.0; dim],
+            vec![0.0; dim],
+            vec![0.0; dim],
+        ];
+        let [n, gc, gd, ga, ft] = &mut a;
+        run(&self.program.forces, &self.inputs(t, x, &[]), &mut [n, gc, gd, ga, ft]);
+        a
+    }
+
+    fn derivative(&self, kernel: &Kernel, cols: usize, t: f64, x: &[f64], r: &mut [f64], out: &mut [f64]) {
+        let dim = self.program.dim;
+        let [mut n, mut gc, mut gd, mut ga, mut ft] = [
+            vec![0.0; dim * dim],
+            vec![0.0; dim],
+            vec![0.0; dim],
+            vec![0.0; dim],
+            vec![0.0; dim],
+        ];
+        let [mut dgc, mut dgd, mut dga, mut dft] = [
+            vec![0.0; dim * cols],
+            vec![0.0; dim * cols],
+            vec![0.0; dim * cols],
+            vec![0.0; dim * cols],
+        ];
+        let mut dn = vec![0.0; dim * dim * cols];
+        run(
+            kernel,
+            &self.inputs(t, x, &[]),
+            &mut [
+                &mut n, &mut gc, &mut gd, &mut ga, &mut ft, &mut dgc, &mut dgd, &mut dga, &mut dft, &mut dn,
+            ],
+        );
+        let mut piv = vec![0usize; dim];
+        let parts = ForceParts {
+            conservative: &gc,
+            dissipative: &gd,
+            applied: &ga,
+            time: &ft,
+        };
+        assemble::rhs(dim, self.parts, &mut n, &mut piv, parts, &mut r[..dim]);
+        let dparts = ForceParts {
+            conservative: &dgc,
+            dissipative: &dgd,
+            applied: &dga,
+            time: &dft,
+        };
+        assemble::derivative(dim, cols, self.parts, &n, &piv, dparts, &dn, r, &mut out[..dim * cols]);
+    }
+}
+
+impl Model for Interpreted {
+    fn info(&self) -> &ModelInfo {
+        &self.program.info
+    }
+
+    fn params(&self) -> &[f64] {
+        &self.params
+    }
+
+    fn set_params(&mut self, values: &[f64]) {
+        let count = self.params.len();
+        self.params.copy_from_slice(&values[..count]);
+        self.refresh_constants();
+    }
+
+    fn parts(&self) -> Parts {
+        self.parts
+    }
+
+    fn set_parts(&mut self, parts: Parts) {
+        self.parts = parts;
+    }
+
+    fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
+        let [n, ..] = self.forces(0.0, state);
+        out[..n.len()].copy_from_slice(&n);
+    }
+
+    fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
+        let [_, gc, gd, ga, ft] = self.forces(0.0, state);
+        let parts = ForceParts {
+            conservative: &gc,
+            dissipative: &gd,
+            applied: &ga,
+            time: &ft,
+        };
+        assemble::autonomous(self.parts, parts, &mut out[..self.program.dim]);
+    }
+
+    fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        let [_, gc, gd, ga, ft] = self.forces(t, state);
+        let parts = ForceParts {
+            conservative: &gc,
+            dissipative: &gd,
+            applied: &ga,
+            time: &ft,
+        };
+        assemble::forcing(self.parts, parts, &mut out[..self.program.dim]);
+    }
+
+    fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        let dim = self.program.dim;
+        let [mut n, gc, gd, ga, ft] = self.forces(t, state);
+        let mut piv = vec![0usize; dim];
+        let parts = ForceParts {
+            conservative: &gc,
+            dissipative: &gd,
+            applied: &ga,
+            time: &ft,
+        };
+        assemble::rhs(dim, self.parts, &mut n, &mut piv, parts, &mut out[..dim]);
+    }
+
+    fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        let mut r = vec![0.0; self.program.dim];
+        self.derivative(&self.program.jacobian, self.program.dim, t, state, &mut r, out);
+    }
+
+    fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
+        self.derivative(&self.program.jacobian, self.program.dim, t, state, rhs, jac);
+    }
+
+    fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        let mut r = vec![0.0; self.program.dim];
+        self.derivative(
+            &self.program.param_jacobian,
+            self.program.param_count,
+            t,
+            state,
+            &mut r,
+            out,
+        );
+    }
+
+    fn energy(&self, state: &[f64]) -> f64 {
+        let mut e = [0.0];
+        run(&self.program.energy, &self.inputs(0.0, state, &[]), &mut [&mut e]);
+        e[0]
+    }
+
+    fn power(&self, t: f64, state: &[f64]) -> f64 {
+        let (mut pd, mut pa, mut pt) = ([0.0], [0.0], [0.0]);
+        run(
+            &self.program.power,
+            &self.inputs(t, state, &[]),
+            &mut [&mut pd, &mut pa, &mut pt],
+        );
+        assemble::power(self.parts, pd[0], pa[0], pt[0])
+    }
+
+    fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+        run(&self.program.group_rates, &self.inputs(0.0, state, group), &mut [out]);
+    }
+
+    fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+        run(&self.program.outputs, &self.inputs(0.0, state, group), &mut [out]);
+    }
+}

@@ -1,0 +1,106 @@
+//! `codegen`: a sleigh model spec to reduced equations, to Rust or to an interpreter.
+//!
+//! Three layers, each usable alone:
+//! - [`symbolic`]: canonical expressions (polynomials over kernels in Fourier form), exact
+//!   rational coefficients, differentiation, substitution;
+//! - [`mechanics`]: kinetic energy, Maggi's projection, symmetry reduction, energy and power, with
+//!   every check of the spec contract;
+//! - [`lower`], [`emit`] and [`interpret`]: straight-line kernels, their Rust source, and their
+//!   direct evaluation.
+//!
+//! ```no_run
+//! // In a build.rs:
+//! codegen::Config::new().compile_specs(&["models/two_link_sleigh.toml"]).unwrap();
+//! ```
+
+pub mod config;
+pub mod emit;
+pub mod interpret;
+pub mod lower;
+pub mod mechanics;
+pub mod symbolic;
+
+pub use config::{Config, Error};
+pub use interpret::Interpreted;
+pub use lower::Program;
+
+use model_spec::{Diagnostic, Spec};
+use sleigh_generated::ModelInfo;
+use std::sync::Arc;
+
+#[derive(Debug)]
+pub enum GenerateError {
+    Spec(Diagnostic),
+    /// The emitted tokens did not form a Rust file: a bug in the emitter.
+    Emit(String),
+}
+
+impl std::fmt::Display for GenerateError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GenerateError::Spec(d) => write!(f, "{d}"),
+            GenerateError::Emit(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for GenerateError {}
+
+/// FNV-1a (64 bit) of the spec text, in hex: names the exact source of generated code.
+pub fn hash(text: &str) -> String {
+    let h = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    });
+    format!("{h:016x}")
+}
+
+pub(crate) fn emit_type_name(name: &str) -> String {
+    emit::camel_case(name)
+}
+
+/// Derives and lowers a spec: the common input of emission and interpretation.
+pub fn program(spec: &Spec) -> Result<Program, Diagnostic> {
+    let derived = mechanics::derive(spec)?;
+    let red = &spec.reduction;
+    let state_names = red
+        .state
+        .iter()
+        .map(|(e, _)| match e {
+            model_spec::StateEntry::Velocity(i) => red.velocities[*i].name.clone(),
+            model_spec::StateEntry::Shape(i) => red.shape[*i].name.clone(),
+        })
+        .collect();
+    let info = ModelInfo {
+        name: spec.name.clone(),
+        description: spec.description.clone(),
+        state_names,
+        velocity_indices: derived.equations.velocity_indices.clone(),
+        parameter_names: spec.parameters.iter().map(|p| p.name.clone()).collect(),
+        parameter_defaults: spec.parameters.iter().map(|p| p.value).collect(),
+        parameter_docs: spec.parameters.iter().map(|p| p.doc.clone()).collect(),
+        group_names: red
+            .group
+            .iter()
+            .map(|(i, _)| spec.coordinates[*i].name.clone())
+            .collect(),
+        output_names: spec.outputs.iter().map(|o| o.name.clone()).collect(),
+        spec_hash: hash(&spec.source),
+    };
+    Ok(lower::lower(&derived, info))
+}
+
+/// The generated Rust module for a spec, formatted; the header names `spec.file`.
+pub fn generate(spec: &Spec) -> Result<String, GenerateError> {
+    generate_named(spec, &spec.file)
+}
+
+/// As [`generate`], naming the spec as `shown` in the header.
+pub fn generate_named(spec: &Spec, shown: &str) -> Result<String, GenerateError> {
+    let program = program(spec).map_err(GenerateError::Spec)?;
+    emit::emit(&program, shown).map_err(GenerateError::Emit)
+}
+
+/// An interpreted model for a spec read at run time.
+pub fn interpret(spec: &Spec) -> Result<Interpreted, Diagnostic> {
+    Ok(Interpreted::new(Arc::new(program(spec)?)))
+}

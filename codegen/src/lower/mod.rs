@@ -1,0 +1,178 @@
+//! Lowering: the derived equations as straight-line kernels, the common form of the Rust emitter
+//! and the interpreter.
+//!
+//! A [`Program`] holds one kernel per runtime question (forces, Jacobian pieces, parameter
+//! derivatives, energy, power, reconstruction, outputs) and a constants kernel evaluated once per
+//! parameter set. Output arrays (row-major, see `sleigh_generated::assemble`):
+//!
+//! - `forces`: `n` (dim x dim), `g_conservative`, `g_dissipative`, `g_applied`, `f_time` (dim);
+//! - `jacobian`: those, plus `dg_*` and `df_time` (dim x dim) and `dn` (dim x dim x dim);
+//! - `param_jacobian`: `forces`' arrays, plus `dg_*_dp`, `df_time_dp` (dim x P), `dn_dp`
+//!   (dim x dim x P);
+//! - `energy` (1), `power`: `dissipative`, `applied`, `time` (1 each);
+//! - `group_rates` (group count), `outputs` (output count);
+//! - `constants`: `k` (constant count), from raw parameters.
+
+mod factor;
+mod tape;
+
+pub use tape::{Input, Kernel, Op, OutputArray, Tape, Val};
+
+use crate::mechanics::Derived;
+use crate::symbolic::{Expr, Symbol};
+use factor::{Constants, Lowerer};
+use sleigh_generated::ModelInfo;
+
+/// Everything needed to emit or interpret one model.
+pub struct Program {
+    pub info: ModelInfo,
+    pub dim: usize,
+    pub param_count: usize,
+    pub constant_count: usize,
+    pub constants: Kernel,
+    pub forces: Kernel,
+    pub jacobian: Kernel,
+    pub param_jacobian: Kernel,
+    pub energy: Kernel,
+    pub power: Kernel,
+    pub group_rates: Kernel,
+    pub outputs: Kernel,
+}
+
+struct Builder<'a> {
+    derived: &'a Derived,
+    constants: Constants,
+}
+
+fn array(name: &'static str, exprs: &[Expr], lowerer: &mut Lowerer) -> OutputArray {
+    let entries = exprs
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| !e.is_zero())
+        .map(|(i, e)| (i, lowerer.lower(e)))
+        .collect();
+    OutputArray {
+        name,
+        len: exprs.len(),
+        entries,
+    }
+}
+
+/// Where each symbol of the reduced equations is read from; `None` for parameters (hoisted).
+fn classifier(d: &Derived) -> impl Fn(Symbol) -> Option<Input> + '_ {
+    move |s: Symbol| {
+        if d.symbols.is_param(s) {
+            return None;
+        }
+        if s == d.symbols.time() {
+            return Some(Input::Time);
+        }
+        if let Some(i) = d.equations.state.iter().position(|x| *x == s) {
+            return Some(Input::State(i as u16));
+        }
+        if let Some(i) = d.equations.group.iter().position(|x| *x == s) {
+            return Some(Input::Group(i as u16));
+        }
+        // Mechanics guarantees no other symbol survives reduction; reading it as time would
+        // be wrong, so it is a literal NaN that shows up in any test.
+        Some(Input::Constant(u32::MAX))
+    }
+}
+
+impl Builder<'_> {
+    fn kernel(&mut self, arrays: Vec<(&'static str, Vec<Expr>)>) -> Kernel {
+        let classify = classifier(self.derived);
+        let classify: &dyn Fn(Symbol) -> Option<Input> = &classify;
+        let mut lowerer = Lowerer::new(&mut self.constants, classify);
+        let outputs = arrays
+            .into_iter()
+            .map(|(name, exprs)| array(name, &exprs, &mut lowerer))
+            .collect();
+        Kernel {
+            tape: lowerer.tape,
+            outputs,
+        }
+    }
+}
+
+fn flat(m: &[Vec<Expr>]) -> Vec<Expr> {
+    m.iter().flatten().cloned().collect()
+}
+
+/// `d v_i / d z_j` as a row-major `len(v) x len(z)` array.
+fn gradient(v: &[Expr], z: &[Symbol]) -> Vec<Expr> {
+    v.iter().flat_map(|e| z.iter().map(move |s| e.diff(*s))).collect()
+}
+
+pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
+    let eq = &derived.equations;
+    let dim = eq.state.len();
+    let params: Vec<Symbol> = (0..derived.symbols.param_count())
+        .map(|i| derived.symbols.param(i))
+        .collect();
+    let n = flat(&eq.n);
+    let force_arrays = || {
+        vec![
+            ("n", n.clone()),
+            ("g_conservative", eq.g_conservative.clone()),
+            ("g_dissipative", eq.g_dissipative.clone()),
+            ("g_applied", eq.g_applied.clone()),
+            ("f_time", eq.f_time.clone()),
+        ]
+    };
+    let mut b = Builder {
+        derived,
+        constants: Constants::default(),
+    };
+    let forces = b.kernel(force_arrays());
+
+    let mut jac = force_arrays();
+    jac.push(("dg_conservative", gradient(&eq.g_conservative, &eq.state)));
+    jac.push(("dg_dissipative", gradient(&eq.g_dissipative, &eq.state)));
+    jac.push(("dg_applied", gradient(&eq.g_applied, &eq.state)));
+    jac.push(("df_time", gradient(&eq.f_time, &eq.state)));
+    jac.push(("dn", gradient(&n, &eq.state)));
+    let jacobian = b.kernel(jac);
+
+    let mut pj = force_arrays();
+    pj.push(("dg_conservative_dp", gradient(&eq.g_conservative, &params)));
+    pj.push(("dg_dissipative_dp", gradient(&eq.g_dissipative, &params)));
+    pj.push(("dg_applied_dp", gradient(&eq.g_applied, &params)));
+    pj.push(("df_time_dp", gradient(&eq.f_time, &params)));
+    pj.push(("dn_dp", gradient(&n, &params)));
+    let param_jacobian = b.kernel(pj);
+
+    let energy = b.kernel(vec![("energy", vec![eq.energy.clone()])]);
+    let power = b.kernel(vec![
+        ("dissipative", vec![derived.power_dissipative.clone()]),
+        ("applied", vec![derived.power_applied.clone()]),
+        ("time", vec![derived.power_time.clone()]),
+    ]);
+    let group_rates = b.kernel(vec![("group_rates", eq.group_rates.clone())]);
+    let outputs = b.kernel(vec![("outputs", eq.outputs.clone())]);
+
+    let (tape, entries) = factor::lower_constants(&b.constants, params.len());
+    let constant_count = b.constants.exprs.len();
+    let constants = Kernel {
+        tape,
+        outputs: vec![OutputArray {
+            name: "k",
+            len: constant_count,
+            entries,
+        }],
+    };
+    Program {
+        info,
+        dim,
+        param_count: params.len(),
+        constant_count,
+        constants,
+        forces,
+        jacobian,
+        param_jacobian,
+        energy,
+        power,
+        group_rates,
+        outputs,
+    }
+}

@@ -1,0 +1,150 @@
+//! Maggi's equations: Lagrange-d'Alembert projected on the declared kinematics.
+//!
+//! With `q_dot = S(q) nu`, so `q_ddot = S nu' + a`, `a_j = sum_k (d (S nu)_j / d q_k) (S nu)_k`,
+//! the equations of motion are
+//!
+//! ```text
+//!     S^T [ M q_ddot + M_dot q_dot - dT/dq + dV/dq + dR/dq_dot - Q ] = 0     at q_dot = S nu,
+//! ```
+//!
+//! with `M_dot = sum_k (dM/dq_k) q_dot_k` and `dT/dq` taken at fixed `q_dot`. Collecting the `nu'`
+//! terms gives `N nu' = g + f`:
+//!
+//! ```text
+//!     N     = S^T M S                                  (the Hessian of T(q, S nu) in nu)
+//!     g_con = -S^T [ M a + M_dot q_dot - dT/dq + dV/dq ]
+//!     g_dis = -S^T dR/dq_dot,     g_app + f = S^T Q     (f: the terms of Q with explicit t)
+//! ```
+//!
+//! all evaluated at `q_dot = S nu`. The constraint forces do no work along `S`, so the energy
+//! `E = T + V` obeys `dE/dt = nu . (g_dis + g_app + f)`; that is the power emitted, and the tests
+//! check it against the derivative of `E` along the generated flow, which makes it a real check
+//! on the derivation.
+
+use super::convert::Converter;
+use super::kinematics::Kinematics;
+use super::kinetic::{KineticEnergy, is_homogeneous};
+use crate::symbolic::{Expr, Rational, Symbol};
+use model_spec::Diagnostic;
+use std::collections::BTreeMap;
+
+/// Equations in `(q, nu, t)`, before the symmetry reduction; `k` quasi-velocities.
+pub struct Projected {
+    pub n: Vec<Vec<Expr>>,
+    pub g_conservative: Vec<Expr>,
+    pub g_dissipative: Vec<Expr>,
+    pub g_applied: Vec<Expr>,
+    pub f_time: Vec<Expr>,
+    pub energy: Expr,
+}
+
+fn dot(a: &[Expr], b: &[Expr]) -> Expr {
+    a.iter().zip(b).fold(Expr::zero(), |acc, (x, y)| acc.add(&x.mul(y)))
+}
+
+pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Result<Projected, Diagnostic> {
+    let spec = conv.spec;
+    let sym = conv.symbols;
+    let n = spec.coordinates.len();
+    let k = spec.reduction.velocities.len();
+    let half = Rational::new(1.into(), 2.into());
+    let m = &kin.mass;
+    let s = &kinem.s;
+    let v = &kinem.rates;
+    let qdot: Vec<Expr> = (0..n).map(|i| Expr::symbol(sym.coord_rate(i))).collect();
+    let at_kinematics: BTreeMap<Symbol, Expr> = (0..n).map(|i| (sym.coord_rate(i), v[i].clone())).collect();
+
+    let potential = match &spec.potential {
+        Some(e) => conv.convert(e)?,
+        None => Expr::zero(),
+    };
+    let rayleigh = match &spec.rayleigh {
+        Some(e) => {
+            let r = conv.convert(e)?;
+            if !is_homogeneous(conv, &r, 2) {
+                return Err(spec.diagnostic(
+                    e.span,
+                    "the Rayleigh function is not quadratic in the velocities",
+                    Some(
+                        "every term of R must be a product of exactly two coordinate velocities times a function of q"
+                            .into(),
+                    ),
+                ));
+            }
+            r
+        }
+        None => Expr::zero(),
+    };
+    let mut q_force = vec![Expr::zero(); n];
+    for force in &spec.forces {
+        q_force[force.coordinate] = q_force[force.coordinate].add(&conv.convert(&force.expr)?);
+    }
+
+    // a_j: the part of q_ddot that does not involve nu'.
+    let drift: Vec<Expr> = (0..n)
+        .map(|j| (0..n).fold(Expr::zero(), |acc, l| acc.add(&v[j].diff(sym.coord(l)).mul(&v[l]))))
+        .collect();
+    let kinetic = (0..n)
+        .fold(Expr::zero(), |acc, i| acc.add(&qdot[i].mul(&dot(&m[i], &qdot))))
+        .scale(&half);
+    // Per coordinate: M a + M_dot q_dot - dT/dq + dV/dq, at q_dot = S nu.
+    let bias: Vec<Expr> = (0..n)
+        .map(|i| {
+            let mdot_qdot = (0..n).fold(Expr::zero(), |acc, j| {
+                let mdot_ij = (0..n).fold(Expr::zero(), |acc, l| {
+                    acc.add(&m[i][j].diff(sym.coord(l)).mul(&qdot[l]))
+                });
+                acc.add(&mdot_ij.mul(&qdot[j]))
+            });
+            let velocity_terms = mdot_qdot.sub(&kinetic.diff(sym.coord(i))).subs(&at_kinematics);
+            dot(&m[i], &drift)
+                .add(&velocity_terms)
+                .add(&potential.diff(sym.coord(i)))
+        })
+        .collect();
+    let dissipation: Vec<Expr> = (0..n)
+        .map(|i| rayleigh.diff(sym.coord_rate(i)).subs(&at_kinematics))
+        .collect();
+    let time = sym.time();
+    let (applied, timed): (Vec<Expr>, Vec<Expr>) = q_force
+        .iter()
+        .map(|q| {
+            let q = q.subs(&at_kinematics);
+            let timed = q.filter_terms(&|term| term.depends_on(time));
+            (q.sub(&timed), timed)
+        })
+        .unzip();
+
+    let project_vector = |vec: &[Expr], sign: bool| -> Vec<Expr> {
+        (0..k)
+            .map(|a| {
+                let p = (0..n).fold(Expr::zero(), |acc, i| acc.add(&s[i][a].mul(&vec[i])));
+                if sign { p.neg() } else { p }
+            })
+            .collect()
+    };
+    let mut nmat = vec![vec![Expr::zero(); k]; k];
+    let ms: Vec<Vec<Expr>> = (0..n)
+        .map(|i| {
+            (0..k)
+                .map(|b| (0..n).fold(Expr::zero(), |acc, j| acc.add(&m[i][j].mul(&s[j][b]))))
+                .collect()
+        })
+        .collect();
+    for a in 0..k {
+        for b in a..k {
+            let e = (0..n).fold(Expr::zero(), |acc, i| acc.add(&s[i][a].mul(&ms[i][b])));
+            nmat[b][a] = e.clone();
+            nmat[a][b] = e;
+        }
+    }
+    let energy = kinetic.subs(&at_kinematics).add(&potential);
+    Ok(Projected {
+        n: nmat,
+        g_conservative: project_vector(&bias, true),
+        g_dissipative: project_vector(&dissipation, true),
+        g_applied: project_vector(&applied, false),
+        f_time: project_vector(&timed, false),
+        energy,
+    })
+}

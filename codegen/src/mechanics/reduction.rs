@@ -1,0 +1,251 @@
+//! Symmetry reduction: from `(q, nu)` to the reduced state `xi = (nu, shapes)`.
+//!
+//! The shape variables `s = C q + s0` (affine in `q`, exact rational coefficients) together with
+//! the group coordinates must determine `q`: the square system `[E_group; C] q = [g; s - s0]` is
+//! solved exactly over the rationals, and `q(g, s)` is substituted everywhere. The declared
+//! symmetry is one exactly when no group coordinate survives in `N`, `g`, `f` and `E`: a
+//! structural test on canonical forms. Shape rows of the reduced system are `s' = C S nu`, with
+//! unit rows in `N`.
+
+use super::convert::Converter;
+use super::kinematics::Kinematics;
+use super::maggi::Projected;
+use crate::symbolic::{Expr, Rational, Symbol};
+use model_spec::{Diagnostic, StateEntry};
+use num_traits::{One, Zero};
+use std::collections::BTreeMap;
+
+pub struct ReducedEquations {
+    /// Reduced state symbols, in state order.
+    pub state: Vec<Symbol>,
+    pub velocity_indices: Vec<usize>,
+    pub n: Vec<Vec<Expr>>,
+    pub g_conservative: Vec<Expr>,
+    pub g_dissipative: Vec<Expr>,
+    pub g_applied: Vec<Expr>,
+    pub f_time: Vec<Expr>,
+    pub energy: Expr,
+    pub group: Vec<Symbol>,
+    pub group_rates: Vec<Expr>,
+    pub outputs: Vec<Expr>,
+}
+
+/// Exact inverse of a square rational matrix, `None` when singular.
+fn invert(mut a: Vec<Vec<Rational>>) -> Option<Vec<Vec<Rational>>> {
+    let n = a.len();
+    let mut inv: Vec<Vec<Rational>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| if i == j { Rational::one() } else { Rational::zero() })
+                .collect()
+        })
+        .collect();
+    for col in 0..n {
+        let pivot = (col..n).find(|&r| !a[r][col].is_zero())?;
+        a.swap(col, pivot);
+        inv.swap(col, pivot);
+        let p = a[col][col].clone();
+        for j in 0..n {
+            a[col][j] = &a[col][j] / &p;
+            inv[col][j] = &inv[col][j] / &p;
+        }
+        for r in 0..n {
+            if r != col && !a[r][col].is_zero() {
+                let f = a[r][col].clone();
+                for j in 0..n {
+                    let (x, y) = (&a[col][j] * &f, &inv[col][j] * &f);
+                    a[r][j] -= x;
+                    inv[r][j] -= y;
+                }
+            }
+        }
+    }
+    Some(inv)
+}
+
+pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Result<ReducedEquations, Diagnostic> {
+    let spec = conv.spec;
+    let sym = conv.symbols;
+    let red = &spec.reduction;
+    let n = spec.coordinates.len();
+    let group: Vec<Symbol> = red.group.iter().map(|(i, _)| sym.coord(*i)).collect();
+    if red.group.len() + red.shape.len() != n {
+        return Err(spec.diagnostic(
+            red.span,
+            format!(
+                "the group coordinates ({}) and shape variables ({}) must together determine the {n} coordinates",
+                red.group.len(),
+                red.shape.len()
+            ),
+            Some("declare one shape variable for every coordinate that is not in the symmetry group".into()),
+        ));
+    }
+
+    // Rows of the linear system that determines q.
+    let zero_q: BTreeMap<Symbol, Expr> = (0..n).map(|i| (sym.coord(i), Expr::zero())).collect();
+    let mut rows: Vec<Vec<Rational>> = Vec::with_capacity(n);
+    let mut right: Vec<Expr> = Vec::with_capacity(n);
+    for (i, _) in &red.group {
+        rows.push(
+            (0..n)
+                .map(|j| if j == *i { Rational::one() } else { Rational::zero() })
+                .collect(),
+        );
+        right.push(Expr::symbol(sym.coord(*i)));
+    }
+    let mut shape_coefficients = Vec::with_capacity(red.shape.len());
+    for (k, shape) in red.shape.iter().enumerate() {
+        let sigma = conv.convert(&shape.expr)?;
+        let not_linear = || {
+            spec.diagnostic(
+                shape.expr.span,
+                format!(
+                    "shape variable `{}` must be an affine function of the coordinates with numeric coefficients",
+                    shape.name
+                ),
+                Some("write it as a combination like theta2 - theta1".into()),
+            )
+        };
+        let mut row = Vec::with_capacity(n);
+        for j in 0..n {
+            match sigma.diff(sym.coord(j)).as_constant() {
+                Some(c) => row.push(c.clone()),
+                None => return Err(not_linear()),
+            }
+        }
+        let offset = sigma.subs(&zero_q);
+        if offset.as_constant().is_none() && !offset.is_zero() {
+            return Err(not_linear());
+        }
+        right.push(Expr::symbol(sym.shape(k)).sub(&offset));
+        shape_coefficients.push(row.clone());
+        rows.push(row);
+    }
+    let Some(inverse) = invert(rows) else {
+        return Err(spec.diagnostic(
+            red.span,
+            "the shape variables and the group coordinates cannot be solved for the coordinates",
+            Some("the shape definitions must be independent of each other and of the group coordinates".into()),
+        ));
+    };
+    let q_of: BTreeMap<Symbol, Expr> = (0..n)
+        .map(|i| {
+            let e = (0..n).fold(Expr::zero(), |acc, j| acc.add(&right[j].scale(&inverse[i][j])));
+            (sym.coord(i), e)
+        })
+        .collect();
+
+    let reduce_one = |e: &Expr| e.subs(&q_of);
+    let depends_on_group = |e: &Expr| group.iter().copied().find(|g| e.depends_on(*g));
+    let symmetry_error = |what: &str, g: Symbol, span| {
+        spec.diagnostic(
+            span,
+            format!(
+                "the declared symmetry is not one: {what} still depends on group coordinate `{}` after reduction",
+                sym.name(g)
+            ),
+            Some("remove it from [reduction] group, or make the model independent of it".into()),
+        )
+    };
+    // Blame the most specific source first.
+    if let Some(p) = &spec.potential {
+        if let Some(g) = depends_on_group(&reduce_one(&conv.convert(p)?)) {
+            return Err(symmetry_error("the potential", g, p.span));
+        }
+    }
+    let group_span = red.group.first().map(|(_, s)| *s).unwrap_or(red.span);
+
+    let k = red.velocities.len();
+    let dim = k + red.shape.len();
+    let mut state = Vec::with_capacity(dim);
+    let mut velocity_indices = Vec::new();
+    for (pos, (entry, _)) in red.state.iter().enumerate() {
+        match entry {
+            StateEntry::Velocity(a) => {
+                velocity_indices.push(pos);
+                state.push(sym.velocity(*a));
+            }
+            StateEntry::Shape(s) => state.push(sym.shape(*s)),
+        }
+    }
+    // Position in the state of velocity `a` and shape `s`.
+    let state_of_velocity: Vec<usize> = (0..k)
+        .map(|a| state.iter().position(|x| *x == sym.velocity(a)).unwrap_or(0))
+        .collect();
+    let state_of_shape: Vec<usize> = (0..red.shape.len())
+        .map(|s| state.iter().position(|x| *x == sym.shape(s)).unwrap_or(0))
+        .collect();
+
+    let mut nmat = vec![vec![Expr::zero(); dim]; dim];
+    let mut vectors = [
+        vec![Expr::zero(); dim],
+        vec![Expr::zero(); dim],
+        vec![Expr::zero(); dim],
+        vec![Expr::zero(); dim],
+    ];
+    let sources = [
+        &projected.g_conservative,
+        &projected.g_dissipative,
+        &projected.g_applied,
+        &projected.f_time,
+    ];
+    let labels = [
+        "the conservative force",
+        "the dissipative force",
+        "the applied force",
+        "the time-dependent force",
+    ];
+    for a in 0..k {
+        for b in 0..k {
+            let e = reduce_one(&projected.n[a][b]);
+            if let Some(g) = depends_on_group(&e) {
+                return Err(symmetry_error("the mass matrix N", g, group_span));
+            }
+            nmat[state_of_velocity[a]][state_of_velocity[b]] = e;
+        }
+        for (slot, (src, label)) in sources.iter().zip(labels).enumerate() {
+            let e = reduce_one(&src[a]);
+            if let Some(g) = depends_on_group(&e) {
+                return Err(symmetry_error(label, g, group_span));
+            }
+            vectors[slot][state_of_velocity[a]] = e;
+        }
+    }
+    for (s, coeffs) in shape_coefficients.iter().enumerate() {
+        let i = state_of_shape[s];
+        nmat[i][i] = Expr::one();
+        let rate = (0..n).fold(Expr::zero(), |acc, j| acc.add(&kinem.rates[j].scale(&coeffs[j])));
+        let rate = reduce_one(&rate);
+        if let Some(g) = depends_on_group(&rate) {
+            return Err(symmetry_error(
+                &format!("the rate of shape `{}`", red.shape[s].name),
+                g,
+                group_span,
+            ));
+        }
+        vectors[0][i] = rate;
+    }
+    let energy = reduce_one(&projected.energy);
+    if let Some(g) = depends_on_group(&energy) {
+        return Err(symmetry_error("the energy", g, group_span));
+    }
+    let group_rates = red.group.iter().map(|(i, _)| reduce_one(&kinem.rates[*i])).collect();
+    let mut outputs = Vec::with_capacity(spec.outputs.len());
+    for o in &spec.outputs {
+        outputs.push(reduce_one(&conv.convert(&o.expr)?));
+    }
+    let [g_conservative, g_dissipative, g_applied, f_time] = vectors;
+    Ok(ReducedEquations {
+        state,
+        velocity_indices,
+        n: nmat,
+        g_conservative,
+        g_dissipative,
+        g_applied,
+        f_time,
+        energy,
+        group,
+        group_rates,
+        outputs,
+    })
+}

@@ -1,0 +1,119 @@
+//! Exact differentiation with respect to a symbol.
+//!
+//! The derivative is linear over terms and obeys the product rule over the factors of a term
+//! `c a_1^e_1 ... a_n^e_n k`:
+//!
+//! ```text
+//! d(a^e)      = e a^(e-1) da
+//! d x         = [x = s]
+//! d b^r       = r b^(r-1) db
+//! d exp(a)    = exp(a) da        d ln(a) = a^-1 da        d tan(a) = (1 + tan(a)^2) da
+//! d sin(a)    = cos(a) da        d cos(a) = -sin(a) da
+//! ```
+//!
+//! A kernel's argument is in positive position, so `cos(a)` and `sin(a)` above are canonical
+//! kernels as they stand. All contributions are collected unsorted and normalised once.
+
+use super::error::{Flag, raise};
+use super::expr::{Term, mul_terms_into};
+use super::power::{pow_rat_lenient, powi_lenient};
+use super::rational::int;
+use super::{Atom, Expr, Func, Monomial, Rational, Symbol, SymbolicError, Trig};
+
+impl Expr {
+    /// The exact derivative with respect to `s`.
+    pub fn diff(&self, s: Symbol) -> Expr {
+        let mut out = Vec::new();
+        let mut err = None;
+        for t in self.terms_slice() {
+            if t.depends_on(s) {
+                diff_term_into(t, s, &mut out, &mut err);
+            }
+        }
+        Expr::from_raw(out)
+    }
+}
+
+fn diff_term_into(t: &Term, s: Symbol, out: &mut Vec<Term>, err: &mut Flag) {
+    for (idx, (atom, e)) in t.mono.factors().iter().enumerate() {
+        match atom {
+            Atom::Symbol(x) => {
+                if *x == s {
+                    // d(x^e) = e x^(e-1): a single term, pushed directly (the hot path).
+                    let rest = lowered(t, idx, *e, int(i64::from(*e)), err);
+                    out.extend(rest.terms_slice().iter().cloned());
+                }
+            }
+            _ if !atom.depends_on(s) => {}
+            Atom::Pow(b, r) => {
+                let db = b.diff(s);
+                let inner = pow_rat_lenient(b, &(r - Rational::from_integer(1.into())), err)
+                    .scale(r)
+                    .mul_lenient(&db, err);
+                multiply_into(&lowered(t, idx, *e, int(i64::from(*e)), err), &inner, out, err);
+            }
+            Atom::Func(f, a) => {
+                let da = a.diff(s);
+                let fprime = match f {
+                    Func::Exp => Expr::atom_power(atom.clone(), 1),
+                    Func::Ln => powi_lenient(a, -1, err),
+                    Func::Tan => Expr::one().add(&Expr::atom_power(atom.clone(), 2)),
+                };
+                let inner = fprime.mul_lenient(&da, err);
+                multiply_into(&lowered(t, idx, *e, int(i64::from(*e)), err), &inner, out, err);
+            }
+        }
+    }
+    let (arg, trig, sign) = match &t.trig {
+        Trig::One => return,
+        Trig::Sin(a) => (a, Trig::Cos(a.clone()), 1),
+        Trig::Cos(a) => (a, Trig::Sin(a.clone()), -1),
+    };
+    if !arg.depends_on(s) {
+        return;
+    }
+    let base = Term {
+        mono: t.mono.clone(),
+        trig,
+        coeff: &t.coeff * int(sign),
+    };
+    for td in arg.diff(s).terms_slice() {
+        mul_terms_into(&base, td, out, err);
+    }
+}
+
+/// `scale * c * m * k` with the exponent of factor `idx` (currently `e`) lowered by one.
+fn lowered(t: &Term, idx: usize, e: i32, scale: Rational, err: &mut Flag) -> Expr {
+    let factors = t.mono.factors();
+    let coeff = &t.coeff * scale;
+    let lower = i64::from(e) - 1;
+    let mut kept: Vec<(Atom, i32)> = Vec::with_capacity(factors.len());
+    let mut marker = None;
+    for (j, (a, ea)) in factors.iter().enumerate() {
+        if j != idx {
+            kept.push((a.clone(), *ea));
+        } else if lower != 0 {
+            match i32::try_from(lower) {
+                Ok(l) => kept.push((a.clone(), l)),
+                Err(_) => {
+                    raise(err, SymbolicError::ExponentOverflow);
+                    marker = Some(Expr::pow_atom(Expr::atom_power(a.clone(), 1), int(lower)));
+                }
+            }
+        }
+    }
+    // The order of the factors is unchanged, and exponents stay nonzero.
+    let rest = Expr::single(coeff, Monomial::from_sorted(kept), t.trig.clone());
+    match marker {
+        None => rest,
+        Some(m) => rest.mul_lenient(&m, err),
+    }
+}
+
+fn multiply_into(a: &Expr, b: &Expr, out: &mut Vec<Term>, err: &mut Flag) {
+    for x in a.terms_slice() {
+        for y in b.terms_slice() {
+            mul_terms_into(x, y, out, err);
+        }
+    }
+}

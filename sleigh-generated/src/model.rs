@@ -1,0 +1,186 @@
+//! The [`Model`] trait and the static description of a model.
+
+/// Which force contributions a model includes.
+///
+/// The conservative part (kinetic and potential energy, constraints) is always present.
+/// Dropping `dissipation` removes the Rayleigh terms; dropping `forcing` removes every applied
+/// generalized force, autonomous or time dependent. Equilibria "of the conservative part" are
+/// computed with both off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Parts {
+    pub dissipation: bool,
+    pub forcing: bool,
+}
+
+impl Parts {
+    pub const ALL: Parts = Parts {
+        dissipation: true,
+        forcing: true,
+    };
+    pub const CONSERVATIVE: Parts = Parts {
+        dissipation: false,
+        forcing: false,
+    };
+}
+
+impl Default for Parts {
+    fn default() -> Self {
+        Parts::ALL
+    }
+}
+
+/// What a model is: names, parameter defaults, the provenance of its equations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelInfo {
+    /// snake_case model name from the spec.
+    pub name: String,
+    pub description: String,
+    /// Reduced state names, in state order.
+    pub state_names: Vec<String>,
+    /// Indices (into the state) of the quasi-velocities; the other states are shape variables,
+    /// whose rows of `N` are unit rows.
+    pub velocity_indices: Vec<usize>,
+    pub parameter_names: Vec<String>,
+    pub parameter_defaults: Vec<f64>,
+    pub parameter_docs: Vec<String>,
+    /// Group (symmetry) coordinates reconstructed by [`Model::group_rates`].
+    pub group_names: Vec<String>,
+    /// Observables computed by [`Model::outputs`].
+    pub output_names: Vec<String>,
+    /// Hex hash of the spec text the equations were derived from.
+    pub spec_hash: String,
+}
+
+impl ModelInfo {
+    pub fn dim(&self) -> usize {
+        self.state_names.len()
+    }
+
+    pub fn parameter_index(&self, name: &str) -> Option<usize> {
+        self.parameter_names.iter().position(|p| p == name)
+    }
+
+    pub fn state_index(&self, name: &str) -> Option<usize> {
+        self.state_names.iter().position(|s| s == name)
+    }
+}
+
+/// A reduced mechanical model `N(xi) xi' = g(xi) + f(t, xi)`.
+///
+/// All slices must have the sizes the layout conventions of the crate state; the methods do not
+/// allocate. A singular `N` makes `rhs` and its derivatives NaN rather than panicking, so that
+/// integrators can report where it happened.
+pub trait Model: Send + Sync {
+    fn info(&self) -> &ModelInfo;
+
+    fn dim(&self) -> usize {
+        self.info().dim()
+    }
+
+    /// Current parameter values, in [`ModelInfo::parameter_names`] order.
+    fn params(&self) -> &[f64];
+
+    /// Replace all parameter values (recomputes every parameter-only subexpression).
+    fn set_params(&mut self, values: &[f64]);
+
+    /// Set one parameter by index.
+    fn set_param(&mut self, index: usize, value: f64) {
+        let mut values = self.params().to_vec();
+        values[index] = value;
+        self.set_params(&values);
+    }
+
+    fn parts(&self) -> Parts;
+
+    fn set_parts(&mut self, parts: Parts);
+
+    /// `N(xi)`, dim x dim.
+    fn mass_matrix(&self, state: &[f64], out: &mut [f64]);
+
+    /// The autonomous generalized force `g(xi)` (with the current [`Parts`]).
+    fn autonomous_force(&self, state: &[f64], out: &mut [f64]);
+
+    /// The explicitly time-dependent generalized force `f(t, xi)` (zero without forcing).
+    fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]);
+
+    /// `xi' = N^-1 (g + f)`.
+    fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]);
+
+    /// `d rhs / d xi`, dim x dim.
+    fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]);
+
+    /// `rhs` and `jacobian` together, sharing the factorization of `N`.
+    fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]);
+
+    /// `d rhs / d p`, dim x parameter count.
+    fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]);
+
+    /// Total mechanical energy (kinetic + potential) of the reduced state.
+    fn energy(&self, state: &[f64]) -> f64;
+
+    /// `dE/dt` along the flow at `(t, xi)`: the power of the dissipative and applied forces.
+    fn power(&self, t: f64, state: &[f64]) -> f64;
+
+    /// Time derivatives of the group coordinates (the reconstruction equations).
+    fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]);
+
+    /// The observables of the spec's `[outputs]` table at `(xi, group)`.
+    fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]);
+}
+
+impl<M: Model + ?Sized> Model for Box<M> {
+    fn info(&self) -> &ModelInfo {
+        (**self).info()
+    }
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn params(&self) -> &[f64] {
+        (**self).params()
+    }
+    fn set_params(&mut self, values: &[f64]) {
+        (**self).set_params(values)
+    }
+    fn set_param(&mut self, index: usize, value: f64) {
+        (**self).set_param(index, value)
+    }
+    fn parts(&self) -> Parts {
+        (**self).parts()
+    }
+    fn set_parts(&mut self, parts: Parts) {
+        (**self).set_parts(parts)
+    }
+    fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
+        (**self).mass_matrix(state, out)
+    }
+    fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
+        (**self).autonomous_force(state, out)
+    }
+    fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        (**self).forcing(t, state, out)
+    }
+    fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        (**self).rhs(t, state, out)
+    }
+    fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        (**self).jacobian(t, state, out)
+    }
+    fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
+        (**self).rhs_and_jacobian(t, state, rhs, jac)
+    }
+    fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        (**self).param_jacobian(t, state, out)
+    }
+    fn energy(&self, state: &[f64]) -> f64 {
+        (**self).energy(state)
+    }
+    fn power(&self, t: f64, state: &[f64]) -> f64 {
+        (**self).power(t, state)
+    }
+    fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+        (**self).group_rates(state, group, out)
+    }
+    fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+        (**self).outputs(state, group, out)
+    }
+}

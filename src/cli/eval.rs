@@ -1,0 +1,53 @@
+//! `sleigh eval MODEL --state S [--t T]`: every generated quantity at one point.
+
+use super::args::EvalArgs;
+use super::{Failure, Outcome, json};
+use serde_json::json;
+use sleigh::{overrides, source};
+
+pub fn run(a: EvalArgs) -> Outcome {
+    let mut loaded = source::load(&a.model.model)?;
+    let m = &mut loaded.model;
+    let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
+    m.set_params(&params);
+    let x = overrides::parse_state(m.info(), &a.state, "--state").map_err(Failure::Input)?;
+    if !a.t.is_finite() {
+        return Err(Failure::Input("--t: time must be a finite number".into()));
+    }
+    let n = m.dim();
+    let (mut nm, mut g, mut f, mut rhs, mut jac) = (
+        vec![0.0; n * n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n * n],
+    );
+    m.mass_matrix(&x, &mut nm);
+    m.autonomous_force(&x, &mut g);
+    m.forcing(a.t, &x, &mut f);
+    m.rhs_and_jacobian(a.t, &x, &mut rhs, &mut jac);
+    let energy = m.energy(&x);
+    let power = m.power(a.t, &x);
+    let info = m.info();
+    if !a.model.json {
+        println!("model {} at t = {}", info.name, a.t);
+        for (i, name) in info.state_names.iter().enumerate() {
+            println!("  {name:>8} = {:>24.16e}   rhs = {:>24.16e}", x[i], rhs[i]);
+        }
+        println!("  energy = {energy:.16e}, power = {power:.16e}");
+        return Ok(());
+    }
+    json::print(&json!({
+        "state_names": info.state_names,
+        "params": json::params(info, m.params()),
+        "t": a.t,
+        "N": json::matrix(&nm, n),
+        "g": g,
+        "f": f,
+        "rhs": rhs,
+        "jacobian": json::matrix(&jac, n),
+        "energy": energy,
+        "power": power,
+    }));
+    Ok(())
+}

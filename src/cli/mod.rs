@@ -1,0 +1,56 @@
+//! Command dispatch, error reporting and exit codes: 0 success, 1 numerical failure,
+//! 2 bad input (including usage errors, which clap reports with code 2).
+
+mod args;
+mod check;
+mod codegen_cmd;
+mod eval;
+mod json;
+mod models;
+
+use clap::Parser;
+
+/// What went wrong, and how the process should end.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad input: a spec, an argument, a file. Exit code 2.
+    Input(String),
+    /// The numbers failed: no convergence, a blow-up. Exit code 1.
+    Numerical(String),
+}
+
+impl From<sleigh::source::LoadError> for Failure {
+    fn from(e: sleigh::source::LoadError) -> Self {
+        Failure::Input(e.0)
+    }
+}
+
+pub type Outcome = Result<(), Failure>;
+
+pub fn main() -> i32 {
+    let cli = match args::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = e.exit_code();
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match cli.command {
+        args::Command::Models(a) => models::run(a),
+        args::Command::Check(a) => check::run(a),
+        args::Command::Codegen(a) => codegen_cmd::run(a),
+        args::Command::Eval(a) => eval::run(a),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(Failure::Input(m)) => {
+            eprintln!("error: {m}");
+            2
+        }
+        Err(Failure::Numerical(m)) => {
+            eprintln!("error: {m}");
+            1
+        }
+    }
+}

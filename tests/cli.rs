@@ -1,0 +1,144 @@
+//! The command line as a user meets it: the JSON contract of shared/design/cli.md, compiled
+//! names and spec paths giving the same numbers, and clear one-line errors with exit code 2.
+
+use serde_json::Value;
+use std::process::Command;
+
+fn sleigh(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_sleigh"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, stdout, stderr) = sleigh(args);
+    assert_eq!(code, 0, "{args:?} failed: {stderr}");
+    serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{args:?}: stdout is not one JSON object ({e}): {stdout}"))
+}
+
+#[test]
+fn models_lists_every_compiled_model() {
+    let v = json(&["models", "--json"]);
+    let names: Vec<&str> = v["models"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    for n in [
+        "two_link_sleigh",
+        "two_link_sleigh_study",
+        "chaplygin_sleigh",
+        "duffing",
+    ] {
+        assert!(names.contains(&n), "{n} missing from {names:?}");
+    }
+    let two = v["models"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "two_link_sleigh")
+        .unwrap();
+    assert_eq!(two["state"], serde_json::json!(["u", "w1", "w2", "delta"]));
+    assert_eq!(two["parameters"]["eps"], 0.15);
+}
+
+#[test]
+fn eval_gives_the_same_numbers_compiled_and_interpreted() {
+    let args = [
+        "--state",
+        "0.5,-0.2,0.3,0.4",
+        "--t",
+        "0.7",
+        "--set",
+        "A=1.2,eps=0.2",
+        "--json",
+    ];
+    let a = json(&[&["eval", "two_link_sleigh"], &args[..]].concat());
+    let b = json(&[&["eval", "models/two_link_sleigh.toml"], &args[..]].concat());
+    for key in ["N", "g", "f", "rhs", "jacobian", "energy", "power"] {
+        let (x, y) = (a[key].to_string(), b[key].to_string());
+        let xs: Vec<f64> = x
+            .split(|c: char| "[],".contains(c))
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse().unwrap())
+            .collect();
+        let ys: Vec<f64> = y
+            .split(|c: char| "[],".contains(c))
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse().unwrap())
+            .collect();
+        assert_eq!(xs.len(), ys.len(), "{key}");
+        for (p, q) in xs.iter().zip(&ys) {
+            assert!(
+                (p - q).abs() <= 1e-10 * p.abs().max(q.abs()).max(1e-300),
+                "{key}: {p} vs {q}"
+            );
+        }
+    }
+    assert_eq!(a["params"]["A"], 1.2);
+    assert_eq!(a["state_names"], serde_json::json!(["u", "w1", "w2", "delta"]));
+    assert_eq!(a["N"].as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn check_reports_the_symmetry_verdict() {
+    let (code, out, err) = sleigh(&["check", "models/two_link_sleigh_study.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("x1, y1, theta1 drop out"), "{out}");
+    assert!(out.contains("reduced state:   u, w1, w2, delta"), "{out}");
+}
+
+#[test]
+fn codegen_is_byte_identical_run_to_run() {
+    let (c1, a, _) = sleigh(&["codegen", "models/two_link_sleigh.toml"]);
+    let (c2, b, _) = sleigh(&["codegen", "models/two_link_sleigh.toml"]);
+    assert_eq!((c1, c2), (0, 0));
+    assert_eq!(a, b);
+    assert!(a.starts_with("// @generated"));
+}
+
+#[test]
+fn bad_input_gets_one_clear_line_and_exit_code_2() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["eval", "no_such_model", "--state", "1"],
+            "unknown model `no_such_model`",
+        ),
+        (&["eval", "two_link_sleigh", "--state", "1,2,3"], "3 values given"),
+        (&["eval", "two_link_sleigh", "--state", "1,2,x,4"], "is not a number"),
+        (
+            &["eval", "two_link_sleigh", "--state", "1,2,NaN,4"],
+            "not a finite number",
+        ),
+        (
+            &["eval", "two_link_sleigh", "--state", "1,2,3,4", "--set", "zeta=1"],
+            "unknown parameter `zeta`",
+        ),
+        (
+            &["eval", "two_link_sleigh", "--state", "1,2,3,4", "--set", "eps"],
+            "not of the form name=value",
+        ),
+        (&["check", "no/such/file.toml"], "no/such/file.toml"),
+        (&["codegen", "codegen/tests/bad/singular_n.toml"], "singular"),
+    ];
+    for (args, message) in cases {
+        let (code, stdout, stderr) = sleigh(args);
+        assert_eq!(code, 2, "{args:?}: exit code {code}, stderr: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: expected `{message}` in: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+        assert_eq!(
+            stderr.trim().lines().count(),
+            1,
+            "{args:?}: one line expected: {stderr}"
+        );
+        assert!(stdout.is_empty(), "{args:?}: nothing on stdout expected");
+    }
+}

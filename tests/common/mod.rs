@@ -1,0 +1,58 @@
+//! Shared helpers of the integration tests.
+#![allow(dead_code)]
+
+pub mod reference;
+
+use sleigh_generated::Model;
+
+/// `|a - b|_inf <= tol * (1 + |b|_inf)`: relative to the size of the quantity, so that entries
+/// that cancel to near zero are judged against the terms they came from.
+pub fn assert_close(what: &str, a: &[f64], b: &[f64], tol: f64) {
+    assert_eq!(a.len(), b.len(), "{what}: lengths differ");
+    let scale = 1.0 + b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        assert!(
+            (x - y).abs() <= tol * scale,
+            "{what}[{i}]: {x:e} vs {y:e} (difference {:e}, allowed {:e})",
+            (x - y).abs(),
+            tol * scale
+        );
+    }
+}
+
+/// Every trait output of a model at one point, flattened, for model-to-model comparisons.
+pub fn all_outputs(m: &dyn Model, t: f64, x: &[f64], group: &[f64]) -> Vec<(String, Vec<f64>)> {
+    let n = m.dim();
+    let np = m.params().len();
+    let info = m.info();
+    let mut out = Vec::new();
+    let mut v = vec![0.0; n * n];
+    m.mass_matrix(x, &mut v);
+    out.push(("N".into(), v.clone()));
+    let mut g = vec![0.0; n];
+    m.autonomous_force(x, &mut g);
+    out.push(("g".into(), g.clone()));
+    m.forcing(t, x, &mut g);
+    out.push(("f".into(), g.clone()));
+    m.rhs(t, x, &mut g);
+    out.push(("rhs".into(), g.clone()));
+    m.jacobian(t, x, &mut v);
+    out.push(("jacobian".into(), v.clone()));
+    let mut r2 = vec![0.0; n];
+    let mut j2 = vec![0.0; n * n];
+    m.rhs_and_jacobian(t, x, &mut r2, &mut j2);
+    out.push(("rhs_and_jacobian.rhs".into(), r2));
+    out.push(("rhs_and_jacobian.jac".into(), j2));
+    let mut pj = vec![0.0; n * np];
+    m.param_jacobian(t, x, &mut pj);
+    out.push(("param_jacobian".into(), pj));
+    out.push(("energy".into(), vec![m.energy(x)]));
+    out.push(("power".into(), vec![m.power(t, x)]));
+    let mut gr = vec![0.0; info.group_names.len()];
+    m.group_rates(x, group, &mut gr);
+    out.push(("group_rates".into(), gr));
+    let mut o = vec![0.0; info.output_names.len()];
+    m.outputs(x, group, &mut o);
+    out.push(("outputs".into(), o));
+    out
+}

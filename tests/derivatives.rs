@@ -1,0 +1,151 @@
+//! Analytic derivatives of every compiled model against central finite differences, the power
+//! identity dE/dt = power along the flow, and N as the Hessian of the kinetic energy.
+
+mod common;
+
+use common::assert_close;
+use sleigh::models;
+use sleigh_generated::Model;
+
+/// A deterministic pseudo-random sequence (no test may depend on a seed it does not print).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn sample_states(m: &dyn Model, rng: &mut Lcg) -> Vec<f64> {
+    (0..m.dim()).map(|_| rng.range(-2.0, 2.0)).collect()
+}
+
+fn rhs(m: &dyn Model, t: f64, x: &[f64]) -> Vec<f64> {
+    let mut r = vec![0.0; m.dim()];
+    m.rhs(t, x, &mut r);
+    r
+}
+
+#[test]
+fn jacobians_equal_central_differences() {
+    let mut rng = Lcg(7);
+    for name in models::NAMES {
+        let m = models::by_name(name).unwrap();
+        let n = m.dim();
+        for _ in 0..50 {
+            let x = sample_states(&*m, &mut rng);
+            let t = rng.range(0.0, 5.0);
+            let mut jac = vec![0.0; n * n];
+            m.jacobian(t, &x, &mut jac);
+            let mut fd = vec![0.0; n * n];
+            for j in 0..n {
+                let h = 1e-6 * (1.0 + x[j].abs());
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[j] += h;
+                xm[j] -= h;
+                let (rp, rm) = (rhs(&*m, t, &xp), rhs(&*m, t, &xm));
+                for i in 0..n {
+                    fd[i * n + j] = (rp[i] - rm[i]) / (2.0 * h);
+                }
+            }
+            assert_close(&format!("{name} jacobian"), &jac, &fd, 1e-7);
+        }
+    }
+}
+
+#[test]
+fn parameter_derivatives_equal_central_differences() {
+    let mut rng = Lcg(11);
+    for name in models::NAMES {
+        let mut m = models::by_name(name).unwrap();
+        let n = m.dim();
+        let p0 = m.params().to_vec();
+        let np = p0.len();
+        for _ in 0..30 {
+            let x = sample_states(&*m, &mut rng);
+            let t = rng.range(0.0, 5.0);
+            m.set_params(&p0);
+            let mut pj = vec![0.0; n * np];
+            m.param_jacobian(t, &x, &mut pj);
+            let mut fd = vec![0.0; n * np];
+            for k in 0..np {
+                let h = 1e-6 * (1.0 + p0[k].abs());
+                let mut p = p0.clone();
+                p[k] = p0[k] + h;
+                m.set_params(&p);
+                let rp = rhs(&*m, t, &x);
+                p[k] = p0[k] - h;
+                m.set_params(&p);
+                let rm = rhs(&*m, t, &x);
+                for i in 0..n {
+                    fd[i * np + k] = (rp[i] - rm[i]) / (2.0 * h);
+                }
+            }
+            assert_close(&format!("{name} d rhs/d p"), &pj, &fd, 1e-7);
+        }
+    }
+}
+
+#[test]
+fn energy_changes_at_the_rate_of_the_power() {
+    let mut rng = Lcg(13);
+    for name in models::NAMES {
+        let m = models::by_name(name).unwrap();
+        for _ in 0..50 {
+            let x = sample_states(&*m, &mut rng);
+            let t = rng.range(0.0, 5.0);
+            let r = rhs(&*m, t, &x);
+            // d/dt E(x(t)) = grad E . rhs, by a central difference along the flow direction.
+            let h = 1e-6;
+            let xp: Vec<f64> = x.iter().zip(&r).map(|(a, b)| a + h * b).collect();
+            let xm: Vec<f64> = x.iter().zip(&r).map(|(a, b)| a - h * b).collect();
+            let de = (m.energy(&xp) - m.energy(&xm)) / (2.0 * h);
+            let scale = 1.0 + m.energy(&x).abs() * r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            assert!(
+                (de - m.power(t, &x)).abs() <= 1e-7 * scale,
+                "{name}: dE/dt = {de:e} but power = {:e} at {x:?}",
+                m.power(t, &x)
+            );
+        }
+    }
+}
+
+#[test]
+fn mass_matrix_is_the_hessian_of_the_kinetic_energy() {
+    let mut rng = Lcg(17);
+    for name in models::NAMES {
+        let m = models::by_name(name).unwrap();
+        let info = m.info().clone();
+        let n = m.dim();
+        let vel = &info.velocity_indices;
+        for _ in 0..20 {
+            let x = sample_states(&*m, &mut rng);
+            let mut nm = vec![0.0; n * n];
+            m.mass_matrix(&x, &mut nm);
+            // E is quadratic in the velocities: second differences are exact up to rounding.
+            let h = 0.5;
+            let e = |dx: &[(usize, f64)]| {
+                let mut y = x.clone();
+                for &(i, d) in dx {
+                    y[i] += d;
+                }
+                m.energy(&y)
+            };
+            for &a in vel {
+                for &b in vel {
+                    let hess = (e(&[(a, h), (b, h)]) - e(&[(a, h), (b, -h)]) - e(&[(a, -h), (b, h)])
+                        + e(&[(a, -h), (b, -h)]))
+                        / (4.0 * h * h);
+                    assert_close(&format!("{name} N[{a},{b}]"), &[nm[a * n + b]], &[hess], 1e-12);
+                }
+            }
+        }
+    }
+}
