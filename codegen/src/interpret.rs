@@ -115,8 +115,9 @@ impl Interpreted {
     /// `extra_len` each and one tensor of `tensor_len`.
     fn forces(&self, t: f64, x: &[f64]) -> [Vec<f64>; 5] {
         let dim = self.program.dim;
+        let k = self.program.velocity_indices.len();
         let mut a = [
-            vec![0.0; dim * dim],
+            vec![0.0; k * k],
             vec![0.0; dim],
             vec![0.0; dim],
             vec![0.0; dim],
@@ -127,10 +128,24 @@ impl Interpreted {
         a
     }
 
-    fn derivative(&self, kernel: &Kernel, cols: usize, t: f64, x: &[f64], r: &mut [f64], out: &mut [f64]) {
+    /// Runs a derivative kernel (Jacobian or parameter derivatives, `cols` columns, `dN`
+    /// entries at `index`) and assembles `rhs` into `r` and the derivative into `out`.
+    #[allow(clippy::too_many_arguments)]
+    fn derivative(
+        &self,
+        kernel: &Kernel,
+        index: &[(usize, usize, usize)],
+        cols: usize,
+        t: f64,
+        x: &[f64],
+        r: &mut [f64],
+        out: &mut [f64],
+    ) {
         let dim = self.program.dim;
+        let vel = &self.program.velocity_indices;
+        let k = vel.len();
         let [mut n, mut gc, mut gd, mut ga, mut ft] = [
-            vec![0.0; dim * dim],
+            vec![0.0; k * k],
             vec![0.0; dim],
             vec![0.0; dim],
             vec![0.0; dim],
@@ -142,7 +157,7 @@ impl Interpreted {
             vec![0.0; dim * cols],
             vec![0.0; dim * cols],
         ];
-        let mut dn = vec![0.0; dim * dim * cols];
+        let mut dn = vec![0.0; index.len()];
         run(
             kernel,
             &self.inputs(t, x, &[]),
@@ -150,21 +165,32 @@ impl Interpreted {
                 &mut n, &mut gc, &mut gd, &mut ga, &mut ft, &mut dgc, &mut dgd, &mut dga, &mut dft, &mut dn,
             ],
         );
-        let mut piv = vec![0usize; dim];
+        let mut piv = vec![0usize; k];
         let parts = ForceParts {
             conservative: &gc,
             dissipative: &gd,
             applied: &ga,
             time: &ft,
         };
-        assemble::rhs(dim, self.parts, &mut n, &mut piv, parts, &mut r[..dim]);
+        assemble::rhs(vel, self.parts, &mut n, &mut piv, parts, &mut r[..dim]);
         let dparts = ForceParts {
             conservative: &dgc,
             dissipative: &dgd,
             applied: &dga,
             time: &dft,
         };
-        assemble::derivative(dim, cols, self.parts, &n, &piv, dparts, &dn, r, &mut out[..dim * cols]);
+        assemble::derivative(
+            vel,
+            cols,
+            self.parts,
+            &n,
+            &piv,
+            dparts,
+            index,
+            &dn,
+            r,
+            &mut out[..dim * cols],
+        );
     }
 }
 
@@ -193,7 +219,17 @@ impl Model for Interpreted {
 
     fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
         let [n, ..] = self.forces(0.0, state);
-        out[..n.len()].copy_from_slice(&n);
+        let dim = self.program.dim;
+        let vel = &self.program.velocity_indices;
+        out[..dim * dim].fill(0.0);
+        for i in 0..dim {
+            out[i * dim + i] = 1.0;
+        }
+        for (a, &i) in vel.iter().enumerate() {
+            for (b, &j) in vel.iter().enumerate() {
+                out[i * dim + j] = n[a * vel.len() + b];
+            }
+        }
     }
 
     fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
@@ -220,30 +256,48 @@ impl Model for Interpreted {
 
     fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let dim = self.program.dim;
+        let vel = &self.program.velocity_indices;
         let [mut n, gc, gd, ga, ft] = self.forces(t, state);
-        let mut piv = vec![0usize; dim];
+        let mut piv = vec![0usize; vel.len()];
         let parts = ForceParts {
             conservative: &gc,
             dissipative: &gd,
             applied: &ga,
             time: &ft,
         };
-        assemble::rhs(dim, self.parts, &mut n, &mut piv, parts, &mut out[..dim]);
+        assemble::rhs(vel, self.parts, &mut n, &mut piv, parts, &mut out[..dim]);
     }
 
     fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let mut r = vec![0.0; self.program.dim];
-        self.derivative(&self.program.jacobian, self.program.dim, t, state, &mut r, out);
+        self.derivative(
+            &self.program.jacobian,
+            &self.program.dn_index,
+            self.program.dim,
+            t,
+            state,
+            &mut r,
+            out,
+        );
     }
 
     fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
-        self.derivative(&self.program.jacobian, self.program.dim, t, state, rhs, jac);
+        self.derivative(
+            &self.program.jacobian,
+            &self.program.dn_index,
+            self.program.dim,
+            t,
+            state,
+            rhs,
+            jac,
+        );
     }
 
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let mut r = vec![0.0; self.program.dim];
         self.derivative(
             &self.program.param_jacobian,
+            &self.program.dn_dp_index,
             self.program.param_count,
             t,
             state,

@@ -1,20 +1,22 @@
 //! Assembly of `rhs`, its Jacobian and parameter derivatives from the generated pieces.
 //!
-//! Generated kernels evaluate `N`, the force parts and their derivatives straight-line; this
-//! module turns them into
+//! The reduced mass matrix is block diagonal: `N = diag(N_vv, I)` with `N_vv` (k x k) on the
+//! quasi-velocity rows and unit rows for the shape variables. Generated kernels evaluate `N_vv`,
+//! the force parts and their derivatives straight-line; this module turns them into
 //!
 //! ```text
 //!     r       = N^-1 (g + f)
-//!     dr/dxi  = N^-1 ( d(g + f)/dxi - (dN/dxi)[r] ),    (dN/dxi)[r]_ij = sum_k dN_ik/dxi_j r_k
-//!     dr/dp   = N^-1 ( d(g + f)/dp  - (dN/dp)[r] )
+//!     dr/dz   = N^-1 ( d(g + f)/dz - (dN/dz)[r] ),    (dN/dz)[r]_aj = sum_b dN_ab/dz_j r_b
 //! ```
 //!
-//! without ever forming `N^-1`. Compiled and interpreted models both call these functions, so
-//! the two perform the same floating-point operations in the same order. Tensors are dense and
-//! row-major: `dn[(i * dim + k) * cols + j] = d N_ik / d z_j`.
+//! for `z` the state (Jacobian) or the parameters, without ever forming `N^-1`: an LU of `N_vv`
+//! solves the velocity rows and the shape rows need no solve. `dN/dz` is sparse and given as a
+//! list of nonzero entries `(a, b, j)` (velocity-block indices, column) with their values.
+//! Compiled and interpreted models both call these functions, so the two perform the same
+//! floating-point operations in the same order.
 
 use crate::Parts;
-use crate::linalg::{lu_factor, lu_solve, lu_solve_columns};
+use crate::linalg::{lu_factor, lu_solve_mapped};
 
 /// The four force parts of a model, each of length `dim` (or `dim x cols` for derivatives).
 #[derive(Clone, Copy)]
@@ -28,7 +30,7 @@ pub struct ForceParts<'a> {
 /// `g = g_con + [dissipation] g_dis + [forcing] g_app`.
 #[inline]
 pub fn autonomous(parts: Parts, f: ForceParts, out: &mut [f64]) {
-    for i in 0..out.len() {
+    for (i, o) in out.iter_mut().enumerate() {
         let mut v = f.conservative[i];
         if parts.dissipation {
             v += f.dissipative[i];
@@ -36,19 +38,19 @@ pub fn autonomous(parts: Parts, f: ForceParts, out: &mut [f64]) {
         if parts.forcing {
             v += f.applied[i];
         }
-        out[i] = v;
+        *o = v;
     }
 }
 
 /// `f = [forcing] f_time`.
 #[inline]
 pub fn forcing(parts: Parts, f: ForceParts, out: &mut [f64]) {
-    for i in 0..out.len() {
-        out[i] = if parts.forcing { f.time[i] } else { 0.0 };
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = if parts.forcing { f.time[i] } else { 0.0 };
     }
 }
 
-/// Sum of all included parts: `g + f`.
+/// Sum of all included parts at flat index `i`: `g + f`.
 #[inline]
 fn total(parts: Parts, f: ForceParts, i: usize) -> f64 {
     let mut v = f.conservative[i];
@@ -62,43 +64,46 @@ fn total(parts: Parts, f: ForceParts, i: usize) -> f64 {
     v
 }
 
-/// Factors `n` in place and solves for the right-hand side into `out`.
+/// Factors `n_vv` (k x k, `k = velocity.len()`) in place and solves for the right-hand side.
 #[inline]
-pub fn rhs(dim: usize, parts: Parts, n: &mut [f64], piv: &mut [usize], f: ForceParts, out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate().take(dim) {
+pub fn rhs(velocity: &[usize], parts: Parts, n_vv: &mut [f64], piv: &mut [usize], f: ForceParts, out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
         *o = total(parts, f, i);
     }
-    lu_factor(n, dim, piv);
-    lu_solve(n, dim, piv, out);
+    let k = velocity.len();
+    lu_factor(n_vv, k, piv);
+    solve_rows(velocity, n_vv, piv, out, 1);
 }
 
-/// `N^-1 (d(g+f)/dz - (dN/dz)[r])` for `cols` variables `z`, given the factored `N` and `r`.
+/// Solves the velocity rows of `m` (row-major, `cols` columns) in place with the factored `N_vv`.
+#[inline]
+fn solve_rows(velocity: &[usize], lu: &[f64], piv: &[usize], m: &mut [f64], cols: usize) {
+    lu_solve_mapped(lu, velocity.len(), piv, m, cols, |a| velocity[a]);
+}
+
+/// `N^-1 (d(g+f)/dz - (dN/dz)[r])` for `cols` variables `z`, given the factored `N_vv`, the
+/// nonzero entries of `dN/dz` and `r`; written into `out` (dim x cols).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn derivative(
-    dim: usize,
+    velocity: &[usize],
     cols: usize,
     parts: Parts,
     lu: &[f64],
     piv: &[usize],
     df: ForceParts,
+    dn_index: &[(usize, usize, usize)],
     dn: &[f64],
     r: &[f64],
     out: &mut [f64],
 ) {
-    for i in 0..dim {
-        for j in 0..cols {
-            out[i * cols + j] = total(parts, df, i * cols + j);
-        }
-        for k in 0..dim {
-            let rk = r[k];
-            let base = (i * dim + k) * cols;
-            for j in 0..cols {
-                out[i * cols + j] -= dn[base + j] * rk;
-            }
-        }
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = total(parts, df, i);
     }
-    lu_solve_columns(lu, dim, piv, out, cols);
+    for (&(a, b, j), v) in dn_index.iter().zip(dn) {
+        out[velocity[a] * cols + j] -= v * r[velocity[b]];
+    }
+    solve_rows(velocity, lu, piv, out, cols);
 }
 
 /// `dE/dt = [dissipation] P_dis + [forcing] (P_app + P_time)`.
@@ -112,4 +117,32 @@ pub fn power(parts: Parts, dissipative: f64, applied: f64, time: f64) -> f64 {
         p += applied + time;
     }
     p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn block_solve_matches_a_full_solve() {
+        // State order (w, s, u): velocities at 0 and 2, a shape at 1.
+        let velocity = [0, 2];
+        let mut n_vv = [2.0, 0.5, 0.5, 3.0];
+        let mut piv = [0; 2];
+        let g = [1.0, -2.0, 4.0];
+        let zero = [0.0; 3];
+        let parts = ForceParts {
+            conservative: &g,
+            dissipative: &zero,
+            applied: &zero,
+            time: &zero,
+        };
+        let mut out = [0.0; 3];
+        rhs(&velocity, Parts::ALL, &mut n_vv, &mut piv, parts, &mut out);
+        // [2 .5; .5 3] [x0; x2] = [1; 4]
+        let det = 2.0 * 3.0 - 0.25;
+        assert!((out[0] - (3.0 * 1.0 - 0.5 * 4.0) / det).abs() < 1e-15);
+        assert!((out[2] - (2.0 * 4.0 - 0.5 * 1.0) / det).abs() < 1e-15);
+        assert_eq!(out[1], -2.0);
+    }
 }

@@ -46,55 +46,42 @@ pub fn lu_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
 /// Solve `A x = b` in place for one right-hand side, given the output of [`lu_factor`].
 #[inline]
 pub fn lu_solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
-    for k in 0..n {
-        b.swap(k, piv[k]);
-    }
-    for i in 0..n {
-        let mut s = b[i];
-        for j in 0..i {
-            s -= lu[i * n + j] * b[j];
-        }
-        b[i] = s;
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for j in (i + 1)..n {
-            s -= lu[i * n + j] * b[j];
-        }
-        b[i] = s / lu[i * n + i];
-    }
+    lu_solve_mapped(lu, n, piv, b, 1, |a| a);
 }
 
 /// Solve `A X = B` in place for `m` right-hand sides stored as the columns of the row-major
 /// `n x m` matrix `b`.
 #[inline]
 pub fn lu_solve_columns(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], m: usize) {
-    for k in 0..n {
-        let p = piv[k];
-        if p != k {
-            for c in 0..m {
-                b.swap(k * m + c, p * m + c);
+    lu_solve_mapped(lu, n, piv, b, m, |a| a);
+}
+
+/// Solve `A X = B` where row `a` of the unknowns and right-hand sides is row `row(a)` of the
+/// row-major matrix `b` (`cols` columns): the other rows of `b` are left alone. This is how a
+/// block of a larger system (the velocity rows of a reduced model) is solved in place.
+#[inline]
+pub fn lu_solve_mapped(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], cols: usize, row: impl Fn(usize) -> usize) {
+    for c in 0..cols {
+        let at = |a: usize| row(a) * cols + c;
+        for a in 0..n {
+            let p = piv[a];
+            if p != a {
+                b.swap(at(a), at(p));
             }
         }
-    }
-    for i in 0..n {
-        for j in 0..i {
-            let l = lu[i * n + j];
-            for c in 0..m {
-                b[i * m + c] -= l * b[j * m + c];
+        for a in 0..n {
+            let mut s = b[at(a)];
+            for j in 0..a {
+                s -= lu[a * n + j] * b[at(j)];
             }
+            b[at(a)] = s;
         }
-    }
-    for i in (0..n).rev() {
-        for j in (i + 1)..n {
-            let u = lu[i * n + j];
-            for c in 0..m {
-                b[i * m + c] -= u * b[j * m + c];
+        for a in (0..n).rev() {
+            let mut s = b[at(a)];
+            for j in (a + 1)..n {
+                s -= lu[a * n + j] * b[at(j)];
             }
-        }
-        let inv = 1.0 / lu[i * n + i];
-        for c in 0..m {
-            b[i * m + c] *= inv;
+            b[at(a)] = s / lu[a * n + a];
         }
     }
 }

@@ -126,14 +126,45 @@ impl TwoLinkSleigh {
             spec_hash: "c617a11ede20982f".to_string(),
         })
     }
+    /// State positions of the quasi-velocities (the rows of the block `N_vv`).
+    const VELOCITY: [usize; 3] = [0, 1, 2];
+    /// `(a, b, j)` of the nonzero entries of `d N_vv[a][b] / d xi_j`.
+    const DN_INDEX: [(usize, usize, usize); 7] = [
+        (0, 1, 3),
+        (0, 2, 3),
+        (1, 0, 3),
+        (1, 1, 3),
+        (1, 2, 3),
+        (2, 0, 3),
+        (2, 1, 3),
+    ];
+    /// `(a, b, j)` of the nonzero entries of `d N_vv[a][b] / d p_j`.
+    const DN_DP_INDEX: [(usize, usize, usize); 16] = [
+        (0, 1, 0),
+        (0, 2, 0),
+        (1, 0, 0),
+        (1, 1, 0),
+        (1, 1, 1),
+        (1, 1, 2),
+        (1, 2, 0),
+        (1, 2, 1),
+        (1, 2, 2),
+        (2, 0, 0),
+        (2, 1, 0),
+        (2, 1, 1),
+        (2, 1, 2),
+        (2, 2, 0),
+        (2, 2, 1),
+        (2, 2, 2),
+    ];
     #[inline(always)]
     fn forces(
         &self,
         t: f64,
         x: &[f64; 4],
-    ) -> ([f64; 16], [f64; 4], [f64; 4], [f64; 4], [f64; 4]) {
+    ) -> ([f64; 9], [f64; 4], [f64; 4], [f64; 4], [f64; 4]) {
         let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-            [0.0; 16],
+            [0.0; 9],
             [0.0; 4],
             [0.0; 4],
             [0.0; 4],
@@ -145,18 +176,18 @@ impl TwoLinkSleigh {
     #[inline(always)]
     fn solve_rhs(
         &self,
-        n: &mut [f64; 16],
-        piv: &mut [usize; 4],
+        n: &mut [f64; 9],
+        piv: &mut [usize; 3],
         parts: ForceParts,
     ) -> [f64; 4] {
         let mut r = [0.0; 4];
-        assemble::rhs(4, self.parts, n, piv, parts, &mut r);
+        assemble::rhs(&Self::VELOCITY, self.parts, n, piv, parts, &mut r);
         r
     }
     #[inline(always)]
     fn rhs_jacobian(&self, t: f64, x: &[f64; 4]) -> ([f64; 4], [f64; 16]) {
         let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-            [0.0; 16],
+            [0.0; 9],
             [0.0; 4],
             [0.0; 4],
             [0.0; 4],
@@ -168,7 +199,7 @@ impl TwoLinkSleigh {
             [0.0; 16],
             [0.0; 16],
         );
-        let mut dn = [0.0; 64];
+        let mut dn = [0.0; 7];
         kernel_jacobian(
             &self.k,
             t,
@@ -184,7 +215,7 @@ impl TwoLinkSleigh {
             &mut dft,
             &mut dn,
         );
-        let mut piv = [0usize; 4];
+        let mut piv = [0usize; 3];
         let parts = ForceParts {
             conservative: &gc,
             dissipative: &gd,
@@ -199,7 +230,18 @@ impl TwoLinkSleigh {
             applied: &dga,
             time: &dft,
         };
-        assemble::derivative(4, 4, self.parts, &n, &piv, dparts, &dn, &r, &mut j);
+        assemble::derivative(
+            &Self::VELOCITY,
+            4,
+            self.parts,
+            &n,
+            &piv,
+            dparts,
+            &Self::DN_INDEX,
+            &dn,
+            &r,
+            &mut j,
+        );
         (r, j)
     }
 }
@@ -227,7 +269,15 @@ impl Model for TwoLinkSleigh {
     fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
         let x = sleigh_generated::fixed::<4>(state);
         let (n, ..) = self.forces(0.0, x);
-        out[..16].copy_from_slice(&n);
+        out[..16].fill(0.0);
+        for i in 0..4 {
+            out[i * 4 + i] = 1.0;
+        }
+        for (a, &i) in Self::VELOCITY.iter().enumerate() {
+            for (b, &j) in Self::VELOCITY.iter().enumerate() {
+                out[i * 4 + j] = n[a * 3 + b];
+            }
+        }
     }
     fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
         let x = sleigh_generated::fixed::<4>(state);
@@ -254,7 +304,7 @@ impl Model for TwoLinkSleigh {
     fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let x = sleigh_generated::fixed::<4>(state);
         let (mut n, gc, gd, ga, ft) = self.forces(t, x);
-        let mut piv = [0usize; 4];
+        let mut piv = [0usize; 3];
         let parts = ForceParts {
             conservative: &gc,
             dissipative: &gd,
@@ -278,7 +328,7 @@ impl Model for TwoLinkSleigh {
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let x = sleigh_generated::fixed::<4>(state);
         let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-            [0.0; 16],
+            [0.0; 9],
             [0.0; 4],
             [0.0; 4],
             [0.0; 4],
@@ -290,7 +340,7 @@ impl Model for TwoLinkSleigh {
             [0.0; 28],
             [0.0; 28],
         );
-        let mut dn = [0.0; 112];
+        let mut dn = [0.0; 16];
         kernel_param_jacobian(
             &self.k,
             t,
@@ -306,7 +356,7 @@ impl Model for TwoLinkSleigh {
             &mut dft,
             &mut dn,
         );
-        let mut piv = [0usize; 4];
+        let mut piv = [0usize; 3];
         let parts = ForceParts {
             conservative: &gc,
             dissipative: &gd,
@@ -321,12 +371,13 @@ impl Model for TwoLinkSleigh {
             time: &dft,
         };
         assemble::derivative(
-            4,
+            &Self::VELOCITY,
             7,
             self.parts,
             &n,
             &piv,
             dparts,
+            &Self::DN_DP_INDEX,
             &dn,
             &r,
             &mut out[..28],
@@ -508,7 +559,7 @@ fn kernel_forces(
     k: &[f64; 26],
     t: f64,
     x: &[f64; 4],
-    n: &mut [f64; 16],
+    n: &mut [f64; 9],
     g_conservative: &mut [f64; 4],
     g_dissipative: &mut [f64; 4],
     g_applied: &mut [f64; 4],
@@ -565,13 +616,12 @@ fn kernel_forces(
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
-    n[4] = v5;
-    n[5] = v10;
-    n[6] = v14;
-    n[8] = v5;
-    n[9] = v14;
-    n[10] = k[3];
-    n[15] = 1f64;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
     g_conservative[0] = v31;
     g_conservative[1] = v44;
     g_conservative[2] = v51;
@@ -587,7 +637,7 @@ fn kernel_jacobian(
     k: &[f64; 26],
     t: f64,
     x: &[f64; 4],
-    n: &mut [f64; 16],
+    n: &mut [f64; 9],
     g_conservative: &mut [f64; 4],
     g_dissipative: &mut [f64; 4],
     g_applied: &mut [f64; 4],
@@ -596,7 +646,7 @@ fn kernel_jacobian(
     dg_dissipative: &mut [f64; 16],
     dg_applied: &mut [f64; 16],
     df_time: &mut [f64; 16],
-    dn: &mut [f64; 64],
+    dn: &mut [f64; 7],
 ) {
     let v2 = x[3].sin();
     let v4 = k[0] * v2;
@@ -698,13 +748,12 @@ fn kernel_jacobian(
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
-    n[4] = v5;
-    n[5] = v10;
-    n[6] = v14;
-    n[8] = v5;
-    n[9] = v14;
-    n[10] = k[3];
-    n[15] = 1f64;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
     g_conservative[0] = v31;
     g_conservative[1] = v44;
     g_conservative[2] = v51;
@@ -727,13 +776,13 @@ fn kernel_jacobian(
     dg_dissipative[0] = v108;
     dg_dissipative[5] = v108;
     dg_dissipative[10] = v108;
-    dn[7] = v110;
-    dn[11] = v110;
-    dn[19] = v110;
-    dn[23] = v112;
-    dn[27] = v114;
-    dn[35] = v110;
-    dn[39] = v114;
+    dn[0] = v110;
+    dn[1] = v110;
+    dn[2] = v110;
+    dn[3] = v112;
+    dn[4] = v114;
+    dn[5] = v110;
+    dn[6] = v114;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
@@ -741,7 +790,7 @@ fn kernel_param_jacobian(
     k: &[f64; 26],
     t: f64,
     x: &[f64; 4],
-    n: &mut [f64; 16],
+    n: &mut [f64; 9],
     g_conservative: &mut [f64; 4],
     g_dissipative: &mut [f64; 4],
     g_applied: &mut [f64; 4],
@@ -750,7 +799,7 @@ fn kernel_param_jacobian(
     dg_dissipative_dp: &mut [f64; 28],
     dg_applied_dp: &mut [f64; 28],
     df_time_dp: &mut [f64; 28],
-    dn_dp: &mut [f64; 112],
+    dn_dp: &mut [f64; 16],
 ) {
     let v2 = x[3].sin();
     let v4 = k[0] * v2;
@@ -837,13 +886,12 @@ fn kernel_param_jacobian(
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
-    n[4] = v5;
-    n[5] = v10;
-    n[6] = v14;
-    n[8] = v5;
-    n[9] = v14;
-    n[10] = k[3];
-    n[15] = 1f64;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
     g_conservative[0] = v31;
     g_conservative[1] = v44;
     g_conservative[2] = v51;
@@ -861,22 +909,22 @@ fn kernel_param_jacobian(
     dg_dissipative_dp[18] = v92;
     df_time_dp[19] = v62;
     df_time_dp[20] = v95;
-    dn_dp[7] = v96;
-    dn_dp[14] = v96;
-    dn_dp[28] = v96;
-    dn_dp[35] = v100;
-    dn_dp[36] = k[18];
-    dn_dp[37] = k[19];
-    dn_dp[42] = v106;
-    dn_dp[43] = k[21];
-    dn_dp[44] = v109;
-    dn_dp[56] = v96;
-    dn_dp[63] = v106;
-    dn_dp[64] = k[21];
-    dn_dp[65] = v109;
-    dn_dp[70] = v104;
-    dn_dp[71] = k[21];
-    dn_dp[72] = v109;
+    dn_dp[0] = v96;
+    dn_dp[1] = v96;
+    dn_dp[2] = v96;
+    dn_dp[3] = v100;
+    dn_dp[4] = k[18];
+    dn_dp[5] = k[19];
+    dn_dp[6] = v106;
+    dn_dp[7] = k[21];
+    dn_dp[8] = v109;
+    dn_dp[9] = v96;
+    dn_dp[10] = v106;
+    dn_dp[11] = k[21];
+    dn_dp[12] = v109;
+    dn_dp[13] = v104;
+    dn_dp[14] = k[21];
+    dn_dp[15] = v109;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]

@@ -107,9 +107,23 @@ fn tokens(program: &Program) -> TokenStream {
         usize_lit(no),
     );
     let dd = usize_lit(dim * dim);
-    let ddd = usize_lit(dim * dim * dim);
+    let nv = program.velocity_indices.len();
+    let kv = usize_lit(nv);
+    let kk = usize_lit(nv * nv);
     let dp = usize_lit(dim * np);
-    let ddp = usize_lit(dim * dim * np);
+    let m_dn = usize_lit(program.dn_index.len());
+    let m_dnp = usize_lit(program.dn_dp_index.len());
+    let triple = |v: &[(usize, usize, usize)]| -> Vec<TokenStream> {
+        v.iter()
+            .map(|&(a, b, j)| {
+                let (a, b, j) = (usize_lit(a), usize_lit(b), usize_lit(j));
+                quote!((#a, #b, #j))
+            })
+            .collect()
+    };
+    let dn_index = triple(&program.dn_index);
+    let dn_dp_index = triple(&program.dn_dp_index);
+    let velocity: Vec<_> = program.velocity_indices.iter().map(|i| usize_lit(*i)).collect();
 
     let fields: Vec<_> = info.parameter_names.iter().map(|n| field(n)).collect();
     let docs = &info.parameter_docs;
@@ -263,32 +277,39 @@ fn tokens(program: &Program) -> TokenStream {
                 })
             }
 
+            /// State positions of the quasi-velocities (the rows of the block `N_vv`).
+            const VELOCITY: [usize; #kv] = [#(#velocity),*];
+            /// `(a, b, j)` of the nonzero entries of `d N_vv[a][b] / d xi_j`.
+            const DN_INDEX: [(usize, usize, usize); #m_dn] = [#(#dn_index),*];
+            /// `(a, b, j)` of the nonzero entries of `d N_vv[a][b] / d p_j`.
+            const DN_DP_INDEX: [(usize, usize, usize); #m_dnp] = [#(#dn_dp_index),*];
+
             #[inline(always)]
-            fn forces(&self, t: f64, x: &[f64; #d]) -> ([f64; #dd], [f64; #d], [f64; #d], [f64; #d], [f64; #d]) {
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #dd], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
+            fn forces(&self, t: f64, x: &[f64; #d]) -> ([f64; #kk], [f64; #d], [f64; #d], [f64; #d], [f64; #d]) {
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #kk], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
                 #call_forces;
                 (n, gc, gd, ga, ft)
             }
 
             #[inline(always)]
-            fn solve_rhs(&self, n: &mut [f64; #dd], piv: &mut [usize; #d], parts: ForceParts) -> [f64; #d] {
+            fn solve_rhs(&self, n: &mut [f64; #kk], piv: &mut [usize; #kv], parts: ForceParts) -> [f64; #d] {
                 let mut r = [0.0; #d];
-                assemble::rhs(#d, self.parts, n, piv, parts, &mut r);
+                assemble::rhs(&Self::VELOCITY, self.parts, n, piv, parts, &mut r);
                 r
             }
 
             #[inline(always)]
             fn rhs_jacobian(&self, t: f64, x: &[f64; #d]) -> ([f64; #d], [f64; #dd]) {
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #dd], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #kk], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
                 let (mut dgc, mut dgd, mut dga, mut dft) = ([0.0; #dd], [0.0; #dd], [0.0; #dd], [0.0; #dd]);
-                let mut dn = [0.0; #ddd];
+                let mut dn = [0.0; #m_dn];
                 #call_jacobian;
-                let mut piv = [0usize; #d];
+                let mut piv = [0usize; #kv];
                 let parts = ForceParts { conservative: &gc, dissipative: &gd, applied: &ga, time: &ft };
                 let r = self.solve_rhs(&mut n, &mut piv, parts);
                 let mut j = [0.0; #dd];
                 let dparts = ForceParts { conservative: &dgc, dissipative: &dgd, applied: &dga, time: &dft };
-                assemble::derivative(#d, #d, self.parts, &n, &piv, dparts, &dn, &r, &mut j);
+                assemble::derivative(&Self::VELOCITY, #d, self.parts, &n, &piv, dparts, &Self::DN_INDEX, &dn, &r, &mut j);
                 (r, j)
             }
         }
@@ -324,7 +345,16 @@ fn tokens(program: &Program) -> TokenStream {
             fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
                 let x = sleigh_generated::fixed::<#d>(state);
                 let (n, ..) = self.forces(0.0, x);
-                out[..#dd].copy_from_slice(&n);
+                // N = diag(N_vv, I) in state order.
+                out[..#dd].fill(0.0);
+                for i in 0..#d {
+                    out[i * #d + i] = 1.0;
+                }
+                for (a, &i) in Self::VELOCITY.iter().enumerate() {
+                    for (b, &j) in Self::VELOCITY.iter().enumerate() {
+                        out[i * #d + j] = n[a * #kv + b];
+                    }
+                }
             }
 
             fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
@@ -344,7 +374,7 @@ fn tokens(program: &Program) -> TokenStream {
             fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
                 let x = sleigh_generated::fixed::<#d>(state);
                 let (mut n, gc, gd, ga, ft) = self.forces(t, x);
-                let mut piv = [0usize; #d];
+                let mut piv = [0usize; #kv];
                 let parts = ForceParts { conservative: &gc, dissipative: &gd, applied: &ga, time: &ft };
                 let r = self.solve_rhs(&mut n, &mut piv, parts);
                 out[..#d].copy_from_slice(&r);
@@ -365,15 +395,15 @@ fn tokens(program: &Program) -> TokenStream {
 
             fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
                 let x = sleigh_generated::fixed::<#d>(state);
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #dd], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #kk], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
                 let (mut dgc, mut dgd, mut dga, mut dft) = ([0.0; #dp], [0.0; #dp], [0.0; #dp], [0.0; #dp]);
-                let mut dn = [0.0; #ddp];
+                let mut dn = [0.0; #m_dnp];
                 #call_param;
-                let mut piv = [0usize; #d];
+                let mut piv = [0usize; #kv];
                 let parts = ForceParts { conservative: &gc, dissipative: &gd, applied: &ga, time: &ft };
                 let r = self.solve_rhs(&mut n, &mut piv, parts);
                 let dparts = ForceParts { conservative: &dgc, dissipative: &dgd, applied: &dga, time: &dft };
-                assemble::derivative(#d, #p, self.parts, &n, &piv, dparts, &dn, &r, &mut out[..#dp]);
+                assemble::derivative(&Self::VELOCITY, #p, self.parts, &n, &piv, dparts, &Self::DN_DP_INDEX, &dn, &r, &mut out[..#dp]);
             }
 
             fn energy(&self, state: &[f64]) -> f64 {

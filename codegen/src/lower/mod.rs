@@ -5,10 +5,12 @@
 //! derivatives, energy, power, reconstruction, outputs) and a constants kernel evaluated once per
 //! parameter set. Output arrays (row-major, see `sleigh_generated::assemble`):
 //!
-//! - `forces`: `n` (dim x dim), `g_conservative`, `g_dissipative`, `g_applied`, `f_time` (dim);
-//! - `jacobian`: those, plus `dg_*` and `df_time` (dim x dim) and `dn` (dim x dim x dim);
-//! - `param_jacobian`: `forces`' arrays, plus `dg_*_dp`, `df_time_dp` (dim x P), `dn_dp`
-//!   (dim x dim x P);
+//! - `forces`: `n` (the k x k velocity block `N_vv`; the shape rows of `N` are unit rows),
+//!   `g_conservative`, `g_dissipative`, `g_applied`, `f_time` (dim);
+//! - `jacobian`: those, plus `dg_*` and `df_time` (dim x dim) and `dn`, the nonzero entries of
+//!   `dN_vv/dxi` listed in [`Program::dn_index`];
+//! - `param_jacobian`: `forces`' arrays, plus `dg_*_dp`, `df_time_dp` (dim x P) and `dn_dp`,
+//!   listed in [`Program::dn_dp_index`];
 //! - `energy` (1), `power`: `dissipative`, `applied`, `time` (1 each);
 //! - `group_rates` (group count), `outputs` (output count);
 //! - `constants`: `k` (constant count), from raw parameters.
@@ -27,6 +29,12 @@ use sleigh_generated::ModelInfo;
 pub struct Program {
     pub info: ModelInfo,
     pub dim: usize,
+    /// State positions of the quasi-velocities: the rows of `N_vv`.
+    pub velocity_indices: Vec<usize>,
+    /// `(a, b, j)` of each output of `dn`: `d N_vv[a][b] / d xi_j`.
+    pub dn_index: Vec<(usize, usize, usize)>,
+    /// `(a, b, j)` of each output of `dn_dp`: `d N_vv[a][b] / d p_j`.
+    pub dn_dp_index: Vec<(usize, usize, usize)>,
     pub param_count: usize,
     pub constant_count: usize,
     pub constants: Kernel,
@@ -95,8 +103,22 @@ impl Builder<'_> {
     }
 }
 
-fn flat(m: &[Vec<Expr>]) -> Vec<Expr> {
-    m.iter().flatten().cloned().collect()
+/// The nonzero entries of `d n_vv / d z` with their `(a, b, j)` positions.
+fn block_gradient(n_vv: &[Vec<Expr>], z: &[Symbol]) -> (Vec<(usize, usize, usize)>, Vec<Expr>) {
+    let mut index = Vec::new();
+    let mut values = Vec::new();
+    for (a, row) in n_vv.iter().enumerate() {
+        for (b, e) in row.iter().enumerate() {
+            for (j, s) in z.iter().enumerate() {
+                let d = e.diff(*s);
+                if !d.is_zero() {
+                    index.push((a, b, j));
+                    values.push(d);
+                }
+            }
+        }
+    }
+    (index, values)
 }
 
 /// `d v_i / d z_j` as a row-major `len(v) x len(z)` array.
@@ -110,7 +132,12 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let params: Vec<Symbol> = (0..derived.symbols.param_count())
         .map(|i| derived.symbols.param(i))
         .collect();
-    let n = flat(&eq.n);
+    let vel = &eq.velocity_indices;
+    let n_vv: Vec<Vec<Expr>> = vel
+        .iter()
+        .map(|&a| vel.iter().map(|&b| eq.n[a][b].clone()).collect())
+        .collect();
+    let n: Vec<Expr> = n_vv.iter().flatten().cloned().collect();
     let force_arrays = || {
         vec![
             ("n", n.clone()),
@@ -131,7 +158,8 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     jac.push(("dg_dissipative", gradient(&eq.g_dissipative, &eq.state)));
     jac.push(("dg_applied", gradient(&eq.g_applied, &eq.state)));
     jac.push(("df_time", gradient(&eq.f_time, &eq.state)));
-    jac.push(("dn", gradient(&n, &eq.state)));
+    let (dn_index, dn) = block_gradient(&n_vv, &eq.state);
+    jac.push(("dn", dn));
     let jacobian = b.kernel(jac);
 
     let mut pj = force_arrays();
@@ -139,7 +167,8 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     pj.push(("dg_dissipative_dp", gradient(&eq.g_dissipative, &params)));
     pj.push(("dg_applied_dp", gradient(&eq.g_applied, &params)));
     pj.push(("df_time_dp", gradient(&eq.f_time, &params)));
-    pj.push(("dn_dp", gradient(&n, &params)));
+    let (dn_dp_index, dn_dp) = block_gradient(&n_vv, &params);
+    pj.push(("dn_dp", dn_dp));
     let param_jacobian = b.kernel(pj);
 
     let energy = b.kernel(vec![("energy", vec![eq.energy.clone()])]);
@@ -164,6 +193,9 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     Program {
         info,
         dim,
+        velocity_indices: vel.clone(),
+        dn_index,
+        dn_dp_index,
         param_count: params.len(),
         constant_count,
         constants,
