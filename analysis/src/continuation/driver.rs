@@ -1,0 +1,465 @@
+//! The continuation driver: start, step control, range limits, events, both directions.
+
+use super::branch::{Branch, BranchEnd, BranchPoint, EndReason, SpecialKind, SpecialPoint};
+use super::corrector::correct;
+use super::error::ContinuationError;
+use super::events::{TestKind, crossings};
+use super::fold::refine_fold;
+use super::locate::locate;
+use super::options::{ContinuationOptions, Direction};
+use super::point::{PointState, evaluate_point};
+use super::problem::ContinuationProblem;
+use super::step::step;
+use super::tangent::initial_tangent;
+use crate::newton::NewtonOptions;
+
+/// Follow the branch of `H(y) = 0` through (a point near) `y0`.
+///
+/// The start is first corrected at fixed parameter (damped Newton; if that fails, e.g. at a
+/// fold, along the kernel direction of the Jacobian). Errors are returned only when the run
+/// cannot start; afterwards every failure ends the side it happened on, with the points and
+/// special points found so far and an [`EndReason`].
+pub fn continue_branch<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    y0: &[f64],
+    options: &ContinuationOptions,
+) -> Result<Branch, ContinuationError> {
+    let invalid = |message: String| ContinuationError::InvalidInput { message };
+    options.validate().map_err(invalid)?;
+    let m1 = problem.dim();
+    let p = problem.param_index();
+    if m1 == 0 {
+        return Err(invalid("the problem has no unknowns".into()));
+    }
+    if y0.len() != m1 {
+        return Err(invalid(format!(
+            "start point has {} components, the problem {m1}",
+            y0.len()
+        )));
+    }
+    if p >= m1 {
+        return Err(invalid(format!("parameter index {p} out of range for {m1} unknowns")));
+    }
+    if !y0.iter().all(|v| v.is_finite()) {
+        return Err(invalid("start point is not finite".into()));
+    }
+    if y0[p] < options.param_min || y0[p] > options.param_max {
+        return Err(invalid(format!(
+            "start parameter {} outside the range [{}, {}]",
+            y0[p], options.param_min, options.param_max
+        )));
+    }
+    let m = m1 - 1;
+    let start = start_point(problem, y0, p, m, options)?;
+    let start_stability = problem.stability(&start.y).ok().flatten();
+    let sides: &[Direction] = match options.direction {
+        Direction::Forward => &[Direction::Forward],
+        Direction::Backward => &[Direction::Backward],
+        Direction::Both => &[Direction::Forward, Direction::Backward],
+    };
+    let mut forward = None;
+    let mut backward = None;
+    for &side in sides {
+        let init = if side == Direction::Forward {
+            start.clone()
+        } else {
+            start.reversed()
+        };
+        let result = run_side(problem, init, options, p);
+        let closed = result.reason == EndReason::ClosedLoop;
+        if side == Direction::Forward {
+            forward = Some(result);
+        } else {
+            backward = Some(result);
+        }
+        if closed {
+            break;
+        }
+    }
+
+    let mut points = Vec::new();
+    let mut special_points = Vec::new();
+    let mut ends = Vec::new();
+    let flip = |v: &[f64]| v.iter().map(|x| -x).collect::<Vec<f64>>();
+    if let Some(side) = backward {
+        for bp in side.points.iter().rev() {
+            let mut bp = bp.clone();
+            bp.tangent = flip(&bp.tangent);
+            bp.arclength = -bp.arclength;
+            points.push(bp);
+        }
+        for mut sp in side.specials {
+            sp.tangent = flip(&sp.tangent);
+            sp.arclength = -sp.arclength;
+            special_points.push(sp);
+        }
+        special_points.push(end_point(
+            points.first(),
+            &start,
+            start_stability.clone(),
+            &side.reason,
+            p,
+        ));
+        ends.push(BranchEnd {
+            direction: Direction::Backward,
+            reason: side.reason,
+            points: side.points.len(),
+        });
+    }
+    let start_index = points.len();
+    points.push(BranchPoint {
+        y: start.y.clone(),
+        tangent: start.tangent.clone(),
+        param: start.y[p],
+        arclength: 0.0,
+        residual: start.residual,
+        stability: start_stability.clone(),
+        iterations: start.iterations,
+    });
+    if let Some(side) = forward {
+        points.extend(side.points.iter().cloned());
+        special_points.extend(side.specials);
+        special_points.push(end_point(
+            points.last().filter(|_| !side.points.is_empty()),
+            &start,
+            start_stability.clone(),
+            &side.reason,
+            p,
+        ));
+        ends.push(BranchEnd {
+            direction: Direction::Forward,
+            reason: side.reason,
+            points: side.points.len(),
+        });
+    }
+    // A one-sided run also ends at its start.
+    if sides.len() == 1 {
+        let mut ep = end_point(
+            None,
+            &start,
+            start_stability,
+            &EndReason::RangeEnd { bound: start.y[p] },
+            p,
+        );
+        ep.note = Some("start of a one-sided run".into());
+        special_points.push(ep);
+    }
+    special_points.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
+    Ok(Branch {
+        points,
+        special_points,
+        ends,
+        param_index: p,
+        start_index,
+    })
+}
+
+/// The end point (EP) record of a side: its last point, or the start if it has none.
+fn end_point(
+    last: Option<&BranchPoint>,
+    start: &PointState,
+    start_stability: Option<super::problem::Stability>,
+    reason: &EndReason,
+    p: usize,
+) -> SpecialPoint {
+    let (y, tangent, arclength, residual, stability) = match last {
+        Some(bp) => (
+            bp.y.clone(),
+            bp.tangent.clone(),
+            bp.arclength,
+            bp.residual,
+            bp.stability.clone(),
+        ),
+        None => (
+            start.y.clone(),
+            start.tangent.clone(),
+            0.0,
+            start.residual,
+            start_stability,
+        ),
+    };
+    SpecialPoint {
+        kind: SpecialKind::EndPoint,
+        param: y[p],
+        y,
+        tangent,
+        arclength,
+        residual,
+        test_value: 0.0,
+        stability,
+        converged: true,
+        evaluations: 0,
+        note: Some(reason.to_string()),
+    }
+}
+
+/// Correct `y0` onto the branch and evaluate its tangent and tests.
+fn start_point<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    y0: &[f64],
+    p: usize,
+    m: usize,
+    options: &ContinuationOptions,
+) -> Result<PointState, ContinuationError> {
+    let m1 = m + 1;
+    let start_options = NewtonOptions {
+        damped: true,
+        max_iterations: 50,
+        max_backtracks: 30,
+        ..options.corrector.clone()
+    };
+    let mut e_p = vec![0.0; m1];
+    e_p[p] = 1.0;
+    let sol = match correct(problem, y0, &e_p, y0[p], &start_options) {
+        Ok(sol) => sol,
+        Err(first) => {
+            // At a fold the fixed-parameter system is singular: correct across the kernel.
+            let mut h = vec![0.0; m];
+            let mut jac = vec![0.0; m * m1];
+            problem
+                .residual_and_jacobian(y0, &mut h, &mut jac)
+                .map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
+            let (t, _) =
+                initial_tangent(&jac, m1, p).map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
+            let level: f64 = t.iter().zip(y0).map(|(a, b)| a * b).sum();
+            correct(problem, y0, &t, level, &start_options).map_err(|_| ContinuationError::Start { error: first })?
+        }
+    };
+    let mut h = vec![0.0; m];
+    let mut jac = vec![0.0; m * m1];
+    problem
+        .residual_and_jacobian(&sol.x, &mut h, &mut jac)
+        .map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
+    let (t0, _) = initial_tangent(&jac, m1, p).map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
+    evaluate_point(problem, sol.x, &t0, sol.iterations)
+        .map_err(|e| ContinuationError::StartPoint { message: e.to_string() })
+}
+
+struct SideResult {
+    points: Vec<BranchPoint>,
+    specials: Vec<SpecialPoint>,
+    reason: EndReason,
+}
+
+fn to_branch_point<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    s: &PointState,
+    arclength: f64,
+    p: usize,
+) -> BranchPoint {
+    BranchPoint {
+        y: s.y.clone(),
+        tangent: s.tangent.clone(),
+        param: s.y[p],
+        arclength,
+        residual: s.residual,
+        stability: problem.stability(&s.y).ok().flatten(),
+        iterations: s.iterations,
+    }
+}
+
+/// Follow one side from `init` (oriented along its tangent) until an end reason.
+fn run_side<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    init: PointState,
+    options: &ContinuationOptions,
+    p: usize,
+) -> SideResult {
+    let m1 = init.y.len();
+    let mut e_p = vec![0.0; m1];
+    e_p[p] = 1.0;
+    let start_y = init.y.clone();
+    let start_t = init.tangent.clone();
+    let mut cur = init;
+    let mut ds = options.initial_step;
+    let mut arclength = 0.0;
+    let mut points = Vec::new();
+    let mut specials = Vec::new();
+    let (lo, hi) = (options.param_min, options.param_max);
+    let reason = loop {
+        if points.len() >= options.max_points {
+            break EndReason::MaxPoints { points: points.len() };
+        }
+        let next = match step(problem, &cur, ds, options) {
+            Ok(next) => next,
+            Err(why) => {
+                ds *= 0.5;
+                if ds < options.min_step {
+                    break EndReason::StepUnderflow {
+                        step: ds,
+                        last_failure: why,
+                    };
+                }
+                continue;
+            }
+        };
+        let mut end = None;
+        let mut s_next = ds;
+        let pn = next.y[p];
+        let next = if pn > hi || pn < lo {
+            let bound = if pn > hi { hi } else { lo };
+            let pc = cur.y[p];
+            if (pc - bound).abs() <= 1e-14 * (1.0 + bound.abs()) {
+                break EndReason::RangeEnd { bound };
+            }
+            let theta = (bound - pc) / (pn - pc);
+            let guess: Vec<f64> = cur.y.iter().zip(&next.y).map(|(a, b)| a + theta * (b - a)).collect();
+            let landed = correct(problem, &guess, &e_p, bound, &options.corrector)
+                .map_err(|e| e.to_string())
+                .and_then(|sol| {
+                    evaluate_point(problem, sol.x, &cur.tangent, sol.iterations).map_err(|e| e.to_string())
+                });
+            match landed {
+                Ok(bp) => {
+                    s_next =
+                        bp.y.iter()
+                            .zip(&cur.y)
+                            .zip(&cur.tangent)
+                            .map(|((a, b), t)| (a - b) * t)
+                            .sum();
+                    end = Some(EndReason::RangeEnd { bound });
+                    bp
+                }
+                Err(why) => {
+                    // Landing on the bound failed from this far: approach it with shorter steps.
+                    ds *= 0.5;
+                    if ds < options.min_step {
+                        break EndReason::StepUnderflow {
+                            step: ds,
+                            last_failure: format!("landing on the range bound: {why}"),
+                        };
+                    }
+                    continue;
+                }
+            }
+        } else {
+            next
+        };
+        for kind in crossings(
+            &cur.tests,
+            &next.tests,
+            options.detect_folds,
+            options.detect_branch_points,
+        ) {
+            specials.push(special_point(problem, &cur, &next, s_next, kind, arclength, options, p));
+        }
+        arclength += s_next;
+        points.push(to_branch_point(problem, &next, arclength, p));
+        let closed =
+            end.is_none() && options.detect_loops && points.len() >= 3 && passes(&cur.y, &next.y, &start_y) && {
+                let c: f64 = next.tangent.iter().zip(&start_t).map(|(a, b)| a * b).sum();
+                c > 0.0
+            };
+        let fast = next.iterations <= options.fast_iterations;
+        cur = next;
+        if closed {
+            break EndReason::ClosedLoop;
+        }
+        if let Some(reason) = end {
+            break reason;
+        }
+        if fast {
+            ds = (ds * options.step_growth).min(options.max_step);
+        }
+    };
+    SideResult {
+        points,
+        specials,
+        reason,
+    }
+}
+
+/// Does the segment from `a` to `b` pass within a tenth of its length of `target`?
+fn passes(a: &[f64], b: &[f64], target: &[f64]) -> bool {
+    let d: Vec<f64> = b.iter().zip(a).map(|(x, y)| x - y).collect();
+    let dd: f64 = d.iter().map(|x| x * x).sum();
+    if dd <= 0.0 || !dd.is_finite() {
+        return false;
+    }
+    let tau: f64 = target
+        .iter()
+        .zip(a)
+        .zip(&d)
+        .map(|((t, x), di)| (t - x) * di)
+        .sum::<f64>()
+        / dd;
+    if !(0.0..=1.0).contains(&tau) {
+        return false;
+    }
+    let dist2: f64 = target
+        .iter()
+        .zip(a)
+        .zip(&d)
+        .map(|((t, x), di)| (t - x - tau * di).powi(2))
+        .sum();
+    dist2 <= 0.01 * dd
+}
+
+/// Locate a crossing and build its special point (refining folds).
+#[allow(clippy::too_many_arguments)]
+fn special_point<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    cur: &PointState,
+    next: &PointState,
+    s_next: f64,
+    kind: TestKind,
+    arclength: f64,
+    options: &ContinuationOptions,
+    p: usize,
+) -> SpecialPoint {
+    let located = locate(problem, cur, next, s_next, kind, options);
+    let label = match kind {
+        TestKind::Fold => SpecialKind::Fold,
+        TestKind::BranchPoint => SpecialKind::BranchPoint,
+        TestKind::User(i) => SpecialKind::User(
+            problem
+                .test_function_names()
+                .get(i)
+                .cloned()
+                .unwrap_or_else(|| format!("user{i}")),
+        ),
+    };
+    let (point, value, converged, evaluations, note) = if kind == TestKind::Fold && options.refine_folds {
+        match refine_fold(problem, &located.point) {
+            Ok(r) => (
+                r.point,
+                r.g,
+                true,
+                located.evaluations + r.iterations,
+                Some(format!(
+                    "refined by the minimally augmented system in {} Newton iterations",
+                    r.iterations
+                )),
+            ),
+            Err(e) => (
+                located.point,
+                located.value,
+                located.converged,
+                located.evaluations,
+                Some(format!("located on the arclength only (extended system: {e})")),
+            ),
+        }
+    } else {
+        (
+            located.point,
+            located.value,
+            located.converged,
+            located.evaluations,
+            located.note,
+        )
+    };
+    let stability = problem.stability(&point.y).ok().flatten();
+    SpecialPoint {
+        kind: label,
+        param: point.y[p],
+        arclength: arclength + located.s,
+        residual: point.residual,
+        test_value: value,
+        stability,
+        converged,
+        evaluations,
+        note,
+        tangent: point.tangent,
+        y: point.y,
+    }
+}

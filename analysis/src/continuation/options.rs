@@ -1,0 +1,133 @@
+//! Settings of a continuation run.
+
+use crate::newton::NewtonOptions;
+
+/// Which way to go from the start point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Direction {
+    /// Along the tangent whose parameter component is positive (at a start on a fold, whose
+    /// first non-zero component is positive).
+    Forward,
+    /// The opposite way.
+    Backward,
+    /// Forward, then backward from the same start (skipped if the forward run closed a loop).
+    Both,
+}
+
+/// Step control, limits and location settings of [`super::continue_branch`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContinuationOptions {
+    /// First arclength step.
+    pub initial_step: f64,
+    /// The run ends (end point "step size underflow") when a failing step must be halved below
+    /// this.
+    pub min_step: f64,
+    pub max_step: f64,
+    /// Factor applied to the step after a corrector that converged in at most
+    /// `fast_iterations` iterations.
+    pub step_growth: f64,
+    pub fast_iterations: usize,
+    /// Accepted points per direction (the start point not counted).
+    pub max_points: usize,
+    /// Limits of the continuation parameter; the run ends with a corrected point exactly on the
+    /// limit it crosses.
+    pub param_min: f64,
+    pub param_max: f64,
+    pub direction: Direction,
+    /// The pseudo-arclength corrector (undamped Newton that fails fast by default).
+    pub corrector: NewtonOptions,
+    /// Largest angle (radians) between consecutive tangents; a step turning more is retried
+    /// with half the step (guards against jumping between branches).
+    pub max_tangent_angle: f64,
+    /// Largest corrector displacement `|y - y_pred|_2` relative to the step.
+    pub max_correction: f64,
+    /// Absolute tolerance on the arclength of a located special point (the parameter error is
+    /// at most this times `|dp/ds| <= 1`, and for folds of order its square).
+    pub location_tol: f64,
+    pub max_location_evaluations: usize,
+    /// Detect folds (sign changes of the parameter component of the tangent).
+    pub detect_folds: bool,
+    /// Polish located folds with the minimally augmented system (see [`super::fold`]).
+    pub refine_folds: bool,
+    /// Detect branch points (sign changes of `det [dH/dy; t^T]`).
+    pub detect_branch_points: bool,
+    /// End a run that comes back to its start point (a closed branch).
+    pub detect_loops: bool,
+}
+
+impl Default for ContinuationOptions {
+    fn default() -> Self {
+        ContinuationOptions {
+            initial_step: 1e-2,
+            min_step: 1e-8,
+            max_step: 0.1,
+            step_growth: 1.5,
+            fast_iterations: 3,
+            max_points: 1000,
+            param_min: f64::NEG_INFINITY,
+            param_max: f64::INFINITY,
+            direction: Direction::Both,
+            corrector: NewtonOptions::corrector(),
+            max_tangent_angle: 0.5,
+            max_correction: 0.5,
+            location_tol: 1e-12,
+            max_location_evaluations: 60,
+            detect_folds: true,
+            refine_folds: true,
+            detect_branch_points: true,
+            detect_loops: true,
+        }
+    }
+}
+
+impl ContinuationOptions {
+    pub fn with_range(mut self, min: f64, max: f64) -> Self {
+        self.param_min = min;
+        self.param_max = max;
+        self
+    }
+
+    pub fn with_steps(mut self, initial: f64, min: f64, max: f64) -> Self {
+        self.initial_step = initial;
+        self.min_step = min;
+        self.max_step = max;
+        self
+    }
+
+    pub fn with_direction(mut self, direction: Direction) -> Self {
+        self.direction = direction;
+        self
+    }
+
+    pub fn with_max_points(mut self, n: usize) -> Self {
+        self.max_points = n;
+        self
+    }
+
+    /// A sentence naming the first unusable setting, if any.
+    pub(crate) fn validate(&self) -> Result<(), String> {
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !(positive(self.min_step) && positive(self.initial_step) && positive(self.max_step)) {
+            return Err("step sizes must be finite and positive".into());
+        }
+        if !(self.min_step <= self.initial_step && self.initial_step <= self.max_step) {
+            return Err(format!(
+                "steps must satisfy min <= initial <= max (got {:e} <= {:e} <= {:e})",
+                self.min_step, self.initial_step, self.max_step
+            ));
+        }
+        if !(self.step_growth.is_finite() && self.step_growth >= 1.0) {
+            return Err("step growth must be at least 1".into());
+        }
+        if self.param_min.is_nan() || self.param_max.is_nan() || self.param_min > self.param_max {
+            return Err(format!(
+                "empty parameter range [{}, {}]",
+                self.param_min, self.param_max
+            ));
+        }
+        if !(self.max_tangent_angle > 0.0 && self.max_correction > 0.0 && self.location_tol >= 0.0) {
+            return Err("angle, correction and location tolerances must be positive".into());
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,112 @@
+//! What a continuation problem provides: `H: R^(m+1) -> R^m`, its Jacobian, the index of the
+//! continuation parameter, optional test functions and stability information.
+
+use std::fmt;
+
+/// An evaluation of the problem failed (outside the domain, a failed inner solve, ...).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ProblemError {
+    pub message: String,
+}
+
+impl ProblemError {
+    pub fn new(message: impl Into<String>) -> Self {
+        ProblemError {
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for ProblemError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ProblemError {}
+
+impl From<String> for ProblemError {
+    fn from(message: String) -> Self {
+        ProblemError { message }
+    }
+}
+
+impl From<&str> for ProblemError {
+    fn from(message: &str) -> Self {
+        ProblemError {
+            message: message.into(),
+        }
+    }
+}
+
+/// Stability of a solution, as the problem judges it (eigenvalues of an equilibrium, Floquet
+/// multipliers of an orbit, ...).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stability {
+    /// `(re, im)`, in the problem's order.
+    pub eigenvalues: Vec<(f64, f64)>,
+    pub stable: bool,
+}
+
+/// A one-parameter family of solutions `H(y) = 0`, `y` in `R^(m+1)` (the state and the
+/// continuation parameter, at index [`ContinuationProblem::param_index`]).
+pub trait ContinuationProblem {
+    /// `m + 1`, the number of unknowns (one more than the number of equations).
+    fn dim(&self) -> usize;
+
+    /// Index in `y` of the continuation parameter (folds are folds with respect to it, range
+    /// limits apply to it).
+    fn param_index(&self) -> usize;
+
+    /// Fill `h` (length `m`) with `H(y)` and `jac` with the row-major `m x (m + 1)` Jacobian
+    /// `dH/dy`.
+    fn residual_and_jacobian(&mut self, y: &[f64], h: &mut [f64], jac: &mut [f64]) -> Result<(), ProblemError>;
+
+    /// `H(y)` alone (override when the Jacobian is expensive; the default computes both).
+    fn residual(&mut self, y: &[f64], h: &mut [f64]) -> Result<(), ProblemError> {
+        let m1 = self.dim();
+        let mut jac = vec![0.0; h.len() * m1];
+        self.residual_and_jacobian(y, h, &mut jac)
+    }
+
+    /// Names (labels) of the problem's own test functions, e.g. `"H"` for Hopf points. A zero
+    /// of test function `i` between two points is located and reported with label `names[i]`.
+    fn test_function_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// Values of the test functions at a solution `y` with unit tangent `tangent` (as many as
+    /// [`ContinuationProblem::test_function_names`]). They must be continuous along the branch.
+    fn test_functions(&mut self, _y: &[f64], _tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
+        Ok(Vec::new())
+    }
+
+    /// Stability of the solution `y` (called on every accepted and special point).
+    fn stability(&mut self, _y: &[f64]) -> Result<Option<Stability>, ProblemError> {
+        Ok(None)
+    }
+}
+
+impl<P: ContinuationProblem + ?Sized> ContinuationProblem for &mut P {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn param_index(&self) -> usize {
+        (**self).param_index()
+    }
+    fn residual_and_jacobian(&mut self, y: &[f64], h: &mut [f64], jac: &mut [f64]) -> Result<(), ProblemError> {
+        (**self).residual_and_jacobian(y, h, jac)
+    }
+    fn residual(&mut self, y: &[f64], h: &mut [f64]) -> Result<(), ProblemError> {
+        (**self).residual(y, h)
+    }
+    fn test_function_names(&self) -> Vec<String> {
+        (**self).test_function_names()
+    }
+    fn test_functions(&mut self, y: &[f64], tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
+        (**self).test_functions(y, tangent)
+    }
+    fn stability(&mut self, y: &[f64]) -> Result<Option<Stability>, ProblemError> {
+        (**self).stability(y)
+    }
+}

@@ -1,0 +1,135 @@
+//! Deterministic starting points covering an energy level.
+//!
+//! The state splits into quasi-velocities `v` (the model's `velocity_indices`) and shape
+//! variables `q` (the rest). Starts are the product of
+//!
+//! - a grid of `shape_points` equally spaced values (ends included) per shape variable over its
+//!   search interval (default `[-pi, pi]`), and
+//! - `direction_levels^k - (direction_levels - 2)^k` unit directions in velocity space (`k`
+//!   quasi-velocities): the points of the boundary of the cube `[-1, 1]^k` on a grid of
+//!   `direction_levels` values per axis, normalized (a deterministic, nearly even covering of
+//!   the sphere that exists in every dimension),
+//!
+//! each scaled onto the level: `s > 0` with `E(q, s v) = E0`, found in a bracket `[0, s_hi]`
+//! (`s_hi` doubled from 1 until `E >= E0`) by the Illinois method. For a mechanical energy
+//! `E = s^2 T(q, v) + V(q)` this is the unique `s = sqrt((E0 - V(q)) / T(q, v))`; shape points
+//! with `V(q) > E0` lie outside the energy surface and give no starts. With no declared
+//! velocities, every component is treated as one (rays from the origin).
+
+use crate::newton::illinois;
+use sleigh_generated::Model;
+
+/// Unit directions from the boundary of the grid cube `{-1, ..., 1}^k` with `levels` values per
+/// axis, in lexicographic order.
+pub fn cube_directions(k: usize, levels: usize) -> Vec<Vec<f64>> {
+    if k == 0 {
+        return vec![Vec::new()];
+    }
+    let levels = levels.max(2);
+    let value = |i: usize| -1.0 + 2.0 * i as f64 / (levels - 1) as f64;
+    let total = levels.checked_pow(k as u32).unwrap_or(usize::MAX);
+    let mut out = Vec::new();
+    for code in 0..total {
+        let mut c = code;
+        let mut on_boundary = false;
+        let mut v = Vec::with_capacity(k);
+        for _ in 0..k {
+            let i = c % levels;
+            c /= levels;
+            if i == 0 || i == levels - 1 {
+                on_boundary = true;
+            }
+            v.push(value(i));
+        }
+        if on_boundary {
+            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            out.push(v.into_iter().map(|x| x / norm).collect());
+        }
+    }
+    out
+}
+
+/// `points` equally spaced values over `[lo, hi]` (ends included; the midpoint for 1).
+pub fn grid(lo: f64, hi: f64, points: usize) -> Vec<f64> {
+    match points {
+        0 => Vec::new(),
+        1 => vec![0.5 * (lo + hi)],
+        p => (0..p).map(|i| lo + (hi - lo) * i as f64 / (p - 1) as f64).collect(),
+    }
+}
+
+/// The starts on the level `E = energy` (see the module doc).
+pub fn level_starts<M: Model + ?Sized>(
+    model: &M,
+    energy: f64,
+    shape_ranges: &[(f64, f64)],
+    shape_points: usize,
+    direction_levels: usize,
+) -> Vec<Vec<f64>> {
+    let n = model.dim();
+    let declared = &model.info().velocity_indices;
+    let velocities: Vec<usize> =
+        if declared.is_empty() { (0..n).collect() } else { (0..n).filter(|i| declared.contains(i)).collect() };
+    let shapes: Vec<usize> = (0..n).filter(|i| !velocities.contains(i)).collect();
+    let grids: Vec<Vec<f64>> = shapes
+        .iter()
+        .enumerate()
+        .map(|(j, _)| {
+            let (lo, hi) = shape_ranges.get(j).copied().unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+            grid(lo, hi, shape_points)
+        })
+        .collect();
+    let directions = cube_directions(velocities.len(), direction_levels);
+    let mut starts = Vec::new();
+    let shape_count: usize = grids.iter().map(|g| g.len()).product();
+    for code in 0..shape_count {
+        let mut base = vec![0.0; n];
+        let mut c = code;
+        for (j, &i) in shapes.iter().enumerate() {
+            base[i] = grids[j][c % grids[j].len()];
+            c /= grids[j].len();
+        }
+        let e0 = model.energy(&base);
+        if !(e0 <= energy) {
+            continue;
+        }
+        if e0 == energy {
+            starts.push(base);
+            continue;
+        }
+        for dir in &directions {
+            let at = |s: f64| {
+                let mut x = base.clone();
+                for (k, &i) in velocities.iter().enumerate() {
+                    x[i] = s * dir[k];
+                }
+                x
+            };
+            let mut hi = 1.0;
+            let mut e_hi = model.energy(&at(hi));
+            let mut doublings = 0;
+            while e_hi.is_finite() && e_hi < energy && doublings < 64 {
+                hi *= 2.0;
+                e_hi = model.energy(&at(hi));
+                doublings += 1;
+            }
+            if !(e_hi.is_finite() && e_hi >= energy) {
+                continue;
+            }
+            let root = illinois(
+                |s| Ok::<_, String>((model.energy(&at(s)) - energy, ())),
+                0.0,
+                e0 - energy,
+                hi,
+                e_hi - energy,
+                1e-13 * hi,
+                200,
+            );
+            let x = at(root.s);
+            if x.iter().all(|v| v.is_finite()) {
+                starts.push(x);
+            }
+        }
+    }
+    starts
+}

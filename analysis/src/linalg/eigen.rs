@@ -1,0 +1,118 @@
+//! Eigenvalues (and eigenvectors) of a real square matrix, by faer's real Schur decomposition
+//! (Hessenberg reduction and the Francis double-shift QR algorithm).
+//!
+//! Complex eigenvalues of a real matrix come in conjugate pairs; they are returned as `(re, im)`
+//! in a deterministic order: decreasing real part, then decreasing imaginary part (so the member
+//! of a pair with positive imaginary part comes first). Eigenvectors are normalized to unit
+//! Euclidean norm; their complex phase is the solver's.
+
+use super::error::{LinalgError, check_finite, check_len};
+use faer::MatRef;
+use std::cmp::Ordering;
+
+/// Eigenvalues with their right eigenvectors, in the same (sorted) order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EigenDecomposition {
+    /// `(re, im)`, sorted by [`eigen_order`].
+    pub values: Vec<(f64, f64)>,
+    /// `vectors[k]` is the unit right eigenvector of `values[k]`, entries `(re, im)`.
+    pub vectors: Vec<Vec<(f64, f64)>>,
+}
+
+/// The order of the returned eigenvalues: decreasing real part, then decreasing imaginary part.
+pub fn eigen_order(a: &(f64, f64), b: &(f64, f64)) -> Ordering {
+    b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1))
+}
+
+/// Eigenvalues of the row-major `n x n` matrix `a`.
+pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<(f64, f64)>, LinalgError> {
+    check_len("matrix", a, n * n)?;
+    check_finite("matrix", a)?;
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let values = MatRef::from_row_major_slice(a, n, n)
+        .eigenvalues()
+        .map_err(|_| LinalgError::NoConvergence { what: "eigenvalues" })?;
+    let mut values: Vec<(f64, f64)> = values.iter().map(|c| (c.re, c.im)).collect();
+    check_finite(
+        "eigenvalues",
+        &values.iter().flat_map(|v| [v.0, v.1]).collect::<Vec<_>>(),
+    )?;
+    values.sort_by(eigen_order);
+    Ok(values)
+}
+
+/// Eigenvalues and unit right eigenvectors of the row-major `n x n` matrix `a`.
+pub fn eigen(a: &[f64], n: usize) -> Result<EigenDecomposition, LinalgError> {
+    check_len("matrix", a, n * n)?;
+    check_finite("matrix", a)?;
+    if n == 0 {
+        return Ok(EigenDecomposition {
+            values: Vec::new(),
+            vectors: Vec::new(),
+        });
+    }
+    let evd = MatRef::from_row_major_slice(a, n, n)
+        .eigen()
+        .map_err(|_| LinalgError::NoConvergence { what: "eigen" })?;
+    let s = evd.S();
+    let u = evd.U();
+    let mut pairs: Vec<((f64, f64), Vec<(f64, f64)>)> = (0..n)
+        .map(|k| {
+            let lambda = s[k];
+            let mut v: Vec<(f64, f64)> = (0..n).map(|i| (u[(i, k)].re, u[(i, k)].im)).collect();
+            let norm = v.iter().map(|(re, im)| re * re + im * im).sum::<f64>().sqrt();
+            if norm > 0.0 && norm.is_finite() {
+                for c in &mut v {
+                    c.0 /= norm;
+                    c.1 /= norm;
+                }
+            }
+            ((lambda.re, lambda.im), v)
+        })
+        .collect();
+    let flat: Vec<f64> = pairs
+        .iter()
+        .flat_map(|(l, v)| [l.0, l.1].into_iter().chain(v.iter().flat_map(|c| [c.0, c.1])))
+        .collect();
+    check_finite("eigen decomposition", &flat)?;
+    pairs.sort_by(|a, b| eigen_order(&a.0, &b.0));
+    let (values, vectors) = pairs.into_iter().unzip();
+    Ok(EigenDecomposition { values, vectors })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_and_real() {
+        // Block diag(rotation generator with eigenvalues 1 +- 2i, 3, -1).
+        let a = [
+            1.0, -2.0, 0.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0, -1.0,
+        ];
+        let v = eigenvalues(&a, 4).unwrap_or_else(|e| panic!("{e}"));
+        let expected = [(3.0, 0.0), (1.0, 2.0), (1.0, -2.0), (-1.0, 0.0)];
+        for (got, want) in v.iter().zip(expected) {
+            assert!(
+                (got.0 - want.0).abs() < 1e-13 && (got.1 - want.1).abs() < 1e-13,
+                "{v:?}"
+            );
+        }
+        let d = eigen(&a, 4).unwrap_or_else(|e| panic!("{e}"));
+        // A v = lambda v for each pair.
+        for (l, vec) in d.values.iter().zip(&d.vectors) {
+            for i in 0..4 {
+                let (mut re, mut im) = (0.0, 0.0);
+                for j in 0..4 {
+                    re += a[i * 4 + j] * vec[j].0;
+                    im += a[i * 4 + j] * vec[j].1;
+                }
+                let (lr, li) = (l.0 * vec[i].0 - l.1 * vec[i].1, l.0 * vec[i].1 + l.1 * vec[i].0);
+                assert!((re - lr).abs() < 1e-13 && (im - li).abs() < 1e-13);
+            }
+        }
+        assert!(eigenvalues(&[f64::INFINITY], 1).is_err());
+    }
+}

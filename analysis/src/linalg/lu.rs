@@ -1,0 +1,295 @@
+//! LU factorization with partial pivoting `P A = L U`, with a condition estimate and the
+//! determinant, for dense row-major `n x n` systems.
+//!
+//! The reciprocal condition number `rcond = 1 / (||A||_1 ||A^-1||_1)` is estimated by Hager's
+//! method as refined by Higham (the algorithm of LAPACK's `dlacon`): `||A^-1||_1` is the maximum
+//! of the convex function `x -> ||A^-1 x||_1` over the unit 1-norm ball, which is attained at a
+//! vertex `e_j`; starting from the centre `x = (1/n, ..., 1/n)`, a subgradient `z = A^-T sign(A^-1 x)`
+//! names a better vertex `e_j` (`j = argmax |z_j|`) until none improves (at most five rounds).
+//! Higham's extra test vector `x_i = (-1)^i (1 + i/(n-1))` guards against the rare matrices where
+//! the ascent stops early. Each round costs two triangular solve pairs, `O(n^2)`, next to the
+//! `O(n^3)` factorization. The estimate is a lower bound of `||A^-1||_1`, almost always within a
+//! factor 3; `rcond < eps` is reported as singular.
+//!
+//! The determinant is `det A = sign(P) prod U_ii`; its sign and `log |det A|` are kept apart so
+//! that neither overflows for large `n` (the sign is what branch-point detection needs).
+
+use super::error::{LinalgError, check_finite, check_len};
+use faer::linalg::solvers::{PartialPivLu, SolveCore};
+use faer::{Conj, MatMut, MatRef};
+
+/// Below this estimated reciprocal condition number a matrix is treated as singular.
+pub const SINGULAR_RCOND: f64 = f64::EPSILON;
+
+/// What the factorization says about the matrix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LuReport {
+    /// Estimated reciprocal 1-norm condition number (0 when a pivot vanished).
+    pub rcond: f64,
+    /// `rcond < SINGULAR_RCOND`: solves are refused.
+    pub singular: bool,
+    /// Sign of the determinant: +1, -1, or 0 when a pivot is exactly zero.
+    pub det_sign: f64,
+    /// `ln |det A|` (`-inf` when a pivot is exactly zero).
+    pub log_abs_det: f64,
+}
+
+/// An LU factorization of a square matrix, ready for repeated solves.
+#[derive(Clone, Debug)]
+pub struct Lu {
+    n: usize,
+    // `None` only for `n = 0`, where faer is not called.
+    lu: Option<PartialPivLu<f64>>,
+    report: LuReport,
+}
+
+impl Lu {
+    /// Factor the row-major `n x n` matrix `a`.
+    ///
+    /// Fails only on a wrong length or non-finite entries; a singular matrix factors (its
+    /// [`LuReport::singular`] is set) so that the caller can read the determinant sign and decide.
+    pub fn factor(a: &[f64], n: usize) -> Result<Lu, LinalgError> {
+        check_len("matrix", a, n * n)?;
+        check_finite("matrix", a)?;
+        if n == 0 {
+            let report = LuReport {
+                rcond: 1.0,
+                singular: false,
+                det_sign: 1.0,
+                log_abs_det: 0.0,
+            };
+            return Ok(Lu { n, lu: None, report });
+        }
+        let lu = MatRef::from_row_major_slice(a, n, n).partial_piv_lu();
+        let u = lu.U();
+        let mut det_sign = permutation_sign(lu.P().arrays().0);
+        let mut log_abs_det = 0.0;
+        let mut zero_pivot = false;
+        for i in 0..n {
+            let d = u[(i, i)];
+            if d == 0.0 {
+                zero_pivot = true;
+            }
+            det_sign *= d.signum();
+            log_abs_det += d.abs().ln();
+        }
+        let mut lu = Lu {
+            n,
+            lu: Some(lu),
+            report: LuReport {
+                rcond: 0.0,
+                singular: true,
+                det_sign,
+                log_abs_det,
+            },
+        };
+        if zero_pivot {
+            lu.report.det_sign = 0.0;
+            lu.report.log_abs_det = f64::NEG_INFINITY;
+        } else {
+            let norm = norm1(a, n);
+            let inv_norm = lu.inverse_norm1_estimate();
+            let rcond = if norm == 0.0 || !inv_norm.is_finite() {
+                0.0
+            } else {
+                1.0 / (norm * inv_norm)
+            };
+            lu.report.rcond = rcond;
+            lu.report.singular = !(rcond >= SINGULAR_RCOND);
+        }
+        Ok(lu)
+    }
+
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    pub fn report(&self) -> LuReport {
+        self.report
+    }
+
+    pub fn rcond(&self) -> f64 {
+        self.report.rcond
+    }
+
+    pub fn is_singular(&self) -> bool {
+        self.report.singular
+    }
+
+    /// Sign of the determinant (+1, -1, 0).
+    pub fn det_sign(&self) -> f64 {
+        self.report.det_sign
+    }
+
+    /// `ln |det A|`.
+    pub fn log_abs_det(&self) -> f64 {
+        self.report.log_abs_det
+    }
+
+    /// Solve `A x = b` in place. Refused (with the condition estimate) when `A` is singular to
+    /// working precision; a non-finite result is reported too.
+    pub fn solve(&self, b: &mut [f64]) -> Result<(), LinalgError> {
+        self.checked(b, false)
+    }
+
+    /// Solve `A^T x = b` in place, with the same checks as [`Lu::solve`].
+    pub fn solve_transpose(&self, b: &mut [f64]) -> Result<(), LinalgError> {
+        self.checked(b, true)
+    }
+
+    fn checked(&self, b: &mut [f64], transpose: bool) -> Result<(), LinalgError> {
+        check_len("right-hand side", b, self.n)?;
+        check_finite("right-hand side", b)?;
+        if self.report.singular {
+            return Err(LinalgError::Singular {
+                rcond: self.report.rcond,
+            });
+        }
+        self.raw_solve(b, transpose);
+        check_finite("solution", b)
+    }
+
+    /// The triangular solves without checks (used by the condition estimate, where the matrix
+    /// is known to have non-zero pivots).
+    fn raw_solve(&self, b: &mut [f64], transpose: bool) {
+        if let Some(lu) = &self.lu {
+            let rhs = MatMut::from_column_major_slice_mut(b, self.n, 1);
+            if transpose {
+                lu.solve_transpose_in_place_with_conj(Conj::No, rhs);
+            } else {
+                lu.solve_in_place_with_conj(Conj::No, rhs);
+            }
+        }
+    }
+
+    /// Hager-Higham estimate of `||A^-1||_1` (see the module doc).
+    fn inverse_norm1_estimate(&self) -> f64 {
+        let n = self.n;
+        let mut x = vec![1.0 / n as f64; n];
+        let mut estimate = 0.0;
+        let mut last_j = usize::MAX;
+        for round in 0..5 {
+            self.raw_solve(&mut x, false);
+            let y_norm: f64 = x.iter().map(|v| v.abs()).sum();
+            if !y_norm.is_finite() {
+                return f64::INFINITY;
+            }
+            if round > 0 && y_norm <= estimate {
+                break;
+            }
+            estimate = y_norm;
+            let mut z: Vec<f64> = x.iter().map(|v| if *v >= 0.0 { 1.0 } else { -1.0 }).collect();
+            self.raw_solve(&mut z, true);
+            // `z^T x` for the current vertex or centre: the ascent stops when no vertex beats it.
+            let (j, zj) = z.iter().enumerate().fold(
+                (0, 0.0_f64),
+                |best, (i, v)| if v.abs() > best.1 { (i, v.abs()) } else { best },
+            );
+            let current: f64 = if round == 0 {
+                z.iter().sum::<f64>() / n as f64
+            } else {
+                z[last_j.min(n - 1)]
+            };
+            if !zj.is_finite() {
+                return f64::INFINITY;
+            }
+            if zj <= current || j == last_j {
+                break;
+            }
+            last_j = j;
+            x.fill(0.0);
+            x[j] = 1.0;
+        }
+        // Higham's alternating test vector.
+        let mut alt: Vec<f64> = (0..n)
+            .map(|i| {
+                let s = if i % 2 == 0 { 1.0 } else { -1.0 };
+                s * (1.0 + if n > 1 { i as f64 / (n - 1) as f64 } else { 0.0 })
+            })
+            .collect();
+        self.raw_solve(&mut alt, false);
+        let alt_norm: f64 = alt.iter().map(|v| v.abs()).sum::<f64>() * 2.0 / (3.0 * n as f64);
+        if alt_norm.is_nan() {
+            f64::INFINITY
+        } else {
+            estimate.max(alt_norm)
+        }
+    }
+}
+
+/// Factor and solve `A x = b` in place in one call.
+pub fn solve(a: &[f64], n: usize, b: &mut [f64]) -> Result<LuReport, LinalgError> {
+    let lu = Lu::factor(a, n)?;
+    lu.solve(b)?;
+    Ok(lu.report())
+}
+
+/// The 1-norm (maximum absolute column sum) of a row-major `n x n` matrix.
+fn norm1(a: &[f64], n: usize) -> f64 {
+    (0..n)
+        .map(|j| (0..n).map(|i| a[i * n + j].abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// Sign of a permutation given as its forward index array, from its cycle decomposition
+/// (a cycle of length `l` is `l - 1` transpositions).
+fn permutation_sign(forward: &[usize]) -> f64 {
+    let n = forward.len();
+    let mut seen = vec![false; n];
+    let mut sign = 1.0;
+    for start in 0..n {
+        if seen[start] {
+            continue;
+        }
+        let mut len = 0;
+        let mut i = start;
+        while i < n && !seen[i] {
+            seen[i] = true;
+            i = forward[i];
+            len += 1;
+        }
+        if len % 2 == 0 {
+            sign = -sign;
+        }
+    }
+    sign
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_and_reports() {
+        let a = [4.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 2.0];
+        let lu = Lu::factor(&a, 3).unwrap_or_else(|e| panic!("{e}"));
+        let mut b = [1.0, 2.0, 3.0];
+        lu.solve(&mut b).unwrap_or_else(|e| panic!("{e}"));
+        let r: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| a[i * 3 + j] * b[j]).sum::<f64>())
+            .collect();
+        assert!((r[0] - 1.0).abs() < 1e-14 && (r[1] - 2.0).abs() < 1e-14 && (r[2] - 3.0).abs() < 1e-14);
+        // det = 4 (6 - 1) - 1 (2 - 0) = 18
+        assert_eq!(lu.det_sign(), 1.0);
+        assert!((lu.log_abs_det() - 18f64.ln()).abs() < 1e-14);
+        assert!(lu.rcond() > 0.1 && lu.rcond() <= 1.0);
+    }
+
+    #[test]
+    fn permutation_flips_sign() {
+        let a = [0.0, 1.0, 1.0, 0.0];
+        let lu = Lu::factor(&a, 2).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(lu.det_sign(), -1.0);
+    }
+
+    #[test]
+    fn singular_is_refused() {
+        let a = [1.0, 2.0, 2.0, 4.0];
+        let lu = Lu::factor(&a, 2).unwrap_or_else(|e| panic!("{e}"));
+        assert!(lu.is_singular());
+        let mut b = [1.0, 1.0];
+        assert!(matches!(lu.solve(&mut b), Err(LinalgError::Singular { .. })));
+        assert!(Lu::factor(&[f64::NAN], 1).is_err());
+        assert!(Lu::factor(&[1.0, 2.0], 2).is_err());
+    }
+}

@@ -1,0 +1,28 @@
+//! Dense linear algebra for the analysis (systems of a few to a few hundred unknowns): thin,
+//! checked wrappers over faer on row-major slices, the layout of the [`sleigh_generated::Model`]
+//! contract.
+//!
+//! - [`lu`]: `P A = L U` with partial pivoting, a Hager-Higham estimate of the reciprocal
+//!   condition number, and the determinant as sign and logarithm; singular systems are refused
+//!   with the estimate rather than solved into garbage.
+//! - [`eigen`]: eigenvalues (and unit right eigenvectors) of a real matrix by the real Schur
+//!   form, sorted deterministically (decreasing real part, then decreasing imaginary part).
+//! - [`householder`]: orthonormal bases of `ker v^T` and `span v` for one row `v^T` (one
+//!   reflector), used to restrict Jacobians to an energy level.
+//! - [`kernel`]: an orthonormal kernel basis of a wide matrix from the QR decomposition of its
+//!   transpose, used for the first tangent of a continuation.
+//!
+//! Every input is checked for size and finiteness (faer asserts on sizes, and iterates on NaN),
+//! and every faer failure is mapped to [`LinalgError`], which implements `std::error::Error`.
+
+pub mod eigen;
+pub mod error;
+pub mod householder;
+pub mod kernel;
+pub mod lu;
+
+pub use eigen::{EigenDecomposition, eigen, eigen_order, eigenvalues};
+pub use error::LinalgError;
+pub use householder::{RowComplement, null_space_of_row};
+pub use kernel::kernel_of_wide;
+pub use lu::{Lu, LuReport, SINGULAR_RCOND, solve};
