@@ -142,3 +142,66 @@ fn bad_input_gets_one_clear_line_and_exit_code_2() {
         assert!(stdout.is_empty(), "{args:?}: nothing on stdout expected");
     }
 }
+
+#[test]
+fn a_conservative_simulation_keeps_its_energy() {
+    let v = json(&[
+        "simulate",
+        "two_link_sleigh",
+        "--state",
+        "3,0.5,0.3,0.2",
+        "--t-end",
+        "1000",
+        "--conservative",
+        "--rtol",
+        "1e-12",
+        "--atol",
+        "1e-12",
+        "--json",
+    ]);
+    let drift = v["energy_drift"].as_f64().unwrap();
+    assert!(drift < 1e-10, "relative energy drift {drift:e} over t = 1000");
+    assert_eq!(v["t_end"], 1000.0);
+    assert_eq!(v["path_end"].as_array().unwrap().len(), 2);
+    // The same run from the spec file.
+    let w = json(&[
+        "simulate",
+        "models/two_link_sleigh.toml",
+        "--state",
+        "3,0.5,0.3,0.2",
+        "--t-end",
+        "1000",
+        "--conservative",
+        "--rtol",
+        "1e-12",
+        "--atol",
+        "1e-12",
+        "--json",
+    ]);
+    assert_eq!(v["state_end"], w["state_end"], "compiled and interpreted runs differ");
+}
+
+#[test]
+fn simulate_writes_a_csv_with_one_row_per_sample() {
+    let dir = std::env::temp_dir().join(format!("sleigh-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    let (code, _, err) = sleigh(&[
+        "simulate",
+        "duffing",
+        "--state",
+        "0,1",
+        "--t-end",
+        "10",
+        "--samples",
+        "50",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "t,v,x,energy");
+    assert_eq!(lines.len(), 52);
+    std::fs::remove_dir_all(&dir).ok();
+}

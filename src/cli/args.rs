@@ -29,6 +29,8 @@ pub enum Command {
     Codegen(CodegenArgs),
     /// Evaluate N, g, f, the right-hand side, its Jacobian, energy and power at a state.
     Eval(EvalArgs),
+    /// Integrate one trajectory (with the path in the plane), report its end and energy drift.
+    Simulate(SimulateArgs),
 }
 
 #[derive(Args, Debug)]
@@ -75,4 +77,37 @@ pub struct EvalArgs {
     /// Time (for the explicitly time-dependent forces).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub t: f64,
+}
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Initial state, comma-separated in state order.
+    #[arg(long, allow_hyphen_values = true)]
+    pub state: String,
+    /// End time (the run starts at t = 0).
+    #[arg(long = "t-end", allow_hyphen_values = true)]
+    pub t_end: f64,
+    /// Initial group coordinates (default: all zero).
+    #[arg(long, allow_hyphen_values = true)]
+    pub group: Option<String>,
+    /// Drop the Rayleigh function and all forces (energy is then conserved).
+    #[arg(long)]
+    pub conservative: bool,
+    /// Write t, state, group coordinates, outputs and energy at evenly spaced times to FILE.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Number of intervals between CSV rows.
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-10)]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-12)]
+    pub atol: f64,
+    /// Largest number of integration steps.
+    #[arg(long = "max-steps", default_value_t = 10_000_000)]
+    pub max_steps: usize,
 }

@@ -7,6 +7,7 @@ mod codegen_cmd;
 mod eval;
 mod json;
 mod models;
+mod simulate;
 
 use clap::Parser;
 
@@ -41,6 +42,7 @@ pub fn main() -> i32 {
         args::Command::Check(a) => check::run(a),
         args::Command::Codegen(a) => codegen_cmd::run(a),
         args::Command::Eval(a) => eval::run(a),
+        args::Command::Simulate(a) => simulate::run(a),
     };
     match result {
         Ok(()) => 0,
