@@ -11,3 +11,4 @@ pub mod continuation;
 pub mod linalg;
 pub mod newton;
 pub mod equilibria;
+pub mod reconstruct;
