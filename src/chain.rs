@@ -8,8 +8,17 @@
 //!     J_0 = P,   C_i = J_(i-1) + L_i/2 e(phi_i),   J_i = J_(i-1) + L_i e(phi_i)
 //! ```
 //!
-//! With `L_1 = 2 eps`, `L_2 = 2 (1 - eps)`, `m_1 = eps`, `m_2 = 1 - eps`, `I_i` as in the study and
-//! equal dampers, the 2-link chain is the shipped two-link sleigh.
+//! The knife edge forbids sideways slip of P: `-sin(theta) x_dot + cos(theta) y_dot = 0`. The
+//! quasi-velocities are the forward speed `u` of P, the tail's spin `w_1 = theta_dot` and the
+//! joint rates `w_(j+1) = delta_j_dot`; the reduced state is
+//! `(u, w_1, ..., w_N, delta_1, ..., delta_(N-1))`, with `x, y, theta` (SE(2)) dropping out.
+//! Potential `sum_j k_j delta_j^2 / 2`, Rayleigh function
+//! `(c_u u^2 + c_w w_1^2 + sum_j c_j w_(j+1)^2) / 2`, torque `A_j sin(Omega t)` on `delta_j`.
+//!
+//! With `L_1 = 2 eps`, `L_2 = 2 (1 - eps)`, `m_1 = eps`, `m_2 = 1 - eps`,
+//! `I_i = gamma m_i (4 L_i^2 + r^2)` (the study's inertias), `k_1 = alpha^2`, `A_1 = A` and
+//! `c_1 = c_u = c_w = c`, the 2-link chain is the shipped two-link sleigh (b = eps, a = 2 eps,
+//! d = 1 - eps in model.md), equation for equation: tests/chain.rs checks it symbolically.
 
 use std::fmt::Write;
 
@@ -64,8 +73,9 @@ pub fn chain_spec(links: usize) -> Result<String, String> {
     );
     let _ = writeln!(
         s,
-        "# relative angle of joint j. Edit the parameters freely; the structure is the template's.\n"
+        "# relative angle of joint j; u is P's forward speed, w1 = theta_dot, w(j+1) = delta_j_dot."
     );
+    let _ = writeln!(s, "# Edit the parameters freely; the structure is the template's.\n");
     let _ = writeln!(s, "[model]\nname = \"sleigh_chain_{links}\"");
     let _ = writeln!(
         s,

@@ -205,3 +205,84 @@ fn simulate_writes_a_csv_with_one_row_per_sample() {
     assert_eq!(lines.len(), 52);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn equilibria_json_and_the_same_numbers_from_the_spec_file() {
+    let a = json(&["equilibria", "two_link_sleigh", "--energy", "300", "--json"]);
+    let b = json(&["equilibria", "models/two_link_sleigh.toml", "--energy", "300", "--json"]);
+    let (ea, eb) = (a["equilibria"].as_array().unwrap(), b["equilibria"].as_array().unwrap());
+    assert_eq!(ea.len(), 10);
+    assert_eq!(ea.len(), eb.len());
+    for (x, y) in ea.iter().zip(eb) {
+        for (p, q) in x["state"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(y["state"].as_array().unwrap())
+        {
+            let (p, q) = (p.as_f64().unwrap(), q.as_f64().unwrap());
+            assert!((p - q).abs() <= 1e-10 * (1.0 + p.abs()), "{p} vs {q}");
+        }
+        assert_eq!(x["stable"], y["stable"]);
+        assert_eq!(x["eigenvalues"].as_array().unwrap().len(), 3);
+        assert!(x["residual"].as_f64().unwrap() < 1e-10);
+    }
+    // A level below every equilibrium has none, and says so rather than failing.
+    let none = json(&["equilibria", "two_link_sleigh", "--energy", "-1", "--json"]);
+    assert_eq!(none["equilibria"].as_array().unwrap().len(), 0);
+}
+
+#[test]
+fn continue_equilibria_reports_the_folds() {
+    let v = json(&[
+        "continue-equilibria",
+        "two_link_sleigh",
+        "--energy",
+        "300",
+        "--param",
+        "eps",
+        "--range",
+        "0.01:0.28",
+        "--json",
+    ]);
+    let folds: Vec<f64> = v["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|b| b["special_points"].as_array().unwrap().iter())
+        .filter(|s| s["type"] == "LP")
+        .map(|s| s["param"].as_f64().unwrap())
+        .collect();
+    assert_eq!(
+        folds.len(),
+        4,
+        "the four buckled families fold (two pairs of mirror images)"
+    );
+    for f in &folds {
+        assert!((f - folds[0]).abs() < 1e-10, "mirror-image folds agree: {folds:?}");
+    }
+    let (code, _, err) = sleigh(&[
+        "continue-equilibria",
+        "two_link_sleigh",
+        "--energy",
+        "300",
+        "--param",
+        "eps",
+        "--range",
+        "0.2:0.28",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("does not contain the starting value"), "{err}");
+    let (code, _, err) = sleigh(&[
+        "continue-equilibria",
+        "two_link_sleigh",
+        "--energy",
+        "300",
+        "--param",
+        "eps",
+        "--range",
+        "0.3:0.1",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("empty or inverted"), "{err}");
+}

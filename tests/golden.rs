@@ -3,8 +3,10 @@
 
 mod common;
 
+// The golden file is prettyplease output, byte for byte: rustfmt must leave it alone.
 #[path = "golden/two_link_sleigh.rs"]
 #[allow(clippy::all)]
+#[rustfmt::skip]
 mod golden;
 
 use common::{all_outputs, assert_close};

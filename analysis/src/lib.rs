@@ -8,7 +8,7 @@
 pub mod integrate;
 
 pub mod continuation;
+pub mod equilibria;
 pub mod linalg;
 pub mod newton;
-pub mod equilibria;
 pub mod reconstruct;

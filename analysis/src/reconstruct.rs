@@ -73,7 +73,8 @@ impl<M: Model> Model for Reconstructed<M> {
     fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
         let n = self.inner.dim();
         self.inner.autonomous_force(&state[..n], &mut out[..n]);
-        self.inner.group_rates(&state[..n], &state[n..], &mut out[n..self.dim()]);
+        self.inner
+            .group_rates(&state[..n], &state[n..], &mut out[n..self.dim()]);
     }
 
     fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]) {
@@ -85,7 +86,8 @@ impl<M: Model> Model for Reconstructed<M> {
     fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let n = self.inner.dim();
         self.inner.rhs(t, &state[..n], &mut out[..n]);
-        self.inner.group_rates(&state[..n], &state[n..], &mut out[n..self.dim()]);
+        self.inner
+            .group_rates(&state[..n], &state[n..], &mut out[n..self.dim()]);
     }
 
     fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {

@@ -39,7 +39,12 @@ fn test_model_is_consistent() {
         let mut m = Sleigh::new();
         m.set_parts(parts);
         for _ in 0..50 {
-            let x = [20.0 * lcg(&mut seed), 20.0 * lcg(&mut seed), 10.0 * lcg(&mut seed), 3.0 * lcg(&mut seed)];
+            let x = [
+                20.0 * lcg(&mut seed),
+                20.0 * lcg(&mut seed),
+                10.0 * lcg(&mut seed),
+                3.0 * lcg(&mut seed),
+            ];
             let t = 0.3 * lcg(&mut seed);
             let mut n = [0.0; 16];
             m.mass_matrix(&x, &mut n);
@@ -65,13 +70,21 @@ fn test_model_is_consistent() {
                 m.rhs(t, &xm, &mut fm);
                 for i in 0..4 {
                     let fd = (fp[i] - fm[i]) / (2.0 * h);
-                    assert!((fd - jac[i * 4 + k]).abs() < 1e-6 * (1.0 + fd.abs()), "J[{i}][{k}] {fd} {}", jac[i * 4 + k]);
+                    assert!(
+                        (fd - jac[i * 4 + k]).abs() < 1e-6 * (1.0 + fd.abs()),
+                        "J[{i}][{k}] {fd} {}",
+                        jac[i * 4 + k]
+                    );
                 }
             }
             // Power balance: dE/dt along the flow = grad E . rhs.
             let ge = m.energy_gradient(&x);
             let de: f64 = ge.iter().zip(&rhs).map(|(a, b)| a * b).sum();
-            assert!((de - m.power(t, &x)).abs() < 1e-10 * (1.0 + de.abs()), "{de} {}", m.power(t, &x));
+            assert!(
+                (de - m.power(t, &x)).abs() < 1e-10 * (1.0 + de.abs()),
+                "{de} {}",
+                m.power(t, &x)
+            );
         }
     }
 }
@@ -95,8 +108,8 @@ fn energy_gradient_accuracy() {
             for c in x.iter_mut().take(3) {
                 *c *= s;
             }
-            let mut fd = [0.0; 4];
-            energy_gradient(&m, &x, &mut fd);
+
+            let fd = energy_gradient(&m, &x).unwrap_or_else(|e| panic!("{e}"));
             let exact = m.energy_gradient(&x);
             let err = max_abs(&fd.iter().zip(&exact).map(|(a, b)| a - b).collect::<Vec<_>>()) / max_abs(&exact);
             worst = worst.max(err);
@@ -149,7 +162,11 @@ fn ten_equilibria_at_e300() {
             assert_eq!(e.stable, e.state[0] > 0.0, "{e:?}");
         } else {
             assert!(e.state[2].abs() < 1e-12, "w2 = 0 at a buckled equilibrium");
-            assert!((e.state[3].abs() - delta_star).abs() < 1e-12, "{} vs {delta_star}", e.state[3]);
+            assert!(
+                (e.state[3].abs() - delta_star).abs() < 1e-12,
+                "{} vs {delta_star}",
+                e.state[3]
+            );
             if e.stable {
                 buckled_stable += 1;
             }
@@ -161,7 +178,9 @@ fn ten_equilibria_at_e300() {
     // same eigenvalues.
     for e in eqs {
         let image = [e.state[0], -e.state[1], -e.state[2], -e.state[3]];
-        let twin = eqs.iter().find(|f| max_abs(&f.state.iter().zip(&image).map(|(a, b)| a - b).collect::<Vec<_>>()) < 1e-9);
+        let twin = eqs
+            .iter()
+            .find(|f| max_abs(&f.state.iter().zip(&image).map(|(a, b)| a - b).collect::<Vec<_>>()) < 1e-9);
         let twin = twin.unwrap_or_else(|| panic!("no mirror image of {:?}", e.state));
         for (a, b) in e.eigenvalues.iter().zip(&twin.eigenvalues) {
             assert!((a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9);
@@ -172,14 +191,26 @@ fn ten_equilibria_at_e300() {
 #[test]
 fn wider_box_finds_the_wound_spring_equilibria() {
     let mut m = Sleigh::new();
-    let options = SearchOptions { shape_ranges: vec![(-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI)], shape_points: 25, ..SearchOptions::default() };
+    let options = SearchOptions {
+        shape_ranges: vec![(-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI)],
+        shape_points: 25,
+        ..SearchOptions::default()
+    };
     let report = find_equilibria(&mut m, 300.0, &options).unwrap_or_else(|e| panic!("{e}"));
-    let wound: Vec<_> = report.equilibria.iter().filter(|e| e.state[3].abs() > std::f64::consts::PI).collect();
+    let wound: Vec<_> = report
+        .equilibria
+        .iter()
+        .filter(|e| e.state[3].abs() > std::f64::consts::PI)
+        .collect();
     let d = 2.0 * std::f64::consts::PI - buckled_angle(0.15);
     for e in &wound {
         assert!((e.state[3].abs() - d).abs() < 1e-12);
     }
-    eprintln!("box [-2pi, 2pi]: {} equilibria, {} with |delta| > pi", report.equilibria.len(), wound.len());
+    eprintln!(
+        "box [-2pi, 2pi]: {} equilibria, {} with |delta| > pi",
+        report.equilibria.len(),
+        wound.len()
+    );
     assert_eq!(report.equilibria.len(), 18);
 }
 
@@ -194,12 +225,23 @@ fn restricted_eigenvalues_are_the_jacobian_spectrum_without_the_trivial_zero() {
         let full = eigenvalues(&jac, 4).unwrap_or_else(|e| panic!("{e}"));
         let scale = full.iter().map(|(a, b)| a.hypot(*b)).fold(1.0, f64::max);
         // Remove the full eigenvalue closest to 0 and match the rest.
-        let zero = (0..4).min_by(|&i, &j| full[i].0.hypot(full[i].1).total_cmp(&full[j].0.hypot(full[j].1))).unwrap_or(0);
+        let zero = (0..4)
+            .min_by(|&i, &j| full[i].0.hypot(full[i].1).total_cmp(&full[j].0.hypot(full[j].1)))
+            .unwrap_or(0);
         assert!(full[zero].0.hypot(full[zero].1) < 1e-9 * scale, "{full:?}");
-        let mut rest: Vec<(f64, f64)> = full.iter().enumerate().filter(|(i, _)| *i != zero).map(|(_, v)| *v).collect();
+        let mut rest: Vec<(f64, f64)> = full
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != zero)
+            .map(|(_, v)| *v)
+            .collect();
         rest.sort_by(sleigh_analysis::linalg::eigen_order);
         for (a, b) in rest.iter().zip(&e.eigenvalues) {
-            assert!((a.0 - b.0).abs() < 1e-9 * scale && (a.1 - b.1).abs() < 1e-9 * scale, "{rest:?} vs {:?}", e.eigenvalues);
+            assert!(
+                (a.0 - b.0).abs() < 1e-9 * scale && (a.1 - b.1).abs() < 1e-9 * scale,
+                "{rest:?} vs {:?}",
+                e.eigenvalues
+            );
         }
         // grad E^T J = 0 at the equilibrium.
         let g = cons.energy_gradient(&e.state);
@@ -223,7 +265,10 @@ fn oracle_fold(e0: f64, guess: [f64; 3]) -> [f64; 3] {
         m.autonomous_force(&x, &mut g);
         let d = m.derived();
         let (s, c) = x[3].sin_cos();
-        let dg3 = [-d.m2 * d.d * c * x[1], -d.m2 * d.d * c * x[0] - 2.0 * d.m2 * d.a * d.d * s * x[1]];
+        let dg3 = [
+            -d.m2 * d.d * c * x[1],
+            -d.m2 * d.d * c * x[0] - 2.0 * d.m2 * d.a * d.d * s * x[1],
+        ];
         let ge = m.energy_gradient(&x);
         [g[2], m.energy(&x) - e0, dg3[0] * ge[1] - dg3[1] * ge[0]]
     };
@@ -243,7 +288,12 @@ fn oracle_fold(e0: f64, guess: [f64; 3]) -> [f64; 3] {
         }
         Ok(())
     };
-    let options = NewtonOptions { residual_tol: 0.0, step_tol: 1e-14, max_iterations: 60, ..NewtonOptions::default() };
+    let options = NewtonOptions {
+        residual_tol: 0.0,
+        step_tol: 1e-14,
+        max_iterations: 60,
+        ..NewtonOptions::default()
+    };
     match solve(eval, &guess, &options) {
         Ok(s) => [s.x[0], s.x[1], s.x[2]],
         Err(e) if e.history.last().is_some_and(|r| *r < 1e-11) => [e.x[0], e.x[1], e.x[2]],
@@ -269,12 +319,32 @@ fn folds_of_the_buckled_family() {
             .max_by(|a, b| a.state[0].total_cmp(&b.state[0]))
             .unwrap_or_else(|| panic!("no buckled equilibrium at E = {e0}"));
         let t1 = Instant::now();
-        let branch = continue_equilibrium(&mut m, &start.state, e0, FamilyParameter::Model(EPS), (0.005, 0.28), &FamilyOptions::default())
-            .unwrap_or_else(|e| panic!("{e}"));
+        let branch = continue_equilibrium(
+            &mut m,
+            &start.state,
+            e0,
+            FamilyParameter::Model(EPS),
+            (0.005, 0.28),
+            &FamilyOptions::default(),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
         let t_cont = t1.elapsed().as_secs_f64();
         assert_eq!(m.params()[EPS], 0.15, "parameters restored");
-        let folds: Vec<_> = branch.special_points.iter().filter(|s| s.kind == SpecialKind::Fold).collect();
-        assert_eq!(folds.len(), 1, "E = {e0}: {:?}", branch.special_points.iter().map(|s| (s.kind.label().to_string(), s.param)).collect::<Vec<_>>());
+        let folds: Vec<_> = branch
+            .special_points
+            .iter()
+            .filter(|s| s.kind == SpecialKind::Fold)
+            .collect();
+        assert_eq!(
+            folds.len(),
+            1,
+            "E = {e0}: {:?}",
+            branch
+                .special_points
+                .iter()
+                .map(|s| (s.kind.label().to_string(), s.param))
+                .collect::<Vec<_>>()
+        );
         let lp = folds[0];
         eprintln!(
             "E = {e0}: eps_l = {:.15} (|H| {:.1e}, g {:.1e}), {} points, search {t_search:.3} s, continuation {t_cont:.3} s, ends {:?}",
@@ -296,16 +366,20 @@ fn folds_of_the_buckled_family() {
         let mut fam = EquilibriumFamily::new(&mut cm, FamilyParameter::Model(EPS), e0, 1e-8, false);
         let mut h = vec![0.0; 5];
         let mut jac = vec![0.0; 30];
-        fam.residual_and_jacobian(&y, &mut h, &mut jac).unwrap_or_else(|e| panic!("{e}"));
+        fam.residual_and_jacobian(&y, &mut h, &mut jac)
+            .unwrap_or_else(|e| panic!("{e}"));
         assert!(max_abs(&h) < 1e-10, "{h:?}");
-        // Tangent of the fold: the kernel of the state block; the test from fresh borders.
-        let special = branch.special_points.iter().position(|s| s.kind == SpecialKind::Fold).unwrap_or(0);
-        let _ = special;
+        // The tangent of the branch at the fold (kernel of dH/dy) has no parameter component;
+        // the minimally augmented test from fresh borders vanishes.
         let tangent = {
             let (k, _) = sleigh_analysis::linalg::kernel_of_wide(&jac, 5, 6).unwrap_or_else(|e| panic!("{e}"));
             k[0].clone()
         };
-        assert!(tangent[5].abs() < 1e-8, "parameter component of the fold tangent {}", tangent[5]);
+        assert!(
+            tangent[5].abs() < 1e-8,
+            "parameter component of the fold tangent {}",
+            tangent[5]
+        );
         let borders = fold_borders(&jac, &tangent, 5).unwrap_or_else(|e| panic!("{e}"));
         let test = fold_test(&jac, 6, 5, &borders).unwrap_or_else(|e| panic!("{e}"));
         assert!(test.g.abs() < 1e-10, "g = {}", test.g);
@@ -318,8 +392,17 @@ fn folds_of_the_buckled_family() {
         assert!(lp.state[2].abs() < 1e-10);
         assert!((lp.state[3] - buckled_angle(lp.param)).abs() < 1e-9);
         let oracle = oracle_fold(e0, [lp.state[0], lp.state[1], lp.param]);
-        eprintln!("   oracle eps_l = {:.15}, difference {:.1e}", oracle[2], (oracle[2] - lp.param).abs());
-        assert!((oracle[2] - lp.param).abs() < 1e-10, "{} vs oracle {}", lp.param, oracle[2]);
+        eprintln!(
+            "   oracle eps_l = {:.15}, difference {:.1e}",
+            oracle[2],
+            (oracle[2] - lp.param).abs()
+        );
+        assert!(
+            (oracle[2] - lp.param).abs() < 1e-10,
+            "{} vs oracle {}",
+            lp.param,
+            oracle[2]
+        );
         values.push((e0, lp.param, t_search + t_cont));
         assert!(lp.param < 0.15);
     }
@@ -333,11 +416,26 @@ fn energy_continuation_meets_the_same_fold() {
     // At eps = 0.15 the buckled family folds in the energy at E_l with eps_l(E_l) = 0.15.
     let mut m = Sleigh::new();
     let report = find_equilibria(&mut m, 300.0, &SearchOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    let start = report.equilibria.iter().filter(|e| e.state[3] > 0.1).max_by(|a, b| a.state[0].total_cmp(&b.state[0]));
+    let start = report
+        .equilibria
+        .iter()
+        .filter(|e| e.state[3] > 0.1)
+        .max_by(|a, b| a.state[0].total_cmp(&b.state[0]));
     let start = start.unwrap_or_else(|| panic!("no buckled equilibrium"));
-    let branch = continue_equilibrium(&mut m, &start.state, 300.0, FamilyParameter::Energy, (20.0, 600.0), &FamilyOptions::default())
-        .unwrap_or_else(|e| panic!("{e}"));
-    let folds: Vec<_> = branch.special_points.iter().filter(|s| s.kind == SpecialKind::Fold).collect();
+    let branch = continue_equilibrium(
+        &mut m,
+        &start.state,
+        300.0,
+        FamilyParameter::Energy,
+        (20.0, 600.0),
+        &FamilyOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let folds: Vec<_> = branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SpecialKind::Fold)
+        .collect();
     assert_eq!(folds.len(), 1);
     let e_l = folds[0].param;
     eprintln!("energy fold at eps = 0.15: E_l = {e_l:.12}");
@@ -345,16 +443,34 @@ fn energy_continuation_meets_the_same_fold() {
     let mut m = Sleigh::new();
     m.set_param(EPS, 0.2);
     let report = find_equilibria(&mut m, e_l, &SearchOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    let start = report.equilibria.iter().filter(|e| e.state[3] > 0.1).max_by(|a, b| a.state[0].total_cmp(&b.state[0]));
+    let start = report
+        .equilibria
+        .iter()
+        .filter(|e| e.state[3] > 0.1)
+        .max_by(|a, b| a.state[0].total_cmp(&b.state[0]));
     let start = start.unwrap_or_else(|| panic!("no buckled equilibrium"));
-    let branch = continue_equilibrium(&mut m, &start.state, e_l, FamilyParameter::Model(EPS), (0.005, 0.28), &FamilyOptions::default())
-        .unwrap_or_else(|e| panic!("{e}"));
-    let folds: Vec<_> = branch.special_points.iter().filter(|s| s.kind == SpecialKind::Fold).collect();
+    let branch = continue_equilibrium(
+        &mut m,
+        &start.state,
+        e_l,
+        FamilyParameter::Model(EPS),
+        (0.005, 0.28),
+        &FamilyOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let folds: Vec<_> = branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SpecialKind::Fold)
+        .collect();
     assert_eq!(folds.len(), 1);
     assert!((folds[0].param - 0.15).abs() < 1e-9, "{}", folds[0].param);
     // Stability changes along the branch are explained (by the fold or a Hopf point).
     for c in &branch.stability_changes {
-        eprintln!("stability change {:?} -> {:?} at {:.9} ({:?})", c.from, c.to, c.param, c.at);
+        eprintln!(
+            "stability change {:?} -> {:?} at {:.9} ({:?})",
+            c.from, c.to, c.param, c.at
+        );
     }
 }
 
@@ -362,12 +478,31 @@ fn energy_continuation_meets_the_same_fold() {
 fn every_family_at_e300_continued_in_eps() {
     let mut m = Sleigh::new();
     let t = Instant::now();
-    let branches = continue_equilibria(&mut m, 300.0, FamilyParameter::Model(EPS), (0.005, 0.28), &SearchOptions::default(), &FamilyOptions::default())
-        .unwrap_or_else(|e| panic!("{e}"));
-    eprintln!("continue-equilibria E = 300 in eps: {} branches in {:.3} s", branches.len(), t.elapsed().as_secs_f64());
+    let branches = continue_equilibria(
+        &mut m,
+        300.0,
+        FamilyParameter::Model(EPS),
+        (0.005, 0.28),
+        &SearchOptions::default(),
+        &FamilyOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    eprintln!(
+        "continue-equilibria E = 300 in eps: {} branches in {:.3} s",
+        branches.len(),
+        t.elapsed().as_secs_f64()
+    );
     for b in &branches {
-        let kinds: Vec<String> = b.special_points.iter().map(|s| format!("{}@{:.9}", s.kind, s.param)).collect();
-        eprintln!("  {} points, specials {kinds:?}, changes {:?}", b.points.len(), b.stability_changes.iter().map(|c| (c.param, c.to)).collect::<Vec<_>>());
+        let kinds: Vec<String> = b
+            .special_points
+            .iter()
+            .map(|s| format!("{}@{:.9}", s.kind, s.param))
+            .collect();
+        eprintln!(
+            "  {} points, specials {kinds:?}, changes {:?}",
+            b.points.len(),
+            b.stability_changes.iter().map(|c| (c.param, c.to)).collect::<Vec<_>>()
+        );
         // CLI fields: every point has param, state, stable and eigenvalues.
         for p in &b.points {
             assert_eq!(p.state.len(), 4);
@@ -377,6 +512,121 @@ fn every_family_at_e300_continued_in_eps() {
     }
     // 2 straight families, and the 8 buckled equilibria joined in pairs through the fold.
     assert_eq!(branches.len(), 6);
-    let folded = branches.iter().filter(|b| b.special_points.iter().any(|s| s.kind == SpecialKind::Fold)).count();
+    let folded = branches
+        .iter()
+        .filter(|b| b.special_points.iter().any(|s| s.kind == SpecialKind::Fold))
+        .count();
     assert_eq!(folded, 4);
+}
+
+#[test]
+fn straight_family_in_the_energy_is_u_equals_sqrt_2e() {
+    let mut m = Sleigh::new();
+    let u0 = 600f64.sqrt();
+    let branch = continue_equilibrium(
+        &mut m,
+        &[u0, 0.0, 0.0, 0.0],
+        300.0,
+        FamilyParameter::Energy,
+        (10.0, 1000.0),
+        &FamilyOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(branch.points.len() > 10);
+    for p in &branch.points {
+        assert!(
+            (p.state[0] - (2.0 * p.param).sqrt()).abs() < 1e-10 * p.state[0],
+            "{p:?}"
+        );
+        assert!(max_abs(&p.state[1..]) < 1e-12);
+        assert!(p.stable, "forward straight motion is stable at every energy");
+    }
+    let (lo, hi) = (branch.points[0].param, branch.points[branch.points.len() - 1].param);
+    assert_eq!((lo.min(hi), lo.max(hi)), (10.0, 1000.0));
+    assert_eq!(
+        branch
+            .special_points
+            .iter()
+            .filter(|s| s.kind == SpecialKind::Fold)
+            .count(),
+        0
+    );
+}
+
+#[test]
+fn bad_inputs_are_errors_not_panics() {
+    let mut m = Sleigh::new();
+    assert!(find_equilibria(&mut m, f64::NAN, &SearchOptions::default()).is_err());
+    let huge = SearchOptions {
+        shape_points: usize::MAX,
+        direction_levels: usize::MAX,
+        ..SearchOptions::default()
+    };
+    assert!(find_equilibria(&mut m, 300.0, &huge).is_err());
+    // Below the minimum of the energy there is nothing to find.
+    let r = find_equilibria(&mut m, -1.0, &SearchOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(r.equilibria.is_empty());
+    let o = FamilyOptions::default();
+    assert!(continue_equilibrium(&mut m, &[1.0, 0.0], 300.0, FamilyParameter::Model(EPS), (0.0, 1.0), &o).is_err());
+    assert!(
+        continue_equilibrium(
+            &mut m,
+            &[24.0, 0.0, 0.0, 0.0],
+            300.0,
+            FamilyParameter::Model(99),
+            (0.0, 1.0),
+            &o
+        )
+        .is_err()
+    );
+    assert!(
+        continue_equilibrium(
+            &mut m,
+            &[f64::NAN; 4],
+            300.0,
+            FamilyParameter::Energy,
+            (0.0, 1000.0),
+            &o
+        )
+        .is_err()
+    );
+    // Start outside the range.
+    assert!(
+        continue_equilibrium(
+            &mut m,
+            &[24.0, 0.0, 0.0, 0.0],
+            300.0,
+            FamilyParameter::Model(EPS),
+            (0.2, 0.3),
+            &o
+        )
+        .is_err()
+    );
+    // A start that is no equilibrium on a level that does not pass near it.
+    let e = continue_equilibrium(
+        &mut m,
+        &[1.0, 1.0, 1.0, 1.0],
+        300.0,
+        FamilyParameter::Model(EPS),
+        (0.0, 1.0),
+        &o,
+    );
+    if let Err(e) = &e {
+        assert!(!e.to_string().is_empty());
+    }
+    assert_eq!(m.params()[EPS], 0.15);
+    assert_eq!(m.parts(), Parts::ALL);
+    // A singular mass matrix region: eps = 1 makes m2 = 0 (N singular): NaN, reported.
+    let mut m = Sleigh::new();
+    m.set_param(EPS, 1.0);
+    let r = find_equilibria(
+        &mut m,
+        300.0,
+        &SearchOptions {
+            shape_points: 3,
+            direction_levels: 3,
+            ..SearchOptions::default()
+        },
+    );
+    assert!(r.is_ok());
 }

@@ -4,7 +4,12 @@
 use proptest::prelude::*;
 use std::path::Path;
 
-const SPECS: [&str; 4] = ["two_link_sleigh.toml", "two_link_sleigh_study.toml", "chaplygin_sleigh.toml", "duffing.toml"];
+const SPECS: [&str; 4] = [
+    "two_link_sleigh.toml",
+    "two_link_sleigh_study.toml",
+    "chaplygin_sleigh.toml",
+    "duffing.toml",
+];
 
 fn shipped(name: &str) -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../models").join(name)).unwrap()
@@ -12,7 +17,22 @@ fn shipped(name: &str) -> String {
 
 /// Replacements that keep the TOML mostly valid, so that the edits reach the mechanics.
 const EDITS: [&str; 16] = [
-    "0", "1", "x", "theta", "delta", "u", "t", "sin(theta)", "cos(delta)^2", "x_dot", "-", "*", "^", "(", "1/0", "eps",
+    "0",
+    "1",
+    "x",
+    "theta",
+    "delta",
+    "u",
+    "t",
+    "sin(theta)",
+    "cos(delta)^2",
+    "x_dot",
+    "-",
+    "*",
+    "^",
+    "(",
+    "1/0",
+    "eps",
 ];
 
 fn mutate(text: &str, cuts: &[(usize, usize, usize)]) -> String {

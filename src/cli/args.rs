@@ -29,8 +29,15 @@ pub enum Command {
     Codegen(CodegenArgs),
     /// Evaluate N, g, f, the right-hand side, its Jacobian, energy and power at a state.
     Eval(EvalArgs),
+    /// Write a new spec from a template (`sleigh new chain --links N`), to edit and run.
+    New(NewArgs),
     /// Integrate one trajectory (with the path in the plane), report its end and energy drift.
     Simulate(SimulateArgs),
+    /// Every equilibrium of the conservative part (no dissipation, no forcing) on an energy level.
+    Equilibria(EquilibriaArgs),
+    /// Continue the equilibrium families of an energy level in a parameter (or in `energy`).
+    #[command(name = "continue-equilibria")]
+    ContinueEquilibria(ContinueEquilibriaArgs),
 }
 
 #[derive(Args, Debug)]
@@ -110,4 +117,63 @@ pub struct SimulateArgs {
     /// Largest number of integration steps.
     #[arg(long = "max-steps", default_value_t = 10_000_000)]
     pub max_steps: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct NewArgs {
+    #[command(subcommand)]
+    pub template: NewTemplate,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum NewTemplate {
+    /// An N-link sleigh chain: a knife edge at the tail's rear end, torsional springs, a torque at
+    /// every joint; state u, w1..wN, delta1..delta(N-1).
+    Chain(NewChainArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct NewChainArgs {
+    /// Number of links (1 to 64; generation time grows about as N^4).
+    #[arg(long)]
+    pub links: usize,
+    /// Write the spec to this file instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Overwrite FILE if it exists.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct EquilibriaArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The energy level E.
+    #[arg(long, allow_hyphen_values = true)]
+    pub energy: f64,
+    /// Search interval LO:HI of every shape variable (default -pi:pi).
+    #[arg(long = "shape-box", allow_hyphen_values = true)]
+    pub shape_box: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueEquilibriaArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The energy level E (fixed, unless the parameter is `energy`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub energy: f64,
+    /// The parameter to continue in: a model parameter, or `energy`.
+    #[arg(long)]
+    pub param: String,
+    /// The parameter interval LO:HI; it must contain the current value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub range: String,
+    /// Continue only the family through this state (polished onto the level first).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// Search interval LO:HI of every shape variable (default -pi:pi).
+    #[arg(long = "shape-box", allow_hyphen_values = true)]
+    pub shape_box: Option<String>,
 }

@@ -4,9 +4,11 @@
 mod args;
 mod check;
 mod codegen_cmd;
+mod equilibria;
 mod eval;
 mod json;
 mod models;
+mod new;
 mod simulate;
 
 use clap::Parser;
@@ -42,7 +44,10 @@ pub fn main() -> i32 {
         args::Command::Check(a) => check::run(a),
         args::Command::Codegen(a) => codegen_cmd::run(a),
         args::Command::Eval(a) => eval::run(a),
+        args::Command::New(a) => new::run(a),
         args::Command::Simulate(a) => simulate::run(a),
+        args::Command::Equilibria(a) => equilibria::run(a),
+        args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
     };
     match result {
         Ok(()) => 0,

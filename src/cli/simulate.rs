@@ -2,7 +2,7 @@
 //! reconstruction in the plane, optionally sampled to CSV.
 
 use super::args::SimulateArgs;
-use super::{json, Failure, Outcome};
+use super::{Failure, Outcome, json};
 use serde_json::json;
 use sleigh::{overrides, source};
 use sleigh_analysis::integrate::{Integrator, Options};
@@ -12,7 +12,8 @@ use std::fmt::Write as _;
 
 pub fn run(a: SimulateArgs) -> Outcome {
     let mut loaded = source::load(&a.model.model)?;
-    let params = overrides::apply_set(loaded.model.info(), loaded.model.params(), &a.model.set).map_err(Failure::Input)?;
+    let params =
+        overrides::apply_set(loaded.model.info(), loaded.model.params(), &a.model.set).map_err(Failure::Input)?;
     loaded.model.set_params(&params);
     if a.conservative {
         loaded.model.set_parts(Parts::CONSERVATIVE);
@@ -38,10 +39,15 @@ pub fn run(a: SimulateArgs) -> Outcome {
         None => vec![0.0; groups],
     };
     if !(a.t_end.is_finite() && a.t_end > 0.0) {
-        return Err(Failure::Input(format!("--t-end: {} must be a positive number", a.t_end)));
+        return Err(Failure::Input(format!(
+            "--t-end: {} must be a positive number",
+            a.t_end
+        )));
     }
     if !(a.rtol > 0.0 && a.rtol < 1.0 && a.atol > 0.0) {
-        return Err(Failure::Input("--rtol must lie in (0, 1) and --atol be positive".into()));
+        return Err(Failure::Input(
+            "--rtol must lie in (0, 1) and --atol be positive".into(),
+        ));
     }
     let samples = a.samples.max(1);
     let model = Reconstructed::new(loaded.model);
@@ -49,7 +55,10 @@ pub fn run(a: SimulateArgs) -> Outcome {
     let outputs = model.inner.info().output_names.len();
     let mut start = x0.clone();
     start.extend(&g0);
-    let opts = Options { max_steps: a.max_steps, ..Options::with_tol(a.rtol, a.atol) };
+    let opts = Options {
+        max_steps: a.max_steps,
+        ..Options::with_tol(a.rtol, a.atol)
+    };
     let mut integrator = Integrator::for_model(&model);
     let mut csv = String::new();
     let mut row = vec![0.0; outputs];
@@ -59,7 +68,13 @@ pub fn run(a: SimulateArgs) -> Outcome {
             csv,
             "t,{},{}energy",
             info.state_names.join(","),
-            model.inner.info().output_names.iter().map(|o| format!("{o},")).collect::<String>()
+            model
+                .inner
+                .info()
+                .output_names
+                .iter()
+                .map(|o| format!("{o},"))
+                .collect::<String>()
         );
     }
     let times: Vec<f64> = (0..=samples).map(|k| a.t_end * k as f64 / samples as f64).collect();
@@ -81,7 +96,12 @@ pub fn run(a: SimulateArgs) -> Outcome {
     let mut path = vec![0.0; outputs];
     model.outputs_at(&flow.x, &mut path);
     if !a.model.json {
-        println!("{} from t = 0 to {}: {} steps", model.inner.info().name, a.t_end, flow.stats.accepted_steps);
+        println!(
+            "{} from t = 0 to {}: {} steps",
+            model.inner.info().name,
+            a.t_end,
+            flow.stats.accepted_steps
+        );
         println!("  state_end = {:?}", &flow.x[..n]);
         println!("  energy {e0:.12e} -> {e1:.12e} (relative drift {drift:.2e})");
         return Ok(());

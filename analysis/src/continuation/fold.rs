@@ -27,6 +27,7 @@
 use super::point::{PointState, evaluate_point};
 use super::problem::{ContinuationProblem, ProblemError};
 use super::tangent::bordered;
+use crate::linalg::error::check_len;
 use crate::linalg::{LinalgError, Lu};
 use crate::newton::{NewtonOptions, solve};
 
@@ -69,6 +70,13 @@ fn unit(v: Vec<f64>) -> Option<Vec<f64>> {
 /// Borders from the Jacobian and tangent at (or near) a fold, as the module doc says.
 pub fn fold_borders(jac: &[f64], tangent: &[f64], param: usize) -> Result<FoldBorders, LinalgError> {
     let m1 = tangent.len();
+    if param >= m1 {
+        return Err(LinalgError::Dimension {
+            what: "parameter index",
+            expected: m1,
+            found: param,
+        });
+    }
     let c = unit(state_part(tangent, param)).ok_or(LinalgError::ZeroVector {
         what: "tangent state part",
     })?;
@@ -86,7 +94,17 @@ pub fn fold_borders(jac: &[f64], tangent: &[f64], param: usize) -> Result<FoldBo
 
 /// `g`, `v`, `w` of the bordered system for the Jacobian `jac` (`m x (m + 1)`).
 pub fn fold_test(jac: &[f64], m1: usize, param: usize, borders: &FoldBorders) -> Result<FoldTest, LinalgError> {
+    if m1 == 0 || param >= m1 {
+        return Err(LinalgError::Dimension {
+            what: "parameter index",
+            expected: m1,
+            found: param,
+        });
+    }
     let m = m1 - 1;
+    check_len("Jacobian", jac, m * m1)?;
+    check_len("border b", &borders.b, m)?;
+    check_len("border c", &borders.c, m)?;
     // B = [G_x b; c^T 0], (m + 1) x (m + 1)
     let mut bm = vec![0.0; m1 * m1];
     for i in 0..m {

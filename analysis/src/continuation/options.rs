@@ -27,7 +27,8 @@ pub struct ContinuationOptions {
     /// `fast_iterations` iterations.
     pub step_growth: f64,
     pub fast_iterations: usize,
-    /// Accepted points per direction (the start point not counted).
+    /// Accepted points per direction (the start point not counted); with the step underflow
+    /// and the location limits, this bounds the work of a run.
     pub max_points: usize,
     /// Limits of the continuation parameter; the run ends with a corrected point exactly on the
     /// limit it crosses.

@@ -50,6 +50,11 @@ pub fn bordered(jac: &[f64], row: &[f64]) -> Vec<f64> {
 /// The tangent at a point with Jacobian `jac` (`m x (m + 1)`), oriented along `prev`.
 pub fn tangent(jac: &[f64], prev: &[f64]) -> Result<Tangent, LinalgError> {
     let m1 = prev.len();
+    if m1 == 0 {
+        return Err(LinalgError::ZeroVector {
+            what: "previous tangent",
+        });
+    }
     let lu = Lu::factor(&bordered(jac, prev), m1)?;
     if lu.is_singular() {
         // Exactly at a branch point (or with `prev` orthogonal to the kernel): the kernel from
@@ -89,6 +94,13 @@ pub fn tangent(jac: &[f64], prev: &[f64]) -> Result<Tangent, LinalgError> {
 /// `param` is positive (or, if it vanishes, the first component that does not). Also returns
 /// the rank indicator of [`kernel_of_wide`] (near zero at a branch point).
 pub fn initial_tangent(jac: &[f64], m1: usize, param: usize) -> Result<(Vec<f64>, f64), LinalgError> {
+    if m1 == 0 || param >= m1 {
+        return Err(LinalgError::Dimension {
+            what: "parameter index",
+            expected: m1,
+            found: param,
+        });
+    }
     let (kernel, rank) = kernel_of_wide(jac, m1 - 1, m1)?;
     let mut t = kernel
         .into_iter()

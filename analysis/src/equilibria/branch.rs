@@ -111,12 +111,12 @@ impl<M: Model + ?Sized> Drop for Restore<'_, M> {
 }
 
 fn check_parameter<M: Model + ?Sized>(model: &M, parameter: FamilyParameter) -> Result<(), EquilibriumError> {
-    if let FamilyParameter::Model(k) = parameter {
-        if k >= model.params().len() {
-            return Err(EquilibriumError::InvalidInput {
-                message: format!("parameter index {k} out of range ({} parameters)", model.params().len()),
-            });
-        }
+    if let FamilyParameter::Model(k) = parameter
+        && k >= model.params().len()
+    {
+        return Err(EquilibriumError::InvalidInput {
+            message: format!("parameter index {k} out of range ({} parameters)", model.params().len()),
+        });
     }
     Ok(())
 }
@@ -143,9 +143,19 @@ pub fn continue_equilibrium<M: Model + ?Sized>(
         FamilyParameter::Model(k) => model.params()[k],
         FamilyParameter::Energy => energy,
     };
-    let guard = Restore { params: model.params().to_vec(), parts: model.parts(), model };
+    let guard = Restore {
+        params: model.params().to_vec(),
+        parts: model.parts(),
+        model,
+    };
     guard.model.set_parts(Parts::CONSERVATIVE);
-    let mut family = EquilibriumFamily::new(&mut *guard.model, parameter, energy, options.stability_tol, options.hopf);
+    let mut family = EquilibriumFamily::new(
+        &mut *guard.model,
+        parameter,
+        energy,
+        options.stability_tol,
+        options.hopf,
+    );
     let mut y0 = state.to_vec();
     y0.push(0.0);
     y0.push(p0);
@@ -156,7 +166,8 @@ pub fn continue_equilibrium<M: Model + ?Sized>(
 
 /// The engine's branch as an equilibrium branch.
 fn convert(branch: &Branch, parameter: FamilyParameter, energy: f64, n: usize, tol: f64) -> EquilibriumBranch {
-    let eig_of = |s: &Option<crate::continuation::Stability>| s.as_ref().map(|s| s.eigenvalues.clone()).unwrap_or_default();
+    let eig_of =
+        |s: &Option<crate::continuation::Stability>| s.as_ref().map(|s| s.eigenvalues.clone()).unwrap_or_default();
     let points: Vec<EquilibriumPoint> = branch
         .points
         .iter()
@@ -229,7 +240,9 @@ fn convert(branch: &Branch, parameter: FamilyParameter, energy: f64, n: usize, t
 /// A complex pair on the imaginary axis (relative to the spectral scale).
 fn is_hopf(eigenvalues: &[(f64, f64)]) -> bool {
     let scale = eigenvalues.iter().map(|(re, im)| re.hypot(*im)).fold(1e-300, f64::max);
-    eigenvalues.iter().any(|(re, im)| im.abs() > 1e-8 * scale && re.abs() <= 1e-6 * scale)
+    eigenvalues
+        .iter()
+        .any(|(re, im)| im.abs() > 1e-8 * scale && re.abs() <= 1e-6 * scale)
 }
 
 /// Does `branch` pass through the equilibrium `state` at the parameter value `p0`? Checked by
@@ -246,8 +259,7 @@ fn passes_through<M: Model + ?Sized>(
     let n = state.len();
     let scale = 1.0 + state.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
     let close = |x: &[f64]| x.iter().zip(state).all(|(a, b)| (a - b).abs() <= dedup_tol * scale);
-    let mut family =
-        EquilibriumFamily::new(model, branch.parameter, branch.energy, options.stability_tol, false);
+    let mut family = EquilibriumFamily::new(model, branch.parameter, branch.energy, options.stability_tol, false);
     let newton = NewtonOptions::corrector();
     let mut e_p = vec![0.0; n + 2];
     e_p[n + 1] = 1.0;
@@ -259,14 +271,18 @@ fn passes_through<M: Model + ?Sized>(
         if a.param == p0 && close(&a.state) || b.param == p0 && close(&b.state) {
             return true;
         }
-        let theta = if b.param != a.param { (p0 - a.param) / (b.param - a.param) } else { 0.0 };
+        let theta = if b.param != a.param {
+            (p0 - a.param) / (b.param - a.param)
+        } else {
+            0.0
+        };
         let mut guess: Vec<f64> = a.state.iter().zip(&b.state).map(|(x, y)| x + theta * (y - x)).collect();
         guess.push(0.0);
         guess.push(p0);
-        if let Ok(sol) = correct(&mut family, &guess, &e_p, p0, &newton) {
-            if close(&sol.x[..n]) {
-                return true;
-            }
+        if let Ok(sol) = correct(&mut family, &guess, &e_p, p0, &newton)
+            && close(&sol.x[..n])
+        {
+            return true;
         }
     }
     false
@@ -292,14 +308,22 @@ pub fn continue_equilibria<M: Model + ?Sized>(
     let mut branches: Vec<EquilibriumBranch> = Vec::new();
     for eq in &report.equilibria {
         let covered = {
-            let guard = Restore { params: model.params().to_vec(), parts: model.parts(), model: &mut *model };
+            let guard = Restore {
+                params: model.params().to_vec(),
+                parts: model.parts(),
+                model: &mut *model,
+            };
             guard.model.set_parts(Parts::CONSERVATIVE);
-            branches.iter().any(|b| passes_through(&mut *guard.model, b, &eq.state, p0, options, search.dedup_tol))
+            branches
+                .iter()
+                .any(|b| passes_through(&mut *guard.model, b, &eq.state, p0, options, search.dedup_tol))
         };
         if covered {
             continue;
         }
-        branches.push(continue_equilibrium(model, &eq.state, energy, parameter, range, options)?);
+        branches.push(continue_equilibrium(
+            model, &eq.state, energy, parameter, range, options,
+        )?);
     }
     Ok(branches)
 }

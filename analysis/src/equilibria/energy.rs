@@ -20,10 +20,10 @@
 //!   `4e-14 |E|`, both near `1e-11` absolute for the two-link sleigh at `E = 300` (`|E^(7)|`
 //!   up to about 500).
 //!
-//! Measured on the two-link sleigh against its analytic gradient over states on energy levels
-//! 1 to 1000: the largest error is about `1e-12` relative to `|grad E|` (see the test
-//! `energy_gradient_accuracy` in `analysis/tests/equilibria_sleigh.rs`), two orders below the
-//! `1e-10` the restricted eigenvalues need. A fourth-order formula at its best step (`1e-3`)
+//! Measured on the two-link sleigh against its analytic gradient over 2000 states on energy
+//! levels 1 to 1000: the largest error is `5.7e-13` relative to `|grad E|_inf` (the test
+//! `energy_gradient_accuracy` in `analysis/tests/equilibria_sleigh.rs`), more than two orders
+//! below the `1e-10` the restricted eigenvalues need. A fourth-order formula at its best step (`1e-3`)
 //! is limited by rounding to about `1e-10`; complex steps are impossible through the `f64`
 //! contract.
 //!
@@ -35,10 +35,12 @@
 //!
 //! They multiply the unfolding multiplier `mu`, which vanishes at every solution, or enter only
 //! the parameter column of a continuation Jacobian (the direction of the tangent, never the
-//! location of solutions or folds): second-order central differences of the gradient (step
-//! `1e-4 max(1, |x_j|)`) and a sixth-order difference of `E` in the parameter (step
-//! `1e-3 max(1, |p|)`) are ample.
+//! location of solutions or folds): second-order central differences of `E` (step
+//! `1e-3 max(1, |x_j|)`, error about `1e-7` relative), a sixth-order difference of `E` in the
+//! parameter (step `1e-3 max(1, |p|)`) and a central difference of the gradient in the
+//! parameter are ample.
 
+use super::error::EquilibriumError;
 use sleigh_generated::Model;
 
 /// Relative step of the gradient.
@@ -52,19 +54,43 @@ fn central6(mut f: impl FnMut(f64) -> f64, h: f64) -> f64 {
     (45.0 * d1 - 9.0 * d2 + d3) / (60.0 * h)
 }
 
-/// Whether state component `i` is a quasi-velocity (the energy is quadratic in it). With no
-/// velocity indices declared, nothing is assumed.
-fn is_velocity<M: Model + ?Sized>(model: &M, i: usize) -> bool {
-    model.info().velocity_indices.contains(&i)
-}
-
-/// The step of the gradient difference for component `i` at `x_i`.
+/// The step of the gradient difference for component `i` at `x_i`: large along declared
+/// quasi-velocities (where `E` is quadratic), `1e-2` otherwise.
 pub fn gradient_step<M: Model + ?Sized>(model: &M, i: usize, xi: f64) -> f64 {
-    if is_velocity(model, i) { GRADIENT_STEP * xi.abs().max(1.0) } else { GRADIENT_STEP }
+    if model.info().velocity_indices.contains(&i) {
+        GRADIENT_STEP * xi.abs().max(1.0)
+    } else {
+        GRADIENT_STEP
+    }
 }
 
-/// `grad E(x)` into `out` (see the module doc for the accuracy).
-pub fn energy_gradient<M: Model + ?Sized>(model: &M, x: &[f64], out: &mut [f64]) {
+fn check_state<M: Model + ?Sized>(model: &M, x: &[f64]) -> Result<(), EquilibriumError> {
+    if x.len() != model.dim() || !x.iter().all(|v| v.is_finite()) {
+        return Err(EquilibriumError::InvalidInput {
+            message: format!("a state must be {} finite numbers, got {:?}", model.dim(), x),
+        });
+    }
+    Ok(())
+}
+
+/// `grad E(x)` (see the module doc for the accuracy).
+pub fn energy_gradient<M: Model + ?Sized>(model: &M, x: &[f64]) -> Result<Vec<f64>, EquilibriumError> {
+    check_state(model, x)?;
+    let mut out = vec![0.0; x.len()];
+    gradient_into(model, x, &mut out);
+    Ok(out)
+}
+
+/// The Hessian of `E` (row-major `n x n`, symmetric) by second differences.
+pub fn energy_hessian<M: Model + ?Sized>(model: &M, x: &[f64]) -> Result<Vec<f64>, EquilibriumError> {
+    check_state(model, x)?;
+    let mut out = vec![0.0; x.len() * x.len()];
+    hessian_into(model, x, &mut out);
+    Ok(out)
+}
+
+/// [`energy_gradient`] into `out` (`x` and `out` of the model's dimension).
+pub(crate) fn gradient_into<M: Model + ?Sized>(model: &M, x: &[f64], out: &mut [f64]) {
     let mut probe = x.to_vec();
     for i in 0..x.len() {
         let h = gradient_step(model, i, x[i]);
@@ -80,34 +106,36 @@ pub fn energy_gradient<M: Model + ?Sized>(model: &M, x: &[f64], out: &mut [f64])
     }
 }
 
-/// The Hessian of `E` (row-major `n x n`, symmetrized) by central differences of the gradient.
-pub fn energy_hessian<M: Model + ?Sized>(model: &M, x: &[f64], out: &mut [f64]) {
+/// [`energy_hessian`] into `out`: `E_ii = (E(+h_i) - 2 E + E(-h_i)) / h_i^2` and
+/// `E_ij = (E(+h_i +h_j) - E(+h_i -h_j) - E(-h_i +h_j) + E(-h_i -h_j)) / (4 h_i h_j)`.
+pub(crate) fn hessian_into<M: Model + ?Sized>(model: &M, x: &[f64], out: &mut [f64]) {
     let n = x.len();
+    let h: Vec<f64> = x.iter().map(|v| 1e-3 * v.abs().max(1.0)).collect();
     let mut probe = x.to_vec();
-    let mut gp = vec![0.0; n];
-    let mut gm = vec![0.0; n];
-    for j in 0..n {
-        let h = 1e-4 * x[j].abs().max(1.0);
-        probe[j] = x[j] + h;
-        energy_gradient(model, &probe, &mut gp);
-        probe[j] = x[j] - h;
-        energy_gradient(model, &probe, &mut gm);
+    let e0 = model.energy(x);
+    let mut at = |i: usize, si: f64, j: usize, sj: f64| {
+        probe[i] += si * h[i];
+        probe[j] += sj * h[j];
+        let e = model.energy(&probe);
+        probe[i] = x[i];
         probe[j] = x[j];
-        for i in 0..n {
-            out[i * n + j] = (gp[i] - gm[i]) / (2.0 * h);
-        }
-    }
+        e
+    };
     for i in 0..n {
+        let (ep, em) = (at(i, 1.0, i, 0.0), at(i, -1.0, i, 0.0));
+        out[i * n + i] = (ep - 2.0 * e0 + em) / (h[i] * h[i]);
         for j in 0..i {
-            let s = 0.5 * (out[i * n + j] + out[j * n + i]);
-            out[i * n + j] = s;
-            out[j * n + i] = s;
+            let v = (at(i, 1.0, j, 1.0) - at(i, 1.0, j, -1.0) - at(i, -1.0, j, 1.0) + at(i, -1.0, j, -1.0))
+                / (4.0 * h[i] * h[j]);
+            out[i * n + j] = v;
+            out[j * n + i] = v;
         }
     }
 }
 
-/// `dE/dp_k` and `d(grad E)/dp_k` at `x`, by differences in the parameter (which is restored).
-pub fn energy_param_derivatives<M: Model + ?Sized>(model: &mut M, k: usize, x: &[f64], d_grad: &mut [f64]) -> f64 {
+/// `dE/dp_k` and `d(grad E)/dp_k` (into `d_grad`) at `x`, by differences in the parameter,
+/// which is restored.
+pub(crate) fn param_derivatives_into<M: Model + ?Sized>(model: &mut M, k: usize, x: &[f64], d_grad: &mut [f64]) -> f64 {
     let n = x.len();
     let p = model.params()[k];
     let h = 1e-3 * p.abs().max(1.0);
@@ -121,9 +149,9 @@ pub fn energy_param_derivatives<M: Model + ?Sized>(model: &mut M, k: usize, x: &
     let mut gp = vec![0.0; n];
     let mut gm = vec![0.0; n];
     model.set_param(k, p + h);
-    energy_gradient(model, x, &mut gp);
+    gradient_into(model, x, &mut gp);
     model.set_param(k, p - h);
-    energy_gradient(model, x, &mut gm);
+    gradient_into(model, x, &mut gm);
     model.set_param(k, p);
     for i in 0..n {
         d_grad[i] = (gp[i] - gm[i]) / (2.0 * h);

@@ -1,6 +1,6 @@
 //! One equilibrium on an energy level: its description, and Newton polishing from a guess.
 
-use super::energy::energy_gradient;
+use super::energy::gradient_into;
 use super::error::EquilibriumError;
 use super::stability::{StabilityKind, classify, restricted_eigenvalues};
 use super::system::level_system;
@@ -42,12 +42,17 @@ pub fn describe<M: Model + ?Sized>(
     newton_iterations: usize,
     stability_tol: f64,
 ) -> Result<Equilibrium, EquilibriumError> {
-    let n = state.len();
+    let n = model.dim();
+    if state.len() != n || !state.iter().all(|v| v.is_finite()) {
+        return Err(EquilibriumError::InvalidInput {
+            message: format!("a state must be {n} finite numbers"),
+        });
+    }
     let mut rhs = vec![0.0; n];
     let mut jac = vec![0.0; n * n];
     model.rhs_and_jacobian(0.0, state, &mut rhs, &mut jac);
     let mut grad = vec![0.0; n];
-    energy_gradient(model, state, &mut grad);
+    gradient_into(model, state, &mut grad);
     let eigenvalues = restricted_eigenvalues(&jac, &grad)?;
     let stability = classify(&eigenvalues, stability_tol);
     let energy = model.energy(state);
@@ -76,10 +81,14 @@ pub(crate) fn polish_conservative<M: Model + ?Sized>(
     let n = model.dim();
     let mut z = guess.to_vec();
     z.push(0.0);
-    let sol = solve(|z: &[f64], f: &mut [f64], j: Option<&mut [f64]>| level_system(model, energy, z, f, j), &z, newton)?;
+    let sol = solve(
+        |z: &[f64], f: &mut [f64], j: Option<&mut [f64]>| level_system(model, energy, z, f, j),
+        &z,
+        newton,
+    )?;
     let eq = describe(model, &sol.x[..n], energy, sol.x[n], sol.iterations, stability_tol)?;
     let scale = eq.state.iter().fold(1.0, |a: f64, b| a.max(b.abs()));
-    if !(eq.residual <= ACCEPT * scale * scale) {
+    if eq.residual.is_nan() || eq.residual > ACCEPT * scale * scale {
         return Err(EquilibriumError::NotAnEquilibrium { residual: eq.residual });
     }
     Ok(eq)

@@ -16,7 +16,7 @@
 //! `"H"` = `prod_(i<j) (lambda_i + lambda_j)` over them, vanishes where a complex pair crosses
 //! the imaginary axis (or at a neutral saddle; those are filtered out afterwards).
 
-use super::energy::{energy_gradient, energy_hessian, energy_param_derivatives};
+use super::energy::{gradient_into, hessian_into, param_derivatives_into};
 use super::stability::{StabilityKind, classify, hopf_test, restricted_eigenvalues};
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
 use sleigh_generated::Model;
@@ -44,7 +44,14 @@ impl<'a, M: Model + ?Sized> EquilibriumFamily<'a, M> {
     /// `energy` is the fixed level (ignored when continuing in the energy).
     pub fn new(model: &'a mut M, parameter: FamilyParameter, energy: f64, stability_tol: f64, hopf: bool) -> Self {
         let n = model.dim();
-        EquilibriumFamily { model, parameter, energy, n, stability_tol, hopf }
+        EquilibriumFamily {
+            model,
+            parameter,
+            energy,
+            n,
+            stability_tol,
+            hopf,
+        }
     }
 
     /// The model, e.g. to read its parameters.
@@ -66,8 +73,25 @@ impl<'a, M: Model + ?Sized> EquilibriumFamily<'a, M> {
         }
     }
 
+    /// Sizes of the engine's slices (`n + 2` unknowns, `n + 1` equations).
+    fn check(&self, y: &[f64], h: &[f64], jac: Option<usize>) -> Result<(), ProblemError> {
+        let (n1, n2) = (self.n + 1, self.n + 2);
+        if y.len() != n2 || h.len() != n1 || jac.is_some_and(|l| l != n1 * n2) {
+            return Err(ProblemError::new(format!(
+                "equilibrium family: expected {n2} unknowns and {n1} equations"
+            )));
+        }
+        Ok(())
+    }
+
     /// Restricted eigenvalues at `y` (parameter applied).
     pub fn eigenvalues(&mut self, y: &[f64]) -> Result<Vec<(f64, f64)>, ProblemError> {
+        if y.len() != self.n + 2 {
+            return Err(ProblemError::new(format!(
+                "equilibrium family: expected {} unknowns",
+                self.n + 2
+            )));
+        }
         self.apply(y);
         let n = self.n;
         let xi = &y[..n];
@@ -75,7 +99,7 @@ impl<'a, M: Model + ?Sized> EquilibriumFamily<'a, M> {
         let mut jac = vec![0.0; n * n];
         self.model.rhs_and_jacobian(0.0, xi, &mut rhs, &mut jac);
         let mut grad = vec![0.0; n];
-        energy_gradient(&*self.model, xi, &mut grad);
+        gradient_into(&*self.model, xi, &mut grad);
         restricted_eigenvalues(&jac, &grad).map_err(|e| ProblemError::new(e.to_string()))
     }
 
@@ -94,6 +118,7 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
     }
 
     fn residual_and_jacobian(&mut self, y: &[f64], h: &mut [f64], jac: &mut [f64]) -> Result<(), ProblemError> {
+        self.check(y, h, Some(jac.len()))?;
         let e0 = self.apply(y);
         let n = self.n;
         let (n1, n2) = (n + 1, n + 2);
@@ -103,10 +128,10 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
         let mut j = vec![0.0; n * n];
         self.model.rhs_and_jacobian(0.0, xi, &mut rhs, &mut j);
         let mut grad = vec![0.0; n];
-        energy_gradient(&*self.model, xi, &mut grad);
+        gradient_into(&*self.model, xi, &mut grad);
         let mut hess = vec![0.0; n * n];
         if mu != 0.0 {
-            energy_hessian(&*self.model, xi, &mut hess);
+            hessian_into(&*self.model, xi, &mut hess);
         }
         let mut d_rhs = vec![0.0; n];
         let mut d_grad = vec![0.0; n];
@@ -118,7 +143,7 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
                 for i in 0..n {
                     d_rhs[i] = pj[i * np + k];
                 }
-                energy_param_derivatives(&mut *self.model, k, xi, &mut d_grad)
+                param_derivatives_into(&mut *self.model, k, xi, &mut d_grad)
             }
             FamilyParameter::Energy => -1.0,
         };
@@ -137,17 +162,20 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
         if h.iter().chain(jac.iter()).all(|v| v.is_finite()) {
             Ok(())
         } else {
-            Err(ProblemError::new("the model is not finite here (singular mass matrix?)"))
+            Err(ProblemError::new(
+                "the model is not finite here (singular mass matrix?)",
+            ))
         }
     }
 
     fn residual(&mut self, y: &[f64], h: &mut [f64]) -> Result<(), ProblemError> {
+        self.check(y, h, None)?;
         let e0 = self.apply(y);
         let n = self.n;
         let xi = &y[..n];
         let mu = y[n];
         let mut grad = vec![0.0; n];
-        energy_gradient(&*self.model, xi, &mut grad);
+        gradient_into(&*self.model, xi, &mut grad);
         self.model.rhs(0.0, xi, &mut h[..n]);
         for r in 0..n {
             h[r] += mu * grad[r];
@@ -156,7 +184,9 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
         if h.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {
-            Err(ProblemError::new("the model is not finite here (singular mass matrix?)"))
+            Err(ProblemError::new(
+                "the model is not finite here (singular mass matrix?)",
+            ))
         }
     }
 

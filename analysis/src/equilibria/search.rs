@@ -25,6 +25,9 @@ pub struct SearchOptions {
     pub dedup_tol: f64,
     /// Relative tolerance of the stability classification.
     pub stability_tol: f64,
+    /// Refuse grids with more starts than this (an error, rather than a search that runs for
+    /// hours on a large model).
+    pub max_starts: usize,
 }
 
 impl Default for SearchOptions {
@@ -33,9 +36,13 @@ impl Default for SearchOptions {
             shape_points: 13,
             direction_levels: 7,
             shape_ranges: Vec::new(),
-            newton: NewtonOptions { max_iterations: 40, ..NewtonOptions::default() },
+            newton: NewtonOptions {
+                max_iterations: 40,
+                ..NewtonOptions::default()
+            },
             dedup_tol: 1e-6,
             stability_tol: 1e-8,
+            max_starts: 200_000,
         }
     }
 }
@@ -54,7 +61,11 @@ pub struct SearchReport {
 }
 
 fn lexicographic(a: &[f64], b: &[f64]) -> Ordering {
-    a.iter().zip(b).map(|(x, y)| x.total_cmp(y)).find(|o| *o != Ordering::Equal).unwrap_or(Ordering::Equal)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x.total_cmp(y))
+        .find(|o| *o != Ordering::Equal)
+        .unwrap_or(Ordering::Equal)
 }
 
 fn same(a: &[f64], b: &[f64], tol: f64) -> bool {
@@ -71,26 +82,52 @@ pub fn find_equilibria<M: Model + ?Sized>(
     options: &SearchOptions,
 ) -> Result<SearchReport, EquilibriumError> {
     if !energy.is_finite() {
-        return Err(EquilibriumError::InvalidInput { message: format!("energy level {energy} is not finite") });
+        return Err(EquilibriumError::InvalidInput {
+            message: format!("energy level {energy} is not finite"),
+        });
     }
     if model.dim() == 0 {
-        return Err(EquilibriumError::InvalidInput { message: "the model has no state".into() });
+        return Err(EquilibriumError::InvalidInput {
+            message: "the model has no state".into(),
+        });
     }
     let parts = model.parts();
     model.set_parts(Parts::CONSERVATIVE);
     let report = search(&*model, energy, options);
     model.set_parts(parts);
-    Ok(report)
+    report
 }
 
-fn search<M: Model + ?Sized>(model: &M, energy: f64, options: &SearchOptions) -> SearchReport {
+fn search<M: Model + ?Sized>(
+    model: &M,
+    energy: f64,
+    options: &SearchOptions,
+) -> Result<SearchReport, EquilibriumError> {
     let n = model.dim();
     let declared = &model.info().velocity_indices;
-    let shapes: Vec<usize> = if declared.is_empty() { Vec::new() } else { (0..n).filter(|i| !declared.contains(i)).collect() };
+    let shapes: Vec<usize> = if declared.is_empty() {
+        Vec::new()
+    } else {
+        (0..n).filter(|i| !declared.contains(i)).collect()
+    };
     let ranges: Vec<(f64, f64)> = (0..shapes.len())
-        .map(|j| options.shape_ranges.get(j).copied().unwrap_or((-std::f64::consts::PI, std::f64::consts::PI)))
+        .map(|j| {
+            options
+                .shape_ranges
+                .get(j)
+                .copied()
+                .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI))
+        })
         .collect();
-    let starts = level_starts(model, energy, &ranges, options.shape_points, options.direction_levels);
+    let starts = level_starts(
+        model,
+        energy,
+        &ranges,
+        options.shape_points,
+        options.direction_levels,
+        options.max_starts,
+    )
+    .map_err(|message| EquilibriumError::InvalidInput { message })?;
     let mut found: Vec<Equilibrium> = Vec::new();
     let mut converged = 0;
     for start in &starts {
@@ -117,5 +154,10 @@ fn search<M: Model + ?Sized>(model: &M, energy: f64, options: &SearchOptions) ->
     let mut equilibria: Vec<Equilibrium> = found.into_iter().filter(inside).collect();
     let outside = total - equilibria.len();
     equilibria.sort_by(|a, b| lexicographic(&a.state, &b.state));
-    SearchReport { equilibria, starts: starts.len(), converged, outside }
+    Ok(SearchReport {
+        equilibria,
+        starts: starts.len(),
+        converged,
+        outside,
+    })
 }

@@ -38,7 +38,7 @@ impl StabilityKind {
 /// real part.
 pub fn restricted_eigenvalues(jac: &[f64], grad: &[f64]) -> Result<Vec<(f64, f64)>, LinalgError> {
     let rc = null_space_of_row(grad)?;
-    let restricted = rc.restrict(jac);
+    let restricted = rc.restrict(jac)?;
     eigenvalues(&restricted, grad.len() - 1)
 }
 

@@ -19,15 +19,41 @@
 use crate::newton::illinois;
 use sleigh_generated::Model;
 
+/// The largest direction grid enumerated.
+pub const MAX_CUBE: usize = 1 << 20;
+
 /// Unit directions from the boundary of the grid cube `{-1, ..., 1}^k` with `levels` values per
 /// axis, in lexicographic order.
 pub fn cube_directions(k: usize, levels: usize) -> Vec<Vec<f64>> {
     if k == 0 {
         return vec![Vec::new()];
     }
-    let levels = levels.max(2);
+    // Coarsen the grid in high dimension so that the cube has at most MAX_CUBE points; beyond
+    // 2^20 corners, the 2k coordinate directions.
+    // Start from the float estimate of the largest admissible level count, then correct it.
+    let cap = ((MAX_CUBE as f64).powf(1.0 / k as f64).floor() as usize).max(2) + 1;
+    let mut levels = levels.clamp(2, cap);
+    while levels > 2 && levels.checked_pow(k as u32).is_none_or(|t| t > MAX_CUBE) {
+        levels -= 1;
+    }
+    if levels.checked_pow(k as u32).is_none_or(|t| t > MAX_CUBE) {
+        return (0..2 * k)
+            .map(|c| {
+                (0..k)
+                    .map(|i| {
+                        if i == c / 2 {
+                            if c % 2 == 0 { 1.0 } else { -1.0 }
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+    }
     let value = |i: usize| -1.0 + 2.0 * i as f64 / (levels - 1) as f64;
-    let total = levels.checked_pow(k as u32).unwrap_or(usize::MAX);
+    // Bounded by MAX_CUBE just above.
+    let total = levels.pow(k as u32);
     let mut out = Vec::new();
     for code in 0..total {
         let mut c = code;
@@ -50,7 +76,7 @@ pub fn cube_directions(k: usize, levels: usize) -> Vec<Vec<f64>> {
 }
 
 /// `points` equally spaced values over `[lo, hi]` (ends included; the midpoint for 1).
-pub fn grid(lo: f64, hi: f64, points: usize) -> Vec<f64> {
+pub(crate) fn grid(lo: f64, hi: f64, points: usize) -> Vec<f64> {
     match points {
         0 => Vec::new(),
         1 => vec![0.5 * (lo + hi)],
@@ -65,23 +91,42 @@ pub fn level_starts<M: Model + ?Sized>(
     shape_ranges: &[(f64, f64)],
     shape_points: usize,
     direction_levels: usize,
-) -> Vec<Vec<f64>> {
+    max_starts: usize,
+) -> Result<Vec<Vec<f64>>, String> {
     let n = model.dim();
     let declared = &model.info().velocity_indices;
-    let velocities: Vec<usize> =
-        if declared.is_empty() { (0..n).collect() } else { (0..n).filter(|i| declared.contains(i)).collect() };
+    let velocities: Vec<usize> = if declared.is_empty() {
+        (0..n).collect()
+    } else {
+        (0..n).filter(|i| declared.contains(i)).collect()
+    };
     let shapes: Vec<usize> = (0..n).filter(|i| !velocities.contains(i)).collect();
+    let directions = cube_directions(velocities.len(), direction_levels);
+    // Refuse an oversized grid before building it.
+    let shape_count = u32::try_from(shapes.len())
+        .ok()
+        .and_then(|s| shape_points.checked_pow(s));
+    let planned = shape_count.and_then(|s| s.checked_mul(directions.len()));
+    let Some(shape_count) = shape_count.filter(|_| planned.is_some_and(|p| p <= max_starts)) else {
+        return Err(format!(
+            "the search grid has more than {max_starts} starts ({} shape variables, {} directions): \
+             lower shape_points or direction_levels, or raise max_starts",
+            shapes.len(),
+            directions.len()
+        ));
+    };
     let grids: Vec<Vec<f64>> = shapes
         .iter()
         .enumerate()
         .map(|(j, _)| {
-            let (lo, hi) = shape_ranges.get(j).copied().unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+            let (lo, hi) = shape_ranges
+                .get(j)
+                .copied()
+                .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
             grid(lo, hi, shape_points)
         })
         .collect();
-    let directions = cube_directions(velocities.len(), direction_levels);
     let mut starts = Vec::new();
-    let shape_count: usize = grids.iter().map(|g| g.len()).product();
     for code in 0..shape_count {
         let mut base = vec![0.0; n];
         let mut c = code;
@@ -90,7 +135,7 @@ pub fn level_starts<M: Model + ?Sized>(
             c /= grids[j].len();
         }
         let e0 = model.energy(&base);
-        if !(e0 <= energy) {
+        if e0.is_nan() || e0 > energy {
             continue;
         }
         if e0 == energy {
@@ -131,5 +176,5 @@ pub fn level_starts<M: Model + ?Sized>(
             }
         }
     }
-    starts
+    Ok(starts)
 }

@@ -6,17 +6,26 @@
 //!             [ E(xi) - E0              ]           [ grad E^T        0      ]
 //! ```
 
-use super::energy::{energy_gradient, energy_hessian};
+use super::energy::{gradient_into, hessian_into};
 use sleigh_generated::Model;
 
 /// Evaluate `F` (length `n + 1`) and, when asked, `dF` (row-major `(n + 1) x (n + 1)`).
 /// The model must be in its conservative parts (autonomous: evaluated at `t = 0`).
-pub fn level_system<M: Model + ?Sized>(model: &M, energy: f64, z: &[f64], f: &mut [f64], jac: Option<&mut [f64]>) -> Result<(), String> {
-    let n = z.len() - 1;
+pub fn level_system<M: Model + ?Sized>(
+    model: &M,
+    energy: f64,
+    z: &[f64],
+    f: &mut [f64],
+    jac: Option<&mut [f64]>,
+) -> Result<(), String> {
+    let n = model.dim();
+    if z.len() != n + 1 || f.len() != n + 1 || jac.as_ref().is_some_and(|j| j.len() != (n + 1) * (n + 1)) {
+        return Err(format!("the level system has {} unknowns", n + 1));
+    }
     let xi = &z[..n];
     let mu = z[n];
     let mut grad = vec![0.0; n];
-    energy_gradient(model, xi, &mut grad);
+    gradient_into(model, xi, &mut grad);
     let e = model.energy(xi);
     match jac {
         None => model.rhs(0.0, xi, &mut f[..n]),
@@ -25,7 +34,7 @@ pub fn level_system<M: Model + ?Sized>(model: &M, energy: f64, z: &[f64], f: &mu
             model.rhs_and_jacobian(0.0, xi, &mut f[..n], &mut j);
             let mut hess = vec![0.0; n * n];
             if mu != 0.0 {
-                energy_hessian(model, xi, &mut hess);
+                hessian_into(model, xi, &mut hess);
             }
             let n1 = n + 1;
             for r in 0..n {

@@ -19,6 +19,9 @@ pub struct EigenDecomposition {
     pub vectors: Vec<Vec<(f64, f64)>>,
 }
 
+/// An eigenvalue with its eigenvector, before sorting.
+type EigenPair = ((f64, f64), Vec<(f64, f64)>);
+
 /// The order of the returned eigenvalues: decreasing real part, then decreasing imaginary part.
 pub fn eigen_order(a: &(f64, f64), b: &(f64, f64)) -> Ordering {
     b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1))
@@ -58,7 +61,7 @@ pub fn eigen(a: &[f64], n: usize) -> Result<EigenDecomposition, LinalgError> {
         .map_err(|_| LinalgError::NoConvergence { what: "eigen" })?;
     let s = evd.S();
     let u = evd.U();
-    let mut pairs: Vec<((f64, f64), Vec<(f64, f64)>)> = (0..n)
+    let mut pairs: Vec<EigenPair> = (0..n)
         .map(|k| {
             let lambda = s[k];
             let mut v: Vec<(f64, f64)> = (0..n).map(|i| (u[(i, k)].re, u[(i, k)].im)).collect();

@@ -51,7 +51,7 @@ impl fmt::Display for LinalgError {
 impl std::error::Error for LinalgError {}
 
 /// Check that `a` holds `expected` entries.
-pub(crate) fn check_len(what: &'static str, a: &[f64], expected: usize) -> Result<(), LinalgError> {
+pub fn check_len(what: &'static str, a: &[f64], expected: usize) -> Result<(), LinalgError> {
     if a.len() == expected {
         Ok(())
     } else {
@@ -64,7 +64,7 @@ pub(crate) fn check_len(what: &'static str, a: &[f64], expected: usize) -> Resul
 }
 
 /// Check that every entry of `a` is finite.
-pub(crate) fn check_finite(what: &'static str, a: &[f64]) -> Result<(), LinalgError> {
+pub fn check_finite(what: &'static str, a: &[f64]) -> Result<(), LinalgError> {
     if a.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {

@@ -8,7 +8,7 @@
 //! largest entry for `k` keeps `|w_k| >= |v|`, so there is no cancellation; the basis is
 //! orthonormal to rounding, whatever `v`.
 
-use super::error::{LinalgError, check_finite};
+use super::error::{LinalgError, check_finite, check_len};
 
 /// The splitting `R^n = span(v) + ker(v^T)` into orthonormal bases.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,25 +22,28 @@ pub struct RowComplement {
 
 impl RowComplement {
     /// `Q^T x` (length `n - 1`): coordinates of `x` in the null-space basis.
-    pub fn project(&self, x: &[f64]) -> Vec<f64> {
+    pub fn project(&self, x: &[f64]) -> Result<Vec<f64>, LinalgError> {
         let (n, k) = (self.n, self.n.saturating_sub(1));
-        (0..k)
+        check_len("vector", x, n)?;
+        Ok((0..k)
             .map(|j| (0..n).map(|i| self.basis[i * k + j] * x[i]).sum())
-            .collect()
+            .collect())
     }
 
     /// `Q z` (length `n`): the vector of the hyperplane with coordinates `z`.
-    pub fn lift(&self, z: &[f64]) -> Vec<f64> {
+    pub fn lift(&self, z: &[f64]) -> Result<Vec<f64>, LinalgError> {
         let (n, k) = (self.n, self.n.saturating_sub(1));
-        (0..n)
+        check_len("coordinates", z, k)?;
+        Ok((0..n)
             .map(|i| (0..k).map(|j| self.basis[i * k + j] * z[j]).sum())
-            .collect()
+            .collect())
     }
 
     /// `Q^T A Q` for a row-major `n x n` matrix `A`: `A` restricted to the hyperplane (exactly
     /// the restriction when `A` maps the hyperplane into itself).
-    pub fn restrict(&self, a: &[f64]) -> Vec<f64> {
+    pub fn restrict(&self, a: &[f64]) -> Result<Vec<f64>, LinalgError> {
         let (n, k) = (self.n, self.n.saturating_sub(1));
+        check_len("matrix", a, n * n)?;
         // A Q, n x k
         let mut aq = vec![0.0; n * k];
         for i in 0..n {
@@ -64,7 +67,7 @@ impl RowComplement {
                 }
             }
         }
-        out
+        Ok(out)
     }
 }
 

@@ -95,7 +95,8 @@ impl Lu {
                 1.0 / (norm * inv_norm)
             };
             lu.report.rcond = rcond;
-            lu.report.singular = !(rcond >= SINGULAR_RCOND);
+            // NaN counts as singular.
+            lu.report.singular = rcond.is_nan() || rcond < SINGULAR_RCOND;
         }
         Ok(lu)
     }

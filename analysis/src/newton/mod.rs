@@ -18,7 +18,7 @@
 //! Every failure is a [`NewtonError`]: the cause ([`NewtonFailure`]: singular Jacobian at
 //! iteration `k`, no decrease, iteration limit, non-finite values, an evaluation error), the last
 //! accepted iterate, and the residual history, and its `Display` says what to try. No input
-//! makes the iteration panic or run forever.
+//! makes the iteration panic; it takes at most `max_iterations` steps of at most 60 halvings.
 //!
 //! [`bracket::illinois`] finds a scalar root in a sign-change bracket (used to locate special
 //! points of a continuation and to put a search start on an energy level).

@@ -18,7 +18,7 @@ pub struct NewtonOptions {
     /// full step is taken (the right choice for a continuation corrector, where a failure
     /// should shrink the continuation step instead).
     pub damped: bool,
-    /// Maximum number of halvings of `lambda` in one line search.
+    /// Maximum number of halvings of `lambda` in one line search (at most 60 are done).
     pub max_backtracks: usize,
 }
 

@@ -9,6 +9,9 @@ use std::fmt::Display;
 /// Sufficient-decrease constant of the backtracking (Armijo) test.
 const ARMIJO: f64 = 1e-4;
 
+/// Below `lambda = 2^-60` a damped step no longer changes `x` in floating point.
+const MAX_BACKTRACKS: usize = 60;
+
 fn max_norm(v: &[f64]) -> f64 {
     // NaN-propagating: a NaN entry makes the norm NaN, which every test below rejects.
     v.iter().fold(0.0, |m: f64, x| {
@@ -26,8 +29,9 @@ fn max_norm(v: &[f64]) -> f64 {
 /// Jacobian `dF/dx`; it returns `Err` when `F` cannot be evaluated at `x` (the message is kept).
 /// Trial points of the line search are evaluated without the Jacobian.
 ///
-/// Never panics: every failure (evaluation error, non-finite values, singular Jacobian, no
-/// decrease, iteration limit) is a [`NewtonError`] carrying the last iterate and the history.
+/// Never panics, and takes at most `max_iterations` steps of at most 60 halvings each: every
+/// failure (evaluation error, non-finite values, singular Jacobian, no decrease, iteration
+/// limit) is a [`NewtonError`] carrying the last iterate and the history.
 pub fn solve<F, E>(mut eval: F, x0: &[f64], options: &NewtonOptions) -> Result<NewtonSolution, NewtonError>
 where
     F: FnMut(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), E>,
@@ -109,14 +113,12 @@ where
             return Err(fail(failure, &x, &history, iterations));
         }
         let k = iterations + 1;
-        if !have_jacobian {
-            if let Err(e) = eval(&x, &mut f, Some(&mut jac)) {
-                let failure = NewtonFailure::Evaluation {
-                    iteration: k,
-                    message: e.to_string(),
-                };
-                return Err(fail(failure, &x, &history, iterations));
-            }
+        if !have_jacobian && let Err(e) = eval(&x, &mut f, Some(&mut jac)) {
+            let failure = NewtonFailure::Evaluation {
+                iteration: k,
+                message: e.to_string(),
+            };
+            return Err(fail(failure, &x, &history, iterations));
         }
         if !jac.iter().all(|v| v.is_finite()) {
             return Err(fail(
@@ -163,7 +165,7 @@ where
             if t_norm.is_finite() && (!options.damped || decreased) {
                 break t_norm;
             }
-            if options.damped && backtracks < options.max_backtracks {
+            if options.damped && backtracks < options.max_backtracks.min(MAX_BACKTRACKS) {
                 lambda *= 0.5;
                 backtracks += 1;
                 continue;

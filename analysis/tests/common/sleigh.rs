@@ -65,7 +65,11 @@ impl Sleigh {
             output_names: vec![],
             spec_hash: "test".into(),
         };
-        Sleigh { info, p: defaults, parts: Parts::ALL }
+        Sleigh {
+            info,
+            p: defaults,
+            parts: Parts::ALL,
+        }
     }
 
     pub fn conservative() -> Self {
@@ -163,7 +167,13 @@ impl Sleigh {
 fn solve4(a: &[f64; 16], b: &mut [f64]) {
     let mut m = *a;
     for k in 0..4 {
-        let p = (k..4).fold(k, |best, i| if m[i * 4 + k].abs() > m[best * 4 + k].abs() { i } else { best });
+        let p = (k..4).fold(k, |best, i| {
+            if m[i * 4 + k].abs() > m[best * 4 + k].abs() {
+                i
+            } else {
+                best
+            }
+        });
         if p != k {
             for j in 0..4 {
                 m.swap(k * 4 + j, p * 4 + j);
@@ -284,7 +294,11 @@ impl Model for Sleigh {
     }
     fn param_jacobian(&self, t: f64, x: &[f64], out: &mut [f64]) {
         let np = self.p.len();
-        let mut probe = Sleigh { info: self.info.clone(), p: self.p.clone(), parts: self.parts };
+        let mut probe = Sleigh {
+            info: self.info.clone(),
+            p: self.p.clone(),
+            parts: self.parts,
+        };
         for k in 0..np {
             let h = 1e-6 * self.p[k].abs().max(1.0);
             let mut plus = [0.0; 4];

@@ -1,0 +1,223 @@
+//! Dense linear algebra wrappers and Newton's method: algebraic identities on random inputs
+//! (proptest) and the failure reports.
+
+use proptest::prelude::*;
+use sleigh_analysis::linalg::{Lu, eigen, eigenvalues, kernel_of_wide, null_space_of_row};
+use sleigh_analysis::newton::{NewtonFailure, NewtonOptions, illinois, solve};
+
+fn matrix(n: usize) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(-1.0..1.0f64, n * n)
+}
+
+/// Determinant by cofactor-free elimination, for reference.
+fn det(a: &[f64], n: usize) -> f64 {
+    let mut m = a.to_vec();
+    let mut d = 1.0;
+    for k in 0..n {
+        let p = (k..n).fold(k, |b, i| if m[i * n + k].abs() > m[b * n + k].abs() { i } else { b });
+        if m[p * n + k] == 0.0 {
+            return 0.0;
+        }
+        if p != k {
+            for j in 0..n {
+                m.swap(k * n + j, p * n + j);
+            }
+            d = -d;
+        }
+        d *= m[k * n + k];
+        for i in k + 1..n {
+            let l = m[i * n + k] / m[k * n + k];
+            for j in k..n {
+                m[i * n + j] -= l * m[k * n + j];
+            }
+        }
+    }
+    d
+}
+
+proptest! {
+    #[test]
+    fn lu_solves_and_knows_its_determinant(n in 1usize..9, seed in matrix(8), b in prop::collection::vec(-1.0..1.0f64, 8)) {
+        // Diagonally shifted to keep the matrix regular.
+        let mut a: Vec<f64> = seed[..n * n].to_vec();
+        for i in 0..n {
+            a[i * n + i] += 3.0;
+        }
+        let lu = Lu::factor(&a, n).unwrap_or_else(|e| panic!("{e}"));
+        let mut x = b[..n].to_vec();
+        lu.solve(&mut x).unwrap_or_else(|e| panic!("{e}"));
+        for i in 0..n {
+            let r: f64 = (0..n).map(|j| a[i * n + j] * x[j]).sum::<f64>() - b[i];
+            prop_assert!(r.abs() < 1e-12);
+        }
+        let mut y = b[..n].to_vec();
+        lu.solve_transpose(&mut y).unwrap_or_else(|e| panic!("{e}"));
+        for i in 0..n {
+            let r: f64 = (0..n).map(|j| a[j * n + i] * y[j]).sum::<f64>() - b[i];
+            prop_assert!(r.abs() < 1e-12);
+        }
+        let d = det(&a, n);
+        prop_assert_eq!(lu.det_sign(), d.signum());
+        prop_assert!((lu.log_abs_det() - d.abs().ln()).abs() < 1e-10);
+        prop_assert!(lu.rcond() > 0.0 && lu.rcond() <= 1.0 + 1e-12);
+    }
+
+    #[test]
+    fn eigenvalues_sum_to_trace_and_multiply_to_determinant(n in 1usize..9, seed in matrix(8)) {
+        let a: Vec<f64> = seed[..n * n].to_vec();
+        let ev = eigenvalues(&a, n).unwrap_or_else(|e| panic!("{e}"));
+        prop_assert_eq!(ev.len(), n);
+        let trace: f64 = (0..n).map(|i| a[i * n + i]).sum();
+        let sum_re: f64 = ev.iter().map(|v| v.0).sum();
+        let sum_im: f64 = ev.iter().map(|v| v.1).sum();
+        prop_assert!((sum_re - trace).abs() < 1e-10 && sum_im.abs() < 1e-10);
+        let (mut pr, mut pi) = (1.0, 0.0);
+        for (re, im) in &ev {
+            let r = pr * re - pi * im;
+            pi = pr * im + pi * re;
+            pr = r;
+        }
+        prop_assert!((pr - det(&a, n)).abs() < 1e-9 && pi.abs() < 1e-9);
+        // Sorted: decreasing real part, then decreasing imaginary part.
+        for w in ev.windows(2) {
+            prop_assert!(w[0].0 > w[1].0 || (w[0].0 == w[1].0 && w[0].1 >= w[1].1));
+        }
+        // Eigenvectors satisfy A v = lambda v.
+        let d = eigen(&a, n).unwrap_or_else(|e| panic!("{e}"));
+        for (l, v) in d.values.iter().zip(&d.vectors) {
+            for i in 0..n {
+                let re: f64 = (0..n).map(|j| a[i * n + j] * v[j].0).sum::<f64>() - (l.0 * v[i].0 - l.1 * v[i].1);
+                let im: f64 = (0..n).map(|j| a[i * n + j] * v[j].1).sum::<f64>() - (l.0 * v[i].1 + l.1 * v[i].0);
+                prop_assert!(re.abs() < 1e-9 && im.abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn householder_complement_is_orthonormal(v in prop::collection::vec(-10.0..10.0f64, 1..12)) {
+        prop_assume!(v.iter().any(|x| x.abs() > 1e-3));
+        let n = v.len();
+        let rc = null_space_of_row(&v).unwrap_or_else(|e| panic!("{e}"));
+        let k = n - 1;
+        let vn = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for a in 0..k {
+            let dv: f64 = (0..n).map(|i| rc.basis[i * k + a] * v[i]).sum();
+            prop_assert!(dv.abs() < 1e-13 * vn);
+            for b in 0..k {
+                let d: f64 = (0..n).map(|i| rc.basis[i * k + a] * rc.basis[i * k + b]).sum();
+                let delta = if a == b { 1.0 } else { 0.0 };
+                prop_assert!((d - delta).abs() < 1e-14);
+            }
+        }
+        let nd: f64 = rc.normal.iter().zip(&v).map(|(a, b)| a * b).sum();
+        prop_assert!((nd - vn).abs() < 1e-13 * vn);
+    }
+
+    #[test]
+    fn kernel_of_wide_matrices(m in 1usize..8, seed in prop::collection::vec(-1.0..1.0f64, 72)) {
+        let a = &seed[..m * (m + 1)];
+        let (k, _) = kernel_of_wide(a, m, m + 1).unwrap_or_else(|e| panic!("{e}"));
+        for r in 0..m {
+            let d: f64 = (0..=m).map(|j| a[r * (m + 1) + j] * k[0][j]).sum();
+            prop_assert!(d.abs() < 1e-13);
+        }
+    }
+}
+
+#[test]
+fn condition_estimate_of_hilbert_matrices() {
+    // cond_1 of the Hilbert matrix of order 6 is 2.907e7 (Higham, Accuracy and Stability, 2002).
+    let n = 6;
+    let a: Vec<f64> = (0..n * n).map(|k| 1.0 / ((k / n + k % n + 1) as f64)).collect();
+    let lu = Lu::factor(&a, n).unwrap_or_else(|e| panic!("{e}"));
+    let cond = 1.0 / lu.rcond();
+    assert!(cond > 2.9e7 / 3.0 && cond < 2.91e7 * 1.01, "{cond:e}");
+    assert!(!lu.is_singular());
+    // A rank-one matrix is refused.
+    let r: Vec<f64> = (0..16).map(|k| ((k / 4 + 1) * (k % 4 + 1)) as f64).collect();
+    let lu = Lu::factor(&r, 4).unwrap_or_else(|e| panic!("{e}"));
+    assert!(lu.is_singular());
+    let mut b = [1.0; 4];
+    assert!(lu.solve(&mut b).is_err_and(|e| e.to_string().contains("singular")));
+}
+
+#[test]
+fn newton_reports_history_and_failures() {
+    // x^2 - 2: quadratic convergence from 1.
+    let f = |x: &[f64], f: &mut [f64], j: Option<&mut [f64]>| -> Result<(), String> {
+        f[0] = x[0] * x[0] - 2.0;
+        if let Some(j) = j {
+            j[0] = 2.0 * x[0];
+        }
+        Ok(())
+    };
+    let s = solve(f, &[1.0], &NewtonOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(s.residual_norm <= 1e-10 && (s.x[0] - 2f64.sqrt()).abs() < 1e-10);
+    // With no residual tolerance the step criterion ends it, at rounding level.
+    let s = solve(f, &[1.0], &NewtonOptions::default().with_residual_tol(0.0)).unwrap_or_else(|e| panic!("{e}"));
+    assert!((s.x[0] - 2f64.sqrt()).abs() <= 2.0 * f64::EPSILON, "{}", s.x[0]);
+    assert_eq!(s.history.len(), s.iterations + 1);
+    // The ratio |F_k+1| / |F_k|^2 stays bounded (quadratic convergence).
+    for w in s.history.windows(2) {
+        if w[1] > 1e-14 {
+            assert!(w[1] / (w[0] * w[0]) < 1.0, "{:?}", s.history);
+        }
+    }
+
+    // Iteration limit: the failure keeps the last iterate and the history.
+    let e = solve(f, &[100.0], &NewtonOptions::default().with_max_iterations(3)).err();
+    let e = e.unwrap_or_else(|| panic!("expected a failure"));
+    assert!(matches!(e.failure, NewtonFailure::MaxIterations { iterations: 3, .. }));
+    assert_eq!(e.history.len(), 4);
+    assert!(e.x[0] < 100.0 && e.x[0] > 1.0);
+    assert!(e.to_string().contains("no convergence in 3 iterations"));
+
+    // No decrease: x^2 + 1 from x = 0.5 reaches the minimum of |F| at 0, which is no root.
+    let g = |x: &[f64], f: &mut [f64], j: Option<&mut [f64]>| -> Result<(), String> {
+        f[0] = x[0] * x[0] + 1.0;
+        if let Some(j) = j {
+            j[0] = 2.0 * x[0];
+        }
+        Ok(())
+    };
+    let e = solve(g, &[0.5], &NewtonOptions::default())
+        .err()
+        .unwrap_or_else(|| panic!("expected a failure"));
+    assert!(
+        matches!(
+            e.failure,
+            NewtonFailure::NoDecrease { .. } | NewtonFailure::SingularJacobian { .. }
+        ),
+        "{:?}",
+        e.failure
+    );
+    assert!(!e.to_string().is_empty());
+
+    // An evaluation error and invalid input.
+    let h = |x: &[f64], f: &mut [f64], _j: Option<&mut [f64]>| -> Result<(), String> {
+        if x[0] < 0.0 {
+            return Err("negative argument".into());
+        }
+        f[0] = x[0].sqrt() - 3.0;
+        Ok(())
+    };
+    let e = solve(h, &[-1.0], &NewtonOptions::default())
+        .err()
+        .unwrap_or_else(|| panic!("expected a failure"));
+    assert!(matches!(e.failure, NewtonFailure::Evaluation { iteration: 0, .. }));
+    assert!(e.to_string().contains("negative argument"));
+    assert!(solve(h, &[], &NewtonOptions::default()).is_err());
+    assert!(solve(h, &[f64::NAN], &NewtonOptions::default()).is_err());
+
+    // The bracketing root finder.
+    let r = illinois(
+        |s| Ok::<_, String>((s.cos() - s, ())),
+        0.0,
+        1.0,
+        1.0,
+        1f64.cos() - 1.0,
+        1e-15,
+        100,
+    );
+    assert!(r.converged && (r.s - 0.739_085_133_215_160_6).abs() < 1e-15);
+}

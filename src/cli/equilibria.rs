@@ -1,0 +1,247 @@
+//! `sleigh equilibria` and `sleigh continue-equilibria`: fixed points of the conservative part
+//! of a model on an energy level, and their families in a parameter or in the energy.
+
+use super::args::{ContinueEquilibriaArgs, EquilibriaArgs};
+use super::{Failure, Outcome, json};
+use serde_json::{Value, json};
+use sleigh::{overrides, source};
+use sleigh_analysis::continuation::EndReason;
+use sleigh_analysis::equilibria::branch::{
+    EquilibriumBranch, FamilyOptions, continue_equilibria, continue_equilibrium,
+};
+use sleigh_analysis::equilibria::equilibrium::polish_equilibrium;
+use sleigh_analysis::equilibria::error::EquilibriumError;
+use sleigh_analysis::equilibria::family::FamilyParameter;
+use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
+use sleigh_generated::Model;
+
+fn complex(v: &[(f64, f64)]) -> Value {
+    Value::Array(v.iter().map(|(re, im)| json!([re, im])).collect())
+}
+
+fn failure(e: EquilibriumError) -> Failure {
+    match e {
+        EquilibriumError::InvalidInput { message } => Failure::Input(format!("equilibria: {message}")),
+        other => Failure::Numerical(other.to_string()),
+    }
+}
+
+fn energy_level(e: f64) -> Result<f64, Failure> {
+    if e.is_finite() {
+        Ok(e)
+    } else {
+        Err(Failure::Input(format!("--energy: {e} is not a finite number")))
+    }
+}
+
+/// `LO:HI` with `LO < HI`, both finite.
+pub fn parse_range(text: &str, flag: &str) -> Result<(f64, f64), Failure> {
+    let Some((lo, hi)) = text.split_once(':') else {
+        return Err(Failure::Input(format!("{flag}: `{text}` is not of the form LO:HI")));
+    };
+    let lo = overrides::parse_number(lo, flag).map_err(Failure::Input)?;
+    let hi = overrides::parse_number(hi, flag).map_err(Failure::Input)?;
+    if !(lo < hi) {
+        return Err(Failure::Input(format!(
+            "{flag}: the range {lo}:{hi} is empty or inverted; give LO < HI"
+        )));
+    }
+    Ok((lo, hi))
+}
+
+fn search_options(model: &dyn Model, box_: Option<&str>) -> Result<SearchOptions, Failure> {
+    let mut options = SearchOptions::default();
+    if let Some(text) = box_ {
+        let (lo, hi) = parse_range(text, "--shape-box")?;
+        let shapes = model.dim() - model.info().velocity_indices.len();
+        options.shape_ranges = vec![(lo, hi); shapes];
+    }
+    Ok(options)
+}
+
+pub fn run(a: EquilibriaArgs) -> Outcome {
+    let mut loaded = source::load(&a.model.model)?;
+    let m = &mut loaded.model;
+    let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
+    m.set_params(&params);
+    let energy = energy_level(a.energy)?;
+    let options = search_options(&**m, a.shape_box.as_deref())?;
+    let report = find_equilibria(&mut **m, energy, &options).map_err(failure)?;
+    let info = m.info();
+    if !a.model.json {
+        println!(
+            "{} equilibria of {} on E = {energy} ({} starts, {} converged):",
+            report.equilibria.len(),
+            info.name,
+            report.starts,
+            report.converged
+        );
+        for e in &report.equilibria {
+            let ev: Vec<String> = e.eigenvalues.iter().map(|(r, i)| format!("{r:.6}{i:+.6}i")).collect();
+            println!(
+                "  {:?} {} [{}]",
+                e.state,
+                if e.stable { "stable" } else { "unstable" },
+                ev.join(", ")
+            );
+        }
+        if report.equilibria.is_empty() {
+            println!("  none: the level may lie below the lowest equilibrium energy, or outside the shape box");
+        }
+        return Ok(());
+    }
+    let list: Vec<Value> = report
+        .equilibria
+        .iter()
+        .map(|e| {
+            json!({
+                "state": e.state,
+                "energy": e.energy,
+                "eigenvalues": complex(&e.eigenvalues),
+                "stable": e.stable,
+                "stability": e.stability.label(),
+                "residual": e.residual,
+                "energy_residual": e.energy_residual,
+            })
+        })
+        .collect();
+    json::print(&json!({
+        "model": info.name,
+        "state_names": info.state_names,
+        "params": json::params(info, m.params()),
+        "energy": energy,
+        "equilibria": list,
+        "search": {
+            "method": "damped Newton on rhs + mu grad E = 0, E = E0 from a grid of shape values times \
+                       unit velocity directions scaled onto the level; deduplicated",
+            "starts": report.starts,
+            "converged": report.converged,
+            "outside_shape_box": report.outside,
+            "shape_box": options.shape_ranges.first().map(|r| json!([r.0, r.1])).unwrap_or(json!([-std::f64::consts::PI, std::f64::consts::PI])),
+        },
+    }));
+    Ok(())
+}
+
+fn end_text(reason: &EndReason) -> String {
+    reason.to_string()
+}
+
+fn branch_json(b: &EquilibriumBranch) -> Value {
+    let points: Vec<Value> = b
+        .points
+        .iter()
+        .map(
+            |p| json!({"param": p.param, "state": p.state, "stable": p.stable, "eigenvalues": complex(&p.eigenvalues)}),
+        )
+        .collect();
+    let mut special: Vec<Value> = b
+        .special_points
+        .iter()
+        .map(|s| {
+            json!({
+                "type": s.kind.label(),
+                "param": s.param,
+                "state": s.state,
+                "eigenvalues": complex(&s.eigenvalues),
+                "residual": s.residual,
+                "test_value": s.test_value,
+                "converged": s.converged,
+                "note": s.note,
+            })
+        })
+        .collect();
+    // Each side's end is an EP point, carrying why the branch stopped there.
+    for end in &b.ends {
+        let last = match end.direction {
+            sleigh_analysis::continuation::Direction::Backward => b.points.first(),
+            _ => b.points.last(),
+        };
+        if let Some(p) = last {
+            special.push(json!({"type": "EP", "param": p.param, "state": p.state, "note": end_text(&end.reason)}));
+        }
+    }
+    let changes: Vec<Value> = b
+        .stability_changes
+        .iter()
+        .map(|c| json!({"param": c.param, "from": c.from.label(), "to": c.to.label()}))
+        .collect();
+    json!({"points": points, "special_points": special, "stability_changes": changes, "energy": b.energy})
+}
+
+pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
+    let mut loaded = source::load(&a.model.model)?;
+    let m = &mut loaded.model;
+    let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
+    m.set_params(&params);
+    let energy = energy_level(a.energy)?;
+    let range = parse_range(&a.range, "--range")?;
+    let parameter = match m.info().parameter_index(&a.param) {
+        Some(k) => FamilyParameter::Model(k),
+        None if a.param == "E" || a.param == "energy" => FamilyParameter::Energy,
+        None => {
+            return Err(Failure::Input(format!(
+                "--param: `{}` is not a parameter of `{}` ({}) nor `energy`",
+                a.param,
+                m.info().name,
+                m.info().parameter_names.join(", ")
+            )));
+        }
+    };
+    let p0 = match parameter {
+        FamilyParameter::Model(k) => m.params()[k],
+        FamilyParameter::Energy => energy,
+    };
+    if !(range.0 <= p0 && p0 <= range.1) {
+        return Err(Failure::Input(format!(
+            "--range {}:{} does not contain the starting value {} = {p0}; the families are found there first",
+            range.0, range.1, a.param
+        )));
+    }
+    let options = FamilyOptions::default();
+    let branches = match &a.start {
+        Some(text) => {
+            let guess = overrides::parse_state(m.info(), text, "--start").map_err(Failure::Input)?;
+            let eq = polish_equilibrium(&mut **m, &guess, energy, &Default::default(), options.stability_tol)
+                .map_err(failure)?;
+            vec![continue_equilibrium(&mut **m, &eq.state, energy, parameter, range, &options).map_err(failure)?]
+        }
+        None => {
+            let search = search_options(&**m, a.shape_box.as_deref())?;
+            continue_equilibria(&mut **m, energy, parameter, range, &search, &options).map_err(failure)?
+        }
+    };
+    let info = m.info();
+    if !a.model.json {
+        println!(
+            "{} branches of {} on E = {energy}, {} in [{}, {}]:",
+            branches.len(),
+            info.name,
+            a.param,
+            range.0,
+            range.1
+        );
+        for (i, b) in branches.iter().enumerate() {
+            println!("  branch {i}: {} points", b.points.len());
+            for s in &b.special_points {
+                println!(
+                    "    {} at {} = {:.12} state {:?}",
+                    s.kind.label(),
+                    a.param,
+                    s.param,
+                    s.state
+                );
+            }
+        }
+        return Ok(());
+    }
+    json::print(&json!({
+        "model": info.name,
+        "state_names": info.state_names,
+        "param": a.param,
+        "energy": energy,
+        "range": [range.0, range.1],
+        "branches": branches.iter().map(branch_json).collect::<Vec<_>>(),
+    }));
+    Ok(())
+}
