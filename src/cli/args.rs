@@ -33,11 +33,15 @@ pub enum Command {
     New(NewArgs),
     /// Integrate one trajectory (with the path in the plane), report its end and energy drift.
     Simulate(SimulateArgs),
+    /// Redo the two-link sleigh study end to end: data, figures and report.md in DIR.
+    Reproduce(ReproduceArgs),
     /// Every equilibrium of the conservative part (no dissipation, no forcing) on an energy level.
     Equilibria(EquilibriaArgs),
     /// Continue the equilibrium families of an energy level in a parameter (or in `energy`).
     #[command(name = "continue-equilibria")]
     ContinueEquilibria(ContinueEquilibriaArgs),
+    /// Merge the shard files of a sweep (one per task of a job array) into the whole sweep.
+    Merge(MergeArgs),
 }
 
 #[derive(Args, Debug)]
@@ -176,4 +180,47 @@ pub struct ContinueEquilibriaArgs {
     /// Search interval LO:HI of every shape variable (default -pi:pi).
     #[arg(long = "shape-box", allow_hyphen_values = true)]
     pub shape_box: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct ReproduceArgs {
+    /// Output directory (created if missing).
+    #[arg(long, default_value = "reproduction")]
+    pub out: PathBuf,
+    /// No progress messages.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+    /// Progress messages even when stderr is not a terminal.
+    #[arg(long)]
+    pub progress: bool,
+    /// Threads for the parallel sweeps (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The shard files, one per task, in any order.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Write the merged CSV to this file instead of stdout.
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+}
+
+/// The share of a sweep one process computes, for commands that run sweeps: task I of N
+/// computes rows sleigh::sweep::shard(n, I, N) and writes one shard file; `sleigh merge`
+/// joins them. Runs as is under Slurm arrays (--task-id $SLURM_ARRAY_TASK_ID) or GNU parallel.
+#[derive(Args, Debug, Clone, Copy)]
+#[allow(dead_code)] // flattened into the sweep commands as they land
+pub struct ShardArgs {
+    /// This process's task, from 0 to TASKS - 1.
+    #[arg(long = "task-id", default_value_t = 0)]
+    pub task_id: usize,
+    /// The number of tasks the sweep is split into.
+    #[arg(long, default_value_t = 1)]
+    pub tasks: usize,
+    /// Worker threads (0: all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
 }

@@ -7,8 +7,10 @@ mod codegen_cmd;
 mod equilibria;
 mod eval;
 mod json;
+mod merge;
 mod models;
 mod new;
+mod reproduce;
 mod simulate;
 
 use clap::Parser;
@@ -46,8 +48,10 @@ pub fn main() -> i32 {
         args::Command::Eval(a) => eval::run(a),
         args::Command::New(a) => new::run(a),
         args::Command::Simulate(a) => simulate::run(a),
+        args::Command::Reproduce(a) => reproduce::run(a),
         args::Command::Equilibria(a) => equilibria::run(a),
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
+        args::Command::Merge(a) => merge::run(a),
     };
     match result {
         Ok(()) => 0,

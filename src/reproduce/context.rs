@@ -1,0 +1,152 @@
+//! The output directory, progress reporting and error type shared by the steps.
+
+use super::Options;
+use crate::figures::{Figure, FigureError, Panels};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug)]
+pub enum ReproduceError {
+    Io {
+        path: PathBuf,
+        error: std::io::Error,
+    },
+    Figure {
+        name: String,
+        error: FigureError,
+    },
+    /// A computation failed: which step, and why.
+    Numerical {
+        step: String,
+        message: String,
+    },
+}
+
+impl fmt::Display for ReproduceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReproduceError::Io { path, error } => write!(f, "cannot write {}: {error}", path.display()),
+            ReproduceError::Figure { name, error } => write!(f, "figure {name}: {error}"),
+            ReproduceError::Numerical { step, message } => write!(f, "reproduce, {step}: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for ReproduceError {}
+
+/// A section of the report: markdown, with the figures it embeds already written.
+pub struct Section {
+    pub title: String,
+    pub body: String,
+    pub seconds: f64,
+}
+
+pub struct Context {
+    pub out: PathBuf,
+    pub options: Options,
+    started: Instant,
+    step_name: String,
+}
+
+impl Context {
+    pub fn create(options: &Options) -> Result<Self, ReproduceError> {
+        for sub in ["", "data", "figures"] {
+            let dir = options.out.join(sub);
+            std::fs::create_dir_all(&dir).map_err(|error| ReproduceError::Io {
+                path: dir.clone(),
+                error,
+            })?;
+        }
+        Ok(Context {
+            out: options.out.clone(),
+            options: options.clone(),
+            started: Instant::now(),
+            step_name: String::new(),
+        })
+    }
+
+    /// Runs one step, timing it and reporting progress.
+    pub fn step(
+        &mut self,
+        title: &str,
+        f: impl FnOnce(&mut Context) -> Result<String, ReproduceError>,
+    ) -> Result<Section, ReproduceError> {
+        self.step_name = title.to_string();
+        let t0 = Instant::now();
+        if self.options.progress {
+            eprintln!("[{:6.1} s] {title} ...", self.started.elapsed().as_secs_f64());
+        }
+        let body = f(self)?;
+        let seconds = t0.elapsed().as_secs_f64();
+        if self.options.progress {
+            eprintln!(
+                "[{:6.1} s] {title}: done in {seconds:.2} s",
+                self.started.elapsed().as_secs_f64()
+            );
+        }
+        Ok(Section {
+            title: title.to_string(),
+            body,
+            seconds,
+        })
+    }
+
+    pub fn elapsed(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// A numerical failure in the current step.
+    pub fn fail(&self, message: impl fmt::Display) -> ReproduceError {
+        ReproduceError::Numerical {
+            step: self.step_name.clone(),
+            message: message.to_string(),
+        }
+    }
+
+    pub fn write(&self, relative: &str, content: &str) -> Result<(), ReproduceError> {
+        let path = self.out.join(relative);
+        std::fs::write(&path, content).map_err(|error| ReproduceError::Io { path, error })
+    }
+
+    /// Writes `figures/stem.{png,svg}` and returns the markdown that embeds it.
+    pub fn figure(&self, stem: &str, figure: &Figure, caption: &str) -> Result<String, ReproduceError> {
+        figure
+            .save(&self.out.join("figures"), stem)
+            .map_err(|error| ReproduceError::Figure {
+                name: stem.to_string(),
+                error,
+            })?;
+        Ok(format!(
+            "![{caption}](figures/{stem}.png)\n\n*{caption}* ([SVG](figures/{stem}.svg))\n\n"
+        ))
+    }
+
+    pub fn panels(&self, stem: &str, panels: &Panels, caption: &str) -> Result<String, ReproduceError> {
+        panels
+            .save(&self.out.join("figures"), stem)
+            .map_err(|error| ReproduceError::Figure {
+                name: stem.to_string(),
+                error,
+            })?;
+        Ok(format!(
+            "![{caption}](figures/{stem}.png)\n\n*{caption}* ([SVG](figures/{stem}.svg))\n\n"
+        ))
+    }
+
+    pub fn path(&self, relative: &str) -> PathBuf {
+        Path::new(&self.out).join(relative)
+    }
+}
+
+/// CSV text from a header and rows; numbers in shortest round-trip form.
+pub fn csv(header: &[&str], rows: &[Vec<f64>]) -> String {
+    let mut s = header.join(",");
+    s.push('\n');
+    for row in rows {
+        let cells: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+        s.push_str(&cells.join(","));
+        s.push('\n');
+    }
+    s
+}
