@@ -122,8 +122,17 @@ fn main() {
         let text = sleigh::chain::chain_spec(links).expect("chain spec");
         let s = model_spec::Spec::parse("chain.toml", &text).expect("chain spec parses");
         let reps = if links <= 4 { 5 } else { 1 };
-        let t = median_ns(if links <= 5 { 7 } else { 3 }, reps, || {
+        let batches = if links <= 5 { 7 } else { 3 };
+        let t = median_ns(batches, reps, || {
             black_box(codegen::generate(black_box(&s)).expect("generates"));
+        });
+        // Where the time goes: derivation alone, derivation + lowering; emission and formatting
+        // are the rest of `generate`.
+        let derive = median_ns(batches, reps, || {
+            black_box(codegen::mechanics::derive(black_box(&s)).expect("derives"));
+        });
+        let program = median_ns(batches, reps, || {
+            black_box(codegen::program(black_box(&s)).expect("lowers"));
         });
         let growth = previous
             .map(|(n0, t0)| {
@@ -133,7 +142,13 @@ fn main() {
                 )
             })
             .unwrap_or_default();
-        println!("  N = {links}: {:.1} ms{growth}", t / 1e6);
+        println!(
+            "  N = {links}: {:.1} ms{growth} (derive {:.1} ms, lower {:.1} ms, emit + format {:.1} ms)",
+            t / 1e6,
+            derive / 1e6,
+            (program - derive) / 1e6,
+            (t - program) / 1e6
+        );
         previous = Some((links, t));
     }
 }
