@@ -9,6 +9,7 @@
 
 pub mod chain;
 pub mod figures;
+pub mod fuzzing;
 pub mod overrides;
 pub mod reproduce;
 pub mod source;

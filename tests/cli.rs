@@ -286,3 +286,57 @@ fn continue_equilibria_reports_the_folds() {
     assert_eq!(code, 2);
     assert!(err.contains("empty or inverted"), "{err}");
 }
+
+#[test]
+fn a_sharded_basin_sweep_merges_to_the_unsharded_one_byte_for_byte() {
+    let dir = std::env::temp_dir().join(format!("sleigh-basin-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let args = [
+        "basin",
+        "two_link_sleigh",
+        "--base",
+        "20,0,0,0",
+        "--x",
+        "w1=-25:25:5",
+        "--y",
+        "delta=-2:2:4",
+        "--periods",
+        "40",
+    ];
+    let whole = dir.join("whole.csv");
+    let (code, _, err) = sleigh(&[&args[..], &["-o", whole.to_str().unwrap()]].concat());
+    assert_eq!(code, 0, "{err}");
+    let mut shards = Vec::new();
+    for task in 0..3 {
+        let path = dir.join(format!("shard{task}.csv"));
+        let (t, n) = (task.to_string(), "3".to_string());
+        let extra = [
+            "--task-id",
+            t.as_str(),
+            "--tasks",
+            n.as_str(),
+            "--threads",
+            "1",
+            "-o",
+            path.to_str().unwrap(),
+        ];
+        let (code, _, err) = sleigh(&[&args[..], &extra[..]].concat());
+        assert_eq!(code, 0, "{err}");
+        shards.push(path.to_str().unwrap().to_string());
+    }
+    shards.reverse(); // merge does not depend on the order the files are given in
+    let merged = dir.join("merged.csv");
+    let mut merge_args = vec!["merge"];
+    merge_args.extend(shards.iter().map(String::as_str));
+    merge_args.extend(["-o", merged.to_str().unwrap()]);
+    let (code, _, err) = sleigh(&merge_args);
+    assert_eq!(code, 0, "{err}");
+    let (a, b) = (std::fs::read(&whole).unwrap(), std::fs::read(&merged).unwrap());
+    assert!(a == b, "merged shards differ from the unsharded sweep");
+    let text = String::from_utf8(a).unwrap();
+    assert!(
+        text.contains("turning") && text.contains("straight"),
+        "both gaits appear in the grid"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

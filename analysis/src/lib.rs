@@ -11,4 +11,5 @@ pub mod continuation;
 pub mod equilibria;
 pub mod linalg;
 pub mod newton;
+pub mod periodic;
 pub mod reconstruct;

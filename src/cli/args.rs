@@ -33,6 +33,16 @@ pub enum Command {
     New(NewArgs),
     /// Integrate one trajectory (with the path in the plane), report its end and energy drift.
     Simulate(SimulateArgs),
+    /// The periodic orbit of the forced system by Newton shooting on the stroboscopic map.
+    Orbit(OrbitArgs),
+    /// Continue a periodic orbit in a parameter; locate folds (LP), flips (PD), Neimark-Sacker (NS).
+    #[command(name = "continue-orbit")]
+    ContinueOrbit(ContinueOrbitArgs),
+    /// Follow a fold or flip of an orbit branch as a curve in two parameters.
+    #[command(name = "continue-bifurcation")]
+    ContinueBifurcation(ContinueBifurcationArgs),
+    /// Which gait each initial condition of a grid reaches (a sharded, parallel sweep).
+    Basin(BasinArgs),
     /// Redo the two-link sleigh study end to end: data, figures and report.md in DIR.
     Reproduce(ReproduceArgs),
     /// Every equilibrium of the conservative part (no dissipation, no forcing) on an energy level.
@@ -212,7 +222,6 @@ pub struct MergeArgs {
 /// computes rows sleigh::sweep::shard(n, I, N) and writes one shard file; `sleigh merge`
 /// joins them. Runs as is under Slurm arrays (--task-id $SLURM_ARRAY_TASK_ID) or GNU parallel.
 #[derive(Args, Debug, Clone, Copy)]
-#[allow(dead_code)] // flattened into the sweep commands as they land
 pub struct ShardArgs {
     /// This process's task, from 0 to TASKS - 1.
     #[arg(long = "task-id", default_value_t = 0)]
@@ -223,4 +232,93 @@ pub struct ShardArgs {
     /// Worker threads (0: all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct OrbitArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Initial guess of the orbit's state at t = 0, comma-separated in state order.
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: String,
+    /// Period in forcing periods K (period K 2 pi / Omega).
+    #[arg(long, default_value_t = 1)]
+    pub periods: usize,
+    /// The forcing-frequency parameter.
+    #[arg(long = "forcing-param", default_value = "Omega")]
+    pub forcing_param: String,
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueOrbitArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: String,
+    /// The parameter to continue in.
+    #[arg(long)]
+    pub param: String,
+    /// The parameter interval LO:HI; it must contain the current value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub range: String,
+    #[arg(long, default_value_t = 1)]
+    pub periods: usize,
+    #[arg(long = "forcing-param", default_value = "Omega")]
+    pub forcing_param: String,
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueBifurcationArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: String,
+    /// First parameter: the branch is continued in it to find the special point.
+    #[arg(long)]
+    pub param: String,
+    /// Second parameter of the curve.
+    #[arg(long)]
+    pub param2: String,
+    /// LP (fold) or PD (flip).
+    #[arg(long = "type")]
+    pub kind: String,
+    #[arg(long, allow_hyphen_values = true)]
+    pub range: String,
+    #[arg(long, allow_hyphen_values = true)]
+    pub range2: String,
+    #[arg(long, default_value_t = 1)]
+    pub periods: usize,
+    #[arg(long = "forcing-param", default_value = "Omega")]
+    pub forcing_param: String,
+}
+
+#[derive(Args, Debug)]
+pub struct BasinArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The state the grid starts from; --x and --y replace two of its components.
+    #[arg(long, allow_hyphen_values = true)]
+    pub base: String,
+    /// First grid axis: STATE=LO:HI:N.
+    #[arg(long, allow_hyphen_values = true)]
+    pub x: String,
+    /// Second grid axis: STATE=LO:HI:N.
+    #[arg(long, allow_hyphen_values = true)]
+    pub y: String,
+    /// Forcing periods to integrate before classifying.
+    #[arg(long, default_value_t = 200)]
+    pub periods: usize,
+    /// The state component whose mean over one period classifies the gait.
+    #[arg(long, default_value = "w1")]
+    pub observe: String,
+    /// |mean| above this is "turning".
+    #[arg(long, default_value_t = 1.0)]
+    pub threshold: f64,
+    #[arg(long = "forcing-param", default_value = "Omega")]
+    pub forcing_param: String,
+    #[command(flatten)]
+    pub shard: ShardArgs,
+    /// Write the shard file here instead of stdout.
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
 }

@@ -2,6 +2,7 @@
 //! 2 bad input (including usage errors, which clap reports with code 2).
 
 mod args;
+mod basin;
 mod check;
 mod codegen_cmd;
 mod equilibria;
@@ -10,6 +11,7 @@ mod json;
 mod merge;
 mod models;
 mod new;
+mod orbit;
 mod reproduce;
 mod simulate;
 
@@ -48,6 +50,10 @@ pub fn main() -> i32 {
         args::Command::Eval(a) => eval::run(a),
         args::Command::New(a) => new::run(a),
         args::Command::Simulate(a) => simulate::run(a),
+        args::Command::Orbit(a) => orbit::run(a),
+        args::Command::ContinueOrbit(a) => orbit::run_continue(a),
+        args::Command::ContinueBifurcation(a) => orbit::run_bifurcation(a),
+        args::Command::Basin(a) => basin::run(a),
         args::Command::Reproduce(a) => reproduce::run(a),
         args::Command::Equilibria(a) => equilibria::run(a),
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),

@@ -6,6 +6,7 @@
 
 mod context;
 mod equilibria;
+mod orbits;
 mod report;
 
 pub use context::{Context, ReproduceError};
@@ -27,5 +28,15 @@ pub fn run(options: &Options) -> Result<PathBuf, ReproduceError> {
     let mut sections = Vec::new();
     sections.push(cx.step("straight equilibria over the energy", equilibria::straight)?);
     sections.push(cx.step("buckled equilibria against eps", equilibria::buckled)?);
+    let mut gaits = None;
+    sections.push(cx.step("the two gaits and the Omega branch of the turning gait", |cx| {
+        let (body, g) = orbits::gaits(cx)?;
+        gaits = Some(g);
+        Ok(body)
+    })?);
+    if let Some(g) = &gaits {
+        sections.push(cx.step("the gait families against the amplitude", |cx| orbits::amplitude(cx, g))?);
+        sections.push(cx.step("fold and flip curves in (Omega, A)", |cx| orbits::fold_curve(cx, g))?);
+    }
     report::write(&cx, &sections)
 }

@@ -1,0 +1,147 @@
+//! Test functions for the bifurcations of forced periodic orbits, and the labels of special
+//! points.
+//!
+//! A multiplier of the monodromy `M` crossing the unit circle is detected by a sign change of
+//!
+//! ```text
+//!     LP:  psi_LP = det(M - I)          = prod_i (mu_i - 1)            (a real mu crosses +1),
+//!     PD:  psi_PD = det(M + I)          = prod_i (mu_i + 1)            (a real mu crosses -1),
+//!     NS:  psi_NS = det(M (.) M - I)    = prod_(i<j) (mu_i mu_j - 1)   (a pair crosses |mu| = 1),
+//! ```
+//!
+//! where `M (.) M` is the bialternate product (on the second exterior power), whose eigenvalues
+//! are the products `mu_i mu_j`, `i < j`. Each is a symmetric polynomial of the multipliers,
+//! hence a polynomial of the entries of `M`, real and smooth along the branch; complex factors
+//! come in conjugate pairs with positive product (`|mu - 1|^2 > 0`), so only real crossings
+//! change the sign. None of them depends on which multiplier is closest to the unit circle: a
+//! lightly damped complex pair with `|mu| ~ 1` leaves `psi_LP` and `psi_PD` alone (its factors
+//! `|mu -+ 1|^2` stay positive), while a real multiplier crossing `-1` flips `psi_PD` whatever
+//! the others do.
+//!
+//! `psi_NS` also vanishes where two real multipliers have product 1 (a "neutral saddle", no
+//! bifurcation): a located zero of `psi_NS` is labelled NS only if the factor closest to zero
+//! belongs to a complex-conjugate pair; otherwise it is dropped. A located zero of `psi_LP` is a
+//! fold (LP) when the branch turns back there (the parameter component of the tangent
+//! vanishes); where the branch passes through transversally, it is a branch point (BP: two
+//! families of orbits cross, e.g. a symmetry-breaking pitchfork).
+
+use std::fmt;
+
+/// The label of a special point of a branch of orbits (AUTO's conventions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum OrbitSpecialKind {
+    /// Fold (limit point): a multiplier +1 and the branch turns back in the parameter.
+    LP,
+    /// Flip (period doubling): a multiplier -1.
+    PD,
+    /// Neimark-Sacker (torus): a complex pair on the unit circle.
+    NS,
+    /// Branch point: a multiplier +1 where two branches cross.
+    BP,
+    /// End point of the computed branch.
+    EP,
+}
+
+impl OrbitSpecialKind {
+    pub fn label(&self) -> &'static str {
+        match self {
+            OrbitSpecialKind::LP => "LP",
+            OrbitSpecialKind::PD => "PD",
+            OrbitSpecialKind::NS => "NS",
+            OrbitSpecialKind::BP => "BP",
+            OrbitSpecialKind::EP => "EP",
+        }
+    }
+}
+
+impl fmt::Display for OrbitSpecialKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.label())
+    }
+}
+
+/// The names of the three test functions, in the order of [`test_values`].
+pub const TEST_NAMES: [&str; 3] = ["LP", "PD", "NS"];
+
+fn cmul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+
+/// `(psi_LP, psi_PD, psi_NS)` from the multipliers (see the module doc). The imaginary parts of
+/// the products cancel between conjugates; the real parts are returned.
+pub fn test_values(multipliers: &[(f64, f64)]) -> [f64; 3] {
+    let mut lp = (1.0, 0.0);
+    let mut pd = (1.0, 0.0);
+    let mut ns = (1.0, 0.0);
+    for (i, &mi) in multipliers.iter().enumerate() {
+        lp = cmul(lp, (mi.0 - 1.0, mi.1));
+        pd = cmul(pd, (mi.0 + 1.0, mi.1));
+        for &mj in &multipliers[i + 1..] {
+            let p = cmul(mi, mj);
+            ns = cmul(ns, (p.0 - 1.0, p.1));
+        }
+    }
+    [lp.0, pd.0, ns.0]
+}
+
+/// Is the smallest factor `|mu_i mu_j - 1|` that of a complex-conjugate pair (a genuine
+/// Neimark-Sacker point rather than a neutral saddle)? `rel_im` is the smallest `|Im mu| / |mu|`
+/// that counts as complex.
+pub fn is_neimark_sacker(multipliers: &[(f64, f64)], rel_im: f64) -> bool {
+    let mut best = (f64::INFINITY, false);
+    for (i, &mi) in multipliers.iter().enumerate() {
+        for &mj in &multipliers[i + 1..] {
+            let p = cmul(mi, mj);
+            let d = (p.0 - 1.0).hypot(p.1);
+            let conjugate = (mi.0 - mj.0).abs() <= 1e-8 * (1.0 + mi.0.abs())
+                && (mi.1 + mj.1).abs() <= 1e-8 * (1.0 + mi.1.abs())
+                && mi.1.abs() > rel_im * mi.0.hypot(mi.1);
+            if d < best.0 {
+                best = (d, conjugate);
+            }
+        }
+    }
+    best.1
+}
+
+/// The multiplier closest to `target` (a real number, +1 or -1), with its distance.
+pub fn closest_multiplier(multipliers: &[(f64, f64)], target: f64) -> Option<((f64, f64), f64)> {
+    multipliers
+        .iter()
+        .map(|&m| (m, (m.0 - target).hypot(m.1)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The Neimark-Sacker angle `arg mu` (in `(0, pi)`) of the complex pair closest to the unit
+/// circle, if any.
+pub fn ns_angle(multipliers: &[(f64, f64)]) -> Option<f64> {
+    multipliers
+        .iter()
+        .filter(|m| m.1 > 0.0)
+        .min_by(|a, b| (a.0.hypot(a.1) - 1.0).abs().total_cmp(&(b.0.hypot(b.1) - 1.0).abs()))
+        .map(|m| m.1.atan2(m.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn test_values_see_every_crossing() {
+        // A lightly damped complex pair near the unit circle and a real multiplier at -1.1:
+        // psi_PD is negative whatever the pair does.
+        let m = [(0.0, 0.999), (0.0, -0.999), (-1.1, 0.0), (0.2, 0.0)];
+        let [lp, pd, ns] = test_values(&m);
+        assert!(pd < 0.0 && lp > 0.0, "{lp} {pd}");
+        let m2 = [(0.0, 0.999), (0.0, -0.999), (-0.9, 0.0), (0.2, 0.0)];
+        assert!(test_values(&m2)[1] > 0.0);
+        // |mu|^2 - 1 for the pair changes sign across 1.
+        let m3 = [(0.0, 1.001), (0.0, -1.001), (-0.9, 0.0), (0.2, 0.0)];
+        assert!(ns.signum() != test_values(&m3)[2].signum());
+        assert!(is_neimark_sacker(&[(0.6, 0.8), (0.6, -0.8), (0.1, 0.0)], 1e-6));
+        assert!(!is_neimark_sacker(
+            &[(2.0, 0.0), (0.5, 0.0), (0.1, 0.3), (0.1, -0.3)],
+            1e-6
+        ));
+    }
+}

@@ -1,0 +1,422 @@
+//! Continuation of a family of forced periodic orbits in one parameter, with its special
+//! points.
+//!
+//! From a guess, the orbit is first converged by single shooting at the current parameter
+//! value ([`super::shooting`]); the branch of `H(x, p) = P(x; p) - x = 0`
+//! ([`super::problem`]) is then followed by pseudo-arclength continuation in both directions
+//! until the parameter range ends or the branch ends ([`crate::continuation`]), folds included.
+//!
+//! Special points. Every computed orbit carries its multipliers, hence the three test
+//! functions `psi_LP`, `psi_PD`, `psi_NS` of [`super::bifurcation`]; a sign change between two
+//! consecutive orbits is a special point in that step, located by [`super::locate`]:
+//!
+//! - `psi_LP` with the parameter component of the tangent changing sign too: a fold (LP),
+//!   located by Newton on its minimally augmented system from the secant estimate of the
+//!   tangent's zero; with the tangent not turning: a branch point (BP, two families cross),
+//!   located on the arclength (skipped when the engine's own branch-point test, the sign of
+//!   `det [dH/dy; t^T]`, reported it in the same step);
+//! - `psi_PD`: a flip (PD), by its minimally augmented system from the secant estimate;
+//! - `psi_NS`: located on the arclength, kept as NS only at a complex pair (neutral saddles,
+//!   two real multipliers with product 1, are dropped).
+//!
+//! The extended systems converge quadratically to the bifurcation, to the accuracy of the map
+//! (about `1e-11` in the parameter for the sleigh); when one fails or lands outside the step,
+//! the arclength location (Illinois, every trial re-corrected onto the branch, `location_tol`
+//! in arclength, hence in the parameter as `|dp/ds| <= 1`) is used instead, and the note says
+//! so. The engine's own fold test is off (the tangent sign is used here with `psi_LP`), and the
+//! multiplier tests are computed here rather than inside the engine, so that the location can
+//! start from both ends of the step.
+//!
+//! Each end of the branch is an EP point whose note says why it ended: range end, point limit,
+//! or step-size underflow with the last failure (no convergence, an escaping orbit, a model
+//! that returned NaN, a parameter far outside the range).
+
+use super::bifurcation::{OrbitSpecialKind, TEST_NAMES, is_neimark_sacker, test_values};
+use super::error::OrbitError;
+use super::extended::ExtendedKind;
+use super::floquet::Floquet;
+use super::locate::{locate_extended, locate_on_arclength};
+use super::options::OrbitOptions;
+use super::problem::OrbitProblem;
+use super::shooting::find_orbit;
+use super::stroboscopic::parameter_index;
+use crate::continuation::{BranchEnd, ContinuationOptions, SpecialKind, continue_branch};
+use crate::newton::NewtonOptions;
+use sleigh_generated::Model;
+
+/// Settings of [`continue_orbit`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrbitContinuationOptions {
+    pub orbit: OrbitOptions,
+    /// The engine's settings: range, steps, point limit, corrector, location tolerance and
+    /// budget (for the arclength location). Its own fold test is replaced by `psi_LP` (so
+    /// `detect_folds` is ignored).
+    pub continuation: ContinuationOptions,
+    /// Smallest `|Im mu| / |mu|` of a complex pair for an NS label.
+    pub ns_rel_im: f64,
+    /// The corrector of the location trials (tighter than the continuation's own, whose
+    /// points only need to be accurate enough to step on).
+    pub location_corrector: NewtonOptions,
+}
+
+impl Default for OrbitContinuationOptions {
+    fn default() -> Self {
+        OrbitContinuationOptions {
+            orbit: OrbitOptions::default(),
+            continuation: ContinuationOptions {
+                initial_step: 0.05,
+                min_step: 1e-7,
+                max_step: 2.0,
+                max_points: 400,
+                // Points only need to be accurate enough to step on (special points are
+                // located with `location_corrector`); one halving of a step that increases
+                // |H| makes a diverging corrector fail after two or three evaluations.
+                corrector: NewtonOptions {
+                    max_iterations: 6,
+                    residual_tol: 1e-9,
+                    step_tol: 1e-12,
+                    damped: true,
+                    max_backtracks: 1,
+                },
+                max_tangent_angle: 0.5,
+                location_tol: 1e-12,
+                ..ContinuationOptions::default()
+            },
+            ns_rel_im: 1e-6,
+            location_corrector: NewtonOptions {
+                max_iterations: 8,
+                residual_tol: 1e-11,
+                step_tol: 1e-12,
+                damped: false,
+                max_backtracks: 0,
+            },
+        }
+    }
+}
+
+impl OrbitContinuationOptions {
+    pub fn with_range(mut self, lo: f64, hi: f64) -> Self {
+        self.continuation.param_min = lo;
+        self.continuation.param_max = hi;
+        self
+    }
+
+    pub fn with_orbit(mut self, orbit: OrbitOptions) -> Self {
+        self.orbit = orbit;
+        self
+    }
+
+    pub fn with_steps(mut self, initial: f64, min: f64, max: f64) -> Self {
+        self.continuation = self.continuation.with_steps(initial, min, max);
+        self
+    }
+}
+
+/// A computed orbit of the branch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrbitBranchPoint {
+    pub param: f64,
+    pub state0: Vec<f64>,
+    /// `(re, im)`, by decreasing modulus.
+    pub multipliers: Vec<(f64, f64)>,
+    pub stable: bool,
+    pub liouville_defect: f64,
+    /// Signed pseudo-arclength from the start orbit.
+    pub arclength: f64,
+    /// `|P(x) - x|_inf`.
+    pub residual: f64,
+}
+
+/// A special point of the branch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrbitSpecialPoint {
+    pub kind: OrbitSpecialKind,
+    pub param: f64,
+    pub state0: Vec<f64>,
+    pub multipliers: Vec<(f64, f64)>,
+    pub stable: bool,
+    pub arclength: f64,
+    /// The located test function's value (0 for end points).
+    pub test_value: f64,
+    /// The location met its tolerance (end points: true).
+    pub located: bool,
+    /// For a point located by the extended system (LP, PD): `|dp|` of its last Newton step, an
+    /// estimate of the location error in the parameter; `None` otherwise.
+    pub polish_shift: Option<f64>,
+    /// How it was located, or why the branch ended there (EP).
+    pub note: Option<String>,
+}
+
+/// A branch of orbits in one parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrbitBranch {
+    pub param_name: String,
+    pub param_index: usize,
+    /// `K`.
+    pub periods: usize,
+    /// Ordered along the branch.
+    pub points: Vec<OrbitBranchPoint>,
+    /// By arclength; end points included.
+    pub special_points: Vec<OrbitSpecialPoint>,
+    pub ends: Vec<BranchEnd>,
+    pub start_index: usize,
+    /// Variational runs of the map (the cost of the run).
+    pub map_evaluations: usize,
+}
+
+impl OrbitBranch {
+    /// The special points of one kind.
+    pub fn special(&self, kind: OrbitSpecialKind) -> impl Iterator<Item = &OrbitSpecialPoint> {
+        self.special_points.iter().filter(move |s| s.kind == kind)
+    }
+
+    /// The largest Liouville defect over the points of the branch.
+    pub fn max_liouville_defect(&self) -> f64 {
+        self.points.iter().map(|p| p.liouville_defect).fold(0.0, f64::max)
+    }
+}
+
+/// Follow the family of orbits through (a guess near) `guess` in the parameter `param`.
+///
+/// `model` is left with its parameters as they were on entry.
+pub fn continue_orbit<M: Model + ?Sized>(
+    model: &mut M,
+    guess: &[f64],
+    param: &str,
+    options: &OrbitContinuationOptions,
+) -> Result<OrbitBranch, OrbitError> {
+    let k = parameter_index(&*model, param)?;
+    let saved = model.params().to_vec();
+    let result = run(model, guess, k, options);
+    model.set_params(&saved);
+    result.map(|mut b| {
+        b.param_name = param.into();
+        b
+    })
+}
+
+/// The continuation from an orbit start `state0` known to lie on the branch at the model's
+/// current parameter value, without the initial shooting.
+pub fn continue_orbit_from<M: Model + ?Sized>(
+    model: &mut M,
+    state0: &[f64],
+    param: &str,
+    options: &OrbitContinuationOptions,
+) -> Result<OrbitBranch, OrbitError> {
+    let k = parameter_index(&*model, param)?;
+    let saved = model.params().to_vec();
+    let result = follow(model, state0, k, options);
+    model.set_params(&saved);
+    result.map(|mut b| {
+        b.param_name = param.into();
+        b
+    })
+}
+
+fn run<M: Model + ?Sized>(
+    model: &mut M,
+    guess: &[f64],
+    k: usize,
+    options: &OrbitContinuationOptions,
+) -> Result<OrbitBranch, OrbitError> {
+    let p0 = model.params()[k];
+    let c = &options.continuation;
+    if !(p0 >= c.param_min && p0 <= c.param_max) {
+        return Err(OrbitError::invalid(format!(
+            "the start value {} = {p0} lies outside the range [{}, {}]",
+            model.info().parameter_names[k],
+            c.param_min,
+            c.param_max
+        )));
+    }
+    let orbit = find_orbit(&*model, guess, &options.orbit)?;
+    follow(model, &orbit.state0, k, options)
+}
+
+fn follow<M: Model + ?Sized>(
+    model: &mut M,
+    state0: &[f64],
+    k: usize,
+    options: &OrbitContinuationOptions,
+) -> Result<OrbitBranch, OrbitError> {
+    let n = model.dim();
+    let p0 = model.params()[k];
+    let param_name = model.info().parameter_names[k].clone();
+    let c = &options.continuation;
+    let width = if (c.param_max - c.param_min).is_finite() {
+        c.param_max - c.param_min
+    } else {
+        f64::INFINITY
+    };
+    let margin = c.max_step + 0.1 * width;
+    let mut problem = OrbitProblem::new(model, k, &options.orbit)?
+        .with_window(c.param_min - margin, c.param_max + margin)
+        .with_engine_tests(false);
+    let mut y0 = state0.to_vec();
+    y0.push(p0);
+    let mut copts = options.continuation.clone();
+    copts.detect_folds = false;
+    copts.refine_folds = false;
+    let branch = continue_branch(&mut problem, &y0, &copts)?;
+
+    let mut points = Vec::with_capacity(branch.points.len());
+    for bp in &branch.points {
+        let fl = recorded(&mut problem, &bp.y);
+        points.push(OrbitBranchPoint {
+            param: bp.param,
+            state0: bp.y[..n].to_vec(),
+            multipliers: fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default(),
+            stable: fl.as_ref().is_some_and(|f| f.stable),
+            liouville_defect: fl.as_ref().map_or(f64::NAN, |f| f.liouville_defect),
+            arclength: bp.arclength,
+            residual: bp.residual,
+        });
+    }
+
+    let mut specials: Vec<OrbitSpecialPoint> = Vec::new();
+    // End points and the engine's branch points.
+    for sp in &branch.special_points {
+        let kind = match &sp.kind {
+            SpecialKind::EndPoint => OrbitSpecialKind::EP,
+            SpecialKind::BranchPoint => OrbitSpecialKind::BP,
+            _ => continue,
+        };
+        let fl = recorded(&mut problem, &sp.y);
+        specials.push(OrbitSpecialPoint {
+            kind,
+            param: sp.param,
+            state0: sp.y[..n].to_vec(),
+            multipliers: fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default(),
+            stable: fl.as_ref().is_some_and(|f| f.stable),
+            arclength: sp.arclength,
+            test_value: sp.test_value,
+            located: sp.converged,
+            polish_shift: None,
+            note: sp.note.clone(),
+        });
+    }
+    // Sign changes of the multiplier tests between consecutive points.
+    for (i, pair) in branch.points.windows(2).enumerate() {
+        let (a, b) = (&pair[0], &pair[1]);
+        let psi_a = test_values(&points[i].multipliers);
+        let psi_b = test_values(&points[i + 1].multipliers);
+        for (which, label) in TEST_NAMES.iter().enumerate() {
+            if !crosses(psi_a[which], psi_b[which]) {
+                continue;
+            }
+            let turns = a.tangent[n] * b.tangent[n] <= 0.0;
+            let kind = match (*label, turns) {
+                ("LP", true) => OrbitSpecialKind::LP,
+                ("LP", false) => OrbitSpecialKind::BP,
+                ("PD", _) => OrbitSpecialKind::PD,
+                _ => OrbitSpecialKind::NS,
+            };
+            if kind == OrbitSpecialKind::BP
+                && specials.iter().any(|s| {
+                    s.kind == OrbitSpecialKind::BP
+                        && s.arclength >= a.arclength.min(b.arclength)
+                        && s.arclength <= a.arclength.max(b.arclength)
+                })
+            {
+                // The engine's determinant test found this branch point already.
+                continue;
+            }
+            let extended = match kind {
+                OrbitSpecialKind::LP => Some(ExtendedKind::Fold),
+                OrbitSpecialKind::PD => Some(ExtendedKind::Flip),
+                _ => None,
+            };
+            let mut located = None;
+            let mut failure = None;
+            if let Some(ext) = extended {
+                // The secant estimate from a test that is close to linear there: at a fold the
+                // parameter component of the tangent (it vanishes linearly in arclength, where
+                // det(Phi - I) need not be near linear on a long step).
+                let (ea, eb) = match kind {
+                    OrbitSpecialKind::LP => (a.tangent[n], b.tangent[n]),
+                    _ => (psi_a[which], psi_b[which]),
+                };
+                match locate_extended(
+                    &mut problem,
+                    &a.y,
+                    &a.tangent,
+                    &b.y,
+                    ea,
+                    eb,
+                    ext,
+                    &options.location_corrector,
+                ) {
+                    Ok(l) => located = Some(l),
+                    Err(e) => failure = Some(e.to_string()),
+                }
+            }
+            let located = match located {
+                Some(l) => l,
+                None => {
+                    let mut l = locate_on_arclength(
+                        &mut problem,
+                        &a.y,
+                        &a.tangent,
+                        &b.y,
+                        psi_a[which],
+                        psi_b[which],
+                        which,
+                        c.location_tol,
+                        c.max_location_evaluations,
+                        &options.location_corrector,
+                    );
+                    if let Some(f) = failure {
+                        l.note = format!("{} (extended system: {f})", l.note);
+                    }
+                    l
+                }
+            };
+            let fl = problem.floquet_at(&located.y).ok();
+            let multipliers = fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default();
+            if kind == OrbitSpecialKind::NS && !is_neimark_sacker(&multipliers, options.ns_rel_im) {
+                // A neutral saddle: two real multipliers with product 1, no bifurcation.
+                continue;
+            }
+            specials.push(OrbitSpecialPoint {
+                kind,
+                param: located.y[n],
+                state0: located.y[..n].to_vec(),
+                stable: fl.as_ref().is_some_and(|f| f.stable),
+                multipliers,
+                arclength: a.arclength + located.fraction * (b.arclength - a.arclength),
+                test_value: located.test_value,
+                located: located.converged,
+                polish_shift: located.last_param_step,
+                note: Some(located.note),
+            });
+        }
+    }
+    specials.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
+    Ok(OrbitBranch {
+        param_name,
+        param_index: k,
+        periods: options.orbit.periods,
+        points,
+        special_points: specials,
+        ends: branch.ends,
+        start_index: branch.start_index,
+        map_evaluations: problem.evaluations,
+    })
+}
+
+/// The Floquet analysis recorded for `y` during the run (or a fresh one).
+fn recorded<M: Model + ?Sized>(problem: &mut OrbitProblem<'_, M>, y: &[f64]) -> Option<Floquet> {
+    problem
+        .records()
+        .iter()
+        .rev()
+        .find(|(r, _)| r.as_slice() == y)
+        .map(|(_, f)| f.clone())
+        .or_else(|| problem.floquet_at(y).ok())
+}
+
+/// A sign change from `a` to `b`: `a` strictly non-zero and `b` opposite or zero (so a test
+/// that is exactly zero at a point is reported once).
+fn crosses(a: f64, b: f64) -> bool {
+    a.is_finite() && b.is_finite() && ((a > 0.0 && b <= 0.0) || (a < 0.0 && b >= 0.0))
+}

@@ -1,0 +1,723 @@
+//! Two-parameter continuation of folds (LP) and flips (PD) of forced periodic orbits, with cusp
+//! detection.
+//!
+//! # The curve
+//!
+//! In `Y = (x, p, q)` the minimally augmented system ([`super::extended`])
+//!
+//! ```text
+//!     H(Y) = P(x; p, q) - x = 0,      g(Y) = 0       (g from the bordered Phi -+ I)
+//! ```
+//!
+//! is `n + 1` equations in `n + 2` unknowns: a curve in the `(p, q)` plane (with its orbit),
+//! regular at a generic fold or flip. Its Jacobian
+//! `[Phi - I | dP/dp | dP/dq; dg/dY]` takes three shooting Jacobians (at `x` and `x +- h v`, the
+//! directional difference of [`super::extended`]), each with the sensitivities to both
+//! parameters. The curve is followed by pseudo-arclength steps of the continuation engine
+//! ([`crate::continuation::step`]: tangent predictor, corrector on the hyperplane, step
+//! control) in both directions from the start until either parameter leaves its range (the
+//! last point is corrected exactly onto the bound), the steps underflow, or the point limit is
+//! reached; each end is an EP whose note says why. After each accepted point the borders are
+//! replaced by that point's unit null vectors `v`, `w`, which keeps the bordered matrix well
+//! conditioned and the orientation of `v`, `w` continuous.
+//!
+//! # Codimension-two points
+//!
+//! - CP (cusp, on fold curves): two folds meet and the fold's quadratic normal-form
+//!   coefficient `a = w^T D^2 P[v, v] / (2 w^T v)` vanishes. The criterion is a sign change of its
+//!   numerator `w^T (D_v Phi) v` (unit, continuously oriented `v`, `w`), evaluated from the
+//!   same directional difference as the Jacobian; the zero is located on the arclength by the
+//!   Illinois method with re-correction ([`crate::continuation::locate`]). At a cusp the curve
+//!   is smooth in `(x, p, q)` while its projection on the `(p, q)` plane has a cusp (both
+//!   parameter components of the tangent vanish there); the numerator does not see a 1:1
+//!   resonance (where `w^T v` vanishes instead).
+//! - LPPD (fold-flip): another multiplier crosses `-1` on a fold curve, or `+1` on a flip
+//!   curve: a sign change of `det(Phi + I)`, respectively `det(Phi - I)`, from the multipliers.
+
+use super::bifurcation::test_values;
+use super::error::OrbitError;
+use super::extended::{Borders, ExtendedKind, extended_eval, initial_borders};
+use super::floquet::floquet;
+use super::options::OrbitOptions;
+use super::stroboscopic::{Stroboscopic, parameter_index};
+use crate::continuation::corrector::correct;
+use crate::continuation::events::TestKind;
+use crate::continuation::locate::locate;
+use crate::continuation::point::{PointState, evaluate_point};
+use crate::continuation::step::step;
+use crate::continuation::tangent::initial_tangent;
+use crate::continuation::{ContinuationOptions, ContinuationProblem, ProblemError};
+use crate::newton::NewtonOptions;
+use sleigh_generated::Model;
+
+/// The label of a point of a bifurcation curve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CurveSpecialKind {
+    /// Cusp: two folds meet.
+    CP,
+    /// Fold-flip: multipliers +1 and -1 together.
+    LPPD,
+    /// End point of the computed curve.
+    EP,
+}
+
+impl CurveSpecialKind {
+    pub fn label(&self) -> &'static str {
+        match self {
+            CurveSpecialKind::CP => "CP",
+            CurveSpecialKind::LPPD => "LPPD",
+            CurveSpecialKind::EP => "EP",
+        }
+    }
+}
+
+/// Settings of [`continue_bifurcation`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveOptions {
+    pub orbit: OrbitOptions,
+    /// Range of the first parameter.
+    pub range: (f64, f64),
+    /// Range of the second parameter.
+    pub range2: (f64, f64),
+    /// Step control, corrector and location settings (its own parameter range is not used:
+    /// `range` and `range2` are).
+    pub continuation: ContinuationOptions,
+}
+
+impl Default for CurveOptions {
+    fn default() -> Self {
+        CurveOptions {
+            orbit: OrbitOptions::default(),
+            range: (f64::NEG_INFINITY, f64::INFINITY),
+            range2: (f64::NEG_INFINITY, f64::INFINITY),
+            continuation: ContinuationOptions {
+                initial_step: 0.05,
+                min_step: 1e-6,
+                max_step: 1.0,
+                max_points: 300,
+                corrector: NewtonOptions {
+                    max_iterations: 6,
+                    residual_tol: 1e-10,
+                    step_tol: 1e-12,
+                    damped: true,
+                    max_backtracks: 1,
+                },
+                max_tangent_angle: 0.5,
+                // Codimension-two points need no more: the cusp test comes from a difference
+                // quotient, whose noise would only cost trials below this.
+                location_tol: 1e-8,
+                max_location_evaluations: 25,
+                ..ContinuationOptions::default()
+            },
+        }
+    }
+}
+
+impl CurveOptions {
+    pub fn with_ranges(mut self, range: (f64, f64), range2: (f64, f64)) -> Self {
+        self.range = range;
+        self.range2 = range2;
+        self
+    }
+
+    pub fn with_orbit(mut self, orbit: OrbitOptions) -> Self {
+        self.orbit = orbit;
+        self
+    }
+}
+
+/// A point of the curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurvePoint {
+    pub param: f64,
+    pub param2: f64,
+    pub state0: Vec<f64>,
+    pub multipliers: Vec<(f64, f64)>,
+    pub liouville_defect: f64,
+    /// Signed arclength from the start (in `(x, p, q)`).
+    pub arclength: f64,
+    /// The cusp test numerator `w^T (D_v Phi) v` (fold curves).
+    pub quadratic: f64,
+}
+
+/// A special point of the curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveSpecialPoint {
+    pub kind: CurveSpecialKind,
+    pub param: f64,
+    pub param2: f64,
+    pub state0: Vec<f64>,
+    pub multipliers: Vec<(f64, f64)>,
+    pub arclength: f64,
+    pub located: bool,
+    pub note: Option<String>,
+}
+
+/// A curve of folds or flips in two parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BifurcationCurve {
+    pub kind: ExtendedKind,
+    pub param_name: String,
+    pub param2_name: String,
+    /// Ordered along the curve.
+    pub points: Vec<CurvePoint>,
+    /// By arclength; end points included.
+    pub special_points: Vec<CurveSpecialPoint>,
+    /// Variational runs of the map.
+    pub map_evaluations: usize,
+}
+
+impl BifurcationCurve {
+    pub fn special(&self, kind: CurveSpecialKind) -> impl Iterator<Item = &CurveSpecialPoint> {
+        self.special_points.iter().filter(move |s| s.kind == kind)
+    }
+}
+
+/// The last shooting evaluation, by exact `Y`.
+struct ShootCache {
+    y: Vec<f64>,
+    with_params: bool,
+    h: Vec<f64>,
+    jac: Vec<f64>,
+    liouville_defect: f64,
+}
+
+/// The extended system in `(x, p, q)` as a continuation problem.
+pub struct CurveProblem<'a, M: Model + ?Sized> {
+    model: &'a mut M,
+    strobe: Stroboscopic,
+    kind: ExtendedKind,
+    p: usize,
+    q: usize,
+    n: usize,
+    borders: Borders,
+    window: [(f64, f64); 2],
+    /// The last few evaluations (the Jacobian's two shifted ones must not evict the point's own).
+    cache: Vec<ShootCache>,
+    /// `(Y, quadratic)` of the last Jacobian evaluation.
+    quadratic: Option<(Vec<f64>, f64)>,
+    spread_limit: f64,
+    liouville_limit: f64,
+    pub evaluations: usize,
+}
+
+impl<M: Model + ?Sized> CurveProblem<'_, M> {
+    fn set_params(&mut self, y: &[f64]) -> Result<(), OrbitError> {
+        let n = self.n;
+        for (k, (idx, win)) in [(self.p, self.window[0]), (self.q, self.window[1])]
+            .into_iter()
+            .enumerate()
+        {
+            let v = y[n + k];
+            if !v.is_finite() || v < win.0 || v > win.1 {
+                return Err(OrbitError::invalid(format!(
+                    "parameter value {v} is far outside its range (window [{}, {}])",
+                    win.0, win.1
+                )));
+            }
+            if self.model.params()[idx] != v {
+                self.model.set_param(idx, v);
+            }
+        }
+        Ok(())
+    }
+
+    /// Replace the borders by the unit null vectors at `y`.
+    fn update_borders(&mut self, y: &[f64]) -> Result<(), OrbitError> {
+        let borders = self.borders.clone();
+        let e = extended_eval(self, y, self.kind, &borders, false)?;
+        let unit = |v: &[f64]| -> Option<Vec<f64>> {
+            let s = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            (s > 0.0 && s.is_finite()).then(|| v.iter().map(|x| x / s).collect())
+        };
+        if let (Some(c), Some(b)) = (unit(&e.test.v), unit(&e.test.w)) {
+            self.borders = Borders { b, c };
+        }
+        Ok(())
+    }
+
+    fn multipliers_at(&mut self, y: &[f64]) -> Result<(Vec<(f64, f64)>, f64), OrbitError> {
+        let n = self.n;
+        let (_, jac) = super::extended::ShootingJacobian::shooting(self, y, false)?;
+        let mut phi = vec![0.0; n * n];
+        for i in 0..n {
+            phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * (n + 2)..i * (n + 2) + n]);
+            phi[i * n + i] += 1.0;
+        }
+        let defect = self
+            .cache
+            .iter()
+            .find(|c| c.y == y)
+            .map_or(f64::NAN, |c| c.liouville_defect);
+        let fl = floquet(&phi, n, defect, self.spread_limit, self.liouville_limit)?;
+        Ok((fl.multipliers, defect))
+    }
+}
+
+impl<M: Model + ?Sized> super::extended::ShootingJacobian for CurveProblem<'_, M> {
+    fn state_dim(&self) -> usize {
+        self.n
+    }
+
+    fn directional_params(&self) -> bool {
+        false
+    }
+
+    fn shooting(&mut self, y: &[f64], with_params: bool) -> Result<(Vec<f64>, Vec<f64>), OrbitError> {
+        let n = self.n;
+        if y.len() != n + 2 {
+            return Err(OrbitError::invalid("curve point has the wrong size"));
+        }
+        if let Some(c) = self.cache.iter().find(|c| c.y == y && (c.with_params || !with_params)) {
+            return Ok((c.h.clone(), c.jac.clone()));
+        }
+        self.set_params(y)?;
+        let x = &y[..n];
+        let first = self
+            .strobe
+            .map_with_variations(&*self.model, x, with_params.then_some(self.p))?;
+        self.evaluations += 1;
+        let second = if with_params {
+            self.evaluations += 1;
+            Some(self.strobe.map_with_variations(&*self.model, x, Some(self.q))?)
+        } else {
+            None
+        };
+        let m1 = n + 2;
+        let mut jac = vec![0.0; n * m1];
+        let h: Vec<f64> = first.x1.iter().zip(x).map(|(a, b)| a - b).collect();
+        for i in 0..n {
+            jac[i * m1..i * m1 + n].copy_from_slice(&first.monodromy[i * n..(i + 1) * n]);
+            jac[i * m1 + i] -= 1.0;
+            if let Some(dp) = &first.dp {
+                jac[i * m1 + n] = dp[i];
+            }
+            if let Some(dq) = second.as_ref().and_then(|s| s.dp.as_ref()) {
+                jac[i * m1 + n + 1] = dq[i];
+            }
+        }
+        if self.cache.len() >= 3 {
+            self.cache.remove(0);
+        }
+        self.cache.push(ShootCache {
+            y: y.to_vec(),
+            with_params,
+            h: h.clone(),
+            jac: jac.clone(),
+            liouville_defect: first.liouville_defect,
+        });
+        Ok((h, jac))
+    }
+}
+
+fn problem_error(e: OrbitError) -> ProblemError {
+    ProblemError::new(e.to_string())
+}
+
+impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
+    fn dim(&self) -> usize {
+        self.n + 2
+    }
+
+    fn param_index(&self) -> usize {
+        self.n + 1
+    }
+
+    fn residual_and_jacobian(&mut self, y: &[f64], h: &mut [f64], jac: &mut [f64]) -> Result<(), ProblemError> {
+        let borders = self.borders.clone();
+        let e = extended_eval(self, y, self.kind, &borders, true).map_err(problem_error)?;
+        h[..self.n].copy_from_slice(&e.h);
+        h[self.n] = e.test.g;
+        let full = e
+            .jac
+            .ok_or_else(|| ProblemError::new("internal: extended Jacobian missing"))?;
+        jac.copy_from_slice(&full);
+        self.quadratic = e.quadratic.map(|a| (y.to_vec(), a));
+        Ok(())
+    }
+
+    fn residual(&mut self, y: &[f64], h: &mut [f64]) -> Result<(), ProblemError> {
+        // With the sensitivities already: Newton asks for the Jacobian at this point next
+        // unless it has converged, and then the tangent needs it.
+        super::extended::ShootingJacobian::shooting(self, y, true).map_err(problem_error)?;
+        let borders = self.borders.clone();
+        let e = extended_eval(self, y, self.kind, &borders, false).map_err(problem_error)?;
+        h[..self.n].copy_from_slice(&e.h);
+        h[self.n] = e.test.g;
+        Ok(())
+    }
+
+    fn test_function_names(&self) -> Vec<String> {
+        match self.kind {
+            ExtendedKind::Fold => vec!["CP".into(), "LPPD".into()],
+            ExtendedKind::Flip => vec!["LPPD".into()],
+        }
+    }
+
+    fn test_functions(&mut self, y: &[f64], _tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
+        let (mults, _) = self.multipliers_at(y).map_err(problem_error)?;
+        let [lp, pd, _] = test_values(&mults);
+        match self.kind {
+            ExtendedKind::Fold => {
+                let quadratic = match &self.quadratic {
+                    Some((qy, a)) if qy.as_slice() == y => *a,
+                    _ => {
+                        let borders = self.borders.clone();
+                        extended_eval(self, y, self.kind, &borders, true)
+                            .map_err(problem_error)?
+                            .quadratic
+                            .unwrap_or(f64::NAN)
+                    }
+                };
+                Ok(vec![quadratic, pd])
+            }
+            ExtendedKind::Flip => Ok(vec![lp]),
+        }
+    }
+}
+
+/// Follow the fold (`Fold`) or flip (`Flip`) through the special point `(state0, p*)` of a
+/// branch in `param`, as a curve in (`param`, `param2`) from the model's current `param2`.
+///
+/// `model` is left with its parameters as they were on entry.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_bifurcation<M: Model + ?Sized>(
+    model: &mut M,
+    state0: &[f64],
+    param_value: f64,
+    kind: ExtendedKind,
+    param: &str,
+    param2: &str,
+    options: &CurveOptions,
+) -> Result<BifurcationCurve, OrbitError> {
+    let p = parameter_index(&*model, param)?;
+    let q = parameter_index(&*model, param2)?;
+    if p == q {
+        return Err(OrbitError::invalid("the two parameters of a curve must differ"));
+    }
+    let saved = model.params().to_vec();
+    let result = run_curve(model, state0, param_value, kind, p, q, options);
+    model.set_params(&saved);
+    result.map(|mut c| {
+        c.param_name = param.into();
+        c.param2_name = param2.into();
+        c
+    })
+}
+
+fn window(range: (f64, f64), margin: f64) -> (f64, f64) {
+    let w = range.1 - range.0;
+    let m = margin + if w.is_finite() { 0.1 * w } else { 0.0 };
+    (range.0 - m, range.1 + m)
+}
+
+fn run_curve<M: Model + ?Sized>(
+    model: &mut M,
+    state0: &[f64],
+    p0: f64,
+    kind: ExtendedKind,
+    p: usize,
+    q: usize,
+    options: &CurveOptions,
+) -> Result<BifurcationCurve, OrbitError> {
+    let n = model.dim();
+    if state0.len() != n {
+        return Err(OrbitError::invalid(format!(
+            "the start state has {} components, the model {n}",
+            state0.len()
+        )));
+    }
+    let (lo, hi) = options.range;
+    let (lo2, hi2) = options.range2;
+    if lo.is_nan() || hi.is_nan() || lo > hi || lo2.is_nan() || hi2.is_nan() || lo2 > hi2 {
+        return Err(OrbitError::invalid("empty parameter range"));
+    }
+    let q0 = model.params()[q];
+    if !(p0 >= lo && p0 <= hi && q0 >= lo2 && q0 <= hi2) {
+        return Err(OrbitError::invalid(format!(
+            "the start ({p0}, {q0}) lies outside the ranges [{lo}, {hi}] x [{lo2}, {hi2}]"
+        )));
+    }
+    let copts = &options.continuation;
+    model.set_param(p, p0);
+    let strobe = Stroboscopic::new(&*model, &options.orbit)?;
+    let mut y0 = state0.to_vec();
+    y0.push(p0);
+    y0.push(q0);
+    let mut problem = CurveProblem {
+        model,
+        strobe,
+        kind,
+        p,
+        q,
+        n,
+        borders: Borders {
+            b: vec![0.0; n],
+            c: vec![0.0; n],
+        },
+        window: [
+            window(options.range, copts.max_step),
+            window(options.range2, copts.max_step),
+        ],
+        cache: Vec::new(),
+        quadratic: None,
+        spread_limit: options.orbit.spread_limit,
+        liouville_limit: options.orbit.liouville_limit,
+        evaluations: 0,
+    };
+    // Borders from the eigenvectors of the critical multiplier at the start.
+    let (_, jac) = super::extended::ShootingJacobian::shooting(&mut problem, &y0, false)?;
+    let mut phi = vec![0.0; n * n];
+    for i in 0..n {
+        phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * (n + 2)..i * (n + 2) + n]);
+        phi[i * n + i] += 1.0;
+    }
+    problem.borders = initial_borders(&phi, n, kind)?;
+    // Correct the start at fixed q: the square system [H; g; q - q0] in (x, p, q).
+    let mut e_q = vec![0.0; n + 2];
+    e_q[n + 1] = 1.0;
+    let start_newton = NewtonOptions {
+        max_iterations: 20,
+        residual_tol: copts.corrector.residual_tol,
+        step_tol: copts.corrector.step_tol,
+        damped: true,
+        max_backtracks: 10,
+    };
+    let sol = correct(&mut problem, &y0, &e_q, q0, &start_newton).map_err(|error| OrbitError::Newton {
+        context: "correcting the start of the bifurcation curve".into(),
+        error,
+    })?;
+    problem.update_borders(&sol.x)?;
+    let m1 = n + 2;
+    let mut h = vec![0.0; n + 1];
+    let mut jac = vec![0.0; (n + 1) * m1];
+    problem
+        .residual_and_jacobian(&sol.x, &mut h, &mut jac)
+        .map_err(|e| OrbitError::invalid(e.message))?;
+    let (t0, _) = initial_tangent(&jac, m1, n + 1).map_err(|error| OrbitError::Linalg {
+        context: "the first tangent of the bifurcation curve".into(),
+        error,
+    })?;
+    let start = evaluate_point(&mut problem, sol.x, &t0, sol.iterations).map_err(|e| OrbitError::invalid(e.message))?;
+
+    let mut sides = Vec::new();
+    for forward in [true, false] {
+        let init = if forward { start.clone() } else { start.reversed() };
+        // Each side starts from the start's borders.
+        problem.update_borders(&start.y)?;
+        sides.push(run_side(&mut problem, init, options));
+    }
+    let [fwd, bwd]: [Side; 2] = match sides.try_into() {
+        Ok(s) => s,
+        Err(_) => return Err(OrbitError::invalid("internal: two sides expected")),
+    };
+    let mut points = Vec::new();
+    let mut specials = Vec::new();
+    for mut pt in bwd.points.into_iter().rev() {
+        pt.arclength = -pt.arclength;
+        points.push(pt);
+    }
+    for mut sp in bwd.specials {
+        sp.arclength = -sp.arclength;
+        specials.push(sp);
+    }
+    let (mults, defect) = problem.multipliers_at(&start.y).unwrap_or_default();
+    points.push(CurvePoint {
+        param: start.y[n],
+        param2: start.y[n + 1],
+        state0: start.y[..n].to_vec(),
+        multipliers: mults,
+        liouville_defect: defect,
+        arclength: 0.0,
+        quadratic: start.tests.user.first().copied().unwrap_or(f64::NAN),
+    });
+    points.extend(fwd.points);
+    specials.extend(fwd.specials);
+    specials.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
+    Ok(BifurcationCurve {
+        kind,
+        param_name: String::new(),
+        param2_name: String::new(),
+        points,
+        special_points: specials,
+        map_evaluations: problem.evaluations,
+    })
+}
+
+struct Side {
+    points: Vec<CurvePoint>,
+    specials: Vec<CurveSpecialPoint>,
+}
+
+fn crosses(a: f64, b: f64) -> bool {
+    a.is_finite() && b.is_finite() && ((a > 0.0 && b <= 0.0) || (a < 0.0 && b >= 0.0))
+}
+
+fn curve_point<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, s: &PointState, arclength: f64) -> CurvePoint {
+    let n = problem.n;
+    let (multipliers, liouville_defect) = problem.multipliers_at(&s.y).unwrap_or((Vec::new(), f64::NAN));
+    CurvePoint {
+        param: s.y[n],
+        param2: s.y[n + 1],
+        state0: s.y[..n].to_vec(),
+        multipliers,
+        liouville_defect,
+        arclength,
+        quadratic: match problem.kind {
+            ExtendedKind::Fold => s.tests.user.first().copied().unwrap_or(f64::NAN),
+            ExtendedKind::Flip => f64::NAN,
+        },
+    }
+}
+
+fn end_point<M: Model + ?Sized>(
+    problem: &mut CurveProblem<'_, M>,
+    s: &PointState,
+    arclength: f64,
+    note: String,
+) -> CurveSpecialPoint {
+    let n = problem.n;
+    let multipliers = problem.multipliers_at(&s.y).map(|m| m.0).unwrap_or_default();
+    CurveSpecialPoint {
+        kind: CurveSpecialKind::EP,
+        param: s.y[n],
+        param2: s.y[n + 1],
+        state0: s.y[..n].to_vec(),
+        multipliers,
+        arclength,
+        located: true,
+        note: Some(note),
+    }
+}
+
+/// One side of the curve from `init` (oriented along its tangent).
+fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointState, options: &CurveOptions) -> Side {
+    let n = problem.n;
+    let copts = &options.continuation;
+    let bounds = [options.range, options.range2];
+    let mut cur = init;
+    let mut ds = copts.initial_step;
+    let mut arclength = 0.0;
+    let mut points = Vec::new();
+    let mut specials = Vec::new();
+    let names = problem.test_function_names();
+    let note = loop {
+        if points.len() >= copts.max_points {
+            break format!("maximum number of points ({}) reached", copts.max_points);
+        }
+        let next = match step(problem, &cur, ds, copts) {
+            Ok(next) => next,
+            Err(why) => {
+                ds *= 0.5;
+                if ds < copts.min_step {
+                    break format!("step size underflow (step {ds:.2e}); last failure: {why}");
+                }
+                continue;
+            }
+        };
+        // The first parameter bound the step crosses, by the fraction of the step.
+        let mut crossing: Option<(f64, usize, f64)> = None;
+        for (k, &(blo, bhi)) in bounds.iter().enumerate() {
+            let (a, b) = (cur.y[n + k], next.y[n + k]);
+            let bound = if b > bhi {
+                bhi
+            } else if b < blo {
+                blo
+            } else {
+                continue;
+            };
+            let theta = if b != a {
+                ((bound - a) / (b - a)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            if crossing.is_none_or(|c| theta < c.0) {
+                crossing = Some((theta, k, bound));
+            }
+        }
+        let (next, end) = match crossing {
+            Some((theta, k, bound)) => {
+                if (cur.y[n + k] - bound).abs() <= 1e-14 * (1.0 + bound.abs()) {
+                    break format!("range end: parameter {} reached {bound}", k + 1);
+                }
+                let guess: Vec<f64> = cur.y.iter().zip(&next.y).map(|(a, b)| a + theta * (b - a)).collect();
+                let mut e = vec![0.0; n + 2];
+                e[n + k] = 1.0;
+                let landed = correct(&mut *problem, &guess, &e, bound, &copts.corrector)
+                    .map_err(|e| e.to_string())
+                    .and_then(|sol| {
+                        evaluate_point(&mut *problem, sol.x, &cur.tangent, sol.iterations).map_err(|e| e.to_string())
+                    });
+                match landed {
+                    Ok(p) => (p, Some(format!("range end: parameter {} reached {bound}", k + 1))),
+                    Err(why) => {
+                        ds *= 0.5;
+                        if ds < copts.min_step {
+                            break format!("step size underflow landing on the range bound: {why}");
+                        }
+                        continue;
+                    }
+                }
+            }
+            None => (next, None),
+        };
+        let s_next: f64 = next
+            .y
+            .iter()
+            .zip(&cur.y)
+            .zip(&cur.tangent)
+            .map(|((a, b), t)| (a - b) * t)
+            .sum();
+        for (i, name) in names.iter().enumerate() {
+            let (a, b) = (
+                cur.tests.user.get(i).copied().unwrap_or(f64::NAN),
+                next.tests.user.get(i).copied().unwrap_or(f64::NAN),
+            );
+            if !crosses(a, b) {
+                continue;
+            }
+            let located = locate(&mut *problem, &cur, &next, s_next, TestKind::User(i), copts);
+            let kind = if name == "CP" {
+                CurveSpecialKind::CP
+            } else {
+                CurveSpecialKind::LPPD
+            };
+            let multipliers = problem
+                .multipliers_at(&located.point.y)
+                .map(|m| m.0)
+                .unwrap_or_default();
+            specials.push(CurveSpecialPoint {
+                kind,
+                param: located.point.y[n],
+                param2: located.point.y[n + 1],
+                state0: located.point.y[..n].to_vec(),
+                multipliers,
+                arclength: arclength + located.s,
+                located: located.converged,
+                note: located.note.or_else(|| {
+                    Some(format!(
+                        "located on the arclength in {} re-corrected trials",
+                        located.evaluations
+                    ))
+                }),
+            });
+        }
+        arclength += s_next;
+        let fast = next.iterations <= copts.fast_iterations;
+        points.push(curve_point(problem, &next, arclength));
+        if problem.update_borders(&next.y).is_err() {
+            cur = next;
+            break "the bordering vectors could not be updated (the critical multiplier is no longer simple?)".into();
+        }
+        cur = next;
+        if let Some(note) = end {
+            break note;
+        }
+        if fast {
+            ds = (ds * copts.step_growth).min(copts.max_step);
+        }
+    };
+    let ep = end_point(problem, &cur, arclength, note);
+    specials.push(ep);
+    Side { points, specials }
+}

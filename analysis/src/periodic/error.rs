@@ -1,0 +1,70 @@
+//! Why a periodic-orbit computation failed: what went wrong, where, and what to try.
+
+use crate::continuation::ContinuationError;
+use crate::integrate::IntegrationError;
+use crate::linalg::LinalgError;
+use crate::newton::NewtonError;
+use std::fmt;
+
+/// A failed orbit computation. Every variant's `Display` is one sentence a user can act on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OrbitError {
+    /// Unusable input: sizes, non-finite values, empty ranges, a non-positive period.
+    InvalidInput { message: String },
+    /// A parameter name the model does not have.
+    UnknownParameter { name: String, available: Vec<String> },
+    /// The integration of the model along the orbit stopped early.
+    Integration { context: String, error: IntegrationError },
+    /// The trajectory left the region `|x|_inf <= bound` (the orbit escapes, or the guess is
+    /// outside the basin of any bounded motion).
+    Escaped { t: f64, norm: f64, bound: f64 },
+    /// Newton's method on the shooting equations did not converge.
+    Newton { context: String, error: NewtonError },
+    /// An eigenvalue or linear solve failed.
+    Linalg { context: String, error: LinalgError },
+    /// A continuation could not start.
+    Continuation { error: ContinuationError },
+    /// Branch switching found no new branch (e.g. it fell back onto the primary orbit).
+    Switching { message: String },
+}
+
+impl OrbitError {
+    pub(crate) fn invalid(message: impl Into<String>) -> Self {
+        OrbitError::InvalidInput {
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for OrbitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            OrbitError::InvalidInput { message } => write!(f, "periodic orbit: {message}"),
+            OrbitError::UnknownParameter { name, available } => write!(
+                f,
+                "periodic orbit: the model has no parameter named `{name}` (it has: {}); name the \
+                 forcing frequency or continuation parameter among these",
+                available.join(", ")
+            ),
+            OrbitError::Integration { context, error } => write!(f, "periodic orbit: {context}: {error}"),
+            OrbitError::Escaped { t, norm, bound } => write!(
+                f,
+                "periodic orbit: the trajectory left the region |x| <= {bound:e} (|x| = {norm:.3e} at \
+                 t = {t}); the orbit escapes or the guess is not near a bounded motion: try a guess \
+                 closer to the orbit, e.g. the end state of a long simulation"
+            ),
+            OrbitError::Newton { context, error } => write!(f, "periodic orbit: {context}: {error}"),
+            OrbitError::Linalg { context, error } => write!(f, "periodic orbit: {context}: {error}"),
+            OrbitError::Continuation { error } => write!(f, "periodic orbit: {error}"),
+            OrbitError::Switching { message } => write!(f, "periodic orbit: branch switching: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for OrbitError {}
+
+impl From<ContinuationError> for OrbitError {
+    fn from(error: ContinuationError) -> Self {
+        OrbitError::Continuation { error }
+    }
+}

@@ -1,0 +1,107 @@
+//! Floquet multipliers of a periodic orbit, with accuracy diagnostics.
+//!
+//! The multipliers `mu_i` are the eigenvalues of the monodromy matrix `Phi = dP/dx` at the
+//! fixed point (faer's real Schur form, [`crate::linalg::eigenvalues`]). The orbit is
+//! (linearly, asymptotically) stable when every `|mu_i| < 1`. For a forced system none of them
+//! is trivially 1.
+//!
+//! Two diagnostics come with every result, because multipliers that change with a mesh or
+//! tolerance setting, silently, are the complaint users have about the incumbents:
+//!
+//! - the Liouville defect `|det Phi exp(-int tr J dt) - 1|`: `det Phi = prod mu_i` must equal
+//!   `exp` of the integral of the divergence over the period (Liouville's formula); the two
+//!   sides come from different computations (the matrix ODE and a scalar quadrature on the same
+//!   steps), so their agreement measures the accuracy of the variational integration;
+//! - the spread `max |mu| / min |mu|`: single shooting solves with `Phi - I` and integrates
+//!   over the whole period, so a perturbation along the most expanding direction is amplified
+//!   by `max |mu|` while the most contracting one is resolved only to `eps max |mu|`; above
+//!   [`super::OrbitOptions::spread_limit`] (default `1e8`) the small multipliers have few
+//!   correct digits and multiple shooting ([`super::multiple`]) is the better method. A warning
+//!   says so.
+//!
+//! Multipliers are listed by decreasing modulus; a conjugate pair has its positive imaginary
+//! part first.
+
+use super::error::OrbitError;
+use crate::linalg::eigenvalues;
+use std::cmp::Ordering;
+
+/// Floquet multipliers and their diagnostics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Floquet {
+    /// `(re, im)`, by decreasing modulus.
+    pub multipliers: Vec<(f64, f64)>,
+    /// Every `|mu| < 1`.
+    pub stable: bool,
+    /// `|det Phi exp(-int tr J) - 1|`.
+    pub liouville_defect: f64,
+    /// `max |mu| / min |mu|` (infinite when a multiplier is zero).
+    pub spread: f64,
+    /// Accuracy warnings (empty when the result is trustworthy).
+    pub warnings: Vec<String>,
+}
+
+/// Decreasing modulus, then decreasing imaginary part.
+fn multiplier_order(a: &(f64, f64), b: &(f64, f64)) -> Ordering {
+    let (ma, mb) = (a.0.hypot(a.1), b.0.hypot(b.1));
+    mb.total_cmp(&ma).then(b.1.total_cmp(&a.1)).then(b.0.total_cmp(&a.0))
+}
+
+/// The multipliers of the row-major `n x n` monodromy `phi`, with the Liouville defect of its
+/// run and the warnings for `spread_limit` and `liouville_limit`.
+pub fn floquet(
+    phi: &[f64],
+    n: usize,
+    liouville_defect: f64,
+    spread_limit: f64,
+    liouville_limit: f64,
+) -> Result<Floquet, OrbitError> {
+    let mut multipliers = eigenvalues(phi, n).map_err(|error| OrbitError::Linalg {
+        context: "Floquet multipliers (eigenvalues of the monodromy)".into(),
+        error,
+    })?;
+    multipliers.sort_by(multiplier_order);
+    let moduli: Vec<f64> = multipliers.iter().map(|m| m.0.hypot(m.1)).collect();
+    let max = moduli.iter().copied().fold(0.0, f64::max);
+    let min = moduli.iter().copied().fold(f64::INFINITY, f64::min);
+    let spread = if n == 0 {
+        1.0
+    } else if min > 0.0 {
+        max / min
+    } else {
+        f64::INFINITY
+    };
+    let stable = moduli.iter().all(|&m| m < 1.0);
+    let mut warnings = Vec::new();
+    if spread > spread_limit {
+        warnings.push(format!(
+            "the multiplier moduli span a factor {spread:.2e} (> {spread_limit:.0e}): single shooting \
+             resolves the smallest multipliers poorly; use multiple shooting for accurate small multipliers"
+        ));
+    }
+    if liouville_defect.is_nan() || liouville_defect > liouville_limit {
+        warnings.push(format!(
+            "Liouville defect {liouville_defect:.2e} (> {liouville_limit:.0e}): the monodromy is \
+             inaccurate; tighten the integration tolerance"
+        ));
+    }
+    Ok(Floquet {
+        multipliers,
+        stable,
+        liouville_defect,
+        spread,
+        warnings,
+    })
+}
+
+impl Floquet {
+    /// `|mu_i|`, in the order of [`Floquet::multipliers`].
+    pub fn moduli(&self) -> Vec<f64> {
+        self.multipliers.iter().map(|m| m.0.hypot(m.1)).collect()
+    }
+
+    /// The multipliers as `[re, im]` pairs (the layout of the command line's JSON).
+    pub fn pairs(&self) -> Vec<[f64; 2]> {
+        self.multipliers.iter().map(|m| [m.0, m.1]).collect()
+    }
+}

@@ -1,0 +1,176 @@
+//! Location of a special point between two consecutive orbits of a branch.
+//!
+//! Given corrected points `y_a`, `y_b` (with unit tangent `t_a` at `y_a`) between which a test
+//! function `psi` of [`super::bifurcation`] changes sign:
+//!
+//! - LP and PD: the secant estimate `y_a + theta (y_b - y_a)`, `theta = e_a / (e_a - e_b)` for
+//!   a test `e` that is nearly linear there (the caller's choice: the tangent's parameter
+//!   component at a fold, `psi_PD` at a flip), corrected onto the branch, starts Newton on the square minimally augmented system `[H; g] = 0` in `(x, p)`
+//!   ([`super::extended`]), which converges quadratically to the bifurcation (to the accuracy
+//!   of the map itself, about `1e-12` in the parameter here). The result must lie near the
+//!   segment `[y_a, y_b]` (projection fraction in `[-0.5, 1.5]`, distance below `|y_b - y_a|`),
+//!   otherwise it belongs to another point and the arclength method below is used instead.
+//! - NS, BP, and the fallback: the root of `psi(s)` on the pseudo-arclength
+//!   `t_a . (y - y_a) = s` by the Illinois method ([`crate::newton::illinois`]), each trial
+//!   point corrected onto the branch (a genuine orbit, whatever the tolerance) from the linear
+//!   interpolation of the two already corrected points that bracket it (closer than the
+//!   tangent predictor, so each trial costs one or two Newton iterations), to `tol` in `s`;
+//!   since `|dp/ds| <= 1`, the parameter is located at least as well.
+
+use super::bifurcation::test_values;
+use super::error::OrbitError;
+use super::extended::{ExtendedKind, refine_special};
+use super::problem::OrbitProblem;
+use crate::continuation::corrector::correct;
+use crate::newton::{NewtonOptions, illinois};
+use sleigh_generated::Model;
+
+/// A located special point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Located {
+    pub y: Vec<f64>,
+    /// Position along the segment: `(y - y_a) . (y_b - y_a) / |y_b - y_a|^2`.
+    pub fraction: f64,
+    /// The test function (or `g` of the extended system) at the point.
+    pub test_value: f64,
+    pub converged: bool,
+    /// Map evaluations (variational runs) spent.
+    pub evaluations: usize,
+    /// For the extended system: `|dp|` of its last Newton step.
+    pub last_param_step: Option<f64>,
+    pub note: String,
+}
+
+fn fraction(y: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
+    let d: Vec<f64> = b.iter().zip(a).map(|(p, q)| p - q).collect();
+    let dd: f64 = d.iter().map(|v| v * v).sum();
+    if dd.is_nan() || dd <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let theta: f64 = y.iter().zip(a).zip(&d).map(|((p, q), di)| (p - q) * di).sum::<f64>() / dd;
+    let dist2: f64 = y
+        .iter()
+        .zip(a)
+        .zip(&d)
+        .map(|((p, q), di)| (p - q - theta * di).powi(2))
+        .sum();
+    (theta, (dist2 / dd).sqrt())
+}
+
+/// LP or PD between `a` (tangent `t_a`) and `b` by the extended system from the secant
+/// estimate of the zero of a test with values `psi_a`, `psi_b` at the ends, first corrected onto the branch (`corrector`, on the pseudo-arclength hyperplane
+/// of `a`) so that Newton starts from an orbit.
+#[allow(clippy::too_many_arguments)]
+pub fn locate_extended<M: Model + ?Sized>(
+    problem: &mut OrbitProblem<'_, M>,
+    a: &[f64],
+    t_a: &[f64],
+    b: &[f64],
+    psi_a: f64,
+    psi_b: f64,
+    kind: ExtendedKind,
+    corrector: &NewtonOptions,
+) -> Result<Located, OrbitError> {
+    let theta = if psi_a != psi_b { psi_a / (psi_a - psi_b) } else { 0.5 };
+    let theta = theta.clamp(0.0, 1.0);
+    let guess: Vec<f64> = a.iter().zip(b).map(|(p, q)| p + theta * (q - p)).collect();
+    let before = problem.evaluations;
+    // The estimate is off the branch by O(|y_b - y_a|^2); on the branch (when the corrector
+    // manages) the extended Newton starts with the orbit equations already satisfied.
+    let level: f64 = t_a.iter().zip(&guess).map(|(t, y)| t * y).sum();
+    let start = correct(&mut *problem, &guess, t_a, level, corrector)
+        .map(|s| s.x)
+        .unwrap_or(guess);
+    let refined = refine_special(problem, &start, kind, f64::INFINITY)?;
+    let (frac, dist) = fraction(&refined.y, a, b);
+    if !(-0.5..=1.5).contains(&frac) || dist > 1.0 {
+        return Err(OrbitError::invalid(format!(
+            "the extended system converged outside the step (fraction {frac:.2}, distance {dist:.2} step lengths)"
+        )));
+    }
+    Ok(Located {
+        fraction: frac,
+        test_value: refined.g,
+        converged: true,
+        evaluations: problem.evaluations - before,
+        last_param_step: Some(refined.last_param_step),
+        note: format!(
+            "minimally augmented system from the secant estimate: {} Newton iterations, last parameter step {:.1e}",
+            refined.iterations, refined.last_param_step
+        ),
+        y: refined.y,
+    })
+}
+
+/// The zero of test function `which` (0 LP, 1 PD, 2 NS) between `a` (tangent `t_a`) and `b`
+/// on the pseudo-arclength, by the Illinois method with re-correction.
+#[allow(clippy::too_many_arguments)]
+pub fn locate_on_arclength<M: Model + ?Sized>(
+    problem: &mut OrbitProblem<'_, M>,
+    a: &[f64],
+    t_a: &[f64],
+    b: &[f64],
+    psi_a: f64,
+    psi_b: f64,
+    which: usize,
+    tol: f64,
+    max_evaluations: usize,
+    corrector: &NewtonOptions,
+) -> Located {
+    let before = problem.evaluations;
+    let level_a: f64 = t_a.iter().zip(a).map(|(t, y)| t * y).sum();
+    let s_b: f64 = t_a.iter().zip(b).map(|(t, y)| t * y).sum::<f64>() - level_a;
+    // Corrected points (s, y), kept sorted by s, for warm starts.
+    let mut known: Vec<(f64, Vec<f64>)> = vec![(0.0, a.to_vec()), (s_b, b.to_vec())];
+    let root = illinois(
+        |s: f64| -> Result<(f64, Vec<f64>), String> {
+            let lower = known.iter().filter(|k| k.0 <= s).max_by(|x, y| x.0.total_cmp(&y.0));
+            let upper = known.iter().filter(|k| k.0 >= s).min_by(|x, y| x.0.total_cmp(&y.0));
+            let start: Vec<f64> = match (lower, upper) {
+                (Some(l), Some(u)) if u.0 > l.0 => {
+                    let w = (s - l.0) / (u.0 - l.0);
+                    l.1.iter().zip(&u.1).map(|(p, q)| p + w * (q - p)).collect()
+                }
+                (Some(l), _) => l.1.clone(),
+                (_, Some(u)) => u.1.clone(),
+                _ => a.to_vec(),
+            };
+            let sol = correct(&mut *problem, &start, t_a, level_a + s, corrector).map_err(|e| e.to_string())?;
+            let fl = problem.floquet_at(&sol.x).map_err(|e| e.to_string())?;
+            let psi = test_values(&fl.multipliers)[which];
+            known.push((s, sol.x.clone()));
+            Ok((psi, sol.x))
+        },
+        0.0,
+        psi_a,
+        s_b,
+        psi_b,
+        tol,
+        max_evaluations,
+    );
+    let y = root
+        .payload
+        .unwrap_or_else(|| if root.s <= 0.5 * s_b { a.to_vec() } else { b.to_vec() });
+    let (frac, _) = fraction(&y, a, b);
+    let note = match (&root.failure, root.converged) {
+        (Some(f), _) => format!("arclength location stopped: {f}"),
+        (None, false) => format!(
+            "arclength location did not meet the tolerance in {} trials",
+            root.evaluations
+        ),
+        (None, true) => format!(
+            "located on the arclength by the Illinois method in {} re-corrected trials (bracket {:.1e})",
+            root.evaluations,
+            (root.bracket.1 - root.bracket.0).abs()
+        ),
+    };
+    Located {
+        y,
+        fraction: frac,
+        test_value: root.value,
+        converged: root.converged && root.failure.is_none(),
+        evaluations: problem.evaluations - before,
+        last_param_step: None,
+        note,
+    }
+}

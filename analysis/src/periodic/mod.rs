@@ -1,0 +1,130 @@
+//! Periodic orbits of forced systems `N(xi) xi' = g(xi) + f(t, xi)` with `f` periodic of
+//! frequency `Omega`: shooting, Floquet multipliers, continuation, bifurcations, summaries.
+//!
+//! # The mathematics
+//!
+//! A `K T`-periodic orbit (`T = 2 pi / Omega`, `K >= 1`) is a fixed point of the stroboscopic
+//! map `P: xi(t0) -> xi(t0 + K T)` ([`stroboscopic`]). The forcing fixes the phase, so there is
+//! no appended oscillator, no phase condition and no trivial multiplier.
+//!
+//! - Shooting ([`shooting`]): Newton on `P(x) - x = 0` with Jacobian `Phi - I`, `Phi` the
+//!   monodromy from the variational equations on the steps of the state (the exact derivative
+//!   of the numerical map, hence quadratic convergence). Multiple shooting over `M` segments
+//!   ([`multiple`]) for strongly contracting or expanding orbits.
+//! - Floquet multipliers ([`floquet`]): the eigenvalues `mu_i` of `Phi`; stable when every
+//!   `|mu_i| < 1`. Every result carries the Liouville defect
+//!   `|det Phi exp(-int tr J) - 1|` and a warning when `max |mu| / min |mu|` is too large for
+//!   single shooting.
+//! - Continuation ([`problem`], [`branch`]): `H(x, p) = P(x; p) - x` followed by
+//!   pseudo-arclength continuation in any parameter, the forcing frequency included (its
+//!   period change handled exactly by the chain rule, see [`stroboscopic`]).
+//! - Bifurcations ([`bifurcation`], [`extended`]): sign changes of
+//!   `det(Phi - I)` (LP, or BP where the branch does not turn), `det(Phi + I)` (PD) and
+//!   `prod_(i<j) (mu_i mu_j - 1)` (NS, neutral saddles excluded), located on the arclength
+//!   with every trial point re-corrected, then LP and PD polished by their minimally augmented
+//!   systems.
+//! - Branch switching at a flip onto the period-`2K` branch ([`switching`]), two-parameter
+//!   continuation of LP and PD points with cusp detection ([`codim2`]).
+//! - Summaries ([`summary`], [`path`]): energy range, time averages, turning rate, gait class,
+//!   and the path in the plane from the reconstruction equations.
+//! - The results in the shape of the command line's JSON ([`report`]).
+//!
+//! # Example: the forced, damped linear oscillator
+//!
+//! `x'' + c x' + k x = A cos(Omega t)` has the periodic orbit `x = a cos(Omega t) + b sin(Omega t)`
+//! with `a = A (k - Omega^2)/D`, `b = A c Omega/D`, `D = (k - Omega^2)^2 + (c Omega)^2`, and the
+//! multipliers `exp(lambda T)` of `lambda = -c/2 +- i sqrt(k - c^2/4)`.
+//!
+//! ```
+//! use sleigh_analysis::periodic::{OrbitOptions, find_orbit};
+//! # use sleigh_generated::{Model, ModelInfo, Parts};
+//! # struct Osc(ModelInfo, Vec<f64>);
+//! # impl Model for Osc {
+//! #     fn info(&self) -> &ModelInfo { &self.0 }
+//! #     fn params(&self) -> &[f64] { &self.1 }
+//! #     fn set_params(&mut self, v: &[f64]) { self.1.copy_from_slice(v) }
+//! #     fn parts(&self) -> Parts { Parts::ALL }
+//! #     fn set_parts(&mut self, _: Parts) {}
+//! #     fn mass_matrix(&self, _: &[f64], out: &mut [f64]) { out.copy_from_slice(&[1.0, 0.0, 0.0, 1.0]) }
+//! #     fn autonomous_force(&self, x: &[f64], out: &mut [f64]) {
+//! #         out[0] = x[1]; out[1] = -self.1[0] * x[1] - self.1[1] * x[0];
+//! #     }
+//! #     fn forcing(&self, t: f64, _: &[f64], out: &mut [f64]) { out[0] = 0.0; out[1] = self.1[2] * (self.1[3] * t).cos() }
+//! #     fn rhs(&self, t: f64, x: &[f64], out: &mut [f64]) {
+//! #         out[0] = x[1];
+//! #         out[1] = -self.1[0] * x[1] - self.1[1] * x[0] + self.1[2] * (self.1[3] * t).cos();
+//! #     }
+//! #     fn jacobian(&self, _: f64, _: &[f64], out: &mut [f64]) { out.copy_from_slice(&[0.0, 1.0, -self.1[1], -self.1[0]]) }
+//! #     fn rhs_and_jacobian(&self, t: f64, x: &[f64], f: &mut [f64], j: &mut [f64]) {
+//! #         self.rhs(t, x, f); self.jacobian(t, x, j)
+//! #     }
+//! #     fn param_jacobian(&self, t: f64, x: &[f64], out: &mut [f64]) {
+//! #         let p = &self.1;
+//! #         out.copy_from_slice(&[0.0, 0.0, 0.0, 0.0, -x[1], -x[0], (p[3] * t).cos(), -p[2] * t * (p[3] * t).sin()]);
+//! #     }
+//! #     fn energy(&self, x: &[f64]) -> f64 { 0.5 * x[1] * x[1] + 0.5 * self.1[1] * x[0] * x[0] }
+//! #     fn power(&self, t: f64, x: &[f64]) -> f64 { -self.1[0] * x[1] * x[1] + self.1[2] * (self.1[3] * t).cos() * x[1] }
+//! #     fn group_rates(&self, _: &[f64], _: &[f64], _: &mut [f64]) {}
+//! #     fn outputs(&self, _: &[f64], _: &[f64], _: &mut [f64]) {}
+//! # }
+//! # let info = ModelInfo {
+//! #     name: "oscillator".into(), description: String::new(), state_names: vec!["x".into(), "v".into()],
+//! #     velocity_indices: vec![1], parameter_names: ["c", "k", "A", "Omega"].map(String::from).to_vec(),
+//! #     parameter_defaults: vec![0.3, 1.0, 0.7, 1.3], parameter_docs: vec![String::new(); 4],
+//! #     group_names: vec![], output_names: vec![], spec_hash: String::new(),
+//! # };
+//! let (c, k, amp, w) = (0.3, 1.0, 0.7, 1.3);
+//! let model = Osc(info, vec![c, k, amp, w]);
+//! let orbit = find_orbit(&model, &[0.0, 0.0], &OrbitOptions::default())?;
+//! let d = (k - w * w).powi(2) + (c * w).powi(2);
+//! assert!((orbit.state0[0] - amp * (k - w * w) / d).abs() < 1e-11);
+//! assert!((orbit.state0[1] - amp * c * w * w / d).abs() < 1e-11);
+//! // |mu| = exp(-c T / 2) for the complex pair.
+//! let t = 2.0 * std::f64::consts::PI / w;
+//! for m in orbit.floquet.moduli() {
+//!     assert!((m - (-c * t / 2.0).exp()).abs() < 1e-11);
+//! }
+//! assert!(orbit.floquet.stable && orbit.floquet.liouville_defect < 1e-10);
+//! # Ok::<(), sleigh_analysis::periodic::OrbitError>(())
+//! ```
+
+pub mod bifurcation;
+pub mod branch;
+pub mod codim2;
+pub mod error;
+pub mod extended;
+pub mod floquet;
+pub mod locate;
+pub mod multiple;
+pub mod options;
+pub mod path;
+pub mod problem;
+pub mod report;
+pub mod shooting;
+pub mod stroboscopic;
+pub mod summary;
+pub mod switching;
+
+pub use bifurcation::{OrbitSpecialKind, test_values};
+pub use branch::{
+    OrbitBranch, OrbitBranchPoint, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit, continue_orbit_from,
+};
+pub use codim2::{
+    BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, continue_bifurcation,
+};
+pub use error::OrbitError;
+pub use extended::{ExtendedKind, refine_special};
+pub use floquet::{Floquet, floquet};
+pub use locate::{Located, locate_extended, locate_on_arclength};
+pub use multiple::{find_orbit_multiple, find_orbit_multiple_from};
+pub use options::OrbitOptions;
+pub use path::{Path, reconstruct_path};
+pub use problem::OrbitProblem;
+pub use report::{
+    ContinueBifurcationReport, ContinueOrbitReport, CurvePointReport, CurveSpecialReport, OrbitReport, PointReport,
+    SpecialReport,
+};
+pub use shooting::{Orbit, find_orbit, find_orbit_with};
+pub use stroboscopic::{MapEval, Stroboscopic, parameter_index};
+pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize};
+pub use switching::{DoubledStart, continue_period_doubled, switch_at_flip};

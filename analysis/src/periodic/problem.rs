@@ -1,0 +1,240 @@
+//! Forced periodic orbits as a continuation problem: `H(x, p) = P(x; p) - x = 0`.
+//!
+//! The unknowns are `y = (x, p)`: the orbit's state at the section time and the parameter. The
+//! Jacobian is `[Phi - I | dP/dp]`, with `dP/dp` from the parameter sensitivity of the
+//! variational equations (and, for the forcing frequency, the exact period-change term of
+//! [`super::stroboscopic`]). Folds of the branch are followed by the pseudo-arclength engine
+//! ([`crate::continuation`]); the problem supplies the three multiplier test functions of
+//! [`super::bifurcation`] and the Floquet multipliers as stability.
+//!
+//! Every quantity at a point comes from one variational run, cached by the exact value of `y`:
+//! the corrector's residual evaluation, the Jacobian the next iteration asks for at the same
+//! point, the test functions and the stability all reuse it.
+
+use super::bifurcation::{TEST_NAMES, test_values};
+use super::error::OrbitError;
+use super::floquet::{Floquet, floquet};
+use super::options::OrbitOptions;
+use super::stroboscopic::{MapEval, Stroboscopic};
+use crate::continuation::{ContinuationProblem, ProblemError, Stability};
+use sleigh_generated::Model;
+
+/// The cached evaluation at one `y`.
+struct Cached {
+    y: Vec<f64>,
+    eval: MapEval,
+    floquet: Option<Floquet>,
+}
+
+/// `P(x; p) - x` for the parameter at index `param` of `model`.
+pub struct OrbitProblem<'a, M: Model + ?Sized> {
+    model: &'a mut M,
+    strobe: Stroboscopic,
+    param: usize,
+    n: usize,
+    spread_limit: f64,
+    liouville_limit: f64,
+    cache: Option<Cached>,
+    /// The Floquet analysis of every point whose stability was asked for, in order.
+    records: Vec<(Vec<f64>, Floquet)>,
+    /// Parameter values outside this window are refused without integrating (a corrector
+    /// diverging far out of the continuation range fails at once instead of integrating at
+    /// absurd parameter values).
+    window: (f64, f64),
+    /// Whether the engine sees the multiplier test functions (off when the caller detects and
+    /// locates them itself, as [`super::branch`] does).
+    engine_tests: bool,
+    /// Map evaluations done (variational runs).
+    pub evaluations: usize,
+}
+
+impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
+    pub fn new(model: &'a mut M, param: usize, options: &OrbitOptions) -> Result<Self, OrbitError> {
+        let strobe = Stroboscopic::new(&*model, options)?;
+        if param >= model.params().len() {
+            return Err(OrbitError::invalid(format!(
+                "parameter index {param} out of range ({} parameters)",
+                model.params().len()
+            )));
+        }
+        let n = model.dim();
+        Ok(OrbitProblem {
+            model,
+            strobe,
+            param,
+            n,
+            spread_limit: options.spread_limit,
+            liouville_limit: options.liouville_limit,
+            cache: None,
+            records: Vec::new(),
+            window: (f64::NEG_INFINITY, f64::INFINITY),
+            engine_tests: true,
+            evaluations: 0,
+        })
+    }
+
+    /// Refuse parameter values outside `[lo, hi]`.
+    pub fn with_window(mut self, lo: f64, hi: f64) -> Self {
+        self.window = (lo, hi);
+        self
+    }
+
+    /// Show (or hide) the multiplier test functions to the continuation engine.
+    pub fn with_engine_tests(mut self, on: bool) -> Self {
+        self.engine_tests = on;
+        self
+    }
+
+    /// Index of the continuation parameter in the model.
+    pub fn param(&self) -> usize {
+        self.param
+    }
+
+    pub fn model(&self) -> &M {
+        self.model
+    }
+
+    pub fn model_mut(&mut self) -> &mut M {
+        self.model
+    }
+
+    pub fn strobe(&self) -> &Stroboscopic {
+        &self.strobe
+    }
+
+    /// The Floquet analyses recorded by [`ContinuationProblem::stability`].
+    pub fn records(&self) -> &[(Vec<f64>, Floquet)] {
+        &self.records
+    }
+
+    /// The map evaluation at `y` (cached).
+    pub fn eval(&mut self, y: &[f64]) -> Result<&MapEval, OrbitError> {
+        Ok(&self.cached(y)?.eval)
+    }
+
+    fn cached(&mut self, y: &[f64]) -> Result<&mut Cached, OrbitError> {
+        let n = self.n;
+        if y.len() != n + 1 {
+            return Err(OrbitError::invalid(format!(
+                "continuation point has {} components, expected {}",
+                y.len(),
+                n + 1
+            )));
+        }
+        let hit = self.cache.as_ref().is_some_and(|c| c.y == y);
+        if !hit {
+            self.cache = None;
+            let p = y[n];
+            if !p.is_finite() {
+                return Err(OrbitError::invalid(format!("parameter value {p} is not finite")));
+            }
+            if p < self.window.0 || p > self.window.1 {
+                return Err(OrbitError::invalid(format!(
+                    "parameter value {p} is far outside the continuation range (window [{}, {}])",
+                    self.window.0, self.window.1
+                )));
+            }
+            if self.model.params()[self.param] != p {
+                self.model.set_param(self.param, p);
+            }
+            let eval = self
+                .strobe
+                .map_with_variations(&*self.model, &y[..n], Some(self.param))?;
+            self.evaluations += 1;
+            self.cache = Some(Cached {
+                y: y.to_vec(),
+                eval,
+                floquet: None,
+            });
+        }
+        self.cache
+            .as_mut()
+            .ok_or_else(|| OrbitError::invalid("internal: orbit cache empty after evaluation"))
+    }
+
+    /// The Floquet analysis at `y` (cached with the evaluation).
+    pub fn floquet_at(&mut self, y: &[f64]) -> Result<Floquet, OrbitError> {
+        let (n, spread, liouville) = (self.n, self.spread_limit, self.liouville_limit);
+        let c = self.cached(y)?;
+        if c.floquet.is_none() {
+            c.floquet = Some(floquet(
+                &c.eval.monodromy,
+                n,
+                c.eval.liouville_defect,
+                spread,
+                liouville,
+            )?);
+        }
+        c.floquet
+            .clone()
+            .ok_or_else(|| OrbitError::invalid("internal: Floquet cache empty"))
+    }
+
+    fn fill(&mut self, y: &[f64], h: &mut [f64], jac: Option<&mut [f64]>) -> Result<(), OrbitError> {
+        let n = self.n;
+        let e = &self.cached(y)?.eval;
+        for i in 0..n {
+            h[i] = e.x1[i] - y[i];
+        }
+        if let Some(jac) = jac {
+            let dp =
+                e.dp.as_ref()
+                    .ok_or_else(|| OrbitError::invalid("internal: parameter sensitivity missing"))?;
+            for i in 0..n {
+                let row = &mut jac[i * (n + 1)..(i + 1) * (n + 1)];
+                row[..n].copy_from_slice(&e.monodromy[i * n..(i + 1) * n]);
+                row[i] -= 1.0;
+                row[n] = dp[i];
+            }
+        }
+        Ok(())
+    }
+}
+
+fn problem_error(e: OrbitError) -> ProblemError {
+    ProblemError::new(e.to_string())
+}
+
+impl<M: Model + ?Sized> ContinuationProblem for OrbitProblem<'_, M> {
+    fn dim(&self) -> usize {
+        self.n + 1
+    }
+
+    fn param_index(&self) -> usize {
+        self.n
+    }
+
+    fn residual_and_jacobian(&mut self, y: &[f64], h: &mut [f64], jac: &mut [f64]) -> Result<(), ProblemError> {
+        self.fill(y, h, Some(jac)).map_err(problem_error)
+    }
+
+    fn residual(&mut self, y: &[f64], h: &mut [f64]) -> Result<(), ProblemError> {
+        self.fill(y, h, None).map_err(problem_error)
+    }
+
+    fn test_function_names(&self) -> Vec<String> {
+        if self.engine_tests {
+            TEST_NAMES.iter().map(|s| s.to_string()).collect()
+        } else {
+            Vec::new()
+        }
+    }
+
+    fn test_functions(&mut self, y: &[f64], _tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
+        if !self.engine_tests {
+            return Ok(Vec::new());
+        }
+        let fl = self.floquet_at(y).map_err(problem_error)?;
+        Ok(test_values(&fl.multipliers).to_vec())
+    }
+
+    fn stability(&mut self, y: &[f64]) -> Result<Option<Stability>, ProblemError> {
+        let fl = self.floquet_at(y).map_err(problem_error)?;
+        let stability = Stability {
+            eigenvalues: fl.multipliers.clone(),
+            stable: fl.stable,
+        };
+        self.records.push((y.to_vec(), fl));
+        Ok(Some(stability))
+    }
+}

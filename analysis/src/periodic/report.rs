@@ -1,0 +1,170 @@
+//! The results in the shape of the command line's JSON (shared/design/cli.md): `orbit`,
+//! `continue-orbit` and `continue-bifurcation`. Field names are the contract (complex numbers
+//! are `[re, im]`); the `type` field of a special point is [`SpecialReport::kind`] (a Rust
+//! keyword otherwise), its label the string to print. Serialization is the command line's.
+
+use super::branch::{OrbitBranch, OrbitSpecialPoint};
+use super::codim2::BifurcationCurve;
+use super::error::OrbitError;
+use super::shooting::Orbit;
+use super::summary::{OrbitSummary, SummaryOptions, summarize};
+use sleigh_generated::Model;
+
+fn pairs(m: &[(f64, f64)]) -> Vec<[f64; 2]> {
+    m.iter().map(|c| [c.0, c.1]).collect()
+}
+
+/// `sleigh orbit`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrbitReport {
+    pub state0: Vec<f64>,
+    pub period: f64,
+    pub multipliers: Vec<[f64; 2]>,
+    pub stable: bool,
+    pub energy_range: [f64; 2],
+    pub mean: Vec<f64>,
+    pub liouville_defect: f64,
+    pub newton_iterations: usize,
+    pub residual: f64,
+    /// Extra fields (allowed by the contract): the residual history, the accuracy warnings,
+    /// the turning rate.
+    pub residual_history: Vec<f64>,
+    pub warnings: Vec<String>,
+    pub turning_rate: f64,
+}
+
+impl OrbitReport {
+    pub fn new(orbit: &Orbit, summary: &OrbitSummary) -> Self {
+        OrbitReport {
+            state0: orbit.state0.clone(),
+            period: orbit.period,
+            multipliers: pairs(&orbit.floquet.multipliers),
+            stable: orbit.floquet.stable,
+            energy_range: summary.energy_range,
+            mean: summary.mean.clone(),
+            liouville_defect: orbit.floquet.liouville_defect,
+            newton_iterations: orbit.newton_iterations,
+            residual: orbit.residual,
+            residual_history: orbit.residual_history.clone(),
+            warnings: orbit.floquet.warnings.clone(),
+            turning_rate: summary.turning_rate,
+        }
+    }
+
+    /// Summarize `orbit` with default sampling and build the report.
+    pub fn compute<M: Model + ?Sized>(model: &M, orbit: &Orbit) -> Result<Self, OrbitError> {
+        let summary = summarize(model, orbit, &SummaryOptions::default())?;
+        Ok(OrbitReport::new(orbit, &summary))
+    }
+}
+
+/// One point of `continue-orbit`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointReport {
+    pub param: f64,
+    pub state0: Vec<f64>,
+    pub multipliers: Vec<[f64; 2]>,
+    pub stable: bool,
+}
+
+/// A special point of `continue-orbit` (`type`: LP, PD, NS, BP or EP).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpecialReport {
+    /// The JSON field `type`.
+    pub kind: String,
+    pub param: f64,
+    pub state0: Vec<f64>,
+    pub multipliers: Vec<[f64; 2]>,
+    /// Extra: how it was located or why the branch ended.
+    pub note: Option<String>,
+}
+
+impl SpecialReport {
+    fn new(s: &OrbitSpecialPoint) -> Self {
+        SpecialReport {
+            kind: s.kind.label().into(),
+            param: s.param,
+            state0: s.state0.clone(),
+            multipliers: pairs(&s.multipliers),
+            note: s.note.clone(),
+        }
+    }
+}
+
+/// `sleigh continue-orbit`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContinueOrbitReport {
+    pub points: Vec<PointReport>,
+    pub special_points: Vec<SpecialReport>,
+}
+
+impl ContinueOrbitReport {
+    pub fn new(branch: &OrbitBranch) -> Self {
+        ContinueOrbitReport {
+            points: branch
+                .points
+                .iter()
+                .map(|p| PointReport {
+                    param: p.param,
+                    state0: p.state0.clone(),
+                    multipliers: pairs(&p.multipliers),
+                    stable: p.stable,
+                })
+                .collect(),
+            special_points: branch.special_points.iter().map(SpecialReport::new).collect(),
+        }
+    }
+}
+
+/// One point of `continue-bifurcation`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurvePointReport {
+    pub param: f64,
+    pub param2: f64,
+    pub state0: Vec<f64>,
+    pub multipliers: Vec<[f64; 2]>,
+}
+
+/// A special point of `continue-bifurcation` (`type`: CP, LPPD or EP).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveSpecialReport {
+    /// The JSON field `type`.
+    pub kind: String,
+    pub param: f64,
+    pub param2: f64,
+    pub note: Option<String>,
+}
+
+/// `sleigh continue-bifurcation`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContinueBifurcationReport {
+    pub curve: Vec<CurvePointReport>,
+    pub special_points: Vec<CurveSpecialReport>,
+}
+
+impl ContinueBifurcationReport {
+    pub fn new(curve: &BifurcationCurve) -> Self {
+        ContinueBifurcationReport {
+            curve: curve
+                .points
+                .iter()
+                .map(|p| CurvePointReport {
+                    param: p.param,
+                    param2: p.param2,
+                    state0: p.state0.clone(),
+                    multipliers: pairs(&p.multipliers),
+                })
+                .collect(),
+            special_points: curve
+                .special_points
+                .iter()
+                .map(|s| CurveSpecialReport {
+                    kind: s.kind.label().into(),
+                    param: s.param,
+                    param2: s.param2,
+                    note: s.note.clone(),
+                })
+                .collect(),
+        }
+    }
+}

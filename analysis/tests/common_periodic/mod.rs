@@ -1,0 +1,422 @@
+//! Hand-written forced test models for the periodic-orbit tests, every trait method analytic,
+//! built from a small vector-field description ([`Field`]) with `N = I`.
+#![allow(dead_code)]
+
+use sleigh_generated::{Model, ModelInfo, Parts};
+
+/// A vector field `x' = F(t, x; p)` with its derivatives, written out by hand.
+pub trait Field: Send + Sync {
+    fn name(&self) -> &'static str;
+    fn states(&self) -> &'static [&'static str];
+    fn params(&self) -> &'static [&'static str];
+    fn rhs(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]);
+    fn jac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]);
+    /// `dF/dp`, `dim x nparams` row-major.
+    fn pjac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]);
+    /// The explicitly time-dependent part of `F`.
+    fn forcing(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]);
+    fn energy(&self, p: &[f64], x: &[f64]) -> f64;
+    fn power(&self, p: &[f64], t: f64, x: &[f64]) -> f64;
+}
+
+/// A [`Field`] as a [`Model`].
+pub struct Simple<F: Field> {
+    info: ModelInfo,
+    p: Vec<f64>,
+    parts: Parts,
+    pub field: F,
+}
+
+impl<F: Field> Simple<F> {
+    pub fn new(field: F, values: &[f64]) -> Self {
+        assert_eq!(values.len(), field.params().len());
+        let info = ModelInfo {
+            name: field.name().into(),
+            description: format!("test model {}", field.name()),
+            state_names: field.states().iter().map(|s| s.to_string()).collect(),
+            velocity_indices: vec![],
+            parameter_names: field.params().iter().map(|s| s.to_string()).collect(),
+            parameter_defaults: values.to_vec(),
+            parameter_docs: field.params().iter().map(|s| format!("parameter {s}")).collect(),
+            group_names: vec![],
+            output_names: vec![],
+            spec_hash: "test".into(),
+        };
+        Simple {
+            info,
+            p: values.to_vec(),
+            parts: Parts::ALL,
+            field,
+        }
+    }
+}
+
+impl<F: Field> Model for Simple<F> {
+    fn info(&self) -> &ModelInfo {
+        &self.info
+    }
+    fn params(&self) -> &[f64] {
+        &self.p
+    }
+    fn set_params(&mut self, values: &[f64]) {
+        self.p.copy_from_slice(values)
+    }
+    fn parts(&self) -> Parts {
+        self.parts
+    }
+    fn set_parts(&mut self, parts: Parts) {
+        self.parts = parts
+    }
+    fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
+        let n = state.len();
+        out[..n * n].fill(0.0);
+        for i in 0..n {
+            out[i * n + i] = 1.0;
+        }
+    }
+    fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
+        let n = state.len();
+        let mut f = vec![0.0; n];
+        self.field.rhs(&self.p, 0.0, state, out);
+        self.field.forcing(&self.p, 0.0, state, &mut f);
+        for (o, fi) in out.iter_mut().zip(&f) {
+            *o -= fi;
+        }
+    }
+    fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.field.forcing(&self.p, t, state, out)
+    }
+    fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.field.rhs(&self.p, t, state, out)
+    }
+    fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.field.jac(&self.p, t, state, out)
+    }
+    fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
+        self.field.rhs(&self.p, t, state, rhs);
+        self.field.jac(&self.p, t, state, jac);
+    }
+    fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.field.pjac(&self.p, t, state, out)
+    }
+    fn energy(&self, state: &[f64]) -> f64 {
+        self.field.energy(&self.p, state)
+    }
+    fn power(&self, t: f64, state: &[f64]) -> f64 {
+        self.field.power(&self.p, t, state)
+    }
+    fn group_rates(&self, _state: &[f64], _group: &[f64], _out: &mut [f64]) {}
+    fn outputs(&self, _state: &[f64], _group: &[f64], _out: &mut [f64]) {}
+}
+
+/// `x'' + c x' + k x = A cos(Omega t)`, state `(x, v)`, parameters `(c, k, A, Omega)`.
+pub struct Oscillator;
+
+impl Field for Oscillator {
+    fn name(&self) -> &'static str {
+        "oscillator"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["x", "v"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["c", "k", "A", "Omega"]
+    }
+    fn rhs(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        out[0] = x[1];
+        out[1] = -p[0] * x[1] - p[1] * x[0] + p[2] * (p[3] * t).cos();
+    }
+    fn jac(&self, p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&[0.0, 1.0, -p[1], -p[0]]);
+    }
+    fn pjac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        out[..4].fill(0.0);
+        out[4] = -x[1];
+        out[5] = -x[0];
+        out[6] = (p[3] * t).cos();
+        out[7] = -p[2] * t * (p[3] * t).sin();
+    }
+    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
+        out[0] = 0.0;
+        out[1] = p[2] * (p[3] * t).cos();
+    }
+    fn energy(&self, p: &[f64], x: &[f64]) -> f64 {
+        0.5 * x[1] * x[1] + 0.5 * p[1] * x[0] * x[0]
+    }
+    fn power(&self, p: &[f64], t: f64, x: &[f64]) -> f64 {
+        -p[0] * x[1] * x[1] + p[2] * (p[3] * t).cos() * x[1]
+    }
+}
+
+impl Oscillator {
+    /// The periodic orbit `x = a cos(Omega t) + b sin(Omega t)` at `t = 0`: `(a, b Omega)` with
+    /// `a = A (k - Omega^2) / D`, `b = A c Omega / D`, `D = (k - Omega^2)^2 + (c Omega)^2`.
+    pub fn orbit(p: &[f64]) -> [f64; 2] {
+        let (c, k, amp, w) = (p[0], p[1], p[2], p[3]);
+        let d = (k - w * w).powi(2) + (c * w).powi(2);
+        [amp * (k - w * w) / d, amp * c * w / d * w]
+    }
+
+    /// Amplitude `A / sqrt(D)` and phase `atan2(c Omega, k - Omega^2)`.
+    pub fn amplitude_phase(p: &[f64]) -> (f64, f64) {
+        let (c, k, amp, w) = (p[0], p[1], p[2], p[3]);
+        let d = (k - w * w).powi(2) + (c * w).powi(2);
+        (amp / d.sqrt(), (c * w).atan2(k - w * w))
+    }
+
+    /// `exp(A T)` for `A = [[0, 1], [-k, -c]]` (underdamped, `k > c^2/4`):
+    /// `e^(-c T/2) [cos(w T) I + sin(w T)/w (A + c/2 I)]`, `w = sqrt(k - c^2/4)`.
+    pub fn monodromy(p: &[f64], t: f64) -> [f64; 4] {
+        let (c, k) = (p[0], p[1]);
+        let w = (k - c * c / 4.0).sqrt();
+        let e = (-c * t / 2.0).exp();
+        let (co, s) = ((w * t).cos(), (w * t).sin() / w);
+        [
+            e * (co + s * c / 2.0),
+            e * s,
+            e * (-k * s),
+            e * (co + s * (-c + c / 2.0)),
+        ]
+    }
+
+    /// The multipliers `exp(lambda T)`, `lambda = -c/2 +- i w`.
+    pub fn multipliers(p: &[f64], t: f64) -> [(f64, f64); 2] {
+        let (c, k) = (p[0], p[1]);
+        let w = (k - c * c / 4.0).sqrt();
+        let e = (-c * t / 2.0).exp();
+        [
+            (e * (w * t).cos(), e * (w * t).sin()),
+            (e * (w * t).cos(), -e * (w * t).sin()),
+        ]
+    }
+}
+
+/// `x'' + c x' + k x + beta x^3 = A cos(Omega t)`, state `(x, v)`, parameters
+/// `(c, k, beta, A, Omega)`.
+pub struct Duffing;
+
+impl Field for Duffing {
+    fn name(&self) -> &'static str {
+        "duffing_hand"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["x", "v"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["c", "k", "beta", "A", "Omega"]
+    }
+    fn rhs(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        out[0] = x[1];
+        out[1] = -p[0] * x[1] - p[1] * x[0] - p[2] * x[0].powi(3) + p[3] * (p[4] * t).cos();
+    }
+    fn jac(&self, p: &[f64], _t: f64, x: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&[0.0, 1.0, -p[1] - 3.0 * p[2] * x[0] * x[0], -p[0]]);
+    }
+    fn pjac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        out[..5].fill(0.0);
+        out[5] = -x[1];
+        out[6] = -x[0];
+        out[7] = -x[0].powi(3);
+        out[8] = (p[4] * t).cos();
+        out[9] = -p[3] * t * (p[4] * t).sin();
+    }
+    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
+        out[0] = 0.0;
+        out[1] = p[3] * (p[4] * t).cos();
+    }
+    fn energy(&self, p: &[f64], x: &[f64]) -> f64 {
+        0.5 * x[1] * x[1] + 0.5 * p[1] * x[0] * x[0] + 0.25 * p[2] * x[0].powi(4)
+    }
+    fn power(&self, p: &[f64], t: f64, x: &[f64]) -> f64 {
+        -p[0] * x[1] * x[1] + p[3] * (p[4] * t).cos() * x[1]
+    }
+}
+
+/// A parametrically forced Duffing oscillator (Mathieu with a cubic term) next to a lightly
+/// damped, directly forced linear one:
+/// `x'' + c1 x' + (delta + eps cos(Omega t)) x + beta x^3 = 0`,
+/// `y'' + c2 y' + k2 y = A cos(Omega t)`; state `(x, vx, y, vy)`, parameters
+/// `(c1, delta, eps, beta, c2, k2, A, Omega)`. The `x = 0` orbit flips (a real multiplier
+/// through -1) at the edges of the first instability tongue near `delta = Omega^2 / 4`, while
+/// the `y` pair sits at `|mu| = exp(-c2 T / 2)`, much closer to the unit circle.
+pub struct MathieuPair;
+
+impl Field for MathieuPair {
+    fn name(&self) -> &'static str {
+        "mathieu_pair"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["x", "vx", "y", "vy"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["c1", "delta", "eps", "beta", "c2", "k2", "A", "Omega"]
+    }
+    fn rhs(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        let co = (p[7] * t).cos();
+        out[0] = x[1];
+        out[1] = -p[0] * x[1] - (p[1] + p[2] * co) * x[0] - p[3] * x[0].powi(3);
+        out[2] = x[3];
+        out[3] = -p[4] * x[3] - p[5] * x[2] + p[6] * co;
+    }
+    fn jac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        let co = (p[7] * t).cos();
+        out.fill(0.0);
+        out[1] = 1.0;
+        out[4] = -(p[1] + p[2] * co) - 3.0 * p[3] * x[0] * x[0];
+        out[5] = -p[0];
+        out[11] = 1.0;
+        out[14] = -p[5];
+        out[15] = -p[4];
+    }
+    fn pjac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        let (co, si) = ((p[7] * t).cos(), (p[7] * t).sin());
+        out.fill(0.0);
+        let np = 8;
+        out[np] = -x[1];
+        out[np + 1] = -x[0];
+        out[np + 2] = -co * x[0];
+        out[np + 3] = -x[0].powi(3);
+        out[np + 7] = p[2] * t * si * x[0];
+        out[3 * np + 4] = -x[3];
+        out[3 * np + 5] = -x[2];
+        out[3 * np + 6] = co;
+        out[3 * np + 7] = -p[6] * t * si;
+    }
+    fn forcing(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        let co = (p[7] * t).cos();
+        out.fill(0.0);
+        out[1] = -p[2] * co * x[0];
+        out[3] = p[6] * co;
+    }
+    fn energy(&self, p: &[f64], x: &[f64]) -> f64 {
+        0.5 * x[1] * x[1]
+            + 0.5 * p[1] * x[0] * x[0]
+            + 0.25 * p[3] * x[0].powi(4)
+            + 0.5 * x[3] * x[3]
+            + 0.5 * p[5] * x[2] * x[2]
+    }
+    fn power(&self, p: &[f64], t: f64, x: &[f64]) -> f64 {
+        let co = (p[7] * t).cos();
+        -p[0] * x[1] * x[1] - p[2] * co * x[0] * x[1] - p[4] * x[3] * x[3] + p[6] * co * x[3]
+    }
+}
+
+/// `x' = a x + cos(Omega t)`, `y' = -a y + sin(Omega t)`: multipliers `exp(+-a T)`, periodic
+/// orbit `x(0) = -a/(a^2 + Omega^2)`, `y(0) = -Omega/(a^2 + Omega^2)`. Parameters `(a, Omega)`.
+pub struct Saddle;
+
+impl Field for Saddle {
+    fn name(&self) -> &'static str {
+        "saddle"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["x", "y"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["a", "Omega"]
+    }
+    fn rhs(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        out[0] = p[0] * x[0] + (p[1] * t).cos();
+        out[1] = -p[0] * x[1] + (p[1] * t).sin();
+    }
+    fn jac(&self, p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&[p[0], 0.0, 0.0, -p[0]]);
+    }
+    fn pjac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        out[0] = x[0];
+        out[1] = -t * (p[1] * t).sin();
+        out[2] = -x[1];
+        out[3] = t * (p[1] * t).cos();
+    }
+    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
+        out[0] = (p[1] * t).cos();
+        out[1] = (p[1] * t).sin();
+    }
+    fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
+        0.5 * (x[0] * x[0] + x[1] * x[1])
+    }
+    fn power(&self, p: &[f64], t: f64, x: &[f64]) -> f64 {
+        let mut f = [0.0; 2];
+        self.rhs(p, t, x, &mut f);
+        x[0] * f[0] + x[1] * f[1]
+    }
+}
+
+/// `x' = -x + A cos(Omega t)` defined only for `|x| < 1` (NaN outside): the orbit's amplitude
+/// `A / sqrt(1 + Omega^2)` leaves the domain at `A = sqrt(1 + Omega^2)`. Parameters `(A, Omega)`.
+pub struct Bounded;
+
+impl Field for Bounded {
+    fn name(&self) -> &'static str {
+        "bounded"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["x"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["A", "Omega"]
+    }
+    fn rhs(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        out[0] = if x[0].abs() < 1.0 {
+            -x[0] + p[0] * (p[1] * t).cos()
+        } else {
+            f64::NAN
+        };
+    }
+    fn jac(&self, _p: &[f64], _t: f64, x: &[f64], out: &mut [f64]) {
+        out[0] = if x[0].abs() < 1.0 { -1.0 } else { f64::NAN };
+    }
+    fn pjac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        let ok = x[0].abs() < 1.0;
+        out[0] = if ok { (p[1] * t).cos() } else { f64::NAN };
+        out[1] = if ok { -p[0] * t * (p[1] * t).sin() } else { f64::NAN };
+    }
+    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
+        out[0] = p[0] * (p[1] * t).cos();
+    }
+    fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
+        0.5 * x[0] * x[0]
+    }
+    fn power(&self, p: &[f64], t: f64, x: &[f64]) -> f64 {
+        x[0] * (-x[0] + p[0] * (p[1] * t).cos())
+    }
+}
+
+/// `x' = 1 + x^2 + 0.1 cos(Omega t)`: every solution blows up within a time of about `pi`.
+/// Parameter `(Omega)`.
+pub struct Blowup;
+
+impl Field for Blowup {
+    fn name(&self) -> &'static str {
+        "blowup"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["x"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["Omega"]
+    }
+    fn rhs(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        out[0] = 1.0 + x[0] * x[0] + 0.1 * (p[0] * t).cos();
+    }
+    fn jac(&self, _p: &[f64], _t: f64, x: &[f64], out: &mut [f64]) {
+        out[0] = 2.0 * x[0];
+    }
+    fn pjac(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
+        out[0] = -0.1 * t * (p[0] * t).sin();
+    }
+    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
+        out[0] = 0.1 * (p[0] * t).cos();
+    }
+    fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
+        0.5 * x[0] * x[0]
+    }
+    fn power(&self, p: &[f64], t: f64, x: &[f64]) -> f64 {
+        x[0] * (1.0 + x[0] * x[0] + 0.1 * (p[0] * t).cos())
+    }
+}
+
+pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}

@@ -1,0 +1,139 @@
+//! Two-parameter continuation of folds and flips on hand-written models: the fold curve of the
+//! forced Duffing oscillator in (Omega, A), whose two folds meet at a cusp, and the flip curve
+//! of the parametrically forced oscillator in (delta, eps), the boundary of its first
+//! instability tongue.
+
+mod common_periodic;
+
+use common_periodic::{Duffing, MathieuPair, Simple};
+use sleigh_analysis::periodic::{
+    CurveOptions, CurveSpecialKind, ExtendedKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
+    continue_bifurcation, continue_orbit, find_orbit,
+};
+use sleigh_generated::Model;
+
+/// Where the curve crosses `param2 = level`, by linear interpolation between points.
+fn crossings(points: &[sleigh_analysis::periodic::CurvePoint], level: f64) -> Vec<f64> {
+    points
+        .windows(2)
+        .filter(|w| (w[0].param2 - level) * (w[1].param2 - level) <= 0.0 && w[0].param2 != w[1].param2)
+        .map(|w| {
+            let s = (level - w[0].param2) / (w[1].param2 - w[0].param2);
+            w[0].param + s * (w[1].param - w[0].param)
+        })
+        .collect()
+}
+
+#[test]
+fn duffing_fold_curve_has_a_cusp_joining_both_folds() {
+    let mut m = Simple::new(Duffing, &[0.1, 1.0, 1.0, 0.3, 0.6]);
+    let orbit = find_orbit(&m, &[0.0, 0.0], &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let branch = continue_orbit(
+        &mut m,
+        &orbit.state0,
+        "Omega",
+        &OrbitContinuationOptions::default().with_range(0.6, 2.5),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mut lp: Vec<_> = branch.special(OrbitSpecialKind::LP).cloned().collect();
+    lp.sort_by(|a, b| a.param.total_cmp(&b.param));
+    assert_eq!(lp.len(), 2);
+    let upper = &lp[1];
+    let options = CurveOptions::default().with_ranges((0.6, 2.5), (0.01, 0.5));
+    let curve = continue_bifurcation(
+        &mut m,
+        &upper.state0,
+        upper.param,
+        ExtendedKind::Fold,
+        "Omega",
+        "A",
+        &options,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    for s in &curve.special_points {
+        println!("{} at (Omega, A) = ({:.8}, {:.8})", s.kind.label(), s.param, s.param2);
+    }
+    let cusps: Vec<_> = curve.special(CurveSpecialKind::CP).collect();
+    assert_eq!(cusps.len(), 1, "{:?}", curve.special_points);
+    let cp = cusps[0];
+    assert!(cp.param2 < 0.3 && cp.param > 1.0 && cp.param < lp[0].param, "{cp:?}");
+    // At the cusp the fold's quadratic coefficient vanishes: the neighbouring points have
+    // opposite signs of the test, and the multiplier there is 1.
+    let closest = cp
+        .multipliers
+        .iter()
+        .map(|m| (m.0 - 1.0).hypot(m.1))
+        .fold(f64::INFINITY, f64::min);
+    assert!(closest < 1e-6, "{:?}", cp.multipliers);
+    // Through the cusp, the curve comes back to A = 0.3 at the other fold.
+    let x = crossings(&curve.points, 0.3);
+    println!("crossings of A = 0.3: {x:?} (folds {}, {})", lp[0].param, lp[1].param);
+    // (Linear interpolation between curve points: good to about the curve step squared.)
+    assert!(x.iter().any(|w| (w - lp[0].param).abs() < 1e-2), "{x:?}");
+    assert!(x.iter().any(|w| (w - lp[1].param).abs() < 1e-9), "{x:?}");
+    for p in &curve.points {
+        let closest = p
+            .multipliers
+            .iter()
+            .map(|m| (m.0 - 1.0).hypot(m.1))
+            .fold(f64::INFINITY, f64::min);
+        assert!(closest < 1e-7, "{p:?}");
+    }
+    assert_eq!(m.params()[3], 0.3, "parameters restored");
+}
+
+#[test]
+fn flip_curve_is_the_instability_tongue() {
+    // c1, delta, eps, beta, c2, k2, A, Omega
+    let p = [0.05, 0.3, 0.5, 1.0, 1e-4, 2.0, 0.5, 2.0];
+    let mut m = Simple::new(MathieuPair, &p);
+    let branch = continue_orbit(
+        &mut m,
+        &[0.0; 4],
+        "delta",
+        &OrbitContinuationOptions::default().with_range(0.3, 1.8),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mut pd: Vec<_> = branch.special(OrbitSpecialKind::PD).cloned().collect();
+    pd.sort_by(|a, b| a.param.total_cmp(&b.param));
+    assert_eq!(pd.len(), 2);
+    let options = CurveOptions::default().with_ranges((0.3, 1.8), (0.02, 0.8));
+    let curve = continue_bifurcation(
+        &mut m,
+        &pd[0].state0,
+        pd[0].param,
+        ExtendedKind::Flip,
+        "delta",
+        "eps",
+        &options,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    for p in &curve.points {
+        let closest = p
+            .multipliers
+            .iter()
+            .map(|m| (m.0 + 1.0).hypot(m.1))
+            .fold(f64::INFINITY, f64::min);
+        assert!(closest < 1e-7, "{p:?}");
+    }
+    // The tongue: both edges at eps = 0.5 lie on the one curve, which turns at its tip (the
+    // smallest eps, about c1 Omega = 0.1 for this damping) near delta = Omega^2 / 4 = 1.
+    let x = crossings(&curve.points, 0.5);
+    println!(
+        "flip curve crosses eps = 0.5 at delta = {x:?} (flips {}, {})",
+        pd[0].param, pd[1].param
+    );
+    assert!(x.iter().any(|d| (d - pd[0].param).abs() < 1e-9));
+    assert!(x.iter().any(|d| (d - pd[1].param).abs() < 1e-3), "{x:?}");
+    let tip = curve
+        .points
+        .iter()
+        .min_by(|a, b| a.param2.total_cmp(&b.param2))
+        .unwrap_or_else(|| panic!("empty curve"));
+    println!("tongue tip near (delta, eps) = ({:.4}, {:.4})", tip.param, tip.param2);
+    assert!(
+        (tip.param - 1.0).abs() < 0.05 && tip.param2 > 0.05 && tip.param2 < 0.2,
+        "{tip:?}"
+    );
+    assert!(curve.special(CurveSpecialKind::EP).count() == 2);
+}

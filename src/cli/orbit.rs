@@ -1,0 +1,254 @@
+//! `sleigh orbit`, `continue-orbit`, `continue-bifurcation`: periodic orbits of the forced
+//! system as fixed points of the stroboscopic map, their Floquet multipliers, their branches in a
+//! parameter, and curves of folds and flips in two parameters.
+
+use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, OrbitArgs};
+use super::equilibria::parse_range;
+use super::{Failure, Outcome, json};
+use serde_json::{Value, json};
+use sleigh::{overrides, source};
+use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation};
+use sleigh_analysis::periodic::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
+use sleigh_analysis::periodic::{
+    ExtendedKind, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
+};
+use sleigh_generated::Model;
+
+fn failure(e: OrbitError) -> Failure {
+    match e {
+        OrbitError::InvalidInput { .. } | OrbitError::UnknownParameter { .. } => Failure::Input(e.to_string()),
+        other => Failure::Numerical(other.to_string()),
+    }
+}
+
+fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
+    let mut loaded = source::load(model)?;
+    let params = overrides::apply_set(loaded.model.info(), loaded.model.params(), set).map_err(Failure::Input)?;
+    loaded.model.set_params(&params);
+    Ok(loaded.model)
+}
+
+fn orbit_options(model: &dyn Model, periods: usize, forcing: &str) -> Result<OrbitOptions, Failure> {
+    if periods == 0 {
+        return Err(Failure::Input("--periods: must be at least 1".into()));
+    }
+    if model.info().parameter_index(forcing).is_none() {
+        return Err(Failure::Input(format!(
+            "model `{}` has no forcing-frequency parameter `{forcing}`; name it with --forcing-param ({})",
+            model.info().name,
+            model.info().parameter_names.join(", ")
+        )));
+    }
+    Ok(OrbitOptions::default()
+        .with_periods(periods)
+        .with_forcing_param(forcing))
+}
+
+fn pairs(v: &[[f64; 2]]) -> Value {
+    Value::Array(v.iter().map(|c| json!([c[0], c[1]])).collect())
+}
+
+pub fn run(a: OrbitArgs) -> Outcome {
+    let model = prepare(&a.model.model, &a.model.set)?;
+    let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let options = orbit_options(&*model, a.periods, &a.forcing_param)?;
+    let orbit = find_orbit(&*model, &guess, &options).map_err(failure)?;
+    let r = OrbitReport::compute(&*model, &orbit).map_err(failure)?;
+    if !a.model.json {
+        println!(
+            "{}-periodic orbit of {} (period {:.12}): {} after {} Newton iterations, residual {:.1e}",
+            a.periods,
+            model.info().name,
+            r.period,
+            if r.stable { "stable" } else { "unstable" },
+            r.newton_iterations,
+            r.residual
+        );
+        println!("  state0 = {:?}", r.state0);
+        let moduli: Vec<String> = r
+            .multipliers
+            .iter()
+            .map(|m| format!("{:.6}", m[0].hypot(m[1])))
+            .collect();
+        println!(
+            "  |multipliers| = {}, Liouville defect {:.1e}",
+            moduli.join(", "),
+            r.liouville_defect
+        );
+        for w in &r.warnings {
+            eprintln!("warning: {w}");
+        }
+        return Ok(());
+    }
+    json::print(&json!({
+        "state_names": model.info().state_names,
+        "params": json::params(model.info(), model.params()),
+        "state0": r.state0,
+        "period": r.period,
+        "multipliers": pairs(&r.multipliers),
+        "stable": r.stable,
+        "energy_range": r.energy_range,
+        "mean": r.mean,
+        "liouville_defect": r.liouville_defect,
+        "newton_iterations": r.newton_iterations,
+        "residual": r.residual,
+        "residual_history": r.residual_history,
+        "turning_rate": r.turning_rate,
+        "warnings": r.warnings,
+    }));
+    Ok(())
+}
+
+fn continue_report(r: &ContinueOrbitReport) -> Value {
+    json!({
+        "points": r.points.iter().map(|p| json!({
+            "param": p.param, "state0": p.state0, "multipliers": pairs(&p.multipliers), "stable": p.stable,
+        })).collect::<Vec<_>>(),
+        "special_points": r.special_points.iter().map(|s| json!({
+            "type": s.kind, "param": s.param, "state0": s.state0, "multipliers": pairs(&s.multipliers), "note": s.note,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
+    let mut model = prepare(&a.model.model, &a.model.set)?;
+    let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let range = parse_range(&a.range, "--range")?;
+    let Some(k) = model.info().parameter_index(&a.param) else {
+        return Err(Failure::Input(format!(
+            "--param: `{}` is not a parameter of `{}` ({})",
+            a.param,
+            model.info().name,
+            model.info().parameter_names.join(", ")
+        )));
+    };
+    let p0 = model.params()[k];
+    if !(range.0 <= p0 && p0 <= range.1) {
+        return Err(Failure::Input(format!(
+            "--range {}:{} does not contain the starting value {} = {p0}",
+            range.0, range.1, a.param
+        )));
+    }
+    let orbit = orbit_options(&*model, a.periods, &a.forcing_param)?;
+    let options = OrbitContinuationOptions::default()
+        .with_orbit(orbit)
+        .with_range(range.0, range.1);
+    let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+    let r = ContinueOrbitReport::new(&branch);
+    if !a.model.json {
+        println!(
+            "{} points of the branch in {} over [{}, {}]",
+            r.points.len(),
+            a.param,
+            range.0,
+            range.1
+        );
+        for s in &r.special_points {
+            let moduli: Vec<String> = s
+                .multipliers
+                .iter()
+                .map(|m| format!("{:.6}", m[0].hypot(m[1])))
+                .collect();
+            println!(
+                "  {:<2} at {} = {:.12}, |multipliers| {}",
+                s.kind,
+                a.param,
+                s.param,
+                moduli.join(", ")
+            );
+        }
+        return Ok(());
+    }
+    let mut v = continue_report(&r);
+    v["param"] = json!(a.param);
+    v["state_names"] = json!(model.info().state_names);
+    v["max_liouville_defect"] = json!(branch.max_liouville_defect());
+    json::print(&v);
+    Ok(())
+}
+
+pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
+    let mut model = prepare(&a.model.model, &a.model.set)?;
+    let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let range = parse_range(&a.range, "--range")?;
+    let range2 = parse_range(&a.range2, "--range2")?;
+    let (kind, wanted) = match a.kind.as_str() {
+        "LP" => (ExtendedKind::Fold, OrbitSpecialKind::LP),
+        "PD" => (ExtendedKind::Flip, OrbitSpecialKind::PD),
+        "NS" => {
+            return Err(Failure::Input(
+                "--type NS: curves of Neimark-Sacker points are not implemented; LP and PD are".into(),
+            ));
+        }
+        other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, PD"))),
+    };
+    for (name, r) in [(&a.param, range), (&a.param2, range2)] {
+        let Some(k) = model.info().parameter_index(name) else {
+            return Err(Failure::Input(format!(
+                "`{name}` is not a parameter of `{}`",
+                model.info().name
+            )));
+        };
+        let v = model.params()[k];
+        if !(r.0 <= v && v <= r.1) {
+            return Err(Failure::Input(format!(
+                "the range {}:{} does not contain {name} = {v}",
+                r.0, r.1
+            )));
+        }
+    }
+    let orbit = orbit_options(&*model, a.periods, &a.forcing_param)?;
+    let options = OrbitContinuationOptions::default()
+        .with_orbit(orbit.clone())
+        .with_range(range.0, range.1);
+    let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+    let Some(start) = branch.special(wanted).next() else {
+        return Err(Failure::Numerical(format!(
+            "no {} point on the branch in {} over [{}, {}]: nothing to follow",
+            a.kind, a.param, range.0, range.1
+        )));
+    };
+    let curve_options = CurveOptions::default().with_orbit(orbit).with_ranges(range, range2);
+    let curve = continue_bifurcation(
+        &mut *model,
+        &start.state0,
+        start.param,
+        kind,
+        &a.param,
+        &a.param2,
+        &curve_options,
+    )
+    .map_err(failure)?;
+    let r = ContinueBifurcationReport::new(&curve);
+    if !a.model.json {
+        println!(
+            "{} curve through {} = {:.12}: {} points in ({}, {})",
+            a.kind,
+            a.param,
+            start.param,
+            r.curve.len(),
+            a.param,
+            a.param2
+        );
+        for s in &r.special_points {
+            println!(
+                "  {} at {} = {:.9}, {} = {:.9}",
+                s.kind, a.param, s.param, a.param2, s.param2
+            );
+        }
+        return Ok(());
+    }
+    json::print(&json!({
+        "type": a.kind,
+        "param": a.param,
+        "param2": a.param2,
+        "start": {"param": start.param, "state0": start.state0},
+        "curve": r.curve.iter().map(|p| json!({
+            "param": p.param, "param2": p.param2, "state0": p.state0, "multipliers": pairs(&p.multipliers),
+        })).collect::<Vec<_>>(),
+        "special_points": r.special_points.iter().map(|s| json!({
+            "type": s.kind, "param": s.param, "param2": s.param2, "note": s.note,
+        })).collect::<Vec<_>>(),
+    }));
+    Ok(())
+}

@@ -1,0 +1,417 @@
+//! Items 2 and 3 of the study: the forced, damped sleigh. T-periodic orbits as fixed points of
+//! the stroboscopic map, their Floquet multipliers, the Omega branch of the buckled (turning)
+//! gait with its special points, the two gait families against the amplitude A, their paths in
+//! the plane, and the fold curve in (Omega, A).
+
+use super::context::{Context, ReproduceError, csv};
+use crate::figures::{Figure, Marker, RefLine, Series, branch as stability_branch};
+use crate::models::two_link_sleigh::TwoLinkSleigh;
+use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
+use sleigh_analysis::integrate::{Integrator, Options};
+use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation};
+use sleigh_analysis::periodic::{
+    ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, SummaryOptions,
+    continue_orbit_from, find_orbit, orbit_path, summarize,
+};
+use sleigh_generated::{Model, Parts};
+use std::fmt::Write;
+
+const A_INDEX: usize = 5;
+const OMEGA_INDEX: usize = 6;
+
+/// The two gaits at the study's forcing, and the Omega branch of the turning one; shared by the
+/// later steps.
+pub struct Gaits {
+    pub straight: Orbit,
+    pub buckled: Orbit,
+    pub branch: OrbitBranch,
+}
+
+/// Settles onto an attracting orbit: integrate `periods` forcing periods from `x0`, then Newton.
+fn settle(m: &TwoLinkSleigh, x0: &[f64], periods: usize) -> Result<Orbit, String> {
+    let period = 2.0 * std::f64::consts::PI / m.params()[OMEGA_INDEX];
+    let mut integrator = Integrator::for_model(m);
+    let flow = integrator
+        .flow(m, 0.0, x0, period * periods as f64, &Options::with_tol(1e-10, 1e-12))
+        .map_err(|e| e.to_string())?;
+    find_orbit(m, &flow.x, &OrbitOptions::default()).map_err(|e| e.to_string())
+}
+
+fn moduli(m: &[(f64, f64)]) -> Vec<f64> {
+    m.iter().map(|c| c.0.hypot(c.1)).collect()
+}
+
+fn fmt_moduli(m: &[(f64, f64)]) -> String {
+    moduli(m)
+        .iter()
+        .map(|v| format!("{v:.6}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Finds both gaits at A = 1, Omega = 21 and continues the turning one in Omega over [17, 27].
+pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
+    let mut m = TwoLinkSleigh::default();
+    // Starts: nearly at rest heading straight (the straight gait attracts it, at u ~ 15), and
+    // the stable buckled equilibrium of the conservative system at E = 300 turning left; the
+    // forced damped flow settles onto the attracting orbit near each.
+    let report = find_equilibria(&mut m, 300.0, &SearchOptions::default()).map_err(|e| cx.fail(e))?;
+    let pick = |buckled: bool| {
+        report
+            .equilibria
+            .iter()
+            .find(|e| e.stable && (e.state[1] > 1.0) == buckled && e.state[0] > 0.0)
+            .map(|e| e.state.clone())
+    };
+    let Some(b0) = pick(true) else {
+        return Err(cx.fail("no stable buckled equilibrium at E = 300"));
+    };
+    let s0 = vec![2.0, 0.0, 0.0, 0.0];
+    m.set_parts(Parts::ALL);
+    let straight = settle(&m, &s0, 400).map_err(|e| cx.fail(format!("straight gait: {e}")))?;
+    let buckled = settle(&m, &b0, 400).map_err(|e| cx.fail(format!("buckled gait: {e}")))?;
+    let options = OrbitContinuationOptions::default().with_range(17.0, 27.0);
+    let branch = continue_orbit_from(&mut m, &buckled.state0, "Omega", &options).map_err(|e| cx.fail(e))?;
+
+    let mut rows = Vec::new();
+    let mut fig = Figure::new(
+        "Buckled gait: Floquet multipliers along the Ω branch",
+        "Ω (rad/s)",
+        "|μ|",
+    );
+    let nmult = branch.points.first().map(|p| p.multipliers.len()).unwrap_or(0);
+    for j in 0..nmult.min(3) {
+        let pts = branch
+            .points
+            .iter()
+            .map(|p| (p.param, moduli(&p.multipliers)[j], p.stable));
+        fig = fig.with_all(stability_branch(&format!("|μ{}|", j + 1), j, pts));
+    }
+    fig.ref_lines.push(RefLine::Horizontal(1.0));
+    let mut plane = Figure::complex_plane("Buckled gait: multipliers in the complex plane (Ω from 17 to 27)");
+    let mut cloud = Vec::new();
+    for p in &branch.points {
+        let mut row = vec![p.param, p.stable as u8 as f64, p.liouville_defect];
+        row.extend(&p.state0);
+        for c in &p.multipliers {
+            row.extend([c.0, c.1]);
+            cloud.push((c.0, c.1));
+        }
+        rows.push(row);
+    }
+    plane = plane.with(Series::dots("μ", cloud, 0));
+    let mut table = String::new();
+    let mut window = (f64::NEG_INFINITY, f64::INFINITY);
+    for s in &branch.special_points {
+        if s.kind == OrbitSpecialKind::EP {
+            continue;
+        }
+        let top = moduli(&s.multipliers).into_iter().fold(0.0, f64::max);
+        fig = fig.with_marker(Marker::new(s.param, top, s.kind.label()));
+        for c in &s.multipliers {
+            if (c.0.hypot(c.1) - 1.0).abs() < 1e-6 {
+                plane = plane.with_marker(Marker::new(c.0, c.1, s.kind.label()));
+            }
+        }
+        if s.param < 21.0 {
+            window.0 = window.0.max(s.param);
+        } else {
+            window.1 = window.1.min(s.param);
+        }
+        let _ = writeln!(
+            table,
+            "| {} | {:.10} | {} | {} | {} |",
+            s.kind.label(),
+            s.param,
+            fmt_moduli(&s.multipliers),
+            s.stable,
+            s.note.clone().unwrap_or_default()
+        );
+    }
+    fig = fig.stability_key();
+    let mut header = vec![
+        "Omega".to_string(),
+        "stable".into(),
+        "liouville_defect".into(),
+        "u0".into(),
+        "w1_0".into(),
+        "w2_0".into(),
+        "delta0".into(),
+    ];
+    for j in 0..nmult {
+        header.push(format!("mu{}_re", j + 1));
+        header.push(format!("mu{}_im", j + 1));
+    }
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    cx.write("data/buckled_omega_branch.csv", &csv(&header, &rows))?;
+
+    let mut body = String::new();
+    let describe = |o: &Orbit| {
+        format!(
+            "state0 = ({:.6}, {:.6}, {:.6}, {:.6}), |μ| = {}, Newton {} iterations, residual {:.1e}, Liouville defect {:.1e}",
+            o.state0[0],
+            o.state0[1],
+            o.state0[2],
+            o.state0[3],
+            fmt_moduli(&o.floquet.multipliers),
+            o.newton_iterations,
+            o.residual,
+            o.floquet.liouville_defect
+        )
+    };
+    let _ = writeln!(
+        body,
+        "With forcing A sin(Ωt) (A = 1, Ω = 21) and damping c = 0.001, T-periodic orbits (T = 2π/Ω) are fixed \
+         points of the stroboscopic map P: ξ(0) ↦ ξ(T), found by Newton shooting with the monodromy from the \
+         variational equations (no phase condition, no trivial multiplier). Both gaits were reached from the stable \
+         motion (from u = 2 at rest otherwise, and from the stable buckled equilibrium of the conservative system at E = 300) by integrating 400 forcing periods and then shooting:\n\n\
+         - straight gait (figure-8): {}, stable: **{}**\n\
+         - buckled (turning) gait: {}, stable: **{}**\n",
+        describe(&straight),
+        straight.floquet.stable,
+        describe(&buckled),
+        buckled.floquet.stable
+    );
+    let _ = writeln!(
+        body,
+        "The buckled orbit was continued in Ω over [17, 27] by pseudo-arclength continuation of P(x; Ω) - x = 0 \
+         (the period change is exact: dP/dΩ includes rhs(T) dT/dΩ). Special points are detected by sign changes of \
+         det(M - I) (LP), det(M + I) (PD) and ∏(μiμj - 1) (NS), which do not depend on which multiplier is closest \
+         to the unit circle, and located by their extended systems; {} points, largest Liouville defect on the \
+         branch {:.1e}.\n\n| type | Ω | |μ| | stable | how located |\n|---|---|---|---|---|\n{table}\n\
+         The turning gait is stable for Ω between **{:.6}** and **{:.6}** (the special points nearest to Ω = 21 on \
+         either side); outside this window trajectories fall onto the straight gait.\n",
+        branch.points.len(),
+        branch.max_liouville_defect(),
+        window.0,
+        window.1
+    );
+    body += &cx.figure(
+        "floquet_moduli_omega",
+        &fig,
+        "Moduli of the Floquet multipliers along the Ω branch of the buckled gait (solid: stable, dashed: unstable)",
+    )?;
+    body += &cx.figure(
+        "floquet_complex_plane",
+        &plane,
+        "Floquet multipliers along the branch in the complex plane, with the unit circle and the crossings",
+    )?;
+    Ok((
+        body,
+        Gaits {
+            straight,
+            buckled,
+            branch,
+        },
+    ))
+}
+
+/// Both gait families for A = 0.8 ... 1.4 at Omega = 21: summaries, (u, w1) projections, paths.
+pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError> {
+    let mut m = TwoLinkSleigh::default();
+    let amplitudes: Vec<f64> = (0..=6).map(|k| 0.8 + 0.1 * k as f64).collect();
+    let mut table = String::new();
+    let mut rows = Vec::new();
+    let mut projection = Figure::new("Straight gait: (u, w1) projection (figure-8)", "u", "w1 (rad/s)");
+    let mut paths_straight = Figure::new("Straight gait: path of the knife edge", "x", "y");
+    let mut paths_buckled = Figure::new("Buckled gait: path of the knife edge", "x", "y");
+    let mut tail = Figure::new("Straight gait: tail oscillation", "t / T", "δ (rad)");
+    paths_straight.aspect_equal = true;
+    paths_buckled.aspect_equal = true;
+    for (family, start) in [("straight", &gaits.straight), ("buckled", &gaits.buckled)] {
+        // Natural-parameter stepping from A = 1 outwards in both directions.
+        let mut found: Vec<(f64, Orbit)> = Vec::new();
+        for dir in [-1.0, 1.0] {
+            let mut guess = start.state0.clone();
+            let mut list: Vec<f64> = amplitudes
+                .iter()
+                .copied()
+                .filter(|a| if dir < 0.0 { *a <= 1.0 + 1e-9 } else { *a > 1.0 + 1e-9 })
+                .collect();
+            if dir < 0.0 {
+                list.reverse();
+            }
+            for a in list {
+                m.set_param(A_INDEX, a);
+                match find_orbit(&m, &guess, &OrbitOptions::default()) {
+                    Ok(o) => {
+                        guess = o.state0.clone();
+                        found.push((a, o));
+                    }
+                    Err(_) => break,
+                }
+            }
+        }
+        found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (i, (a, o)) in found.iter().enumerate() {
+            m.set_param(A_INDEX, *a);
+            let s = summarize(&m, o, &SummaryOptions::default()).map_err(|e| cx.fail(e))?;
+            let gait = match s.gait {
+                Gait::Straight => "straight on average".to_string(),
+                Gait::Turning { radius } => match radius {
+                    Some(r) => format!("turning, radius {r:.3}"),
+                    None => "turning".to_string(),
+                },
+            };
+            let _ = writeln!(
+                table,
+                "| {family} | {a:.1} | {} | [{:.3}, {:.3}] | {:.4} | {:.4} | {gait} |",
+                o.floquet.stable, s.energy_range[0], s.energy_range[1], s.mean[0], s.turning_rate
+            );
+            rows.push(vec![
+                if family == "straight" { 0.0 } else { 1.0 },
+                *a,
+                o.floquet.stable as u8 as f64,
+                s.energy_range[0],
+                s.energy_range[1],
+                s.mean[0],
+                s.mean[1],
+                s.mean[3],
+                s.turning_rate,
+            ]);
+            let periods = if family == "straight" { 40 } else { 60 };
+            let path = orbit_path(&m, o, periods, 40, &Options::with_tol(1e-10, 1e-12)).map_err(|e| cx.fail(e))?;
+            if let Some(xy) = path.contact_point() {
+                let pts: Vec<(f64, f64)> = xy.iter().map(|p| (p[0], p[1])).collect();
+                let name = format!("A = {a:.1}");
+                if family == "straight" {
+                    paths_straight = paths_straight.with(Series::line(name, pts, i));
+                } else {
+                    paths_buckled = paths_buckled.with(Series::line(name, pts, i));
+                }
+            }
+            if family == "straight" {
+                let one = orbit_path(&m, o, 1, 200, &Options::with_tol(1e-10, 1e-12)).map_err(|e| cx.fail(e))?;
+                projection = projection.with(Series::line(
+                    format!("A = {a:.1}"),
+                    one.state.iter().map(|x| (x[0], x[1])).collect(),
+                    i,
+                ));
+                let t0 = one.t.first().copied().unwrap_or(0.0);
+                tail = tail.with(Series::line(
+                    format!("A = {a:.1}"),
+                    one.t
+                        .iter()
+                        .zip(&one.state)
+                        .map(|(t, x)| ((t - t0) / o.period, x[3]))
+                        .collect(),
+                    i,
+                ));
+            }
+        }
+    }
+    cx.write(
+        "data/gaits_against_amplitude.csv",
+        &csv(
+            &[
+                "family_buckled",
+                "A",
+                "stable",
+                "E_min",
+                "E_max",
+                "mean_u",
+                "mean_w1",
+                "mean_delta",
+                "turning_rate",
+            ],
+            &rows,
+        ),
+    )?;
+    let mut body = String::new();
+    let _ = writeln!(
+        body,
+        "Both families were followed in A from A = 1 (Ω = 21) by Newton shooting from the previous orbit. Energy \
+         range, time averages and the turning rate (mean of w1) are computed on the converged orbits (256 samples \
+         of one period); the gait is \"straight\" when the heading returns after a period.\n\n\
+         | family | A | stable | energy range | mean u | turning rate | gait |\n|---|---|---|---|---|---|---|\n{table}"
+    );
+    body += &cx.figure(
+        "straight_projection",
+        &projection,
+        "Straight gait: one period in the (u, w1) plane: the figure-8 (u oscillates at 2Ω)",
+    )?;
+    body += &cx.figure(
+        "straight_tail",
+        &tail,
+        "Straight gait: the joint angle δ over one forcing period",
+    )?;
+    body += &cx.figure(
+        "straight_paths",
+        &paths_straight,
+        "Straight gait: the serpentine path of the knife edge over 40 periods",
+    )?;
+    body += &cx.figure(
+        "buckled_paths",
+        &paths_buckled,
+        "Buckled gait: tight turns of the knife edge over 60 periods",
+    )?;
+    Ok(body)
+}
+
+/// The fold curve through the first fold of the Omega branch, in (Omega, A).
+pub fn fold_curve(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError> {
+    let mut m = TwoLinkSleigh::default();
+    let mut body = String::new();
+    let mut fig = Figure::new("Where the turning gait exists: fold curves in (Ω, A)", "Ω (rad/s)", "A");
+    let mut table = String::new();
+    let mut rows = Vec::new();
+    let mut curves = 0;
+    for (kind, label) in [
+        (ExtendedKind::Fold, OrbitSpecialKind::LP),
+        (ExtendedKind::Flip, OrbitSpecialKind::PD),
+    ] {
+        let Some(start) = gaits.branch.special(label).next() else {
+            continue;
+        };
+        let options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
+        let curve = match continue_bifurcation(&mut m, &start.state0, start.param, kind, "Omega", "A", &options) {
+            Ok(c) => c,
+            Err(e) => {
+                let _ = writeln!(
+                    body,
+                    "- the {} curve through Ω = {:.6} could not be followed: {e}\n",
+                    label.label(),
+                    start.param
+                );
+                continue;
+            }
+        };
+        curves += 1;
+        fig = fig.with(Series::line(
+            format!("{} curve", label.label()),
+            curve.points.iter().map(|p| (p.param, p.param2)).collect(),
+            curves - 1,
+        ));
+        for p in &curve.points {
+            rows.push(vec![curves as f64, p.param, p.param2]);
+        }
+        for s in &curve.special_points {
+            fig = fig.with_marker(Marker::new(s.param, s.param2, s.kind.label()));
+            let _ = writeln!(
+                table,
+                "| {} | {} | {:.9} | {:.9} | {} |",
+                label.label(),
+                s.kind.label(),
+                s.param,
+                s.param2,
+                s.note.clone().unwrap_or_default()
+            );
+        }
+        let _ = writeln!(
+            body,
+            "- {} curve through Ω = {:.9} at A = 1: {} points, {} map evaluations.",
+            label.label(),
+            start.param,
+            curve.points.len(),
+            curve.map_evaluations
+        );
+    }
+    fig.ref_lines.push(RefLine::Horizontal(1.0));
+    cx.write("data/bifurcation_curves.csv", &csv(&["curve", "Omega", "A"], &rows))?;
+    let _ = writeln!(
+        body,
+        "\nSpecial points on the curves (CP: cusp, EP: end of the computed curve):\n\n| curve | type | Ω | A | note |\n|---|---|---|---|---|\n{table}"
+    );
+    body += &cx.figure("fold_curves", &fig, "Fold and flip curves of the turning gait in the (Ω, A) plane; the line A = 1 is the branch of the previous section")?;
+    Ok(body)
+}

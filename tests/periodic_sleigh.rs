@@ -1,0 +1,364 @@
+//! Forced periodic orbits of the generated models: the two-link sleigh's coexisting buckled
+//! and straight ("figure-8") gaits at A = 1, Omega = 21, the buckled family continued in Omega
+//! over [17, 27] with every special point, its fold curve in (Omega, A), the flip's
+//! period-doubled branch, and the forced Duffing oscillator's folds against the jumps of slow
+//! frequency sweeps.
+//!
+//! Run with `--nocapture` to see the numbers.
+
+use sleigh::models::duffing::Duffing;
+use sleigh::models::two_link_sleigh::TwoLinkSleigh;
+use sleigh_analysis::integrate::{Integrator, Options};
+use sleigh_analysis::periodic::{
+    CurveOptions, CurveSpecialKind, ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions,
+    OrbitSpecialKind, Stroboscopic, SummaryOptions, continue_bifurcation, continue_orbit, continue_period_doubled,
+    find_orbit, orbit_path, summarize,
+};
+use sleigh_generated::Model;
+use std::f64::consts::PI;
+
+const OMEGA: usize = 6;
+
+/// The state after `periods` forcing periods from `x0` (a simulation, not shooting).
+fn simulate(m: &TwoLinkSleigh, x0: &[f64], periods: usize) -> Vec<f64> {
+    let t = 2.0 * PI / m.params()[OMEGA];
+    let mut integ = Integrator::for_model(m);
+    let run = integ
+        .flow(m, 0.0, x0, periods as f64 * t, &Options::with_tol(1e-10, 1e-12))
+        .unwrap_or_else(|e| panic!("{e}"));
+    run.x
+}
+
+/// The buckled orbit: from a turning start (buckled angle delta* with cos delta* =
+/// -(m1 b + m2 a)/(m2 d), fast forward motion) simulated for 600 periods, then Newton.
+fn buckled(m: &TwoLinkSleigh) -> Orbit {
+    let eps: f64 = 0.15;
+    let (m1, m2, b, a, d) = (eps, 1.0 - eps, eps, 2.0 * eps, 1.0 - eps);
+    let delta = (-(m1 * b + m2 * a) / (m2 * d)).acos();
+    let x = simulate(m, &[25.8, 3.0, 0.0, delta], 600);
+    find_orbit(m, &x, &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The straight orbit: from a slow straight start simulated for 1500 periods, then Newton.
+fn straight(m: &TwoLinkSleigh) -> Orbit {
+    let x = simulate(m, &[0.5, 0.0, 0.0, 0.0], 1500);
+    find_orbit(m, &x, &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn harmonic(samples: &[f64], k: usize) -> f64 {
+    let n = samples.len() as f64;
+    let (mut re, mut im) = (0.0, 0.0);
+    for (j, s) in samples.iter().enumerate() {
+        let phase = 2.0 * PI * (k * j) as f64 / n;
+        re += s * phase.cos();
+        im += s * phase.sin();
+    }
+    2.0 * re.hypot(im) / n
+}
+
+#[test]
+fn buckled_and_straight_gaits_coexist_and_are_stable() {
+    let m = TwoLinkSleigh::default();
+    let b = buckled(&m);
+    let s = straight(&m);
+    for (name, o) in [("buckled", &b), ("straight", &s)] {
+        println!(
+            "{name}: state0 {:?}, multipliers {:?}, Liouville defect {:.1e}, Newton {:?}",
+            o.state0, o.floquet.multipliers, o.floquet.liouville_defect, o.residual_history
+        );
+        assert!(o.floquet.stable, "{name} orbit unstable: {:?}", o.floquet.multipliers);
+        assert!(o.residual < 1e-9);
+        assert!(o.floquet.liouville_defect < 1e-9);
+    }
+    let opts = SummaryOptions::default();
+    let sb = summarize(&m, &b, &opts).unwrap_or_else(|e| panic!("{e}"));
+    let ss = summarize(&m, &s, &opts).unwrap_or_else(|e| panic!("{e}"));
+    println!("buckled summary {sb:?}\nstraight summary {ss:?}");
+    // Buckled: fast turning on a tight circle (radius below the body length 2).
+    assert!(sb.mean[1] > 10.0, "mean w1 {}", sb.mean[1]);
+    assert_eq!(sb.turning_source, "w1");
+    match sb.gait {
+        Gait::Turning { radius: Some(r) } => assert!(r > 0.1 && r < 2.0, "radius {r}"),
+        ref g => panic!("buckled gait {g:?}"),
+    }
+    assert!(
+        sb.mean[3].abs() > 1.0,
+        "the joint stays buckled: mean delta {}",
+        sb.mean[3]
+    );
+    // Straight: mean delta = mean w1 = 0, u oscillating at twice the forcing frequency.
+    assert!(ss.mean[1].abs() < 1e-9 && ss.mean[3].abs() < 1e-9, "{:?}", ss.mean);
+    assert_eq!(ss.gait, Gait::Straight);
+    assert!(ss.energy_range[0] < ss.energy_range[1]);
+    let path = orbit_path(&m, &s, 1, 256, &opts.integration).unwrap_or_else(|e| panic!("{e}"));
+    let u: Vec<f64> = path.state[..256].iter().map(|x| x[0]).collect();
+    let (h1, h2) = (harmonic(&u, 1), harmonic(&u, 2));
+    println!("straight: u harmonics at Omega {h1:.3e}, at 2 Omega {h2:.3e}");
+    assert!(h2 > 100.0 * h1, "u oscillates at 2 Omega: {h1:e} {h2:e}");
+    // The contact point: the straight gait goes away (about 4.5 per period), the buckled one
+    // keeps circling near its start.
+    let far = |o: &Orbit| {
+        let p = orbit_path(&m, o, 20, 16, &opts.integration).unwrap_or_else(|e| panic!("{e}"));
+        let c = p.contact_point().unwrap_or_default();
+        c.iter().map(|q| q[0].hypot(q[1])).fold(0.0, f64::max)
+    };
+    let (fb, fs) = (far(&b), far(&s));
+    println!("largest distance from the start over 20 periods: buckled {fb:.3}, straight {fs:.3}");
+    assert!(fb < 10.0 && fs > 50.0);
+}
+
+fn branch(m: &mut TwoLinkSleigh, start: &[f64], options: &OrbitContinuationOptions) -> OrbitBranch {
+    continue_orbit(m, start, "Omega", options).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn specials(b: &OrbitBranch) -> Vec<(OrbitSpecialKind, f64)> {
+    b.special_points
+        .iter()
+        .filter(|s| s.kind != OrbitSpecialKind::EP)
+        .map(|s| (s.kind, s.param))
+        .collect()
+}
+
+#[test]
+fn buckled_branch_in_omega_has_every_special_point_located() {
+    let mut m = TwoLinkSleigh::default();
+    let start = buckled(&m).state0;
+    let default = OrbitContinuationOptions::default().with_range(17.0, 27.0);
+    let b = branch(&mut m, &start, &default);
+    // The same branch with a 10x tighter integration and 4x shorter steps.
+    let mut tight = default.clone().with_steps(0.05, 1e-7, 0.5);
+    tight.orbit = tight.orbit.with_tol(1e-14, 1e-14);
+    let t = branch(&mut m, &start, &tight);
+    let (sb, st) = (specials(&b), specials(&t));
+    for s in &b.special_points {
+        println!(
+            "{} Omega = {:.12} multipliers {:?} ({})",
+            s.kind,
+            s.param,
+            s.multipliers,
+            s.note.as_deref().unwrap_or("")
+        );
+    }
+    let count = |v: &[(OrbitSpecialKind, f64)], k| v.iter().filter(|s| s.0 == k).count();
+    assert_eq!(count(&sb, OrbitSpecialKind::LP), 3, "{sb:?}");
+    assert_eq!(count(&sb, OrbitSpecialKind::PD), 1, "{sb:?}");
+    assert_eq!(sb.len(), 4, "{sb:?}");
+    // Every special point is found again, at the same place to 1e-10.
+    assert_eq!(sb.len(), st.len(), "{sb:?} vs {st:?}");
+    for (x, y) in sb.iter().zip(&st) {
+        assert_eq!(x.0, y.0);
+        println!("{} {:.12} vs tight {:.12}: {:.1e}", x.0, x.1, y.1, (x.1 - y.1).abs());
+        assert!((x.1 - y.1).abs() < 1e-10, "{x:?} vs {y:?}");
+    }
+    for s in b.special_points.iter().filter(|s| s.kind != OrbitSpecialKind::EP) {
+        assert!(s.located, "{s:?}");
+        let target = if s.kind == OrbitSpecialKind::PD { -1.0 } else { 1.0 };
+        let closest = s
+            .multipliers
+            .iter()
+            .map(|m| (m.0 - target).hypot(m.1))
+            .fold(f64::INFINITY, f64::min);
+        assert!(closest < 1e-8, "{s:?}");
+    }
+    // Liouville's check along the tight branch.
+    let worst = t.max_liouville_defect();
+    println!(
+        "largest Liouville defect: {worst:.2e} (rtol 1e-14), {:.2e} (default rtol 1e-12)",
+        b.max_liouville_defect()
+    );
+    assert!(worst <= 1e-10);
+    // Stable exactly between the first fold and the flip, except on the fold-fold middle part.
+    let lp: Vec<f64> = sb.iter().filter(|s| s.0 == OrbitSpecialKind::LP).map(|s| s.1).collect();
+    let pd = sb
+        .iter()
+        .find(|s| s.0 == OrbitSpecialKind::PD)
+        .map_or(f64::NAN, |s| s.1);
+    let stable: Vec<f64> = b.points.iter().filter(|p| p.stable).map(|p| p.param).collect();
+    let lo = stable.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = stable.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    println!("stable orbits for Omega in [{lo:.4}, {hi:.4}], folds {lp:?}, flip {pd}");
+    assert!(lo >= lp[0] - 1e-9 && hi <= pd + 1e-9);
+    assert!(b.points.iter().any(|p| !p.stable && p.param > 24.55 && p.param < 24.6));
+    assert_eq!(m.params()[OMEGA], 21.0);
+}
+
+#[test]
+fn fold_curve_in_omega_and_amplitude() {
+    let mut m = TwoLinkSleigh::default();
+    let start = buckled(&m).state0;
+    let b = branch(
+        &mut m,
+        &start,
+        &OrbitContinuationOptions::default().with_range(17.0, 27.0),
+    );
+    let mut lps: Vec<_> = b.special(OrbitSpecialKind::LP).cloned().collect();
+    lps.sort_by(|x, y| x.param.total_cmp(&y.param));
+    assert_eq!(lps.len(), 3);
+    let options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
+    for lp in [&lps[0], &lps[2]] {
+        let curve = continue_bifurcation(&mut m, &lp.state0, lp.param, ExtendedKind::Fold, "Omega", "A", &options)
+            .unwrap_or_else(|e| panic!("{e}"));
+        println!(
+            "fold curve from Omega = {:.6}: {} points, {} map runs",
+            lp.param,
+            curve.points.len(),
+            curve.map_evaluations
+        );
+        for s in &curve.special_points {
+            println!(
+                "  {} at (Omega, A) = ({:.8}, {:.8}): {}",
+                s.kind.label(),
+                s.param,
+                s.param2,
+                s.note.as_deref().unwrap_or("")
+            );
+        }
+        for p in &curve.points {
+            let closest = p
+                .multipliers
+                .iter()
+                .map(|m| (m.0 - 1.0).hypot(m.1))
+                .fold(f64::INFINITY, f64::min);
+            assert!(closest < 1e-7, "{p:?}");
+            assert!(p.param >= 17.0 - 1e-12 && p.param <= 27.0 + 1e-12);
+            assert!(p.param2 >= 0.5 - 1e-12 && p.param2 <= 1.5 + 1e-12);
+        }
+        assert_eq!(curve.special(CurveSpecialKind::EP).count(), 2);
+        // It passes through the LP point it started from, at A = 1.
+        assert!(
+            curve
+                .points
+                .iter()
+                .any(|p| (p.param2 - 1.0).abs() < 1e-12 && (p.param - lp.param).abs() < 1e-9)
+        );
+    }
+    // The two close folds (24.5445 and 24.6056 at A = 1) are one curve with a cusp above A = 1.
+    let curve = continue_bifurcation(
+        &mut m,
+        &lps[2].state0,
+        lps[2].param,
+        ExtendedKind::Fold,
+        "Omega",
+        "A",
+        &options,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let cusps: Vec<_> = curve.special(CurveSpecialKind::CP).collect();
+    assert_eq!(cusps.len(), 1, "{:?}", curve.special_points);
+    assert!(cusps[0].param2 > 1.0 && cusps[0].param > 24.0 && cusps[0].param < 24.6);
+    // Following the curve through the cusp it crosses A = 1 again, at the other fold.
+    let crossings: Vec<f64> = curve
+        .points
+        .windows(2)
+        .filter(|w| (w[0].param2 - 1.0) * (w[1].param2 - 1.0) <= 0.0)
+        .map(|w| {
+            let s = (1.0 - w[0].param2) / (w[1].param2 - w[0].param2);
+            w[0].param + s * (w[1].param - w[0].param)
+        })
+        .collect();
+    println!("fold curve crosses A = 1 at Omega = {crossings:?}");
+    assert!(
+        crossings.iter().any(|w| (w - lps[1].param).abs() < 1e-2),
+        "{crossings:?}"
+    );
+}
+
+#[test]
+fn flip_switches_onto_the_period_doubled_branch() {
+    let mut m = TwoLinkSleigh::default();
+    let start = buckled(&m).state0;
+    let options = OrbitContinuationOptions::default().with_range(17.0, 27.0);
+    let b = branch(&mut m, &start, &options);
+    let pd = b
+        .special(OrbitSpecialKind::PD)
+        .next()
+        .cloned()
+        .unwrap_or_else(|| panic!("no flip"));
+    let (doubled_start, doubled) =
+        continue_period_doubled(&mut m, &b, &pd, &options, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    println!("switched at Omega = {:.10}: {doubled_start:?}", pd.param);
+    assert_eq!(doubled.periods, 2);
+    assert!(doubled_start.distance_from_primary > 1e-4);
+    m.set_param(OMEGA, doubled_start.param);
+    let mut twice = Stroboscopic::new(&m, &OrbitOptions::default().with_periods(2)).unwrap_or_else(|e| panic!("{e}"));
+    let image = twice.map(&m, &doubled_start.state0).unwrap_or_else(|e| panic!("{e}"));
+    let residual = image
+        .iter()
+        .zip(&doubled_start.state0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(residual < 1e-9, "{residual:e}");
+    for s in &doubled.special_points {
+        println!("  period 2: {} at Omega = {:.10}", s.kind, s.param);
+    }
+    assert!(doubled.points.len() > 5);
+    m.set_param(OMEGA, 21.0);
+}
+
+/// Largest |x| over the last period after `settle` periods at the model's Omega, continuing
+/// from `x` (each run covers whole periods from t = 0, so the forcing phase is continuous when
+/// Omega changes between runs).
+fn settled_amplitude(m: &Duffing, integ: &mut Integrator, x: &mut Vec<f64>, settle: usize) -> f64 {
+    let t = 2.0 * PI / m.params()[4];
+    let opts = Options::with_tol(1e-10, 1e-12);
+    let end = integ
+        .flow(m, 0.0, x, settle as f64 * t, &opts)
+        .unwrap_or_else(|e| panic!("{e}"));
+    *x = end.x;
+    let mut amp: f64 = 0.0;
+    let times: Vec<f64> = (1..=64).map(|k| t * k as f64 / 64.0).collect();
+    let end = integ
+        .sample(m, 0.0, x, &times, &opts, |_, s| amp = amp.max(s[1].abs()))
+        .unwrap_or_else(|e| panic!("{e}"));
+    *x = end.x;
+    amp
+}
+
+#[test]
+fn duffing_folds_match_the_jumps_of_slow_sweeps() {
+    // x'' + 0.1 x' + x + x^3 = 0.3 cos(Omega t): the hardening response curve has two folds.
+    let mut m = Duffing::default();
+    m.set_param(4, 0.6);
+    let orbit = find_orbit(&m, &[0.0, 0.0], &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let b = continue_orbit(
+        &mut m,
+        &orbit.state0,
+        "Omega",
+        &OrbitContinuationOptions::default().with_range(0.6, 2.5),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mut lp: Vec<f64> = b.special(OrbitSpecialKind::LP).map(|s| s.param).collect();
+    lp.sort_by(f64::total_cmp);
+    assert_eq!(lp.len(), 2, "{:?}", b.special_points);
+    // Sweeps: dOmega = 0.001 every 30 forcing periods, up from 1.0 and back down.
+    let step = 1e-3;
+    let mut integ = Integrator::for_model(&m);
+    let mut x = vec![0.0, 0.0];
+    let mut jump = |m: &mut Duffing, from: f64, to: f64, x: &mut Vec<f64>| -> Option<f64> {
+        let n = ((to - from) / step).abs().round() as usize;
+        let dir = (to - from).signum();
+        let mut prev = f64::NAN;
+        for k in 0..=n {
+            let w = from + dir * step * k as f64;
+            m.set_param(4, w);
+            let a = settled_amplitude(m, &mut integ, x, 30);
+            if prev.is_finite() && (a - prev).abs() > 0.2 {
+                return Some(w);
+            }
+            prev = a;
+        }
+        None
+    };
+    let up = jump(&mut m, 1.0, 1.9, &mut x).unwrap_or_else(|| panic!("no jump sweeping up"));
+    let down = jump(&mut m, 1.9, 1.2, &mut x).unwrap_or_else(|| panic!("no jump sweeping down"));
+    println!(
+        "Duffing folds at Omega = {:.10}, {:.10}; jumps: sweeping up at {up:.3} (+{:.4}), down at {down:.3} ({:.4})",
+        lp[0],
+        lp[1],
+        up - lp[1],
+        down - lp[0]
+    );
+    // A jump happens after the fold is passed, within a few sweep steps (the slow passage).
+    assert!(up >= lp[1] && up - lp[1] < 5.0 * step, "{up} vs {}", lp[1]);
+    assert!(down <= lp[0] && lp[0] - down < 5.0 * step, "{down} vs {}", lp[0]);
+}
