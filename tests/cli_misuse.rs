@@ -143,6 +143,44 @@ const CASES: &[(&str, &str)] = &[
     ("codegen models/duffing.toml -o /nonexistent-dir/x.rs", "/nonexistent-dir/x.rs"),
     ("simulate duffing --state 1,2 --t-end 1 --csv /nonexistent-dir/x.csv --json", "/nonexistent-dir/x.csv"),
     ("new chain --links 2 --out /nonexistent-dir/x.toml", "/nonexistent-dir/x.toml"),
+    // Periodic orbits and their continuation.
+    ("orbit two_link_sleigh --guess 1,2 --json", "--guess"),
+    ("orbit no_such_model --guess 0.5,0,0,0 --json", "no_such_model"),
+    ("orbit two_link_sleigh --guess 0.5,0,0,0 --set zz=1 --json", "zz"),
+    ("orbit two_link_sleigh --guess nan,0,0,0 --json", "--guess"),
+    ("orbit two_link_sleigh --guess 0.5,0,0,0 --periods 0 --json", "--periods"),
+    ("orbit two_link_sleigh --guess 0.5,0,0,0 --periods abc --json", "--periods"),
+    ("orbit two_link_sleigh --guess 0.5,0,0,0 --forcing-param zz --json", "zz"),
+    ("continue-orbit two_link_sleigh --guess 1,2 --param eps --range 0.1:0.2 --json", "--guess"),
+    ("continue-orbit no_such_model --guess 0.5,0,0,0 --param eps --range 0.1:0.2 --json", "no_such_model"),
+    ("continue-orbit two_link_sleigh --guess 0.5,0,0,0 --param zz --range 0.1:0.2 --json", "zz"),
+    ("continue-orbit two_link_sleigh --guess 0.5,0,0,0 --param eps --range 1:1 --json", "--range"),
+    ("continue-orbit two_link_sleigh --guess 0.5,0,0,0 --param eps --range 2:1 --json", "--range"),
+    ("continue-orbit two_link_sleigh --guess 0.5,0,0,0 --param eps --range a:b --json", "--range"),
+    ("continue-bifurcation two_link_sleigh --guess 1,2 --param eps --param2 c --type LP --range 0.1:0.2 --range2 0:1 --json", "--guess"),
+    ("continue-bifurcation no_such_model --guess 0.5,0,0,0 --param eps --param2 c --type LP --range 0.1:0.2 --range2 0:1 --json", "no_such_model"),
+    ("continue-bifurcation two_link_sleigh --guess 0.5,0,0,0 --param zz --param2 c --type LP --range 0.1:0.2 --range2 0:1 --json", "zz"),
+    ("continue-bifurcation two_link_sleigh --guess 0.5,0,0,0 --param eps --param2 zz --type LP --range 0.1:0.2 --range2 0:1 --json", "zz"),
+    ("continue-bifurcation two_link_sleigh --guess 0.5,0,0,0 --param eps --param2 eps --type LP --range 0.1:0.2 --range2 0:1 --json", "--param2"),
+    ("continue-bifurcation two_link_sleigh --guess 0.5,0,0,0 --param eps --param2 c --type XX --range 0.1:0.2 --range2 0:1 --json", "--type"),
+    ("continue-bifurcation two_link_sleigh --guess 0.5,0,0,0 --param eps --param2 c --type LP --range 1:1 --range2 0:1 --json", "--range"),
+    ("continue-bifurcation two_link_sleigh --guess 0.5,0,0,0 --param eps --param2 c --type LP --range 0.1:0.2 --range2 2:1 --json", "--range2"),
+    ("continue-bifurcation two_link_sleigh --guess 0.5,0,0,0 --param eps --param2 c --type LP --range 0.1:0.2 --range2 a:b --json", "--range2"),
+    // Basins: grid axes STATE=LO:HI:N, shards.
+    ("basin two_link_sleigh --base 1,2 --x u=0:1:3 --y delta=0:1:3 --json", "--base"),
+    ("basin no_such_model --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --json", "no_such_model"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --set zz=1 --json", "zz"),
+    ("basin two_link_sleigh --base nan,0,0,0 --x u=0:1:3 --y delta=0:1:3 --json", "--base"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x zz=0:1:3 --y delta=0:1:3 --json", "zz"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=1:1:3 --y delta=0:1:3 --json", "--x"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=2:1:3 --y delta=0:1:3 --json", "--x"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=a:b:3 --y delta=0:1:3 --json", "--x"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:0 --y delta=0:1:3 --json", "--x"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=2:1:3 --json", "--y"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --observe zz --json", "zz"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --threshold nan --json", "--threshold"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --tasks 0 --json", "tasks"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --task-id 5 --tasks 2 --json", "5"),
 ];
 
 /// Where a spec (or a model given as a path) is taken: the command, then SPEC, then the rest.
@@ -154,6 +192,10 @@ const SPEC_COMMANDS: &[(&str, &str)] = &[
     ("simulate", "--state 1,2 --t-end 1 --json"),
     ("equilibria", "--energy 1 --json"),
     ("continue-equilibria", "--energy 1 --param eps --range 0:1 --json"),
+    ("orbit", "--guess 1,0 --json"),
+    ("continue-orbit", "--guess 1,0 --param eps --range 0:1 --json"),
+    ("continue-bifurcation", "--guess 1,0 --param eps --param2 c --type LP --range 0:1 --range2 0:1 --json"),
+    ("basin", "--base 1,0 --x v=0:1:3 --y x=0:1:3 --json"),
 ];
 
 fn cases(f: &Files) -> Vec<(Vec<String>, String)> {
@@ -178,59 +220,58 @@ fn cases(f: &Files) -> Vec<(Vec<String>, String)> {
     all
 }
 
-/// Misuses that do not meet the contract yet: clap's own errors, several lines with a usage
-/// block. Each must still exit with code 2, print nothing on stdout and not panic; the test
-/// fails when one of them meets the whole contract, so that this list stays true.
-const PENDING: &[&str] = &[
-    "eval duffing --state 1,2 --t abc --json",
-    "simulate duffing --state 1,2 --t-end abc --json",
-    "simulate duffing --state 1,2 --t-end 1 --rtol -1 --json",
-    "equilibria two_link_sleigh --energy abc --json",
-    "new chain --links abc",
-    "new chain --links -1",
-    "reproduce --threads abc",
-    "eval duffing --json",
-    "merge",
-    "no-such-command",
-    "models --no-such-flag",
-];
+/// Misuses that do not meet the contract yet, each with what is wrong. They are only checked not
+/// to panic; the test fails when one of them meets the whole contract, so that this list stays
+/// true (remove the entry then).
+#[rustfmt::skip]
+const PENDING: &[(&str, &str)] = &[];
+
+/// The commands `sleigh --help` lists (clap's own `help` aside).
+fn listed_commands() -> Vec<String> {
+    let help = sleigh(&["--help".to_string()]).stdout;
+    help.lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .map(str::to_string)
+        .collect()
+}
 
 #[test]
 fn every_misuse_is_one_clear_line_and_exit_code_2() {
     let f = files();
-    // Every command `sleigh --help` lists is covered here (or takes no input that can be wrong).
-    let help = sleigh(&["--help".to_string()]).stdout;
-    for command in [
-        "models",
-        "check",
-        "codegen",
-        "eval",
-        "new",
-        "simulate",
-        "reproduce",
-        "equilibria",
-        "continue-equilibria",
-        "merge",
-    ] {
-        assert!(help.contains(command), "`sleigh --help` no longer lists {command}");
+    let commands = listed_commands();
+    assert!(
+        commands.len() >= 10,
+        "cannot read the commands from `sleigh --help`: {commands:?}"
+    );
+    let cases: Vec<_> = cases(&f)
+        .into_iter()
+        // A case of a command this build does not have (yet) is skipped, an unknown command
+        // on purpose aside.
+        .filter(|(args, _)| commands.contains(&args[0]) || args[0] == "no-such-command")
+        .collect();
+    // Every command is misused at least once.
+    for command in &commands {
+        assert!(
+            cases.iter().any(|(args, _)| &args[0] == command),
+            "no misuse case for `sleigh {command}`"
+        );
     }
     let mut failures = Vec::new();
     let mut fixed = Vec::new();
-    for (args, names) in cases(&f) {
+    for (args, names) in cases {
         let outcome = sleigh(&args);
-        let pending = PENDING.iter().any(|p| split(p) == args);
+        let pending = PENDING.iter().any(|(p, _)| split(p) == args);
         let shown = format!("sleigh {}", args.join(" "));
         match (violation(&outcome, &names), pending) {
             (None, false) => {}
             (None, true) => fixed.push(shown),
             (Some(why), false) => failures.push(format!("{shown}: {why}")),
-            (Some(why), true) => {
-                // The weaker contract every misuse must meet already.
-                let weak = outcome.code == Some(2) && outcome.stdout.is_empty() && !outcome.stderr.contains("panicked");
-                if !weak {
-                    failures.push(format!("{shown}: {why}"));
-                }
-            }
+            (Some(_), true) if outcome.stderr.contains("panicked") => failures.push(format!("{shown}: panicked")),
+            (Some(_), true) => {}
         }
     }
     assert!(

@@ -123,10 +123,10 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 1000)]
     pub samples: usize,
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-10)]
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub rtol: f64,
     /// Absolute tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-12)]
+    #[arg(long, default_value_t = 1e-12, allow_hyphen_values = true)]
     pub atol: f64,
     /// Largest number of integration steps.
     #[arg(long = "max-steps", default_value_t = 10_000_000)]
@@ -149,7 +149,7 @@ pub enum NewTemplate {
 #[derive(Args, Debug)]
 pub struct NewChainArgs {
     /// Number of links (1 to 64; generation time grows about as N^4).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub links: usize,
     /// Write the spec to this file instead of stdout.
     #[arg(long, value_name = "FILE")]

@@ -56,6 +56,12 @@ pub fn run(a: BasinArgs) -> Outcome {
             info.name, a.forcing_param
         )));
     };
+    if !(a.threshold.is_finite() && a.threshold >= 0.0) {
+        return Err(Failure::Input(format!(
+            "--threshold: {} must be a finite non-negative number",
+            a.threshold
+        )));
+    }
     if !(omega > 0.0) || a.periods == 0 {
         return Err(Failure::Input(
             "the forcing frequency must be positive and --periods at least 1".into(),

@@ -39,7 +39,27 @@ pub fn main() -> i32 {
         Ok(cli) => cli,
         Err(e) => {
             let code = e.exit_code();
-            let _ = e.print();
+            if code == 0 {
+                // --help and --version.
+                let _ = e.print();
+            } else {
+                // clap's usage block is several lines; the contract is one line that says what
+                // is wrong and what to do.
+                // The first paragraph (the error and, for missing arguments, their names).
+                let text = e.to_string();
+                let paragraph: Vec<&str> = text
+                    .lines()
+                    .skip_while(|l| l.trim().is_empty())
+                    .take_while(|l| !l.trim().is_empty())
+                    .map(str::trim)
+                    .collect();
+                let message = if paragraph.is_empty() {
+                    "error: invalid arguments".to_string()
+                } else {
+                    paragraph.join(" ")
+                };
+                eprintln!("{message}; run `sleigh --help` or `sleigh <command> --help` for the usage");
+            }
             return code;
         }
     };

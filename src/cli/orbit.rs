@@ -182,6 +182,12 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         }
         other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, PD"))),
     };
+    if a.param == a.param2 {
+        return Err(Failure::Input(format!(
+            "--param and --param2 are both `{}`: a curve needs two different parameters",
+            a.param
+        )));
+    }
     for (name, r) in [(&a.param, range), (&a.param2, range2)] {
         let Some(k) = model.info().parameter_index(name) else {
             return Err(Failure::Input(format!(
