@@ -242,6 +242,9 @@ proptest! {
         let t = 2.0 * PI / w;
         let err = max_abs_diff(&orbit.monodromy, &Oscillator::monodromy(&p, t));
         prop_assert!(err < 1e-10, "monodromy error {err:e}");
-        prop_assert!(orbit.floquet.liouville_defect < 1e-10, "{:e}", orbit.floquet.liouville_defect);
+        // The defect compares det(Phi) with exp(int tr J) = exp(-c t); its error is that of the
+        // integrated trace, which grows with |int tr J| = c t (up to 21 here: det(Phi) ~ 1e-9).
+        let bound = 1e-10 * (1.0 + c * t);
+        prop_assert!(orbit.floquet.liouville_defect < bound, "{:e} > {bound:e}", orbit.floquet.liouville_defect);
     }
 }

@@ -1,7 +1,7 @@
 //! The output directory, progress reporting and error type shared by the steps.
 
 use super::Options;
-use crate::figures::{Figure, FigureError, Panels};
+use crate::figures::{Figure, FigureError};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -112,18 +112,6 @@ impl Context {
     /// Writes `figures/stem.{png,svg}` and returns the markdown that embeds it.
     pub fn figure(&self, stem: &str, figure: &Figure, caption: &str) -> Result<String, ReproduceError> {
         figure
-            .save(&self.out.join("figures"), stem)
-            .map_err(|error| ReproduceError::Figure {
-                name: stem.to_string(),
-                error,
-            })?;
-        Ok(format!(
-            "![{caption}](figures/{stem}.png)\n\n*{caption}* ([SVG](figures/{stem}.svg))\n\n"
-        ))
-    }
-
-    pub fn panels(&self, stem: &str, panels: &Panels, caption: &str) -> Result<String, ReproduceError> {
-        panels
             .save(&self.out.join("figures"), stem)
             .map_err(|error| ReproduceError::Figure {
                 name: stem.to_string(),

@@ -6,8 +6,9 @@
 
 mod context;
 mod equilibria;
-mod orbits;
+pub mod orbits;
 mod report;
+mod switching;
 
 pub use context::{Context, ReproduceError};
 
@@ -37,6 +38,10 @@ pub fn run(options: &Options) -> Result<PathBuf, ReproduceError> {
     if let Some(g) = &gaits {
         sections.push(cx.step("the gait families against the amplitude", |cx| orbits::amplitude(cx, g))?);
         sections.push(cx.step("fold and flip curves in (Omega, A)", |cx| orbits::fold_curve(cx, g))?);
+        sections.push(cx.step("stepping the forcing frequency over time", |cx| {
+            switching::in_time(cx, g)
+        })?);
     }
+    sections.push(cx.step("basins of the gaits", switching::basin)?);
     report::write(&cx, &sections)
 }

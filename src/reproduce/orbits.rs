@@ -49,6 +49,28 @@ fn fmt_moduli(m: &[(f64, f64)]) -> String {
         .join(", ")
 }
 
+/// The parameter intervals of the maximal runs of stable points along the branch.
+fn stable_runs(branch: &OrbitBranch) -> String {
+    let mut runs: Vec<(f64, f64)> = Vec::new();
+    let mut open: Option<(f64, f64)> = None;
+    for p in &branch.points {
+        match (&mut open, p.stable) {
+            (Some(r), true) => r.1 = p.param,
+            (None, true) => open = Some((p.param, p.param)),
+            (Some(r), false) => {
+                runs.push(*r);
+                open = None;
+            }
+            (None, false) => {}
+        }
+    }
+    runs.extend(open);
+    runs.iter()
+        .map(|(a, b)| format!("Ω from {a:.4} to {b:.4}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Finds both gaits at A = 1, Omega = 21 and continues the turning one in Omega over [17, 27].
 pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
     let mut m = TwoLinkSleigh::default();
@@ -179,10 +201,12 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
          det(M - I) (LP), det(M + I) (PD) and ∏(μiμj - 1) (NS), which do not depend on which multiplier is closest \
          to the unit circle, and located by their extended systems; {} points, largest Liouville defect on the \
          branch {:.1e}.\n\n| type | Ω | |μ| | stable | how located |\n|---|---|---|---|---|\n{table}\n\
-         The turning gait is stable for Ω between **{:.6}** and **{:.6}** (the special points nearest to Ω = 21 on \
-         either side); outside this window trajectories fall onto the straight gait.\n",
+         Stable stretches of the branch (in the order of the branch): {}. The special points nearest to Ω = 21 \
+         are at **{:.6}** and **{:.6}**; below the lower fold no T-periodic turning orbit exists (see the run \
+         with a stepped Ω below).\n",
         branch.points.len(),
         branch.max_liouville_defect(),
+        stable_runs(&branch),
         window.0,
         window.1
     );
