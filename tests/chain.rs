@@ -17,11 +17,10 @@ mod common;
 
 use codegen::mechanics::{Derived, derive};
 use codegen::symbolic::{Expr, Symbol};
-use common::assert_close;
+use common::{assert_close, sleigh};
 use sleigh_generated::{Model, Parts};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::process::Command;
 
 fn chain(links: usize) -> model_spec::Spec {
     let text = sleigh::chain::chain_spec(links).unwrap();
@@ -32,19 +31,6 @@ fn chain(links: usize) -> model_spec::Spec {
 fn two_link() -> model_spec::Spec {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/two_link_sleigh.toml");
     model_spec::Spec::from_path(&path).unwrap()
-}
-
-fn sleigh(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_sleigh"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 /// A fresh path in the test scratch directory (removed first, so reruns start clean).

@@ -1,21 +1,10 @@
 //! The command line as a user meets it: the JSON contract of shared/design/cli.md, compiled
 //! names and spec paths giving the same numbers, and clear one-line errors with exit code 2.
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
 
-fn sleigh(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_sleigh"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::sleigh;
+use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
     let (code, stdout, stderr) = sleigh(args);

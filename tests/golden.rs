@@ -5,7 +5,8 @@ mod common;
 
 // The golden file is prettyplease output, byte for byte: rustfmt must leave it alone.
 #[path = "golden/two_link_sleigh.rs"]
-#[allow(clippy::all)]
+// Generated items the test does not call (parameter names, constants) are part of the file.
+#[allow(clippy::all, dead_code)]
 #[rustfmt::skip]
 mod golden;
 

@@ -2,22 +2,11 @@
 //! JSON for the same points: the report's figures are drawn from the same numbers a user gets
 //! from `sleigh equilibria`.
 
+mod common;
+
+use common::sleigh;
 use serde_json::Value;
 use std::path::Path;
-use std::process::Command;
-
-fn sleigh(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_sleigh"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn rows(path: &Path) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap();

@@ -4,6 +4,21 @@
 pub mod reference;
 
 use sleigh_generated::Model;
+use std::process::Command;
+
+/// Runs the `sleigh` binary from the package root: (exit code, stdout, stderr).
+pub fn sleigh(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_sleigh"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
 
 /// `|a - b|_inf <= tol * (1 + |b|_inf)`: relative to the size of the quantity, so that entries
 /// that cancel to near zero are judged against the terms they came from.
