@@ -7,7 +7,8 @@ use super::args::BasinArgs;
 use super::{Failure, Outcome};
 use sleigh::sweep::{Axis, Cell, Grid, Sweep, Task};
 use sleigh::{overrides, source};
-use sleigh_analysis::integrate::{Integrator, Options};
+use sleigh_analysis::integrate::Options;
+use sleigh_analysis::periodic::settled_mean;
 use sleigh_generated::Model;
 
 /// `NAME=LO:HI:N`.
@@ -86,30 +87,21 @@ pub fn run(a: BasinArgs) -> Outcome {
     let sweep = Sweep::new(identity, grid, columns).map_err(|e| Failure::Input(e.to_string()))?;
     let period = 2.0 * std::f64::consts::PI / omega;
     let opts = Options::with_tol(1e-9, 1e-11);
-    let samples = 64;
     let classify = |p: &[f64]| -> Vec<Cell> {
         let mut x0 = base.clone();
         x0[ix] = p[0];
         x0[iy] = p[1];
-        let mut integrator = Integrator::for_model(&*model);
-        let t1 = period * a.periods as f64;
-        let times: Vec<f64> = (0..=samples).map(|k| t1 + period * k as f64 / samples as f64).collect();
-        let mut values = Vec::with_capacity(samples + 1);
-        let run = integrator
-            .flow(&*model, 0.0, &x0, t1, &opts)
-            .and_then(|f| integrator.sample(&*model, t1, &f.x, &times, &opts, |_, x| values.push(x[observe])));
-        if run.is_err() || values.len() != samples + 1 {
-            return vec![Cell::Float(f64::NAN), Cell::Text("failed".into())];
+        match settled_mean(&*model, &x0, period, a.periods, observe, 64, &opts) {
+            Ok(mean) => {
+                let gait = if mean.abs() > a.threshold {
+                    "turning"
+                } else {
+                    "straight"
+                };
+                vec![Cell::Float(mean), Cell::Text(gait.into())]
+            }
+            Err(_) => vec![Cell::Float(f64::NAN), Cell::Text("failed".into())],
         }
-        // Trapezoidal mean over one forcing period.
-        let sum: f64 = values.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
-        let mean = sum / samples as f64;
-        let gait = if mean.abs() > a.threshold {
-            "turning"
-        } else {
-            "straight"
-        };
-        vec![Cell::Float(mean), Cell::Text(gait.into())]
     };
     let text = sweep
         .run(task, a.shard.threads, classify)

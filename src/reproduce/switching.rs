@@ -8,6 +8,7 @@ use crate::figures::{Figure, RefLine, Series};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use crate::sweep::{Axis, Cell, Grid, Sweep, Task};
 use sleigh_analysis::integrate::{Integrator, Options};
+use sleigh_analysis::periodic::settled_mean;
 use sleigh_generated::Model;
 use std::fmt::Write;
 
@@ -116,27 +117,19 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
     let opts = Options::with_tol(1e-9, 1e-11);
     let text = sweep
         .run(Task::whole(), cx.options.threads, |p| {
-            let x0 = [20.0, p[0], 0.0, p[1]];
-            let mut integrator = Integrator::for_model(&m);
-            let t1 = period * periods as f64;
-            let times: Vec<f64> = (0..=32).map(|k| t1 + period * k as f64 / 32.0).collect();
-            let mut w = Vec::new();
-            let ok = integrator
-                .flow(&m, 0.0, &x0, t1, &opts)
-                .and_then(|f| integrator.sample(&m, t1, &f.x, &times, &opts, |_, x| w.push(x[1])))
-                .is_ok();
-            if !ok || w.len() != 33 {
-                return vec![Cell::Float(f64::NAN), Cell::Text("failed".into())];
+            match settled_mean(&m, &[20.0, p[0], 0.0, p[1]], period, periods, 1, 32, &opts) {
+                Ok(mean) => {
+                    let gait = if mean > 1.0 {
+                        "left"
+                    } else if mean < -1.0 {
+                        "right"
+                    } else {
+                        "straight"
+                    };
+                    vec![Cell::Float(mean), Cell::Text(gait.into())]
+                }
+                Err(_) => vec![Cell::Float(f64::NAN), Cell::Text("failed".into())],
             }
-            let mean = w.windows(2).map(|s| 0.5 * (s[0] + s[1])).sum::<f64>() / 32.0;
-            let gait = if mean > 1.0 {
-                "left"
-            } else if mean < -1.0 {
-                "right"
-            } else {
-                "straight"
-            };
-            vec![Cell::Float(mean), Cell::Text(gait.into())]
         })
         .map_err(|e| cx.fail(e))?;
     cx.write("data/basin_w1_delta.csv", &text)?;

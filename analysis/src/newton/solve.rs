@@ -120,7 +120,13 @@ where
             };
             return Err(fail(failure, &x, &history, iterations));
         }
-        if !jac.iter().all(|v| v.is_finite()) {
+        // Factor fails only on sizes or non-finite entries; the sizes are right here.
+        let factored = if jac.iter().all(|v| v.is_finite()) {
+            Lu::factor(&jac, n).ok()
+        } else {
+            None
+        };
+        let Some(lu) = factored else {
             return Err(fail(
                 NewtonFailure::NonFinite {
                     iteration: k,
@@ -130,21 +136,6 @@ where
                 &history,
                 iterations,
             ));
-        }
-        // Factor fails only on sizes or non-finite entries, both excluded just above.
-        let lu = match Lu::factor(&jac, n) {
-            Ok(lu) => lu,
-            Err(_) => {
-                return Err(fail(
-                    NewtonFailure::NonFinite {
-                        iteration: k,
-                        what: "Jacobian",
-                    },
-                    &x,
-                    &history,
-                    iterations,
-                ));
-            }
         };
         rcond = lu.rcond();
         let mut dx: Vec<f64> = f.iter().map(|v| -v).collect();

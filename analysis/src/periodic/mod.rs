@@ -88,6 +88,7 @@
 //! # Ok::<(), sleigh_analysis::periodic::OrbitError>(())
 //! ```
 
+pub mod average;
 pub mod bifurcation;
 pub mod branch;
 pub mod codim2;
@@ -105,6 +106,7 @@ pub mod stroboscopic;
 pub mod summary;
 pub mod switching;
 
+pub use average::settled_mean;
 pub use bifurcation::{OrbitSpecialKind, test_values};
 pub use branch::{
     OrbitBranch, OrbitBranchPoint, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit, continue_orbit_from,

@@ -77,16 +77,7 @@ pub struct OrbitSummary {
 
 /// Samples over one return time (`samples + 1` points, both ends).
 fn sample_orbit<M: Model + ?Sized>(model: &M, orbit: &Orbit, options: &SummaryOptions) -> Result<Path, OrbitError> {
-    let ng = model.info().group_names.len();
-    reconstruct_path(
-        model,
-        &orbit.state0,
-        &vec![0.0; ng],
-        orbit.t0,
-        orbit.period,
-        options.samples,
-        &options.integration,
-    )
+    orbit_path(model, orbit, 1, options.samples, &options.integration)
 }
 
 /// The extreme of `values` (periodic samples) refined by a parabola through its neighbours.
