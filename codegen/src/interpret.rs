@@ -306,6 +306,16 @@ impl Model for Interpreted {
         );
     }
 
+    fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+        let dim = self.program.dim;
+        let Some(column) = self.program.param_columns.get(index) else {
+            out[..dim].fill(f64::NAN);
+            return;
+        };
+        let mut r = vec![0.0; dim];
+        self.derivative(&column.kernel, &column.dn_index, 1, t, state, &mut r, out);
+    }
+
     fn energy(&self, state: &[f64]) -> f64 {
         let mut e = [0.0];
         run(&self.program.energy, &self.inputs(0.0, state, &[]), &mut [&mut e]);

@@ -51,7 +51,7 @@ pub fn forcing(parts: Parts, f: ForceParts, out: &mut [f64]) {
 }
 
 /// Sum of all included parts at flat index `i`: `g + f`.
-#[inline]
+#[inline(always)]
 fn total(parts: Parts, f: ForceParts, i: usize) -> f64 {
     let mut v = f.conservative[i];
     if parts.dissipation {
@@ -65,7 +65,7 @@ fn total(parts: Parts, f: ForceParts, i: usize) -> f64 {
 }
 
 /// Factors `n_vv` (k x k, `k = velocity.len()`) in place and solves for the right-hand side.
-#[inline]
+#[inline(always)]
 pub fn rhs(velocity: &[usize], parts: Parts, n_vv: &mut [f64], piv: &mut [usize], f: ForceParts, out: &mut [f64]) {
     for (i, o) in out.iter_mut().enumerate() {
         *o = total(parts, f, i);
@@ -76,14 +76,14 @@ pub fn rhs(velocity: &[usize], parts: Parts, n_vv: &mut [f64], piv: &mut [usize]
 }
 
 /// Solves the velocity rows of `m` (row-major, `cols` columns) in place with the factored `N_vv`.
-#[inline]
+#[inline(always)]
 fn solve_rows(velocity: &[usize], lu: &[f64], piv: &[usize], m: &mut [f64], cols: usize) {
     lu_solve_mapped(lu, velocity.len(), piv, m, cols, |a| velocity[a]);
 }
 
 /// `N^-1 (d(g+f)/dz - (dN/dz)[r])` for `cols` variables `z`, given the factored `N_vv`, the
 /// nonzero entries of `dN/dz` and `r`; written into `out` (dim x cols).
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn derivative(
     velocity: &[usize],

@@ -8,7 +8,7 @@
 
 /// Factor `a` (n x n, row-major) in place; `piv[k]` is the row swapped into row `k`.
 /// Returns `false` when a pivot is exactly zero (the matrix is singular).
-#[inline]
+#[inline(always)]
 pub fn lu_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
     let mut regular = true;
     for k in 0..n {
@@ -59,7 +59,7 @@ pub fn lu_solve_columns(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], m: u
 /// Solve `A X = B` where row `a` of the unknowns and right-hand sides is row `row(a)` of the
 /// row-major matrix `b` (`cols` columns): the other rows of `b` are left alone. This is how a
 /// block of a larger system (the velocity rows of a reduced model) is solved in place.
-#[inline]
+#[inline(always)]
 pub fn lu_solve_mapped(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], cols: usize, row: impl Fn(usize) -> usize) {
     for c in 0..cols {
         let at = |a: usize| row(a) * cols + c;

@@ -115,6 +115,18 @@ pub trait Model: Send + Sync {
     /// `d rhs / d p`, dim x parameter count.
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]);
 
+    /// `d rhs / d p_index`, one column of [`Model::param_jacobian`] (dim): what sensitivity
+    /// equations need at every stage. Generated and interpreted models evaluate that column
+    /// alone; this default extracts it from the whole matrix, with a temporary allocation.
+    fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+        let (dim, count) = (self.dim(), self.params().len());
+        let mut all = vec![0.0; dim * count];
+        self.param_jacobian(t, state, &mut all);
+        for (i, o) in out[..dim].iter_mut().enumerate() {
+            *o = all[i * count + index];
+        }
+    }
+
     /// Total mechanical energy (kinetic + potential) of the reduced state.
     fn energy(&self, state: &[f64]) -> f64;
 
@@ -170,6 +182,9 @@ impl<M: Model + ?Sized> Model for Box<M> {
     }
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
         (**self).param_jacobian(t, state, out)
+    }
+    fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+        (**self).param_derivative(t, state, index, out)
     }
     fn energy(&self, state: &[f64]) -> f64 {
         (**self).energy(state)

@@ -244,6 +244,44 @@ impl TwoLinkSleigh {
         );
         (r, j)
     }
+    /// One column of `d rhs / d p` from the arrays of its kernel.
+    #[inline(always)]
+    fn param_column(
+        &self,
+        n: &mut [f64; 9],
+        f: [&[f64; 4]; 4],
+        df: [&[f64; 4]; 4],
+        index: &[(usize, usize, usize)],
+        dn: &[f64],
+        out: &mut [f64],
+    ) {
+        let mut piv = [0usize; 3];
+        let parts = ForceParts {
+            conservative: f[0],
+            dissipative: f[1],
+            applied: f[2],
+            time: f[3],
+        };
+        let r = self.solve_rhs(n, &mut piv, parts);
+        let dparts = ForceParts {
+            conservative: df[0],
+            dissipative: df[1],
+            applied: df[2],
+            time: df[3],
+        };
+        assemble::derivative(
+            &Self::VELOCITY,
+            1,
+            self.parts,
+            n,
+            &piv,
+            dparts,
+            index,
+            dn,
+            &r,
+            &mut out[..4],
+        );
+    }
 }
 #[allow(unused_variables)]
 impl Model for TwoLinkSleigh {
@@ -382,6 +420,311 @@ impl Model for TwoLinkSleigh {
             &r,
             &mut out[..28],
         );
+    }
+    fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<4>(state);
+        match index {
+            0 => {
+                const INDEX: [(usize, usize, usize); 8] = [
+                    (0, 1, 0),
+                    (0, 2, 0),
+                    (1, 0, 0),
+                    (1, 1, 0),
+                    (1, 2, 0),
+                    (2, 0, 0),
+                    (2, 1, 0),
+                    (2, 2, 0),
+                ];
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
+                    [0.0; 9],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 8];
+                kernel_param_column_0(
+                    &self.k,
+                    t,
+                    x,
+                    &mut n,
+                    &mut gc,
+                    &mut gd,
+                    &mut ga,
+                    &mut ft,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    &mut n,
+                    [&gc, &gd, &ga, &ft],
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    out,
+                );
+            }
+            1 => {
+                const INDEX: [(usize, usize, usize); 4] = [
+                    (1, 1, 0),
+                    (1, 2, 0),
+                    (2, 1, 0),
+                    (2, 2, 0),
+                ];
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
+                    [0.0; 9],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 4];
+                kernel_param_column_1(
+                    &self.k,
+                    t,
+                    x,
+                    &mut n,
+                    &mut gc,
+                    &mut gd,
+                    &mut ga,
+                    &mut ft,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    &mut n,
+                    [&gc, &gd, &ga, &ft],
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    out,
+                );
+            }
+            2 => {
+                const INDEX: [(usize, usize, usize); 4] = [
+                    (1, 1, 0),
+                    (1, 2, 0),
+                    (2, 1, 0),
+                    (2, 2, 0),
+                ];
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
+                    [0.0; 9],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 4];
+                kernel_param_column_2(
+                    &self.k,
+                    t,
+                    x,
+                    &mut n,
+                    &mut gc,
+                    &mut gd,
+                    &mut ga,
+                    &mut ft,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    &mut n,
+                    [&gc, &gd, &ga, &ft],
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    out,
+                );
+            }
+            3 => {
+                const INDEX: [(usize, usize, usize); 0] = [];
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
+                    [0.0; 9],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 0];
+                kernel_param_column_3(
+                    &self.k,
+                    t,
+                    x,
+                    &mut n,
+                    &mut gc,
+                    &mut gd,
+                    &mut ga,
+                    &mut ft,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    &mut n,
+                    [&gc, &gd, &ga, &ft],
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    out,
+                );
+            }
+            4 => {
+                const INDEX: [(usize, usize, usize); 0] = [];
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
+                    [0.0; 9],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 0];
+                kernel_param_column_4(
+                    &self.k,
+                    t,
+                    x,
+                    &mut n,
+                    &mut gc,
+                    &mut gd,
+                    &mut ga,
+                    &mut ft,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    &mut n,
+                    [&gc, &gd, &ga, &ft],
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    out,
+                );
+            }
+            5 => {
+                const INDEX: [(usize, usize, usize); 0] = [];
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
+                    [0.0; 9],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 0];
+                kernel_param_column_5(
+                    &self.k,
+                    t,
+                    x,
+                    &mut n,
+                    &mut gc,
+                    &mut gd,
+                    &mut ga,
+                    &mut ft,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    &mut n,
+                    [&gc, &gd, &ga, &ft],
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    out,
+                );
+            }
+            6 => {
+                const INDEX: [(usize, usize, usize); 0] = [];
+                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
+                    [0.0; 9],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 0];
+                kernel_param_column_6(
+                    &self.k,
+                    t,
+                    x,
+                    &mut n,
+                    &mut gc,
+                    &mut gd,
+                    &mut ga,
+                    &mut ft,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    &mut n,
+                    [&gc, &gd, &ga, &ft],
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    out,
+                );
+            }
+            _ => out[..4].fill(f64::NAN),
+        }
     }
     fn energy(&self, state: &[f64]) -> f64 {
         let x = sleigh_generated::fixed::<4>(state);
@@ -925,6 +1268,646 @@ fn kernel_param_jacobian(
     dn_dp[13] = v104;
     dn_dp[14] = k[21];
     dn_dp[15] = v109;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_param_column_0(
+    k: &[f64; 26],
+    t: f64,
+    x: &[f64; 4],
+    n: &mut [f64; 9],
+    g_conservative: &mut [f64; 4],
+    g_dissipative: &mut [f64; 4],
+    g_applied: &mut [f64; 4],
+    f_time: &mut [f64; 4],
+    dg_conservative_dp: &mut [f64; 4],
+    dg_dissipative_dp: &mut [f64; 4],
+    dg_applied_dp: &mut [f64; 4],
+    df_time_dp: &mut [f64; 4],
+    dn_dp: &mut [f64; 8],
+) {
+    let v2 = x[3].sin();
+    let v4 = k[0] * v2;
+    let v5 = -v4;
+    let v7 = x[3].cos();
+    let v9 = k[2] * v7;
+    let v10 = k[1] + v9;
+    let v13 = k[4] * v7;
+    let v14 = k[3] + v13;
+    let v17 = x[1] * x[2];
+    let v18 = v17 * v7;
+    let v20 = k[5] * v18;
+    let v21 = x[1] * x[1];
+    let v23 = k[6] * v21;
+    let v24 = v20 + v23;
+    let v25 = v21 * v7;
+    let v26 = k[0] * v25;
+    let v27 = v24 + v26;
+    let v28 = x[2] * x[2];
+    let v29 = v28 * v7;
+    let v30 = k[0] * v29;
+    let v31 = v27 + v30;
+    let v33 = x[0] * x[1];
+    let v34 = k[6] * v33;
+    let v35 = -v34;
+    let v36 = v33 * v7;
+    let v37 = k[0] * v36;
+    let v38 = v35 - v37;
+    let v39 = v17 * v2;
+    let v40 = k[2] * v39;
+    let v41 = v38 + v40;
+    let v42 = v28 * v2;
+    let v43 = k[4] * v42;
+    let v44 = v41 + v43;
+    let v45 = -v37;
+    let v46 = v21 * v2;
+    let v47 = k[4] * v46;
+    let v48 = v45 - v47;
+    let v50 = k[7] * x[3];
+    let v51 = v48 - v50;
+    let v53 = k[8] * x[0];
+    let v54 = -v53;
+    let v55 = k[8] * x[1];
+    let v56 = -v55;
+    let v57 = k[8] * x[2];
+    let v58 = -v57;
+    let v61 = k[9] * t;
+    let v62 = v61.sin();
+    let v64 = k[10] * v62;
+    let v66 = k[12] * v18;
+    let v67 = -v66;
+    let v69 = k[13] * v21;
+    let v70 = v67 + v69;
+    let v71 = k[13] * v25;
+    let v72 = v70 - v71;
+    let v73 = k[13] * v29;
+    let v74 = v72 - v73;
+    let v75 = k[13] * v33;
+    let v76 = -v75;
+    let v77 = k[13] * v36;
+    let v78 = v76 + v77;
+    let v80 = k[14] * v39;
+    let v81 = v78 + v80;
+    let v83 = k[15] * v42;
+    let v84 = v81 + v83;
+    let v85 = k[15] * v46;
+    let v86 = v77 - v85;
+    let v87 = k[13] * v2;
+    let v89 = -k[17];
+    let v90 = k[14] * v7;
+    let v91 = v89 + v90;
+    let v93 = -k[20];
+    let v94 = k[15] * v7;
+    let v95 = v93 + v94;
+    n[0] = 1f64;
+    n[1] = v5;
+    n[2] = v5;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
+    g_conservative[0] = v31;
+    g_conservative[1] = v44;
+    g_conservative[2] = v51;
+    g_conservative[3] = x[2];
+    g_dissipative[0] = v54;
+    g_dissipative[1] = v56;
+    g_dissipative[2] = v58;
+    f_time[2] = v64;
+    dg_conservative_dp[0] = v74;
+    dg_conservative_dp[1] = v84;
+    dg_conservative_dp[2] = v86;
+    dn_dp[0] = v87;
+    dn_dp[1] = v87;
+    dn_dp[2] = v87;
+    dn_dp[3] = v91;
+    dn_dp[4] = v95;
+    dn_dp[5] = v87;
+    dn_dp[6] = v95;
+    dn_dp[7] = v93;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_param_column_1(
+    k: &[f64; 26],
+    t: f64,
+    x: &[f64; 4],
+    n: &mut [f64; 9],
+    g_conservative: &mut [f64; 4],
+    g_dissipative: &mut [f64; 4],
+    g_applied: &mut [f64; 4],
+    f_time: &mut [f64; 4],
+    dg_conservative_dp: &mut [f64; 4],
+    dg_dissipative_dp: &mut [f64; 4],
+    dg_applied_dp: &mut [f64; 4],
+    df_time_dp: &mut [f64; 4],
+    dn_dp: &mut [f64; 4],
+) {
+    let v2 = x[3].sin();
+    let v4 = k[0] * v2;
+    let v5 = -v4;
+    let v7 = x[3].cos();
+    let v9 = k[2] * v7;
+    let v10 = k[1] + v9;
+    let v13 = k[4] * v7;
+    let v14 = k[3] + v13;
+    let v17 = x[1] * x[2];
+    let v18 = v17 * v7;
+    let v20 = k[5] * v18;
+    let v21 = x[1] * x[1];
+    let v23 = k[6] * v21;
+    let v24 = v20 + v23;
+    let v25 = v21 * v7;
+    let v26 = k[0] * v25;
+    let v27 = v24 + v26;
+    let v28 = x[2] * x[2];
+    let v29 = v28 * v7;
+    let v30 = k[0] * v29;
+    let v31 = v27 + v30;
+    let v33 = x[0] * x[1];
+    let v34 = k[6] * v33;
+    let v35 = -v34;
+    let v36 = v33 * v7;
+    let v37 = k[0] * v36;
+    let v38 = v35 - v37;
+    let v39 = v17 * v2;
+    let v40 = k[2] * v39;
+    let v41 = v38 + v40;
+    let v42 = v28 * v2;
+    let v43 = k[4] * v42;
+    let v44 = v41 + v43;
+    let v45 = -v37;
+    let v46 = v21 * v2;
+    let v47 = k[4] * v46;
+    let v48 = v45 - v47;
+    let v50 = k[7] * x[3];
+    let v51 = v48 - v50;
+    let v53 = k[8] * x[0];
+    let v54 = -v53;
+    let v55 = k[8] * x[1];
+    let v56 = -v55;
+    let v57 = k[8] * x[2];
+    let v58 = -v57;
+    let v61 = k[9] * t;
+    let v62 = v61.sin();
+    let v64 = k[10] * v62;
+    n[0] = 1f64;
+    n[1] = v5;
+    n[2] = v5;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
+    g_conservative[0] = v31;
+    g_conservative[1] = v44;
+    g_conservative[2] = v51;
+    g_conservative[3] = x[2];
+    g_dissipative[0] = v54;
+    g_dissipative[1] = v56;
+    g_dissipative[2] = v58;
+    f_time[2] = v64;
+    dn_dp[0] = k[18];
+    dn_dp[1] = k[21];
+    dn_dp[2] = k[21];
+    dn_dp[3] = k[21];
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_param_column_2(
+    k: &[f64; 26],
+    t: f64,
+    x: &[f64; 4],
+    n: &mut [f64; 9],
+    g_conservative: &mut [f64; 4],
+    g_dissipative: &mut [f64; 4],
+    g_applied: &mut [f64; 4],
+    f_time: &mut [f64; 4],
+    dg_conservative_dp: &mut [f64; 4],
+    dg_dissipative_dp: &mut [f64; 4],
+    dg_applied_dp: &mut [f64; 4],
+    df_time_dp: &mut [f64; 4],
+    dn_dp: &mut [f64; 4],
+) {
+    let v2 = x[3].sin();
+    let v4 = k[0] * v2;
+    let v5 = -v4;
+    let v7 = x[3].cos();
+    let v9 = k[2] * v7;
+    let v10 = k[1] + v9;
+    let v13 = k[4] * v7;
+    let v14 = k[3] + v13;
+    let v17 = x[1] * x[2];
+    let v18 = v17 * v7;
+    let v20 = k[5] * v18;
+    let v21 = x[1] * x[1];
+    let v23 = k[6] * v21;
+    let v24 = v20 + v23;
+    let v25 = v21 * v7;
+    let v26 = k[0] * v25;
+    let v27 = v24 + v26;
+    let v28 = x[2] * x[2];
+    let v29 = v28 * v7;
+    let v30 = k[0] * v29;
+    let v31 = v27 + v30;
+    let v33 = x[0] * x[1];
+    let v34 = k[6] * v33;
+    let v35 = -v34;
+    let v36 = v33 * v7;
+    let v37 = k[0] * v36;
+    let v38 = v35 - v37;
+    let v39 = v17 * v2;
+    let v40 = k[2] * v39;
+    let v41 = v38 + v40;
+    let v42 = v28 * v2;
+    let v43 = k[4] * v42;
+    let v44 = v41 + v43;
+    let v45 = -v37;
+    let v46 = v21 * v2;
+    let v47 = k[4] * v46;
+    let v48 = v45 - v47;
+    let v50 = k[7] * x[3];
+    let v51 = v48 - v50;
+    let v53 = k[8] * x[0];
+    let v54 = -v53;
+    let v55 = k[8] * x[1];
+    let v56 = -v55;
+    let v57 = k[8] * x[2];
+    let v58 = -v57;
+    let v61 = k[9] * t;
+    let v62 = v61.sin();
+    let v64 = k[10] * v62;
+    let v67 = -k[22];
+    n[0] = 1f64;
+    n[1] = v5;
+    n[2] = v5;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
+    g_conservative[0] = v31;
+    g_conservative[1] = v44;
+    g_conservative[2] = v51;
+    g_conservative[3] = x[2];
+    g_dissipative[0] = v54;
+    g_dissipative[1] = v56;
+    g_dissipative[2] = v58;
+    f_time[2] = v64;
+    dn_dp[0] = k[19];
+    dn_dp[1] = v67;
+    dn_dp[2] = v67;
+    dn_dp[3] = v67;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_param_column_3(
+    k: &[f64; 26],
+    t: f64,
+    x: &[f64; 4],
+    n: &mut [f64; 9],
+    g_conservative: &mut [f64; 4],
+    g_dissipative: &mut [f64; 4],
+    g_applied: &mut [f64; 4],
+    f_time: &mut [f64; 4],
+    dg_conservative_dp: &mut [f64; 4],
+    dg_dissipative_dp: &mut [f64; 4],
+    dg_applied_dp: &mut [f64; 4],
+    df_time_dp: &mut [f64; 4],
+    dn_dp: &mut [f64; 0],
+) {
+    let v2 = x[3].sin();
+    let v4 = k[0] * v2;
+    let v5 = -v4;
+    let v7 = x[3].cos();
+    let v9 = k[2] * v7;
+    let v10 = k[1] + v9;
+    let v13 = k[4] * v7;
+    let v14 = k[3] + v13;
+    let v17 = x[1] * x[2];
+    let v18 = v17 * v7;
+    let v20 = k[5] * v18;
+    let v21 = x[1] * x[1];
+    let v23 = k[6] * v21;
+    let v24 = v20 + v23;
+    let v25 = v21 * v7;
+    let v26 = k[0] * v25;
+    let v27 = v24 + v26;
+    let v28 = x[2] * x[2];
+    let v29 = v28 * v7;
+    let v30 = k[0] * v29;
+    let v31 = v27 + v30;
+    let v33 = x[0] * x[1];
+    let v34 = k[6] * v33;
+    let v35 = -v34;
+    let v36 = v33 * v7;
+    let v37 = k[0] * v36;
+    let v38 = v35 - v37;
+    let v39 = v17 * v2;
+    let v40 = k[2] * v39;
+    let v41 = v38 + v40;
+    let v42 = v28 * v2;
+    let v43 = k[4] * v42;
+    let v44 = v41 + v43;
+    let v45 = -v37;
+    let v46 = v21 * v2;
+    let v47 = k[4] * v46;
+    let v48 = v45 - v47;
+    let v50 = k[7] * x[3];
+    let v51 = v48 - v50;
+    let v53 = k[8] * x[0];
+    let v54 = -v53;
+    let v55 = k[8] * x[1];
+    let v56 = -v55;
+    let v57 = k[8] * x[2];
+    let v58 = -v57;
+    let v61 = k[9] * t;
+    let v62 = v61.sin();
+    let v64 = k[10] * v62;
+    let v66 = k[16] * x[3];
+    let v67 = -v66;
+    n[0] = 1f64;
+    n[1] = v5;
+    n[2] = v5;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
+    g_conservative[0] = v31;
+    g_conservative[1] = v44;
+    g_conservative[2] = v51;
+    g_conservative[3] = x[2];
+    g_dissipative[0] = v54;
+    g_dissipative[1] = v56;
+    g_dissipative[2] = v58;
+    f_time[2] = v64;
+    dg_conservative_dp[2] = v67;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_param_column_4(
+    k: &[f64; 26],
+    t: f64,
+    x: &[f64; 4],
+    n: &mut [f64; 9],
+    g_conservative: &mut [f64; 4],
+    g_dissipative: &mut [f64; 4],
+    g_applied: &mut [f64; 4],
+    f_time: &mut [f64; 4],
+    dg_conservative_dp: &mut [f64; 4],
+    dg_dissipative_dp: &mut [f64; 4],
+    dg_applied_dp: &mut [f64; 4],
+    df_time_dp: &mut [f64; 4],
+    dn_dp: &mut [f64; 0],
+) {
+    let v2 = x[3].sin();
+    let v4 = k[0] * v2;
+    let v5 = -v4;
+    let v7 = x[3].cos();
+    let v9 = k[2] * v7;
+    let v10 = k[1] + v9;
+    let v13 = k[4] * v7;
+    let v14 = k[3] + v13;
+    let v17 = x[1] * x[2];
+    let v18 = v17 * v7;
+    let v20 = k[5] * v18;
+    let v21 = x[1] * x[1];
+    let v23 = k[6] * v21;
+    let v24 = v20 + v23;
+    let v25 = v21 * v7;
+    let v26 = k[0] * v25;
+    let v27 = v24 + v26;
+    let v28 = x[2] * x[2];
+    let v29 = v28 * v7;
+    let v30 = k[0] * v29;
+    let v31 = v27 + v30;
+    let v33 = x[0] * x[1];
+    let v34 = k[6] * v33;
+    let v35 = -v34;
+    let v36 = v33 * v7;
+    let v37 = k[0] * v36;
+    let v38 = v35 - v37;
+    let v39 = v17 * v2;
+    let v40 = k[2] * v39;
+    let v41 = v38 + v40;
+    let v42 = v28 * v2;
+    let v43 = k[4] * v42;
+    let v44 = v41 + v43;
+    let v45 = -v37;
+    let v46 = v21 * v2;
+    let v47 = k[4] * v46;
+    let v48 = v45 - v47;
+    let v50 = k[7] * x[3];
+    let v51 = v48 - v50;
+    let v53 = k[8] * x[0];
+    let v54 = -v53;
+    let v55 = k[8] * x[1];
+    let v56 = -v55;
+    let v57 = k[8] * x[2];
+    let v58 = -v57;
+    let v61 = k[9] * t;
+    let v62 = v61.sin();
+    let v64 = k[10] * v62;
+    let v65 = -x[0];
+    let v66 = -x[1];
+    let v67 = -x[2];
+    n[0] = 1f64;
+    n[1] = v5;
+    n[2] = v5;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
+    g_conservative[0] = v31;
+    g_conservative[1] = v44;
+    g_conservative[2] = v51;
+    g_conservative[3] = x[2];
+    g_dissipative[0] = v54;
+    g_dissipative[1] = v56;
+    g_dissipative[2] = v58;
+    f_time[2] = v64;
+    dg_dissipative_dp[0] = v65;
+    dg_dissipative_dp[1] = v66;
+    dg_dissipative_dp[2] = v67;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_param_column_5(
+    k: &[f64; 26],
+    t: f64,
+    x: &[f64; 4],
+    n: &mut [f64; 9],
+    g_conservative: &mut [f64; 4],
+    g_dissipative: &mut [f64; 4],
+    g_applied: &mut [f64; 4],
+    f_time: &mut [f64; 4],
+    dg_conservative_dp: &mut [f64; 4],
+    dg_dissipative_dp: &mut [f64; 4],
+    dg_applied_dp: &mut [f64; 4],
+    df_time_dp: &mut [f64; 4],
+    dn_dp: &mut [f64; 0],
+) {
+    let v2 = x[3].sin();
+    let v4 = k[0] * v2;
+    let v5 = -v4;
+    let v7 = x[3].cos();
+    let v9 = k[2] * v7;
+    let v10 = k[1] + v9;
+    let v13 = k[4] * v7;
+    let v14 = k[3] + v13;
+    let v17 = x[1] * x[2];
+    let v18 = v17 * v7;
+    let v20 = k[5] * v18;
+    let v21 = x[1] * x[1];
+    let v23 = k[6] * v21;
+    let v24 = v20 + v23;
+    let v25 = v21 * v7;
+    let v26 = k[0] * v25;
+    let v27 = v24 + v26;
+    let v28 = x[2] * x[2];
+    let v29 = v28 * v7;
+    let v30 = k[0] * v29;
+    let v31 = v27 + v30;
+    let v33 = x[0] * x[1];
+    let v34 = k[6] * v33;
+    let v35 = -v34;
+    let v36 = v33 * v7;
+    let v37 = k[0] * v36;
+    let v38 = v35 - v37;
+    let v39 = v17 * v2;
+    let v40 = k[2] * v39;
+    let v41 = v38 + v40;
+    let v42 = v28 * v2;
+    let v43 = k[4] * v42;
+    let v44 = v41 + v43;
+    let v45 = -v37;
+    let v46 = v21 * v2;
+    let v47 = k[4] * v46;
+    let v48 = v45 - v47;
+    let v50 = k[7] * x[3];
+    let v51 = v48 - v50;
+    let v53 = k[8] * x[0];
+    let v54 = -v53;
+    let v55 = k[8] * x[1];
+    let v56 = -v55;
+    let v57 = k[8] * x[2];
+    let v58 = -v57;
+    let v61 = k[9] * t;
+    let v62 = v61.sin();
+    let v64 = k[10] * v62;
+    n[0] = 1f64;
+    n[1] = v5;
+    n[2] = v5;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
+    g_conservative[0] = v31;
+    g_conservative[1] = v44;
+    g_conservative[2] = v51;
+    g_conservative[3] = x[2];
+    g_dissipative[0] = v54;
+    g_dissipative[1] = v56;
+    g_dissipative[2] = v58;
+    f_time[2] = v64;
+    df_time_dp[2] = v62;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_param_column_6(
+    k: &[f64; 26],
+    t: f64,
+    x: &[f64; 4],
+    n: &mut [f64; 9],
+    g_conservative: &mut [f64; 4],
+    g_dissipative: &mut [f64; 4],
+    g_applied: &mut [f64; 4],
+    f_time: &mut [f64; 4],
+    dg_conservative_dp: &mut [f64; 4],
+    dg_dissipative_dp: &mut [f64; 4],
+    dg_applied_dp: &mut [f64; 4],
+    df_time_dp: &mut [f64; 4],
+    dn_dp: &mut [f64; 0],
+) {
+    let v2 = x[3].sin();
+    let v4 = k[0] * v2;
+    let v5 = -v4;
+    let v7 = x[3].cos();
+    let v9 = k[2] * v7;
+    let v10 = k[1] + v9;
+    let v13 = k[4] * v7;
+    let v14 = k[3] + v13;
+    let v17 = x[1] * x[2];
+    let v18 = v17 * v7;
+    let v20 = k[5] * v18;
+    let v21 = x[1] * x[1];
+    let v23 = k[6] * v21;
+    let v24 = v20 + v23;
+    let v25 = v21 * v7;
+    let v26 = k[0] * v25;
+    let v27 = v24 + v26;
+    let v28 = x[2] * x[2];
+    let v29 = v28 * v7;
+    let v30 = k[0] * v29;
+    let v31 = v27 + v30;
+    let v33 = x[0] * x[1];
+    let v34 = k[6] * v33;
+    let v35 = -v34;
+    let v36 = v33 * v7;
+    let v37 = k[0] * v36;
+    let v38 = v35 - v37;
+    let v39 = v17 * v2;
+    let v40 = k[2] * v39;
+    let v41 = v38 + v40;
+    let v42 = v28 * v2;
+    let v43 = k[4] * v42;
+    let v44 = v41 + v43;
+    let v45 = -v37;
+    let v46 = v21 * v2;
+    let v47 = k[4] * v46;
+    let v48 = v45 - v47;
+    let v50 = k[7] * x[3];
+    let v51 = v48 - v50;
+    let v53 = k[8] * x[0];
+    let v54 = -v53;
+    let v55 = k[8] * x[1];
+    let v56 = -v55;
+    let v57 = k[8] * x[2];
+    let v58 = -v57;
+    let v61 = k[9] * t;
+    let v62 = v61.sin();
+    let v64 = k[10] * v62;
+    let v65 = v61.cos();
+    let v66 = t * v65;
+    let v67 = k[10] * v66;
+    n[0] = 1f64;
+    n[1] = v5;
+    n[2] = v5;
+    n[3] = v5;
+    n[4] = v10;
+    n[5] = v14;
+    n[6] = v5;
+    n[7] = v14;
+    n[8] = k[3];
+    g_conservative[0] = v31;
+    g_conservative[1] = v44;
+    g_conservative[2] = v51;
+    g_conservative[3] = x[2];
+    g_dissipative[0] = v54;
+    g_dissipative[1] = v56;
+    g_dissipative[2] = v58;
+    f_time[2] = v64;
+    df_time_dp[2] = v67;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]

@@ -129,7 +129,7 @@ impl Workspace {
             x_new: vec![0.0; n],
             stages: Stages::new(n),
             dense: Dense::new(n),
-            var: Variations::new(n, np),
+            var: Variations::new(n),
         }
     }
 

@@ -145,6 +145,6 @@ pub struct Stats {
     pub rhs_evals: usize,
     /// Evaluations of the state Jacobian (through `rhs_and_jacobian`).
     pub jacobian_evals: usize,
-    /// Evaluations of `param_jacobian`.
-    pub param_jacobian_evals: usize,
+    /// Evaluations of `param_derivative` (one parameter column).
+    pub param_derivative_evals: usize,
 }

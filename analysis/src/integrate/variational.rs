@@ -43,12 +43,10 @@ use super::options::Stats;
 use super::tableau::{A, B, C, STAGES};
 use sleigh_generated::Model;
 
-/// Buffers and current values of the variational quantities for an `n`-dimensional state and
-/// `np` parameters.
+/// Buffers and current values of the variational quantities for an `n`-dimensional state.
 #[derive(Clone, Debug)]
 pub(crate) struct Variations {
     n: usize,
-    np: usize,
     /// Which parameter `S` is the derivative with respect to.
     pub param: Option<usize>,
     /// `Phi`, row-major `n x n`.
@@ -65,7 +63,7 @@ pub(crate) struct Variations {
     sv: Vec<f64>,
     /// Stage derivatives `M_i`, `ms[i * n ..]`.
     ms: Vec<f64>,
-    /// `df/dp`, `n x np` (scratch).
+    /// `df/dp_k` (scratch).
     pj: Vec<f64>,
     /// `int tr J dt`.
     pub trace: f64,
@@ -73,10 +71,9 @@ pub(crate) struct Variations {
 }
 
 impl Variations {
-    pub fn new(n: usize, np: usize) -> Self {
+    pub fn new(n: usize) -> Self {
         Variations {
             n,
-            np,
             param: None,
             phi: vec![0.0; n * n],
             phi_new: vec![0.0; n * n],
@@ -86,7 +83,7 @@ impl Variations {
             s_new: vec![0.0; n],
             sv: vec![0.0; n],
             ms: vec![0.0; STAGES * n],
-            pj: vec![0.0; n * np],
+            pj: vec![0.0; n],
             trace: 0.0,
             trace_new: 0.0,
         }
@@ -135,15 +132,15 @@ impl Variations {
         if let Some(k) = self.param {
             for i in 0..STAGES {
                 let yi = &ys[i * n..(i + 1) * n];
-                m.param_jacobian(t + C[i] * h, yi, &mut self.pj);
-                stats.param_jacobian_evals += 1;
+                m.param_derivative(t + C[i] * h, yi, k, &mut self.pj);
+                stats.param_derivative_evals += 1;
                 // S_i = S + h sum_j a_ij M_j
                 let (done, rest) = self.ms.split_at_mut(i * n);
                 combine(&mut self.sv, &self.s, h, &A[i][..i], done, n);
                 // M_i = J_i S_i + df/dp_k(t + c_i h, y_i)
                 let ji = &jac[i * nn..(i + 1) * nn];
                 for (r, mi) in rest[..n].iter_mut().enumerate() {
-                    let fp = self.pj[r * self.np + k];
+                    let fp = self.pj[r];
                     if !fp.is_finite() {
                         return Err(NonFiniteQuantity::ParamJacobian);
                     }

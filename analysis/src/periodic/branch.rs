@@ -11,11 +11,12 @@
 //! consecutive orbits is a special point in that step, located by [`super::locate`]:
 //!
 //! - `psi_LP` with the parameter component of the tangent changing sign too: a fold (LP),
-//!   located by Newton on its minimally augmented system from the secant estimate of the
+//!   located by Newton on its minimally augmented system from the Hermite estimate of the
 //!   tangent's zero; with the tangent not turning: a branch point (BP, two families cross),
 //!   located on the arclength (skipped when the engine's own branch-point test, the sign of
 //!   `det [dH/dy; t^T]`, reported it in the same step);
-//! - `psi_PD`: a flip (PD), by its minimally augmented system from the secant estimate;
+//! - `psi_PD`: a flip (PD), by its minimally augmented system from the Hermite point at the
+//!   secant zero of the test;
 //! - `psi_NS`: located on the arclength, kept as NS only at a complex pair (neutral saddles,
 //!   two real multipliers with product 1, are dropped).
 //!
@@ -72,7 +73,7 @@ impl Default for OrbitContinuationOptions {
                 // located with `location_corrector`); one halving of a step that increases
                 // |H| makes a diverging corrector fail after two or three evaluations.
                 corrector: NewtonOptions {
-                    max_iterations: 6,
+                    max_iterations: 4,
                     residual_tol: 1e-9,
                     step_tol: 1e-12,
                     damped: true,
@@ -329,20 +330,14 @@ fn follow<M: Model + ?Sized>(
             let mut located = None;
             let mut failure = None;
             if let Some(ext) = extended {
-                // The secant estimate from a test that is close to linear there: at a fold the
-                // parameter component of the tangent (it vanishes linearly in arclength, where
-                // det(Phi - I) need not be near linear on a long step).
-                let (ea, eb) = match kind {
-                    OrbitSpecialKind::LP => (a.tangent[n], b.tangent[n]),
-                    _ => (psi_a[which], psi_b[which]),
-                };
                 match locate_extended(
                     &mut problem,
                     &a.y,
                     &a.tangent,
                     &b.y,
-                    ea,
-                    eb,
+                    &b.tangent,
+                    psi_a[which],
+                    psi_b[which],
                     ext,
                     &options.location_corrector,
                 ) {

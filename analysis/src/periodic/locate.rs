@@ -3,10 +3,14 @@
 //! Given corrected points `y_a`, `y_b` (with unit tangent `t_a` at `y_a`) between which a test
 //! function `psi` of [`super::bifurcation`] changes sign:
 //!
-//! - LP and PD: the secant estimate `y_a + theta (y_b - y_a)`, `theta = e_a / (e_a - e_b)` for
-//!   a test `e` that is nearly linear there (the caller's choice: the tangent's parameter
-//!   component at a fold, `psi_PD` at a flip), corrected onto the branch, starts Newton on the square minimally augmented system `[H; g] = 0` in `(x, p)`
-//!   ([`super::extended`]), which converges quadratically to the bifurcation (to the accuracy
+//! - LP and PD: an estimate on the cubic Hermite interpolant of the step (through `y_a`, `y_b`
+//!   with the unit tangents `t_a`, `t_b` scaled by the chord `L = |y_b - y_a|`), at a fold where
+//!   its parameter component turns (a root of the quadratic `dp/dsigma`), at a flip at the
+//!   secant zero `theta = e_a / (e_a - e_b)` of `psi_PD`; corrected onto the branch, it starts
+//!   Newton on the square minimally augmented system `[H; g] = 0` in `(x, p)`
+//!   ([`super::extended`]). The chord's midpoint is off the branch by `O(L^2)` curvature, the
+//!   Hermite point by `O(L^4)`: on a long step over a fold (the continuation takes steps of 2
+//!   in arclength on the sleigh) only the latter is close enough for Newton. Newton converges quadratically to the bifurcation (to the accuracy
 //!   of the map itself, about `1e-12` in the parameter here). The result must lie near the
 //!   segment `[y_a, y_b]` (projection fraction in `[-0.5, 1.5]`, distance below `|y_b - y_a|`),
 //!   otherwise it belongs to another point and the arclength method below is used instead.
@@ -57,23 +61,73 @@ fn fraction(y: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
     (theta, (dist2 / dd).sqrt())
 }
 
-/// LP or PD between `a` (tangent `t_a`) and `b` by the extended system from the secant
-/// estimate of the zero of a test with values `psi_a`, `psi_b` at the ends, first corrected onto the branch (`corrector`, on the pseudo-arclength hyperplane
-/// of `a`) so that Newton starts from an orbit.
+/// The cubic Hermite interpolant of a step from `a` (unit tangent `t_a`) to `b` (`t_b`), with
+/// the tangents scaled by the chord length, at `sigma` in `[0, 1]`.
+fn hermite(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], sigma: f64) -> Vec<f64> {
+    let chord = a.iter().zip(b).map(|(p, q)| (q - p) * (q - p)).sum::<f64>().sqrt();
+    let (s2, s3) = (sigma * sigma, sigma * sigma * sigma);
+    let (h00, h10, h01, h11) = (
+        2.0 * s3 - 3.0 * s2 + 1.0,
+        s3 - 2.0 * s2 + sigma,
+        3.0 * s2 - 2.0 * s3,
+        s3 - s2,
+    );
+    (0..a.len())
+        .map(|i| h00 * a[i] + h10 * chord * t_a[i] + h01 * b[i] + h11 * chord * t_b[i])
+        .collect()
+}
+
+/// Where the component `p` of the Hermite interpolant turns (`dp/dsigma = 0`) in `[0, 1]`: the
+/// root of a quadratic; the secant zero of the tangent components if it has none there.
+fn hermite_turn(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], p: usize) -> f64 {
+    let chord = a.iter().zip(b).map(|(x, y)| (y - x) * (y - x)).sum::<f64>().sqrt();
+    let (ta, tb, dp) = (chord * t_a[p], chord * t_b[p], a[p] - b[p]);
+    // dp/dsigma = q2 sigma^2 + q1 sigma + q0.
+    let (q2, q1, q0) = (6.0 * dp + 3.0 * (ta + tb), -6.0 * dp - 4.0 * ta - 2.0 * tb, ta);
+    let secant = if ta != tb {
+        (ta / (ta - tb)).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    let disc = q1 * q1 - 4.0 * q2 * q0;
+    if q2.abs() <= 1e-14 * (q1.abs() + q0.abs()) || disc < 0.0 {
+        return if q1 != 0.0 && (0.0..=1.0).contains(&(-q0 / q1)) {
+            -q0 / q1
+        } else {
+            secant
+        };
+    }
+    // The root nearer the secant estimate, computed without cancellation.
+    let w = -0.5 * (q1 + q1.signum() * disc.sqrt());
+    [w / q2, if w != 0.0 { q0 / w } else { f64::NAN }]
+        .into_iter()
+        .filter(|r| (0.0..=1.0).contains(r))
+        .min_by(|x, y| (x - secant).abs().total_cmp(&(y - secant).abs()))
+        .unwrap_or(secant)
+}
+
+/// LP or PD between `a` (tangent `t_a`) and `b` (tangent `t_b`) by the extended system from
+/// the estimate of the module doc (`psi_a`, `psi_b`: `psi_PD` at the ends, for a flip), first
+/// corrected onto the branch (`corrector`, on the pseudo-arclength hyperplane of `a`) so that
+/// Newton starts from an orbit.
 #[allow(clippy::too_many_arguments)]
 pub fn locate_extended<M: Model + ?Sized>(
     problem: &mut OrbitProblem<'_, M>,
     a: &[f64],
     t_a: &[f64],
     b: &[f64],
+    t_b: &[f64],
     psi_a: f64,
     psi_b: f64,
     kind: ExtendedKind,
     corrector: &NewtonOptions,
 ) -> Result<Located, OrbitError> {
-    let theta = if psi_a != psi_b { psi_a / (psi_a - psi_b) } else { 0.5 };
-    let theta = theta.clamp(0.0, 1.0);
-    let guess: Vec<f64> = a.iter().zip(b).map(|(p, q)| p + theta * (q - p)).collect();
+    let theta = match kind {
+        ExtendedKind::Fold => hermite_turn(a, t_a, b, t_b, a.len() - 1),
+        ExtendedKind::Flip if psi_a != psi_b => (psi_a / (psi_a - psi_b)).clamp(0.0, 1.0),
+        ExtendedKind::Flip => 0.5,
+    };
+    let guess = hermite(a, t_a, b, t_b, theta);
     let before = problem.evaluations;
     // The estimate is off the branch by O(|y_b - y_a|^2); on the branch (when the corrector
     // manages) the extended Newton starts with the orbit equations already satisfied.
@@ -95,7 +149,7 @@ pub fn locate_extended<M: Model + ?Sized>(
         evaluations: problem.evaluations - before,
         last_param_step: Some(refined.last_param_step),
         note: format!(
-            "minimally augmented system from the secant estimate: {} Newton iterations, last parameter step {:.1e}",
+            "minimally augmented system from the Hermite estimate: {} Newton iterations, last parameter step {:.1e}",
             refined.iterations, refined.last_param_step
         ),
         y: refined.y,

@@ -527,6 +527,11 @@ impl Model for Kepler {
         let r3 = r2 * r2.sqrt();
         out.copy_from_slice(&[0.0, 0.0, -x[0] / r3, -x[1] / r3]);
     }
+    // One parameter: its column is the whole matrix, without the default's temporary (the
+    // allocation test runs sensitivities of this model).
+    fn param_derivative(&self, t: f64, x: &[f64], _: usize, out: &mut [f64]) {
+        self.param_jacobian(t, x, &mut out[..4]);
+    }
     fn energy(&self, x: &[f64]) -> f64 {
         0.5 * (x[2] * x[2] + x[3] * x[3]) - self.p[0] / (x[0] * x[0] + x[1] * x[1]).sqrt()
     }

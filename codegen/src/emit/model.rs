@@ -186,6 +186,32 @@ fn tokens(program: &Program) -> TokenStream {
         quote!(&mut dn),
     ]);
     let call_param = kernel_call("kernel_param_jacobian", &program.param_jacobian, &param_outs);
+    let column_fns: Vec<TokenStream> = program
+        .param_columns
+        .iter()
+        .enumerate()
+        .map(|(j, c)| kernel_fn(&format!("kernel_param_column_{j}"), &c.kernel, dim, np, nk, ng))
+        .collect();
+    let column_arms: Vec<TokenStream> = program
+        .param_columns
+        .iter()
+        .enumerate()
+        .map(|(j, c)| {
+            let call = kernel_call(&format!("kernel_param_column_{j}"), &c.kernel, &param_outs);
+            let (jl, m) = (usize_lit(j), usize_lit(c.dn_index.len()));
+            let index = triple(&c.dn_index);
+            quote! {
+                #jl => {
+                    const INDEX: [(usize, usize, usize); #m] = [#(#index),*];
+                    let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #kk], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
+                    let (mut dgc, mut dgd, mut dga, mut dft) = ([0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
+                    let mut dn = [0.0; #m];
+                    #call;
+                    self.param_column(&mut n, [&gc, &gd, &ga, &ft], [&dgc, &dgd, &dga, &dft], &INDEX, &dn, out);
+                }
+            }
+        })
+        .collect();
     let call_energy = kernel_call("kernel_energy", &program.energy, &[quote!(&mut e)]);
     let call_power = kernel_call(
         "kernel_power",
@@ -312,6 +338,24 @@ fn tokens(program: &Program) -> TokenStream {
                 assemble::derivative(&Self::VELOCITY, #d, self.parts, &n, &piv, dparts, &Self::DN_INDEX, &dn, &r, &mut j);
                 (r, j)
             }
+
+            /// One column of `d rhs / d p` from the arrays of its kernel.
+            #[inline(always)]
+            fn param_column(
+                &self,
+                n: &mut [f64; #kk],
+                f: [&[f64; #d]; 4],
+                df: [&[f64; #d]; 4],
+                index: &[(usize, usize, usize)],
+                dn: &[f64],
+                out: &mut [f64],
+            ) {
+                let mut piv = [0usize; #kv];
+                let parts = ForceParts { conservative: f[0], dissipative: f[1], applied: f[2], time: f[3] };
+                let r = self.solve_rhs(n, &mut piv, parts);
+                let dparts = ForceParts { conservative: df[0], dissipative: df[1], applied: df[2], time: df[3] };
+                assemble::derivative(&Self::VELOCITY, 1, self.parts, n, &piv, dparts, index, dn, &r, &mut out[..#d]);
+            }
         }
 
         // Some models read neither time nor the group coordinates in some methods.
@@ -406,6 +450,14 @@ fn tokens(program: &Program) -> TokenStream {
                 assemble::derivative(&Self::VELOCITY, #p, self.parts, &n, &piv, dparts, &Self::DN_DP_INDEX, &dn, &r, &mut out[..#dp]);
             }
 
+            fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+                let x = sleigh_generated::fixed::<#d>(state);
+                match index {
+                    #(#column_arms)*
+                    _ => out[..#d].fill(f64::NAN),
+                }
+            }
+
             fn energy(&self, state: &[f64]) -> f64 {
                 let x = sleigh_generated::fixed::<#d>(state);
                 let mut e = [0.0; 1];
@@ -441,6 +493,7 @@ fn tokens(program: &Program) -> TokenStream {
         #forces_fn
         #jacobian_fn
         #param_fn
+        #(#column_fns)*
         #energy_fn
         #power_fn
         #group_fn

@@ -11,6 +11,9 @@
 //!   `dN_vv/dxi` listed in [`Program::dn_index`];
 //! - `param_jacobian`: `forces`' arrays, plus `dg_*_dp`, `df_time_dp` (dim x P) and `dn_dp`,
 //!   listed in [`Program::dn_dp_index`];
+//! - `param_columns[j]`: the same for the one parameter `p_j` (dim x 1), entries of `dn_dp`
+//!   listed in [`ParamColumn::dn_index`]. Sensitivity equations need one column per stage, and
+//!   the whole `param_jacobian` costs about as much as the state Jacobian;
 //! - `energy` (1), `power`: `dissipative`, `applied`, `time` (1 each);
 //! - `group_rates` (group count), `outputs` (output count);
 //! - `constants`: `k` (constant count), from raw parameters.
@@ -24,6 +27,13 @@ use crate::mechanics::Derived;
 use crate::symbolic::{Expr, Symbol};
 use factor::{Constants, Lowerer};
 use sleigh_generated::ModelInfo;
+
+/// The kernel of the derivative of the right-hand side with respect to one parameter.
+pub struct ParamColumn {
+    pub kernel: Kernel,
+    /// `(a, b, 0)` of each output of `dn_dp`: `d N_vv[a][b] / d p_j`.
+    pub dn_index: Vec<(usize, usize, usize)>,
+}
 
 /// Everything needed to emit or interpret one model.
 pub struct Program {
@@ -41,6 +51,7 @@ pub struct Program {
     pub forces: Kernel,
     pub jacobian: Kernel,
     pub param_jacobian: Kernel,
+    pub param_columns: Vec<ParamColumn>,
     pub energy: Kernel,
     pub power: Kernel,
     pub group_rates: Kernel,
@@ -162,14 +173,40 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     jac.push(("dn", dn));
     let jacobian = b.kernel(jac);
 
-    let mut pj = force_arrays();
-    pj.push(("dg_conservative_dp", gradient(&eq.g_conservative, &params)));
-    pj.push(("dg_dissipative_dp", gradient(&eq.g_dissipative, &params)));
-    pj.push(("dg_applied_dp", gradient(&eq.g_applied, &params)));
-    pj.push(("df_time_dp", gradient(&eq.f_time, &params)));
+    let np = params.len();
+    let dp_parts = [
+        ("dg_conservative_dp", gradient(&eq.g_conservative, &params)),
+        ("dg_dissipative_dp", gradient(&eq.g_dissipative, &params)),
+        ("dg_applied_dp", gradient(&eq.g_applied, &params)),
+        ("df_time_dp", gradient(&eq.f_time, &params)),
+    ];
     let (dn_dp_index, dn_dp) = block_gradient(&n_vv, &params);
-    pj.push(("dn_dp", dn_dp));
+    let mut pj = force_arrays();
+    pj.extend(dp_parts.iter().map(|(name, v)| (*name, v.clone())));
+    pj.push(("dn_dp", dn_dp.clone()));
     let param_jacobian = b.kernel(pj);
+    // Column j of each dim x P array, and the dN entries of p_j.
+    let param_columns = (0..np)
+        .map(|j| {
+            let mut arrays = force_arrays();
+            arrays.extend(
+                dp_parts
+                    .iter()
+                    .map(|(name, v)| (*name, v.iter().skip(j).step_by(np).cloned().collect())),
+            );
+            let (dn_index, dn): (Vec<_>, Vec<_>) = dn_dp_index
+                .iter()
+                .zip(&dn_dp)
+                .filter(|((_, _, c), _)| *c == j)
+                .map(|(&(a, b, _), e)| ((a, b, 0), e.clone()))
+                .unzip();
+            arrays.push(("dn_dp", dn));
+            ParamColumn {
+                kernel: b.kernel(arrays),
+                dn_index,
+            }
+        })
+        .collect();
 
     let energy = b.kernel(vec![("energy", vec![eq.energy.clone()])]);
     let power = b.kernel(vec![
@@ -202,6 +239,7 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
         forces,
         jacobian,
         param_jacobian,
+        param_columns,
         energy,
         power,
         group_rates,
