@@ -94,6 +94,35 @@ fn parameter_derivatives_equal_central_differences() {
 }
 
 #[test]
+fn single_parameter_columns_equal_the_parameter_jacobian() {
+    // Separate kernels (one per parameter, each with its own common subexpressions) must give
+    // the columns of the whole matrix to rounding.
+    let mut rng = Lcg(13);
+    for name in models::NAMES {
+        let m = models::by_name(name).unwrap();
+        let n = m.dim();
+        let np = m.params().len();
+        for _ in 0..100 {
+            let x = sample_states(&*m, &mut rng);
+            let t = rng.range(0.0, 5.0);
+            let mut pj = vec![0.0; n * np];
+            m.param_jacobian(t, &x, &mut pj);
+            let mut column = vec![0.0; n];
+            for k in 0..np {
+                m.param_derivative(t, &x, k, &mut column);
+                let expected: Vec<f64> = (0..n).map(|i| pj[i * np + k]).collect();
+                assert_close(&format!("{name} d rhs/d p_{k}"), &column, &expected, 1e-13);
+            }
+            m.param_derivative(t, &x, np, &mut column);
+            assert!(
+                column.iter().all(|v| v.is_nan()),
+                "{name}: a parameter index out of range must give NaN"
+            );
+        }
+    }
+}
+
+#[test]
 fn energy_changes_at_the_rate_of_the_power() {
     let mut rng = Lcg(13);
     for name in models::NAMES {

@@ -61,6 +61,12 @@ pub fn all_outputs(m: &dyn Model, t: f64, x: &[f64], group: &[f64]) -> Vec<(Stri
     let mut pj = vec![0.0; n * np];
     m.param_jacobian(t, x, &mut pj);
     out.push(("param_jacobian".into(), pj));
+    let mut column = vec![0.0; n];
+    let columns = (0..np).flat_map(|k| {
+        m.param_derivative(t, x, k, &mut column);
+        column.clone()
+    });
+    out.push(("param_derivative (columns)".into(), columns.collect()));
     out.push(("energy".into(), vec![m.energy(x)]));
     out.push(("power".into(), vec![m.power(t, x)]));
     let mut gr = vec![0.0; info.group_names.len()];
