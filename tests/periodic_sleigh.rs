@@ -160,13 +160,27 @@ fn buckled_branch_in_omega_has_every_special_point_located() {
             .fold(f64::INFINITY, f64::min);
         assert!(closest < 1e-8, "{s:?}");
     }
-    // Liouville's check along the tight branch.
+    // Liouville's check along the branch: the relative defect |det Phi exp(-int tr J) - 1| on
+    // the tight branch, the absolute |det Phi - exp(int tr J)| on the default one (the
+    // determinant is about 3e-8, and the relative error of the smallest multiplier, 5e-8,
+    // dominates the relative defect at the default tolerance).
     let worst = t.max_liouville_defect();
     println!(
-        "largest Liouville defect: {worst:.2e} (rtol 1e-14), {:.2e} (default rtol 1e-12)",
-        b.max_liouville_defect()
+        "largest Liouville defect: relative {worst:.2e} (rtol 1e-14), {:.2e} (default rtol 1e-12); \
+         absolute {:.2e} (default)",
+        b.max_liouville_defect(),
+        b.max_liouville_defect_absolute()
     );
     assert!(worst <= 1e-10);
+    assert!(b.max_liouville_defect() <= 1e-8);
+    assert!(b.max_liouville_defect_absolute() <= 1e-10);
+    for p in &b.points {
+        let det: f64 = p.multipliers.iter().map(|m| m.0.hypot(m.1)).product();
+        let scale = p.liouville_defect_absolute / p.liouville_defect;
+        // |det Phi| is the product of the multipliers' moduli; the absolute defect is the
+        // relative one times exp(int tr J) = det Phi to the accuracy of the defect.
+        assert!((scale / det - 1.0).abs() < 1e-6, "{p:?}");
+    }
     // Stable exactly between the first fold and the flip, except on the fold-fold middle part.
     let lp: Vec<f64> = sb.iter().filter(|s| s.0 == OrbitSpecialKind::LP).map(|s| s.1).collect();
     let pd = sb

@@ -90,6 +90,7 @@ pub fn run(a: OrbitArgs) -> Outcome {
         "energy_range": r.energy_range,
         "mean": r.mean,
         "liouville_defect": r.liouville_defect,
+        "liouville_defect_absolute": r.liouville_defect_absolute,
         "newton_iterations": r.newton_iterations,
         "residual": r.residual,
         "residual_history": r.residual_history,
@@ -163,6 +164,7 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     v["param"] = json!(a.param);
     v["state_names"] = json!(model.info().state_names);
     v["max_liouville_defect"] = json!(branch.max_liouville_defect());
+    v["max_liouville_defect_absolute"] = json!(branch.max_liouville_defect_absolute());
     json::print(&v);
     Ok(())
 }

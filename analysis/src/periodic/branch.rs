@@ -121,7 +121,9 @@ pub struct OrbitBranchPoint {
     /// `(re, im)`, by decreasing modulus.
     pub multipliers: Vec<(f64, f64)>,
     pub stable: bool,
+    /// Relative and absolute Liouville defects (see [`super::floquet`]).
     pub liouville_defect: f64,
+    pub liouville_defect_absolute: f64,
     /// Signed pseudo-arclength from the start orbit.
     pub arclength: f64,
     /// `|P(x) - x|_inf`.
@@ -174,6 +176,14 @@ impl OrbitBranch {
     /// The largest Liouville defect over the points of the branch.
     pub fn max_liouville_defect(&self) -> f64 {
         self.points.iter().map(|p| p.liouville_defect).fold(0.0, f64::max)
+    }
+
+    /// The largest absolute Liouville defect `|det Phi - exp(int tr J)|` over the points.
+    pub fn max_liouville_defect_absolute(&self) -> f64 {
+        self.points
+            .iter()
+            .map(|p| p.liouville_defect_absolute)
+            .fold(0.0, f64::max)
     }
 }
 
@@ -269,6 +279,7 @@ fn follow<M: Model + ?Sized>(
             multipliers: fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default(),
             stable: fl.as_ref().is_some_and(|f| f.stable),
             liouville_defect: fl.as_ref().map_or(f64::NAN, |f| f.liouville_defect),
+            liouville_defect_absolute: fl.as_ref().map_or(f64::NAN, |f| f.liouville_defect_absolute),
             arclength: bp.arclength,
             residual: bp.residual,
         });

@@ -249,7 +249,8 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
             .iter()
             .find(|c| c.y == y)
             .map_or(f64::NAN, |c| c.liouville_defect);
-        let fl = floquet(&phi, n, defect, self.spread_limit, self.liouville_limit)?;
+        // Only the multipliers and the relative defect are used here: no trace integral.
+        let fl = floquet(&phi, n, defect, f64::NAN, self.spread_limit, self.liouville_limit)?;
         Ok((fl.multipliers, defect))
     }
 }

@@ -11,7 +11,11 @@
 //! - the Liouville defect `|det Phi exp(-int tr J dt) - 1|`: `det Phi = prod mu_i` must equal
 //!   `exp` of the integral of the divergence over the period (Liouville's formula); the two
 //!   sides come from different computations (the matrix ODE and a scalar quadrature on the same
-//!   steps), so their agreement measures the accuracy of the variational integration;
+//!   steps), so their agreement measures the accuracy of the variational integration. It is
+//!   relative, hence strict: a strongly contracting orbit (the sleigh's smallest multiplier is
+//!   `5e-8`) has a determinant of that size, and the relative error of its tiny multiplier,
+//!   which does not matter for stability, dominates it. The absolute form
+//!   `|det Phi - exp(int tr J dt)|` is reported beside it;
 //! - the spread `max |mu| / min |mu|`: single shooting solves with `Phi - I` and integrates
 //!   over the whole period, so a perturbation along the most expanding direction is amplified
 //!   by `max |mu|` while the most contracting one is resolved only to `eps max |mu|`; above
@@ -35,6 +39,8 @@ pub struct Floquet {
     pub stable: bool,
     /// `|det Phi exp(-int tr J) - 1|`.
     pub liouville_defect: f64,
+    /// `|det Phi - exp(int tr J)|`, the same agreement in absolute terms.
+    pub liouville_defect_absolute: f64,
     /// `max |mu| / min |mu|` (infinite when a multiplier is zero).
     pub spread: f64,
     /// Accuracy warnings (empty when the result is trustworthy).
@@ -47,12 +53,14 @@ fn multiplier_order(a: &(f64, f64), b: &(f64, f64)) -> Ordering {
     mb.total_cmp(&ma).then(b.1.total_cmp(&a.1)).then(b.0.total_cmp(&a.0))
 }
 
-/// The multipliers of the row-major `n x n` monodromy `phi`, with the Liouville defect of its
-/// run and the warnings for `spread_limit` and `liouville_limit`.
+/// The multipliers of the row-major `n x n` monodromy `phi`, with the (relative) Liouville
+/// defect and the trace integral of its run and the warnings for `spread_limit` and
+/// `liouville_limit`.
 pub fn floquet(
     phi: &[f64],
     n: usize,
     liouville_defect: f64,
+    trace_integral: f64,
     spread_limit: f64,
     liouville_limit: f64,
 ) -> Result<Floquet, OrbitError> {
@@ -89,6 +97,7 @@ pub fn floquet(
         multipliers,
         stable,
         liouville_defect,
+        liouville_defect_absolute: liouville_defect * trace_integral.exp(),
         spread,
         warnings,
     })

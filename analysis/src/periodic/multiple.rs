@@ -185,6 +185,7 @@ pub fn find_orbit_multiple_from<M: Model + ?Sized>(
         &monodromy,
         n,
         (factor - 1.0).abs(),
+        flows.iter().map(|f| f.trace_integral).sum(),
         options.spread_limit,
         options.liouville_limit,
     )?;

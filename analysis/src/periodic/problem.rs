@@ -161,6 +161,7 @@ impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
                 &c.eval.monodromy,
                 n,
                 c.eval.liouville_defect,
+                c.eval.trace_integral,
                 spread,
                 liouville,
             )?);

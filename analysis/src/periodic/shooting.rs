@@ -162,6 +162,7 @@ pub fn find_orbit_with<M: Model + ?Sized>(
         &eval.monodromy,
         n,
         eval.liouville_defect,
+        eval.trace_integral,
         options.spread_limit,
         options.liouville_limit,
     )?;

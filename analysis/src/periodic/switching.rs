@@ -108,7 +108,14 @@ fn switch<M: Model + ?Sized>(
     model.set_param(k, p0);
     let mut single = Stroboscopic::new(&*model, options)?;
     let eval = single.map_with_variations(&*model, state0, None)?;
-    let fl = super::floquet::floquet(&eval.monodromy, n, eval.liouville_defect, f64::INFINITY, f64::INFINITY)?;
+    let fl = super::floquet::floquet(
+        &eval.monodromy,
+        n,
+        eval.liouville_defect,
+        eval.trace_integral,
+        f64::INFINITY,
+        f64::INFINITY,
+    )?;
     let near = closest_multiplier(&fl.multipliers, -1.0).map_or(f64::INFINITY, |m| m.1);
     if near > 1e-3 {
         return Err(OrbitError::Switching {
