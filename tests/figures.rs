@@ -204,3 +204,33 @@ fn empty_and_degenerate_figures_render() {
     assert!(f.render_png().is_err(), "too small is an error");
     assert!(sample().save(&out_dir("bad"), "../escape").is_err());
 }
+
+#[test]
+fn cells_tile_the_grid_with_their_class_colours() {
+    // A 2 x 2 checkerboard of classes over [0, 1] x [0, 1]: the cells, half a cell wide on
+    // each side of their points, fill the plot area, each quadrant in its class colour.
+    let cell = (1.0, 1.0);
+    let mut f = Figure::new("Checkerboard", "x", "y")
+        .with(Series::cells("a", vec![(0.0, 0.0), (1.0, 1.0)], cell, 0))
+        .with(Series::cells("b", vec![(1.0, 0.0), (0.0, 1.0)], cell, 1));
+    f.x_range = Some((-0.5, 1.5));
+    f.y_range = Some((-0.5, 1.5));
+    f.legend = Legend::Hidden;
+    let (w, h, rgb) = f.render_rgb().unwrap();
+    let at = |x: u32, y: u32| {
+        let i = 3 * (y * w + x) as usize;
+        (rgb[i], rgb[i + 1], rgb[i + 2])
+    };
+    let (a, b) = (sleigh::figures::PALETTE[0], sleigh::figures::PALETTE[1]);
+    // Scan a horizontal line through the lower half: the colours seen are those of the lower
+    // cells, a then b, with nothing else in the plot area between them.
+    let row = h * 2 / 3;
+    let seen: Vec<(u8, u8, u8)> = (0..w).map(|x| at(x, row)).filter(|c| *c == a || *c == b).collect();
+    assert!(seen.len() > (w / 2) as usize, "the cells cover most of the row");
+    let first_b = seen.iter().position(|c| *c == b).unwrap();
+    assert!(seen[..first_b].iter().all(|c| *c == a) && seen[first_b..].iter().all(|c| *c == b));
+    let upper: Vec<(u8, u8, u8)> = (0..w).map(|x| at(x, h / 3)).filter(|c| *c == a || *c == b).collect();
+    assert_eq!(upper.first(), Some(&b), "the upper row starts with the other class");
+    let svg = f.render_svg().unwrap();
+    assert!(svg.matches("<rect").count() >= 4, "four filled cells in the SVG");
+}

@@ -55,6 +55,8 @@ pub struct Style {
     pub width: u32,
     /// Draw a dot at every point and no line (Poincaré sections, multipliers).
     pub points: bool,
+    /// Fill a rectangle of [`Series::cell`] around every point (a raster of grid results).
+    pub cells: bool,
 }
 
 impl Style {
@@ -65,6 +67,7 @@ impl Style {
             dashed: false,
             width: 2,
             points: false,
+            cells: false,
         }
     }
 
@@ -75,6 +78,7 @@ impl Style {
             dashed: true,
             width: 2,
             points: false,
+            cells: false,
         }
     }
 
@@ -85,6 +89,7 @@ impl Style {
             dashed: false,
             width: 3,
             points: true,
+            cells: false,
         }
     }
 
@@ -103,6 +108,8 @@ pub struct Series {
     /// The points in data coordinates; a non-finite coordinate splits the curve there.
     pub points: Vec<(f64, f64)>,
     pub style: Style,
+    /// Width and height, in data coordinates, of the rectangles of a `cells` style.
+    pub cell: (f64, f64),
 }
 
 impl Series {
@@ -111,6 +118,23 @@ impl Series {
             name: name.into(),
             points,
             style,
+            cell: (0.0, 0.0),
+        }
+    }
+
+    /// Filled `width x height` rectangles centred on the points: the cells of a grid, coloured
+    /// by class (a basin map).
+    pub fn cells(name: impl Into<String>, points: Vec<(f64, f64)>, (width, height): (f64, f64), color: usize) -> Self {
+        let style = Style {
+            color,
+            dashed: false,
+            width: 1,
+            points: false,
+            cells: true,
+        };
+        Series {
+            cell: (width, height),
+            ..Series::new(name, points, style)
         }
     }
 

@@ -256,7 +256,21 @@ fn draw_panel<DB: DrawingBackend>(cell: &DrawingArea<DB, Shift>, fig: &Figure) -
         let st = series.style;
         let color = palette_color(st.color);
         let width = line_width(st.width, s);
-        if st.points {
+        if st.cells {
+            let (hw, hh) = (0.5 * series.cell.0, 0.5 * series.cell.1);
+            let clip = |v: f64, r: (f64, f64)| v.clamp(r.0.min(r.1), r.0.max(r.1));
+            let rects = series
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite() && bounds.contains(*p))
+                .map(|(x, y)| {
+                    let a = (clip(x - hw, xr), clip(y - hh, yr));
+                    let b = (clip(x + hw, xr), clip(y + hh, yr));
+                    Rectangle::new([a, b], color.filled())
+                });
+            chart.draw_series(rects).map_err(draw_err)?;
+        } else if st.points {
             let dots = series
                 .points
                 .iter()
@@ -362,7 +376,15 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
             .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
             .map_err(draw_err)?;
         anno.label(name);
-        if st.points {
+        if st.cells {
+            let half = sample / 4;
+            anno.legend(move |(x, y)| {
+                Rectangle::new(
+                    [(x + sample / 2 - half, y - half), (x + sample / 2 + half, y + half)],
+                    color.filled(),
+                )
+            });
+        } else if st.points {
             anno.legend(move |(x, y)| Circle::new((x + sample / 2, y), width, color.filled()));
         } else if st.dashed {
             let style = color.stroke_width(width);

@@ -1,6 +1,8 @@
-//! Beyond the study: multistability in time and in the initial conditions: what a stepped
-//! forcing frequency Omega(t) does to the turning gait, and a basin map of which gait each
-//! initial condition reaches. The report states what each run shows, computed, not assumed.
+//! Beyond the study: multistability in time and in the initial conditions: what lowering the
+//! forcing frequency below the window does to the turning gait (the fall onto the straight gait,
+//! after a slow passage through the ghost of the fold), a gait switch driven by Omega(t) alone,
+//! and a basin map of which gait each initial condition reaches. The report states what each run
+//! shows, computed, not assumed.
 
 use super::context::{Context, ReproduceError};
 use super::orbits::Gaits;
@@ -8,92 +10,232 @@ use crate::figures::{Figure, RefLine, Series};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use crate::sweep::{Axis, Cell, Grid, Sweep, Task};
 use sleigh_analysis::integrate::{Integrator, Options};
-use sleigh_analysis::periodic::settled_mean;
+use sleigh_analysis::periodic::{OrbitSpecialKind, settled_mean};
 use sleigh_generated::Model;
 use std::fmt::Write;
 
 const OMEGA_INDEX: usize = 6;
+/// Samples per forcing period for the period means of w1.
+const SAMPLES: usize = 16;
+/// A run has fallen onto the straight gait once `|mean w1|` over a period stays below
+/// [`TURNING`] for this many periods in a row.
+const SETTLED: usize = 20;
+/// `|mean w1|` above which a period counts as turning (the turning gait has `mean w1 ~ 20`,
+/// the straight one `~ 1e-13`).
+const TURNING: f64 = 1.0;
 
-/// Integrates `periods` forcing periods at `omega` from `(t0, x0)`, appending (t, w1) samples
-/// (16 per period) to `trace`; returns the end state.
-fn run(
+/// A stretch of a run at one forcing frequency.
+struct Stretch {
+    /// `(t at the end of the period, mean w1 over it)`, one per forcing period.
+    means: Vec<(f64, f64)>,
+    t: f64,
+    x: Vec<f64>,
+    /// Periods before the first of [`SETTLED`] straight periods in a row, if that happened.
+    fell_after: Option<usize>,
+}
+
+/// Integrates up to `max_periods` forcing periods at `omega` from `(t0, x0)`; with
+/// `stop_on_fall`, stops [`SETTLED`] periods after the run has fallen onto the straight gait.
+fn stretch(
     m: &mut TwoLinkSleigh,
     omega: f64,
     t0: f64,
     x0: &[f64],
-    periods: usize,
-    trace: &mut Vec<(f64, f64)>,
-) -> Result<(f64, Vec<f64>), String> {
+    max_periods: usize,
+    stop_on_fall: bool,
+) -> Result<Stretch, String> {
     m.set_param(OMEGA_INDEX, omega);
     let period = 2.0 * std::f64::consts::PI / omega;
-    let n = periods * 16;
-    let times: Vec<f64> = (1..=n).map(|k| t0 + period * k as f64 / 16.0).collect();
     let mut integrator = Integrator::for_model(&*m);
-    let flow = integrator
-        .sample(&*m, t0, x0, &times, &Options::with_tol(1e-10, 1e-12), |t, x| {
-            trace.push((t, x[1]))
-        })
-        .map_err(|e| e.to_string())?;
-    Ok((flow.t, flow.x))
+    let options = Options::with_tol(1e-10, 1e-12);
+    let mut out = Stretch {
+        means: Vec::with_capacity(max_periods),
+        t: t0,
+        x: x0.to_vec(),
+        fell_after: None,
+    };
+    let mut straight_run = 0;
+    // Chunks of 100 periods, so that a run that has fallen stops soon after.
+    while out.means.len() < max_periods {
+        let periods = (max_periods - out.means.len()).min(100);
+        let base = out.t;
+        let times: Vec<f64> = (1..=periods * SAMPLES)
+            .map(|k| base + period * k as f64 / SAMPLES as f64)
+            .collect();
+        let mut sum = 0.0;
+        let mut count = 0;
+        let mut means = Vec::with_capacity(periods);
+        let flow = integrator
+            .sample(&*m, base, &out.x, &times, &options, |t, x| {
+                sum += x[1];
+                count += 1;
+                if count == SAMPLES {
+                    means.push((t, sum / SAMPLES as f64));
+                    (sum, count) = (0.0, 0);
+                }
+            })
+            .map_err(|e| e.to_string())?;
+        for &(t, mean) in &means {
+            out.means.push((t, mean));
+            straight_run = if mean.abs() < TURNING { straight_run + 1 } else { 0 };
+            if straight_run == SETTLED && out.fell_after.is_none() {
+                out.fell_after = Some(out.means.len() - SETTLED);
+            }
+        }
+        (out.t, out.x) = (flow.t, flow.x);
+        if stop_on_fall && out.fell_after.is_some() {
+            break;
+        }
+    }
+    Ok(out)
 }
 
-/// A run in which Omega is stepped 21 -> 17.5 -> 21, starting on the turning gait.
+/// `(a, b)` minimising `sum (a + b x_i - y_i)^2`.
+fn least_squares_line(xs: &[f64], ys: &[f64]) -> (f64, f64) {
+    let n = xs.len() as f64;
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    let b = sxy / sxx;
+    (my - b * mx, b)
+}
+
+fn gait(mean: f64) -> &'static str {
+    if mean.abs() > TURNING { "turning" } else { "straight" }
+}
+
+/// Mean of w1 over the last `k` periods of a stretch.
+fn last_mean(s: &Stretch, k: usize) -> f64 {
+    let tail = &s.means[s.means.len().saturating_sub(k)..];
+    tail.iter().map(|p| p.1).sum::<f64>() / tail.len().max(1) as f64
+}
+
+/// Below the window's lower fold: how long the sleigh keeps turning, and a run in which only
+/// Omega(t) changes, 21 -> 17.5 -> 21, which switches the gait for good.
 pub fn in_time(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError> {
     let mut m = TwoLinkSleigh::default();
-    let below = 17.5;
-    let mut trace = Vec::new();
-    // On the turning gait at Omega = 21 for 50 periods, then Omega drops below the window's
-    // lower fold, then returns to 21.
-    let (t1, x1) = run(&mut m, 21.0, 0.0, &gaits.buckled.state0, 50, &mut trace).map_err(|e| cx.fail(e))?;
-    let (t2, x2) = run(&mut m, below, t1, &x1, 400, &mut trace).map_err(|e| cx.fail(e))?;
-    let (_, x3) = run(&mut m, 21.0, t2, &x2, 200, &mut trace).map_err(|e| cx.fail(e))?;
-    let mean = |from: f64, to: f64| {
-        let v: Vec<f64> = trace
-            .iter()
-            .filter(|(t, _)| *t > from && *t <= to)
-            .map(|p| p.1)
-            .collect();
-        v.iter().sum::<f64>() / v.len().max(1) as f64
-    };
-    let t_end = trace.last().map(|p| p.0).unwrap_or(t2);
-    let (m1, m2, m3) = (
-        mean(0.0, t1),
-        mean(t2 - 20.0 * 2.0 * std::f64::consts::PI / below, t2),
-        mean(t_end - 5.0, t_end),
-    );
-    let mut fig = Figure::new("Stepping the forcing frequency: Ω = 21 → 17.5 → 21", "t", "w1 (rad/s)")
-        .with(Series::line("w1", trace, 0));
-    fig.ref_lines.push(RefLine::Vertical(t1));
-    fig.ref_lines.push(RefLine::Vertical(t2));
-    let gait = |mean: f64| if mean.abs() > 1.0 { "turning" } else { "straight" };
+    let fold = gaits
+        .branch
+        .special(OrbitSpecialKind::LP)
+        .map(|s| s.param)
+        .fold(f64::INFINITY, f64::min);
+    let max_periods = 40_000;
     let mut body = String::new();
     let _ = writeln!(
         body,
-        "Starting on the T-periodic turning gait, Ω is stepped over time (16 samples per forcing period):\n\n\
-         | phase | Ω | periods | mean w1 (end of phase) | gait |\n|---|---|---|---|---|\n\
-         | 1 | 21 | 50 | {m1:.4} | {} |\n| 2 | {below} | 400 | {m2:.4} | {} |\n| 3 | 21 | 200 | {m3:.4} | {} |\n\n\
-         Final state ({:.4}, {:.4}, {:.4}, {:.4}).\n",
-        gait(m1),
-        gait(m2),
-        gait(m3),
-        x3[0],
-        x3[1],
-        x3[2],
-        x3[3]
+        "Below the lower fold of the turning family (Ω_LP = {fold:.10}) its T-periodic orbit no longer exists. \
+         Each run below starts on the turning orbit of Ω = 21 and is integrated at a lower Ω until the mean of w1 \
+         over a forcing period has stayed below {TURNING} for {SETTLED} periods in a row (at most {max_periods} \
+         periods; {SAMPLES} samples per period):\n\n\
+         | Ω | Ω_LP − Ω | periods turning before the fall | time | mean w1 after |\n|---|---|---|---|---|"
     );
-    if gait(m2) == "turning" {
+    let mut fall_fig = Figure::new(
+        "Falling from the turning to the straight gait below the fold",
+        "periods after Ω is lowered",
+        "mean of w1 over a period (rad/s)",
+    );
+    let mut passages = Vec::new();
+    for (k, omega) in [17.5, 18.0, 18.4, 18.6].into_iter().enumerate() {
+        if omega >= fold {
+            continue;
+        }
+        let run = stretch(&mut m, omega, 0.0, &gaits.buckled.state0, max_periods, true).map_err(|e| cx.fail(e))?;
+        let period = 2.0 * std::f64::consts::PI / omega;
         let _ = writeln!(
             body,
-            "Below the lower fold of the T-periodic turning family (Ω < 18.6756) that orbit does not exist, yet in \
-             this run the sleigh keeps turning: the motion it follows there is not T-periodic (no orbit of the \
-             family to converge to) and is not analysed further here. The study's fall onto the straight gait \
-             outside the window was not obtained with this protocol; it remains an open item of this reproduction.\n"
+            "| {omega} | {:.4} | {} | {} | {:.3e} |",
+            fold - omega,
+            run.fell_after
+                .map_or(format!("> {max_periods} (no fall)"), |p| p.to_string()),
+            run.fell_after
+                .map_or("".to_string(), |p| format!("{:.0}", p as f64 * period)),
+            last_mean(&run, SETTLED)
+        );
+        if let Some(p) = run.fell_after {
+            passages.push((fold - omega, p as f64));
+        }
+        let series: Vec<(f64, f64)> = run
+            .means
+            .iter()
+            .enumerate()
+            .map(|(i, p)| ((i + 1) as f64, p.1))
+            .collect();
+        fall_fig = fall_fig.with(Series::line(format!("Ω = {omega}"), series, k));
+    }
+    // Passage through the ghost of a saddle-node: its duration grows like (Omega_LP - Omega)^(-1/2),
+    // on top of the approach to the ghost and the fall itself, which hardly depend on Omega.
+    if passages.len() >= 3 {
+        let xs: Vec<f64> = passages.iter().map(|p| p.0.powf(-0.5)).collect();
+        let ys: Vec<f64> = passages.iter().map(|p| p.1).collect();
+        let (a, b) = least_squares_line(&xs, &ys);
+        let worst = xs
+            .iter()
+            .zip(&ys)
+            .map(|(x, y)| ((a + b * x) / y - 1.0).abs())
+            .fold(0.0, f64::max);
+        let _ = writeln!(
+            body,
+            "\nThe sleigh does fall onto the straight gait, as the study says, but only after a long passage: the \
+             turning orbit vanished in a saddle-node, and the flow stays slow where it was (its \"ghost\": a \
+             multiplier stays close to 1, and with damping c = 0.001 nothing else is fast). The passage through the \
+             ghost of a saddle-node lasts ~ (Ω_LP − Ω)^(-1/2); a least-squares fit of the counts above, periods = a + \
+             b (Ω_LP − Ω)^(-1/2), gives a = {a:.0} (the approach and the fall, which hardly depend on Ω) and b = \
+             {b:.0}, with every count within {:.1} % of the fit. A run of a few hundred periods does not show the \
+             fall at all.\n",
+            100.0 * worst
         );
     }
     body += &cx.figure(
+        "fall_below_fold",
+        &fall_fig,
+        "Period means of w1 after Ω is lowered below the fold, starting on the turning orbit of Ω = 21",
+    )?;
+
+    // Omega stepped in time: 21 (turning) -> 17.5 (until the fall) -> back to 21.
+    let below = 17.5;
+    let one = stretch(&mut m, 21.0, 0.0, &gaits.buckled.state0, 50, false).map_err(|e| cx.fail(e))?;
+    let two = stretch(&mut m, below, one.t, &one.x, max_periods, true).map_err(|e| cx.fail(e))?;
+    let three = stretch(&mut m, 21.0, two.t, &two.x, 400, false).map_err(|e| cx.fail(e))?;
+    let (m1, m2, m3) = (last_mean(&one, 10), last_mean(&two, 10), last_mean(&three, 10));
+    let _ = writeln!(
+        body,
+        "\nA gait switch driven only by Ω(t): on the turning orbit at Ω = 21 for {} periods, then Ω = {below} for \
+         {} periods (until the fall), then Ω = 21 again for {} periods:\n\n\
+         | phase | Ω | periods | mean w1 (last 10 periods) | gait |\n|---|---|---|---|---|\n\
+         | 1 | 21 | {} | {m1:.4} | {} |\n| 2 | {below} | {} | {m2:.3e} | {} |\n| 3 | 21 | {} | {m3:.3e} | {} |\n\n\
+         Final state ({:.4}, {:.4}, {:.4}, {:.4}). Back at Ω = 21 the sleigh stays on the straight gait, although \
+         the turning gait is stable there too: both coexist at Ω = 21, so the gait is set by the history of Ω, not by \
+         its current value.\n",
+        one.means.len(),
+        two.means.len(),
+        three.means.len(),
+        one.means.len(),
+        gait(m1),
+        two.means.len(),
+        gait(m2),
+        three.means.len(),
+        gait(m3),
+        three.x[0],
+        three.x[1],
+        three.x[2],
+        three.x[3]
+    );
+    let trace: Vec<(f64, f64)> = [&one, &two, &three]
+        .iter()
+        .flat_map(|s| s.means.iter().copied())
+        .collect();
+    let mut fig = Figure::new(
+        format!("Stepping the forcing frequency: Ω = 21 → {below} → 21"),
+        "t",
+        "mean of w1 over a period (rad/s)",
+    )
+    .with(Series::line("w1", trace, 0));
+    fig.ref_lines.push(RefLine::Vertical(one.t));
+    fig.ref_lines.push(RefLine::Vertical(two.t));
+    body += &cx.figure(
         "omega_steps",
         &fig,
-        "Turning rate w1(t) while Ω steps from 21 to 17.5 and back (vertical lines: the steps)",
+        &format!("Period means of w1 while Ω steps from 21 to {below} and back (vertical lines: the steps)"),
     )?;
     Ok(body)
 }
@@ -157,11 +299,14 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
         "w1(0) (rad/s)",
         "δ(0) (rad)",
     );
+    let cell = (60.0 / (nw - 1) as f64, 5.0 / (nd - 1) as f64);
+    fig.x_range = Some((-30.0 - 0.5 * cell.0, 30.0 + 0.5 * cell.0));
+    fig.y_range = Some((-2.5 - 0.5 * cell.1, 2.5 + 0.5 * cell.1));
     let mut counts = String::new();
     for (k, pts) in classes.into_iter().enumerate() {
         let _ = write!(counts, "{}: {}; ", names[k], pts.len());
         if !pts.is_empty() {
-            fig = fig.with(Series::dots(names[k], pts, k));
+            fig = fig.with(Series::cells(names[k], pts, cell, k));
         }
     }
     let mut body = String::new();
@@ -175,7 +320,7 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
     body += &cx.figure(
         "basin",
         &fig,
-        "Which gait each initial condition reaches (dots: grid points, coloured by gait)",
+        "Which gait each initial condition reaches (one cell per grid point, coloured by gait)",
     )?;
     Ok(body)
 }
