@@ -90,5 +90,57 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
     for (a, b) in start[2..6].iter().zip(state(stable)) {
         assert!(close(*a, b), "buckled state {a} vs {b}");
     }
+
+    // The Omega branch of the turning gait is the branch `continue-orbit` computes from the
+    // same start orbit: the same points, states and multipliers.
+    let branch = rows(&dir.join("data/buckled_omega_branch.csv"));
+    let start = branch.iter().find(|r| r[0] == 21.0).unwrap();
+    let guess: Vec<String> = start[3..7].iter().map(|x| format!("{x:?}")).collect();
+    let guess = format!("--guess={}", guess.join(","));
+    let args = [
+        "continue-orbit",
+        "two_link_sleigh",
+        &guess,
+        "--param",
+        "Omega",
+        "--range",
+        "17:27",
+        "--json",
+    ];
+    let (code, out, err) = sleigh(&args);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), branch.len());
+    for (p, row) in points.iter().zip(&branch) {
+        assert!(close(p["param"].as_f64().unwrap(), row[0]));
+        assert_eq!(p["stable"].as_bool().unwrap(), row[1] == 1.0);
+        let numbers = p["state0"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .chain(
+                p["multipliers"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .flat_map(|c| c.as_array().unwrap()),
+            )
+            .map(|x| x.as_f64().unwrap());
+        for (a, b) in numbers.zip(&row[3..]) {
+            assert!(close(a, *b), "branch point at Omega = {}: {a} vs {b}", row[0]);
+        }
+    }
+
+    // Omega stepped in time: turning at Omega = 21 before, straight after the passage at the
+    // lower Omega and for good once Omega is back at 21.
+    let steps = rows(&dir.join("data/omega_steps.csv"));
+    assert!(steps.first().unwrap()[2] > 1.0, "starts turning");
+    assert!(steps.iter().any(|r| r[0] < 18.0), "Omega is lowered below the fold");
+    let back: Vec<&Vec<f64>> = steps.iter().rev().take_while(|r| r[0] == 21.0).collect();
+    assert!(
+        back.len() > 100 && back.iter().all(|r| r[2].abs() < 1.0),
+        "straight after the switch"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -4,7 +4,7 @@
 //! and a basin map of which gait each initial condition reaches. The report states what each run
 //! shows, computed, not assumed.
 
-use super::context::{Context, ReproduceError};
+use super::context::{Context, ReproduceError, csv};
 use super::orbits::Gaits;
 use crate::figures::{Figure, RefLine, Series};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
@@ -135,6 +135,7 @@ pub fn in_time(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError
         "mean of w1 over a period (rad/s)",
     );
     let mut passages = Vec::new();
+    let mut rows = Vec::new();
     for (k, omega) in [17.5, 18.0, 18.4, 18.6].into_iter().enumerate() {
         if omega >= fold {
             continue;
@@ -154,6 +155,12 @@ pub fn in_time(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError
         if let Some(p) = run.fell_after {
             passages.push((fold - omega, p as f64));
         }
+        rows.extend(
+            run.means
+                .iter()
+                .enumerate()
+                .map(|(i, p)| vec![omega, (i + 1) as f64, p.0, p.1]),
+        );
         let series: Vec<(f64, f64)> = run
             .means
             .iter()
@@ -185,6 +192,10 @@ pub fn in_time(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError
             100.0 * worst
         );
     }
+    cx.write(
+        "data/fall_below_fold.csv",
+        &csv(&["Omega", "period", "t", "mean_w1"], &rows),
+    )?;
     body += &cx.figure(
         "fall_below_fold",
         &fall_fig,
@@ -220,10 +231,13 @@ pub fn in_time(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError
         three.x[2],
         three.x[3]
     );
-    let trace: Vec<(f64, f64)> = [&one, &two, &three]
+    let phases = [(21.0, &one), (below, &two), (21.0, &three)];
+    let rows: Vec<Vec<f64>> = phases
         .iter()
-        .flat_map(|s| s.means.iter().copied())
+        .flat_map(|(omega, s)| s.means.iter().map(move |p| vec![*omega, p.0, p.1]))
         .collect();
+    cx.write("data/omega_steps.csv", &csv(&["Omega", "t", "mean_w1"], &rows))?;
+    let trace: Vec<(f64, f64)> = rows.iter().map(|r| (r[1], r[2])).collect();
     let mut fig = Figure::new(
         format!("Stepping the forcing frequency: Ω = 21 → {below} → 21"),
         "t",
