@@ -4,7 +4,7 @@
 //! the plane, and the fold curve in (Omega, A).
 
 use super::context::{Context, ReproduceError, csv};
-use crate::figures::{Figure, Marker, RefLine, Series, branch as stability_branch};
+use crate::figures::{Figure, Legend, Marker, RefLine, Series, branch as stability_branch};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
@@ -372,7 +372,22 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
     Ok(body)
 }
 
-/// The fold curve through the first fold of the Omega branch, in (Omega, A).
+/// Whether a curve in (Omega, A) crosses A = 1 within `tol` of `omega` (between two of its
+/// points, by linear interpolation).
+fn crosses_at(points: &[(f64, f64)], omega: f64, tol: f64) -> bool {
+    points.windows(2).any(|w| {
+        let ((o1, a1), (o2, a2)) = (w[0], w[1]);
+        if (a1 - 1.0) * (a2 - 1.0) > 0.0 || a1 == a2 {
+            return (a1 - 1.0).abs() < 1e-12 && (o1 - omega).abs() < tol;
+        }
+        let o = o1 + (1.0 - a1) / (a2 - a1) * (o2 - o1);
+        (o - omega).abs() < tol
+    })
+}
+
+/// The fold and flip curves through the special points of the Omega branch, in (Omega, A):
+/// one curve per LP or PD point, unless an earlier curve already passes through it (two folds
+/// joined by a cusp lie on one curve).
 pub fn fold_curve(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError> {
     let mut m = TwoLinkSleigh::default();
     let mut body = String::new();
@@ -380,13 +395,33 @@ pub fn fold_curve(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceEr
     let mut table = String::new();
     let mut rows = Vec::new();
     let mut curves = 0;
-    for (kind, label) in [
-        (ExtendedKind::Fold, OrbitSpecialKind::LP),
-        (ExtendedKind::Flip, OrbitSpecialKind::PD),
-    ] {
-        let Some(start) = gaits.branch.special(label).next() else {
-            continue;
+    let mut drawn: Vec<(OrbitSpecialKind, Vec<(f64, f64)>)> = Vec::new();
+    let starts = gaits
+        .branch
+        .special_points
+        .iter()
+        .filter(|s| matches!(s.kind, OrbitSpecialKind::LP | OrbitSpecialKind::PD));
+    for start in starts {
+        let label = start.kind;
+        let kind = if label == OrbitSpecialKind::LP {
+            ExtendedKind::Fold
+        } else {
+            ExtendedKind::Flip
         };
+        if drawn
+            .iter()
+            // Linear interpolation between curve points some 0.1 apart is good to ~1e-3 here;
+            // distinct folds at A = 1 are much farther apart (0.06 for the closest pair).
+            .any(|(k, pts)| *k == label && crosses_at(pts, start.param, 1e-2))
+        {
+            let _ = writeln!(
+                body,
+                "- {} at Ω = {:.9}: on the curve already drawn through an earlier point.",
+                label.label(),
+                start.param
+            );
+            continue;
+        }
         let options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
         let curve = match continue_bifurcation(&mut m, &start.state0, start.param, kind, "Omega", "A", &options) {
             Ok(c) => c,
@@ -401,11 +436,10 @@ pub fn fold_curve(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceEr
             }
         };
         curves += 1;
-        fig = fig.with(Series::line(
-            format!("{} curve", label.label()),
-            curve.points.iter().map(|p| (p.param, p.param2)).collect(),
-            curves - 1,
-        ));
+        let points: Vec<(f64, f64)> = curve.points.iter().map(|p| (p.param, p.param2)).collect();
+        let color = if label == OrbitSpecialKind::LP { 0 } else { 1 };
+        fig = fig.with(Series::line(format!("{} curve", label.label()), points.clone(), color));
+        drawn.push((label, points));
         for p in &curve.points {
             rows.push(vec![curves as f64, p.param, p.param2]);
         }
@@ -431,6 +465,7 @@ pub fn fold_curve(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceEr
         );
     }
     fig.ref_lines.push(RefLine::Horizontal(1.0));
+    fig.legend = Legend::LowerLeft;
     cx.write("data/bifurcation_curves.csv", &csv(&["curve", "Omega", "A"], &rows))?;
     let _ = writeln!(
         body,
