@@ -1,154 +1,140 @@
 //! Speed of the generated equations and of the generator (issue: model specs to generated Rust).
 //!
-//!     cargo bench --bench equations
+//!     cargo bench --bench equations [-- FILTER]
 //!
-//! Prints medians: codegen of the two-link spec, generated rhs and Jacobian against the
-//! hand-written equations of model.md (measured side by side, interleaved, in one run), the
-//! interpreter on the same points, and codegen time of sleigh chains of 2 to 8 links.
+//! Criterion groups (medians in target/criterion/GROUP/BENCH/new/estimates.json):
+//! - `codegen_two_link`: `generate` (derive + lower + emit + format) and `program` (derive +
+//!   lower, what the interpreter needs) of models/two_link_sleigh.toml;
+//! - `rhs` and `rhs_jacobian`: the generated model, the hand-written equations of model.md
+//!   (tests/common/reference.rs; rhs only, it has no Jacobian) and the interpreter, each
+//!   iteration over the same 8 states (time per call = time per iteration / 8);
+//! - `codegen_chain`: `generate`, `program` and `derive` of the spec of `sleigh new chain
+//!   --links N` for N = 2..10 (lowering = program - derive, emission and formatting =
+//!   generate - program).
 
+// Only the two-link rhs of the hand-written equations is measured; the rest of the file serves
+// the tests.
+#[path = "support/config.rs"]
+mod config;
+#[allow(dead_code)]
 #[path = "../tests/common/reference.rs"]
 mod reference;
-#[path = "support/timing.rs"]
-mod timing;
 
+use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_generated::Model;
 use std::hint::black_box;
-use timing::median_ns;
+use std::time::Duration;
 
-fn spec(path: &str) -> model_spec::Spec {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join(path)).expect("shipped spec");
-    model_spec::Spec::parse(path, &text).expect("shipped spec parses")
+/// States per iteration of the evaluation benchmarks: several, so that the branch predictor
+/// cannot learn one point, and few, so that they stay in L1.
+const STATES: usize = 8;
+
+fn codegen_two_link(c: &mut Criterion) {
+    let two_link = config::spec("models/two_link_sleigh.toml");
+    let mut group = c.benchmark_group("codegen_two_link");
+    group.bench_function("generate", |b| {
+        b.iter(|| codegen::generate(black_box(&two_link)).expect("generates"))
+    });
+    group.bench_function("program", |b| {
+        b.iter(|| codegen::program(black_box(&two_link)).expect("derives"))
+    });
+    group.finish();
 }
 
-fn main() {
-    let two_link = spec("models/two_link_sleigh.toml");
-    let codegen_ns = median_ns(31, 5, || {
-        black_box(codegen::generate(black_box(&two_link)).expect("generates"));
-    });
-    let derive_ns = median_ns(31, 5, || {
-        black_box(codegen::program(black_box(&two_link)).expect("derives"));
-    });
-    println!(
-        "codegen two_link_sleigh: generate (derive + lower + emit + format) {:.2} ms, derive + lower {:.2} ms",
-        codegen_ns / 1e6,
-        derive_ns / 1e6
-    );
-
+fn evaluation(c: &mut Criterion) {
+    let two_link = config::spec("models/two_link_sleigh.toml");
     let m = TwoLinkSleigh::default();
     let interp = codegen::interpret(&two_link).expect("interprets");
     let p = m.params().to_vec();
-    let states: Vec<[f64; 4]> = (0..64)
+    let states: Vec<[f64; 4]> = (0..STATES)
         .map(|i| {
             let s = i as f64 * 0.1;
             [0.5 + s.sin(), 0.3 * s.cos(), -0.2 + 0.1 * s, (0.7 * s).sin()]
         })
         .collect();
-    let mut out = [0.0; 4];
-    let mut jac = [0.0; 16];
-    // Interleave the contenders round by round so that machine noise hits all alike.
-    let mut gen_rhs = Vec::new();
-    let mut hand_rhs = Vec::new();
-    let mut gen_jac = Vec::new();
-    let mut int_rhs = Vec::new();
-    let mut int_jac = Vec::new();
-    for _ in 0..15 {
-        gen_rhs.push(
-            median_ns(5, 20_000, || {
-                for x in &states[..8] {
-                    m.rhs(0.3, black_box(x), &mut out);
-                    black_box(&out);
-                }
-            }) / 8.0,
-        );
-        hand_rhs.push(
-            median_ns(5, 20_000, || {
-                for x in &states[..8] {
-                    black_box(reference::two_link::rhs(black_box(&p), 0.3, black_box(x)));
-                }
-            }) / 8.0,
-        );
-        gen_jac.push(
-            median_ns(5, 10_000, || {
-                for x in &states[..8] {
-                    m.rhs_and_jacobian(0.3, black_box(x), &mut out, &mut jac);
-                    black_box(&jac);
-                }
-            }) / 8.0,
-        );
-        int_rhs.push(
-            median_ns(5, 2_000, || {
-                for x in &states[..8] {
-                    interp.rhs(0.3, black_box(x), &mut out);
-                    black_box(&out);
-                }
-            }) / 8.0,
-        );
-        int_jac.push(
-            median_ns(5, 1_000, || {
-                for x in &states[..8] {
-                    interp.rhs_and_jacobian(0.3, black_box(x), &mut out, &mut jac);
-                    black_box(&jac);
-                }
-            }) / 8.0,
-        );
-    }
-    let med = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let (gr, hr, gj, ir, ij) = (
-        med(&mut gen_rhs),
-        med(&mut hand_rhs),
-        med(&mut gen_jac),
-        med(&mut int_rhs),
-        med(&mut int_jac),
-    );
-    println!(
-        "rhs: generated {gr:.1} ns, hand-written {hr:.1} ns, ratio {:.2}",
-        gr / hr
-    );
-    println!("rhs + jacobian: generated {gj:.1} ns");
-    println!(
-        "interpreted: rhs {ir:.1} ns ({:.1}x generated), rhs + jacobian {ij:.1} ns ({:.1}x generated)",
-        ir / gr,
-        ij / gj
-    );
+    let t = 0.3;
 
-    println!("codegen of sleigh chains (derive + lower + emit + format):");
-    let mut previous: Option<(usize, f64)> = None;
-    for links in 2..=8 {
+    let mut group = c.benchmark_group("rhs");
+    group.throughput(Throughput::Elements(STATES as u64));
+    group.bench_function("generated", |b| {
+        let mut out = [0.0; 4];
+        b.iter(|| {
+            for x in &states {
+                m.rhs(t, black_box(x), &mut out);
+                black_box(&out);
+            }
+        })
+    });
+    group.bench_function("hand_written", |b| {
+        b.iter(|| {
+            for x in &states {
+                black_box(reference::two_link::rhs(black_box(&p), t, black_box(x)));
+            }
+        })
+    });
+    group.bench_function("interpreted", |b| {
+        let mut out = [0.0; 4];
+        b.iter(|| {
+            for x in &states {
+                interp.rhs(t, black_box(x), &mut out);
+                black_box(&out);
+            }
+        })
+    });
+    group.finish();
+
+    let mut group = c.benchmark_group("rhs_jacobian");
+    group.throughput(Throughput::Elements(STATES as u64));
+    group.bench_function("generated", |b| {
+        let (mut out, mut jac) = ([0.0; 4], [0.0; 16]);
+        b.iter(|| {
+            for x in &states {
+                m.rhs_and_jacobian(t, black_box(x), &mut out, &mut jac);
+                black_box(&jac);
+            }
+        })
+    });
+    group.bench_function("interpreted", |b| {
+        let (mut out, mut jac) = ([0.0; 4], [0.0; 16]);
+        b.iter(|| {
+            for x in &states {
+                interp.rhs_and_jacobian(t, black_box(x), &mut out, &mut jac);
+                black_box(&jac);
+            }
+        })
+    });
+    group.finish();
+}
+
+fn codegen_chains(c: &mut Criterion) {
+    let mut group = c.benchmark_group("codegen_chain");
+    // From N = 6 on one `generate` takes 0.15 s to well over a second: criterion's minimum of
+    // 10 samples, one call each (flat sampling), bounds the series at a few minutes; the
+    // measurement time is only a target that the flat mode exceeds when it must.
+    group.sample_size(10);
+    group.sampling_mode(SamplingMode::Flat);
+    group.warm_up_time(Duration::from_millis(500));
+    group.measurement_time(Duration::from_secs(2));
+    for links in 2..=10usize {
         let text = sleigh::chain::chain_spec(links).expect("chain spec");
         let s = model_spec::Spec::parse("chain.toml", &text).expect("chain spec parses");
-        let reps = if links <= 4 { 5 } else { 1 };
-        let batches = if links <= 5 { 7 } else { 3 };
-        let t = median_ns(batches, reps, || {
-            black_box(codegen::generate(black_box(&s)).expect("generates"));
+        group.bench_with_input(BenchmarkId::new("generate", links), &s, |b, s| {
+            b.iter(|| codegen::generate(black_box(s)).expect("generates"))
         });
-        // Where the time goes: derivation alone, derivation + lowering; emission and formatting
-        // are the rest of `generate`.
-        let derive = median_ns(batches, reps, || {
-            black_box(codegen::mechanics::derive(black_box(&s)).expect("derives"));
+        group.bench_with_input(BenchmarkId::new("program", links), &s, |b, s| {
+            b.iter(|| codegen::program(black_box(s)).expect("lowers"))
         });
-        let program = median_ns(batches, reps, || {
-            black_box(codegen::program(black_box(&s)).expect("lowers"));
+        group.bench_with_input(BenchmarkId::new("derive", links), &s, |b, s| {
+            b.iter(|| codegen::mechanics::derive(black_box(s)).expect("derives"))
         });
-        let growth = previous
-            .map(|(n0, t0)| {
-                format!(
-                    ", exponent vs N={n0}: {:.2}",
-                    (t / t0).ln() / (links as f64 / n0 as f64).ln()
-                )
-            })
-            .unwrap_or_default();
-        println!(
-            "  N = {links}: {:.1} ms{growth} (derive {:.1} ms, lower {:.1} ms, emit + format {:.1} ms)",
-            t / 1e6,
-            derive / 1e6,
-            (program - derive) / 1e6,
-            (t - program) / 1e6
-        );
-        previous = Some((links, t));
     }
+    group.finish();
 }
+
+criterion_group! {
+    name = benches;
+    config = config::criterion();
+    targets = codegen_two_link, evaluation, codegen_chains
+}
+criterion_main!(benches);
