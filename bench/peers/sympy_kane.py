@@ -2,7 +2,7 @@
 """The incumbent baseline: SymPy's sympy.physics.mechanics (Kane's method) deriving the same
 systems as `sleigh`, written the way its users write them.
 
-    bench/peers/.venv/bin/python bench/peers/sympy_kane.py [--sleigh PATH] [--repeats K] [--max-links N]
+    bench/peers/.venv/bin/python bench/peers/sympy_kane.py [--sleigh PATH] [--repeats K] [--max-links N] [--no-chains]
 
 Systems:
 - "two_link_sleigh": the shipped models/two_link_sleigh.toml (parameters eps, gamma, r, alpha, c,
@@ -236,6 +236,7 @@ def main():
     ap.add_argument("--repeats", type=int, default=3, help="runs per case (fresh interpreter each); the median is reported")
     ap.add_argument("--min-links", type=int, default=2)
     ap.add_argument("--max-links", type=int, default=5)
+    ap.add_argument("--no-chains", action="store_true", help="the two-link sleigh only (the chains take minutes)")
     ap.add_argument("--child", nargs=2, metavar=("SYSTEM", "LINKS"), help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child:
@@ -243,7 +244,9 @@ def main():
         return
     import sympy
 
-    plan = [("two_link_sleigh", 2)] + [("chain", n) for n in range(a.min_links, a.max_links + 1)]
+    plan = [("two_link_sleigh", 2)]
+    if not a.no_chains:
+        plan += [("chain", n) for n in range(a.min_links, a.max_links + 1)]
     cases = []
     for system, links in plan:
         runs = []
