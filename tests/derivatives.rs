@@ -108,12 +108,13 @@ fn single_parameter_columns_equal_the_parameter_jacobian() {
             let mut pj = vec![0.0; n * np];
             m.param_jacobian(t, &x, &mut pj);
             let mut column = vec![0.0; n];
+            let r = rhs(&*m, t, &x);
             for k in 0..np {
-                m.param_derivative(t, &x, k, &mut column);
+                m.param_derivative(t, &x, &r, k, &mut column);
                 let expected: Vec<f64> = (0..n).map(|i| pj[i * np + k]).collect();
                 assert_close(&format!("{name} d rhs/d p_{k}"), &column, &expected, 1e-13);
             }
-            m.param_derivative(t, &x, np, &mut column);
+            m.param_derivative(t, &x, &r, np, &mut column);
             assert!(
                 column.iter().all(|v| v.is_nan()),
                 "{name}: a parameter index out of range must give NaN"

@@ -1,5 +1,7 @@
 //! The generated code of the two-link sleigh, kept as a golden file (tests/golden/) that is also
-//! compiled here. Re-bless after an intended change with `SLEIGH_BLESS=1 cargo test --test golden`.
+//! compiled here. Re-bless after an intended change with `SLEIGH_BLESS=1 cargo test --test golden`
+//! (or, when the old file no longer compiles, e.g. after a change of the `Model` trait, with
+//! `cargo run --release -- codegen models/two_link_sleigh.toml -o tests/golden/two_link_sleigh.rs`).
 
 mod common;
 

@@ -306,14 +306,42 @@ impl Model for Interpreted {
         );
     }
 
-    fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+    fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
         let dim = self.program.dim;
         let Some(column) = self.program.param_columns.get(index) else {
             out[..dim].fill(f64::NAN);
             return;
         };
-        let mut r = vec![0.0; dim];
-        self.derivative(&column.kernel, &column.dn_index, 1, t, state, &mut r, out);
+        let vel = &self.program.velocity_indices;
+        let k = vel.len();
+        let mut n = vec![0.0; k * k];
+        let [mut dgc, mut dgd, mut dga, mut dft] = [vec![0.0; dim], vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]];
+        let mut dn = vec![0.0; column.dn_index.len()];
+        run(
+            &column.kernel,
+            &self.inputs(t, state, &[]),
+            &mut [&mut n, &mut dgc, &mut dgd, &mut dga, &mut dft, &mut dn],
+        );
+        let mut piv = vec![0usize; k];
+        assemble::factor(&mut n, &mut piv);
+        let dparts = ForceParts {
+            conservative: &dgc,
+            dissipative: &dgd,
+            applied: &dga,
+            time: &dft,
+        };
+        assemble::derivative(
+            vel,
+            1,
+            self.parts,
+            &n,
+            &piv,
+            dparts,
+            &column.dn_index,
+            &dn,
+            &rhs[..dim],
+            &mut out[..dim],
+        );
     }
 
     fn energy(&self, state: &[f64]) -> f64 {

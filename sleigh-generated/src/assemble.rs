@@ -75,6 +75,13 @@ pub fn rhs(velocity: &[usize], parts: Parts, n_vv: &mut [f64], piv: &mut [usize]
     solve_rows(velocity, n_vv, piv, out, 1);
 }
 
+/// Factors `n_vv` (k x k, `k = piv.len()`) in place, for [`derivative`] when the right-hand side
+/// is known already.
+#[inline(always)]
+pub fn factor(n_vv: &mut [f64], piv: &mut [usize]) {
+    lu_factor(n_vv, piv.len(), piv);
+}
+
 /// Solves the velocity rows of `m` (row-major, `cols` columns) in place with the factored `N_vv`.
 #[inline(always)]
 fn solve_rows(velocity: &[usize], lu: &[f64], piv: &[usize], m: &mut [f64], cols: usize) {

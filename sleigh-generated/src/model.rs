@@ -115,10 +115,13 @@ pub trait Model: Send + Sync {
     /// `d rhs / d p`, dim x parameter count.
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]);
 
-    /// `d rhs / d p_index`, one column of [`Model::param_jacobian`] (dim): what sensitivity
-    /// equations need at every stage. Generated and interpreted models evaluate that column
-    /// alone; this default extracts it from the whole matrix, with a temporary allocation.
-    fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+    /// `d rhs / d p_index`, one column of [`Model::param_jacobian`] (dim), given `rhs`, the
+    /// right-hand side at `(t, state)`: what sensitivity equations need at every stage, where
+    /// the stage derivative is at hand (`d rhs/dp = N^-1 (d(g + f)/dp - (dN/dp)[rhs])`).
+    /// Generated and interpreted models evaluate that column alone; this default extracts it
+    /// from the whole matrix, with a temporary allocation, and ignores `rhs`.
+    fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
+        let _ = rhs;
         let (dim, count) = (self.dim(), self.params().len());
         let mut all = vec![0.0; dim * count];
         self.param_jacobian(t, state, &mut all);
@@ -183,8 +186,8 @@ impl<M: Model + ?Sized> Model for Box<M> {
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
         (**self).param_jacobian(t, state, out)
     }
-    fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
-        (**self).param_derivative(t, state, index, out)
+    fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
+        (**self).param_derivative(t, state, rhs, index, out)
     }
     fn energy(&self, state: &[f64]) -> f64 {
         (**self).energy(state)

@@ -62,8 +62,10 @@ pub fn all_outputs(m: &dyn Model, t: f64, x: &[f64], group: &[f64]) -> Vec<(Stri
     m.param_jacobian(t, x, &mut pj);
     out.push(("param_jacobian".into(), pj));
     let mut column = vec![0.0; n];
+    let mut r = vec![0.0; n];
+    m.rhs(t, x, &mut r);
     let columns = (0..np).flat_map(|k| {
-        m.param_derivative(t, x, k, &mut column);
+        m.param_derivative(t, x, &r, k, &mut column);
         column.clone()
     });
     out.push(("param_derivative (columns)".into(), columns.collect()));

@@ -244,25 +244,19 @@ impl TwoLinkSleigh {
         );
         (r, j)
     }
-    /// One column of `d rhs / d p` from the arrays of its kernel.
+    /// One column of `d rhs / d p` from the arrays of its kernel and the right-hand side.
     #[inline(always)]
     fn param_column(
         &self,
         n: &mut [f64; 9],
-        f: [&[f64; 4]; 4],
         df: [&[f64; 4]; 4],
         index: &[(usize, usize, usize)],
         dn: &[f64],
+        rhs: &[f64],
         out: &mut [f64],
     ) {
         let mut piv = [0usize; 3];
-        let parts = ForceParts {
-            conservative: f[0],
-            dissipative: f[1],
-            applied: f[2],
-            time: f[3],
-        };
-        let r = self.solve_rhs(n, &mut piv, parts);
+        assemble::factor(n, &mut piv);
         let dparts = ForceParts {
             conservative: df[0],
             dissipative: df[1],
@@ -278,7 +272,7 @@ impl TwoLinkSleigh {
             dparts,
             index,
             dn,
-            &r,
+            &rhs[..4],
             &mut out[..4],
         );
     }
@@ -421,7 +415,14 @@ impl Model for TwoLinkSleigh {
             &mut out[..28],
         );
     }
-    fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+    fn param_derivative(
+        &self,
+        t: f64,
+        state: &[f64],
+        rhs: &[f64],
+        index: usize,
+        out: &mut [f64],
+    ) {
         let x = sleigh_generated::fixed::<4>(state);
         match index {
             0 => {
@@ -435,13 +436,7 @@ impl Model for TwoLinkSleigh {
                     (2, 1, 0),
                     (2, 2, 0),
                 ];
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-                    [0.0; 9],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
+                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -451,13 +446,8 @@ impl Model for TwoLinkSleigh {
                 let mut dn = [0.0; 8];
                 kernel_param_column_0(
                     &self.k,
-                    t,
                     x,
                     &mut n,
-                    &mut gc,
-                    &mut gd,
-                    &mut ga,
-                    &mut ft,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -466,10 +456,10 @@ impl Model for TwoLinkSleigh {
                 );
                 self.param_column(
                     &mut n,
-                    [&gc, &gd, &ga, &ft],
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
+                    rhs,
                     out,
                 );
             }
@@ -480,13 +470,7 @@ impl Model for TwoLinkSleigh {
                     (2, 1, 0),
                     (2, 2, 0),
                 ];
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-                    [0.0; 9],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
+                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -496,13 +480,8 @@ impl Model for TwoLinkSleigh {
                 let mut dn = [0.0; 4];
                 kernel_param_column_1(
                     &self.k,
-                    t,
                     x,
                     &mut n,
-                    &mut gc,
-                    &mut gd,
-                    &mut ga,
-                    &mut ft,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -511,10 +490,10 @@ impl Model for TwoLinkSleigh {
                 );
                 self.param_column(
                     &mut n,
-                    [&gc, &gd, &ga, &ft],
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
+                    rhs,
                     out,
                 );
             }
@@ -525,13 +504,7 @@ impl Model for TwoLinkSleigh {
                     (2, 1, 0),
                     (2, 2, 0),
                 ];
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-                    [0.0; 9],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
+                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -541,13 +514,8 @@ impl Model for TwoLinkSleigh {
                 let mut dn = [0.0; 4];
                 kernel_param_column_2(
                     &self.k,
-                    t,
                     x,
                     &mut n,
-                    &mut gc,
-                    &mut gd,
-                    &mut ga,
-                    &mut ft,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -556,22 +524,16 @@ impl Model for TwoLinkSleigh {
                 );
                 self.param_column(
                     &mut n,
-                    [&gc, &gd, &ga, &ft],
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
+                    rhs,
                     out,
                 );
             }
             3 => {
                 const INDEX: [(usize, usize, usize); 0] = [];
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-                    [0.0; 9],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
+                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -581,13 +543,8 @@ impl Model for TwoLinkSleigh {
                 let mut dn = [0.0; 0];
                 kernel_param_column_3(
                     &self.k,
-                    t,
                     x,
                     &mut n,
-                    &mut gc,
-                    &mut gd,
-                    &mut ga,
-                    &mut ft,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -596,22 +553,16 @@ impl Model for TwoLinkSleigh {
                 );
                 self.param_column(
                     &mut n,
-                    [&gc, &gd, &ga, &ft],
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
+                    rhs,
                     out,
                 );
             }
             4 => {
                 const INDEX: [(usize, usize, usize); 0] = [];
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-                    [0.0; 9],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
+                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -621,13 +572,8 @@ impl Model for TwoLinkSleigh {
                 let mut dn = [0.0; 0];
                 kernel_param_column_4(
                     &self.k,
-                    t,
                     x,
                     &mut n,
-                    &mut gc,
-                    &mut gd,
-                    &mut ga,
-                    &mut ft,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -636,22 +582,16 @@ impl Model for TwoLinkSleigh {
                 );
                 self.param_column(
                     &mut n,
-                    [&gc, &gd, &ga, &ft],
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
+                    rhs,
                     out,
                 );
             }
             5 => {
                 const INDEX: [(usize, usize, usize); 0] = [];
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-                    [0.0; 9],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
+                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -664,10 +604,6 @@ impl Model for TwoLinkSleigh {
                     t,
                     x,
                     &mut n,
-                    &mut gc,
-                    &mut gd,
-                    &mut ga,
-                    &mut ft,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -676,22 +612,16 @@ impl Model for TwoLinkSleigh {
                 );
                 self.param_column(
                     &mut n,
-                    [&gc, &gd, &ga, &ft],
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
+                    rhs,
                     out,
                 );
             }
             6 => {
                 const INDEX: [(usize, usize, usize); 0] = [];
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-                    [0.0; 9],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
+                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -704,10 +634,6 @@ impl Model for TwoLinkSleigh {
                     t,
                     x,
                     &mut n,
-                    &mut gc,
-                    &mut gd,
-                    &mut ga,
-                    &mut ft,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -716,10 +642,10 @@ impl Model for TwoLinkSleigh {
                 );
                 self.param_column(
                     &mut n,
-                    [&gc, &gd, &ga, &ft],
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
+                    rhs,
                     out,
                 );
             }
@@ -1273,13 +1199,8 @@ fn kernel_param_jacobian(
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_0(
     k: &[f64; 26],
-    t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
-    g_conservative: &mut [f64; 4],
-    g_dissipative: &mut [f64; 4],
-    g_applied: &mut [f64; 4],
-    f_time: &mut [f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1296,69 +1217,40 @@ fn kernel_param_column_0(
     let v14 = k[3] + v13;
     let v17 = x[1] * x[2];
     let v18 = v17 * v7;
-    let v20 = k[5] * v18;
-    let v21 = x[1] * x[1];
-    let v23 = k[6] * v21;
-    let v24 = v20 + v23;
-    let v25 = v21 * v7;
-    let v26 = k[0] * v25;
-    let v27 = v24 + v26;
-    let v28 = x[2] * x[2];
-    let v29 = v28 * v7;
-    let v30 = k[0] * v29;
-    let v31 = v27 + v30;
-    let v33 = x[0] * x[1];
-    let v34 = k[6] * v33;
-    let v35 = -v34;
-    let v36 = v33 * v7;
-    let v37 = k[0] * v36;
-    let v38 = v35 - v37;
-    let v39 = v17 * v2;
-    let v40 = k[2] * v39;
-    let v41 = v38 + v40;
-    let v42 = v28 * v2;
-    let v43 = k[4] * v42;
-    let v44 = v41 + v43;
-    let v45 = -v37;
-    let v46 = v21 * v2;
-    let v47 = k[4] * v46;
-    let v48 = v45 - v47;
-    let v50 = k[7] * x[3];
-    let v51 = v48 - v50;
-    let v53 = k[8] * x[0];
-    let v54 = -v53;
-    let v55 = k[8] * x[1];
-    let v56 = -v55;
-    let v57 = k[8] * x[2];
-    let v58 = -v57;
-    let v61 = k[9] * t;
-    let v62 = v61.sin();
-    let v64 = k[10] * v62;
-    let v66 = k[12] * v18;
-    let v67 = -v66;
-    let v69 = k[13] * v21;
-    let v70 = v67 + v69;
-    let v71 = k[13] * v25;
-    let v72 = v70 - v71;
-    let v73 = k[13] * v29;
-    let v74 = v72 - v73;
-    let v75 = k[13] * v33;
-    let v76 = -v75;
-    let v77 = k[13] * v36;
-    let v78 = v76 + v77;
-    let v80 = k[14] * v39;
-    let v81 = v78 + v80;
-    let v83 = k[15] * v42;
-    let v84 = v81 + v83;
-    let v85 = k[15] * v46;
-    let v86 = v77 - v85;
-    let v87 = k[13] * v2;
-    let v89 = -k[17];
-    let v90 = k[14] * v7;
-    let v91 = v89 + v90;
-    let v93 = -k[20];
-    let v94 = k[15] * v7;
-    let v95 = v93 + v94;
+    let v20 = k[12] * v18;
+    let v21 = -v20;
+    let v22 = x[1] * x[1];
+    let v24 = k[13] * v22;
+    let v25 = v21 + v24;
+    let v26 = v22 * v7;
+    let v27 = k[13] * v26;
+    let v28 = v25 - v27;
+    let v29 = x[2] * x[2];
+    let v30 = v29 * v7;
+    let v31 = k[13] * v30;
+    let v32 = v28 - v31;
+    let v34 = x[0] * x[1];
+    let v35 = k[13] * v34;
+    let v36 = -v35;
+    let v37 = v34 * v7;
+    let v38 = k[13] * v37;
+    let v39 = v36 + v38;
+    let v40 = v17 * v2;
+    let v42 = k[14] * v40;
+    let v43 = v39 + v42;
+    let v44 = v29 * v2;
+    let v46 = k[15] * v44;
+    let v47 = v43 + v46;
+    let v48 = v22 * v2;
+    let v49 = k[15] * v48;
+    let v50 = v38 - v49;
+    let v51 = k[13] * v2;
+    let v53 = -k[17];
+    let v54 = k[14] * v7;
+    let v55 = v53 + v54;
+    let v57 = -k[20];
+    let v58 = k[15] * v7;
+    let v59 = v57 + v58;
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
@@ -1368,37 +1260,24 @@ fn kernel_param_column_0(
     n[6] = v5;
     n[7] = v14;
     n[8] = k[3];
-    g_conservative[0] = v31;
-    g_conservative[1] = v44;
-    g_conservative[2] = v51;
-    g_conservative[3] = x[2];
-    g_dissipative[0] = v54;
-    g_dissipative[1] = v56;
-    g_dissipative[2] = v58;
-    f_time[2] = v64;
-    dg_conservative_dp[0] = v74;
-    dg_conservative_dp[1] = v84;
-    dg_conservative_dp[2] = v86;
-    dn_dp[0] = v87;
-    dn_dp[1] = v87;
-    dn_dp[2] = v87;
-    dn_dp[3] = v91;
-    dn_dp[4] = v95;
-    dn_dp[5] = v87;
-    dn_dp[6] = v95;
-    dn_dp[7] = v93;
+    dg_conservative_dp[0] = v32;
+    dg_conservative_dp[1] = v47;
+    dg_conservative_dp[2] = v50;
+    dn_dp[0] = v51;
+    dn_dp[1] = v51;
+    dn_dp[2] = v51;
+    dn_dp[3] = v55;
+    dn_dp[4] = v59;
+    dn_dp[5] = v51;
+    dn_dp[6] = v59;
+    dn_dp[7] = v57;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_1(
     k: &[f64; 26],
-    t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
-    g_conservative: &mut [f64; 4],
-    g_dissipative: &mut [f64; 4],
-    g_applied: &mut [f64; 4],
-    f_time: &mut [f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1413,46 +1292,6 @@ fn kernel_param_column_1(
     let v10 = k[1] + v9;
     let v13 = k[4] * v7;
     let v14 = k[3] + v13;
-    let v17 = x[1] * x[2];
-    let v18 = v17 * v7;
-    let v20 = k[5] * v18;
-    let v21 = x[1] * x[1];
-    let v23 = k[6] * v21;
-    let v24 = v20 + v23;
-    let v25 = v21 * v7;
-    let v26 = k[0] * v25;
-    let v27 = v24 + v26;
-    let v28 = x[2] * x[2];
-    let v29 = v28 * v7;
-    let v30 = k[0] * v29;
-    let v31 = v27 + v30;
-    let v33 = x[0] * x[1];
-    let v34 = k[6] * v33;
-    let v35 = -v34;
-    let v36 = v33 * v7;
-    let v37 = k[0] * v36;
-    let v38 = v35 - v37;
-    let v39 = v17 * v2;
-    let v40 = k[2] * v39;
-    let v41 = v38 + v40;
-    let v42 = v28 * v2;
-    let v43 = k[4] * v42;
-    let v44 = v41 + v43;
-    let v45 = -v37;
-    let v46 = v21 * v2;
-    let v47 = k[4] * v46;
-    let v48 = v45 - v47;
-    let v50 = k[7] * x[3];
-    let v51 = v48 - v50;
-    let v53 = k[8] * x[0];
-    let v54 = -v53;
-    let v55 = k[8] * x[1];
-    let v56 = -v55;
-    let v57 = k[8] * x[2];
-    let v58 = -v57;
-    let v61 = k[9] * t;
-    let v62 = v61.sin();
-    let v64 = k[10] * v62;
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
@@ -1462,14 +1301,6 @@ fn kernel_param_column_1(
     n[6] = v5;
     n[7] = v14;
     n[8] = k[3];
-    g_conservative[0] = v31;
-    g_conservative[1] = v44;
-    g_conservative[2] = v51;
-    g_conservative[3] = x[2];
-    g_dissipative[0] = v54;
-    g_dissipative[1] = v56;
-    g_dissipative[2] = v58;
-    f_time[2] = v64;
     dn_dp[0] = k[18];
     dn_dp[1] = k[21];
     dn_dp[2] = k[21];
@@ -1479,13 +1310,8 @@ fn kernel_param_column_1(
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_2(
     k: &[f64; 26],
-    t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
-    g_conservative: &mut [f64; 4],
-    g_dissipative: &mut [f64; 4],
-    g_applied: &mut [f64; 4],
-    f_time: &mut [f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1500,47 +1326,7 @@ fn kernel_param_column_2(
     let v10 = k[1] + v9;
     let v13 = k[4] * v7;
     let v14 = k[3] + v13;
-    let v17 = x[1] * x[2];
-    let v18 = v17 * v7;
-    let v20 = k[5] * v18;
-    let v21 = x[1] * x[1];
-    let v23 = k[6] * v21;
-    let v24 = v20 + v23;
-    let v25 = v21 * v7;
-    let v26 = k[0] * v25;
-    let v27 = v24 + v26;
-    let v28 = x[2] * x[2];
-    let v29 = v28 * v7;
-    let v30 = k[0] * v29;
-    let v31 = v27 + v30;
-    let v33 = x[0] * x[1];
-    let v34 = k[6] * v33;
-    let v35 = -v34;
-    let v36 = v33 * v7;
-    let v37 = k[0] * v36;
-    let v38 = v35 - v37;
-    let v39 = v17 * v2;
-    let v40 = k[2] * v39;
-    let v41 = v38 + v40;
-    let v42 = v28 * v2;
-    let v43 = k[4] * v42;
-    let v44 = v41 + v43;
-    let v45 = -v37;
-    let v46 = v21 * v2;
-    let v47 = k[4] * v46;
-    let v48 = v45 - v47;
-    let v50 = k[7] * x[3];
-    let v51 = v48 - v50;
-    let v53 = k[8] * x[0];
-    let v54 = -v53;
-    let v55 = k[8] * x[1];
-    let v56 = -v55;
-    let v57 = k[8] * x[2];
-    let v58 = -v57;
-    let v61 = k[9] * t;
-    let v62 = v61.sin();
-    let v64 = k[10] * v62;
-    let v67 = -k[22];
+    let v17 = -k[22];
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
@@ -1550,30 +1336,17 @@ fn kernel_param_column_2(
     n[6] = v5;
     n[7] = v14;
     n[8] = k[3];
-    g_conservative[0] = v31;
-    g_conservative[1] = v44;
-    g_conservative[2] = v51;
-    g_conservative[3] = x[2];
-    g_dissipative[0] = v54;
-    g_dissipative[1] = v56;
-    g_dissipative[2] = v58;
-    f_time[2] = v64;
     dn_dp[0] = k[19];
-    dn_dp[1] = v67;
-    dn_dp[2] = v67;
-    dn_dp[3] = v67;
+    dn_dp[1] = v17;
+    dn_dp[2] = v17;
+    dn_dp[3] = v17;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_3(
     k: &[f64; 26],
-    t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
-    g_conservative: &mut [f64; 4],
-    g_dissipative: &mut [f64; 4],
-    g_applied: &mut [f64; 4],
-    f_time: &mut [f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1588,48 +1361,8 @@ fn kernel_param_column_3(
     let v10 = k[1] + v9;
     let v13 = k[4] * v7;
     let v14 = k[3] + v13;
-    let v17 = x[1] * x[2];
-    let v18 = v17 * v7;
-    let v20 = k[5] * v18;
-    let v21 = x[1] * x[1];
-    let v23 = k[6] * v21;
-    let v24 = v20 + v23;
-    let v25 = v21 * v7;
-    let v26 = k[0] * v25;
-    let v27 = v24 + v26;
-    let v28 = x[2] * x[2];
-    let v29 = v28 * v7;
-    let v30 = k[0] * v29;
-    let v31 = v27 + v30;
-    let v33 = x[0] * x[1];
-    let v34 = k[6] * v33;
-    let v35 = -v34;
-    let v36 = v33 * v7;
-    let v37 = k[0] * v36;
-    let v38 = v35 - v37;
-    let v39 = v17 * v2;
-    let v40 = k[2] * v39;
-    let v41 = v38 + v40;
-    let v42 = v28 * v2;
-    let v43 = k[4] * v42;
-    let v44 = v41 + v43;
-    let v45 = -v37;
-    let v46 = v21 * v2;
-    let v47 = k[4] * v46;
-    let v48 = v45 - v47;
-    let v50 = k[7] * x[3];
-    let v51 = v48 - v50;
-    let v53 = k[8] * x[0];
-    let v54 = -v53;
-    let v55 = k[8] * x[1];
-    let v56 = -v55;
-    let v57 = k[8] * x[2];
-    let v58 = -v57;
-    let v61 = k[9] * t;
-    let v62 = v61.sin();
-    let v64 = k[10] * v62;
-    let v66 = k[16] * x[3];
-    let v67 = -v66;
+    let v16 = k[16] * x[3];
+    let v17 = -v16;
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
@@ -1639,27 +1372,14 @@ fn kernel_param_column_3(
     n[6] = v5;
     n[7] = v14;
     n[8] = k[3];
-    g_conservative[0] = v31;
-    g_conservative[1] = v44;
-    g_conservative[2] = v51;
-    g_conservative[3] = x[2];
-    g_dissipative[0] = v54;
-    g_dissipative[1] = v56;
-    g_dissipative[2] = v58;
-    f_time[2] = v64;
-    dg_conservative_dp[2] = v67;
+    dg_conservative_dp[2] = v17;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_4(
     k: &[f64; 26],
-    t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
-    g_conservative: &mut [f64; 4],
-    g_dissipative: &mut [f64; 4],
-    g_applied: &mut [f64; 4],
-    f_time: &mut [f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1674,49 +1394,9 @@ fn kernel_param_column_4(
     let v10 = k[1] + v9;
     let v13 = k[4] * v7;
     let v14 = k[3] + v13;
-    let v17 = x[1] * x[2];
-    let v18 = v17 * v7;
-    let v20 = k[5] * v18;
-    let v21 = x[1] * x[1];
-    let v23 = k[6] * v21;
-    let v24 = v20 + v23;
-    let v25 = v21 * v7;
-    let v26 = k[0] * v25;
-    let v27 = v24 + v26;
-    let v28 = x[2] * x[2];
-    let v29 = v28 * v7;
-    let v30 = k[0] * v29;
-    let v31 = v27 + v30;
-    let v33 = x[0] * x[1];
-    let v34 = k[6] * v33;
-    let v35 = -v34;
-    let v36 = v33 * v7;
-    let v37 = k[0] * v36;
-    let v38 = v35 - v37;
-    let v39 = v17 * v2;
-    let v40 = k[2] * v39;
-    let v41 = v38 + v40;
-    let v42 = v28 * v2;
-    let v43 = k[4] * v42;
-    let v44 = v41 + v43;
-    let v45 = -v37;
-    let v46 = v21 * v2;
-    let v47 = k[4] * v46;
-    let v48 = v45 - v47;
-    let v50 = k[7] * x[3];
-    let v51 = v48 - v50;
-    let v53 = k[8] * x[0];
-    let v54 = -v53;
-    let v55 = k[8] * x[1];
-    let v56 = -v55;
-    let v57 = k[8] * x[2];
-    let v58 = -v57;
-    let v61 = k[9] * t;
-    let v62 = v61.sin();
-    let v64 = k[10] * v62;
-    let v65 = -x[0];
-    let v66 = -x[1];
-    let v67 = -x[2];
+    let v16 = -x[0];
+    let v18 = -x[1];
+    let v20 = -x[2];
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
@@ -1726,17 +1406,9 @@ fn kernel_param_column_4(
     n[6] = v5;
     n[7] = v14;
     n[8] = k[3];
-    g_conservative[0] = v31;
-    g_conservative[1] = v44;
-    g_conservative[2] = v51;
-    g_conservative[3] = x[2];
-    g_dissipative[0] = v54;
-    g_dissipative[1] = v56;
-    g_dissipative[2] = v58;
-    f_time[2] = v64;
-    dg_dissipative_dp[0] = v65;
-    dg_dissipative_dp[1] = v66;
-    dg_dissipative_dp[2] = v67;
+    dg_dissipative_dp[0] = v16;
+    dg_dissipative_dp[1] = v18;
+    dg_dissipative_dp[2] = v20;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
@@ -1745,10 +1417,6 @@ fn kernel_param_column_5(
     t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
-    g_conservative: &mut [f64; 4],
-    g_dissipative: &mut [f64; 4],
-    g_applied: &mut [f64; 4],
-    f_time: &mut [f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1763,46 +1431,8 @@ fn kernel_param_column_5(
     let v10 = k[1] + v9;
     let v13 = k[4] * v7;
     let v14 = k[3] + v13;
-    let v17 = x[1] * x[2];
-    let v18 = v17 * v7;
-    let v20 = k[5] * v18;
-    let v21 = x[1] * x[1];
-    let v23 = k[6] * v21;
-    let v24 = v20 + v23;
-    let v25 = v21 * v7;
-    let v26 = k[0] * v25;
-    let v27 = v24 + v26;
-    let v28 = x[2] * x[2];
-    let v29 = v28 * v7;
-    let v30 = k[0] * v29;
-    let v31 = v27 + v30;
-    let v33 = x[0] * x[1];
-    let v34 = k[6] * v33;
-    let v35 = -v34;
-    let v36 = v33 * v7;
-    let v37 = k[0] * v36;
-    let v38 = v35 - v37;
-    let v39 = v17 * v2;
-    let v40 = k[2] * v39;
-    let v41 = v38 + v40;
-    let v42 = v28 * v2;
-    let v43 = k[4] * v42;
-    let v44 = v41 + v43;
-    let v45 = -v37;
-    let v46 = v21 * v2;
-    let v47 = k[4] * v46;
-    let v48 = v45 - v47;
-    let v50 = k[7] * x[3];
-    let v51 = v48 - v50;
-    let v53 = k[8] * x[0];
-    let v54 = -v53;
-    let v55 = k[8] * x[1];
-    let v56 = -v55;
-    let v57 = k[8] * x[2];
-    let v58 = -v57;
-    let v61 = k[9] * t;
-    let v62 = v61.sin();
-    let v64 = k[10] * v62;
+    let v17 = k[9] * t;
+    let v18 = v17.sin();
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
@@ -1812,15 +1442,7 @@ fn kernel_param_column_5(
     n[6] = v5;
     n[7] = v14;
     n[8] = k[3];
-    g_conservative[0] = v31;
-    g_conservative[1] = v44;
-    g_conservative[2] = v51;
-    g_conservative[3] = x[2];
-    g_dissipative[0] = v54;
-    g_dissipative[1] = v56;
-    g_dissipative[2] = v58;
-    f_time[2] = v64;
-    df_time_dp[2] = v62;
+    df_time_dp[2] = v18;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
@@ -1829,10 +1451,6 @@ fn kernel_param_column_6(
     t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
-    g_conservative: &mut [f64; 4],
-    g_dissipative: &mut [f64; 4],
-    g_applied: &mut [f64; 4],
-    f_time: &mut [f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1847,49 +1465,10 @@ fn kernel_param_column_6(
     let v10 = k[1] + v9;
     let v13 = k[4] * v7;
     let v14 = k[3] + v13;
-    let v17 = x[1] * x[2];
-    let v18 = v17 * v7;
-    let v20 = k[5] * v18;
-    let v21 = x[1] * x[1];
-    let v23 = k[6] * v21;
-    let v24 = v20 + v23;
-    let v25 = v21 * v7;
-    let v26 = k[0] * v25;
-    let v27 = v24 + v26;
-    let v28 = x[2] * x[2];
-    let v29 = v28 * v7;
-    let v30 = k[0] * v29;
-    let v31 = v27 + v30;
-    let v33 = x[0] * x[1];
-    let v34 = k[6] * v33;
-    let v35 = -v34;
-    let v36 = v33 * v7;
-    let v37 = k[0] * v36;
-    let v38 = v35 - v37;
-    let v39 = v17 * v2;
-    let v40 = k[2] * v39;
-    let v41 = v38 + v40;
-    let v42 = v28 * v2;
-    let v43 = k[4] * v42;
-    let v44 = v41 + v43;
-    let v45 = -v37;
-    let v46 = v21 * v2;
-    let v47 = k[4] * v46;
-    let v48 = v45 - v47;
-    let v50 = k[7] * x[3];
-    let v51 = v48 - v50;
-    let v53 = k[8] * x[0];
-    let v54 = -v53;
-    let v55 = k[8] * x[1];
-    let v56 = -v55;
-    let v57 = k[8] * x[2];
-    let v58 = -v57;
-    let v61 = k[9] * t;
-    let v62 = v61.sin();
-    let v64 = k[10] * v62;
-    let v65 = v61.cos();
-    let v66 = t * v65;
-    let v67 = k[10] * v66;
+    let v17 = k[9] * t;
+    let v18 = v17.cos();
+    let v19 = t * v18;
+    let v21 = k[10] * v19;
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
@@ -1899,15 +1478,7 @@ fn kernel_param_column_6(
     n[6] = v5;
     n[7] = v14;
     n[8] = k[3];
-    g_conservative[0] = v31;
-    g_conservative[1] = v44;
-    g_conservative[2] = v51;
-    g_conservative[3] = x[2];
-    g_dissipative[0] = v54;
-    g_dissipative[1] = v56;
-    g_dissipative[2] = v58;
-    f_time[2] = v64;
-    df_time_dp[2] = v67;
+    df_time_dp[2] = v21;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]

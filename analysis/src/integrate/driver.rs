@@ -168,7 +168,7 @@ impl Workspace {
         }
         if with_jac {
             let s = &self.stages;
-            if let Err(what) = self.var.step(m, t, h, &s.ys, &s.jac, &s.trace, stats) {
+            if let Err(what) = self.var.step(m, t, h, &s.ys, &s.k, &s.jac, &s.trace, stats) {
                 return Attempt::Failed(what);
             }
         }

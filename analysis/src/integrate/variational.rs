@@ -102,8 +102,8 @@ impl Variations {
     }
 
     /// The variational update of an accepted step of size `h` from `t`, from the stage states
-    /// `ys`, Jacobians `jac` and traces `trace` of [`super::dop853::Stages`]. The result is
-    /// pending until [`Variations::commit`].
+    /// `ys`, stage derivatives `ks`, Jacobians `jac` and traces `trace` of
+    /// [`super::dop853::Stages`]. The result is pending until [`Variations::commit`].
     #[allow(clippy::too_many_arguments)]
     pub fn step<M: Model + ?Sized>(
         &mut self,
@@ -111,6 +111,7 @@ impl Variations {
         t: f64,
         h: f64,
         ys: &[f64],
+        ks: &[f64],
         jac: &[f64],
         trace: &[f64],
         stats: &mut Stats,
@@ -131,8 +132,8 @@ impl Variations {
         self.trace_new = self.trace + h * (0..STAGES).map(|i| B[i] * trace[i]).sum::<f64>();
         if let Some(k) = self.param {
             for i in 0..STAGES {
-                let yi = &ys[i * n..(i + 1) * n];
-                m.param_derivative(t + C[i] * h, yi, k, &mut self.pj);
+                let (yi, ki) = (&ys[i * n..(i + 1) * n], &ks[i * n..(i + 1) * n]);
+                m.param_derivative(t + C[i] * h, yi, ki, k, &mut self.pj);
                 stats.param_derivative_evals += 1;
                 // S_i = S + h sum_j a_ij M_j
                 let (done, rest) = self.ms.split_at_mut(i * n);

@@ -529,7 +529,7 @@ impl Model for Kepler {
     }
     // One parameter: its column is the whole matrix, without the default's temporary (the
     // allocation test runs sensitivities of this model).
-    fn param_derivative(&self, t: f64, x: &[f64], _: usize, out: &mut [f64]) {
+    fn param_derivative(&self, t: f64, x: &[f64], _: &[f64], _: usize, out: &mut [f64]) {
         self.param_jacobian(t, x, &mut out[..4]);
     }
     fn energy(&self, x: &[f64]) -> f64 {

@@ -197,17 +197,25 @@ fn tokens(program: &Program) -> TokenStream {
         .iter()
         .enumerate()
         .map(|(j, c)| {
-            let call = kernel_call(&format!("kernel_param_column_{j}"), &c.kernel, &param_outs);
+            let outs = [
+                quote!(&mut n),
+                quote!(&mut dgc),
+                quote!(&mut dgd),
+                quote!(&mut dga),
+                quote!(&mut dft),
+                quote!(&mut dn),
+            ];
+            let call = kernel_call(&format!("kernel_param_column_{j}"), &c.kernel, &outs);
             let (jl, m) = (usize_lit(j), usize_lit(c.dn_index.len()));
             let index = triple(&c.dn_index);
             quote! {
                 #jl => {
                     const INDEX: [(usize, usize, usize); #m] = [#(#index),*];
-                    let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #kk], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
+                    let mut n = [0.0; #kk];
                     let (mut dgc, mut dgd, mut dga, mut dft) = ([0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
                     let mut dn = [0.0; #m];
                     #call;
-                    self.param_column(&mut n, [&gc, &gd, &ga, &ft], [&dgc, &dgd, &dga, &dft], &INDEX, &dn, out);
+                    self.param_column(&mut n, [&dgc, &dgd, &dga, &dft], &INDEX, &dn, rhs, out);
                 }
             }
         })
@@ -339,22 +347,21 @@ fn tokens(program: &Program) -> TokenStream {
                 (r, j)
             }
 
-            /// One column of `d rhs / d p` from the arrays of its kernel.
+            /// One column of `d rhs / d p` from the arrays of its kernel and the right-hand side.
             #[inline(always)]
             fn param_column(
                 &self,
                 n: &mut [f64; #kk],
-                f: [&[f64; #d]; 4],
                 df: [&[f64; #d]; 4],
                 index: &[(usize, usize, usize)],
                 dn: &[f64],
+                rhs: &[f64],
                 out: &mut [f64],
             ) {
                 let mut piv = [0usize; #kv];
-                let parts = ForceParts { conservative: f[0], dissipative: f[1], applied: f[2], time: f[3] };
-                let r = self.solve_rhs(n, &mut piv, parts);
+                assemble::factor(n, &mut piv);
                 let dparts = ForceParts { conservative: df[0], dissipative: df[1], applied: df[2], time: df[3] };
-                assemble::derivative(&Self::VELOCITY, 1, self.parts, n, &piv, dparts, index, dn, &r, &mut out[..#d]);
+                assemble::derivative(&Self::VELOCITY, 1, self.parts, n, &piv, dparts, index, dn, &rhs[..#d], &mut out[..#d]);
             }
         }
 
@@ -450,7 +457,7 @@ fn tokens(program: &Program) -> TokenStream {
                 assemble::derivative(&Self::VELOCITY, #p, self.parts, &n, &piv, dparts, &Self::DN_DP_INDEX, &dn, &r, &mut out[..#dp]);
             }
 
-            fn param_derivative(&self, t: f64, state: &[f64], index: usize, out: &mut [f64]) {
+            fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
                 let x = sleigh_generated::fixed::<#d>(state);
                 match index {
                     #(#column_arms)*

@@ -11,9 +11,10 @@
 //!   `dN_vv/dxi` listed in [`Program::dn_index`];
 //! - `param_jacobian`: `forces`' arrays, plus `dg_*_dp`, `df_time_dp` (dim x P) and `dn_dp`,
 //!   listed in [`Program::dn_dp_index`];
-//! - `param_columns[j]`: the same for the one parameter `p_j` (dim x 1), entries of `dn_dp`
-//!   listed in [`ParamColumn::dn_index`]. Sensitivity equations need one column per stage, and
-//!   the whole `param_jacobian` costs about as much as the state Jacobian;
+//! - `param_columns[j]`: `n`, then `dg_*_dp`, `df_time_dp` for the one parameter `p_j` (dim x 1)
+//!   and its entries of `dn_dp`, listed in [`ParamColumn::dn_index`]. Sensitivity equations need
+//!   one column per stage, where the right-hand side is known already (the stage derivative), so
+//!   the column takes it as an input instead of recomputing the forces;
 //! - `energy` (1), `power`: `dissipative`, `applied`, `time` (1 each);
 //! - `group_rates` (group count), `outputs` (output count);
 //! - `constants`: `k` (constant count), from raw parameters.
@@ -188,7 +189,7 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     // Column j of each dim x P array, and the dN entries of p_j.
     let param_columns = (0..np)
         .map(|j| {
-            let mut arrays = force_arrays();
+            let mut arrays = vec![("n", n.clone())];
             arrays.extend(
                 dp_parts
                     .iter()
