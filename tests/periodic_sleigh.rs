@@ -303,9 +303,34 @@ fn flip_switches_onto_the_period_doubled_branch() {
         .fold(0.0, f64::max);
     assert!(residual < 1e-9, "{residual:e}");
     for s in &doubled.special_points {
-        println!("  period 2: {} at Omega = {:.10}", s.kind, s.param);
+        println!(
+            "  period 2: {} at Omega = {:.10} arclength {:.4} ({})",
+            s.kind,
+            s.param,
+            s.arclength,
+            s.note.as_deref().unwrap_or("")
+        );
     }
     assert!(doubled.points.len() > 5);
+    // The two sides of the switch are one orbit (x and P(x) are both fixed points of P^2, with
+    // similar monodromies): the same NS and PD points on both, found independently.
+    for kind in [OrbitSpecialKind::NS, OrbitSpecialKind::PD] {
+        let side = |positive: bool| {
+            let mut v: Vec<f64> = doubled
+                .special(kind)
+                .filter(|s| (s.arclength > 0.0) == positive)
+                .map(|s| s.param)
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let (minus, plus) = (side(false), side(true));
+        assert!(!minus.is_empty(), "no {kind} on the doubled branch");
+        assert_eq!(minus.len(), plus.len(), "{kind}: {minus:?} vs {plus:?}");
+        for (a, b) in minus.iter().zip(&plus) {
+            assert!((a - b).abs() < 1e-9, "{kind}: {a} vs {b}");
+        }
+    }
     m.set_param(OMEGA, 21.0);
 }
 

@@ -138,3 +138,36 @@ fn switching_at_a_flip_gives_the_doubled_orbit() {
     assert!(doubled.points.len() > 3);
     assert!(doubled.points.iter().filter(|p| p.state0[0].abs() > 1e-3).count() > 2);
 }
+
+#[test]
+fn neimark_sacker_points_are_located_by_their_extended_system() {
+    // The linear y block y'' + c2 y' + k2 y = A cos(Omega t) has the multipliers
+    // exp((-c2/2 +- i sqrt(k2 - c2^2/4)) T): a pair that crosses the unit circle at c2 = 0 exactly,
+    // at the angle sqrt(k2) T, while the Mathieu pair stays at |mu| = 0.92.
+    let mut m = model();
+    let start = find_orbit(&m, &[0.0, 0.0, 0.0, 0.0], &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let options = OrbitContinuationOptions::default().with_range(-0.01, 0.01);
+    let branch = continue_orbit(&mut m, &start.state0, "c2", &options).unwrap_or_else(|e| panic!("{e}"));
+    let ns: Vec<_> = branch.special(OrbitSpecialKind::NS).collect();
+    assert_eq!(ns.len(), 1, "{:?}", branch.special_points);
+    let s = ns[0];
+    let note = s.note.as_deref().unwrap_or("");
+    assert!(s.located && note.contains("Neimark-Sacker system"), "{note}");
+    assert!(s.param.abs() < 1e-10, "NS at c2 = {:e}", s.param);
+    let t = 2.0 * PI / P[7];
+    let expected = (P[5].sqrt() * t).cos();
+    let pair = s
+        .multipliers
+        .iter()
+        .filter(|m| m.1 > 0.0)
+        .min_by(|a, b| (a.0.hypot(a.1) - 1.0).abs().total_cmp(&(b.0.hypot(b.1) - 1.0).abs()))
+        .unwrap();
+    let modulus = pair.0.hypot(pair.1);
+    assert!((modulus - 1.0).abs() < 1e-9, "{pair:?}");
+    assert!(
+        (pair.0 / modulus - expected).abs() < 1e-9,
+        "cos theta {} vs {expected}",
+        pair.0 / modulus
+    );
+    assert!(s.polish_shift.is_some_and(|d| d < 1e-9), "{s:?}");
+}

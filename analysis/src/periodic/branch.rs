@@ -17,8 +17,9 @@
 //!   `det [dH/dy; t^T]`, reported it in the same step);
 //! - `psi_PD`: a flip (PD), by its minimally augmented system from the Hermite point at the
 //!   secant zero of the test;
-//! - `psi_NS`: located on the arclength, kept as NS only at a complex pair (neutral saddles,
-//!   two real multipliers with product 1, are dropped).
+//! - `psi_NS`: at a complex pair, by Newton on the NS system of [`super::neimark_sacker`] in
+//!   `(x, p, cos theta)` from the Hermite point at the secant zero of the test; kept as NS only
+//!   at a complex pair (neutral saddles, two real multipliers with product 1, are dropped).
 //!
 //! The extended systems converge quadratically to the bifurcation, to the accuracy of the map
 //! (about `1e-11` in the parameter for the sleigh); when one fails or lands outside the step,
@@ -36,7 +37,7 @@ use super::bifurcation::{OrbitSpecialKind, TEST_NAMES, is_neimark_sacker, test_v
 use super::error::OrbitError;
 use super::extended::ExtendedKind;
 use super::floquet::Floquet;
-use super::locate::{locate_extended, locate_on_arclength};
+use super::locate::{locate_extended, locate_neimark_sacker, locate_on_arclength};
 use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
 use super::shooting::find_orbit;
@@ -333,29 +334,47 @@ fn follow<M: Model + ?Sized>(
                 // The engine's determinant test found this branch point already.
                 continue;
             }
-            let extended = match kind {
-                OrbitSpecialKind::LP => Some(ExtendedKind::Fold),
-                OrbitSpecialKind::PD => Some(ExtendedKind::Flip),
+            let corrector = &options.location_corrector;
+            let (ya, ta, yb, tb) = (&a.y, &a.tangent, &b.y, &b.tangent);
+            let (pa, pb) = (psi_a[which], psi_b[which]);
+            let attempt = match kind {
+                OrbitSpecialKind::LP => Some(locate_extended(
+                    &mut problem,
+                    ya,
+                    ta,
+                    yb,
+                    tb,
+                    pa,
+                    pb,
+                    ExtendedKind::Fold,
+                    corrector,
+                )),
+                OrbitSpecialKind::PD => Some(locate_extended(
+                    &mut problem,
+                    ya,
+                    ta,
+                    yb,
+                    tb,
+                    pa,
+                    pb,
+                    ExtendedKind::Flip,
+                    corrector,
+                )),
+                // Only a complex pair can be an NS point (the test also vanishes at neutral
+                // saddles, real multipliers with product 1).
+                OrbitSpecialKind::NS
+                    if is_neimark_sacker(&points[i].multipliers, 0.0)
+                        || is_neimark_sacker(&points[i + 1].multipliers, 0.0) =>
+                {
+                    Some(locate_neimark_sacker(&mut problem, ya, ta, yb, tb, pa, pb, corrector))
+                }
                 _ => None,
             };
-            let mut located = None;
-            let mut failure = None;
-            if let Some(ext) = extended {
-                match locate_extended(
-                    &mut problem,
-                    &a.y,
-                    &a.tangent,
-                    &b.y,
-                    &b.tangent,
-                    psi_a[which],
-                    psi_b[which],
-                    ext,
-                    &options.location_corrector,
-                ) {
-                    Ok(l) => located = Some(l),
-                    Err(e) => failure = Some(e.to_string()),
-                }
-            }
+            let (located, failure) = match attempt {
+                Some(Ok(l)) => (Some(l), None),
+                Some(Err(e)) => (None, Some(e.to_string())),
+                None => (None, None),
+            };
             let located = match located {
                 Some(l) => l,
                 None => {

@@ -14,7 +14,9 @@
 //!   of the map itself, about `1e-12` in the parameter here). The result must lie near the
 //!   segment `[y_a, y_b]` (projection fraction in `[-0.5, 1.5]`, distance below `|y_b - y_a|`),
 //!   otherwise it belongs to another point and the arclength method below is used instead.
-//! - NS, BP, and the fallback: the root of `psi(s)` on the pseudo-arclength
+//! - NS: the Hermite point at the secant zero of `psi_NS`, corrected onto the branch, starts
+//!   Newton on the extended system of [`super::neimark_sacker`] in `(x, p, cos theta)`.
+//! - BP, and the fallback: the root of `psi(s)` on the pseudo-arclength
 //!   `t_a . (y - y_a) = s` by the Illinois method ([`crate::newton::illinois`]), each trial
 //!   point corrected onto the branch (a genuine orbit, whatever the tolerance) from the linear
 //!   interpolation of the two already corrected points that bracket it (closer than the
@@ -24,6 +26,7 @@
 use super::bifurcation::test_values;
 use super::error::OrbitError;
 use super::extended::{ExtendedKind, refine_special};
+use super::neimark_sacker::refine_neimark_sacker;
 use super::problem::OrbitProblem;
 use crate::continuation::corrector::correct;
 use crate::newton::{NewtonOptions, illinois};
@@ -127,21 +130,10 @@ pub fn locate_extended<M: Model + ?Sized>(
         ExtendedKind::Flip if psi_a != psi_b => (psi_a / (psi_a - psi_b)).clamp(0.0, 1.0),
         ExtendedKind::Flip => 0.5,
     };
-    let guess = hermite(a, t_a, b, t_b, theta);
     let before = problem.evaluations;
-    // The estimate is off the branch by O(|y_b - y_a|^2); on the branch (when the corrector
-    // manages) the extended Newton starts with the orbit equations already satisfied.
-    let level: f64 = t_a.iter().zip(&guess).map(|(t, y)| t * y).sum();
-    let start = correct(&mut *problem, &guess, t_a, level, corrector)
-        .map(|s| s.x)
-        .unwrap_or(guess);
+    let start = corrected_estimate(problem, a, t_a, b, t_b, theta, corrector);
     let refined = refine_special(problem, &start, kind, f64::INFINITY)?;
-    let (frac, dist) = fraction(&refined.y, a, b);
-    if !(-0.5..=1.5).contains(&frac) || dist > 1.0 {
-        return Err(OrbitError::invalid(format!(
-            "the extended system converged outside the step (fraction {frac:.2}, distance {dist:.2} step lengths)"
-        )));
-    }
+    let frac = within_step(&refined.y, a, b)?;
     Ok(Located {
         fraction: frac,
         test_value: refined.g,
@@ -154,6 +146,79 @@ pub fn locate_extended<M: Model + ?Sized>(
         ),
         y: refined.y,
     })
+}
+
+/// An NS point between `a` (tangent `t_a`) and `b` (tangent `t_b`), where `psi_NS` goes from
+/// `psi_a` to `psi_b`, by the extended system of [`super::neimark_sacker`] from the Hermite
+/// point at the secant zero of the test, corrected onto the branch.
+#[allow(clippy::too_many_arguments)]
+pub fn locate_neimark_sacker<M: Model + ?Sized>(
+    problem: &mut OrbitProblem<'_, M>,
+    a: &[f64],
+    t_a: &[f64],
+    b: &[f64],
+    t_b: &[f64],
+    psi_a: f64,
+    psi_b: f64,
+    corrector: &NewtonOptions,
+) -> Result<Located, OrbitError> {
+    let theta = if psi_a != psi_b {
+        (psi_a / (psi_a - psi_b)).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    let before = problem.evaluations;
+    let start = corrected_estimate(problem, a, t_a, b, t_b, theta, corrector);
+    let ns = refine_neimark_sacker(problem, &start, f64::INFINITY)?;
+    let frac = within_step(&ns.y, a, b)?;
+    Ok(Located {
+        fraction: frac,
+        test_value: 0.0,
+        converged: true,
+        evaluations: problem.evaluations - before,
+        last_param_step: Some(ns.last_param_step),
+        note: format!(
+            "Neimark-Sacker system from the Hermite estimate: {} Newton iterations, last parameter step {:.1e}; \
+             critical pair exp(+-i theta), theta = {:.10} rad",
+            ns.iterations,
+            ns.last_param_step,
+            ns.kappa.acos()
+        ),
+        y: ns.y,
+    })
+}
+
+/// The Hermite point of the step at `theta`, corrected onto the branch on the pseudo-arclength
+/// hyperplane of `a` (the estimate itself when the corrector fails). It is off the branch by
+/// `O(|y_b - y_a|^4)`; on the branch the extended Newton starts with the orbit equations
+/// already satisfied.
+#[allow(clippy::too_many_arguments)]
+fn corrected_estimate<M: Model + ?Sized>(
+    problem: &mut OrbitProblem<'_, M>,
+    a: &[f64],
+    t_a: &[f64],
+    b: &[f64],
+    t_b: &[f64],
+    theta: f64,
+    corrector: &NewtonOptions,
+) -> Vec<f64> {
+    let guess = hermite(a, t_a, b, t_b, theta);
+    let level: f64 = t_a.iter().zip(&guess).map(|(t, y)| t * y).sum();
+    correct(&mut *problem, &guess, t_a, level, corrector)
+        .map(|s| s.x)
+        .unwrap_or(guess)
+}
+
+/// The position of `y` along the step from `a` to `b`, or an error when an extended system
+/// converged to a point that belongs to another step.
+fn within_step(y: &[f64], a: &[f64], b: &[f64]) -> Result<f64, OrbitError> {
+    let (frac, dist) = fraction(y, a, b);
+    if !(-0.5..=1.5).contains(&frac) || dist > 1.0 {
+        return Err(OrbitError::invalid(format!(
+            "the extended system converged outside the step (fraction {frac:.2}, distance {dist:.2} step lengths)"
+        )));
+    }
+    Ok(frac)
 }
 
 /// The zero of test function `which` (0 LP, 1 PD, 2 NS) between `a` (tangent `t_a`) and `b`

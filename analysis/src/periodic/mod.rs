@@ -20,9 +20,9 @@
 //!   period change handled exactly by the chain rule, see [`stroboscopic`]).
 //! - Bifurcations ([`bifurcation`], [`extended`]): sign changes of
 //!   `det(Phi - I)` (LP, or BP where the branch does not turn), `det(Phi + I)` (PD) and
-//!   `prod_(i<j) (mu_i mu_j - 1)` (NS, neutral saddles excluded), located on the arclength
-//!   with every trial point re-corrected, then LP and PD polished by their minimally augmented
-//!   systems.
+//!   `prod_(i<j) (mu_i mu_j - 1)` (NS, neutral saddles excluded), located by Newton on their
+//!   minimally augmented systems ([`extended`] for LP and PD, [`neimark_sacker`] for NS), on
+//!   the arclength with every trial point re-corrected where those fail.
 //! - Branch switching at a flip onto the period-`2K` branch ([`switching`]), two-parameter
 //!   continuation of LP and PD points with cusp detection ([`codim2`]).
 //! - Summaries ([`summary`], [`path`]): energy range, time averages, turning rate, gait class,
@@ -97,6 +97,7 @@ pub mod extended;
 pub mod floquet;
 pub mod locate;
 pub mod multiple;
+pub mod neimark_sacker;
 pub mod options;
 pub mod path;
 pub mod problem;
@@ -117,8 +118,9 @@ pub use codim2::{
 pub use error::OrbitError;
 pub use extended::{ExtendedKind, refine_special};
 pub use floquet::{Floquet, floquet};
-pub use locate::{Located, locate_extended, locate_on_arclength};
+pub use locate::{Located, locate_extended, locate_neimark_sacker, locate_on_arclength};
 pub use multiple::{find_orbit_multiple, find_orbit_multiple_from};
+pub use neimark_sacker::{NeimarkSacker, refine_neimark_sacker};
 pub use options::OrbitOptions;
 pub use path::{Path, reconstruct_path};
 pub use problem::OrbitProblem;

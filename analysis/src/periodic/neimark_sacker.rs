@@ -1,0 +1,315 @@
+//! The minimally augmented system of a Neimark-Sacker point (NS) of forced periodic orbits.
+//!
+//! At an NS point the monodromy `Phi` has a pair of multipliers `e^(+-i theta)` on the unit
+//! circle. With `kappa = cos theta` both are roots of `mu^2 - 2 kappa mu + 1`, so
+//!
+//! ```text
+//!     A(y, kappa) = Phi(y)^2 - 2 kappa Phi(y) + I
+//! ```
+//!
+//! has a two-dimensional kernel there (the real invariant plane of the pair). Bordering it with
+//! two `n x 2` matrices `B`, `C` (spanning, near the point, the left and right invariant planes)
+//!
+//! ```text
+//!     [ A    B ] [ V ]   [ 0  ]
+//!     [ C^T  0 ] [ G ] = [ I2 ]
+//! ```
+//!
+//! gives a 2 x 2 matrix `G(y, kappa)` that vanishes exactly where `A` has rank `n - 2`
+//! (Govaerts, Kuznetsov: the defining system of NS of maps; as in MatCont's `NS` of fixed
+//! points of maps). Two of its entries, with `H(y) = P(x; p) - x = 0`, make a square system of
+//! `n + 2` equations in `(x, p, kappa)`; Newton on it converges quadratically to the NS point,
+//! whatever other multipliers are near the unit circle (a real one at `-1` does not make `A`
+//! singular: `1 + 2 kappa + 1 = 0` only for `kappa = -1`, the degenerate pair).
+//!
+//! Which two entries: of the six pairs, the one whose gradients give the best conditioned
+//! Newton matrix at the start (a generic NS point makes every pair regular; a bad choice is
+//! only ill-conditioned). Derivatives: the rows of `H` are exact (`[Phi - I | dP/dp]`, the
+//! variational equations); the gradients of `G` are forward differences (one variational run
+//! per state component and parameter, step `1e-7 (1 + |y_k|)`, in `kappa` without any run). Their
+//! error, about `1e-7` relative, only makes Newton converge linearly with a tiny rate; the root
+//! is defined by `H` and `G`, which are evaluated without difference quotients. Two entries of
+//! `G` can also vanish together away from an NS point; a root is therefore accepted only when
+//! the monodromy there has a complex pair on the unit circle at the angle found.
+
+use super::error::OrbitError;
+use super::extended::ShootingJacobian;
+use crate::linalg::{Lu, eigen};
+
+/// A located NS point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NeimarkSacker {
+    /// `(x, p)`.
+    pub y: Vec<f64>,
+    /// `cos theta` of the critical pair `e^(+-i theta)`.
+    pub kappa: f64,
+    pub iterations: usize,
+    /// `|dp|` of the last Newton step.
+    pub last_param_step: f64,
+}
+
+/// Newton iterations at most.
+const MAX_ITERATIONS: usize = 20;
+
+fn matmul(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
+    let mut out = vec![0.0; n * n];
+    for i in 0..n {
+        for k in 0..n {
+            let aik = a[i * n + k];
+            for j in 0..n {
+                out[i * n + j] += aik * b[k * n + j];
+            }
+        }
+    }
+    out
+}
+
+/// Orthonormal columns (Gram-Schmidt) of the `n x 2` matrix given as two vectors.
+fn orthonormal(u: &[f64], v: &[f64]) -> Option<[Vec<f64>; 2]> {
+    let norm = |w: &[f64]| w.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let nu = norm(u);
+    if !(nu > 0.0 && nu.is_finite()) {
+        return None;
+    }
+    let e1: Vec<f64> = u.iter().map(|x| x / nu).collect();
+    let d: f64 = e1.iter().zip(v).map(|(a, b)| a * b).sum();
+    let w: Vec<f64> = v.iter().zip(&e1).map(|(b, a)| b - d * a).collect();
+    let nw = norm(&w);
+    (nw > 1e-8 * nu.max(norm(v)) && nw.is_finite()).then(|| [e1, w.iter().map(|x| x / nw).collect()])
+}
+
+/// The real invariant plane (real and imaginary parts of the eigenvector) of the eigenvalue
+/// of `a` with positive imaginary part closest to the unit circle, and its `cos theta`.
+fn critical_plane(a: &[f64], n: usize) -> Result<([Vec<f64>; 2], f64), OrbitError> {
+    let evd = eigen(a, n).map_err(|error| OrbitError::Linalg {
+        context: "eigenvectors for the Neimark-Sacker borders".into(),
+        error,
+    })?;
+    let k = evd
+        .values
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.1 > 0.0)
+        .min_by(|x, y| {
+            let dx = (x.1.0.hypot(x.1.1) - 1.0).abs();
+            let dy = (y.1.0.hypot(y.1.1) - 1.0).abs();
+            dx.total_cmp(&dy)
+        })
+        .map(|(k, _)| k)
+        .ok_or_else(|| OrbitError::invalid("no complex pair of multipliers: not a Neimark-Sacker point"))?;
+    let (re, im): (Vec<f64>, Vec<f64>) = evd.vectors[k].iter().copied().unzip();
+    let plane = orthonormal(&re, &im).ok_or_else(|| OrbitError::invalid("degenerate eigenvector of a complex pair"))?;
+    let mu = evd.values[k];
+    Ok((plane, mu.0 / mu.0.hypot(mu.1)))
+}
+
+/// `G` (row-major 2 x 2) of the bordered system for `phi` and `kappa`.
+fn bordered(phi: &[f64], n: usize, kappa: f64, b: &[Vec<f64>; 2], c: &[Vec<f64>; 2]) -> Result<[f64; 4], OrbitError> {
+    let mut a = matmul(phi, phi, n);
+    for (ai, pi) in a.iter_mut().zip(phi) {
+        *ai -= 2.0 * kappa * pi;
+    }
+    for i in 0..n {
+        a[i * n + i] += 1.0;
+    }
+    let m = n + 2;
+    let mut big = vec![0.0; m * m];
+    for i in 0..n {
+        big[i * m..i * m + n].copy_from_slice(&a[i * n..(i + 1) * n]);
+        for j in 0..2 {
+            big[i * m + n + j] = b[j][i];
+            big[(n + j) * m + i] = c[j][i];
+        }
+    }
+    let lu = Lu::factor(&big, m).map_err(|error| OrbitError::Linalg {
+        context: "the bordered matrix of the Neimark-Sacker system".into(),
+        error,
+    })?;
+    let mut g = [0.0; 4];
+    for j in 0..2 {
+        let mut rhs = vec![0.0; m];
+        rhs[n + j] = 1.0;
+        lu.solve(&mut rhs).map_err(|error| OrbitError::Linalg {
+            context: "the bordered system of the Neimark-Sacker point".into(),
+            error,
+        })?;
+        g[j] = rhs[n];
+        g[2 + j] = rhs[n + 1];
+    }
+    Ok(g)
+}
+
+/// `Phi` from the shooting Jacobian `[Phi - I | ...]` (`n x m1`).
+fn monodromy(jac: &[f64], n: usize, m1: usize) -> Vec<f64> {
+    let mut phi = vec![0.0; n * n];
+    for i in 0..n {
+        phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * m1..i * m1 + n]);
+        phi[i * n + i] += 1.0;
+    }
+    phi
+}
+
+/// The pairs of entries of `G` that can serve as the two defining equations.
+const PAIRS: [(usize, usize); 6] = [(0, 3), (1, 2), (0, 1), (0, 2), (1, 3), (2, 3)];
+
+/// Newton on `[H; G_i; G_j] = 0` in `(x, p, kappa)` from `y0 = (x, p)` near an NS point (the
+/// critical pair is the complex one closest to the unit circle there). Fails when Newton does
+/// not contract or lands farther than `max_move (1 + |y|)` from the start.
+pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
+    source: &mut S,
+    y0: &[f64],
+    max_move: f64,
+) -> Result<NeimarkSacker, OrbitError> {
+    let n = source.state_dim();
+    let m1 = y0.len();
+    if m1 != n + 1 {
+        return Err(OrbitError::invalid("the Neimark-Sacker system needs y = (x, p)"));
+    }
+    let (_, jac0) = source.shooting(y0, false)?;
+    let phi0 = monodromy(&jac0, n, m1);
+    let (c, kappa0) = critical_plane(&phi0, n)?;
+    let mut phi_t = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            phi_t[j * n + i] = phi0[i * n + j];
+        }
+    }
+    let (b, _) = critical_plane(&phi_t, n)?;
+    let scale = 1.0 + y0.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+    let lin = |error| OrbitError::Linalg {
+        context: "Newton on the Neimark-Sacker system".into(),
+        error,
+    };
+    let mut z: Vec<f64> = y0.iter().copied().chain(std::iter::once(kappa0)).collect();
+    let mut pair: Option<(usize, usize)> = None;
+    let mut last_step = f64::INFINITY;
+    let mut last_param_step = f64::NAN;
+    for it in 1..=MAX_ITERATIONS {
+        let y = &z[..m1];
+        let kappa = z[m1];
+        let (h, jac) = source.shooting(y, true)?;
+        let phi = monodromy(&jac, n, m1);
+        let g = bordered(&phi, n, kappa, &b, &c)?;
+        // Gradients of the four entries of G in (x, p, kappa), by forward differences.
+        let mut grad = vec![[0.0; 4]; m1 + 1];
+        for (k, row) in grad.iter_mut().enumerate().take(m1) {
+            let hk = 1e-7 * (1.0 + y[k].abs());
+            let mut yk = y.to_vec();
+            yk[k] += hk;
+            let (_, jk) = source.shooting(&yk, false)?;
+            let gk = bordered(&monodromy(&jk, n, m1), n, kappa, &b, &c)?;
+            for e in 0..4 {
+                row[e] = (gk[e] - g[e]) / hk;
+            }
+        }
+        let hk = 1e-7;
+        let gk = bordered(&phi, n, kappa + hk, &b, &c)?;
+        for e in 0..4 {
+            grad[m1][e] = (gk[e] - g[e]) / hk;
+        }
+        let newton_matrix = |(i, j): (usize, usize)| -> Vec<f64> {
+            let m = m1 + 1;
+            let mut a = vec![0.0; m * m];
+            for r in 0..n {
+                a[r * m..r * m + m1].copy_from_slice(&jac[r * m1..(r + 1) * m1]);
+            }
+            for (row, e) in [(n, i), (n + 1, j)] {
+                for k in 0..m {
+                    a[row * m + k] = grad[k][e];
+                }
+            }
+            a
+        };
+        let chosen = match pair {
+            Some(p) => p,
+            None => {
+                let best = PAIRS
+                    .iter()
+                    .copied()
+                    .filter_map(|p| Lu::factor(&newton_matrix(p), m1 + 1).ok().map(|lu| (p, lu.rcond())))
+                    .max_by(|x, y| x.1.total_cmp(&y.1))
+                    .ok_or_else(|| OrbitError::invalid("every Neimark-Sacker system is singular at the start"))?;
+                pair = Some(best.0);
+                best.0
+            }
+        };
+        let lu = Lu::factor(&newton_matrix(chosen), m1 + 1).map_err(lin)?;
+        let mut rhs: Vec<f64> = h.iter().map(|v| -v).chain([-g[chosen.0], -g[chosen.1]]).collect();
+        lu.solve(&mut rhs).map_err(lin)?;
+        let step = rhs.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        if !(step.is_finite() && step <= last_step.max(1e-9 * scale)) {
+            if step <= 1e-9 * scale {
+                let found = finish(y0, z, it - 1, last_param_step, max_move * scale)?;
+                return confirmed(source, found);
+            }
+            return Err(OrbitError::invalid(format!(
+                "Newton on the Neimark-Sacker system does not contract (step {step:.2e} after {last_step:.2e})"
+            )));
+        }
+        for (zi, d) in z.iter_mut().zip(&rhs) {
+            *zi += d;
+        }
+        last_param_step = rhs[n].abs();
+        if step <= 1e-12 * scale || (step <= 1e-9 * scale && step > 0.5 * last_step) {
+            let found = finish(y0, z, it, last_param_step, max_move * scale)?;
+            return confirmed(source, found);
+        }
+        last_step = step;
+    }
+    Err(OrbitError::invalid(format!(
+        "Newton on the Neimark-Sacker system did not converge in {MAX_ITERATIONS} iterations"
+    )))
+}
+
+/// Two entries of `G` can vanish away from an NS point (where the others do not); the
+/// multipliers at the root decide: a complex pair on the unit circle at the angle `kappa`.
+fn confirmed<S: ShootingJacobian + ?Sized>(source: &mut S, found: NeimarkSacker) -> Result<NeimarkSacker, OrbitError> {
+    let n = source.state_dim();
+    let (_, jac) = source.shooting(&found.y, false)?;
+    let values = crate::linalg::eigenvalues(&monodromy(&jac, n, n + 1), n).map_err(|error| OrbitError::Linalg {
+        context: "the multipliers at the Neimark-Sacker root".into(),
+        error,
+    })?;
+    let on_circle = values.iter().any(|&(re, im)| {
+        let r = re.hypot(im);
+        im > 0.0 && (r - 1.0).abs() < 1e-7 && (re / r - found.kappa).abs() < 1e-6
+    });
+    if on_circle {
+        Ok(found)
+    } else {
+        Err(OrbitError::invalid(format!(
+            "the Neimark-Sacker system converged to a point without a pair of multipliers on the unit circle at \
+             cos(theta) = {:.6} (two entries of the bordered matrix vanish there, not all four)",
+            found.kappa
+        )))
+    }
+}
+
+fn finish(
+    y0: &[f64],
+    z: Vec<f64>,
+    iterations: usize,
+    last_param_step: f64,
+    limit: f64,
+) -> Result<NeimarkSacker, OrbitError> {
+    let m1 = y0.len();
+    let moved = z[..m1].iter().zip(y0).fold(0.0, |a: f64, (p, q)| a.max((p - q).abs()));
+    if moved.is_nan() || moved > limit {
+        return Err(OrbitError::invalid(format!(
+            "the Neimark-Sacker system converged {moved:.2e} away from the located point"
+        )));
+    }
+    let kappa = z[m1];
+    if !(-1.0..=1.0).contains(&kappa) {
+        return Err(OrbitError::invalid(format!(
+            "the Neimark-Sacker system converged to cos(theta) = {kappa}: a pair of real multipliers with product 1, \
+             not a point on the unit circle"
+        )));
+    }
+    Ok(NeimarkSacker {
+        y: z[..m1].to_vec(),
+        kappa,
+        iterations,
+        last_param_step,
+    })
+}
