@@ -338,28 +338,14 @@ fn follow<M: Model + ?Sized>(
             let (ya, ta, yb, tb) = (&a.y, &a.tangent, &b.y, &b.tangent);
             let (pa, pb) = (psi_a[which], psi_b[which]);
             let attempt = match kind {
-                OrbitSpecialKind::LP => Some(locate_extended(
-                    &mut problem,
-                    ya,
-                    ta,
-                    yb,
-                    tb,
-                    pa,
-                    pb,
-                    ExtendedKind::Fold,
-                    corrector,
-                )),
-                OrbitSpecialKind::PD => Some(locate_extended(
-                    &mut problem,
-                    ya,
-                    ta,
-                    yb,
-                    tb,
-                    pa,
-                    pb,
-                    ExtendedKind::Flip,
-                    corrector,
-                )),
+                OrbitSpecialKind::LP | OrbitSpecialKind::PD => {
+                    let ext = if kind == OrbitSpecialKind::LP {
+                        ExtendedKind::Fold
+                    } else {
+                        ExtendedKind::Flip
+                    };
+                    Some(locate_extended(&mut problem, ya, ta, yb, tb, pa, pb, ext, corrector))
+                }
                 // Only a complex pair can be an NS point (the test also vanishes at neutral
                 // saddles, real multipliers with product 1).
                 OrbitSpecialKind::NS
