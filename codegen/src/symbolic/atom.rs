@@ -17,6 +17,7 @@ use std::collections::BTreeSet;
 
 use super::error::Flag;
 use super::power::pow_rat_lenient;
+use super::size;
 use super::{Expr, Rational, Symbol, SymbolicError};
 
 /// Opaque elementary functions (no identities beyond those applied at construction).
@@ -96,6 +97,23 @@ impl Atom {
             Atom::Symbol(t) => pred(*t),
             Atom::Pow(b, _) => b.depends_on_any(pred),
             Atom::Func(_, a) => a.depends_on_any(pred),
+        }
+    }
+
+    /// The size of what the atom contains (0 for a symbol): its base and exponent, or its argument.
+    pub(crate) fn size(&self) -> u64 {
+        match self {
+            Atom::Symbol(_) => 0,
+            Atom::Pow(b, r) => b.size() + size::number_weight(r),
+            Atom::Func(_, a) => a.size(),
+        }
+    }
+
+    /// Nesting depth: 0 for a symbol, one more than the base or argument otherwise.
+    pub(crate) fn depth(&self) -> u32 {
+        match self {
+            Atom::Symbol(_) => 0,
+            Atom::Pow(b, _) | Atom::Func(_, b) => b.depth().saturating_add(1),
         }
     }
 

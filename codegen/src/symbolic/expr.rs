@@ -20,6 +20,7 @@ use num_traits::{One, Zero};
 
 use super::error::Flag;
 use super::monomial::mono_mul;
+use super::size;
 use super::trig::{TrigProduct, cos_kernel, sin_kernel, trig_mul};
 use super::{Atom, Monomial, Rational, Symbol, Trig};
 
@@ -45,6 +46,15 @@ impl Term {
     pub(crate) fn depends_on_any(&self, pred: &dyn Fn(Symbol) -> bool) -> bool {
         self.mono.depends_on_any(pred) || self.trig.depends_on_any(pred)
     }
+
+    /// One for the term, the weight of its coefficient, and the sizes of its factors and kernel.
+    pub(crate) fn size(&self) -> u64 {
+        1 + size::number_weight(&self.coeff) + self.mono.size() + self.trig.size()
+    }
+
+    pub(crate) fn depth(&self) -> u32 {
+        self.mono.depth().max(self.trig.depth())
+    }
 }
 
 /// An expression in canonical Fourier-polynomial form (see the module documentation of
@@ -52,6 +62,10 @@ impl Term {
 #[derive(Clone, Default)]
 pub struct Expr {
     terms: Arc<[Term]>,
+    /// Size and nesting depth (see [`super::size`]), computed once at construction; not part of
+    /// equality, order or hash, which they are functions of.
+    size: u32,
+    depth: u32,
 }
 
 impl PartialEq for Expr {
@@ -132,7 +146,17 @@ impl Expr {
 
     /// Wraps terms that are already canonical (sorted by key, distinct keys, nonzero).
     pub(crate) fn from_canonical(terms: Vec<Term>) -> Expr {
-        Expr { terms: terms.into() }
+        let mut size = 0u64;
+        let mut depth = 0u32;
+        for t in &terms {
+            size += t.size();
+            depth = depth.max(t.depth());
+        }
+        Expr {
+            terms: terms.into(),
+            size: size::clamp(size),
+            depth,
+        }
     }
 
     /// Normalises an arbitrary list of terms with canonical parts: sort by key, merge like
@@ -441,6 +465,19 @@ impl Expr {
     /// The number of terms.
     pub fn len(&self) -> usize {
         self.terms.len()
+    }
+
+    /// The size of the expression written out as a tree (see [`super::size`]): terms, factors,
+    /// kernels, the weight of exact numbers, and the sizes of every base and argument, counted
+    /// as often as they occur.
+    pub fn size(&self) -> u64 {
+        u64::from(self.size)
+    }
+
+    /// The deepest nesting of function arguments and power bases: 0 for a polynomial in the
+    /// symbols, 1 for `sin(x)` or `sqrt(x + 1)`, 2 for `sin(sin(x))`.
+    pub fn depth(&self) -> u32 {
+        self.depth
     }
 
     /// Whether there are no terms (the same as [`Expr::is_zero`]).

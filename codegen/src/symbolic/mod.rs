@@ -54,7 +54,8 @@
 //! One concept per module: [`symbol`], [`atom`], [`monomial`], [`trig`] (kernels and
 //! product-to-sum), [`expr`] (the canonical sum and its ring operations), [`power`], [`func`],
 //! [`diff`], [`subs`], [`eval`], [`display`], [`split`], [`ops`], [`rational`] (exact helpers),
-//! [`error`]. The types are re-exported here.
+//! [`size`] (the size and depth every expression carries), [`error`]. The types are re-exported
+//! here.
 //!
 //! # Errors
 //!
@@ -80,6 +81,7 @@ pub mod monomial;
 pub mod ops;
 pub mod power;
 pub mod rational;
+pub mod size;
 pub mod split;
 pub mod subs;
 pub mod symbol;

@@ -15,6 +15,7 @@ use std::sync::Arc;
 use super::error::{Flag, raise};
 use super::power::pow_rat_lenient;
 use super::rational::int;
+use super::size;
 use super::{Atom, Expr, Symbol, SymbolicError};
 
 /// A product of atoms raised to nonzero integer powers, sorted by atom, each atom at most once.
@@ -22,6 +23,9 @@ use super::{Atom, Expr, Symbol, SymbolicError};
 #[derive(Clone, Debug, Default)]
 pub struct Monomial {
     factors: Arc<[(Atom, i32)]>,
+    /// Size and nesting depth of the factors (see [`super::size`]), computed once at construction.
+    size: u32,
+    depth: u32,
 }
 
 impl PartialEq for Monomial {
@@ -100,9 +104,27 @@ impl Monomial {
 
     /// A monomial from factors already in canonical order with nonzero exponents.
     pub(crate) fn from_sorted(factors: Vec<(Atom, i32)>) -> Monomial {
+        let mut size = 0u64;
+        let mut depth = 0u32;
+        for (atom, _) in &factors {
+            size += 1 + atom.size();
+            depth = depth.max(atom.depth());
+        }
         Monomial {
             factors: factors.into(),
+            size: size::clamp(size),
+            depth,
         }
+    }
+
+    /// The size of the factors: one per factor plus the sizes of the atoms' bases and arguments.
+    pub(crate) fn size(&self) -> u64 {
+        u64::from(self.size)
+    }
+
+    /// The deepest nesting of a base or argument among the factors (0 for symbols only).
+    pub(crate) fn depth(&self) -> u32 {
+        self.depth
     }
 
     /// The one-factor monomial `atom^e` (`e != 0`).

@@ -54,6 +54,16 @@ impl Trig {
         self.argument().is_some_and(|a| a.depends_on(s))
     }
 
+    /// The size of the kernel: 0 for `One`, one plus the size of the argument otherwise.
+    pub(crate) fn size(&self) -> u64 {
+        self.argument().map_or(0, |a| 1 + a.size())
+    }
+
+    /// Nesting depth: 0 for `One`, one more than the argument otherwise.
+    pub(crate) fn depth(&self) -> u32 {
+        self.argument().map_or(0, |a| a.depth().saturating_add(1))
+    }
+
     pub(crate) fn depends_on_any(&self, pred: &dyn Fn(Symbol) -> bool) -> bool {
         self.argument().is_some_and(|a| a.depends_on_any(pred))
     }
