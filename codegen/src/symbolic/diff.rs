@@ -12,8 +12,10 @@
 //! ```
 //!
 //! A kernel's argument is in positive position, so `cos(a)` and `sin(a)` above are canonical
-//! kernels as they stand. All contributions are collected unsorted and normalised once.
+//! kernels as they stand. All contributions are collected unsorted and normalised once; within a
+//! [`super::budget`] their total work is metered as they are formed.
 
+use super::budget::{self, Meter};
 use super::error::{Flag, raise};
 use super::expr::{Term, mul_terms_into};
 use super::power::{pow_rat_lenient, powi_lenient};
@@ -25,21 +27,30 @@ impl Expr {
     pub fn diff(&self, s: Symbol) -> Expr {
         let mut out = Vec::new();
         let mut err = None;
+        let mut meter = Meter::default();
         for t in self.terms_slice() {
+            if budget::poisoned() {
+                return Expr::zero();
+            }
             if t.depends_on(s) {
-                diff_term_into(t, s, &mut out, &mut err);
+                diff_term_into(t, s, &mut out, &mut err, &mut meter);
             }
         }
         Expr::from_raw(out)
     }
 }
 
-fn diff_term_into(t: &Term, s: Symbol, out: &mut Vec<Term>, err: &mut Flag) {
+/// Pushes the terms of `d t / d s` onto `out`, charging `meter` for every product before forming
+/// it (the raw terms of the whole derivative are bounded by the work limit, not only each part).
+fn diff_term_into(t: &Term, s: Symbol, out: &mut Vec<Term>, err: &mut Flag, meter: &mut Meter) {
     for (idx, (atom, e)) in t.mono.factors().iter().enumerate() {
         match atom {
             Atom::Symbol(x) => {
                 if *x == s {
                     // d(x^e) = e x^(e-1): a single term, pushed directly (the hot path).
+                    if !meter.charge(t.size()) {
+                        return;
+                    }
                     let rest = lowered(t, idx, *e, int(i64::from(*e)), err);
                     out.extend(rest.terms_slice().iter().cloned());
                 }
@@ -50,7 +61,7 @@ fn diff_term_into(t: &Term, s: Symbol, out: &mut Vec<Term>, err: &mut Flag) {
                 let inner = pow_rat_lenient(b, &(r - Rational::from_integer(1.into())), err)
                     .scale(r)
                     .mul_lenient(&db, err);
-                multiply_into(&lowered(t, idx, *e, int(i64::from(*e)), err), &inner, out, err);
+                multiply_into(&lowered(t, idx, *e, int(i64::from(*e)), err), &inner, out, err, meter);
             }
             Atom::Func(f, a) => {
                 let da = a.diff(s);
@@ -60,7 +71,7 @@ fn diff_term_into(t: &Term, s: Symbol, out: &mut Vec<Term>, err: &mut Flag) {
                     Func::Tan => Expr::one().add(&Expr::atom_power(atom.clone(), 2)),
                 };
                 let inner = fprime.mul_lenient(&da, err);
-                multiply_into(&lowered(t, idx, *e, int(i64::from(*e)), err), &inner, out, err);
+                multiply_into(&lowered(t, idx, *e, int(i64::from(*e)), err), &inner, out, err, meter);
             }
         }
     }
@@ -77,7 +88,11 @@ fn diff_term_into(t: &Term, s: Symbol, out: &mut Vec<Term>, err: &mut Flag) {
         trig,
         coeff: &t.coeff * int(sign),
     };
-    for td in arg.diff(s).terms_slice() {
+    let darg = arg.diff(s);
+    if !meter.charge(budget::product_work(1, base.size(), darg.len(), darg.size())) {
+        return;
+    }
+    for td in darg.terms_slice() {
         mul_terms_into(&base, td, out, err);
     }
 }
@@ -110,7 +125,10 @@ fn lowered(t: &Term, idx: usize, e: i32, scale: Rational, err: &mut Flag) -> Exp
     }
 }
 
-fn multiply_into(a: &Expr, b: &Expr, out: &mut Vec<Term>, err: &mut Flag) {
+fn multiply_into(a: &Expr, b: &Expr, out: &mut Vec<Term>, err: &mut Flag, meter: &mut Meter) {
+    if !meter.charge(budget::product_work(a.len(), a.size(), b.len(), b.size())) {
+        return;
+    }
     for x in a.terms_slice() {
         for y in b.terms_slice() {
             mul_terms_into(x, y, out, err);

@@ -10,6 +10,9 @@
 //! normalises once: a sort by key and a merge of equal keys, `O(n log n)` in the number of raw
 //! products, never a repeated insertion. Terms live behind an `Arc`, so clones are cheap and an
 //! expression can be shared by many kernels and atoms.
+//!
+//! Every expression is built by [`Expr::from_canonical`], which records its size and depth and
+//! checks them against the [`super::budget`]; a product checks its work before it starts.
 
 use std::cmp::Ordering;
 use std::collections::BTreeSet;
@@ -18,6 +21,7 @@ use std::sync::Arc;
 
 use num_traits::{One, Zero};
 
+use super::budget;
 use super::error::Flag;
 use super::monomial::mono_mul;
 use super::size;
@@ -145,12 +149,21 @@ impl Expr {
     // ----- construction -------------------------------------------------------------------
 
     /// Wraps terms that are already canonical (sorted by key, distinct keys, nonzero).
+    ///
+    /// This is the one constructor every operation ends in, so it is where the budget checks
+    /// each new expression: over the budget (or in a poisoned scope) the result is the
+    /// placeholder zero.
     pub(crate) fn from_canonical(terms: Vec<Term>) -> Expr {
         let mut size = 0u64;
         let mut depth = 0u32;
+        let mut bits = 0u64;
         for t in &terms {
             size += t.size();
             depth = depth.max(t.depth());
+            bits = bits.max(size::number_bits(&t.coeff));
+        }
+        if !budget::admit_expr(size, depth, bits) {
+            return Expr::zero();
         }
         Expr {
             terms: terms.into(),
@@ -162,6 +175,9 @@ impl Expr {
     /// Normalises an arbitrary list of terms with canonical parts: sort by key, merge like
     /// terms, drop zeros.
     pub(crate) fn from_raw(mut terms: Vec<Term>) -> Expr {
+        if budget::poisoned() {
+            return Expr::zero();
+        }
         terms.sort_unstable_by(Term::key_cmp);
         let mut out: Vec<Term> = Vec::with_capacity(terms.len());
         for t in terms {
@@ -209,7 +225,11 @@ impl Expr {
     /// The sum of many expressions, normalised once (use instead of repeated `add` in loops).
     pub fn sum<I: IntoIterator<Item = Expr>>(items: I) -> Expr {
         let mut terms = Vec::new();
+        let mut meter = budget::Meter::default();
         for e in items {
+            if !meter.charge(e.size()) {
+                return Expr::zero();
+            }
             terms.extend(e.terms.iter().cloned());
         }
         Expr::from_raw(terms)
@@ -354,7 +374,7 @@ impl Expr {
     }
 
     pub(crate) fn mul_lenient(&self, o: &Expr, err: &mut Flag) -> Expr {
-        if self.is_zero() || o.is_zero() {
+        if self.is_zero() || o.is_zero() || budget::poisoned() {
             return Expr::zero();
         }
         if let Some(c) = self.constant_ref() {
@@ -362,6 +382,10 @@ impl Expr {
         }
         if let Some(c) = o.constant_ref() {
             return self.scale(c);
+        }
+        // Checked before anything is allocated: the raw products are what costs.
+        if !budget::admit_work(budget::product_work(self.len(), self.size(), o.len(), o.size())) {
+            return Expr::zero();
         }
         let mut out = Vec::with_capacity(2 * self.terms.len() * o.terms.len());
         for a in self.terms.iter() {

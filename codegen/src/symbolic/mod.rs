@@ -54,8 +54,14 @@
 //! One concept per module: [`symbol`], [`atom`], [`monomial`], [`trig`] (kernels and
 //! product-to-sum), [`expr`] (the canonical sum and its ring operations), [`power`], [`func`],
 //! [`diff`], [`subs`], [`eval`], [`display`], [`split`], [`ops`], [`rational`] (exact helpers),
-//! [`size`] (the size and depth every expression carries), [`error`]. The types are re-exported
-//! here.
+//! [`size`] (the size and depth every expression carries), [`budget`] (their limits), [`error`].
+//! The types are re-exported here.
+//!
+//! # Size
+//!
+//! Expanding can make an expression exponentially larger than its input (powers of sums,
+//! derivatives of nested functions). Run inside [`budget::within`], every operation is bounded in
+//! time and memory, and an excess is reported instead of computed; see [`budget`].
 //!
 //! # Errors
 //!
@@ -71,6 +77,7 @@
 //! ```
 
 pub mod atom;
+pub mod budget;
 pub mod diff;
 pub mod display;
 pub mod error;

@@ -33,6 +33,7 @@ use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 
+use super::budget;
 use super::error::{Flag, checked, raise};
 use super::expr::Term;
 use super::rational::{MAX_ROOT_DEGREE, exact_i64, exact_root, floor_frac, int, pow_i32, split_perfect_power};
@@ -255,8 +256,14 @@ fn const_pow(c: &Rational, r: &Rational, err: &mut Flag) -> Expr {
         return Expr::constant(whole);
     }
     let degree = frac.denom().to_u32().filter(|d| *d <= MAX_ROOT_DEGREE);
-    let (Some(d), Some(b)) = (degree, frac.numer().to_u32()) else {
-        // A root too deep to analyse: keep the radicand as it is.
+    // The radicand p q^(d-1) below has about this many bits; within a budget, one beyond its number
+    // limit is not worth the trial divisions and root tests (the budget bounds them instead).
+    let radicand_fits = |d: u32| {
+        let bits = c.numer().bits() + u64::from(d.saturating_sub(1)) * c.denom().bits();
+        budget::number_limit().is_none_or(|limit| bits <= limit)
+    };
+    let (Some(d), Some(b)) = (degree.filter(|d| radicand_fits(*d)), frac.numer().to_u32()) else {
+        // A root too deep or a radicand too large to analyse: keep the radicand as it is.
         return Expr::single(
             whole,
             Monomial::single(Atom::Pow(Expr::constant(c.clone()), frac), 1),

@@ -20,6 +20,7 @@ use num_integer::Integer;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 
 use super::Rational;
+use super::budget;
 
 /// Trial divisors used when extracting perfect powers from a radicand.
 const TRIAL_LIMIT: u32 = 1000;
@@ -46,7 +47,8 @@ pub(crate) fn to_f64(r: &Rational) -> f64 {
 /// (`2^(2^31)` would take 256 MiB) a power is reported as an exponent overflow instead.
 const MAX_POWER_BITS: u64 = 1 << 24;
 
-/// `r^n` exactly, or `None` for `0^n` with `n < 0` and for results beyond `MAX_POWER_BITS`.
+/// `r^n` exactly, or `None` for `0^n` with `n < 0` and for results beyond `MAX_POWER_BITS` or the
+/// number limit of the current [`budget`] (which is then poisoned).
 pub(crate) fn pow_i32(r: &Rational, n: i32) -> Option<Rational> {
     if n == 0 {
         return Some(Rational::one());
@@ -57,7 +59,9 @@ pub(crate) fn pow_i32(r: &Rational, n: i32) -> Option<Rational> {
     let k = n.unsigned_abs();
     // Bits of |p|^k and q^k are at most k times the bits of p and q; 1 and -1 never grow.
     let bits = r.numer().bits().saturating_sub(1) + r.denom().bits().saturating_sub(1);
-    if bits.saturating_mul(u64::from(k)) > MAX_POWER_BITS {
+    let estimate = bits.saturating_mul(u64::from(k));
+    // Within a budget its number limit applies, before anything is computed.
+    if estimate > MAX_POWER_BITS || !budget::admit_number(estimate) {
         return None;
     }
     // Powers of coprime integers are coprime, so the result is already in lowest terms; only the

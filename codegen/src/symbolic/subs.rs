@@ -13,6 +13,7 @@
 
 use std::collections::BTreeMap;
 
+use super::budget::{self, Meter};
 use super::error::{Flag, checked};
 use super::power::{pow_rat_lenient, powi_lenient};
 use super::rational::int;
@@ -38,7 +39,11 @@ impl Expr {
             return self.clone();
         }
         let mut out = Vec::with_capacity(self.len());
+        let mut meter = Meter::default();
         for t in self.terms_slice() {
+            if budget::poisoned() {
+                return Expr::zero();
+            }
             if !t.depends_on_any(&touched) {
                 out.push(t.clone());
                 continue;
@@ -78,6 +83,10 @@ impl Expr {
             let mut acc = Expr::single(t.coeff.clone(), Monomial::from_sorted(kept), trig);
             for f in &factors {
                 acc = acc.mul_lenient(f, err);
+            }
+            // Each product is bounded by itself; the raw sum of all terms' images by the meter.
+            if !meter.charge(acc.size()) {
+                return Expr::zero();
             }
             out.extend(acc.terms_slice().iter().cloned());
         }
