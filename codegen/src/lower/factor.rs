@@ -58,7 +58,7 @@ pub struct Lowerer<'a> {
     constants: &'a mut Constants,
     /// `None` for parameters (hoisted), otherwise where the symbol is read from.
     classify: &'a dyn Fn(Symbol) -> Option<Input>,
-    powers: HashMap<(Val, i32), Val>,
+    powers: HashMap<(Val, i64), Val>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -208,25 +208,55 @@ impl<'a> Lowerer<'a> {
         }
     }
 
+    /// `base^e` on the tape, memoised per base. Up to [`LINEAR_POWERS`] by the chain
+    /// `x^k = x^(k-1) x`, which shares every lower power; beyond, by squaring, so that an
+    /// exponent as large as `i32` allows costs a few dozen operations and stack frames, not one
+    /// per unit of the exponent.
     fn power(&mut self, base: Val, e: i32) -> Val {
-        if e == 1 {
-            return base;
+        if e >= 0 {
+            return self.power_of(base, e.unsigned_abs());
         }
-        if let Some(&v) = self.powers.get(&(base, e)) {
+        let key = (base, i64::from(e));
+        if let Some(&v) = self.powers.get(&key) {
             return v;
         }
-        let v = if e < 0 {
-            let one = self.tape.literal(1.0);
-            let p = self.power(base, -e);
-            self.tape.push(Op::Div(one, p))
-        } else {
-            let p = self.power(base, e - 1);
+        let one = self.tape.literal(1.0);
+        let p = self.power_of(base, e.unsigned_abs());
+        let v = self.tape.push(Op::Div(one, p));
+        self.powers.insert(key, v);
+        v
+    }
+
+    fn power_of(&mut self, base: Val, k: u32) -> Val {
+        match k {
+            // Monomial exponents are nonzero; 0 is handled for completeness.
+            0 => return self.tape.literal(1.0),
+            1 => return base,
+            _ => {}
+        }
+        let key = (base, i64::from(k));
+        if let Some(&v) = self.powers.get(&key) {
+            return v;
+        }
+        let v = if k <= LINEAR_POWERS {
+            let p = self.power_of(base, k - 1);
             self.tape.push(Op::Mul(p, base))
+        } else {
+            let half = self.power_of(base, k / 2);
+            let square = self.tape.push(Op::Mul(half, half));
+            if k % 2 == 0 {
+                square
+            } else {
+                self.tape.push(Op::Mul(square, base))
+            }
         };
-        self.powers.insert((base, e), v);
+        self.powers.insert(key, v);
         v
     }
 }
+
+/// Exponents up to this are lowered as a chain of products (see [`Lowerer::power`]).
+const LINEAR_POWERS: u32 = 8;
 
 /// Lowers the constants table itself: parameter-only expressions over raw parameters.
 pub fn lower_constants(constants: &Constants, param_count: usize) -> (Tape, Vec<(usize, Val)>) {
@@ -246,4 +276,30 @@ pub fn lower_constants(constants: &Constants, param_count: usize) -> (Tape, Vec<
         .map(|(i, e)| (i, lowerer.lower(e)))
         .collect();
     (lowerer.tape, entries)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lowered_ops(e: &Expr) -> usize {
+        let classify = |s: Symbol| Some(Input::State(s.0 as u16));
+        let mut constants = Constants::default();
+        let mut lowerer = Lowerer::new(&mut constants, &classify);
+        lowerer.lower(e);
+        lowerer.tape.ops.len()
+    }
+
+    #[test]
+    fn huge_exponents_cost_logarithmically_many_operations() {
+        let x = Expr::symbol(Symbol(0));
+        for e in [i32::MAX, i32::MIN, 100_000_000, -100_000_000] {
+            let p = x.powi(e).unwrap_or_default();
+            assert!(!p.is_zero());
+            assert!(lowered_ops(&p) < 100, "x^{e}: {} operations", lowered_ops(&p));
+        }
+        // Small powers keep the shared chain: x^2, x^3, x^4 from one another.
+        let small = Expr::sum((2..=4).map(|k| x.powi(k).unwrap_or_default()));
+        assert!(lowered_ops(&small) <= 8);
+    }
 }
