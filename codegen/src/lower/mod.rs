@@ -3,7 +3,9 @@
 //!
 //! A [`Program`] holds one kernel per runtime question (forces, Jacobian pieces, parameter
 //! derivatives, energy, power, reconstruction, outputs) and a constants kernel evaluated once per
-//! parameter set. Output arrays (row-major, see `sleigh_generated::assemble`):
+//! parameter set. Every expression, derivatives included, comes from the mechanics
+//! ([`crate::mechanics::Jacobians`]): lowering only rewrites them, so its work is linear in their
+//! size. Output arrays (row-major, see `sleigh_generated::assemble`):
 //!
 //! - `forces`: `n` (the k x k velocity block `N_vv`; the shape rows of `N` are unit rows),
 //!   `g_conservative`, `g_dissipative`, `g_applied`, `f_time` (dim);
@@ -103,29 +105,6 @@ impl Builder<'_> {
     }
 }
 
-/// The nonzero entries of `d n_vv / d z` with their `(a, b, j)` positions.
-fn block_gradient(n_vv: &[Vec<Expr>], z: &[Symbol]) -> (Vec<(usize, usize, usize)>, Vec<Expr>) {
-    let mut index = Vec::new();
-    let mut values = Vec::new();
-    for (a, row) in n_vv.iter().enumerate() {
-        for (b, e) in row.iter().enumerate() {
-            for (j, s) in z.iter().enumerate() {
-                let d = e.diff(*s);
-                if !d.is_zero() {
-                    index.push((a, b, j));
-                    values.push(d);
-                }
-            }
-        }
-    }
-    (index, values)
-}
-
-/// `d v_i / d z_j` as a row-major `len(v) x len(z)` array.
-fn gradient(v: &[Expr], z: &[Symbol]) -> Vec<Expr> {
-    v.iter().flat_map(|e| z.iter().map(move |s| e.diff(*s))).collect()
-}
-
 pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let eq = &derived.equations;
     let dim = eq.state.len();
@@ -133,11 +112,11 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
         .map(|i| derived.symbols.param(i))
         .collect();
     let vel = &eq.velocity_indices;
-    let n_vv: Vec<Vec<Expr>> = vel
+    let jac_parts = &derived.jacobians;
+    let n: Vec<Expr> = vel
         .iter()
-        .map(|&a| vel.iter().map(|&b| eq.n[a][b].clone()).collect())
+        .flat_map(|&a| vel.iter().map(move |&b| eq.n[a][b].clone()))
         .collect();
-    let n: Vec<Expr> = n_vv.iter().flatten().cloned().collect();
     let force_arrays = || {
         vec![
             ("n", n.clone()),
@@ -154,21 +133,19 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let forces = b.kernel(force_arrays());
 
     let mut jac = force_arrays();
-    jac.push(("dg_conservative", gradient(&eq.g_conservative, &eq.state)));
-    jac.push(("dg_dissipative", gradient(&eq.g_dissipative, &eq.state)));
-    jac.push(("dg_applied", gradient(&eq.g_applied, &eq.state)));
-    jac.push(("df_time", gradient(&eq.f_time, &eq.state)));
-    let (dn_index, dn) = block_gradient(&n_vv, &eq.state);
-    jac.push(("dn", dn));
+    jac.push(("dg_conservative", jac_parts.dg_conservative.clone()));
+    jac.push(("dg_dissipative", jac_parts.dg_dissipative.clone()));
+    jac.push(("dg_applied", jac_parts.dg_applied.clone()));
+    jac.push(("df_time", jac_parts.df_time.clone()));
+    jac.push(("dn", jac_parts.dn.clone()));
     let jacobian = b.kernel(jac);
 
     let mut pj = force_arrays();
-    pj.push(("dg_conservative_dp", gradient(&eq.g_conservative, &params)));
-    pj.push(("dg_dissipative_dp", gradient(&eq.g_dissipative, &params)));
-    pj.push(("dg_applied_dp", gradient(&eq.g_applied, &params)));
-    pj.push(("df_time_dp", gradient(&eq.f_time, &params)));
-    let (dn_dp_index, dn_dp) = block_gradient(&n_vv, &params);
-    pj.push(("dn_dp", dn_dp));
+    pj.push(("dg_conservative_dp", jac_parts.dg_conservative_dp.clone()));
+    pj.push(("dg_dissipative_dp", jac_parts.dg_dissipative_dp.clone()));
+    pj.push(("dg_applied_dp", jac_parts.dg_applied_dp.clone()));
+    pj.push(("df_time_dp", jac_parts.df_time_dp.clone()));
+    pj.push(("dn_dp", jac_parts.dn_dp.clone()));
     let param_jacobian = b.kernel(pj);
 
     let energy = b.kernel(vec![("energy", vec![eq.energy.clone()])]);
@@ -194,8 +171,8 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
         info,
         dim,
         velocity_indices: vel.clone(),
-        dn_index,
-        dn_dp_index,
+        dn_index: jac_parts.dn_index.clone(),
+        dn_dp_index: jac_parts.dn_dp_index.clone(),
         param_count: params.len(),
         constant_count,
         constants,
