@@ -2,26 +2,31 @@
 //!
 //! Definitions are substituted as they are met, so derivation only ever sees the base symbols.
 //! Every algebraic failure (division by an exact zero, a non-constant exponent, ...) is reported
-//! at the node where it happens.
+//! at the node where it happens, and so is an exhausted size budget (see [`super::too_large`]):
+//! the budget is checked after every node.
 
 use super::symbols::SymbolTable;
+use super::too_large::{Reporter, Subject};
+use crate::symbolic::budget;
 use crate::symbolic::{Expr, SymbolicError};
-use model_spec::{BinOp, Diagnostic, ExprKind, Func, Name, Spec};
+use model_spec::{BinOp, Diagnostic, ExprKind, Func, Name, Span, Spec};
 
 pub struct Converter<'a> {
     pub spec: &'a Spec,
     pub symbols: &'a SymbolTable,
     pub definitions: Vec<Expr>,
+    reporter: &'a Reporter,
 }
 
 impl<'a> Converter<'a> {
     /// Converts every definition in dependency order (model-spec guarantees each uses only
     /// earlier ones).
-    pub fn new(spec: &'a Spec, symbols: &'a SymbolTable) -> Result<Self, Diagnostic> {
+    pub fn new(spec: &'a Spec, symbols: &'a SymbolTable, reporter: &'a Reporter) -> Result<Self, Diagnostic> {
         let mut conv = Converter {
             spec,
             symbols,
             definitions: Vec::with_capacity(spec.definitions.len()),
+            reporter,
         };
         for def in &spec.definitions {
             let e = conv.convert(&def.expr)?;
@@ -30,8 +35,26 @@ impl<'a> Converter<'a> {
         Ok(conv)
     }
 
+    /// A checkpoint of the size budget: `Err` with the located report (the first one made) once
+    /// the budget is exhausted, blaming `span` if no earlier checkpoint did.
+    pub fn fits(&self, span: Span, subject: Subject) -> Result<(), Diagnostic> {
+        budget::check().map_err(|x| self.reporter.report(self.spec, span, subject, x))
+    }
+
+    /// The spec expression as a canonical expression; `Err` at the innermost node that cannot be
+    /// converted or that exhausts the budget.
     pub fn convert(&self, e: &model_spec::Expr) -> Result<Expr, Diagnostic> {
+        let value = self.convert_node(e)?;
+        self.fits(e.span, Subject::Itself)?;
+        Ok(value)
+    }
+
+    fn convert_node(&self, e: &model_spec::Expr) -> Result<Expr, Diagnostic> {
         let fail = |err: SymbolicError| {
+            // After an excess the operands are placeholders, so any other error is an artefact.
+            if let Err(d) = self.fits(e.span, Subject::Itself) {
+                return d;
+            }
             self.spec.diagnostic(
                 e.span,
                 format!("cannot use this expression: {err}"),

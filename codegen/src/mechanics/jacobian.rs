@@ -5,9 +5,19 @@
 //! They belong to the derivation rather than to lowering because they can grow: differentiating
 //! is where nested functions multiply (see [`crate::symbolic::budget`]), so they are computed,
 //! and checked, wherever the equations are (`sleigh check` included).
+//!
+//! Each array mixes several spec items (`g_conservative` comes from the kinetic energy, the
+//! kinematics and the potential). When one is too large, the items that feed it are
+//! differentiated alone, as often as the array needs, under a fresh budget, and the first that
+//! is too large by itself is blamed ([`blame`]); if none is, the item the array is derived from
+//! (the kinetic energy, the Rayleigh function, the first force).
 
+use super::convert::Converter;
 use super::reduction::ReducedEquations;
+use super::too_large::Subject;
+use crate::symbolic::budget::{self, Budget};
 use crate::symbolic::{Expr, Symbol};
+use model_spec::{Diagnostic, Span};
 
 /// Row-major arrays; `dn_index[i] = (a, b, j)` names `dn[i] = d N_vv[a][b] / d xi_j`, and
 /// `dn_dp_index` likewise with `p_j`.
@@ -59,19 +69,46 @@ pub fn velocity_block(eq: &ReducedEquations) -> Vec<Vec<Expr>> {
         .collect()
 }
 
-pub fn jacobians(eq: &ReducedEquations, params: &[Symbol]) -> Jacobians {
+/// Which force part an array differentiates, and with respect to what: what to suspect when it
+/// is too large.
+#[derive(Clone, Copy)]
+enum Part {
+    Conservative,
+    Dissipative,
+    Applied,
+    MassMatrix,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Wrt {
+    State,
+    Parameters,
+}
+
+pub fn jacobians(conv: &Converter, eq: &ReducedEquations, limits: Budget) -> Result<Jacobians, Diagnostic> {
+    let sym = conv.symbols;
+    let params: Vec<Symbol> = (0..sym.param_count()).map(|i| sym.param(i)).collect();
+    let fits = |part, wrt| checkpoint(conv, part, wrt, limits);
     let n_vv = velocity_block(eq);
     let dg_conservative = gradient(&eq.g_conservative, &eq.state);
+    fits(Part::Conservative, Wrt::State)?;
     let dg_dissipative = gradient(&eq.g_dissipative, &eq.state);
+    fits(Part::Dissipative, Wrt::State)?;
     let dg_applied = gradient(&eq.g_applied, &eq.state);
     let df_time = gradient(&eq.f_time, &eq.state);
+    fits(Part::Applied, Wrt::State)?;
     let (dn_index, dn) = block_gradient(&n_vv, &eq.state);
-    let dg_conservative_dp = gradient(&eq.g_conservative, params);
-    let dg_dissipative_dp = gradient(&eq.g_dissipative, params);
-    let dg_applied_dp = gradient(&eq.g_applied, params);
-    let df_time_dp = gradient(&eq.f_time, params);
-    let (dn_dp_index, dn_dp) = block_gradient(&n_vv, params);
-    Jacobians {
+    fits(Part::MassMatrix, Wrt::State)?;
+    let dg_conservative_dp = gradient(&eq.g_conservative, &params);
+    fits(Part::Conservative, Wrt::Parameters)?;
+    let dg_dissipative_dp = gradient(&eq.g_dissipative, &params);
+    fits(Part::Dissipative, Wrt::Parameters)?;
+    let dg_applied_dp = gradient(&eq.g_applied, &params);
+    let df_time_dp = gradient(&eq.f_time, &params);
+    fits(Part::Applied, Wrt::Parameters)?;
+    let (dn_dp_index, dn_dp) = block_gradient(&n_vv, &params);
+    fits(Part::MassMatrix, Wrt::Parameters)?;
+    Ok(Jacobians {
         dg_conservative,
         dg_dissipative,
         dg_applied,
@@ -84,5 +121,132 @@ pub fn jacobians(eq: &ReducedEquations, params: &[Symbol]) -> Jacobians {
         df_time_dp,
         dn_dp_index,
         dn_dp,
+    })
+}
+
+/// The budget checkpoint after the arrays of `part`: on an excess, the located report.
+fn checkpoint(conv: &Converter, part: Part, wrt: Wrt, limits: Budget) -> Result<(), Diagnostic> {
+    if budget::check().is_ok() {
+        return Ok(());
     }
+    let (span, subject) = blame(conv, part, wrt, limits);
+    conv.fits(span, subject)
+}
+
+/// One spec item that feeds a Jacobian, with the derivatives the Jacobian takes of it: first
+/// with respect to each of `first`, then (if `second` is not empty) each of those with respect
+/// to each of `second`.
+struct Suspect<'s> {
+    expr: &'s model_spec::Expr,
+    subject: &'static str,
+    first: Vec<Symbol>,
+    second: Vec<Symbol>,
+}
+
+/// The item to blame for an excess in the Jacobian of `part`: the first suspect that is too
+/// large by itself, else the item `part` is derived from.
+fn blame(conv: &Converter, part: Part, wrt: Wrt, limits: Budget) -> (Span, Subject) {
+    let spec = conv.spec;
+    let sym = conv.symbols;
+    let n = spec.coordinates.len();
+    let coords: Vec<Symbol> = (0..n).map(|i| sym.coord(i)).collect();
+    let rates: Vec<Symbol> = (0..n).map(|i| sym.coord_rate(i)).collect();
+    let params: Vec<Symbol> = (0..sym.param_count()).map(|i| sym.param(i)).collect();
+    let both: Vec<Symbol> = coords.iter().chain(&rates).copied().collect();
+    // The second differentiation: in the state (through q and q_dot) or in the parameters.
+    let then = |state: &[Symbol]| {
+        if wrt == Wrt::State {
+            state.to_vec()
+        } else {
+            params.clone()
+        }
+    };
+    let mut suspects = Vec::new();
+    match part {
+        Part::Conservative => {
+            if let Some(e) = &spec.potential {
+                suspects.push(Suspect {
+                    expr: e,
+                    subject: "the second derivatives of this potential",
+                    first: coords.clone(),
+                    second: then(&coords),
+                });
+            }
+        }
+        Part::Dissipative => {
+            if let Some(e) = &spec.rayleigh {
+                suspects.push(Suspect {
+                    expr: e,
+                    subject: "the second derivatives of this Rayleigh function",
+                    first: rates.clone(),
+                    second: then(&both),
+                });
+            }
+        }
+        Part::Applied => {
+            for force in &spec.forces {
+                let mut first = if wrt == Wrt::State {
+                    both.clone()
+                } else {
+                    params.clone()
+                };
+                first.push(sym.time());
+                suspects.push(Suspect {
+                    expr: &force.expr,
+                    subject: "the derivatives of this force",
+                    first,
+                    second: Vec::new(),
+                });
+            }
+        }
+        Part::MassMatrix => {}
+    }
+    // The kinematics enter every part through S and its derivatives.
+    for e in &spec.reduction.kinematics {
+        suspects.push(Suspect {
+            expr: e,
+            subject: "the second derivatives of this kinematics entry",
+            first: coords.clone(),
+            second: then(&coords),
+        });
+    }
+    for s in &suspects {
+        if too_large_alone(conv, s, limits) {
+            return (s.expr.span, Subject::Derived(s.subject));
+        }
+    }
+    let kinetic = (
+        super::kinetic_span(spec),
+        Subject::Derived("the Jacobian of the equations of motion derived from this kinetic energy"),
+    );
+    match part {
+        Part::Conservative | Part::MassMatrix => kinetic,
+        Part::Dissipative => spec.rayleigh.as_ref().map_or(kinetic, |e| {
+            (
+                e.span,
+                Subject::Derived("the Jacobian of the dissipative force of this Rayleigh function"),
+            )
+        }),
+        Part::Applied => spec.forces.first().map_or(kinetic, |f| {
+            (f.expr.span, Subject::Derived("the Jacobian of the applied forces"))
+        }),
+    }
+}
+
+/// Whether the suspect's derivatives exceed a fresh budget of the same limits. Run while the
+/// derivation's own scope is poisoned: the nested scope has its own verdict, and the suspect
+/// converts exactly as it did before (it did not exceed then), so nothing is reported.
+fn too_large_alone(conv: &Converter, s: &Suspect, limits: Budget) -> bool {
+    let outcome = budget::within(limits, || {
+        let Ok(e) = conv.convert(s.expr) else {
+            return;
+        };
+        for &a in &s.first {
+            let d = e.diff(a);
+            for &b in &s.second {
+                let _ = d.diff(b);
+            }
+        }
+    });
+    outcome.is_err()
 }

@@ -7,8 +7,12 @@
 
 use super::convert::Converter;
 use super::kinetic::is_homogeneous;
+use super::too_large::Subject;
 use crate::symbolic::Expr;
 use model_spec::{ConstraintForm, Diagnostic};
+
+/// The largest size of a nonzero `W S` entry printed in a diagnostic.
+const SHOWN_SIZE: u64 = 60;
 
 pub struct Kinematics {
     /// `q_dot_i` as a function of `(q, nu)`.
@@ -21,12 +25,14 @@ pub fn kinematics(conv: &Converter) -> Result<Kinematics, Diagnostic> {
     let spec = conv.spec;
     let k = spec.reduction.velocities.len();
     let mut rates = Vec::with_capacity(spec.coordinates.len());
+    let mut s = Vec::with_capacity(spec.coordinates.len());
     for e in &spec.reduction.kinematics {
         let rate = conv.convert(e)?;
+        let row: Vec<Expr> = (0..k).map(|a| rate.diff(conv.symbols.velocity(a))).collect();
         let euler = (0..k).fold(Expr::zero(), |acc, a| {
-            let nu = conv.symbols.velocity(a);
-            acc.add(&Expr::symbol(nu).mul(&rate.diff(nu)))
+            acc.add(&Expr::symbol(conv.symbols.velocity(a)).mul(&row[a]))
         });
+        conv.fits(e.span, Subject::Derived("the derivatives of this kinematics entry"))?;
         if euler != rate {
             return Err(spec.diagnostic(
                 e.span,
@@ -35,11 +41,8 @@ pub fn kinematics(conv: &Converter) -> Result<Kinematics, Diagnostic> {
             ));
         }
         rates.push(rate);
+        s.push(row);
     }
-    let s = rates
-        .iter()
-        .map(|r| (0..k).map(|a| r.diff(conv.symbols.velocity(a))).collect())
-        .collect();
     Ok(Kinematics { rates, s })
 }
 
@@ -66,27 +69,37 @@ pub fn check_constraints(conv: &Converter, kin: &Kinematics) -> Result<(), Diagn
             }
             ConstraintForm::Expression(e) => {
                 let expr = conv.convert(e)?;
-                if !is_homogeneous(conv, &expr, 1) {
+                let homogeneous = is_homogeneous(conv, &expr, 1);
+                conv.fits(e.span, Subject::Derived("the derivatives of this constraint"))?;
+                if !homogeneous {
                     return Err(spec.diagnostic(
                         e.span,
                         format!("constraint `{}` is not linear in the velocities", c.name),
                         Some("a Pfaffian constraint is W(q) q_dot = 0: every term has exactly one q_dot, to the first power".into()),
                     ));
                 }
-                (0..n).map(|j| expr.diff(conv.symbols.coord_rate(j))).collect()
+                let row = (0..n).map(|j| expr.diff(conv.symbols.coord_rate(j))).collect();
+                conv.fits(e.span, Subject::Derived("the derivatives of this constraint"))?;
+                row
             }
         };
         let k = spec.reduction.velocities.len();
         for a in 0..k {
             let ws = (0..n).fold(Expr::zero(), |acc, j| acc.add(&row[j].mul(&kin.s[j][a])));
+            conv.fits(c.span, Subject::Derived("W S for this constraint"))?;
             if !ws.is_zero() {
                 let nu = &spec.reduction.velocities[a].name;
+                // Printed only when short: the message is one line of a terminal.
+                let shown = if ws.size() <= SHOWN_SIZE {
+                    ws.display(&|s| conv.symbols.name(s).to_string()).to_string()
+                } else {
+                    format!("a sum of {} terms", ws.len())
+                };
                 return Err(spec.diagnostic(
                     spec.reduction.kinematics_span,
                     format!(
-                        "the kinematics violate constraint `{}`: W S is not zero in the column of `{nu}` (it is {})",
+                        "the kinematics violate constraint `{}`: W S is not zero in the column of `{nu}` (it is {shown})",
                         c.name,
-                        ws.display(&|s| conv.symbols.name(s).to_string())
                     ),
                     Some("choose q_dot = S(q) nu so that every constraint holds for all nu".into()),
                 ));

@@ -7,6 +7,7 @@
 //!   `d r/dt = sum_k (d r/d q_k) q_dot_k`, then as for an expression.
 
 use super::convert::Converter;
+use super::too_large::Subject;
 use crate::symbolic::{Expr, Rational};
 use model_spec::{Diagnostic, Kinetic};
 
@@ -94,6 +95,7 @@ pub fn kinetic_energy(conv: &Converter) -> Result<KineticEnergy, Diagnostic> {
                 let translational = mass.mul(&vx.mul(&vx).add(&vy.mul(&vy)));
                 let rotational = inertia.mul(&w.mul(&w));
                 t = t.add(&translational.add(&rotational).scale(&half));
+                conv.fits(body.span, Subject::Derived("the kinetic energy of this body"))?;
             }
             let span = bodies.first().map(|b| b.span).unwrap_or_default();
             from_energy(conv, &t, span)
@@ -102,7 +104,9 @@ pub fn kinetic_energy(conv: &Converter) -> Result<KineticEnergy, Diagnostic> {
 }
 
 fn from_energy(conv: &Converter, t: &Expr, span: model_spec::Span) -> Result<KineticEnergy, Diagnostic> {
-    if !is_homogeneous(conv, t, 2) {
+    let homogeneous = is_homogeneous(conv, t, 2);
+    conv.fits(span, Subject::Derived("the derivatives of this kinetic energy"))?;
+    if !homogeneous {
         return Err(conv.spec.diagnostic(
             span,
             "the kinetic energy is not quadratic in the velocities",
@@ -117,5 +121,6 @@ fn from_energy(conv: &Converter, t: &Expr, span: model_spec::Span) -> Result<Kin
     let mass = (0..n)
         .map(|i| (0..n).map(|j| first[i].diff(conv.symbols.coord_rate(j))).collect())
         .collect();
+    conv.fits(span, Subject::Derived("the mass matrix of this kinetic energy"))?;
     Ok(KineticEnergy { mass })
 }

@@ -24,6 +24,7 @@
 use super::convert::Converter;
 use super::kinematics::Kinematics;
 use super::kinetic::{KineticEnergy, is_homogeneous};
+use super::too_large::Subject;
 use crate::symbolic::{Expr, Rational, Symbol};
 use model_spec::Diagnostic;
 use std::collections::BTreeMap;
@@ -54,14 +55,22 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
     let qdot: Vec<Expr> = (0..n).map(|i| Expr::symbol(sym.coord_rate(i))).collect();
     let at_kinematics: BTreeMap<Symbol, Expr> = (0..n).map(|i| (sym.coord_rate(i), v[i].clone())).collect();
 
+    let equations = super::kinetic_span(spec);
     let potential = match &spec.potential {
         Some(e) => conv.convert(e)?,
         None => Expr::zero(),
     };
+    // dV/dq first, alone, so that an excess in it is blamed on the potential.
+    let potential_gradient: Vec<Expr> = (0..n).map(|i| potential.diff(sym.coord(i))).collect();
+    if let Some(e) = &spec.potential {
+        conv.fits(e.span, Subject::Derived("the derivatives of this potential"))?;
+    }
     let rayleigh = match &spec.rayleigh {
         Some(e) => {
             let r = conv.convert(e)?;
-            if !is_homogeneous(conv, &r, 2) {
+            let homogeneous = is_homogeneous(conv, &r, 2);
+            conv.fits(e.span, Subject::Derived("the derivatives of this Rayleigh function"))?;
+            if !homogeneous {
                 return Err(spec.diagnostic(
                     e.span,
                     "the Rayleigh function is not quadratic in the velocities",
@@ -76,17 +85,25 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
         None => Expr::zero(),
     };
     let mut q_force = vec![Expr::zero(); n];
+    // The first force on each coordinate, blamed for what grows from that coordinate's force.
+    let mut force_span = vec![None; n];
     for force in &spec.forces {
         q_force[force.coordinate] = q_force[force.coordinate].add(&conv.convert(&force.expr)?);
+        force_span[force.coordinate].get_or_insert(force.expr.span);
     }
 
     // a_j: the part of q_ddot that does not involve nu'.
     let drift: Vec<Expr> = (0..n)
         .map(|j| (0..n).fold(Expr::zero(), |acc, l| acc.add(&v[j].diff(sym.coord(l)).mul(&v[l]))))
         .collect();
+    conv.fits(
+        spec.reduction.kinematics_span,
+        Subject::Derived("the accelerations implied by these kinematics"),
+    )?;
     let kinetic = (0..n)
         .fold(Expr::zero(), |acc, i| acc.add(&qdot[i].mul(&dot(&m[i], &qdot))))
         .scale(&half);
+    conv.fits(equations, Subject::Derived("the kinetic energy of this mass matrix"))?;
     // Per coordinate: M a + M_dot q_dot - dT/dq + dV/dq, at q_dot = S nu.
     let bias: Vec<Expr> = (0..n)
         .map(|i| {
@@ -97,23 +114,34 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
                 acc.add(&mdot_ij.mul(&qdot[j]))
             });
             let velocity_terms = mdot_qdot.sub(&kinetic.diff(sym.coord(i))).subs(&at_kinematics);
-            dot(&m[i], &drift)
-                .add(&velocity_terms)
-                .add(&potential.diff(sym.coord(i)))
+            dot(&m[i], &drift).add(&velocity_terms).add(&potential_gradient[i])
         })
         .collect();
+    conv.fits(
+        equations,
+        Subject::Derived("the equations of motion derived from this kinetic energy"),
+    )?;
     let dissipation: Vec<Expr> = (0..n)
         .map(|i| rayleigh.diff(sym.coord_rate(i)).subs(&at_kinematics))
         .collect();
+    if let Some(e) = &spec.rayleigh {
+        conv.fits(
+            e.span,
+            Subject::Derived("the dissipative force of this Rayleigh function"),
+        )?;
+    }
     let time = sym.time();
-    let (applied, timed): (Vec<Expr>, Vec<Expr>) = q_force
-        .iter()
-        .map(|q| {
-            let q = q.subs(&at_kinematics);
-            let timed = q.filter_terms(&|term| term.depends_on(time));
-            (q.sub(&timed), timed)
-        })
-        .unzip();
+    let mut applied = Vec::with_capacity(n);
+    let mut timed = Vec::with_capacity(n);
+    for (q, span) in q_force.iter().zip(&force_span) {
+        let q = q.subs(&at_kinematics);
+        let t = q.filter_terms(&|term| term.depends_on(time));
+        applied.push(q.sub(&t));
+        timed.push(t);
+        if let Some(span) = span {
+            conv.fits(*span, Subject::Derived("this force at the kinematics"))?;
+        }
+    }
 
     let project_vector = |vec: &[Expr], sign: bool| -> Vec<Expr> {
         (0..k)
@@ -123,6 +151,26 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
             })
             .collect()
     };
+    let g_conservative = project_vector(&bias, true);
+    conv.fits(
+        equations,
+        Subject::Derived("the equations of motion derived from this kinetic energy"),
+    )?;
+    let g_dissipative = project_vector(&dissipation, true);
+    if let Some(e) = &spec.rayleigh {
+        conv.fits(
+            e.span,
+            Subject::Derived("the dissipative force of this Rayleigh function"),
+        )?;
+    }
+    let g_applied = project_vector(&applied, false);
+    let f_time = project_vector(&timed, false);
+    if let Some(force) = spec.forces.first() {
+        conv.fits(
+            force.expr.span,
+            Subject::Derived("the applied forces along the kinematics"),
+        )?;
+    }
     let mut nmat = vec![vec![Expr::zero(); k]; k];
     let ms: Vec<Vec<Expr>> = (0..n)
         .map(|i| {
@@ -139,12 +187,16 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
         }
     }
     let energy = kinetic.subs(&at_kinematics).add(&potential);
+    conv.fits(
+        equations,
+        Subject::Derived("the equations of motion derived from this kinetic energy"),
+    )?;
     Ok(Projected {
         n: nmat,
-        g_conservative: project_vector(&bias, true),
-        g_dissipative: project_vector(&dissipation, true),
-        g_applied: project_vector(&applied, false),
-        f_time: project_vector(&timed, false),
+        g_conservative,
+        g_dissipative,
+        g_applied,
+        f_time,
         energy,
     })
 }

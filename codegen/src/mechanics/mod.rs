@@ -7,6 +7,11 @@
 //! symmetric mass matrix, quadratic `T` and `R`, linear constraints and kinematics, `W S = 0`,
 //! solvable shape variables, group coordinates that drop out, and `N` nonsingular at the
 //! parameter defaults.
+//!
+//! The whole derivation runs under a size [`Budget`] (see [`crate::symbolic::budget`]): a spec
+//! whose expressions, equations or Jacobians would grow beyond it gets a located "expression too
+//! large" diagnostic instead of unbounded time and memory ([`too_large`] says where each excess
+//! is blamed).
 
 mod convert;
 mod jacobian;
@@ -16,13 +21,16 @@ mod maggi;
 mod nonsingular;
 mod reduction;
 mod symbols;
+mod too_large;
 
 pub use jacobian::Jacobians;
 pub use reduction::ReducedEquations;
 pub use symbols::SymbolTable;
 
 use crate::symbolic::Expr;
-use model_spec::{Diagnostic, Spec};
+use crate::symbolic::budget::{self, Budget};
+use model_spec::{Diagnostic, Kinetic, Span, Spec};
+use too_large::{Reporter, Subject};
 
 /// The derived model: reduced equations plus everything needed to emit or interpret them.
 pub struct Derived {
@@ -38,9 +46,32 @@ pub struct Derived {
     pub parameter_defaults: Vec<f64>,
 }
 
+/// Derives the reduced equations and their Jacobians under the default [`Budget`].
 pub fn derive(spec: &Spec) -> Result<Derived, Diagnostic> {
+    derive_within(spec, Budget::DEFAULT)
+}
+
+/// Derives under `budget`: an excess is a located "expression too large" diagnostic.
+pub fn derive_within(spec: &Spec, limits: Budget) -> Result<Derived, Diagnostic> {
+    let reporter = Reporter::default();
+    let outcome = budget::within(limits, || steps(spec, limits, &reporter));
+    match outcome {
+        Ok(result) => result,
+        // Every step ends at a checkpoint, so a report exists; the fallback only keeps this total.
+        Err(x) => Err(reporter.take().unwrap_or_else(|| {
+            too_large::diagnostic(
+                spec,
+                kinetic_span(spec),
+                Subject::Derived("the equations of motion derived from this kinetic energy"),
+                x,
+            )
+        })),
+    }
+}
+
+fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Diagnostic> {
     let symbols = SymbolTable::new(spec);
-    let conv = convert::Converter::new(spec, &symbols)?;
+    let conv = convert::Converter::new(spec, &symbols, reporter)?;
     let kin = kinetic::kinetic_energy(&conv)?;
     let kinem = kinematics::kinematics(&conv)?;
     kinematics::check_constraints(&conv, &kinem)?;
@@ -51,12 +82,18 @@ pub fn derive(spec: &Spec) -> Result<Derived, Diagnostic> {
             acc.add(&Expr::symbol(equations.state[i]).mul(&part[i]))
         })
     };
-    let params: Vec<_> = (0..symbols.param_count()).map(|i| symbols.param(i)).collect();
-    let jacobians = jacobian::jacobians(&equations, &params);
+    let power_dissipative = power(&equations.g_dissipative);
+    let power_applied = power(&equations.g_applied);
+    let power_time = power(&equations.f_time);
+    conv.fits(
+        kinetic_span(spec),
+        Subject::Derived("the power of the forces derived from this kinetic energy"),
+    )?;
+    let jacobians = jacobian::jacobians(&conv, &equations, limits)?;
     let derived = Derived {
-        power_dissipative: power(&equations.g_dissipative),
-        power_applied: power(&equations.g_applied),
-        power_time: power(&equations.f_time),
+        power_dissipative,
+        power_applied,
+        power_time,
         jacobians,
         parameter_defaults: spec.parameters.iter().map(|p| p.value).collect(),
         equations,
@@ -64,4 +101,14 @@ pub fn derive(spec: &Spec) -> Result<Derived, Diagnostic> {
     };
     nonsingular::check(spec, &derived)?;
     Ok(derived)
+}
+
+/// Where the kinetic energy is given: the origin of the equations of motion, blamed for what
+/// grows in them when no single other item is to blame.
+pub(crate) fn kinetic_span(spec: &Spec) -> Span {
+    match &spec.kinetic {
+        Kinetic::MassMatrix { span, .. } => *span,
+        Kinetic::Expression(e) => e.span,
+        Kinetic::Bodies(b) => b.first().map(|b| b.span).unwrap_or_default(),
+    }
 }

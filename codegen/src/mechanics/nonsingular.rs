@@ -4,7 +4,7 @@
 //! velocities need no sampling.
 
 use super::Derived;
-use model_spec::{Diagnostic, Kinetic, Spec};
+use model_spec::{Diagnostic, Spec};
 use sleigh_generated::linalg::lu_factor;
 
 const SAMPLES: [f64; 4] = [0.0, 0.37, -1.13, 2.41];
@@ -29,13 +29,8 @@ pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
         let regular = lu_factor(&mut n, dim, &mut piv);
         let smallest = (0..dim).map(|i| n[i * dim + i].abs()).fold(f64::INFINITY, f64::min);
         if !regular || !smallest.is_finite() || !(smallest > 1e-12 * scale) {
-            let span = match &spec.kinetic {
-                Kinetic::MassMatrix { span, .. } => *span,
-                Kinetic::Expression(e) => e.span,
-                Kinetic::Bodies(b) => b.first().map(|b| b.span).unwrap_or_default(),
-            };
             return Err(spec.diagnostic(
-                span,
+                super::kinetic_span(spec),
                 "the reduced mass matrix N is singular at the parameter defaults",
                 Some("the kinetic energy must involve every quasi-velocity independently (check the kinematics and masses)".into()),
             ));

@@ -10,6 +10,7 @@
 use super::convert::Converter;
 use super::kinematics::Kinematics;
 use super::maggi::Projected;
+use super::too_large::Subject;
 use crate::symbolic::{Expr, Rational, Symbol};
 use model_spec::{Diagnostic, StateEntry};
 use num_traits::{One, Zero};
@@ -106,14 +107,19 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
                 Some("write it as a combination like theta2 - theta1".into()),
             )
         };
+        let derivatives: Vec<Expr> = (0..n).map(|j| sigma.diff(sym.coord(j))).collect();
+        let offset = sigma.subs(&zero_q);
+        conv.fits(
+            shape.expr.span,
+            Subject::Derived("the derivatives of this shape variable"),
+        )?;
         let mut row = Vec::with_capacity(n);
-        for j in 0..n {
-            match sigma.diff(sym.coord(j)).as_constant() {
+        for d in &derivatives {
+            match d.as_constant() {
                 Some(c) => row.push(c.clone()),
                 None => return Err(not_linear()),
             }
         }
-        let offset = sigma.subs(&zero_q);
         if offset.as_constant().is_none() && !offset.is_zero() {
             return Err(not_linear());
         }
@@ -149,10 +155,13 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
     };
     // Blame the most specific source first.
     if let Some(p) = &spec.potential {
-        if let Some(g) = depends_on_group(&reduce_one(&conv.convert(p)?)) {
+        let reduced = reduce_one(&conv.convert(p)?);
+        conv.fits(p.span, Subject::Derived("this potential in the shape variables"))?;
+        if let Some(g) = depends_on_group(&reduced) {
             return Err(symmetry_error("the potential", g, p.span));
         }
     }
+    let reduced = Subject::Derived("the equations of motion in the shape variables");
     let group_span = red.group.first().map(|(_, s)| *s).unwrap_or(red.span);
 
     let k = red.velocities.len();
@@ -198,6 +207,7 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
     for a in 0..k {
         for b in 0..k {
             let e = reduce_one(&projected.n[a][b]);
+            conv.fits(red.span, reduced)?;
             if let Some(g) = depends_on_group(&e) {
                 return Err(symmetry_error("the mass matrix N", g, group_span));
             }
@@ -205,6 +215,7 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         }
         for (slot, (src, label)) in sources.iter().zip(labels).enumerate() {
             let e = reduce_one(&src[a]);
+            conv.fits(red.span, reduced)?;
             if let Some(g) = depends_on_group(&e) {
                 return Err(symmetry_error(label, g, group_span));
             }
@@ -216,6 +227,7 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         nmat[i][i] = Expr::one();
         let rate = (0..n).fold(Expr::zero(), |acc, j| acc.add(&kinem.rates[j].scale(&coeffs[j])));
         let rate = reduce_one(&rate);
+        conv.fits(red.span, reduced)?;
         if let Some(g) = depends_on_group(&rate) {
             return Err(symmetry_error(
                 &format!("the rate of shape `{}`", red.shape[s].name),
@@ -226,13 +238,16 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         vectors[0][i] = rate;
     }
     let energy = reduce_one(&projected.energy);
+    conv.fits(red.span, reduced)?;
     if let Some(g) = depends_on_group(&energy) {
         return Err(symmetry_error("the energy", g, group_span));
     }
     let group_rates = red.group.iter().map(|(i, _)| reduce_one(&kinem.rates[*i])).collect();
+    conv.fits(red.span, reduced)?;
     let mut outputs = Vec::with_capacity(spec.outputs.len());
     for o in &spec.outputs {
         outputs.push(reduce_one(&conv.convert(&o.expr)?));
+        conv.fits(o.expr.span, Subject::Derived("this output in the shape variables"))?;
     }
     let [g_conservative, g_dissipative, g_applied, f_time] = vectors;
     Ok(ReducedEquations {

@@ -143,16 +143,16 @@ pub enum Exceeded {
 }
 
 impl fmt::Display for Exceeded {
-    /// A clause that completes "the expression ...".
+    /// A clause that completes "the expression ..." (or any subject, singular or plural).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Exceeded::Size(limit) => write!(
                 f,
-                "grows beyond the size limit of {limit} (terms, factors and nested arguments written out)"
+                "would grow beyond the size limit of {limit} (terms, factors and nested arguments written out)"
             ),
             Exceeded::Work(limit) => write!(f, "would take more than {limit} steps of term arithmetic to expand"),
-            Exceeded::Depth(limit) => write!(f, "nests functions and powers more than {limit} deep"),
-            Exceeded::Number(limit) => write!(f, "needs an exact number of more than {limit} bits"),
+            Exceeded::Depth(limit) => write!(f, "would nest functions and powers more than {limit} deep"),
+            Exceeded::Number(limit) => write!(f, "would need an exact number of more than {limit} bits"),
         }
     }
 }
