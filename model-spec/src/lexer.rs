@@ -5,7 +5,7 @@
 
 use num_rational::BigRational;
 
-use crate::number::{MAX_EXPONENT, decimal};
+use crate::number::{MAX_DIGITS, MAX_EXPONENT, decimal};
 use crate::parser::ExprError;
 use crate::span::Span;
 
@@ -183,6 +183,18 @@ fn number(text: &str, start: usize) -> Result<(Token, usize), ExprError> {
         ));
     }
     let int = text.get(start..int_end).unwrap_or("");
+    let digits = int.len() + frac.len();
+    if digits > MAX_DIGITS {
+        // The digits are ASCII, so any byte is a boundary; show only the start of the number.
+        let shown = literal.get(..12).unwrap_or(literal);
+        return Err(ExprError::new(
+            Span::new(start, end),
+            format!("the number `{shown}...` has {digits} digits"),
+            format!(
+                "number literals are limited to {MAX_DIGITS} digits; write it with fewer, using an exponent if needed (`1.5e300`)"
+            ),
+        ));
+    }
     let value = decimal(int, frac, exponent).ok_or_else(|| {
         ExprError::new(
             Span::new(start, end),
@@ -237,6 +249,13 @@ mod tests {
         assert!(lex("x ** 2").unwrap_err().message.contains("`**`"));
         assert!(lex("1e").unwrap_err().help.contains("exponent"));
         assert!(lex("1e99999").unwrap_err().message.contains("too large"));
+        let long = format!("0.{}", "3".repeat(1000));
+        let e = lex(&long).unwrap_err();
+        assert_eq!(
+            (e.span, e.message.as_str()),
+            (Span::new(0, 1002), "the number `0.3333333333...` has 1001 digits")
+        );
+        assert!(lex(&"7".repeat(1000)).is_ok());
         assert_eq!(lex("a # b").unwrap_err().span, Span::new(2, 3));
         assert_eq!(lex("é").unwrap_err().span, Span::new(0, 2));
     }

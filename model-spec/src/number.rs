@@ -9,6 +9,11 @@ use num_traits::{One, Signed, Zero};
 /// billion would mean a billion-digit integer: refuse it instead.
 pub(crate) const MAX_EXPONENT: u32 = 1000;
 
+/// The most digits (before and after the point together) a literal may have. Reading decimal
+/// digits into a big integer takes time quadratic in their number (a million digits: a second),
+/// and 1000 digits already hold far more than any `f64`, into which every value ends up.
+pub(crate) const MAX_DIGITS: usize = 1000;
+
 /// `int_digits.frac_digits e exponent` exactly. `None` when the digits are empty or the scale
 /// is beyond any representable size.
 pub(crate) fn decimal(int_digits: &str, frac_digits: &str, exponent: i64) -> Option<BigRational> {

@@ -57,6 +57,7 @@ const CASES: &[Case] = &[
     case("missing_reduction", 1, 1, "the spec has no [reduction] section", None),
     case("no_kinetic_form", 10, 1, "no kinetic energy is given", None),
     case("number_suffix", 12, 17, "unexpected `_f64` right after the number `2.0`", None),
+    case("number_too_long", 13, 24, "the number `6.0221407602...` has 1601 digits", Some("limited to 1000 digits")),
     case("output_used", 21, 7, "output `px` cannot appear in [outputs] py", None),
     case("parameter_inf", 5, 15, "parameter `k` is infinite", None),
     case("parameter_nan", 5, 5, "parameter `k` is NaN", None),
