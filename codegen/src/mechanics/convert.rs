@@ -6,8 +6,8 @@
 //! the budget is checked after every node.
 
 use super::symbols::SymbolTable;
-use super::too_large::{Reporter, Subject};
-use crate::symbolic::budget;
+use super::too_large::{self, Reporter, Subject, Suspect};
+use crate::symbolic::budget::{self, Budget};
 use crate::symbolic::{Expr, SymbolicError};
 use model_spec::{BinOp, Diagnostic, ExprKind, Func, Name, Span, Spec};
 
@@ -16,17 +16,25 @@ pub struct Converter<'a> {
     pub symbols: &'a SymbolTable,
     pub definitions: Vec<Expr>,
     reporter: &'a Reporter,
+    /// The budget the derivation runs under, for tests of single items on an excess.
+    limits: Budget,
 }
 
 impl<'a> Converter<'a> {
     /// Converts every definition in dependency order (model-spec guarantees each uses only
     /// earlier ones).
-    pub fn new(spec: &'a Spec, symbols: &'a SymbolTable, reporter: &'a Reporter) -> Result<Self, Diagnostic> {
+    pub fn new(
+        spec: &'a Spec,
+        symbols: &'a SymbolTable,
+        reporter: &'a Reporter,
+        limits: Budget,
+    ) -> Result<Self, Diagnostic> {
         let mut conv = Converter {
             spec,
             symbols,
             definitions: Vec::with_capacity(spec.definitions.len()),
             reporter,
+            limits,
         };
         for def in &spec.definitions {
             let e = conv.convert(&def.expr)?;
@@ -39,6 +47,24 @@ impl<'a> Converter<'a> {
     /// the budget is exhausted, blaming `span` if no earlier checkpoint did.
     pub fn fits(&self, span: Span, subject: Subject) -> Result<(), Diagnostic> {
         budget::check().map_err(|x| self.reporter.report(self.spec, span, subject, x))
+    }
+
+    /// A checkpoint after a step that combines several items: on an excess, blames the first of
+    /// `suspects` that is too large by itself (see [`too_large`]), else `span`.
+    pub fn fits_blaming(
+        &self,
+        span: Span,
+        subject: Subject,
+        suspects: impl FnOnce() -> Vec<Suspect<'a>>,
+    ) -> Result<(), Diagnostic> {
+        if budget::check().is_ok() {
+            return Ok(());
+        }
+        let suspects = suspects();
+        match too_large::first_too_large(self, &suspects, self.limits) {
+            Some(s) => self.fits(s.expr.span, Subject::Derived(s.subject)),
+            None => self.fits(span, subject),
+        }
     }
 
     /// The spec expression as a canonical expression; `Err` at the innermost node that cannot be

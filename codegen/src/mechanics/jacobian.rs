@@ -9,13 +9,12 @@
 //! Each array mixes several spec items (`g_conservative` comes from the kinetic energy, the
 //! kinematics and the potential). When one is too large, the items that feed it are
 //! differentiated alone, as often as the array needs, under a fresh budget, and the first that
-//! is too large by itself is blamed ([`blame`]); if none is, the item the array is derived from
-//! (the kinetic energy, the Rayleigh function, the first force).
+//! is too large by itself is blamed ([`suspects`]); if none is, the item the array is derived
+//! from (the kinetic energy, the Rayleigh function, the first force).
 
 use super::convert::Converter;
 use super::reduction::ReducedEquations;
-use super::too_large::Subject;
-use crate::symbolic::budget::{self, Budget};
+use super::too_large::{Subject, Suspect, kinematics_suspects};
 use crate::symbolic::{Expr, Symbol};
 use model_spec::{Diagnostic, Span};
 
@@ -85,10 +84,13 @@ enum Wrt {
     Parameters,
 }
 
-pub fn jacobians(conv: &Converter, eq: &ReducedEquations, limits: Budget) -> Result<Jacobians, Diagnostic> {
+pub fn jacobians(conv: &Converter, eq: &ReducedEquations) -> Result<Jacobians, Diagnostic> {
     let sym = conv.symbols;
     let params: Vec<Symbol> = (0..sym.param_count()).map(|i| sym.param(i)).collect();
-    let fits = |part, wrt| checkpoint(conv, part, wrt, limits);
+    let fits = |part, wrt| {
+        let (span, subject) = derived_from(conv, part);
+        conv.fits_blaming(span, subject, || suspects(conv, part, wrt))
+    };
     let n_vv = velocity_block(eq);
     let dg_conservative = gradient(&eq.g_conservative, &eq.state);
     fits(Part::Conservative, Wrt::State)?;
@@ -124,28 +126,8 @@ pub fn jacobians(conv: &Converter, eq: &ReducedEquations, limits: Budget) -> Res
     })
 }
 
-/// The budget checkpoint after the arrays of `part`: on an excess, the located report.
-fn checkpoint(conv: &Converter, part: Part, wrt: Wrt, limits: Budget) -> Result<(), Diagnostic> {
-    if budget::check().is_ok() {
-        return Ok(());
-    }
-    let (span, subject) = blame(conv, part, wrt, limits);
-    conv.fits(span, subject)
-}
-
-/// One spec item that feeds a Jacobian, with the derivatives the Jacobian takes of it: first
-/// with respect to each of `first`, then (if `second` is not empty) each of those with respect
-/// to each of `second`.
-struct Suspect<'s> {
-    expr: &'s model_spec::Expr,
-    subject: &'static str,
-    first: Vec<Symbol>,
-    second: Vec<Symbol>,
-}
-
-/// The item to blame for an excess in the Jacobian of `part`: the first suspect that is too
-/// large by itself, else the item `part` is derived from.
-fn blame(conv: &Converter, part: Part, wrt: Wrt, limits: Budget) -> (Span, Subject) {
+/// The items that feed the Jacobian of `part`, each with the derivatives the Jacobian takes of it.
+fn suspects<'s>(conv: &Converter<'s>, part: Part, wrt: Wrt) -> Vec<Suspect<'s>> {
     let spec = conv.spec;
     let sym = conv.symbols;
     let n = spec.coordinates.len();
@@ -154,12 +136,9 @@ fn blame(conv: &Converter, part: Part, wrt: Wrt, limits: Budget) -> (Span, Subje
     let params: Vec<Symbol> = (0..sym.param_count()).map(|i| sym.param(i)).collect();
     let both: Vec<Symbol> = coords.iter().chain(&rates).copied().collect();
     // The second differentiation: in the state (through q and q_dot) or in the parameters.
-    let then = |state: &[Symbol]| {
-        if wrt == Wrt::State {
-            state.to_vec()
-        } else {
-            params.clone()
-        }
+    let then = |state: &[Symbol]| match wrt {
+        Wrt::State => state.to_vec(),
+        Wrt::Parameters => params.clone(),
     };
     let mut suspects = Vec::new();
     match part {
@@ -185,11 +164,7 @@ fn blame(conv: &Converter, part: Part, wrt: Wrt, limits: Budget) -> (Span, Subje
         }
         Part::Applied => {
             for force in &spec.forces {
-                let mut first = if wrt == Wrt::State {
-                    both.clone()
-                } else {
-                    params.clone()
-                };
+                let mut first = then(&both);
                 first.push(sym.time());
                 suspects.push(Suspect {
                     expr: &force.expr,
@@ -201,20 +176,14 @@ fn blame(conv: &Converter, part: Part, wrt: Wrt, limits: Budget) -> (Span, Subje
         }
         Part::MassMatrix => {}
     }
-    // The kinematics enter every part through S and its derivatives.
-    for e in &spec.reduction.kinematics {
-        suspects.push(Suspect {
-            expr: e,
-            subject: "the second derivatives of this kinematics entry",
-            first: coords.clone(),
-            second: then(&coords),
-        });
-    }
-    for s in &suspects {
-        if too_large_alone(conv, s, limits) {
-            return (s.expr.span, Subject::Derived(s.subject));
-        }
-    }
+    let params_then = (wrt == Wrt::Parameters).then_some(params.as_slice());
+    suspects.extend(kinematics_suspects(conv, params_then));
+    suspects
+}
+
+/// The item the Jacobian of `part` is derived from, blamed when no suspect is too large alone.
+fn derived_from(conv: &Converter, part: Part) -> (Span, Subject) {
+    let spec = conv.spec;
     let kinetic = (
         super::kinetic_span(spec),
         Subject::Derived("the Jacobian of the equations of motion derived from this kinetic energy"),
@@ -231,22 +200,4 @@ fn blame(conv: &Converter, part: Part, wrt: Wrt, limits: Budget) -> (Span, Subje
             (f.expr.span, Subject::Derived("the Jacobian of the applied forces"))
         }),
     }
-}
-
-/// Whether the suspect's derivatives exceed a fresh budget of the same limits. Run while the
-/// derivation's own scope is poisoned: the nested scope has its own verdict, and the suspect
-/// converts exactly as it did before (it did not exceed then), so nothing is reported.
-fn too_large_alone(conv: &Converter, s: &Suspect, limits: Budget) -> bool {
-    let outcome = budget::within(limits, || {
-        let Ok(e) = conv.convert(s.expr) else {
-            return;
-        };
-        for &a in &s.first {
-            let d = e.diff(a);
-            for &b in &s.second {
-                let _ = d.diff(b);
-            }
-        }
-    });
-    outcome.is_err()
 }

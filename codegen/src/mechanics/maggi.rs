@@ -24,7 +24,7 @@
 use super::convert::Converter;
 use super::kinematics::Kinematics;
 use super::kinetic::{KineticEnergy, is_homogeneous};
-use super::too_large::Subject;
+use super::too_large::{Subject, kinematics_suspects};
 use crate::symbolic::{Expr, Rational, Symbol};
 use model_spec::Diagnostic;
 use std::collections::BTreeMap;
@@ -55,7 +55,10 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
     let qdot: Vec<Expr> = (0..n).map(|i| Expr::symbol(sym.coord_rate(i))).collect();
     let at_kinematics: BTreeMap<Symbol, Expr> = (0..n).map(|i| (sym.coord_rate(i), v[i].clone())).collect();
 
+    // Where the equations of motion come from; the kinematics enter them through S and its
+    // derivatives, so they are the suspects of every step that combines items.
     let equations = super::kinetic_span(spec);
+    let motion = Subject::Derived("the equations of motion derived from this kinetic energy");
     let potential = match &spec.potential {
         Some(e) => conv.convert(e)?,
         None => Expr::zero(),
@@ -96,9 +99,10 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
     let drift: Vec<Expr> = (0..n)
         .map(|j| (0..n).fold(Expr::zero(), |acc, l| acc.add(&v[j].diff(sym.coord(l)).mul(&v[l]))))
         .collect();
-    conv.fits(
+    conv.fits_blaming(
         spec.reduction.kinematics_span,
         Subject::Derived("the accelerations implied by these kinematics"),
+        || kinematics_suspects(conv, None),
     )?;
     let kinetic = (0..n)
         .fold(Expr::zero(), |acc, i| acc.add(&qdot[i].mul(&dot(&m[i], &qdot))))
@@ -117,10 +121,7 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
             dot(&m[i], &drift).add(&velocity_terms).add(&potential_gradient[i])
         })
         .collect();
-    conv.fits(
-        equations,
-        Subject::Derived("the equations of motion derived from this kinetic energy"),
-    )?;
+    conv.fits_blaming(equations, motion, || kinematics_suspects(conv, None))?;
     let dissipation: Vec<Expr> = (0..n)
         .map(|i| rayleigh.diff(sym.coord_rate(i)).subs(&at_kinematics))
         .collect();
@@ -152,24 +153,17 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
             .collect()
     };
     let g_conservative = project_vector(&bias, true);
-    conv.fits(
-        equations,
-        Subject::Derived("the equations of motion derived from this kinetic energy"),
-    )?;
+    conv.fits_blaming(equations, motion, || kinematics_suspects(conv, None))?;
     let g_dissipative = project_vector(&dissipation, true);
     if let Some(e) = &spec.rayleigh {
-        conv.fits(
-            e.span,
-            Subject::Derived("the dissipative force of this Rayleigh function"),
-        )?;
+        let subject = Subject::Derived("the dissipative force of this Rayleigh function");
+        conv.fits_blaming(e.span, subject, || kinematics_suspects(conv, None))?;
     }
     let g_applied = project_vector(&applied, false);
     let f_time = project_vector(&timed, false);
     if let Some(force) = spec.forces.first() {
-        conv.fits(
-            force.expr.span,
-            Subject::Derived("the applied forces along the kinematics"),
-        )?;
+        let subject = Subject::Derived("the applied forces along the kinematics");
+        conv.fits_blaming(force.expr.span, subject, || kinematics_suspects(conv, None))?;
     }
     let mut nmat = vec![vec![Expr::zero(); k]; k];
     let ms: Vec<Vec<Expr>> = (0..n)
@@ -187,10 +181,7 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
         }
     }
     let energy = kinetic.subs(&at_kinematics).add(&potential);
-    conv.fits(
-        equations,
-        Subject::Derived("the equations of motion derived from this kinetic energy"),
-    )?;
+    conv.fits_blaming(equations, motion, || kinematics_suspects(conv, None))?;
     Ok(Projected {
         n: nmat,
         g_conservative,

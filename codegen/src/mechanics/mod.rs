@@ -71,7 +71,7 @@ pub fn derive_within(spec: &Spec, limits: Budget) -> Result<Derived, Diagnostic>
 
 fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Diagnostic> {
     let symbols = SymbolTable::new(spec);
-    let conv = convert::Converter::new(spec, &symbols, reporter)?;
+    let conv = convert::Converter::new(spec, &symbols, reporter, limits)?;
     let kin = kinetic::kinetic_energy(&conv)?;
     let kinem = kinematics::kinematics(&conv)?;
     kinematics::check_constraints(&conv, &kinem)?;
@@ -89,7 +89,7 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Di
         kinetic_span(spec),
         Subject::Derived("the power of the forces derived from this kinetic energy"),
     )?;
-    let jacobians = jacobian::jacobians(&conv, &equations, limits)?;
+    let jacobians = jacobian::jacobians(&conv, &equations)?;
     let derived = Derived {
         power_dissipative,
         power_applied,

@@ -11,17 +11,20 @@
 //! - each step of the mechanics checks after the work it does on one spec item (the derivatives
 //!   of the potential, the kinetic energy of a body, a kinematics entry, a force) and before it
 //!   draws any conclusion from the results, which are placeholders once the scope is poisoned;
-//! - the Jacobians combine several items; when one of them is too large, each item that feeds it
-//!   is differentiated alone, under a fresh budget, and the first that is too large by itself is
-//!   named (a deeply nested potential, say); otherwise the kinetic energy, where the equations of
-//!   motion come from.
+//! - steps that combine several items (the projection on the kinematics, the Jacobians) name
+//!   *suspects*: when the step is too large, each suspect is differentiated alone, as the step
+//!   differentiates it, under a fresh budget, and the first that is too large by itself is named
+//!   (a deeply nested potential or kinematics entry, say); otherwise the item the step is derived
+//!   from (the kinetic energy, where the equations of motion come from).
 //!
 //! The first report is kept: every later checkpoint returns it again, so the diagnostic does not
 //! depend on how far a poisoned computation got.
 
 use std::cell::RefCell;
 
-use crate::symbolic::budget::Exceeded;
+use super::convert::Converter;
+use crate::symbolic::Symbol;
+use crate::symbolic::budget::{self, Budget, Exceeded};
 use model_spec::{Diagnostic, Span, Spec};
 
 /// What grew too large, for the message.
@@ -72,4 +75,59 @@ pub fn diagnostic(spec: &Spec, span: Span, subject: Subject, x: Exceeded) -> Dia
         (Exceeded::Size(_) | Exceeded::Work(_), Subject::Derived(_)) => "nested sin, cos and tan double in size with every derivative, so nest them less deeply; otherwise make constant parts parameters".to_string(),
     };
     spec.diagnostic(span, format!("expression too large: {what} {x}"), Some(help))
+}
+
+/// A spec item that feeds a combined step, with the derivatives the step takes of it: with
+/// respect to each of `first`, then each of those with respect to each of `second` (if any).
+pub struct Suspect<'s> {
+    pub expr: &'s model_spec::Expr,
+    pub subject: &'static str,
+    pub first: Vec<Symbol>,
+    pub second: Vec<Symbol>,
+}
+
+/// Every kinematics entry, differentiated twice in the coordinates, or in the coordinates and
+/// then in `then` (the parameters, for parameter Jacobians): the kinematics enter every force
+/// through `S`, the drift `(d S nu / d q) S nu` and their Jacobians.
+pub fn kinematics_suspects<'s>(conv: &Converter<'s>, then: Option<&[Symbol]>) -> Vec<Suspect<'s>> {
+    let n = conv.spec.coordinates.len();
+    let coords: Vec<Symbol> = (0..n).map(|i| conv.symbols.coord(i)).collect();
+    let second = then.map_or_else(|| coords.clone(), <[Symbol]>::to_vec);
+    conv.spec
+        .reduction
+        .kinematics
+        .iter()
+        .map(|e| Suspect {
+            expr: e,
+            subject: "the second derivatives of this kinematics entry",
+            first: coords.clone(),
+            second: second.clone(),
+        })
+        .collect()
+}
+
+/// The first suspect whose derivatives exceed a fresh budget of the same limits by themselves.
+///
+/// Runs while the derivation's own scope is poisoned: each test has its own nested scope and
+/// verdict, and a suspect converts exactly as it did before (every suspect was converted
+/// earlier under the same limits, without excess), so nothing is reported from here.
+pub fn first_too_large<'s, 'a>(
+    conv: &Converter,
+    suspects: &'a [Suspect<'s>],
+    limits: Budget,
+) -> Option<&'a Suspect<'s>> {
+    suspects.iter().find(|s| {
+        budget::within(limits, || {
+            let Ok(e) = conv.convert(s.expr) else {
+                return;
+            };
+            for &a in &s.first {
+                let d = e.diff(a);
+                for &b in &s.second {
+                    let _ = d.diff(b);
+                }
+            }
+        })
+        .is_err()
+    })
 }
