@@ -75,6 +75,22 @@ fn chains_of_one_to_six_links_parse_derive_and_pass_check() {
     }
 }
 
+/// The size budget of the derivation admits the ten-link chain with a margin: it derives (Jacobians
+/// included) under a fifth of the default limits (it needs a twentieth of the size limit and a
+/// ninth of the work limit).
+#[test]
+fn a_ten_link_chain_fits_a_fifth_of_the_size_budget() {
+    use codegen::symbolic::budget::Budget;
+    let fifth = Budget {
+        max_size: Budget::DEFAULT.max_size / 5,
+        max_work: Budget::DEFAULT.max_work / 5,
+        ..Budget::DEFAULT
+    };
+    if let Err(d) = codegen::mechanics::derive_within(&chain(10), fifth) {
+        panic!("{d}");
+    }
+}
+
 #[test]
 fn chain_template_rejects_impossible_sizes() {
     assert!(sleigh::chain::chain_spec(0).is_err());

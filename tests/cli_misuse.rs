@@ -139,6 +139,12 @@ const CASES: &[(&str, &str)] = &[
     ("merge", "FILES"),
     ("no-such-command", "no-such-command"),
     ("models --no-such-flag", "--no-such-flag"),
+    // Specs too large for the symbolic engine (codegen/tests/bad), and a number too long to read.
+    ("check codegen/tests/bad/power_of_sum.toml", "expression too large"),
+    ("codegen codegen/tests/bad/nested_sin.toml", "expression too large"),
+    ("check codegen/tests/bad/nested_sin_second_derivative.toml", "expression too large"),
+    ("eval codegen/tests/bad/deep_definitions.toml --state 1,2 --json", "expression too large"),
+    ("check model-spec/tests/bad/number_too_long.toml", "1601 digits"),
     // Files to write that cannot be written.
     ("codegen models/duffing.toml -o /nonexistent-dir/x.rs", "/nonexistent-dir/x.rs"),
     ("simulate duffing --state 1,2 --t-end 1 --csv /nonexistent-dir/x.csv --json", "/nonexistent-dir/x.csv"),

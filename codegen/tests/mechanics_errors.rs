@@ -1,7 +1,11 @@
 //! Every mechanics-level check of the spec contract, each with a failing spec in tests/bad and
-//! the located message it must produce (file:line:column: what; what to do).
+//! the located message it must produce (file:line:column: what; what to do). That includes the
+//! size budget: every way found to blow up the symbolic core has a spec here, which must fail
+//! fast.
 
+use std::collections::BTreeSet;
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 fn error_of(file: &str) -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad").join(file);
@@ -13,57 +17,77 @@ fn error_of(file: &str) -> String {
     }
 }
 
+/// The checks of the spec contract: (file, location, message).
+const CHECKS: &[(&str, &str, &str)] = &[
+    (
+        "asymmetric_mass_matrix.toml",
+        "asymmetric_mass_matrix.toml:8:30:",
+        "not symmetric",
+    ),
+    (
+        "kinetic_not_quadratic.toml",
+        "kinetic_not_quadratic.toml:6:12:",
+        "not quadratic in the velocities",
+    ),
+    (
+        "nonlinear_constraint.toml",
+        "nonlinear_constraint.toml:9:9:",
+        "not linear in the velocities",
+    ),
+    (
+        "kinematics_violate_constraint.toml",
+        "kinematics_violate_constraint.toml:16:14:",
+        "violate constraint `knife_edge`",
+    ),
+    (
+        "symmetry_broken_by_potential.toml",
+        "symmetry_broken_by_potential.toml:7:14:",
+        "symmetry is not one",
+    ),
+    ("singular_n.toml", "singular_n.toml:6:12:", "singular"),
+    (
+        "shape_not_invertible.toml",
+        "shape_not_invertible.toml:8:1:",
+        "cannot be solved for the coordinates",
+    ),
+    (
+        "shape_not_linear.toml",
+        "shape_not_linear.toml:11:16:",
+        "affine function of the coordinates",
+    ),
+    (
+        "rayleigh_not_quadratic.toml",
+        "rayleigh_not_quadratic.toml:8:13:",
+        "Rayleigh function is not quadratic",
+    ),
+    (
+        "kinematics_not_linear.toml",
+        "kinematics_not_linear.toml:9:25:",
+        "linear in the quasi-velocities",
+    ),
+];
+
+/// The specs that exceed the size budget: (file, location, message).
+#[rustfmt::skip]
+const TOO_LARGE: &[(&str, &str, &str)] = &[
+    ("power_of_sum.toml", "power_of_sum.toml:9:16:", "expression too large: it would take more than 1000000 steps of term arithmetic to expand"),
+    ("power_of_long_sum.toml", "power_of_long_sum.toml:14:14:", "expression too large: it would take more than"),
+    ("power_of_kernel.toml", "power_of_kernel.toml:8:14:", "expression too large: it would take more than"),
+    ("nested_sin.toml", "nested_sin.toml:8:14:", "expression too large: the derivatives of this potential would grow beyond the size limit of 1000000"),
+    ("nested_sin_second_derivative.toml", "nested_sin_second_derivative.toml:8:14:", "expression too large: the second derivatives of this potential would"),
+    ("nested_tan.toml", "nested_tan.toml:8:14:", "expression too large: the second derivatives of this potential would"),
+    ("nested_sin_force.toml", "nested_sin_force.toml:10:6:", "expression too large: the derivatives of this force would"),
+    ("nested_sin_kinematics.toml", "nested_sin_kinematics.toml:11:25:", "expression too large: the second derivatives of this kinematics entry would"),
+    ("doubling_definitions.toml", "doubling_definitions.toml:23:8:", "expression too large: it would grow beyond the size limit of 1000000"),
+    ("squaring_definitions.toml", "squaring_definitions.toml:14:7:", "expression too large: it would take more than"),
+    ("deep_definitions.toml", "deep_definitions.toml:70:8:", "expression too large: it would nest functions and powers more than 64 deep"),
+    ("huge_constant_power.toml", "huge_constant_power.toml:8:16:", "expression too large: it would need an exact number of more than 4096 bits"),
+    ("huge_number_product.toml", "huge_number_product.toml:8:22:", "expression too large: it would need an exact number of more than 4096 bits"),
+];
+
 #[test]
 fn each_bad_spec_gets_its_located_message() {
-    let cases = [
-        (
-            "asymmetric_mass_matrix.toml",
-            "asymmetric_mass_matrix.toml:8:30:",
-            "not symmetric",
-        ),
-        (
-            "kinetic_not_quadratic.toml",
-            "kinetic_not_quadratic.toml:6:12:",
-            "not quadratic in the velocities",
-        ),
-        (
-            "nonlinear_constraint.toml",
-            "nonlinear_constraint.toml:9:9:",
-            "not linear in the velocities",
-        ),
-        (
-            "kinematics_violate_constraint.toml",
-            "kinematics_violate_constraint.toml:16:14:",
-            "violate constraint `knife_edge`",
-        ),
-        (
-            "symmetry_broken_by_potential.toml",
-            "symmetry_broken_by_potential.toml:7:14:",
-            "symmetry is not one",
-        ),
-        ("singular_n.toml", "singular_n.toml:6:12:", "singular"),
-        (
-            "shape_not_invertible.toml",
-            "shape_not_invertible.toml:8:1:",
-            "cannot be solved for the coordinates",
-        ),
-        (
-            "shape_not_linear.toml",
-            "shape_not_linear.toml:11:16:",
-            "affine function of the coordinates",
-        ),
-        (
-            "rayleigh_not_quadratic.toml",
-            "rayleigh_not_quadratic.toml:8:13:",
-            "Rayleigh function is not quadratic",
-        ),
-        (
-            "kinematics_not_linear.toml",
-            "kinematics_not_linear.toml:9:25:",
-            "linear in the quasi-velocities",
-        ),
-    ];
-    for (file, location, message) in cases {
+    for &(file, location, message) in CHECKS.iter().chain(TOO_LARGE) {
         let e = error_of(file);
         assert!(
             e.starts_with(location),
@@ -73,4 +97,32 @@ fn each_bad_spec_gets_its_located_message() {
         assert!(e.contains("; "), "{file}: the message must say what to do: {e}");
         assert!(!e.contains('\n'), "{file}: one line expected: {e}");
     }
+}
+
+/// Each blow-up is stopped quickly: before the budget, the slowest of these ran for 21 s or
+/// until memory ran out; now each takes well under a second (a generous limit here, for loaded
+/// machines and unoptimised builds).
+#[test]
+fn each_blow_up_fails_fast() {
+    let limit = Duration::from_secs(if cfg!(debug_assertions) { 60 } else { 3 });
+    for &(file, _, _) in TOO_LARGE {
+        let start = Instant::now();
+        let e = error_of(file);
+        let elapsed = start.elapsed();
+        assert!(e.contains("expression too large"), "{file}: {e}");
+        assert!(elapsed < limit, "{file}: rejected only after {elapsed:?}");
+    }
+}
+
+/// The lists above cover the corpus: a new bad spec must come with its expected message.
+#[test]
+fn every_bad_spec_is_listed() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad");
+    let on_disk: BTreeSet<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name.ends_with(".toml"))
+        .collect();
+    let listed: BTreeSet<String> = CHECKS.iter().chain(TOO_LARGE).map(|c| c.0.to_string()).collect();
+    assert_eq!(listed, on_disk);
 }
