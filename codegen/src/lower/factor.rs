@@ -244,7 +244,7 @@ impl<'a> Lowerer<'a> {
         } else {
             let half = self.power_of(base, k / 2);
             let square = self.tape.push(Op::Mul(half, half));
-            if k % 2 == 0 {
+            if k.is_multiple_of(2) {
                 square
             } else {
                 self.tape.push(Op::Mul(square, base))
