@@ -49,6 +49,18 @@ impl<'a> Converter<'a> {
         budget::check().map_err(|x| self.reporter.report(self.spec, span, subject, x))
     }
 
+    /// The same converter reporting to `reporter` instead (for conversions whose excesses are
+    /// answers, not errors: the tests of single items in [`too_large`]).
+    pub fn reporting_to<'b>(&'b self, reporter: &'b Reporter) -> Converter<'b> {
+        Converter {
+            spec: self.spec,
+            symbols: self.symbols,
+            definitions: self.definitions.clone(),
+            reporter,
+            limits: self.limits,
+        }
+    }
+
     /// A checkpoint after a step that combines several items: on an excess, blames the first of
     /// `suspects` that is too large by itself (see [`too_large`]), else `span`.
     pub fn fits_blaming(

@@ -109,16 +109,19 @@ pub fn kinematics_suspects<'s>(conv: &Converter<'s>, then: Option<&[Symbol]>) ->
 /// The first suspect whose derivatives exceed a fresh budget of the same limits by themselves.
 ///
 /// Runs while the derivation's own scope is poisoned: each test has its own nested scope and
-/// verdict, and a suspect converts exactly as it did before (every suspect was converted
-/// earlier under the same limits, without excess), so nothing is reported from here.
+/// verdict, and converts the suspect through a converter with a scratch reporter, so that
+/// nothing found here can become the derivation's report (every suspect was converted earlier
+/// under the same limits without excess, so its conversion does not exceed them here either).
 pub fn first_too_large<'s, 'a>(
     conv: &Converter,
     suspects: &'a [Suspect<'s>],
     limits: Budget,
 ) -> Option<&'a Suspect<'s>> {
+    let scratch = Reporter::default();
+    let quiet = conv.reporting_to(&scratch);
     suspects.iter().find(|s| {
         budget::within(limits, || {
-            let Ok(e) = conv.convert(s.expr) else {
+            let Ok(e) = quiet.convert(s.expr) else {
                 return;
             };
             for &a in &s.first {
