@@ -8,7 +8,7 @@
 //! - products of sums: `n` terms times `m` terms form `n m` (twice that for two kernels) raw
 //!   products before like terms merge;
 //! - integer powers of sums, by repeated squaring: `(x + 1)^1000` has 1001 terms whose binomial
-//!   coefficients have up to 995 bits, and a sum of 7 symbols to the 60th power has about
+//!   coefficients have up to 995 bits, and a sum of 7 terms to the 60th power has about
 //!   9 * 10^7 terms;
 //! - powers of kernels, the same way: `sin(x)^100000` is a Fourier sum of 50001 kernels;
 //! - derivatives of nested functions: by the chain rule `d sin(sin(x)) = cos(sin x) cos(x)`, and
@@ -104,13 +104,14 @@ impl Budget {
     /// 5.0e3 at N = 6, 4.7e4 at N = 10, 1.2e5 at N = 12, 2.6e5 at N = 14 and 5.2e5 at N = 16,
     /// and the largest single operation does work 1.2e4, 1.1e5, 2.6e5, 5.2e5 and 9.7e5; the
     /// shipped models stay below 330 and 730. So N = 10 has a margin of 20 in size and 9 in work,
-    /// and chains up to 16 links (46 s and 2 GB to generate) still fit. On the other side, one
+    /// and chains up to 16 links (46 s and 2 GB to generate) still fit (checked at 16). On the other side, one
     /// operation at the work limit takes 0.2 to 0.4 s (measured: a product of two sums of 250
     /// kernels, work 1.0e6, 0.4 s; `(x + 1)^128` squared, work 8.0e5, 0.16 s), and a blow-up
     /// grows geometrically, so it passes the limit within one or two such operations.
     ///
-    /// Depth: the shipped models nest 2 deep and the chains 1; a recursive walk needs a few
-    /// hundred bytes of stack per level, so 64 levels fit a 2 MiB thread many times over.
+    /// Depth: the shipped models and the chains nest 1 deep (`cos(theta + delta)`); a recursive
+    /// walk needs a few hundred bytes of stack per level, so 64 levels fit a 2 MiB thread many
+    /// times over, and leave room for nesting far beyond what a model needs.
     ///
     /// Numbers: 4096 bits hold every literal of the spec syntax's range (`1e1000` has 3322) and
     /// far more than `f64`, into which every coefficient is rounded in the end (its range ends

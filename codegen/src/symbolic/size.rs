@@ -15,10 +15,11 @@
 //! Everything that walks an expression without memoisation (comparison, hashing, evaluation,
 //! printing, differentiation, lowering) takes time proportional to this size, and so does
 //! exact arithmetic on it: the weight of a number makes a 4096-bit coefficient count as much as a
-//! thousand small terms, which is roughly what it costs (`BigRational` products and sums reduce by
-//! a binary gcd, whose time grows about linearly with the bits at these lengths; measured: 0.3 us
-//! for a small coefficient, 2.6 us at 64 bits, 66 us at 1024 bits, 330 us at 4096 bits). Small
-//! numbers (1, -1/2, 3) weigh nothing.
+//! thousand small terms, roughly what it costs (`BigRational` products and sums reduce by a binary
+//! gcd, whose time grows about linearly with the bits at these lengths; a product measured 0.5 us
+//! for a small coefficient, 2.7 us at 64 bits, 53 us at 1024 bits and 280 us at 4096 bits, where
+//! the product of two small terms, monomials and kernels included, takes a few microseconds).
+//! Small numbers (1, -1/2, 3) weigh nothing.
 //!
 //! The *depth* is the deepest nesting of power bases and function arguments: 0 for a polynomial
 //! in the symbols, 1 for `sin(x)` or `(x + y)^-1`, 2 for `sin(sin(x))`. Recursive walks use one
