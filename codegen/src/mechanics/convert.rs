@@ -72,6 +72,10 @@ impl<'a> Converter<'a> {
         if budget::check().is_ok() {
             return Ok(());
         }
+        if self.reporter.has_reported() {
+            // An earlier checkpoint already named the culprit: no need to look for one.
+            return self.fits(span, subject);
+        }
         let suspects = suspects();
         match too_large::first_too_large(self, &suspects, self.limits) {
             Some(s) => self.fits(s.expr.span, Subject::Derived(s.subject)),

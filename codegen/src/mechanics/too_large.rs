@@ -53,6 +53,11 @@ impl Reporter {
             .clone()
     }
 
+    /// Whether a checkpoint has made a report (later ones only repeat it).
+    pub fn has_reported(&self) -> bool {
+        self.first.borrow().is_some()
+    }
+
     /// The first report, if any checkpoint made one.
     pub fn take(&self) -> Option<Diagnostic> {
         self.first.borrow_mut().take()
