@@ -294,16 +294,17 @@ impl Model for Interpreted {
     }
 
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
-        let mut r = vec![0.0; self.program.dim];
-        self.derivative(
-            &self.program.param_jacobian,
-            &self.program.dn_dp_index,
-            self.program.param_count,
-            t,
-            state,
-            &mut r,
-            out,
-        );
+        // The columns side by side, as the generated code assembles them.
+        let (dim, count) = (self.program.dim, self.program.param_count);
+        let mut r = vec![0.0; dim];
+        self.rhs(t, state, &mut r);
+        let mut column = vec![0.0; dim];
+        for j in 0..count {
+            self.param_derivative(t, state, &r, j, &mut column);
+            for (i, c) in column.iter().enumerate() {
+                out[i * count + j] = *c;
+            }
+        }
     }
 
     fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
@@ -314,13 +315,15 @@ impl Model for Interpreted {
         };
         let vel = &self.program.velocity_indices;
         let k = vel.len();
+        let inputs = self.inputs(t, state, &[]);
         let mut n = vec![0.0; k * k];
+        run(&self.program.mass, &inputs, &mut [&mut n]);
         let [mut dgc, mut dgd, mut dga, mut dft] = [vec![0.0; dim], vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]];
         let mut dn = vec![0.0; column.dn_index.len()];
         run(
             &column.kernel,
-            &self.inputs(t, state, &[]),
-            &mut [&mut n, &mut dgc, &mut dgd, &mut dga, &mut dft, &mut dn],
+            &inputs,
+            &mut [&mut dgc, &mut dgd, &mut dga, &mut dft, &mut dn],
         );
         let mut piv = vec![0usize; k];
         assemble::factor(&mut n, &mut piv);

@@ -138,25 +138,6 @@ impl TwoLinkSleigh {
         (2, 0, 3),
         (2, 1, 3),
     ];
-    /// `(a, b, j)` of the nonzero entries of `d N_vv[a][b] / d p_j`.
-    const DN_DP_INDEX: [(usize, usize, usize); 16] = [
-        (0, 1, 0),
-        (0, 2, 0),
-        (1, 0, 0),
-        (1, 1, 0),
-        (1, 1, 1),
-        (1, 1, 2),
-        (1, 2, 0),
-        (1, 2, 1),
-        (1, 2, 2),
-        (2, 0, 0),
-        (2, 1, 0),
-        (2, 1, 1),
-        (2, 1, 2),
-        (2, 2, 0),
-        (2, 2, 1),
-        (2, 2, 2),
-    ];
     #[inline(always)]
     fn forces(
         &self,
@@ -246,17 +227,17 @@ impl TwoLinkSleigh {
     }
     /// One column of `d rhs / d p` from the arrays of its kernel and the right-hand side.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn param_column(
         &self,
-        n: &mut [f64; 9],
+        n: &[f64; 9],
+        piv: &[usize; 3],
         df: [&[f64; 4]; 4],
         index: &[(usize, usize, usize)],
         dn: &[f64],
         rhs: &[f64],
         out: &mut [f64],
     ) {
-        let mut piv = [0usize; 3];
-        assemble::factor(n, &mut piv);
         let dparts = ForceParts {
             conservative: df[0],
             dissipative: df[1],
@@ -268,7 +249,7 @@ impl TwoLinkSleigh {
             1,
             self.parts,
             n,
-            &piv,
+            piv,
             dparts,
             index,
             dn,
@@ -358,62 +339,15 @@ impl Model for TwoLinkSleigh {
         jac[..16].copy_from_slice(&j);
     }
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
-        let x = sleigh_generated::fixed::<4>(state);
-        let (mut n, mut gc, mut gd, mut ga, mut ft) = (
-            [0.0; 9],
-            [0.0; 4],
-            [0.0; 4],
-            [0.0; 4],
-            [0.0; 4],
-        );
-        let (mut dgc, mut dgd, mut dga, mut dft) = (
-            [0.0; 28],
-            [0.0; 28],
-            [0.0; 28],
-            [0.0; 28],
-        );
-        let mut dn = [0.0; 16];
-        kernel_param_jacobian(
-            &self.k,
-            t,
-            x,
-            &mut n,
-            &mut gc,
-            &mut gd,
-            &mut ga,
-            &mut ft,
-            &mut dgc,
-            &mut dgd,
-            &mut dga,
-            &mut dft,
-            &mut dn,
-        );
-        let mut piv = [0usize; 3];
-        let parts = ForceParts {
-            conservative: &gc,
-            dissipative: &gd,
-            applied: &ga,
-            time: &ft,
-        };
-        let r = self.solve_rhs(&mut n, &mut piv, parts);
-        let dparts = ForceParts {
-            conservative: &dgc,
-            dissipative: &dgd,
-            applied: &dga,
-            time: &dft,
-        };
-        assemble::derivative(
-            &Self::VELOCITY,
-            7,
-            self.parts,
-            &n,
-            &piv,
-            dparts,
-            &Self::DN_DP_INDEX,
-            &dn,
-            &r,
-            &mut out[..28],
-        );
+        let mut r = [0.0; 4];
+        self.rhs(t, state, &mut r);
+        let mut column = [0.0; 4];
+        for j in 0..7 {
+            self.param_derivative(t, state, &r, j, &mut column);
+            for (i, c) in column.iter().enumerate() {
+                out[i * 7 + j] = *c;
+            }
+        }
     }
     fn param_derivative(
         &self,
@@ -424,6 +358,10 @@ impl Model for TwoLinkSleigh {
         out: &mut [f64],
     ) {
         let x = sleigh_generated::fixed::<4>(state);
+        let mut n = [0.0; 9];
+        kernel_mass(&self.k, x, &mut n);
+        let mut piv = [0usize; 3];
+        assemble::factor(&mut n, &mut piv);
         match index {
             0 => {
                 const INDEX: [(usize, usize, usize); 8] = [
@@ -436,7 +374,6 @@ impl Model for TwoLinkSleigh {
                     (2, 1, 0),
                     (2, 2, 0),
                 ];
-                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -447,7 +384,6 @@ impl Model for TwoLinkSleigh {
                 kernel_param_column_0(
                     &self.k,
                     x,
-                    &mut n,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -455,7 +391,8 @@ impl Model for TwoLinkSleigh {
                     &mut dn,
                 );
                 self.param_column(
-                    &mut n,
+                    &n,
+                    &piv,
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
@@ -470,7 +407,6 @@ impl Model for TwoLinkSleigh {
                     (2, 1, 0),
                     (2, 2, 0),
                 ];
-                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -480,8 +416,6 @@ impl Model for TwoLinkSleigh {
                 let mut dn = [0.0; 4];
                 kernel_param_column_1(
                     &self.k,
-                    x,
-                    &mut n,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -489,7 +423,8 @@ impl Model for TwoLinkSleigh {
                     &mut dn,
                 );
                 self.param_column(
-                    &mut n,
+                    &n,
+                    &piv,
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
@@ -504,7 +439,6 @@ impl Model for TwoLinkSleigh {
                     (2, 1, 0),
                     (2, 2, 0),
                 ];
-                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -514,8 +448,6 @@ impl Model for TwoLinkSleigh {
                 let mut dn = [0.0; 4];
                 kernel_param_column_2(
                     &self.k,
-                    x,
-                    &mut n,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -523,7 +455,8 @@ impl Model for TwoLinkSleigh {
                     &mut dn,
                 );
                 self.param_column(
-                    &mut n,
+                    &n,
+                    &piv,
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
@@ -533,7 +466,6 @@ impl Model for TwoLinkSleigh {
             }
             3 => {
                 const INDEX: [(usize, usize, usize); 0] = [];
-                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -544,7 +476,6 @@ impl Model for TwoLinkSleigh {
                 kernel_param_column_3(
                     &self.k,
                     x,
-                    &mut n,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -552,7 +483,8 @@ impl Model for TwoLinkSleigh {
                     &mut dn,
                 );
                 self.param_column(
-                    &mut n,
+                    &n,
+                    &piv,
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
@@ -562,7 +494,6 @@ impl Model for TwoLinkSleigh {
             }
             4 => {
                 const INDEX: [(usize, usize, usize); 0] = [];
-                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -571,9 +502,7 @@ impl Model for TwoLinkSleigh {
                 );
                 let mut dn = [0.0; 0];
                 kernel_param_column_4(
-                    &self.k,
                     x,
-                    &mut n,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -581,7 +510,8 @@ impl Model for TwoLinkSleigh {
                     &mut dn,
                 );
                 self.param_column(
-                    &mut n,
+                    &n,
+                    &piv,
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
@@ -591,7 +521,6 @@ impl Model for TwoLinkSleigh {
             }
             5 => {
                 const INDEX: [(usize, usize, usize); 0] = [];
-                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -602,8 +531,6 @@ impl Model for TwoLinkSleigh {
                 kernel_param_column_5(
                     &self.k,
                     t,
-                    x,
-                    &mut n,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -611,7 +538,8 @@ impl Model for TwoLinkSleigh {
                     &mut dn,
                 );
                 self.param_column(
-                    &mut n,
+                    &n,
+                    &piv,
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
@@ -621,7 +549,6 @@ impl Model for TwoLinkSleigh {
             }
             6 => {
                 const INDEX: [(usize, usize, usize); 0] = [];
-                let mut n = [0.0; 9];
                 let (mut dgc, mut dgd, mut dga, mut dft) = (
                     [0.0; 4],
                     [0.0; 4],
@@ -632,8 +559,6 @@ impl Model for TwoLinkSleigh {
                 kernel_param_column_6(
                     &self.k,
                     t,
-                    x,
-                    &mut n,
                     &mut dgc,
                     &mut dgd,
                     &mut dga,
@@ -641,7 +566,8 @@ impl Model for TwoLinkSleigh {
                     &mut dn,
                 );
                 self.param_column(
-                    &mut n,
+                    &n,
+                    &piv,
                     [&dgc, &dgd, &dga, &dft],
                     &INDEX,
                     &dn,
@@ -739,37 +665,37 @@ fn kernel_constants(p: &[f64; 7], k: &mut [f64; 26]) {
     let v70 = 2f64 - v69;
     let v72 = 6f64 * v5;
     let v73 = v70 + v72;
-    let v74 = 2f64 * p[3];
-    let v76 = 14f64 * p[0];
-    let v77 = 3f64 - v76;
-    let v79 = 96f64 * v11;
-    let v80 = v77 - v79;
-    let v81 = v80 + v67;
-    let v82 = 48f64 * p[1];
-    let v83 = v81 + v82;
-    let v84 = 48f64 * p[0];
-    let v85 = 16f64 - v84;
-    let v86 = 48f64 * v5;
-    let v87 = v85 + v86;
-    let v88 = v87 + v29;
-    let v89 = p[1] * p[2];
-    let v90 = 2f64 * v89;
-    let v91 = 6f64 * p[0];
-    let v92 = 3f64 - v91;
-    let v93 = v92 - v79;
-    let v94 = v93 + v39;
-    let v95 = v94 + v19;
-    let v96 = v95 + v82;
-    let v97 = v96 + v30;
-    let v98 = p[0] * v29;
-    let v99 = v85 - v98;
-    let v100 = v99 + v86;
-    let v101 = 16f64 * v21;
-    let v102 = v100 - v101;
-    let v103 = v102 + v29;
-    let v104 = v11 * p[2];
-    let v105 = 2f64 * v104;
-    let v106 = v105 - v90;
+    let v75 = 14f64 * p[0];
+    let v76 = 3f64 - v75;
+    let v78 = 96f64 * v11;
+    let v79 = v76 - v78;
+    let v80 = v79 + v67;
+    let v81 = 48f64 * p[1];
+    let v82 = v80 + v81;
+    let v83 = 6f64 * p[0];
+    let v84 = 3f64 - v83;
+    let v85 = v84 - v78;
+    let v86 = v85 + v39;
+    let v87 = v86 + v19;
+    let v88 = v87 + v81;
+    let v89 = v88 + v30;
+    let v90 = 48f64 * p[0];
+    let v91 = 16f64 - v90;
+    let v92 = 48f64 * v5;
+    let v93 = v91 + v92;
+    let v94 = v93 + v29;
+    let v95 = p[0] * v29;
+    let v96 = v91 - v95;
+    let v97 = v96 + v92;
+    let v98 = 16f64 * v21;
+    let v99 = v97 - v98;
+    let v100 = v99 + v29;
+    let v101 = p[1] * p[2];
+    let v102 = 2f64 * v101;
+    let v103 = v11 * p[2];
+    let v104 = 2f64 * v103;
+    let v105 = v104 - v102;
+    let v106 = 2f64 * p[3];
     let v109 = 1.5f64 * p[0];
     let v110 = 0.5f64 - v109;
     let v112 = 24f64 * v11;
@@ -811,12 +737,12 @@ fn kernel_constants(p: &[f64; 7], k: &mut [f64; 26]) {
     k[13] = v63;
     k[14] = v68;
     k[15] = v73;
-    k[16] = v74;
-    k[17] = v83;
-    k[18] = v88;
-    k[19] = v90;
-    k[20] = v97;
-    k[21] = v103;
+    k[16] = v82;
+    k[17] = v89;
+    k[18] = v94;
+    k[19] = v100;
+    k[20] = v102;
+    k[21] = v105;
     k[22] = v106;
     k[23] = v123;
     k[24] = v134;
@@ -1055,21 +981,7 @@ fn kernel_jacobian(
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
-fn kernel_param_jacobian(
-    k: &[f64; 26],
-    t: f64,
-    x: &[f64; 4],
-    n: &mut [f64; 9],
-    g_conservative: &mut [f64; 4],
-    g_dissipative: &mut [f64; 4],
-    g_applied: &mut [f64; 4],
-    f_time: &mut [f64; 4],
-    dg_conservative_dp: &mut [f64; 28],
-    dg_dissipative_dp: &mut [f64; 28],
-    dg_applied_dp: &mut [f64; 28],
-    df_time_dp: &mut [f64; 28],
-    dn_dp: &mut [f64; 16],
-) {
+fn kernel_mass(k: &[f64; 26], x: &[f64; 4], n: &mut [f64; 9]) {
     let v2 = x[3].sin();
     let v4 = k[0] * v2;
     let v5 = -v4;
@@ -1078,80 +990,6 @@ fn kernel_param_jacobian(
     let v10 = k[1] + v9;
     let v13 = k[4] * v7;
     let v14 = k[3] + v13;
-    let v17 = x[1] * x[2];
-    let v18 = v17 * v7;
-    let v20 = k[5] * v18;
-    let v21 = x[1] * x[1];
-    let v23 = k[6] * v21;
-    let v24 = v20 + v23;
-    let v25 = v21 * v7;
-    let v26 = k[0] * v25;
-    let v27 = v24 + v26;
-    let v28 = x[2] * x[2];
-    let v29 = v28 * v7;
-    let v30 = k[0] * v29;
-    let v31 = v27 + v30;
-    let v33 = x[0] * x[1];
-    let v34 = k[6] * v33;
-    let v35 = -v34;
-    let v36 = v33 * v7;
-    let v37 = k[0] * v36;
-    let v38 = v35 - v37;
-    let v39 = v17 * v2;
-    let v40 = k[2] * v39;
-    let v41 = v38 + v40;
-    let v42 = v28 * v2;
-    let v43 = k[4] * v42;
-    let v44 = v41 + v43;
-    let v45 = -v37;
-    let v46 = v21 * v2;
-    let v47 = k[4] * v46;
-    let v48 = v45 - v47;
-    let v50 = k[7] * x[3];
-    let v51 = v48 - v50;
-    let v53 = k[8] * x[0];
-    let v54 = -v53;
-    let v55 = k[8] * x[1];
-    let v56 = -v55;
-    let v57 = k[8] * x[2];
-    let v58 = -v57;
-    let v61 = k[9] * t;
-    let v62 = v61.sin();
-    let v64 = k[10] * v62;
-    let v66 = k[12] * v18;
-    let v67 = -v66;
-    let v69 = k[13] * v21;
-    let v70 = v67 + v69;
-    let v71 = k[13] * v25;
-    let v72 = v70 - v71;
-    let v73 = k[13] * v29;
-    let v74 = v72 - v73;
-    let v75 = k[13] * v33;
-    let v76 = -v75;
-    let v77 = k[13] * v36;
-    let v78 = v76 + v77;
-    let v80 = k[14] * v39;
-    let v81 = v78 + v80;
-    let v83 = k[15] * v42;
-    let v84 = v81 + v83;
-    let v85 = k[15] * v46;
-    let v86 = v77 - v85;
-    let v88 = k[16] * x[3];
-    let v89 = -v88;
-    let v90 = -x[0];
-    let v91 = -x[1];
-    let v92 = -x[2];
-    let v93 = v61.cos();
-    let v94 = t * v93;
-    let v95 = k[10] * v94;
-    let v96 = k[13] * v2;
-    let v98 = -k[17];
-    let v99 = k[14] * v7;
-    let v100 = v98 + v99;
-    let v104 = -k[20];
-    let v105 = k[15] * v7;
-    let v106 = v104 + v105;
-    let v109 = -k[22];
     n[0] = 1f64;
     n[1] = v5;
     n[2] = v5;
@@ -1161,324 +999,162 @@ fn kernel_param_jacobian(
     n[6] = v5;
     n[7] = v14;
     n[8] = k[3];
-    g_conservative[0] = v31;
-    g_conservative[1] = v44;
-    g_conservative[2] = v51;
-    g_conservative[3] = x[2];
-    g_dissipative[0] = v54;
-    g_dissipative[1] = v56;
-    g_dissipative[2] = v58;
-    f_time[2] = v64;
-    dg_conservative_dp[0] = v74;
-    dg_conservative_dp[7] = v84;
-    dg_conservative_dp[14] = v86;
-    dg_conservative_dp[17] = v89;
-    dg_dissipative_dp[4] = v90;
-    dg_dissipative_dp[11] = v91;
-    dg_dissipative_dp[18] = v92;
-    df_time_dp[19] = v62;
-    df_time_dp[20] = v95;
-    dn_dp[0] = v96;
-    dn_dp[1] = v96;
-    dn_dp[2] = v96;
-    dn_dp[3] = v100;
-    dn_dp[4] = k[18];
-    dn_dp[5] = k[19];
-    dn_dp[6] = v106;
-    dn_dp[7] = k[21];
-    dn_dp[8] = v109;
-    dn_dp[9] = v96;
-    dn_dp[10] = v106;
-    dn_dp[11] = k[21];
-    dn_dp[12] = v109;
-    dn_dp[13] = v104;
-    dn_dp[14] = k[21];
-    dn_dp[15] = v109;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_0(
     k: &[f64; 26],
     x: &[f64; 4],
-    n: &mut [f64; 9],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
     df_time_dp: &mut [f64; 4],
     dn_dp: &mut [f64; 8],
 ) {
-    let v2 = x[3].sin();
-    let v4 = k[0] * v2;
-    let v5 = -v4;
-    let v7 = x[3].cos();
-    let v9 = k[2] * v7;
-    let v10 = k[1] + v9;
-    let v13 = k[4] * v7;
-    let v14 = k[3] + v13;
-    let v17 = x[1] * x[2];
-    let v18 = v17 * v7;
-    let v20 = k[12] * v18;
-    let v21 = -v20;
-    let v22 = x[1] * x[1];
-    let v24 = k[13] * v22;
-    let v25 = v21 + v24;
-    let v26 = v22 * v7;
-    let v27 = k[13] * v26;
-    let v28 = v25 - v27;
-    let v29 = x[2] * x[2];
-    let v30 = v29 * v7;
-    let v31 = k[13] * v30;
-    let v32 = v28 - v31;
-    let v34 = x[0] * x[1];
-    let v35 = k[13] * v34;
-    let v36 = -v35;
-    let v37 = v34 * v7;
-    let v38 = k[13] * v37;
-    let v39 = v36 + v38;
-    let v40 = v17 * v2;
-    let v42 = k[14] * v40;
-    let v43 = v39 + v42;
-    let v44 = v29 * v2;
-    let v46 = k[15] * v44;
-    let v47 = v43 + v46;
-    let v48 = v22 * v2;
-    let v49 = k[15] * v48;
-    let v50 = v38 - v49;
-    let v51 = k[13] * v2;
-    let v53 = -k[17];
-    let v54 = k[14] * v7;
-    let v55 = v53 + v54;
-    let v57 = -k[20];
-    let v58 = k[15] * v7;
-    let v59 = v57 + v58;
-    n[0] = 1f64;
-    n[1] = v5;
-    n[2] = v5;
-    n[3] = v5;
-    n[4] = v10;
-    n[5] = v14;
-    n[6] = v5;
-    n[7] = v14;
-    n[8] = k[3];
-    dg_conservative_dp[0] = v32;
-    dg_conservative_dp[1] = v47;
-    dg_conservative_dp[2] = v50;
-    dn_dp[0] = v51;
-    dn_dp[1] = v51;
-    dn_dp[2] = v51;
-    dn_dp[3] = v55;
-    dn_dp[4] = v59;
-    dn_dp[5] = v51;
-    dn_dp[6] = v59;
-    dn_dp[7] = v57;
+    let v2 = x[1] * x[2];
+    let v4 = x[3].cos();
+    let v5 = v2 * v4;
+    let v7 = k[12] * v5;
+    let v8 = -v7;
+    let v9 = x[1] * x[1];
+    let v11 = k[13] * v9;
+    let v12 = v8 + v11;
+    let v13 = v9 * v4;
+    let v14 = k[13] * v13;
+    let v15 = v12 - v14;
+    let v16 = x[2] * x[2];
+    let v17 = v16 * v4;
+    let v18 = k[13] * v17;
+    let v19 = v15 - v18;
+    let v21 = x[0] * x[1];
+    let v22 = k[13] * v21;
+    let v23 = -v22;
+    let v24 = v21 * v4;
+    let v25 = k[13] * v24;
+    let v26 = v23 + v25;
+    let v27 = x[3].sin();
+    let v28 = v2 * v27;
+    let v30 = k[14] * v28;
+    let v31 = v26 + v30;
+    let v32 = v16 * v27;
+    let v34 = k[15] * v32;
+    let v35 = v31 + v34;
+    let v36 = v9 * v27;
+    let v37 = k[15] * v36;
+    let v38 = v25 - v37;
+    let v39 = k[13] * v27;
+    let v41 = -k[16];
+    let v42 = k[14] * v4;
+    let v43 = v41 + v42;
+    let v45 = -k[17];
+    let v46 = k[15] * v4;
+    let v47 = v45 + v46;
+    dg_conservative_dp[0] = v19;
+    dg_conservative_dp[1] = v35;
+    dg_conservative_dp[2] = v38;
+    dn_dp[0] = v39;
+    dn_dp[1] = v39;
+    dn_dp[2] = v39;
+    dn_dp[3] = v43;
+    dn_dp[4] = v47;
+    dn_dp[5] = v39;
+    dn_dp[6] = v47;
+    dn_dp[7] = v45;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_1(
     k: &[f64; 26],
-    x: &[f64; 4],
-    n: &mut [f64; 9],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
     df_time_dp: &mut [f64; 4],
     dn_dp: &mut [f64; 4],
 ) {
-    let v2 = x[3].sin();
-    let v4 = k[0] * v2;
-    let v5 = -v4;
-    let v7 = x[3].cos();
-    let v9 = k[2] * v7;
-    let v10 = k[1] + v9;
-    let v13 = k[4] * v7;
-    let v14 = k[3] + v13;
-    n[0] = 1f64;
-    n[1] = v5;
-    n[2] = v5;
-    n[3] = v5;
-    n[4] = v10;
-    n[5] = v14;
-    n[6] = v5;
-    n[7] = v14;
-    n[8] = k[3];
     dn_dp[0] = k[18];
-    dn_dp[1] = k[21];
-    dn_dp[2] = k[21];
-    dn_dp[3] = k[21];
+    dn_dp[1] = k[19];
+    dn_dp[2] = k[19];
+    dn_dp[3] = k[19];
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_2(
     k: &[f64; 26],
-    x: &[f64; 4],
-    n: &mut [f64; 9],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
     df_time_dp: &mut [f64; 4],
     dn_dp: &mut [f64; 4],
 ) {
-    let v2 = x[3].sin();
-    let v4 = k[0] * v2;
-    let v5 = -v4;
-    let v7 = x[3].cos();
-    let v9 = k[2] * v7;
-    let v10 = k[1] + v9;
-    let v13 = k[4] * v7;
-    let v14 = k[3] + v13;
-    let v17 = -k[22];
-    n[0] = 1f64;
-    n[1] = v5;
-    n[2] = v5;
-    n[3] = v5;
-    n[4] = v10;
-    n[5] = v14;
-    n[6] = v5;
-    n[7] = v14;
-    n[8] = k[3];
-    dn_dp[0] = k[19];
-    dn_dp[1] = v17;
-    dn_dp[2] = v17;
-    dn_dp[3] = v17;
+    let v2 = -k[21];
+    dn_dp[0] = k[20];
+    dn_dp[1] = v2;
+    dn_dp[2] = v2;
+    dn_dp[3] = v2;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_3(
     k: &[f64; 26],
     x: &[f64; 4],
-    n: &mut [f64; 9],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
     df_time_dp: &mut [f64; 4],
     dn_dp: &mut [f64; 0],
 ) {
-    let v2 = x[3].sin();
-    let v4 = k[0] * v2;
-    let v5 = -v4;
-    let v7 = x[3].cos();
-    let v9 = k[2] * v7;
-    let v10 = k[1] + v9;
-    let v13 = k[4] * v7;
-    let v14 = k[3] + v13;
-    let v16 = k[16] * x[3];
-    let v17 = -v16;
-    n[0] = 1f64;
-    n[1] = v5;
-    n[2] = v5;
-    n[3] = v5;
-    n[4] = v10;
-    n[5] = v14;
-    n[6] = v5;
-    n[7] = v14;
-    n[8] = k[3];
-    dg_conservative_dp[2] = v17;
+    let v2 = k[22] * x[3];
+    let v3 = -v2;
+    dg_conservative_dp[2] = v3;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_4(
-    k: &[f64; 26],
     x: &[f64; 4],
-    n: &mut [f64; 9],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
     df_time_dp: &mut [f64; 4],
     dn_dp: &mut [f64; 0],
 ) {
-    let v2 = x[3].sin();
-    let v4 = k[0] * v2;
-    let v5 = -v4;
-    let v7 = x[3].cos();
-    let v9 = k[2] * v7;
-    let v10 = k[1] + v9;
-    let v13 = k[4] * v7;
-    let v14 = k[3] + v13;
-    let v16 = -x[0];
-    let v18 = -x[1];
-    let v20 = -x[2];
-    n[0] = 1f64;
-    n[1] = v5;
-    n[2] = v5;
-    n[3] = v5;
-    n[4] = v10;
-    n[5] = v14;
-    n[6] = v5;
-    n[7] = v14;
-    n[8] = k[3];
-    dg_dissipative_dp[0] = v16;
-    dg_dissipative_dp[1] = v18;
-    dg_dissipative_dp[2] = v20;
+    let v1 = -x[0];
+    let v3 = -x[1];
+    let v5 = -x[2];
+    dg_dissipative_dp[0] = v1;
+    dg_dissipative_dp[1] = v3;
+    dg_dissipative_dp[2] = v5;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_5(
     k: &[f64; 26],
     t: f64,
-    x: &[f64; 4],
-    n: &mut [f64; 9],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
     df_time_dp: &mut [f64; 4],
     dn_dp: &mut [f64; 0],
 ) {
-    let v2 = x[3].sin();
-    let v4 = k[0] * v2;
-    let v5 = -v4;
-    let v7 = x[3].cos();
-    let v9 = k[2] * v7;
-    let v10 = k[1] + v9;
-    let v13 = k[4] * v7;
-    let v14 = k[3] + v13;
-    let v17 = k[9] * t;
-    let v18 = v17.sin();
-    n[0] = 1f64;
-    n[1] = v5;
-    n[2] = v5;
-    n[3] = v5;
-    n[4] = v10;
-    n[5] = v14;
-    n[6] = v5;
-    n[7] = v14;
-    n[8] = k[3];
-    df_time_dp[2] = v18;
+    let v2 = k[9] * t;
+    let v3 = v2.sin();
+    df_time_dp[2] = v3;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_6(
     k: &[f64; 26],
     t: f64,
-    x: &[f64; 4],
-    n: &mut [f64; 9],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
     df_time_dp: &mut [f64; 4],
     dn_dp: &mut [f64; 0],
 ) {
-    let v2 = x[3].sin();
-    let v4 = k[0] * v2;
-    let v5 = -v4;
-    let v7 = x[3].cos();
-    let v9 = k[2] * v7;
-    let v10 = k[1] + v9;
-    let v13 = k[4] * v7;
-    let v14 = k[3] + v13;
-    let v17 = k[9] * t;
-    let v18 = v17.cos();
-    let v19 = t * v18;
-    let v21 = k[10] * v19;
-    n[0] = 1f64;
-    n[1] = v5;
-    n[2] = v5;
-    n[3] = v5;
-    n[4] = v10;
-    n[5] = v14;
-    n[6] = v5;
-    n[7] = v14;
-    n[8] = k[3];
-    df_time_dp[2] = v21;
+    let v2 = k[9] * t;
+    let v3 = v2.cos();
+    let v4 = t * v3;
+    let v6 = k[10] * v4;
+    df_time_dp[2] = v6;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]

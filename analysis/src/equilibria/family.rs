@@ -137,12 +137,7 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
         let mut d_grad = vec![0.0; n];
         let de = match self.parameter {
             FamilyParameter::Model(k) => {
-                let np = self.model.params().len();
-                let mut pj = vec![0.0; n * np];
-                self.model.param_jacobian(0.0, xi, &mut pj);
-                for i in 0..n {
-                    d_rhs[i] = pj[i * np + k];
-                }
+                self.model.param_derivative(0.0, xi, &rhs, k, &mut d_rhs);
                 param_derivatives_into(&mut *self.model, k, xi, &mut d_grad)
             }
             FamilyParameter::Energy => -1.0,

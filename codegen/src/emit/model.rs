@@ -110,9 +110,7 @@ fn tokens(program: &Program) -> TokenStream {
     let nv = program.velocity_indices.len();
     let kv = usize_lit(nv);
     let kk = usize_lit(nv * nv);
-    let dp = usize_lit(dim * np);
     let m_dn = usize_lit(program.dn_index.len());
-    let m_dnp = usize_lit(program.dn_dp_index.len());
     let triple = |v: &[(usize, usize, usize)]| -> Vec<TokenStream> {
         v.iter()
             .map(|&(a, b, j)| {
@@ -122,7 +120,6 @@ fn tokens(program: &Program) -> TokenStream {
             .collect()
     };
     let dn_index = triple(&program.dn_index);
-    let dn_dp_index = triple(&program.dn_dp_index);
     let velocity: Vec<_> = program.velocity_indices.iter().map(|i| usize_lit(*i)).collect();
 
     let fields: Vec<_> = info.parameter_names.iter().map(|n| field(n)).collect();
@@ -146,7 +143,7 @@ fn tokens(program: &Program) -> TokenStream {
     let constants_fn = kernel_fn("kernel_constants", &program.constants, dim, np, nk, ng);
     let forces_fn = kernel_fn("kernel_forces", &program.forces, dim, np, nk, ng);
     let jacobian_fn = kernel_fn("kernel_jacobian", &program.jacobian, dim, np, nk, ng);
-    let param_fn = kernel_fn("kernel_param_jacobian", &program.param_jacobian, dim, np, nk, ng);
+    let mass_fn = kernel_fn("kernel_mass", &program.mass, dim, np, nk, ng);
     let energy_fn = kernel_fn("kernel_energy", &program.energy, dim, np, nk, ng);
     let power_fn = kernel_fn("kernel_power", &program.power, dim, np, nk, ng);
     let group_fn = kernel_fn("kernel_group_rates", &program.group_rates, dim, np, nk, ng);
@@ -177,15 +174,7 @@ fn tokens(program: &Program) -> TokenStream {
         quote!(&mut dn),
     ]);
     let call_jacobian = kernel_call("kernel_jacobian", &program.jacobian, &jac_outs);
-    let mut param_outs = force_outs.to_vec();
-    param_outs.extend([
-        quote!(&mut dgc),
-        quote!(&mut dgd),
-        quote!(&mut dga),
-        quote!(&mut dft),
-        quote!(&mut dn),
-    ]);
-    let call_param = kernel_call("kernel_param_jacobian", &program.param_jacobian, &param_outs);
+    let call_mass = kernel_call("kernel_mass", &program.mass, &[quote!(&mut n)]);
     let column_fns: Vec<TokenStream> = program
         .param_columns
         .iter()
@@ -198,7 +187,6 @@ fn tokens(program: &Program) -> TokenStream {
         .enumerate()
         .map(|(j, c)| {
             let outs = [
-                quote!(&mut n),
                 quote!(&mut dgc),
                 quote!(&mut dgd),
                 quote!(&mut dga),
@@ -211,11 +199,10 @@ fn tokens(program: &Program) -> TokenStream {
             quote! {
                 #jl => {
                     const INDEX: [(usize, usize, usize); #m] = [#(#index),*];
-                    let mut n = [0.0; #kk];
                     let (mut dgc, mut dgd, mut dga, mut dft) = ([0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
                     let mut dn = [0.0; #m];
                     #call;
-                    self.param_column(&mut n, [&dgc, &dgd, &dga, &dft], &INDEX, &dn, rhs, out);
+                    self.param_column(&n, &piv, [&dgc, &dgd, &dga, &dft], &INDEX, &dn, rhs, out);
                 }
             }
         })
@@ -315,8 +302,6 @@ fn tokens(program: &Program) -> TokenStream {
             const VELOCITY: [usize; #kv] = [#(#velocity),*];
             /// `(a, b, j)` of the nonzero entries of `d N_vv[a][b] / d xi_j`.
             const DN_INDEX: [(usize, usize, usize); #m_dn] = [#(#dn_index),*];
-            /// `(a, b, j)` of the nonzero entries of `d N_vv[a][b] / d p_j`.
-            const DN_DP_INDEX: [(usize, usize, usize); #m_dnp] = [#(#dn_dp_index),*];
 
             #[inline(always)]
             fn forces(&self, t: f64, x: &[f64; #d]) -> ([f64; #kk], [f64; #d], [f64; #d], [f64; #d], [f64; #d]) {
@@ -349,19 +334,19 @@ fn tokens(program: &Program) -> TokenStream {
 
             /// One column of `d rhs / d p` from the arrays of its kernel and the right-hand side.
             #[inline(always)]
+            #[allow(clippy::too_many_arguments)]
             fn param_column(
                 &self,
-                n: &mut [f64; #kk],
+                n: &[f64; #kk],
+                piv: &[usize; #kv],
                 df: [&[f64; #d]; 4],
                 index: &[(usize, usize, usize)],
                 dn: &[f64],
                 rhs: &[f64],
                 out: &mut [f64],
             ) {
-                let mut piv = [0usize; #kv];
-                assemble::factor(n, &mut piv);
                 let dparts = ForceParts { conservative: df[0], dissipative: df[1], applied: df[2], time: df[3] };
-                assemble::derivative(&Self::VELOCITY, 1, self.parts, n, &piv, dparts, index, dn, &rhs[..#d], &mut out[..#d]);
+                assemble::derivative(&Self::VELOCITY, 1, self.parts, n, piv, dparts, index, dn, &rhs[..#d], &mut out[..#d]);
             }
         }
 
@@ -445,20 +430,24 @@ fn tokens(program: &Program) -> TokenStream {
             }
 
             fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
-                let x = sleigh_generated::fixed::<#d>(state);
-                let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #kk], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
-                let (mut dgc, mut dgd, mut dga, mut dft) = ([0.0; #dp], [0.0; #dp], [0.0; #dp], [0.0; #dp]);
-                let mut dn = [0.0; #m_dnp];
-                #call_param;
-                let mut piv = [0usize; #kv];
-                let parts = ForceParts { conservative: &gc, dissipative: &gd, applied: &ga, time: &ft };
-                let r = self.solve_rhs(&mut n, &mut piv, parts);
-                let dparts = ForceParts { conservative: &dgc, dissipative: &dgd, applied: &dga, time: &dft };
-                assemble::derivative(&Self::VELOCITY, #p, self.parts, &n, &piv, dparts, &Self::DN_DP_INDEX, &dn, &r, &mut out[..#dp]);
+                // The columns side by side (see the lowering for why one kernel per column).
+                let mut r = [0.0; #d];
+                self.rhs(t, state, &mut r);
+                let mut column = [0.0; #d];
+                for j in 0..#p {
+                    self.param_derivative(t, state, &r, j, &mut column);
+                    for (i, c) in column.iter().enumerate() {
+                        out[i * #p + j] = *c;
+                    }
+                }
             }
 
             fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
                 let x = sleigh_generated::fixed::<#d>(state);
+                let mut n = [0.0; #kk];
+                #call_mass;
+                let mut piv = [0usize; #kv];
+                assemble::factor(&mut n, &mut piv);
                 match index {
                     #(#column_arms)*
                     _ => out[..#d].fill(f64::NAN),
@@ -499,7 +488,7 @@ fn tokens(program: &Program) -> TokenStream {
         #constants_fn
         #forces_fn
         #jacobian_fn
-        #param_fn
+        #mass_fn
         #(#column_fns)*
         #energy_fn
         #power_fn

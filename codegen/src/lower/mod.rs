@@ -3,18 +3,21 @@
 //!
 //! A [`Program`] holds one kernel per runtime question (forces, Jacobian pieces, parameter
 //! derivatives, energy, power, reconstruction, outputs) and a constants kernel evaluated once per
-//! parameter set. Output arrays (row-major, see `sleigh_generated::assemble`):
+//! parameter set. Every expression, derivatives included, comes from the mechanics
+//! ([`crate::mechanics::Jacobians`]): lowering only rewrites them, so its work is linear in their
+//! size. Output arrays (row-major, see `sleigh_generated::assemble`):
 //!
 //! - `forces`: `n` (the k x k velocity block `N_vv`; the shape rows of `N` are unit rows),
 //!   `g_conservative`, `g_dissipative`, `g_applied`, `f_time` (dim);
 //! - `jacobian`: those, plus `dg_*` and `df_time` (dim x dim) and `dn`, the nonzero entries of
 //!   `dN_vv/dxi` listed in [`Program::dn_index`];
-//! - `param_jacobian`: `forces`' arrays, plus `dg_*_dp`, `df_time_dp` (dim x P) and `dn_dp`,
-//!   listed in [`Program::dn_dp_index`];
-//! - `param_columns[j]`: `n`, then `dg_*_dp`, `df_time_dp` for the one parameter `p_j` (dim x 1)
-//!   and its entries of `dn_dp`, listed in [`ParamColumn::dn_index`]. Sensitivity equations need
-//!   one column per stage, where the right-hand side is known already (the stage derivative), so
-//!   the column takes it as an input instead of recomputing the forces;
+//! - `mass`: `n` alone;
+//! - `param_columns[j]`: `dg_*_dp`, `df_time_dp` for the one parameter `p_j` (dim x 1) and its
+//!   entries of `dn_dp`, listed in [`ParamColumn::dn_index`]. Sensitivity equations need one
+//!   column per stage, where the right-hand side is known already (the stage derivative), so a
+//!   column is assembled from `mass`, its kernel and that right-hand side; the whole parameter
+//!   Jacobian is its columns side by side (one kernel per column keeps the generated code as
+//!   large as a single kernel of all of them would be);
 //! - `energy` (1), `power`: `dissipative`, `applied`, `time` (1 each);
 //! - `group_rates` (group count), `outputs` (output count);
 //! - `constants`: `k` (constant count), from raw parameters.
@@ -44,14 +47,12 @@ pub struct Program {
     pub velocity_indices: Vec<usize>,
     /// `(a, b, j)` of each output of `dn`: `d N_vv[a][b] / d xi_j`.
     pub dn_index: Vec<(usize, usize, usize)>,
-    /// `(a, b, j)` of each output of `dn_dp`: `d N_vv[a][b] / d p_j`.
-    pub dn_dp_index: Vec<(usize, usize, usize)>,
     pub param_count: usize,
     pub constant_count: usize,
     pub constants: Kernel,
     pub forces: Kernel,
     pub jacobian: Kernel,
-    pub param_jacobian: Kernel,
+    pub mass: Kernel,
     pub param_columns: Vec<ParamColumn>,
     pub energy: Kernel,
     pub power: Kernel,
@@ -115,29 +116,6 @@ impl Builder<'_> {
     }
 }
 
-/// The nonzero entries of `d n_vv / d z` with their `(a, b, j)` positions.
-fn block_gradient(n_vv: &[Vec<Expr>], z: &[Symbol]) -> (Vec<(usize, usize, usize)>, Vec<Expr>) {
-    let mut index = Vec::new();
-    let mut values = Vec::new();
-    for (a, row) in n_vv.iter().enumerate() {
-        for (b, e) in row.iter().enumerate() {
-            for (j, s) in z.iter().enumerate() {
-                let d = e.diff(*s);
-                if !d.is_zero() {
-                    index.push((a, b, j));
-                    values.push(d);
-                }
-            }
-        }
-    }
-    (index, values)
-}
-
-/// `d v_i / d z_j` as a row-major `len(v) x len(z)` array.
-fn gradient(v: &[Expr], z: &[Symbol]) -> Vec<Expr> {
-    v.iter().flat_map(|e| z.iter().map(move |s| e.diff(*s))).collect()
-}
-
 pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let eq = &derived.equations;
     let dim = eq.state.len();
@@ -145,11 +123,11 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
         .map(|i| derived.symbols.param(i))
         .collect();
     let vel = &eq.velocity_indices;
-    let n_vv: Vec<Vec<Expr>> = vel
+    let jac_parts = &derived.jacobians;
+    let n: Vec<Expr> = vel
         .iter()
-        .map(|&a| vel.iter().map(|&b| eq.n[a][b].clone()).collect())
+        .flat_map(|&a| vel.iter().map(move |&b| eq.n[a][b].clone()))
         .collect();
-    let n: Vec<Expr> = n_vv.iter().flatten().cloned().collect();
     let force_arrays = || {
         vec![
             ("n", n.clone()),
@@ -166,42 +144,34 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let forces = b.kernel(force_arrays());
 
     let mut jac = force_arrays();
-    jac.push(("dg_conservative", gradient(&eq.g_conservative, &eq.state)));
-    jac.push(("dg_dissipative", gradient(&eq.g_dissipative, &eq.state)));
-    jac.push(("dg_applied", gradient(&eq.g_applied, &eq.state)));
-    jac.push(("df_time", gradient(&eq.f_time, &eq.state)));
-    let (dn_index, dn) = block_gradient(&n_vv, &eq.state);
-    jac.push(("dn", dn));
+    jac.push(("dg_conservative", jac_parts.dg_conservative.clone()));
+    jac.push(("dg_dissipative", jac_parts.dg_dissipative.clone()));
+    jac.push(("dg_applied", jac_parts.dg_applied.clone()));
+    jac.push(("df_time", jac_parts.df_time.clone()));
+    jac.push(("dn", jac_parts.dn.clone()));
     let jacobian = b.kernel(jac);
 
+    // One kernel per parameter: what sensitivity equations need at every stage, given the
+    // right-hand side there. `N_vv` comes from its own kernel, shared by all columns.
+    let mass = b.kernel(vec![("n", n.clone())]);
     let np = params.len();
-    let dp_parts = [
-        ("dg_conservative_dp", gradient(&eq.g_conservative, &params)),
-        ("dg_dissipative_dp", gradient(&eq.g_dissipative, &params)),
-        ("dg_applied_dp", gradient(&eq.g_applied, &params)),
-        ("df_time_dp", gradient(&eq.f_time, &params)),
-    ];
-    let (dn_dp_index, dn_dp) = block_gradient(&n_vv, &params);
-    let mut pj = force_arrays();
-    pj.extend(dp_parts.iter().map(|(name, v)| (*name, v.clone())));
-    pj.push(("dn_dp", dn_dp.clone()));
-    let param_jacobian = b.kernel(pj);
-    // Column j of each dim x P array, and the dN entries of p_j.
+    let column = |v: &[Expr], j: usize| -> Vec<Expr> { v.iter().skip(j).step_by(np.max(1)).cloned().collect() };
     let param_columns = (0..np)
         .map(|j| {
-            let mut arrays = vec![("n", n.clone())];
-            arrays.extend(
-                dp_parts
-                    .iter()
-                    .map(|(name, v)| (*name, v.iter().skip(j).step_by(np).cloned().collect())),
-            );
-            let (dn_index, dn): (Vec<_>, Vec<_>) = dn_dp_index
+            let (dn_index, dn): (Vec<_>, Vec<_>) = jac_parts
+                .dn_dp_index
                 .iter()
-                .zip(&dn_dp)
+                .zip(&jac_parts.dn_dp)
                 .filter(|((_, _, c), _)| *c == j)
                 .map(|(&(a, b, _), e)| ((a, b, 0), e.clone()))
                 .unzip();
-            arrays.push(("dn_dp", dn));
+            let arrays = vec![
+                ("dg_conservative_dp", column(&jac_parts.dg_conservative_dp, j)),
+                ("dg_dissipative_dp", column(&jac_parts.dg_dissipative_dp, j)),
+                ("dg_applied_dp", column(&jac_parts.dg_applied_dp, j)),
+                ("df_time_dp", column(&jac_parts.df_time_dp, j)),
+                ("dn_dp", dn),
+            ];
             ParamColumn {
                 kernel: b.kernel(arrays),
                 dn_index,
@@ -232,14 +202,13 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
         info,
         dim,
         velocity_indices: vel.clone(),
-        dn_index,
-        dn_dp_index,
+        dn_index: jac_parts.dn_index.clone(),
         param_count: params.len(),
         constant_count,
         constants,
         forces,
         jacobian,
-        param_jacobian,
+        mass,
         param_columns,
         energy,
         power,
