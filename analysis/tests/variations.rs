@@ -82,7 +82,10 @@ fn variations_do_not_change_the_steps_or_the_state() {
         var.stats.rhs_evals - 1,
         "all but the initial-step probe share the Jacobian"
     );
-    assert_eq!(var.stats.param_derivative_evals, 12 * var.stats.accepted_steps);
+    assert_eq!(
+        var.stats.param_derivative_evals, var.stats.jacobian_evals,
+        "the parameter column comes with every stage Jacobian"
+    );
 }
 
 #[test]

@@ -130,6 +130,23 @@ pub trait Model: Send + Sync {
         }
     }
 
+    /// `rhs`, `jacobian` and the column `d rhs / d p_index` together: what a stage of the
+    /// variational and sensitivity equations needs. Generated models share the factorization
+    /// of `N` among the three; this default calls [`Model::rhs_and_jacobian`] and
+    /// [`Model::param_derivative`].
+    fn rhs_jacobian_param(
+        &self,
+        t: f64,
+        state: &[f64],
+        index: usize,
+        rhs: &mut [f64],
+        jac: &mut [f64],
+        dfdp: &mut [f64],
+    ) {
+        self.rhs_and_jacobian(t, state, rhs, jac);
+        self.param_derivative(t, state, rhs, index, dfdp);
+    }
+
     /// Total mechanical energy (kinetic + potential) of the reduced state.
     fn energy(&self, state: &[f64]) -> f64;
 
@@ -188,6 +205,17 @@ impl<M: Model + ?Sized> Model for Box<M> {
     }
     fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
         (**self).param_derivative(t, state, rhs, index, out)
+    }
+    fn rhs_jacobian_param(
+        &self,
+        t: f64,
+        state: &[f64],
+        index: usize,
+        rhs: &mut [f64],
+        jac: &mut [f64],
+        dfdp: &mut [f64],
+    ) {
+        (**self).rhs_jacobian_param(t, state, index, rhs, jac, dfdp)
     }
     fn energy(&self, state: &[f64]) -> f64 {
         (**self).energy(state)

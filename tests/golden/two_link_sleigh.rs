@@ -166,7 +166,13 @@ impl TwoLinkSleigh {
         r
     }
     #[inline(always)]
-    fn rhs_jacobian(&self, t: f64, x: &[f64; 4]) -> ([f64; 4], [f64; 16]) {
+    /// `rhs`, its Jacobian, and the factored `N_vv` with its pivots.
+    #[allow(clippy::type_complexity)]
+    fn rhs_jacobian(
+        &self,
+        t: f64,
+        x: &[f64; 4],
+    ) -> ([f64; 4], [f64; 16], [f64; 9], [usize; 3]) {
         let (mut n, mut gc, mut gd, mut ga, mut ft) = (
             [0.0; 9],
             [0.0; 4],
@@ -223,7 +229,237 @@ impl TwoLinkSleigh {
             &r,
             &mut j,
         );
-        (r, j)
+        (r, j, n, piv)
+    }
+    /// Column `index` of `d rhs / d p` at `(t, x)` given `rhs` there and the factored
+    /// `N_vv`; NaN for an index out of range.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn param_column_at(
+        &self,
+        t: f64,
+        x: &[f64; 4],
+        n: &[f64; 9],
+        piv: &[usize; 3],
+        rhs: &[f64],
+        index: usize,
+        out: &mut [f64],
+    ) {
+        match index {
+            0 => {
+                const INDEX: [(usize, usize, usize); 8] = [
+                    (0, 1, 0),
+                    (0, 2, 0),
+                    (1, 0, 0),
+                    (1, 1, 0),
+                    (1, 2, 0),
+                    (2, 0, 0),
+                    (2, 1, 0),
+                    (2, 2, 0),
+                ];
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 8];
+                kernel_param_column_0(
+                    &self.k,
+                    x,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    n,
+                    piv,
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    rhs,
+                    out,
+                );
+            }
+            1 => {
+                const INDEX: [(usize, usize, usize); 4] = [
+                    (1, 1, 0),
+                    (1, 2, 0),
+                    (2, 1, 0),
+                    (2, 2, 0),
+                ];
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 4];
+                kernel_param_column_1(
+                    &self.k,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    n,
+                    piv,
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    rhs,
+                    out,
+                );
+            }
+            2 => {
+                const INDEX: [(usize, usize, usize); 4] = [
+                    (1, 1, 0),
+                    (1, 2, 0),
+                    (2, 1, 0),
+                    (2, 2, 0),
+                ];
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 4];
+                kernel_param_column_2(
+                    &self.k,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    n,
+                    piv,
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    rhs,
+                    out,
+                );
+            }
+            3 => {
+                const INDEX: [(usize, usize, usize); 0] = [];
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 0];
+                kernel_param_column_3(
+                    &self.k,
+                    x,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    n,
+                    piv,
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    rhs,
+                    out,
+                );
+            }
+            4 => {
+                const INDEX: [(usize, usize, usize); 0] = [];
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 0];
+                kernel_param_column_4(
+                    x,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    n,
+                    piv,
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    rhs,
+                    out,
+                );
+            }
+            5 => {
+                const INDEX: [(usize, usize, usize); 0] = [];
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 0];
+                kernel_param_column_5(
+                    &self.k,
+                    t,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    n,
+                    piv,
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    rhs,
+                    out,
+                );
+            }
+            6 => {
+                const INDEX: [(usize, usize, usize); 0] = [];
+                let (mut dgc, mut dgd, mut dga, mut dft) = (
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                    [0.0; 4],
+                );
+                let mut dn = [0.0; 0];
+                kernel_param_column_6(
+                    &self.k,
+                    t,
+                    &mut dgc,
+                    &mut dgd,
+                    &mut dga,
+                    &mut dft,
+                    &mut dn,
+                );
+                self.param_column(
+                    n,
+                    piv,
+                    [&dgc, &dgd, &dga, &dft],
+                    &INDEX,
+                    &dn,
+                    rhs,
+                    out,
+                );
+            }
+            _ => out[..4].fill(f64::NAN),
+        }
     }
     /// One column of `d rhs / d p` from the arrays of its kernel and the right-hand side.
     #[inline(always)]
@@ -329,12 +565,12 @@ impl Model for TwoLinkSleigh {
     }
     fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let x = sleigh_generated::fixed::<4>(state);
-        let (_, j) = self.rhs_jacobian(t, x);
+        let (_, j, ..) = self.rhs_jacobian(t, x);
         out[..16].copy_from_slice(&j);
     }
     fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
         let x = sleigh_generated::fixed::<4>(state);
-        let (r, j) = self.rhs_jacobian(t, x);
+        let (r, j, ..) = self.rhs_jacobian(t, x);
         rhs[..4].copy_from_slice(&r);
         jac[..16].copy_from_slice(&j);
     }
@@ -362,221 +598,22 @@ impl Model for TwoLinkSleigh {
         kernel_mass(&self.k, x, &mut n);
         let mut piv = [0usize; 3];
         assemble::factor(&mut n, &mut piv);
-        match index {
-            0 => {
-                const INDEX: [(usize, usize, usize); 8] = [
-                    (0, 1, 0),
-                    (0, 2, 0),
-                    (1, 0, 0),
-                    (1, 1, 0),
-                    (1, 2, 0),
-                    (2, 0, 0),
-                    (2, 1, 0),
-                    (2, 2, 0),
-                ];
-                let (mut dgc, mut dgd, mut dga, mut dft) = (
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
-                let mut dn = [0.0; 8];
-                kernel_param_column_0(
-                    &self.k,
-                    x,
-                    &mut dgc,
-                    &mut dgd,
-                    &mut dga,
-                    &mut dft,
-                    &mut dn,
-                );
-                self.param_column(
-                    &n,
-                    &piv,
-                    [&dgc, &dgd, &dga, &dft],
-                    &INDEX,
-                    &dn,
-                    rhs,
-                    out,
-                );
-            }
-            1 => {
-                const INDEX: [(usize, usize, usize); 4] = [
-                    (1, 1, 0),
-                    (1, 2, 0),
-                    (2, 1, 0),
-                    (2, 2, 0),
-                ];
-                let (mut dgc, mut dgd, mut dga, mut dft) = (
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
-                let mut dn = [0.0; 4];
-                kernel_param_column_1(
-                    &self.k,
-                    &mut dgc,
-                    &mut dgd,
-                    &mut dga,
-                    &mut dft,
-                    &mut dn,
-                );
-                self.param_column(
-                    &n,
-                    &piv,
-                    [&dgc, &dgd, &dga, &dft],
-                    &INDEX,
-                    &dn,
-                    rhs,
-                    out,
-                );
-            }
-            2 => {
-                const INDEX: [(usize, usize, usize); 4] = [
-                    (1, 1, 0),
-                    (1, 2, 0),
-                    (2, 1, 0),
-                    (2, 2, 0),
-                ];
-                let (mut dgc, mut dgd, mut dga, mut dft) = (
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
-                let mut dn = [0.0; 4];
-                kernel_param_column_2(
-                    &self.k,
-                    &mut dgc,
-                    &mut dgd,
-                    &mut dga,
-                    &mut dft,
-                    &mut dn,
-                );
-                self.param_column(
-                    &n,
-                    &piv,
-                    [&dgc, &dgd, &dga, &dft],
-                    &INDEX,
-                    &dn,
-                    rhs,
-                    out,
-                );
-            }
-            3 => {
-                const INDEX: [(usize, usize, usize); 0] = [];
-                let (mut dgc, mut dgd, mut dga, mut dft) = (
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
-                let mut dn = [0.0; 0];
-                kernel_param_column_3(
-                    &self.k,
-                    x,
-                    &mut dgc,
-                    &mut dgd,
-                    &mut dga,
-                    &mut dft,
-                    &mut dn,
-                );
-                self.param_column(
-                    &n,
-                    &piv,
-                    [&dgc, &dgd, &dga, &dft],
-                    &INDEX,
-                    &dn,
-                    rhs,
-                    out,
-                );
-            }
-            4 => {
-                const INDEX: [(usize, usize, usize); 0] = [];
-                let (mut dgc, mut dgd, mut dga, mut dft) = (
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
-                let mut dn = [0.0; 0];
-                kernel_param_column_4(
-                    x,
-                    &mut dgc,
-                    &mut dgd,
-                    &mut dga,
-                    &mut dft,
-                    &mut dn,
-                );
-                self.param_column(
-                    &n,
-                    &piv,
-                    [&dgc, &dgd, &dga, &dft],
-                    &INDEX,
-                    &dn,
-                    rhs,
-                    out,
-                );
-            }
-            5 => {
-                const INDEX: [(usize, usize, usize); 0] = [];
-                let (mut dgc, mut dgd, mut dga, mut dft) = (
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
-                let mut dn = [0.0; 0];
-                kernel_param_column_5(
-                    &self.k,
-                    t,
-                    &mut dgc,
-                    &mut dgd,
-                    &mut dga,
-                    &mut dft,
-                    &mut dn,
-                );
-                self.param_column(
-                    &n,
-                    &piv,
-                    [&dgc, &dgd, &dga, &dft],
-                    &INDEX,
-                    &dn,
-                    rhs,
-                    out,
-                );
-            }
-            6 => {
-                const INDEX: [(usize, usize, usize); 0] = [];
-                let (mut dgc, mut dgd, mut dga, mut dft) = (
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                    [0.0; 4],
-                );
-                let mut dn = [0.0; 0];
-                kernel_param_column_6(
-                    &self.k,
-                    t,
-                    &mut dgc,
-                    &mut dgd,
-                    &mut dga,
-                    &mut dft,
-                    &mut dn,
-                );
-                self.param_column(
-                    &n,
-                    &piv,
-                    [&dgc, &dgd, &dga, &dft],
-                    &INDEX,
-                    &dn,
-                    rhs,
-                    out,
-                );
-            }
-            _ => out[..4].fill(f64::NAN),
-        }
+        self.param_column_at(t, x, &n, &piv, rhs, index, out);
+    }
+    fn rhs_jacobian_param(
+        &self,
+        t: f64,
+        state: &[f64],
+        index: usize,
+        rhs: &mut [f64],
+        jac: &mut [f64],
+        dfdp: &mut [f64],
+    ) {
+        let x = sleigh_generated::fixed::<4>(state);
+        let (r, j, n, piv) = self.rhs_jacobian(t, x);
+        rhs[..4].copy_from_slice(&r);
+        jac[..16].copy_from_slice(&j);
+        self.param_column_at(t, x, &n, &piv, &r, index, dfdp);
     }
     fn energy(&self, state: &[f64]) -> f64 {
         let x = sleigh_generated::fixed::<4>(state);

@@ -48,6 +48,10 @@ pub(crate) struct Stages {
     pub jac: Vec<f64>,
     /// Traces of the stage Jacobians.
     pub trace: [f64; STAGES + 1],
+    /// With Jacobians: the parameter whose column `d f/d p` is evaluated with every stage
+    /// (the sensitivity equations), into `dp[i * n ..]` for the 12 stages and the FSAL stage.
+    pub param: Option<usize>,
+    pub dp: Vec<f64>,
 }
 
 /// `out = x + h sum_j coeffs_j k_j`, with `k_j = k[j * n .. (j + 1) * n]`.
@@ -128,22 +132,32 @@ fn all_finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// Evaluates `k = f(t, y)`, and with `jac` also the Jacobian there; returns its trace (0 without).
+/// Evaluates `k = f(t, y)`, and with `jac` also the Jacobian there (and with `dp = (p, out)`
+/// the column `d f/d p` into `out`); returns the Jacobian's trace (0 without).
 #[inline]
 fn eval<M: Model + ?Sized>(
     m: &M,
     t: f64,
     y: &[f64],
     k: &mut [f64],
-    jac: Option<&mut [f64]>,
+    jac: Option<(&mut [f64], Option<(usize, &mut [f64])>)>,
     stats: &mut Stats,
 ) -> Result<f64, NonFiniteQuantity> {
     let n = y.len();
     stats.rhs_evals += 1;
     let mut trace = 0.0;
     match jac {
-        Some(jac) => {
-            m.rhs_and_jacobian(t, y, k, jac);
+        Some((jac, dp)) => {
+            match dp {
+                Some((p, out)) => {
+                    m.rhs_jacobian_param(t, y, p, k, jac, out);
+                    stats.param_derivative_evals += 1;
+                    if !all_finite(out) {
+                        return Err(NonFiniteQuantity::ParamJacobian);
+                    }
+                }
+                None => m.rhs_and_jacobian(t, y, k, jac),
+            }
             stats.jacobian_evals += 1;
             if !all_finite(jac) {
                 return Err(NonFiniteQuantity::Jacobian);
@@ -169,6 +183,8 @@ impl Stages {
             ys: vec![0.0; STAGES * n],
             jac: vec![0.0; (STAGES + 1) * n * n],
             trace: [0.0; STAGES + 1],
+            param: None,
+            dp: vec![0.0; (STAGES + 1) * n],
         }
     }
 
@@ -185,11 +201,11 @@ impl Stages {
         let n = self.n;
         let nn = n * n;
         let k = &mut self.k[i * n..(i + 1) * n];
-        let jac = if with_jac {
-            Some(&mut self.jac[i * nn..(i + 1) * nn])
-        } else {
-            None
-        };
+        let param = self.param;
+        let jac = with_jac.then(|| {
+            let dp = param.map(|p| (p, &mut self.dp[i * n..(i + 1) * n]));
+            (&mut self.jac[i * nn..(i + 1) * nn], dp)
+        });
         self.trace[i] = eval(m, t, y, k, jac, stats)?;
         Ok(())
     }
@@ -230,11 +246,11 @@ impl Stages {
             if !all_finite(y) {
                 return Err(NonFiniteQuantity::Rhs);
             }
-            let jac = if with_jac {
-                Some(&mut self.jac[i * nn..(i + 1) * nn])
-            } else {
-                None
-            };
+            let param = self.param;
+            let jac = with_jac.then(|| {
+                let dp = param.map(|p| (p, &mut self.dp[i * n..(i + 1) * n]));
+                (&mut self.jac[i * nn..(i + 1) * nn], dp)
+            });
             self.trace[i] = eval(m, t + C[i] * h, y, &mut rest[..n], jac, stats)?;
         }
         combine(x_new, x, h, &B, &self.k, n);
@@ -265,6 +281,9 @@ impl Stages {
             let nn = n * n;
             self.jac.copy_within(FSAL * nn..(FSAL + 1) * nn, 0);
             self.trace[0] = self.trace[FSAL];
+            if self.param.is_some() {
+                self.dp.copy_within(FSAL * n..(FSAL + 1) * n, 0);
+            }
         }
     }
 

@@ -168,7 +168,7 @@ impl Workspace {
         }
         if with_jac {
             let s = &self.stages;
-            if let Err(what) = self.var.step(m, t, h, &s.ys, &s.k, &s.jac, &s.trace, stats) {
+            if let Err(what) = self.var.step(h, &s.dp, &s.jac, &s.trace) {
                 return Attempt::Failed(what);
             }
         }
@@ -218,6 +218,7 @@ impl Workspace {
         let with_jac = variations.is_some();
         self.x.copy_from_slice(x0);
         self.var.reset(variations.flatten());
+        self.stages.param = variations.flatten();
         let mut stats = Stats::default();
         let mut end = RunEnd {
             t: t0,

@@ -145,6 +145,6 @@ pub struct Stats {
     pub rhs_evals: usize,
     /// Evaluations of the state Jacobian (through `rhs_and_jacobian`).
     pub jacobian_evals: usize,
-    /// Evaluations of `param_derivative` (one parameter column).
+    /// Evaluations of one parameter column `d f/d p_k` (with the stage Jacobians).
     pub param_derivative_evals: usize,
 }

@@ -34,14 +34,13 @@
 //! `det Phi(T) ~ exp(tau(T))` (Liouville's formula) checks the whole variational run; the two
 //! agree to the accuracy of the integration, not to rounding.
 //!
-//! The stage Jacobians are computed with the state stages (by `Model::rhs_and_jacobian`); the
-//! matrix products are done only for accepted steps.
+//! The stage Jacobians (and, for `S`, the stage columns `df/dp_k`) are computed with the state
+//! stages (by `Model::rhs_and_jacobian`, or `Model::rhs_jacobian_param`, which shares the
+//! factorization of `N` among the three); the matrix products are done only for accepted steps.
 
 use super::dop853::combine;
 use super::error::NonFiniteQuantity;
-use super::options::Stats;
-use super::tableau::{A, B, C, STAGES};
-use sleigh_generated::Model;
+use super::tableau::{A, B, STAGES};
 
 /// Buffers and current values of the variational quantities for an `n`-dimensional state.
 #[derive(Clone, Debug)]
@@ -63,8 +62,6 @@ pub(crate) struct Variations {
     sv: Vec<f64>,
     /// Stage derivatives `M_i`, `ms[i * n ..]`.
     ms: Vec<f64>,
-    /// `df/dp_k` (scratch).
-    pj: Vec<f64>,
     /// `int tr J dt`.
     pub trace: f64,
     trace_new: f64,
@@ -83,7 +80,6 @@ impl Variations {
             s_new: vec![0.0; n],
             sv: vec![0.0; n],
             ms: vec![0.0; STAGES * n],
-            pj: vec![0.0; n],
             trace: 0.0,
             trace_new: 0.0,
         }
@@ -101,21 +97,11 @@ impl Variations {
         self.trace = 0.0;
     }
 
-    /// The variational update of an accepted step of size `h` from `t`, from the stage states
-    /// `ys`, stage derivatives `ks`, Jacobians `jac` and traces `trace` of
-    /// [`super::dop853::Stages`]. The result is pending until [`Variations::commit`].
-    #[allow(clippy::too_many_arguments)]
-    pub fn step<M: Model + ?Sized>(
-        &mut self,
-        m: &M,
-        t: f64,
-        h: f64,
-        ys: &[f64],
-        ks: &[f64],
-        jac: &[f64],
-        trace: &[f64],
-        stats: &mut Stats,
-    ) -> Result<(), NonFiniteQuantity> {
+    /// The variational update of an accepted step of size `h` from `t`, from the stage
+    /// Jacobians `jac`, their traces `trace` and, for the sensitivity, the stage columns
+    /// `dp = d f/d p_k` of [`super::dop853::Stages`] (evaluated with the stages, sharing the
+    /// factorization of `N`). The result is pending until [`Variations::commit`].
+    pub fn step(&mut self, h: f64, dp: &[f64], jac: &[f64], trace: &[f64]) -> Result<(), NonFiniteQuantity> {
         let n = self.n;
         let nn = n * n;
         for i in 0..STAGES {
@@ -130,24 +116,17 @@ impl Variations {
             return Err(NonFiniteQuantity::Variations);
         }
         self.trace_new = self.trace + h * (0..STAGES).map(|i| B[i] * trace[i]).sum::<f64>();
-        if let Some(k) = self.param {
+        if self.param.is_some() {
             for i in 0..STAGES {
-                let (yi, ki) = (&ys[i * n..(i + 1) * n], &ks[i * n..(i + 1) * n]);
-                m.param_derivative(t + C[i] * h, yi, ki, k, &mut self.pj);
-                stats.param_derivative_evals += 1;
                 // S_i = S + h sum_j a_ij M_j
                 let (done, rest) = self.ms.split_at_mut(i * n);
                 combine(&mut self.sv, &self.s, h, &A[i][..i], done, n);
                 // M_i = J_i S_i + df/dp_k(t + c_i h, y_i)
                 let ji = &jac[i * nn..(i + 1) * nn];
                 for (r, mi) in rest[..n].iter_mut().enumerate() {
-                    let fp = self.pj[r];
-                    if !fp.is_finite() {
-                        return Err(NonFiniteQuantity::ParamJacobian);
-                    }
                     let row = &ji[r * n..(r + 1) * n];
                     let js: f64 = row.iter().zip(&self.sv).map(|(a, b)| a * b).sum();
-                    *mi = js + fp;
+                    *mi = js + dp[i * n + r];
                 }
             }
             combine(&mut self.s_new, &self.s, h, &B, &self.ms, n);

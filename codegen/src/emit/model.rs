@@ -202,7 +202,7 @@ fn tokens(program: &Program) -> TokenStream {
                     let (mut dgc, mut dgd, mut dga, mut dft) = ([0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
                     let mut dn = [0.0; #m];
                     #call;
-                    self.param_column(&n, &piv, [&dgc, &dgd, &dga, &dft], &INDEX, &dn, rhs, out);
+                    self.param_column(n, piv, [&dgc, &dgd, &dga, &dft], &INDEX, &dn, rhs, out);
                 }
             }
         })
@@ -318,7 +318,9 @@ fn tokens(program: &Program) -> TokenStream {
             }
 
             #[inline(always)]
-            fn rhs_jacobian(&self, t: f64, x: &[f64; #d]) -> ([f64; #d], [f64; #dd]) {
+            /// `rhs`, its Jacobian, and the factored `N_vv` with its pivots.
+            #[allow(clippy::type_complexity)]
+            fn rhs_jacobian(&self, t: f64, x: &[f64; #d]) -> ([f64; #d], [f64; #dd], [f64; #kk], [usize; #kv]) {
                 let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #kk], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
                 let (mut dgc, mut dgd, mut dga, mut dft) = ([0.0; #dd], [0.0; #dd], [0.0; #dd], [0.0; #dd]);
                 let mut dn = [0.0; #m_dn];
@@ -329,7 +331,27 @@ fn tokens(program: &Program) -> TokenStream {
                 let mut j = [0.0; #dd];
                 let dparts = ForceParts { conservative: &dgc, dissipative: &dgd, applied: &dga, time: &dft };
                 assemble::derivative(&Self::VELOCITY, #d, self.parts, &n, &piv, dparts, &Self::DN_INDEX, &dn, &r, &mut j);
-                (r, j)
+                (r, j, n, piv)
+            }
+
+            /// Column `index` of `d rhs / d p` at `(t, x)` given `rhs` there and the factored
+            /// `N_vv`; NaN for an index out of range.
+            #[inline(always)]
+            #[allow(clippy::too_many_arguments)]
+            fn param_column_at(
+                &self,
+                t: f64,
+                x: &[f64; #d],
+                n: &[f64; #kk],
+                piv: &[usize; #kv],
+                rhs: &[f64],
+                index: usize,
+                out: &mut [f64],
+            ) {
+                match index {
+                    #(#column_arms)*
+                    _ => out[..#d].fill(f64::NAN),
+                }
             }
 
             /// One column of `d rhs / d p` from the arrays of its kernel and the right-hand side.
@@ -418,13 +440,13 @@ fn tokens(program: &Program) -> TokenStream {
 
             fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
                 let x = sleigh_generated::fixed::<#d>(state);
-                let (_, j) = self.rhs_jacobian(t, x);
+                let (_, j, ..) = self.rhs_jacobian(t, x);
                 out[..#dd].copy_from_slice(&j);
             }
 
             fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
                 let x = sleigh_generated::fixed::<#d>(state);
-                let (r, j) = self.rhs_jacobian(t, x);
+                let (r, j, ..) = self.rhs_jacobian(t, x);
                 rhs[..#d].copy_from_slice(&r);
                 jac[..#dd].copy_from_slice(&j);
             }
@@ -448,10 +470,23 @@ fn tokens(program: &Program) -> TokenStream {
                 #call_mass;
                 let mut piv = [0usize; #kv];
                 assemble::factor(&mut n, &mut piv);
-                match index {
-                    #(#column_arms)*
-                    _ => out[..#d].fill(f64::NAN),
-                }
+                self.param_column_at(t, x, &n, &piv, rhs, index, out);
+            }
+
+            fn rhs_jacobian_param(
+                &self,
+                t: f64,
+                state: &[f64],
+                index: usize,
+                rhs: &mut [f64],
+                jac: &mut [f64],
+                dfdp: &mut [f64],
+            ) {
+                let x = sleigh_generated::fixed::<#d>(state);
+                let (r, j, n, piv) = self.rhs_jacobian(t, x);
+                rhs[..#d].copy_from_slice(&r);
+                jac[..#dd].copy_from_slice(&j);
+                self.param_column_at(t, x, &n, &piv, &r, index, dfdp);
             }
 
             fn energy(&self, state: &[f64]) -> f64 {
