@@ -334,7 +334,6 @@ fn follow<M: Model + ?Sized>(
                 // The engine's determinant test found this branch point already.
                 continue;
             }
-            let corrector = &options.location_corrector;
             let (ya, ta, yb, tb) = (&a.y, &a.tangent, &b.y, &b.tangent);
             let (pa, pb) = (psi_a[which], psi_b[which]);
             let attempt = match kind {
@@ -344,7 +343,7 @@ fn follow<M: Model + ?Sized>(
                     } else {
                         ExtendedKind::Flip
                     };
-                    Some(locate_extended(&mut problem, ya, ta, yb, tb, pa, pb, ext, corrector))
+                    Some(locate_extended(&mut problem, ya, ta, yb, tb, pa, pb, ext))
                 }
                 // Only a complex pair can be an NS point (the test also vanishes at neutral
                 // saddles, real multipliers with product 1).
@@ -352,7 +351,7 @@ fn follow<M: Model + ?Sized>(
                     if is_neimark_sacker(&points[i].multipliers, 0.0)
                         || is_neimark_sacker(&points[i + 1].multipliers, 0.0) =>
                 {
-                    Some(locate_neimark_sacker(&mut problem, ya, ta, yb, tb, pa, pb, corrector))
+                    Some(locate_neimark_sacker(&mut problem, ya, ta, yb, tb, pa, pb))
                 }
                 _ => None,
             };

@@ -6,16 +6,18 @@
 //! - LP and PD: an estimate on the cubic Hermite interpolant of the step (through `y_a`, `y_b`
 //!   with the unit tangents `t_a`, `t_b` scaled by the chord `L = |y_b - y_a|`), at a fold where
 //!   its parameter component turns (a root of the quadratic `dp/dsigma`), at a flip at the
-//!   secant zero `theta = e_a / (e_a - e_b)` of `psi_PD`; corrected onto the branch, it starts
-//!   Newton on the square minimally augmented system `[H; g] = 0` in `(x, p)`
-//!   ([`super::extended`]). The chord's midpoint is off the branch by `O(L^2)` curvature, the
-//!   Hermite point by `O(L^4)`: on a long step over a fold (the continuation takes steps of 2
-//!   in arclength on the sleigh) only the latter is close enough for Newton. Newton converges quadratically to the bifurcation (to the accuracy
-//!   of the map itself, about `1e-12` in the parameter here). The result must lie near the
-//!   segment `[y_a, y_b]` (projection fraction in `[-0.5, 1.5]`, distance below `|y_b - y_a|`),
-//!   otherwise it belongs to another point and the arclength method below is used instead.
-//! - NS: the Hermite point at the secant zero of `psi_NS`, corrected onto the branch, starts
-//!   Newton on the extended system of [`super::neimark_sacker`] in `(x, p, cos theta)`.
+//!   secant zero `theta = e_a / (e_a - e_b)` of `psi_PD`, starts Newton on the square minimally
+//!   augmented system `[H; g] = 0` in `(x, p)` ([`super::extended`]). The chord's midpoint is
+//!   off the branch by `O(L^2)` curvature, the Hermite point by `O(L^4)`: on a long step over a
+//!   fold (the continuation takes steps of 2 in arclength on the sleigh) only the latter is
+//!   close enough for Newton, and close enough that correcting it onto the branch first (as
+//!   the system solves `H = 0` anyway) saves nothing. Newton converges quadratically to the
+//!   bifurcation (to the accuracy of the map itself, about `1e-12` in the parameter here). The
+//!   result must lie near the segment `[y_a, y_b]` (projection fraction in `[-0.5, 1.5]`,
+//!   distance below `|y_b - y_a|`), otherwise it belongs to another point and the arclength
+//!   method below is used instead.
+//! - NS: the Hermite point at the secant zero of `psi_NS` starts Newton on the extended system
+//!   of [`super::neimark_sacker`] in `(x, p, cos theta)`.
 //! - BP, and the fallback: the root of `psi(s)` on the pseudo-arclength
 //!   `t_a . (y - y_a) = s` by the Illinois method ([`crate::newton::illinois`]), each trial
 //!   point corrected onto the branch (a genuine orbit, whatever the tolerance) from the linear
@@ -110,9 +112,7 @@ fn hermite_turn(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], p: usize) -> f64
 }
 
 /// LP or PD between `a` (tangent `t_a`) and `b` (tangent `t_b`) by the extended system from
-/// the estimate of the module doc (`psi_a`, `psi_b`: `psi_PD` at the ends, for a flip), first
-/// corrected onto the branch (`corrector`, on the pseudo-arclength hyperplane of `a`) so that
-/// Newton starts from an orbit.
+/// the estimate of the module doc (`psi_a`, `psi_b`: `psi_PD` at the ends, for a flip).
 #[allow(clippy::too_many_arguments)]
 pub fn locate_extended<M: Model + ?Sized>(
     problem: &mut OrbitProblem<'_, M>,
@@ -123,7 +123,6 @@ pub fn locate_extended<M: Model + ?Sized>(
     psi_a: f64,
     psi_b: f64,
     kind: ExtendedKind,
-    corrector: &NewtonOptions,
 ) -> Result<Located, OrbitError> {
     let theta = match kind {
         ExtendedKind::Fold => hermite_turn(a, t_a, b, t_b, a.len() - 1),
@@ -131,7 +130,7 @@ pub fn locate_extended<M: Model + ?Sized>(
         ExtendedKind::Flip => 0.5,
     };
     let before = problem.evaluations;
-    let start = corrected_estimate(problem, a, t_a, b, t_b, theta, corrector);
+    let start = hermite(a, t_a, b, t_b, theta);
     let refined = refine_special(problem, &start, kind, f64::INFINITY)?;
     let frac = within_step(&refined.y, a, b)?;
     Ok(Located {
@@ -150,7 +149,7 @@ pub fn locate_extended<M: Model + ?Sized>(
 
 /// An NS point between `a` (tangent `t_a`) and `b` (tangent `t_b`), where `psi_NS` goes from
 /// `psi_a` to `psi_b`, by the extended system of [`super::neimark_sacker`] from the Hermite
-/// point at the secant zero of the test, corrected onto the branch.
+/// point at the secant zero of the test.
 #[allow(clippy::too_many_arguments)]
 pub fn locate_neimark_sacker<M: Model + ?Sized>(
     problem: &mut OrbitProblem<'_, M>,
@@ -160,7 +159,6 @@ pub fn locate_neimark_sacker<M: Model + ?Sized>(
     t_b: &[f64],
     psi_a: f64,
     psi_b: f64,
-    corrector: &NewtonOptions,
 ) -> Result<Located, OrbitError> {
     let theta = if psi_a != psi_b {
         (psi_a / (psi_a - psi_b)).clamp(0.0, 1.0)
@@ -168,7 +166,7 @@ pub fn locate_neimark_sacker<M: Model + ?Sized>(
         0.5
     };
     let before = problem.evaluations;
-    let start = corrected_estimate(problem, a, t_a, b, t_b, theta, corrector);
+    let start = hermite(a, t_a, b, t_b, theta);
     let ns = refine_neimark_sacker(problem, &start, f64::INFINITY)?;
     let frac = within_step(&ns.y, a, b)?;
     Ok(Located {
@@ -186,27 +184,6 @@ pub fn locate_neimark_sacker<M: Model + ?Sized>(
         ),
         y: ns.y,
     })
-}
-
-/// The Hermite point of the step at `theta`, corrected onto the branch on the pseudo-arclength
-/// hyperplane of `a` (the estimate itself when the corrector fails). It is off the branch by
-/// `O(|y_b - y_a|^4)`; on the branch the extended Newton starts with the orbit equations
-/// already satisfied.
-#[allow(clippy::too_many_arguments)]
-fn corrected_estimate<M: Model + ?Sized>(
-    problem: &mut OrbitProblem<'_, M>,
-    a: &[f64],
-    t_a: &[f64],
-    b: &[f64],
-    t_b: &[f64],
-    theta: f64,
-    corrector: &NewtonOptions,
-) -> Vec<f64> {
-    let guess = hermite(a, t_a, b, t_b, theta);
-    let level: f64 = t_a.iter().zip(&guess).map(|(t, y)| t * y).sum();
-    correct(&mut *problem, &guess, t_a, level, corrector)
-        .map(|s| s.x)
-        .unwrap_or(guess)
 }
 
 /// The position of `y` along the step from `a` to `b`, or an error when an extended system
