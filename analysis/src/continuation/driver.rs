@@ -307,7 +307,11 @@ fn run_side<P: ContinuationProblem + ?Sized>(
             let landed = correct(problem, &guess, &e_p, bound, &options.corrector)
                 .map_err(|e| e.to_string())
                 .and_then(|sol| {
-                    evaluate_point(problem, sol.x, &cur.tangent, sol.iterations).map_err(|e| e.to_string())
+                    // Newton leaves the parameter within rounding of the bound; a range end is
+                    // reported at the bound itself (tables of several runs then join exactly).
+                    let mut y = sol.x;
+                    y[p] = bound;
+                    evaluate_point(problem, y, &cur.tangent, sol.iterations).map_err(|e| e.to_string())
                 });
             match landed {
                 Ok(bp) => {

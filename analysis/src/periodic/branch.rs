@@ -66,7 +66,7 @@ impl Default for OrbitContinuationOptions {
         OrbitContinuationOptions {
             orbit: OrbitOptions::default(),
             continuation: ContinuationOptions {
-                initial_step: 0.05,
+                initial_step: 0.15,
                 min_step: 1e-7,
                 max_step: 2.0,
                 max_points: 400,
