@@ -270,6 +270,13 @@ proptest! {
         prop_assert_eq!(run.dxdp.clone(), Some(vec![0.0; 3]));
         let trace = entries[0] + entries[4] + entries[8];
         prop_assert!((run.trace_integral - trace * t).abs() < 1e-12 * (1.0 + (trace * t).abs()));
-        prop_assert!(run.liouville_defect().abs() < 1e-10);
+        // Liouville, in the accuracy Phi has: the step control follows the state, and a start
+        // along a smooth direction lets it take steps (6 over t = 1.4 for one drawn system) that
+        // leave Phi accurate to 1e-10 of its size but not better, so det Phi is accurate to
+        // about n 1e-10 |Phi|^(n-1) absolutely. Relative to a small det (a contracting system:
+        // det = 0.05 there) that is more than 1e-10, so the absolute defect is what is bounded.
+        let det = (trace * t).exp();
+        let absolute = run.liouville_defect().abs() * det;
+        prop_assert!(absolute < 3.0 * 1e-10 * scale.powi(2), "{absolute:e}");
     }
 }
