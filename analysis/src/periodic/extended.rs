@@ -20,8 +20,10 @@
 //! Differentiating `B [v; g] = e` gives `dg/dy_k = -w^T (dG/dy_k) v`, and by the symmetry of
 //! second derivatives `(dPhi/dy_k) v = D_v (dP/dy_k)`: the whole row is
 //! `dg/dy = -w^T D_(v,0) [Phi - I | dP/dp | dP/dq]`, the derivative of the shooting Jacobian in
-//! the single direction `(v, 0)`. It is taken by a central difference of two Jacobians (two
-//! variational runs at `x +- h v/|v|`, `h = 1e-5 (1 + |x|)`, truncation error `O(h^2)`). Where a
+//! the single direction `(v, 0)`. It is taken by a forward difference of two Jacobians (the one
+//! at `x`, already computed for the rows of `H`, and one more variational run at `x + h v/|v|`,
+//! `h = 1e-5 (1 + |x|)`, truncation error `O(h)`, about `1e-5` relative; a central difference
+//! would cost a second run per Newton iteration and only change the rate). Where a
 //! run with every parameter sensitivity costs one integration per parameter (two parameters),
 //! the parameter entries are instead forward differences of `g` itself (one run without
 //! sensitivities each, step `1e-6 (1 + |p|)`, error about `1e-5` relative). These errors only
@@ -239,9 +241,10 @@ pub fn extended_eval<S: ShootingJacobian + ?Sized>(
     };
     let directional = source.directional_params();
     let (_, jp) = source.shooting(&shifted(1.0), directional)?;
-    let (_, jm) = source.shooting(&shifted(-1.0), directional)?;
-    // D_v J (n x m1) for the unit direction, then the row -w^T D_v J scaled back to v.
-    let dj: Vec<f64> = jp.iter().zip(&jm).map(|(a, b)| (a - b) / (2.0 * step)).collect();
+    // D_v J (n x m1) for the unit direction by a forward difference from the Jacobian at `y`
+    // (one run; a central difference would cost two for an accuracy Newton does not need),
+    // then the row -w^T D_v J scaled back to v.
+    let dj: Vec<f64> = jp.iter().zip(&jac).map(|(a, b)| (a - b) / step).collect();
     let mut full = Vec::with_capacity((n + 1) * m1);
     full.extend_from_slice(&jac);
     for col in 0..m1 {
