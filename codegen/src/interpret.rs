@@ -128,19 +128,9 @@ impl Interpreted {
         a
     }
 
-    /// Runs a derivative kernel (Jacobian or parameter derivatives, `cols` columns, `dN`
-    /// entries at `index`) and assembles `rhs` into `r` and the derivative into `out`.
-    #[allow(clippy::too_many_arguments)]
-    fn derivative(
-        &self,
-        kernel: &Kernel,
-        index: &[(usize, usize, usize)],
-        cols: usize,
-        t: f64,
-        x: &[f64],
-        r: &mut [f64],
-        out: &mut [f64],
-    ) {
+    /// Runs the Jacobian kernel and assembles `rhs` into `r` and the Jacobian into `out`.
+    fn rhs_jacobian(&self, t: f64, x: &[f64], r: &mut [f64], out: &mut [f64]) {
+        let (kernel, index) = (&self.program.jacobian, &self.program.dn_index);
         let dim = self.program.dim;
         let vel = &self.program.velocity_indices;
         let k = vel.len();
@@ -152,10 +142,10 @@ impl Interpreted {
             vec![0.0; dim],
         ];
         let [mut dgc, mut dgd, mut dga, mut dft] = [
-            vec![0.0; dim * cols],
-            vec![0.0; dim * cols],
-            vec![0.0; dim * cols],
-            vec![0.0; dim * cols],
+            vec![0.0; dim * dim],
+            vec![0.0; dim * dim],
+            vec![0.0; dim * dim],
+            vec![0.0; dim * dim],
         ];
         let mut dn = vec![0.0; index.len()];
         run(
@@ -181,7 +171,7 @@ impl Interpreted {
         };
         assemble::derivative(
             vel,
-            cols,
+            dim,
             self.parts,
             &n,
             &piv,
@@ -189,7 +179,43 @@ impl Interpreted {
             index,
             &dn,
             r,
-            &mut out[..dim * cols],
+            &mut out[..dim * dim],
+        );
+    }
+
+    /// Column `index` of `d rhs / d p` at `(t, x)` given `rhs` there and the factored `N_vv`
+    /// (`n`, `piv`); NaN for an index out of range.
+    #[allow(clippy::too_many_arguments)]
+    fn param_column(&self, t: f64, x: &[f64], n: &[f64], piv: &[usize], rhs: &[f64], index: usize, out: &mut [f64]) {
+        let dim = self.program.dim;
+        let Some(column) = self.program.param_columns.get(index) else {
+            out[..dim].fill(f64::NAN);
+            return;
+        };
+        let [mut dgc, mut dgd, mut dga, mut dft] = [vec![0.0; dim], vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]];
+        let mut dn = vec![0.0; column.dn_index.len()];
+        run(
+            &column.kernel,
+            &self.inputs(t, x, &[]),
+            &mut [&mut dgc, &mut dgd, &mut dga, &mut dft, &mut dn],
+        );
+        let dparts = ForceParts {
+            conservative: &dgc,
+            dissipative: &dgd,
+            applied: &dga,
+            time: &dft,
+        };
+        assemble::derivative(
+            &self.program.velocity_indices,
+            1,
+            self.parts,
+            n,
+            piv,
+            dparts,
+            &column.dn_index,
+            &dn,
+            &rhs[..dim],
+            &mut out[..dim],
         );
     }
 }
@@ -270,37 +296,37 @@ impl Model for Interpreted {
 
     fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let mut r = vec![0.0; self.program.dim];
-        self.derivative(
-            &self.program.jacobian,
-            &self.program.dn_index,
-            self.program.dim,
-            t,
-            state,
-            &mut r,
-            out,
-        );
+        self.rhs_jacobian(t, state, &mut r, out);
     }
 
     fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
-        self.derivative(
-            &self.program.jacobian,
-            &self.program.dn_index,
-            self.program.dim,
-            t,
-            state,
-            rhs,
-            jac,
-        );
+        self.rhs_jacobian(t, state, rhs, jac);
     }
 
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
-        // The columns side by side, as the generated code assembles them.
+        // The columns side by side, as the generated code assembles them, from one
+        // factorization of N and one right-hand side.
         let (dim, count) = (self.program.dim, self.program.param_count);
+        let [mut n, gc, gd, ga, ft] = self.forces(t, state);
+        let mut piv = vec![0usize; self.program.velocity_indices.len()];
+        let parts = ForceParts {
+            conservative: &gc,
+            dissipative: &gd,
+            applied: &ga,
+            time: &ft,
+        };
         let mut r = vec![0.0; dim];
-        self.rhs(t, state, &mut r);
+        assemble::rhs(
+            &self.program.velocity_indices,
+            self.parts,
+            &mut n,
+            &mut piv,
+            parts,
+            &mut r,
+        );
         let mut column = vec![0.0; dim];
         for j in 0..count {
-            self.param_derivative(t, state, &r, j, &mut column);
+            self.param_column(t, state, &n, &piv, &r, j, &mut column);
             for (i, c) in column.iter().enumerate() {
                 out[i * count + j] = *c;
             }
@@ -308,43 +334,12 @@ impl Model for Interpreted {
     }
 
     fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
-        let dim = self.program.dim;
-        let Some(column) = self.program.param_columns.get(index) else {
-            out[..dim].fill(f64::NAN);
-            return;
-        };
-        let vel = &self.program.velocity_indices;
-        let k = vel.len();
-        let inputs = self.inputs(t, state, &[]);
+        let k = self.program.velocity_indices.len();
         let mut n = vec![0.0; k * k];
-        run(&self.program.mass, &inputs, &mut [&mut n]);
-        let [mut dgc, mut dgd, mut dga, mut dft] = [vec![0.0; dim], vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]];
-        let mut dn = vec![0.0; column.dn_index.len()];
-        run(
-            &column.kernel,
-            &inputs,
-            &mut [&mut dgc, &mut dgd, &mut dga, &mut dft, &mut dn],
-        );
+        run(&self.program.mass, &self.inputs(t, state, &[]), &mut [&mut n]);
         let mut piv = vec![0usize; k];
         assemble::factor(&mut n, &mut piv);
-        let dparts = ForceParts {
-            conservative: &dgc,
-            dissipative: &dgd,
-            applied: &dga,
-            time: &dft,
-        };
-        assemble::derivative(
-            vel,
-            1,
-            self.parts,
-            &n,
-            &piv,
-            dparts,
-            &column.dn_index,
-            &dn,
-            &rhs[..dim],
-            &mut out[..dim],
-        );
+        self.param_column(t, state, &n, &piv, rhs, index, out);
     }
 
     fn energy(&self, state: &[f64]) -> f64 {

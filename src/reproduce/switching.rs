@@ -275,9 +275,9 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
         .run(Task::whole(), cx.options.threads, |p| {
             match settled_mean(&m, &[20.0, p[0], 0.0, p[1]], period, periods, 1, 32, &opts) {
                 Ok(mean) => {
-                    let gait = if mean > 1.0 {
+                    let gait = if mean > TURNING {
                         "left"
-                    } else if mean < -1.0 {
+                    } else if mean < -TURNING {
                         "right"
                     } else {
                         "straight"
@@ -327,7 +327,7 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
     let _ = writeln!(
         body,
         "A {nw} x {nd} grid of initial conditions (w1, δ) with u = 20, w2 = 0 was integrated for {periods} forcing \
-         periods at Ω = 21 and classified by the mean of w1 over one more period (|mean| > 1: turning). Counts: \
+         periods at Ω = 21 and classified by the mean of w1 over one more period (|mean| > {TURNING}: turning). Counts: \
          {counts}. The grid runs as a sweep (all cores; `sleigh basin ... --task-id I --tasks N` splits the same kind \
          of grid across machines, `sleigh merge` joins the shards byte for byte); data in data/basin_w1_delta.csv.\n"
     );

@@ -575,11 +575,19 @@ impl Model for TwoLinkSleigh {
         jac[..16].copy_from_slice(&j);
     }
     fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
-        let mut r = [0.0; 4];
-        self.rhs(t, state, &mut r);
+        let x = sleigh_generated::fixed::<4>(state);
+        let (mut n, gc, gd, ga, ft) = self.forces(t, x);
+        let mut piv = [0usize; 3];
+        let parts = ForceParts {
+            conservative: &gc,
+            dissipative: &gd,
+            applied: &ga,
+            time: &ft,
+        };
+        let r = self.solve_rhs(&mut n, &mut piv, parts);
         let mut column = [0.0; 4];
         for j in 0..7 {
-            self.param_derivative(t, state, &r, j, &mut column);
+            self.param_column_at(t, x, &n, &piv, &r, j, &mut column);
             for (i, c) in column.iter().enumerate() {
                 out[i * 7 + j] = *c;
             }

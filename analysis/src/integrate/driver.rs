@@ -168,7 +168,7 @@ impl Workspace {
         }
         if with_jac {
             let s = &self.stages;
-            if let Err(what) = self.var.step(h, &s.dp, &s.jac, &s.trace) {
+            if let Err(what) = self.var.step(h, s.param.map(|_| &s.dp[..]), &s.jac, &s.trace) {
                 return Attempt::Failed(what);
             }
         }
@@ -217,7 +217,7 @@ impl Workspace {
         self.fit(n, np);
         let with_jac = variations.is_some();
         self.x.copy_from_slice(x0);
-        self.var.reset(variations.flatten());
+        self.var.reset();
         self.stages.param = variations.flatten();
         let mut stats = Stats::default();
         let mut end = RunEnd {

@@ -46,8 +46,6 @@ use super::tableau::{A, B, STAGES};
 #[derive(Clone, Debug)]
 pub(crate) struct Variations {
     n: usize,
-    /// Which parameter `S` is the derivative with respect to.
-    pub param: Option<usize>,
     /// `Phi`, row-major `n x n`.
     pub phi: Vec<f64>,
     phi_new: Vec<f64>,
@@ -71,7 +69,6 @@ impl Variations {
     pub fn new(n: usize) -> Self {
         Variations {
             n,
-            param: None,
             phi: vec![0.0; n * n],
             phi_new: vec![0.0; n * n],
             p: vec![0.0; n * n],
@@ -85,23 +82,23 @@ impl Variations {
         }
     }
 
-    /// `Phi = I`, `S = 0`, `tau = 0`.
-    pub fn reset(&mut self, param: Option<usize>) {
+    /// `Phi = I`, `S = 0` (its pending value too), `tau = 0`.
+    pub fn reset(&mut self) {
         let n = self.n;
-        self.param = param;
         self.phi.fill(0.0);
         for i in 0..n {
             self.phi[i * n + i] = 1.0;
         }
         self.s.fill(0.0);
+        self.s_new.fill(0.0);
         self.trace = 0.0;
     }
 
     /// The variational update of an accepted step of size `h` from `t`, from the stage
     /// Jacobians `jac`, their traces `trace` and, for the sensitivity, the stage columns
-    /// `dp = d f/d p_k` of [`super::dop853::Stages`] (evaluated with the stages, sharing the
+    /// `dp = d f/d p_k` of [`super::dop853::Stages`] (`None`: no sensitivity) (evaluated with the stages, sharing the
     /// factorization of `N`). The result is pending until [`Variations::commit`].
-    pub fn step(&mut self, h: f64, dp: &[f64], jac: &[f64], trace: &[f64]) -> Result<(), NonFiniteQuantity> {
+    pub fn step(&mut self, h: f64, dp: Option<&[f64]>, jac: &[f64], trace: &[f64]) -> Result<(), NonFiniteQuantity> {
         let n = self.n;
         let nn = n * n;
         for i in 0..STAGES {
@@ -116,7 +113,7 @@ impl Variations {
             return Err(NonFiniteQuantity::Variations);
         }
         self.trace_new = self.trace + h * (0..STAGES).map(|i| B[i] * trace[i]).sum::<f64>();
-        if self.param.is_some() {
+        if let Some(dp) = dp {
             for i in 0..STAGES {
                 // S_i = S + h sum_j a_ij M_j
                 let (done, rest) = self.ms.split_at_mut(i * n);
@@ -137,12 +134,11 @@ impl Variations {
         Ok(())
     }
 
-    /// Makes the pending step result current.
+    /// Makes the pending step result current (without a sensitivity `S` stays the zero it was
+    /// reset to: both buffers hold zeros).
     pub fn commit(&mut self) {
         std::mem::swap(&mut self.phi, &mut self.phi_new);
-        if self.param.is_some() {
-            std::mem::swap(&mut self.s, &mut self.s_new);
-        }
+        std::mem::swap(&mut self.s, &mut self.s_new);
         self.trace = self.trace_new;
     }
 }

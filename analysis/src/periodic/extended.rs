@@ -97,28 +97,37 @@ fn transpose(a: &[f64], n: usize) -> Vec<f64> {
     t
 }
 
+/// The eigenvalue of `a` with the smallest `distance` (eigenvalues where it is `None` are
+/// passed over) and the real and imaginary parts of its eigenvector; `None` when no eigenvalue
+/// qualifies. `what` names the purpose in an error.
+pub(crate) fn eigenpair_nearest(
+    a: &[f64],
+    n: usize,
+    what: &str,
+    distance: impl Fn((f64, f64)) -> Option<f64>,
+) -> Result<Option<((f64, f64), Vec<f64>, Vec<f64>)>, OrbitError> {
+    let evd = eigen(a, n).map_err(|error| OrbitError::Linalg {
+        context: format!("eigenvectors for {what}"),
+        error,
+    })?;
+    let best = evd
+        .values
+        .iter()
+        .enumerate()
+        .filter_map(|(k, &v)| distance(v).map(|d| (k, d)))
+        .min_by(|x, y| x.1.total_cmp(&y.1));
+    Ok(best.map(|(k, _)| {
+        let (re, im) = evd.vectors[k].iter().copied().unzip();
+        (evd.values[k], re, im)
+    }))
+}
+
 /// The real eigenvector of `a` for the eigenvalue closest to the real `target` (for a real
 /// eigenvalue the solver's vector is real up to a complex phase: the larger of its real and
 /// imaginary parts is taken).
 fn real_eigenvector(a: &[f64], n: usize, target: f64) -> Result<Vec<f64>, OrbitError> {
-    let evd = eigen(a, n).map_err(|error| OrbitError::Linalg {
-        context: "eigenvectors for the bordering vectors".into(),
-        error,
-    })?;
-    let k = evd
-        .values
-        .iter()
-        .enumerate()
-        .min_by(|x, y| {
-            let dx = (x.1.0 - target).hypot(x.1.1);
-            let dy = (y.1.0 - target).hypot(y.1.1);
-            dx.total_cmp(&dy)
-        })
-        .map(|(k, _)| k)
+    let (_, re, im) = eigenpair_nearest(a, n, "the bordering vectors", |v| Some((v.0 - target).hypot(v.1)))?
         .ok_or_else(|| OrbitError::invalid("no eigenvalues"))?;
-    let vec = &evd.vectors[k];
-    let re: Vec<f64> = vec.iter().map(|c| c.0).collect();
-    let im: Vec<f64> = vec.iter().map(|c| c.1).collect();
     let nr: f64 = re.iter().map(|x| x * x).sum();
     let ni: f64 = im.iter().map(|x| x * x).sum();
     unit(if nr >= ni { &re } else { &im }).ok_or_else(|| OrbitError::invalid("zero eigenvector"))

@@ -89,11 +89,7 @@ fn hermite_turn(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], p: usize) -> f64
     let (ta, tb, dp) = (chord * t_a[p], chord * t_b[p], a[p] - b[p]);
     // dp/dsigma = q2 sigma^2 + q1 sigma + q0.
     let (q2, q1, q0) = (6.0 * dp + 3.0 * (ta + tb), -6.0 * dp - 4.0 * ta - 2.0 * tb, ta);
-    let secant = if ta != tb {
-        (ta / (ta - tb)).clamp(0.0, 1.0)
-    } else {
-        0.5
-    };
+    let secant = secant_zero(ta, tb);
     let disc = q1 * q1 - 4.0 * q2 * q0;
     if q2.abs() <= 1e-14 * (q1.abs() + q0.abs()) || disc < 0.0 {
         return if q1 != 0.0 && (0.0..=1.0).contains(&(-q0 / q1)) {
@@ -111,6 +107,15 @@ fn hermite_turn(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], p: usize) -> f64
         .unwrap_or(secant)
 }
 
+/// Where the secant through `(0, psi_a)` and `(1, psi_b)` vanishes, in `[0, 1]`.
+fn secant_zero(psi_a: f64, psi_b: f64) -> f64 {
+    if psi_a != psi_b {
+        (psi_a / (psi_a - psi_b)).clamp(0.0, 1.0)
+    } else {
+        0.5
+    }
+}
+
 /// LP or PD between `a` (tangent `t_a`) and `b` (tangent `t_b`) by the extended system from
 /// the estimate of the module doc (`psi_a`, `psi_b`: `psi_PD` at the ends, for a flip).
 #[allow(clippy::too_many_arguments)]
@@ -126,8 +131,7 @@ pub fn locate_extended<M: Model + ?Sized>(
 ) -> Result<Located, OrbitError> {
     let theta = match kind {
         ExtendedKind::Fold => hermite_turn(a, t_a, b, t_b, a.len() - 1),
-        ExtendedKind::Flip if psi_a != psi_b => (psi_a / (psi_a - psi_b)).clamp(0.0, 1.0),
-        ExtendedKind::Flip => 0.5,
+        ExtendedKind::Flip => secant_zero(psi_a, psi_b),
     };
     let before = problem.evaluations;
     let start = hermite(a, t_a, b, t_b, theta);
@@ -160,11 +164,7 @@ pub fn locate_neimark_sacker<M: Model + ?Sized>(
     psi_a: f64,
     psi_b: f64,
 ) -> Result<Located, OrbitError> {
-    let theta = if psi_a != psi_b {
-        (psi_a / (psi_a - psi_b)).clamp(0.0, 1.0)
-    } else {
-        0.5
-    };
+    let theta = secant_zero(psi_a, psi_b);
     let before = problem.evaluations;
     let start = hermite(a, t_a, b, t_b, theta);
     let ns = refine_neimark_sacker(problem, &start, f64::INFINITY)?;

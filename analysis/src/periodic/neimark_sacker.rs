@@ -33,8 +33,8 @@
 //! the monodromy there has a complex pair on the unit circle at the angle found.
 
 use super::error::OrbitError;
-use super::extended::ShootingJacobian;
-use crate::linalg::{Lu, eigen};
+use super::extended::{ShootingJacobian, eigenpair_nearest};
+use crate::linalg::Lu;
 
 /// A located NS point.
 #[derive(Clone, Debug, PartialEq)]
@@ -81,25 +81,10 @@ fn orthonormal(u: &[f64], v: &[f64]) -> Option<[Vec<f64>; 2]> {
 /// The real invariant plane (real and imaginary parts of the eigenvector) of the eigenvalue
 /// of `a` with positive imaginary part closest to the unit circle, and its `cos theta`.
 fn critical_plane(a: &[f64], n: usize) -> Result<([Vec<f64>; 2], f64), OrbitError> {
-    let evd = eigen(a, n).map_err(|error| OrbitError::Linalg {
-        context: "eigenvectors for the Neimark-Sacker borders".into(),
-        error,
-    })?;
-    let k = evd
-        .values
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.1 > 0.0)
-        .min_by(|x, y| {
-            let dx = (x.1.0.hypot(x.1.1) - 1.0).abs();
-            let dy = (y.1.0.hypot(y.1.1) - 1.0).abs();
-            dx.total_cmp(&dy)
-        })
-        .map(|(k, _)| k)
+    let upper = |v: (f64, f64)| (v.1 > 0.0).then(|| (v.0.hypot(v.1) - 1.0).abs());
+    let (mu, re, im) = eigenpair_nearest(a, n, "the Neimark-Sacker borders", upper)?
         .ok_or_else(|| OrbitError::invalid("no complex pair of multipliers: not a Neimark-Sacker point"))?;
-    let (re, im): (Vec<f64>, Vec<f64>) = evd.vectors[k].iter().copied().unzip();
     let plane = orthonormal(&re, &im).ok_or_else(|| OrbitError::invalid("degenerate eigenvector of a complex pair"))?;
-    let mu = evd.values[k];
     Ok((plane, mu.0 / mu.0.hypot(mu.1)))
 }
 

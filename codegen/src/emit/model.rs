@@ -452,12 +452,16 @@ fn tokens(program: &Program) -> TokenStream {
             }
 
             fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
-                // The columns side by side (see the lowering for why one kernel per column).
-                let mut r = [0.0; #d];
-                self.rhs(t, state, &mut r);
+                // The columns side by side (see the lowering for why one kernel per column),
+                // from one factorization of N and one right-hand side.
+                let x = sleigh_generated::fixed::<#d>(state);
+                let (mut n, gc, gd, ga, ft) = self.forces(t, x);
+                let mut piv = [0usize; #kv];
+                let parts = ForceParts { conservative: &gc, dissipative: &gd, applied: &ga, time: &ft };
+                let r = self.solve_rhs(&mut n, &mut piv, parts);
                 let mut column = [0.0; #d];
                 for j in 0..#p {
-                    self.param_derivative(t, state, &r, j, &mut column);
+                    self.param_column_at(t, x, &n, &piv, &r, j, &mut column);
                     for (i, c) in column.iter().enumerate() {
                         out[i * #p + j] = *c;
                     }
