@@ -8,6 +8,7 @@ use super::fold::refine_fold;
 use super::locate::locate;
 use super::options::{ContinuationOptions, Direction};
 use super::point::{PointState, evaluate_point};
+use super::predictor::curvature;
 use super::problem::ContinuationProblem;
 use super::step::step;
 use super::tangent::initial_tangent;
@@ -355,6 +356,8 @@ fn run_side<P: ContinuationProblem + ?Sized>(
                 c > 0.0
             };
         let fast = next.iterations <= options.fast_iterations;
+        let mut next = next;
+        next.curvature = curvature(&cur.tangent, &next.tangent, s_next);
         cur = next;
         if closed {
             break EndReason::ClosedLoop;

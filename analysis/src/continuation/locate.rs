@@ -47,7 +47,7 @@ pub fn locate<P: ContinuationProblem + ?Sized>(
     let fa = prev.tests.value(kind, reference);
     let fb = next.tests.value(kind, reference);
     let phi = |s: f64| -> Result<(f64, PointState), String> {
-        let y_pred = predict(&prev.y, &prev.tangent, s);
+        let y_pred = predict(&prev.y, &prev.tangent, None, s);
         let level: f64 = y_pred.iter().zip(&prev.tangent).map(|(a, b)| a * b).sum();
         let sol = correct(problem, &y_pred, &prev.tangent, level, &options.corrector).map_err(|e| e.to_string())?;
         let pt = evaluate_point(problem, sol.x, &prev.tangent, sol.iterations).map_err(|e| e.to_string())?;

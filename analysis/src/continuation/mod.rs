@@ -12,7 +12,9 @@
 //!
 //! - tangent ([`tangent`]): `[dH/dy; t_prev^T] t = [0; 1]`, normalized; the previous tangent
 //!   fixes the orientation, so the curve is traversed consistently through folds.
-//! - predictor ([`predictor`]): `y_pred = y + ds t` (Euler).
+//! - predictor ([`predictor`]): `y_pred = y + ds t + (ds^2/2) kappa`, the tangent line bent by
+//!   the curvature `kappa ~ (t - t_prev)/ds_prev` estimated from the previous point (Euler at a
+//!   start).
 //! - corrector ([`corrector`]): Newton on `[H(y); t^T (y - y_pred)] = 0`, regular at folds.
 //! - step control ([`step`], [`driver`]): the step grows by `step_growth` after a fast
 //!   corrector, halves after a rejected step (corrector failure, excessive correction or tangent

@@ -17,6 +17,9 @@ pub struct PointState {
     pub tests: TestValues,
     /// Corrector iterations that produced the point.
     pub iterations: usize,
+    /// `d^2 y / ds^2` estimated from the tangent of the previous point of the branch (see
+    /// [`super::predictor`]); `None` at a start.
+    pub curvature: Option<Vec<f64>>,
 }
 
 /// Evaluate the Jacobian, tangent (oriented along `prev_tangent`) and tests at `y`.
@@ -57,6 +60,7 @@ pub fn evaluate_point<P: ContinuationProblem + ?Sized>(
         residual,
         tests,
         iterations,
+        curvature: None,
     })
 }
 

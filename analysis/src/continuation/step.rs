@@ -1,7 +1,8 @@
 //! One continuation step: Euler predictor, pseudo-arclength corrector, and the checks that
 //! decide whether the new point belongs to the same branch.
 //!
-//! A step of length `ds` from `(y, t)` predicts `y + ds t`, corrects on the hyperplane
+//! A step of length `ds` from `(y, t)` predicts `y + ds t` (plus the curvature term of
+//! [`super::predictor`] when the point has a predecessor), corrects on the hyperplane
 //! `t . (y' - y_pred) = 0`, and is rejected (the driver halves `ds`) when the corrector fails,
 //! when the correction exceeds `max_correction ds` (the predictor was far from the branch), or
 //! when the new tangent turns by more than `max_tangent_angle` (a jump to another branch or a
@@ -20,7 +21,7 @@ pub fn step<P: ContinuationProblem + ?Sized>(
     ds: f64,
     options: &ContinuationOptions,
 ) -> Result<PointState, String> {
-    let y_pred = predict(&cur.y, &cur.tangent, ds);
+    let y_pred = predict(&cur.y, &cur.tangent, cur.curvature.as_deref(), ds);
     let level: f64 = y_pred.iter().zip(&cur.tangent).map(|(a, b)| a * b).sum();
     let sol = correct(problem, &y_pred, &cur.tangent, level, &options.corrector).map_err(|e| e.to_string())?;
     let correction = sol

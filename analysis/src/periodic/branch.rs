@@ -43,13 +43,25 @@ use super::problem::OrbitProblem;
 use super::shooting::find_orbit;
 use super::stroboscopic::parameter_index;
 use crate::continuation::{BranchEnd, ContinuationOptions, SpecialKind, continue_branch};
+use crate::integrate::Tolerances;
 use crate::newton::NewtonOptions;
 use sleigh_generated::Model;
 
 /// Settings of [`continue_orbit`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct OrbitContinuationOptions {
+    /// The map, shooting and Floquet settings; its integration tolerances are those of the
+    /// start orbit and of the special points (their location and multipliers).
     pub orbit: OrbitOptions,
+    /// The integration tolerances of the orbits computed on the way between special points
+    /// (`None`: those of `orbit`). Looser by default (`1e-10` against `1e-12`): a branch point
+    /// only needs to be accurate enough to step on, detect sign changes and report its
+    /// multipliers, and an order-8 integrator takes `100^(1/8)`, about 1.8 times, fewer steps
+    /// (the buckled sleigh: 34 instead of 59 per period). The special points are then
+    /// located at the tolerances of `orbit`, from the branch points on either side, so the
+    /// located values are those of a run at the tight tolerance throughout (to 1e-11 on the
+    /// sleigh; see tests/periodic_sleigh.rs).
+    pub branch_tolerances: Option<Tolerances>,
     /// The engine's settings: range, steps, point limit, corrector, location tolerance and
     /// budget (for the arclength location). Its own fold test is replaced by `psi_LP` (so
     /// `detect_folds` is ignored).
@@ -65,6 +77,10 @@ impl Default for OrbitContinuationOptions {
     fn default() -> Self {
         OrbitContinuationOptions {
             orbit: OrbitOptions::default(),
+            branch_tolerances: Some(Tolerances {
+                rtol: 1e-10,
+                atol: 1e-10,
+            }),
             continuation: ContinuationOptions {
                 initial_step: 0.15,
                 min_step: 1e-7,
@@ -105,6 +121,12 @@ impl OrbitContinuationOptions {
 
     pub fn with_orbit(mut self, orbit: OrbitOptions) -> Self {
         self.orbit = orbit;
+        self
+    }
+
+    /// Integration tolerances of the branch points (`None`: those of the special points).
+    pub fn with_branch_tolerances(mut self, tol: Option<Tolerances>) -> Self {
+        self.branch_tolerances = tol;
         self
     }
 
@@ -264,6 +286,9 @@ fn follow<M: Model + ?Sized>(
     let mut problem = OrbitProblem::new(model, k, &options.orbit)?
         .with_window(c.param_min - margin, c.param_max + margin)
         .with_engine_tests(false);
+    if let Some(tol) = options.branch_tolerances {
+        problem.set_tolerances(tol);
+    }
     let mut y0 = state0.to_vec();
     y0.push(p0);
     let mut copts = options.continuation.clone();
@@ -308,7 +333,9 @@ fn follow<M: Model + ?Sized>(
             note: sp.note.clone(),
         });
     }
-    // Sign changes of the multiplier tests between consecutive points.
+    // Sign changes of the multiplier tests between consecutive points, located at the
+    // tolerances of the special points.
+    problem.set_tolerances(options.orbit.integration.tol);
     for (i, pair) in branch.points.windows(2).enumerate() {
         let (a, b) = (&pair[0], &pair[1]);
         let psi_a = test_values(&points[i].multipliers);

@@ -15,7 +15,13 @@
 //!   relative, hence strict: a strongly contracting orbit (the sleigh's smallest multiplier is
 //!   `5e-8`) has a determinant of that size, and the relative error of its tiny multiplier,
 //!   which does not matter for stability, dominates it. The absolute form
-//!   `|det Phi - exp(int tr J dt)|` is reported beside it;
+//!   `|det Phi - exp(int tr J dt)|` is reported beside it. The accuracy limit
+//!   ([`super::OrbitOptions::liouville_limit`]) applies to the smaller of the two,
+//!   `|det Phi - exp(int tr J)| / max(1, exp(int tr J))` ([`checked_liouville_defect`]):
+//!   relative for an expanding or neutral orbit, whose multipliers' errors scale with their
+//!   size, absolute for a contracting one, where an error `delta` in `det Phi` is an error of
+//!   about `delta` in the smallest multipliers (the others being of order one) and so bounds
+//!   how far those can be from where the stability verdict is made;
 //! - the spread `max |mu| / min |mu|`: single shooting solves with `Phi - I` and integrates
 //!   over the whole period, so a perturbation along the most expanding direction is amplified
 //!   by `max |mu|` while the most contracting one is resolved only to `eps max |mu|`; above
@@ -87,10 +93,11 @@ pub fn floquet(
              resolves the smallest multipliers poorly; use multiple shooting for accurate small multipliers"
         ));
     }
-    if liouville_defect.is_nan() || liouville_defect > liouville_limit {
+    let checked = checked_liouville_defect(liouville_defect, trace_integral);
+    if checked.is_nan() || checked > liouville_limit {
         warnings.push(format!(
-            "Liouville defect {liouville_defect:.2e} (> {liouville_limit:.0e}): the monodromy is \
-             inaccurate; tighten the integration tolerance"
+            "Liouville defect {checked:.2e} (> {liouville_limit:.0e}; relative {liouville_defect:.2e}): \
+             the monodromy is inaccurate; tighten the integration tolerance"
         ));
     }
     Ok(Floquet {
@@ -101,6 +108,13 @@ pub fn floquet(
         spread,
         warnings,
     })
+}
+
+/// The Liouville defect that accuracy limits apply to: the relative defect times
+/// `min(1, exp(int tr J))`, i.e. the smaller of the relative and the absolute one (see the
+/// module doc). An unknown (NaN) trace integral leaves the relative defect.
+pub fn checked_liouville_defect(relative: f64, trace_integral: f64) -> f64 {
+    relative * trace_integral.exp().min(1.0)
 }
 
 impl Floquet {

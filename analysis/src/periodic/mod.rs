@@ -117,7 +117,7 @@ pub use codim2::{
 };
 pub use error::OrbitError;
 pub use extended::{ExtendedKind, refine_special};
-pub use floquet::{Floquet, floquet};
+pub use floquet::{Floquet, checked_liouville_defect, floquet};
 pub use locate::{Located, locate_extended, locate_neimark_sacker, locate_on_arclength};
 pub use multiple::{find_orbit_multiple, find_orbit_multiple_from};
 pub use neimark_sacker::{NeimarkSacker, refine_neimark_sacker};

@@ -17,6 +17,7 @@ use super::floquet::{Floquet, floquet};
 use super::options::OrbitOptions;
 use super::stroboscopic::{MapEval, Stroboscopic};
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
+use crate::integrate::Tolerances;
 use sleigh_generated::Model;
 
 /// The cached evaluation at one `y`.
@@ -105,6 +106,15 @@ impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
     /// The Floquet analyses recorded by [`ContinuationProblem::stability`].
     pub fn records(&self) -> &[(Vec<f64>, Floquet)] {
         &self.records
+    }
+
+    /// Evaluate the map with other integration tolerances from now on (the cached
+    /// evaluation, made with the old ones, is dropped).
+    pub fn set_tolerances(&mut self, tol: Tolerances) {
+        if self.strobe.integration().tol != tol {
+            self.strobe.set_tolerances(tol);
+            self.cache = None;
+        }
     }
 
     /// The map evaluation at `y` (cached).

@@ -58,9 +58,10 @@
 //! ends the evaluation with an error that says where it happened.
 
 use super::error::OrbitError;
+use super::floquet::checked_liouville_defect;
 use super::multiple::matmul;
 use super::options::OrbitOptions;
-use crate::integrate::{Integrator, Options, VariationalFlow};
+use crate::integrate::{Integrator, Options, Tolerances, VariationalFlow};
 use crate::linalg::eigenvalues;
 use sleigh_generated::Model;
 use std::f64::consts::PI;
@@ -185,6 +186,11 @@ impl Stroboscopic {
         &self.integration
     }
 
+    /// Integrate with other tolerances from now on.
+    pub fn set_tolerances(&mut self, tol: Tolerances) {
+        self.integration.tol = tol;
+    }
+
     /// The forcing frequency of `model`, checked to be finite and positive.
     pub fn frequency<M: Model + ?Sized>(&self, model: &M) -> Result<f64, OrbitError> {
         let omega = model.params().get(self.forcing).copied().unwrap_or(f64::NAN);
@@ -283,7 +289,8 @@ impl Stroboscopic {
     /// The integrator controls the error of the state only, so along a trajectory that hardly
     /// moves (an unforced equilibrium, an orbit of amplitude near `atol`) its steps need not
     /// resolve the variational equations. The Liouville defect exposes that: when it exceeds
-    /// `liouville_limit`, the run is repeated with the step size capped at `K T / 16`, then
+    /// `liouville_limit` (relative for an expanding orbit, absolute for a contracting one:
+    /// [`super::floquet::checked_liouville_defect`]), the run is repeated with the step size capped at `K T / 16`, then
     /// `/ 64`, `/ 256`, until it does not ([`MapEval::refinements`] counts the repetitions; a
     /// defect still above the limit is reported as a warning by [`super::floquet`]).
     pub fn map_with_variations<M: Model + ?Sized>(
@@ -302,9 +309,10 @@ impl Stroboscopic {
         // of the variational equations. The Liouville defect shows it; refine the steps then.
         let mut refinements = 0;
         while refinements < MAX_REFINEMENTS
-            && run
-                .as_ref()
-                .is_ok_and(|r| r.liouville_defect.is_nan() || r.liouville_defect > self.liouville_limit)
+            && run.as_ref().is_ok_and(|r| {
+                let checked = checked_liouville_defect(r.liouville_defect, r.trace_integral);
+                checked.is_nan() || checked > self.liouville_limit
+            })
         {
             let cap = span / (16.0 * 4f64.powi(refinements as i32));
             self.integration.h_max = saved.h_max.min(cap);
