@@ -325,3 +325,30 @@ fn end_reasons_are_reported() {
         .is_err()
     );
 }
+
+#[test]
+fn curvature_predictor_misses_the_circle_by_third_order() {
+    use sleigh_analysis::continuation::predictor::{curvature, predict};
+    // On the unit circle, the Euler predictor from angle 0 misses by sqrt(1 + ds^2) - 1 ~
+    // ds^2 / 2; with the curvature from the tangent one step `h` back the miss is
+    // O(ds^2 h + ds^3): halving both steps divides it by about 8.
+    let on_circle = |a: f64| [a.cos(), a.sin()];
+    let tangent = |a: f64| [-a.sin(), a.cos()];
+    let miss = |y: &[f64]| (y[0].hypot(y[1]) - 1.0).abs();
+    let mut previous: Option<(f64, f64)> = None;
+    for ds in [0.2, 0.1, 0.05, 0.025] {
+        let h = ds;
+        let kappa = curvature(&tangent(-h), &tangent(0.0), h).expect("a curvature estimate");
+        let bent = miss(&predict(&on_circle(0.0), &tangent(0.0), Some(&kappa), ds));
+        let euler = miss(&predict(&on_circle(0.0), &tangent(0.0), None, ds));
+        assert!((euler - (1.0 + ds * ds).sqrt() + 1.0).abs() < 1e-15);
+        assert!(bent < 0.1 * euler, "ds {ds}: {bent:e} vs Euler {euler:e}");
+        if let Some((b0, e0)) = previous {
+            let (order_bent, order_euler) = ((b0 / bent).log2(), (e0 / euler).log2());
+            assert!(order_bent > 2.8, "ds {ds}: bent predictor order {order_bent}");
+            assert!((order_euler - 2.0).abs() < 0.05, "ds {ds}: Euler order {order_euler}");
+        }
+        previous = Some((bent, euler));
+    }
+    assert!(curvature(&[1.0, 0.0], &[0.0, 1.0], 0.0).is_none());
+}

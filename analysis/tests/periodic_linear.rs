@@ -7,8 +7,8 @@ mod common_periodic;
 use common_periodic::{Oscillator, Simple, max_abs_diff};
 use proptest::prelude::*;
 use sleigh_analysis::periodic::{
-    OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, Stroboscopic, continue_orbit, find_orbit,
-    find_orbit_multiple,
+    OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, Stroboscopic, checked_liouville_defect, continue_orbit,
+    find_orbit, find_orbit_multiple, floquet,
 };
 use sleigh_generated::Model;
 use std::f64::consts::PI;
@@ -247,4 +247,25 @@ proptest! {
         let bound = 1e-10 * (1.0 + c * t);
         prop_assert!(orbit.floquet.liouville_defect < bound, "{:e} > {bound:e}", orbit.floquet.liouville_defect);
     }
+}
+
+#[test]
+fn the_liouville_limit_is_relative_for_expanding_and_absolute_for_contracting_orbits() {
+    // diag(0.5, 1e-7): det = 5e-8; a relative defect of 1e-6 is an error of 5e-14 in det Phi,
+    // i.e. in the small multiplier: accurate enough, no warning.
+    let contracting = [0.5, 0.0, 0.0, 1e-7];
+    let trace = (5e-8f64).ln();
+    let fl = floquet(&contracting, 2, 1e-6, trace, 1e8, 1e-8).unwrap_or_else(|e| panic!("{e}"));
+    assert!((fl.liouville_defect_absolute - 5e-14).abs() < 1e-20);
+    assert!((checked_liouville_defect(1e-6, trace) - fl.liouville_defect_absolute).abs() < 1e-20);
+    assert!(fl.warnings.is_empty(), "{:?}", fl.warnings);
+    // diag(2, 3): the same relative defect is an error of 6e-6 in det Phi: warned, relatively.
+    let expanding = [2.0, 0.0, 0.0, 3.0];
+    let trace = 6f64.ln();
+    assert_eq!(checked_liouville_defect(1e-6, trace), 1e-6);
+    let fl = floquet(&expanding, 2, 1e-6, trace, 1e8, 1e-8).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(fl.warnings.len(), 1, "{:?}", fl.warnings);
+    assert!(fl.warnings[0].contains("Liouville"));
+    // Without a trace integral the check is the strict relative one.
+    assert_eq!(checked_liouville_defect(1e-6, f64::NAN), 1e-6);
 }
