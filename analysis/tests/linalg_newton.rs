@@ -2,6 +2,7 @@
 //! (proptest) and the failure reports.
 
 use proptest::prelude::*;
+use sleigh_analysis::linalg::francis::eigenvalues_small;
 use sleigh_analysis::linalg::{Lu, eigen, eigenvalues, kernel_of_wide, null_space_of_row};
 use sleigh_analysis::newton::{NewtonFailure, NewtonOptions, illinois, solve};
 
@@ -33,6 +34,132 @@ fn det(a: &[f64], n: usize) -> f64 {
         }
     }
     d
+}
+
+/// Largest distance from an eigenvalue of `a` to the nearest unmatched one of `b` (equal
+/// lengths), matching greedily.
+fn spectrum_distance(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let mut used = vec![false; b.len()];
+    let mut worst: f64 = 0.0;
+    for x in a {
+        let (j, d) = b
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| !used[*j])
+            .map(|(j, y)| (j, (x.0 - y.0).hypot(x.1 - y.1)))
+            .fold((usize::MAX, f64::INFINITY), |m, c| if c.1 < m.1 { c } else { m });
+        used[j] = true;
+        worst = worst.max(d);
+    }
+    worst
+}
+
+fn small(a: &[f64], n: usize) -> Vec<(f64, f64)> {
+    eigenvalues_small(a, n).unwrap_or_else(|| panic!("no convergence for {a:?}"))
+}
+
+proptest! {
+    #[test]
+    fn francis_eigenvalues_agree_with_faer(n in 1usize..13, seed in matrix(12), scale in -6i32..7) {
+        // Random matrices of every handled size and of norms 1e-6 to 1e6, against faer's
+        // eigen decomposition (a different implementation of the Schur form).
+        let s = 10f64.powi(scale);
+        let a: Vec<f64> = seed[..n * n].iter().map(|v| v * s).collect();
+        let ours = small(&a, n);
+        let faer = eigen(&a, n).unwrap_or_else(|e| panic!("{e}")).values;
+        let norm = a.iter().map(|v| v.abs()).fold(0.0, f64::max) * n as f64;
+        prop_assert!(spectrum_distance(&ours, &faer) <= 1e-9 * norm, "{ours:?} vs {faer:?}");
+        // Conjugate pairs are exact pairs; sum and product are the trace and determinant.
+        for x in &ours {
+            prop_assert!(x.1 == 0.0 || ours.iter().any(|y| y.0 == x.0 && y.1 == -x.1), "{ours:?}");
+        }
+        let trace: f64 = (0..n).map(|i| a[i * n + i]).sum();
+        let sum: f64 = ours.iter().map(|x| x.0).sum();
+        prop_assert!((sum - trace).abs() <= 1e-12 * norm, "{sum} vs trace {trace}");
+        let (mut pr, mut pi) = (1.0, 0.0);
+        for x in &ours {
+            (pr, pi) = (pr * x.0 - pi * x.1, pr * x.1 + pi * x.0);
+        }
+        let d = det(&a, n);
+        prop_assert!((pr - d).abs() <= 1e-10 * norm.powi(n as i32) && pi.abs() <= 1e-10 * norm.powi(n as i32), "{pr} vs det {d}");
+    }
+}
+
+#[test]
+fn francis_eigenvalues_of_structured_matrices() {
+    // Already triangular (every subdiagonal zero), the zero matrix, a rotation generator.
+    let tri = [3.0, 1.0, 4.0, 0.0, -2.0, 5.0, 0.0, 0.0, 7.0];
+    let mut values = small(&tri, 3);
+    values.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(values, vec![(-2.0, 0.0), (3.0, 0.0), (7.0, 0.0)]);
+    assert!(small(&[0.0; 16], 4).iter().all(|v| *v == (0.0, 0.0)));
+    let rot = [0.0, -2.0, 2.0, 0.0];
+    assert_eq!(small(&rot, 2), vec![(0.0, 2.0), (0.0, -2.0)]);
+    // The companion matrix of (x - 1)(x - 2)(x - 3)(x + 4)(x^2 + 1), whose roots are known.
+    let roots: [(f64, f64); 6] = [(1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (-4.0, 0.0), (0.0, 1.0), (0.0, -1.0)];
+    // Coefficients of prod (x - r) from the roots, highest first.
+    let mut coeffs = vec![(1.0, 0.0)];
+    for r in roots {
+        let mut next = vec![(0.0, 0.0); coeffs.len() + 1];
+        for (i, c) in coeffs.iter().enumerate() {
+            next[i].0 += c.0;
+            next[i].1 += c.1;
+            next[i + 1].0 -= c.0 * r.0 - c.1 * r.1;
+            next[i + 1].1 -= c.0 * r.1 + c.1 * r.0;
+        }
+        coeffs = next;
+    }
+    let n = 6;
+    let mut companion = vec![0.0; n * n];
+    for j in 0..n {
+        companion[j] = -coeffs[j + 1].0;
+    }
+    for i in 1..n {
+        companion[i * n + i - 1] = 1.0;
+    }
+    let got = small(&companion, n);
+    assert!(spectrum_distance(&got, &roots) < 1e-12, "{got:?}");
+    // A defective eigenvalue (Jordan block of size 4 at 2): the computed ones lie within
+    // eps^(1/4) of it, and their sum is the trace.
+    let mut jordan = [0.0; 16];
+    for i in 0..4 {
+        jordan[i * 4 + i] = 2.0;
+        if i < 3 {
+            jordan[i * 4 + i + 1] = 1.0;
+        }
+    }
+    let got = small(&jordan, 4);
+    assert!(got.iter().all(|v| (v.0 - 2.0).hypot(v.1) < 1e-3), "{got:?}");
+    assert!((got.iter().map(|v| v.0).sum::<f64>() - 8.0).abs() < 1e-12);
+    // Multipliers of a strongly contracting orbit (1, 0.3, 1e-4, 5e-8) in a rotated basis: the
+    // small ones come out to an absolute accuracy of eps times the largest.
+    let q = {
+        // An orthogonal matrix: the reflector I - 2 w w^T / |w|^2.
+        let w = [1.0, -2.0, 0.5, 3.0];
+        let ww: f64 = w.iter().map(|x| x * x).sum();
+        let mut q = [0.0; 16];
+        for i in 0..4 {
+            for j in 0..4 {
+                q[i * 4 + j] = f64::from(u8::from(i == j)) - 2.0 * w[i] * w[j] / ww;
+            }
+        }
+        q
+    };
+    let d = [1.0, 0.3, 1e-4, 5e-8];
+    let mut m = [0.0; 16];
+    for i in 0..4 {
+        for j in 0..4 {
+            m[i * 4 + j] = (0..4).map(|k| q[i * 4 + k] * d[k] * q[j * 4 + k]).sum();
+        }
+    }
+    let got = small(&m, 4);
+    let want: Vec<(f64, f64)> = d.iter().map(|&x| (x, 0.0)).collect();
+    assert!(spectrum_distance(&got, &want) < 1e-15, "{got:?}");
+    assert!(
+        eigenvalues_small(&[0.0; 169], 13).is_none(),
+        "beyond the size it handles"
+    );
 }
 
 proptest! {

@@ -1,5 +1,6 @@
 //! Eigenvalues (and eigenvectors) of a real square matrix, by faer's real Schur decomposition
-//! (Hessenberg reduction and the Francis double-shift QR algorithm).
+//! (Hessenberg reduction and the Francis double-shift QR algorithm); eigenvalues alone of small
+//! matrices by the same algorithm on the stack ([`super::francis`]).
 //!
 //! Complex eigenvalues of a real matrix come in conjugate pairs; they are returned as `(re, im)`
 //! in a deterministic order: decreasing real part, then decreasing imaginary part (so the member
@@ -7,6 +8,7 @@
 //! Euclidean norm; their complex phase is the solver's.
 
 use super::error::{LinalgError, check_finite, check_len};
+use super::francis::eigenvalues_small;
 use faer::MatRef;
 use std::cmp::Ordering;
 
@@ -27,17 +29,23 @@ pub fn eigen_order(a: &(f64, f64), b: &(f64, f64)) -> Ordering {
     b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1))
 }
 
-/// Eigenvalues of the row-major `n x n` matrix `a`.
+/// Eigenvalues of the row-major `n x n` matrix `a` (up to [`super::francis::MAX_DIM`] by the
+/// Francis iteration of [`super::francis`], beyond that or if it fails to converge by faer).
 pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<(f64, f64)>, LinalgError> {
     check_len("matrix", a, n * n)?;
     check_finite("matrix", a)?;
     if n == 0 {
         return Ok(Vec::new());
     }
-    let values = MatRef::from_row_major_slice(a, n, n)
-        .eigenvalues()
-        .map_err(|_| LinalgError::NoConvergence { what: "eigenvalues" })?;
-    let mut values: Vec<(f64, f64)> = values.iter().map(|c| (c.re, c.im)).collect();
+    let mut values = match eigenvalues_small(a, n) {
+        Some(values) => values,
+        None => MatRef::from_row_major_slice(a, n, n)
+            .eigenvalues()
+            .map_err(|_| LinalgError::NoConvergence { what: "eigenvalues" })?
+            .iter()
+            .map(|c| (c.re, c.im))
+            .collect(),
+    };
     check_finite(
         "eigenvalues",
         &values.iter().flat_map(|v| [v.0, v.1]).collect::<Vec<_>>(),

@@ -7,6 +7,9 @@
 //!   with the estimate rather than solved into garbage.
 //! - [`eigen`]: eigenvalues (and unit right eigenvectors) of a real matrix by the real Schur
 //!   form, sorted deterministically (decreasing real part, then decreasing imaginary part).
+//! - [`francis`]: eigenvalues alone of small matrices (up to 12 x 12) by Hessenberg reduction
+//!   and the Francis double-shift iteration on the stack, several times faster than the general
+//!   routine at these sizes.
 //! - [`householder`]: orthonormal bases of `ker v^T` and `span v` for one row `v^T` (one
 //!   reflector), used to restrict Jacobians to an energy level.
 //! - [`kernel`]: an orthonormal kernel basis of a wide matrix from the QR decomposition of its
@@ -17,6 +20,7 @@
 
 pub mod eigen;
 pub mod error;
+pub mod francis;
 pub mod householder;
 pub mod kernel;
 pub mod lu;
