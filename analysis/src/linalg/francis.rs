@@ -70,6 +70,8 @@ impl Block<'_> {
     }
 
     /// `H[rows, cols] = (I - beta v v^T) H[rows, cols]`, `rows = r0..r0 + len`.
+    // Indexed loops: the iterator forms measured 15 % slower on the 4 x 4 eigenvalues.
+    #[allow(clippy::needless_range_loop)]
     fn reflect_rows(&mut self, v: &[f64], beta: f64, r0: usize, cols: std::ops::Range<usize>) {
         let len = v.len();
         for j in cols {
@@ -82,6 +84,7 @@ impl Block<'_> {
     }
 
     /// `H[rows, cols] = H[rows, cols] (I - beta v v^T)`, `cols = c0..c0 + len`.
+    #[allow(clippy::needless_range_loop)]
     fn reflect_cols(&mut self, v: &[f64], beta: f64, c0: usize, rows: std::ops::Range<usize>) {
         let len = v.len();
         for i in rows {
