@@ -6,6 +6,12 @@
 #     SYMPY_CHAINS=0 bench/run_peers.sh        # SymPy on the two-link sleigh only, no chains
 #     SKIP_SYMPY=1 bench/run_peers.sh          # no SymPy at all (SymPy ratios show "-")
 #     SKIP_OURS=1 bench/run_peers.sh           # reuse the criterion results already in the target dir
+#     PIN_CPU=1 bench/run_peers.sh             # every measured run on CPU 1 (taskset)
+#
+# PIN_CPU: on the 2-vCPU VM the benchmarks were written on, one vCPU at a time sometimes runs
+# 1.6x slower than the other for minutes (host contention): the same continuation measured
+# 34 ms pinned to one and 55 ms pinned to the other, back to back. Pinning ours and the peers
+# to the same CPU keeps a side-by-side run on equal terms.
 #
 # 1. `cargo bench` (criterion; benches/equations.rs, periodic.rs, equilibria.rs): our codegen of
 #    the two-link sleigh and of chains N = 2..10, the generated rhs and Jacobian against
@@ -46,12 +52,18 @@ echo "== machine" >&2
     echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 } | tee "$out/machine.txt" >&2
 
+pin=()
+if [ -n "${PIN_CPU:-}" ]; then
+    pin=(taskset -c "$PIN_CPU")
+    echo "pinned to CPU $PIN_CPU" | tee -a "$out/machine.txt" >&2
+fi
+
 cargo build --release --bin sleigh >&2
 if [ "${SKIP_OURS:-0}" != 1 ]; then
     echo "== ours: cargo bench" >&2
     # Criterion's results land in $target/criterion; its log (with what each measured run found)
     # goes to ours.txt.
-    cargo bench -- ${BENCH_FILTER:+"$BENCH_FILTER"} 2>&1 | tee "$out/ours.txt" >&2
+    "${pin[@]}" cargo bench -- ${BENCH_FILTER:+"$BENCH_FILTER"} 2>&1 | tee "$out/ours.txt" >&2
     echo "load average after ours: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out/machine.txt" >&2
 fi
 
@@ -59,14 +71,14 @@ if [ "${SKIP_SYMPY:-0}" != 1 ]; then
     echo "== SymPy KanesMethod" >&2
     chains=()
     [ "${SYMPY_CHAINS:-1}" = 0 ] && chains=(--no-chains)
-    "$python" bench/peers/sympy_kane.py --sleigh "$target/release/sleigh" \
+    "${pin[@]}" "$python" bench/peers/sympy_kane.py --sleigh "$target/release/sleigh" \
         --max-links "${SYMPY_MAX_LINKS:-5}" --repeats "${SYMPY_REPEATS:-3}" "${chains[@]}" | tee "$out/sympy.json" >&2
 else
     rm -f "$out/sympy.json"
 fi
 
 echo "== SciPy solve_ivp shooting sweep" >&2
-"$python" bench/peers/scipy_shooting.py --sleigh "$target/release/sleigh" \
+"${pin[@]}" "$python" bench/peers/scipy_shooting.py --sleigh "$target/release/sleigh" \
     --repeats "${SCIPY_REPEATS:-3}" --step "${SCIPY_STEP:-0.05}" | tee "$out/scipy.json" >&2
 
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out/machine.txt" >&2
