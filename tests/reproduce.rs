@@ -112,6 +112,13 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
     let v: Value = serde_json::from_str(&out).unwrap();
     let points = v["points"].as_array().unwrap();
     assert_eq!(points.len(), branch.len());
+    // The JSON says how accurately its points and its special points were integrated.
+    let tol = &v["integration_tolerances"];
+    let rtol = |which: &str| tol[which]["rtol"].as_f64().unwrap();
+    assert!(
+        rtol("points") >= rtol("special_points") && rtol("special_points") > 0.0,
+        "{tol}"
+    );
     for (p, row) in points.iter().zip(&branch) {
         assert!(close(p["param"].as_f64().unwrap(), row[0]));
         assert_eq!(p["stable"].as_bool().unwrap(), row[1] == 1.0);

@@ -199,12 +199,16 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
         "The buckled orbit was continued in Ω over [17, 27] by pseudo-arclength continuation of P(x; Ω) - x = 0 \
          (the period change is exact: dP/dΩ includes rhs(T) dT/dΩ). Special points are detected by sign changes of \
          det(M - I) (LP), det(M + I) (PD) and ∏(μiμj - 1) (NS), which do not depend on which multiplier is closest \
-         to the unit circle, and located by their extended systems; {} points, largest Liouville defect on the \
-         branch {:.1e}.\n\n| type | Ω | |μ| | stable | how located |\n|---|---|---|---|---|\n{table}\n\
+         to the unit circle, and located by their extended systems; {} points (integrated at rtol {:.0e}, the special \
+         points at {:.0e}), largest Liouville defect on the branch {:.1e} absolute (|det M - exp ∫tr J|), {:.1e} \
+         relative (the relative error of the smallest multiplier, about 5e-8, which does not bear on stability).\n\n| type | Ω | |μ| | stable | how located |\n|---|---|---|---|---|\n{table}\n\
          Stable stretches of the branch (in the order of the branch): {}. The special points nearest to Ω = 21 \
          are at **{:.6}** and **{:.6}**; below the lower fold no T-periodic turning orbit exists (see the run \
          with a stepped Ω below).\n",
         branch.points.len(),
+        options.branch_tolerances.unwrap_or(options.orbit.integration.tol).rtol,
+        options.orbit.integration.tol.rtol,
+        branch.max_liouville_defect_absolute(),
         branch.max_liouville_defect(),
         stable_runs(&branch),
         window.0,
