@@ -269,3 +269,20 @@ fn the_liouville_limit_is_relative_for_expanding_and_absolute_for_contracting_or
     // Without a trace integral the check is the strict relative one.
     assert_eq!(checked_liouville_defect(1e-6, f64::NAN), 1e-6);
 }
+
+#[test]
+fn branch_points_are_never_integrated_more_tightly_than_special_points() {
+    let default = OrbitContinuationOptions::default();
+    let special = default.orbit.integration.tol;
+    assert!(
+        default.point_tolerances().rtol > special.rtol,
+        "looser on the branch by default"
+    );
+    let loose = default.clone().with_orbit(OrbitOptions::default().with_tol(1e-8, 1e-9));
+    assert_eq!(
+        (loose.point_tolerances().rtol, loose.point_tolerances().atol),
+        (1e-8, 1e-9)
+    );
+    let same = default.with_branch_tolerances(None);
+    assert_eq!(same.point_tolerances(), special);
+}

@@ -167,7 +167,7 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     v["max_liouville_defect_absolute"] = json!(branch.max_liouville_defect_absolute());
     // The points and the special points are integrated at different tolerances: say which.
     let special = options.orbit.integration.tol;
-    let points = options.branch_tolerances.unwrap_or(special);
+    let points = options.point_tolerances();
     v["integration_tolerances"] = json!({
         "points": {"rtol": points.rtol, "atol": points.atol},
         "special_points": {"rtol": special.rtol, "atol": special.atol},

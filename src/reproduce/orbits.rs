@@ -206,7 +206,7 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
          are at **{:.6}** and **{:.6}**; below the lower fold no T-periodic turning orbit exists (see the run \
          with a stepped Ω below).\n",
         branch.points.len(),
-        options.branch_tolerances.unwrap_or(options.orbit.integration.tol).rtol,
+        options.point_tolerances().rtol,
         options.orbit.integration.tol.rtol,
         branch.max_liouville_defect_absolute(),
         branch.max_liouville_defect(),

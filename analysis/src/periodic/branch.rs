@@ -54,7 +54,8 @@ pub struct OrbitContinuationOptions {
     /// start orbit and of the special points (their location and multipliers).
     pub orbit: OrbitOptions,
     /// The integration tolerances of the orbits computed on the way between special points
-    /// (`None`: those of `orbit`). Looser by default (`1e-10` against `1e-12`): a branch point
+    /// (`None`: those of `orbit`; never tighter than those, see
+    /// [`OrbitContinuationOptions::point_tolerances`]). Looser by default (`1e-10` against `1e-12`): a branch point
     /// only needs to be accurate enough to step on, detect sign changes and report its
     /// multipliers, and an order-8 integrator takes `100^(1/8)`, about 1.8 times, fewer steps
     /// (the buckled sleigh: 34 instead of 59 per period). The special points are then
@@ -128,6 +129,16 @@ impl OrbitContinuationOptions {
     pub fn with_branch_tolerances(mut self, tol: Option<Tolerances>) -> Self {
         self.branch_tolerances = tol;
         self
+    }
+
+    /// The tolerances the branch points are integrated at: `branch_tolerances`, but never
+    /// tighter than those of the special points (`orbit`).
+    pub fn point_tolerances(&self) -> Tolerances {
+        let special = self.orbit.integration.tol;
+        self.branch_tolerances.map_or(special, |t| Tolerances {
+            rtol: t.rtol.max(special.rtol),
+            atol: t.atol.max(special.atol),
+        })
     }
 
     pub fn with_steps(mut self, initial: f64, min: f64, max: f64) -> Self {
@@ -286,9 +297,7 @@ fn follow<M: Model + ?Sized>(
     let mut problem = OrbitProblem::new(model, k, &options.orbit)?
         .with_window(c.param_min - margin, c.param_max + margin)
         .with_engine_tests(false);
-    if let Some(tol) = options.branch_tolerances {
-        problem.set_tolerances(tol);
-    }
+    problem.set_tolerances(options.point_tolerances());
     let mut y0 = state0.to_vec();
     y0.push(p0);
     let mut copts = options.continuation.clone();
