@@ -90,6 +90,24 @@ fn critical_plane(a: &[f64], n: usize) -> Result<([Vec<f64>; 2], f64), OrbitErro
 
 /// `G` (row-major 2 x 2) of the bordered system for `phi` and `kappa`.
 fn bordered(phi: &[f64], n: usize, kappa: f64, b: &[Vec<f64>; 2], c: &[Vec<f64>; 2]) -> Result<[f64; 4], OrbitError> {
+    bordered_solve(phi, n, kappa, b, c, false).map(|(g, _)| g)
+}
+
+/// The right and left kernel estimates `V`, `W` (`n x 2`, as two columns each) of the
+/// bordered system.
+type Kernels = ([Vec<f64>; 2], [Vec<f64>; 2]);
+
+/// `G` and, with `vectors`, the kernel estimates: `V` from `[A B; C^T 0] [V; G] = [0; I]`,
+/// `W` from the transposed system (the next borders of a curve: `C = V`, `B = W`,
+/// orthonormalized).
+fn bordered_solve(
+    phi: &[f64],
+    n: usize,
+    kappa: f64,
+    b: &[Vec<f64>; 2],
+    c: &[Vec<f64>; 2],
+    vectors: bool,
+) -> Result<([f64; 4], Option<Kernels>), OrbitError> {
     let mut a = matmul(phi, phi, n);
     for (ai, pi) in a.iter_mut().zip(phi) {
         *ai -= 2.0 * kappa * pi;
@@ -106,22 +124,29 @@ fn bordered(phi: &[f64], n: usize, kappa: f64, b: &[Vec<f64>; 2], c: &[Vec<f64>;
             big[(n + j) * m + i] = c[j][i];
         }
     }
-    let lu = Lu::factor(&big, m).map_err(|error| OrbitError::Linalg {
-        context: "the bordered matrix of the Neimark-Sacker system".into(),
+    let lin = |error| OrbitError::Linalg {
+        context: "the bordered system of the Neimark-Sacker point".into(),
         error,
-    })?;
+    };
+    let lu = Lu::factor(&big, m).map_err(lin)?;
     let mut g = [0.0; 4];
+    let mut v: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    let mut w: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     for j in 0..2 {
         let mut rhs = vec![0.0; m];
         rhs[n + j] = 1.0;
-        lu.solve(&mut rhs).map_err(|error| OrbitError::Linalg {
-            context: "the bordered system of the Neimark-Sacker point".into(),
-            error,
-        })?;
+        lu.solve(&mut rhs).map_err(lin)?;
         g[j] = rhs[n];
         g[2 + j] = rhs[n + 1];
+        if vectors {
+            v[j] = rhs[..n].to_vec();
+            let mut rhs = vec![0.0; m];
+            rhs[n + j] = 1.0;
+            lu.solve_transpose(&mut rhs).map_err(lin)?;
+            w[j] = rhs[..n].to_vec();
+        }
     }
-    Ok(g)
+    Ok((g, vectors.then_some((v, w))))
 }
 
 /// `Phi` from the shooting Jacobian `[Phi - I | ...]` (`n x m1`).
@@ -136,6 +161,94 @@ fn monodromy(jac: &[f64], n: usize, m1: usize) -> Vec<f64> {
 
 /// The pairs of entries of `G` that can serve as the two defining equations.
 const PAIRS: [(usize, usize); 6] = [(0, 3), (1, 2), (0, 1), (0, 2), (1, 3), (2, 3)];
+
+/// Everything the NS system needs at `(y, kappa)`, `y = (x, params)` of length `m1`: `H(y)`, the
+/// shooting Jacobian `[Phi - I | dP/dparams]` (`n x m1`, the parameter columns only with
+/// `gradient`), the four entries of `G` and, with `gradient`, their gradients in
+/// `(y, kappa)` (`m1 + 1` rows of four) by forward differences: one variational run without
+/// sensitivities per entry of `y`, none for `kappa`.
+struct NsParts {
+    h: Vec<f64>,
+    jac: Vec<f64>,
+    g: [f64; 4],
+    grad: Option<Vec<[f64; 4]>>,
+}
+
+fn ns_parts<S: ShootingJacobian + ?Sized>(
+    source: &mut S,
+    y: &[f64],
+    kappa: f64,
+    b: &[Vec<f64>; 2],
+    c: &[Vec<f64>; 2],
+    gradient: bool,
+) -> Result<NsParts, OrbitError> {
+    let n = source.state_dim();
+    let m1 = y.len();
+    let (h, jac) = source.shooting(y, gradient)?;
+    let phi = monodromy(&jac, n, m1);
+    let g = bordered(&phi, n, kappa, b, c)?;
+    let grad = if gradient {
+        let mut grad = vec![[0.0; 4]; m1 + 1];
+        for (k, row) in grad.iter_mut().enumerate().take(m1) {
+            let hk = 1e-7 * (1.0 + y[k].abs());
+            let mut yk = y.to_vec();
+            yk[k] += hk;
+            let (_, jk) = source.shooting(&yk, false)?;
+            let gk = bordered(&monodromy(&jk, n, m1), n, kappa, b, c)?;
+            for e in 0..4 {
+                row[e] = (gk[e] - g[e]) / hk;
+            }
+        }
+        let hk = 1e-7;
+        let gk = bordered(&phi, n, kappa + hk, b, c)?;
+        for e in 0..4 {
+            grad[m1][e] = (gk[e] - g[e]) / hk;
+        }
+        Some(grad)
+    } else {
+        None
+    };
+    Ok(NsParts { h, jac, g, grad })
+}
+
+impl NsParts {
+    /// The Jacobian of `[H; G_i; G_j]` in `(y, kappa)`, row-major `(n + 2) x (m1 + 1)`.
+    fn system_jacobian(&self, n: usize, (i, j): (usize, usize)) -> Option<Vec<f64>> {
+        let grad = self.grad.as_ref()?;
+        let m1 = grad.len() - 1;
+        let m = m1 + 1;
+        let mut a = vec![0.0; (n + 2) * m];
+        for r in 0..n {
+            a[r * m..r * m + m1].copy_from_slice(&self.jac[r * m1..(r + 1) * m1]);
+        }
+        for (row, e) in [(n, i), (n + 1, j)] {
+            for (k, gk) in grad.iter().enumerate() {
+                a[row * m + k] = gk[e];
+            }
+        }
+        Some(a)
+    }
+
+    /// The pair of entries of `G` whose system is best conditioned, with column `skip` left
+    /// out (the continuation parameter of a curve, which makes the system square).
+    fn best_pair(&self, n: usize, skip: Option<usize>) -> Option<(usize, usize)> {
+        let m = self.grad.as_ref()?.len();
+        let keep: Vec<usize> = (0..m).filter(|&k| Some(k) != skip).collect();
+        PAIRS
+            .iter()
+            .copied()
+            .filter_map(|p| {
+                let full = self.system_jacobian(n, p)?;
+                let full = &full;
+                let square: Vec<f64> = (0..n + 2)
+                    .flat_map(|r| keep.iter().map(move |&k| full[r * m + k]))
+                    .collect();
+                Lu::factor(&square, keep.len()).ok().map(|lu| (p, lu.rcond()))
+            })
+            .max_by(|x, y| x.1.total_cmp(&y.1))
+            .map(|(p, _)| p)
+    }
+}
 
 /// Newton on `[H; G_i; G_j] = 0` in `(x, p, kappa)` from `y0 = (x, p)` near an NS point (the
 /// critical pair is the complex one closest to the unit circle there). Fails when Newton does
@@ -172,53 +285,22 @@ pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
     for it in 1..=MAX_ITERATIONS {
         let y = &z[..m1];
         let kappa = z[m1];
-        let (h, jac) = source.shooting(y, true)?;
-        let phi = monodromy(&jac, n, m1);
-        let g = bordered(&phi, n, kappa, &b, &c)?;
-        // Gradients of the four entries of G in (x, p, kappa), by forward differences.
-        let mut grad = vec![[0.0; 4]; m1 + 1];
-        for (k, row) in grad.iter_mut().enumerate().take(m1) {
-            let hk = 1e-7 * (1.0 + y[k].abs());
-            let mut yk = y.to_vec();
-            yk[k] += hk;
-            let (_, jk) = source.shooting(&yk, false)?;
-            let gk = bordered(&monodromy(&jk, n, m1), n, kappa, &b, &c)?;
-            for e in 0..4 {
-                row[e] = (gk[e] - g[e]) / hk;
-            }
-        }
-        let hk = 1e-7;
-        let gk = bordered(&phi, n, kappa + hk, &b, &c)?;
-        for e in 0..4 {
-            grad[m1][e] = (gk[e] - g[e]) / hk;
-        }
-        let newton_matrix = |(i, j): (usize, usize)| -> Vec<f64> {
-            let m = m1 + 1;
-            let mut a = vec![0.0; m * m];
-            for r in 0..n {
-                a[r * m..r * m + m1].copy_from_slice(&jac[r * m1..(r + 1) * m1]);
-            }
-            for (row, e) in [(n, i), (n + 1, j)] {
-                for k in 0..m {
-                    a[row * m + k] = grad[k][e];
-                }
-            }
-            a
-        };
+        let parts = ns_parts(source, y, kappa, &b, &c, true)?;
         let chosen = match pair {
             Some(p) => p,
             None => {
-                let best = PAIRS
-                    .iter()
-                    .copied()
-                    .filter_map(|p| Lu::factor(&newton_matrix(p), m1 + 1).ok().map(|lu| (p, lu.rcond())))
-                    .max_by(|x, y| x.1.total_cmp(&y.1))
+                let best = parts
+                    .best_pair(n, None)
                     .ok_or_else(|| OrbitError::invalid("every Neimark-Sacker system is singular at the start"))?;
-                pair = Some(best.0);
-                best.0
+                pair = Some(best);
+                best
             }
         };
-        let lu = Lu::factor(&newton_matrix(chosen), m1 + 1).map_err(lin)?;
+        let matrix = parts
+            .system_jacobian(n, chosen)
+            .ok_or_else(|| OrbitError::invalid("internal: Neimark-Sacker gradient missing"))?;
+        let (h, g) = (&parts.h, parts.g);
+        let lu = Lu::factor(&matrix, m1 + 1).map_err(lin)?;
         let mut rhs: Vec<f64> = h.iter().map(|v| -v).chain([-g[chosen.0], -g[chosen.1]]).collect();
         lu.solve(&mut rhs).map_err(lin)?;
         let step = rhs.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
