@@ -250,6 +250,82 @@ impl NsParts {
     }
 }
 
+/// The bordering planes of the NS system and the two entries of `G` that define it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NsBorders {
+    /// Near the left invariant plane of the critical pair (orthonormal columns).
+    pub b: [Vec<f64>; 2],
+    /// Near the right invariant plane (orthonormal columns).
+    pub c: [Vec<f64>; 2],
+    /// The entries of `G` (row-major 2 x 2 index) set to zero.
+    pub pair: (usize, usize),
+}
+
+impl NsBorders {
+    /// At `y = (x, params)` near an NS point: the invariant planes of the complex pair of `Phi`
+    /// (and `Phi^T`) closest to the unit circle, that pair's `cos theta`, and the pair of
+    /// entries of `G` whose system in `(y, kappa)` is best conditioned (with column `skip`
+    /// left out: the continuation parameter of a curve).
+    pub fn at<S: ShootingJacobian + ?Sized>(
+        source: &mut S,
+        y: &[f64],
+        skip: Option<usize>,
+    ) -> Result<(NsBorders, f64), OrbitError> {
+        let n = source.state_dim();
+        let (_, jac) = source.shooting(y, false)?;
+        let phi = monodromy(&jac, n, y.len());
+        let (c, kappa) = critical_plane(&phi, n)?;
+        let mut phi_t = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                phi_t[j * n + i] = phi[i * n + j];
+            }
+        }
+        let (b, _) = critical_plane(&phi_t, n)?;
+        let pair = ns_parts(source, y, kappa, &b, &c, true)?
+            .best_pair(n, skip)
+            .ok_or_else(|| OrbitError::invalid("every Neimark-Sacker system is singular at the start"))?;
+        Ok((NsBorders { b, c, pair }, kappa))
+    }
+
+    /// `[H; G_i; G_j]` at `z = (y, kappa)`, with `jacobian` its Jacobian (row-major
+    /// `(n + 2) x len(z)`), and all four entries of `G`.
+    pub fn system<S: ShootingJacobian + ?Sized>(
+        &self,
+        source: &mut S,
+        z: &[f64],
+        jacobian: bool,
+    ) -> Result<(Vec<f64>, Option<Vec<f64>>, [f64; 4]), OrbitError> {
+        let n = source.state_dim();
+        let m1 = z.len() - 1;
+        let parts = ns_parts(source, &z[..m1], z[m1], &self.b, &self.c, jacobian)?;
+        let mut residual = parts.h.clone();
+        residual.extend([parts.g[self.pair.0], parts.g[self.pair.1]]);
+        let jac = if jacobian {
+            parts.system_jacobian(n, self.pair)
+        } else {
+            None
+        };
+        Ok((residual, jac, parts.g))
+    }
+
+    /// The borders for the steps after `z = (y, kappa)`: the kernel estimates of the bordered
+    /// system there, orthonormalized (the pair is kept).
+    pub fn updated<S: ShootingJacobian + ?Sized>(&self, source: &mut S, z: &[f64]) -> Result<NsBorders, OrbitError> {
+        let n = source.state_dim();
+        let m1 = z.len() - 1;
+        let (_, jac) = source.shooting(&z[..m1], false)?;
+        let (_, kernels) = bordered_solve(&monodromy(&jac, n, m1), n, z[m1], &self.b, &self.c, true)?;
+        let degenerate = || OrbitError::invalid("the invariant plane of the Neimark-Sacker pair degenerated");
+        let (v, w) = kernels.ok_or_else(degenerate)?;
+        Ok(NsBorders {
+            b: orthonormal(&w[0], &w[1]).ok_or_else(degenerate)?,
+            c: orthonormal(&v[0], &v[1]).ok_or_else(degenerate)?,
+            pair: self.pair,
+        })
+    }
+}
+
 /// Newton on `[H; G_i; G_j] = 0` in `(x, p, kappa)` from `y0 = (x, p)` near an NS point (the
 /// critical pair is the complex one closest to the unit circle there). Fails when Newton does
 /// not contract or lands farther than `max_move (1 + |y|)` from the start.
@@ -263,45 +339,20 @@ pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
     if m1 != n + 1 {
         return Err(OrbitError::invalid("the Neimark-Sacker system needs y = (x, p)"));
     }
-    let (_, jac0) = source.shooting(y0, false)?;
-    let phi0 = monodromy(&jac0, n, m1);
-    let (c, kappa0) = critical_plane(&phi0, n)?;
-    let mut phi_t = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            phi_t[j * n + i] = phi0[i * n + j];
-        }
-    }
-    let (b, _) = critical_plane(&phi_t, n)?;
+    let (borders, kappa0) = NsBorders::at(source, y0, None)?;
     let scale = 1.0 + y0.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
     let lin = |error| OrbitError::Linalg {
         context: "Newton on the Neimark-Sacker system".into(),
         error,
     };
     let mut z: Vec<f64> = y0.iter().copied().chain(std::iter::once(kappa0)).collect();
-    let mut pair: Option<(usize, usize)> = None;
     let mut last_step = f64::INFINITY;
     let mut last_param_step = f64::NAN;
     for it in 1..=MAX_ITERATIONS {
-        let y = &z[..m1];
-        let kappa = z[m1];
-        let parts = ns_parts(source, y, kappa, &b, &c, true)?;
-        let chosen = match pair {
-            Some(p) => p,
-            None => {
-                let best = parts
-                    .best_pair(n, None)
-                    .ok_or_else(|| OrbitError::invalid("every Neimark-Sacker system is singular at the start"))?;
-                pair = Some(best);
-                best
-            }
-        };
-        let matrix = parts
-            .system_jacobian(n, chosen)
-            .ok_or_else(|| OrbitError::invalid("internal: Neimark-Sacker gradient missing"))?;
-        let (h, g) = (&parts.h, parts.g);
+        let (residual, matrix, _) = borders.system(source, &z, true)?;
+        let matrix = matrix.ok_or_else(|| OrbitError::invalid("internal: Neimark-Sacker gradient missing"))?;
         let lu = Lu::factor(&matrix, m1 + 1).map_err(lin)?;
-        let mut rhs: Vec<f64> = h.iter().map(|v| -v).chain([-g[chosen.0], -g[chosen.1]]).collect();
+        let mut rhs: Vec<f64> = residual.iter().map(|v| -v).collect();
         lu.solve(&mut rhs).map_err(lin)?;
         let step = rhs.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
         if !(step.is_finite() && step <= last_step.max(1e-9 * scale)) {
