@@ -329,3 +329,87 @@ fn a_sharded_basin_sweep_merges_to_the_unsharded_one_byte_for_byte() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn continue_bifurcation_follows_a_neimark_sacker_curve() {
+    // The forced Duffing oscillator with damping c: the product of the two multipliers is
+    // exp(-c T), so its complex pair is on the unit circle exactly at c = 0, for every Omega:
+    // the NS curve in (c, Omega) is the line c = 0, up to where the pair meets at +1 (R1).
+    let v = json(&[
+        "continue-bifurcation",
+        "duffing",
+        "--set",
+        "c=0.02,A=0.05",
+        "--guess",
+        "0,0",
+        "--param",
+        "c",
+        "--param2",
+        "Omega",
+        "--type",
+        "NS",
+        "--range=-0.05:0.05",
+        "--range2",
+        "1.1:1.3",
+        "--json",
+    ]);
+    assert_eq!(v["type"], "NS");
+    let curve = v["curve"].as_array().unwrap();
+    assert!(curve.len() > 3, "{v}");
+    for p in curve {
+        assert!(p["param"].as_f64().unwrap().abs() < 1e-9, "{p}");
+        let kappa = p["cos_theta"].as_f64().unwrap();
+        let upper: Vec<(f64, f64)> = p["multipliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| (m[0].as_f64().unwrap(), m[1].as_f64().unwrap()))
+            .filter(|m| m.1 > 0.0)
+            .collect();
+        assert_eq!(upper.len(), 1, "{p}");
+        let r = upper[0].0.hypot(upper[0].1);
+        assert!((r - 1.0).abs() < 1e-8 && (upper[0].0 / r - kappa).abs() < 1e-8, "{p}");
+    }
+    let specials = v["special_points"].as_array().unwrap();
+    let omegas = |kind: &str| -> Vec<f64> {
+        specials
+            .iter()
+            .filter(|s| s["type"] == kind)
+            .map(|s| s["param2"].as_f64().unwrap())
+            .collect()
+    };
+    assert!(omegas("EP").contains(&1.3), "{specials:?}");
+    // Below Omega = 1.2 the pair reaches +1 before the range ends: R1, where the curve stops.
+    // At c = 0 the map preserves area, and a double multiplier +1 is a fold of its orbits in
+    // Omega: the LP of `continue-orbit` at c = 0 is the same point (the system degenerates at
+    // R1, which is located to about 1e-8).
+    let r1 = omegas("R1");
+    assert_eq!(r1.len(), 1, "{specials:?}");
+    let branch = json(&[
+        "continue-orbit",
+        "duffing",
+        "--set",
+        "c=0,A=0.05",
+        "--guess",
+        "0,-0.116",
+        "--param",
+        "Omega",
+        "--range",
+        "1.05:1.3",
+        "--json",
+    ]);
+    let lp: Vec<f64> = branch["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "LP")
+        .map(|s| s["param"].as_f64().unwrap())
+        .collect();
+    assert_eq!(lp.len(), 1, "{branch}");
+    assert!(
+        (r1[0] - lp[0]).abs() < 1e-6,
+        "R1 at {} against the LP at c = 0, {}",
+        r1[0],
+        lp[0]
+    );
+}

@@ -10,9 +10,9 @@ use sleigh::models::duffing::Duffing;
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::periodic::{
-    CurveOptions, CurveSpecialKind, ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions,
-    OrbitSpecialKind, Stroboscopic, SummaryOptions, continue_bifurcation, continue_orbit, continue_period_doubled,
-    find_orbit, orbit_path, summarize,
+    CurveKind, CurveOptions, CurveSpecialKind, ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions,
+    OrbitOptions, OrbitSpecialKind, Stroboscopic, SummaryOptions, continue_bifurcation, continue_orbit,
+    continue_period_doubled, find_orbit, orbit_path, summarize,
 };
 use sleigh_generated::Model;
 use std::f64::consts::PI;
@@ -332,6 +332,94 @@ fn flip_switches_onto_the_period_doubled_branch() {
             assert!((a - b).abs() < 1e-9, "{kind}: {a} vs {b}");
         }
     }
+    m.set_param(OMEGA, 21.0);
+}
+
+#[test]
+fn neimark_sacker_curve_of_the_period_doubled_gait() {
+    // The period-2 gait born at the flip has an NS point near Omega = 26.5057 (A = 1); its
+    // curve in (Omega, A) is checked where it ends on A = 1.5 against a one-parameter
+    // continuation of the period-2 orbits in Omega at that A, an independent computation.
+    let mut m = TwoLinkSleigh::default();
+    let start = buckled(&m).state0;
+    let options = OrbitContinuationOptions::default().with_range(17.0, 27.0);
+    let b = branch(&mut m, &start, &options);
+    let pd = b
+        .special(OrbitSpecialKind::PD)
+        .next()
+        .cloned()
+        .unwrap_or_else(|| panic!("no flip"));
+    let (_, doubled) = continue_period_doubled(&mut m, &b, &pd, &options, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    let ns = doubled
+        .special(OrbitSpecialKind::NS)
+        .max_by(|a, b| a.param.total_cmp(&b.param))
+        .cloned()
+        .unwrap_or_else(|| panic!("no NS on the doubled branch"));
+    let twice = OrbitOptions::default().with_periods(2);
+    let curve_options = CurveOptions::default()
+        .with_orbit(twice.clone())
+        .with_ranges((17.0, 27.0), (0.5, 1.5));
+    let curve = continue_bifurcation(
+        &mut m,
+        &ns.state0,
+        ns.param,
+        CurveKind::NeimarkSacker,
+        "Omega",
+        "A",
+        &curve_options,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    for s in &curve.special_points {
+        println!(
+            "{} at (Omega, A) = ({:.10}, {:.10}): {:?}",
+            s.kind.label(),
+            s.param,
+            s.param2,
+            s.note
+        );
+    }
+    println!("{} points, {} map runs", curve.points.len(), curve.map_evaluations);
+    // Every point: a pair of multipliers on the unit circle at the angle of the curve (the
+    // eigenvalues of the monodromy against the bordered system that defines the curve).
+    for p in &curve.points {
+        let kappa = p.kappa.unwrap_or(f64::NAN);
+        let on_circle = p.multipliers.iter().any(|m| {
+            let r = m.0.hypot(m.1);
+            m.1 > 0.0 && (r - 1.0).abs() < 1e-8 && (m.0 / r - kappa).abs() < 1e-8
+        });
+        assert!(on_circle, "{p:?}");
+    }
+    // Through the start, and across the whole A range.
+    assert!(
+        curve
+            .points
+            .iter()
+            .any(|p| (p.param - ns.param).abs() < 1e-9 && p.param2 == 1.0)
+    );
+    let top = curve
+        .special(CurveSpecialKind::EP)
+        .find(|s| s.param2 == 1.5)
+        .cloned()
+        .unwrap_or_else(|| panic!("the curve does not reach A = 1.5: {:?}", curve.special_points));
+    assert!(curve.special(CurveSpecialKind::EP).any(|s| s.param2 == 0.5));
+    // At A = 1.5: the period-2 orbits continued in Omega from the curve's end orbit.
+    m.set_param(5, 1.5);
+    m.set_param(OMEGA, top.param);
+    let around = OrbitContinuationOptions::default()
+        .with_orbit(twice)
+        .with_range(top.param - 0.2, top.param + 0.2);
+    let fixed_a = continue_orbit(&mut m, &top.state0, "Omega", &around).unwrap_or_else(|e| panic!("{e}"));
+    let found: Vec<f64> = fixed_a.special(OrbitSpecialKind::NS).map(|s| s.param).collect();
+    println!(
+        "NS at A = 1.5: curve {:.10}, one-parameter continuation {found:?}",
+        top.param
+    );
+    assert!(
+        found.iter().any(|p| (p - top.param).abs() < 1e-8),
+        "{found:?} vs {}",
+        top.param
+    );
+    m.set_param(5, 1.0);
     m.set_param(OMEGA, 21.0);
 }
 

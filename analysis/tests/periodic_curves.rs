@@ -5,9 +5,9 @@
 
 mod common_periodic;
 
-use common_periodic::{Duffing, MathieuPair, Simple};
+use common_periodic::{Duffing, MathieuPair, Oscillator, Simple};
 use sleigh_analysis::periodic::{
-    CurveOptions, CurveSpecialKind, ExtendedKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
+    CurveKind, CurveOptions, CurveSpecialKind, ExtendedKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
     continue_bifurcation, continue_orbit, find_orbit,
 };
 use sleigh_generated::Model;
@@ -136,4 +136,81 @@ fn flip_curve_is_the_instability_tongue() {
         "{tip:?}"
     );
     assert!(curve.special(CurveSpecialKind::EP).count() == 2);
+}
+
+#[test]
+fn neimark_sacker_curve_of_the_undamped_oscillator_with_its_resonances() {
+    // x'' + c x' + k x = A cos(Omega t): the multipliers exp((-c/2 +- i sqrt(k - c^2/4)) T)
+    // are on the unit circle exactly when c = 0, so the NS curve in (c, k) is the line c = 0,
+    // with cos theta = cos(sqrt(k) T), T = 2 pi / Omega. Its strong resonances in k in
+    // [0.5, 1.6]: R3 where sqrt(k) T = 4 pi / 3, R4 where sqrt(k) T = 3 pi / 2.
+    let omega = 1.3;
+    let mut m = Simple::new(Oscillator, &[0.05, 1.0, 0.7, omega]);
+    let branch = continue_orbit(
+        &mut m,
+        &[0.0, 0.0],
+        "c",
+        &OrbitContinuationOptions::default().with_range(-0.05, 0.05),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let ns = branch
+        .special(OrbitSpecialKind::NS)
+        .next()
+        .unwrap_or_else(|| panic!("no NS point: {:?}", branch.special_points))
+        .clone();
+    let options = CurveOptions::default().with_ranges((-0.05, 0.05), (0.5, 1.6));
+    let curve = continue_bifurcation(
+        &mut m,
+        &ns.state0,
+        ns.param,
+        CurveKind::NeimarkSacker,
+        "c",
+        "k",
+        &options,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    for s in &curve.special_points {
+        println!(
+            "{} at (c, k) = ({:.3e}, {:.10}): {:?}",
+            s.kind.label(),
+            s.param,
+            s.param2,
+            s.note
+        );
+    }
+    let t = 2.0 * std::f64::consts::PI / omega;
+    let (lo, hi) = curve
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.param2), b.max(p.param2))
+        });
+    assert!(lo == 0.5 && hi == 1.6, "the curve spans the k range: [{lo}, {hi}]");
+    for p in &curve.points {
+        assert!(p.param.abs() < 1e-9, "c = {:e} at k = {}", p.param, p.param2);
+        let kappa = p.kappa.unwrap_or(f64::NAN);
+        assert!((kappa - (p.param2.sqrt() * t).cos()).abs() < 1e-9, "{p:?}");
+        assert!(
+            p.multipliers.iter().all(|m| (m.0.hypot(m.1) - 1.0).abs() < 1e-9),
+            "{p:?}"
+        );
+        let orbit = Oscillator::orbit(&[p.param, p.param2, 0.7, omega]);
+        assert!((p.state0[0] - orbit[0]).abs() < 1e-9 && (p.state0[1] - orbit[1]).abs() < 1e-9);
+    }
+    let at = |kind| curve.special(kind).map(|s| s.param2).collect::<Vec<f64>>();
+    let r3 = at(CurveSpecialKind::R3);
+    let r4 = at(CurveSpecialKind::R4);
+    let k3 = (2.0 * omega / 3.0).powi(2);
+    let k4 = (3.0 * omega / 4.0).powi(2);
+    assert!(r3.len() == 1 && (r3[0] - k3).abs() < 1e-7, "R3 {r3:?} vs {k3}");
+    assert!(r4.len() == 1 && (r4[0] - k4).abs() < 1e-7, "R4 {r4:?} vs {k4}");
+    for kind in [
+        CurveSpecialKind::R1,
+        CurveSpecialKind::R2,
+        CurveSpecialKind::LPNS,
+        CurveSpecialKind::PDNS,
+    ] {
+        assert_eq!(curve.special(kind).count(), 0, "{:?}", curve.special_points);
+    }
+    assert_eq!(curve.special(CurveSpecialKind::EP).count(), 2);
 }

@@ -10,7 +10,7 @@ use sleigh::{overrides, source};
 use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation};
 use sleigh_analysis::periodic::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh_analysis::periodic::{
-    ExtendedKind, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
+    CurveKind, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
 };
 use sleigh_generated::Model;
 
@@ -182,14 +182,10 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     let range = parse_range(&a.range, "--range")?;
     let range2 = parse_range(&a.range2, "--range2")?;
     let (kind, wanted) = match a.kind.as_str() {
-        "LP" => (ExtendedKind::Fold, OrbitSpecialKind::LP),
-        "PD" => (ExtendedKind::Flip, OrbitSpecialKind::PD),
-        "NS" => {
-            return Err(Failure::Input(
-                "--type NS: curves of Neimark-Sacker points are not implemented; LP and PD are".into(),
-            ));
-        }
-        other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, PD"))),
+        "LP" => (CurveKind::Fold, OrbitSpecialKind::LP),
+        "PD" => (CurveKind::Flip, OrbitSpecialKind::PD),
+        "NS" => (CurveKind::NeimarkSacker, OrbitSpecialKind::NS),
+        other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, PD, NS"))),
     };
     if a.param == a.param2 {
         return Err(Failure::Input(format!(
@@ -258,9 +254,15 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         "param": a.param,
         "param2": a.param2,
         "start": {"param": start.param, "state0": start.state0},
-        "curve": r.curve.iter().map(|p| json!({
-            "param": p.param, "param2": p.param2, "state0": p.state0, "multipliers": pairs(&p.multipliers),
-        })).collect::<Vec<_>>(),
+        "curve": r.curve.iter().map(|p| {
+            let mut v = json!({
+                "param": p.param, "param2": p.param2, "state0": p.state0, "multipliers": pairs(&p.multipliers),
+            });
+            if let Some(kappa) = p.cos_theta {
+                v["cos_theta"] = json!(kappa);
+            }
+            v
+        }).collect::<Vec<_>>(),
         "special_points": r.special_points.iter().map(|s| json!({
             "type": s.kind, "param": s.param, "param2": s.param2, "note": s.note,
         })).collect::<Vec<_>>(),

@@ -1,5 +1,5 @@
-//! Two-parameter continuation of folds (LP) and flips (PD) of forced periodic orbits, with cusp
-//! detection.
+//! Two-parameter continuation of folds (LP), flips (PD) and Neimark-Sacker points (NS) of
+//! forced periodic orbits, with cusp detection on fold curves and the resonances on NS curves.
 //!
 //! # The curve
 //!
@@ -21,6 +21,13 @@
 //! replaced by that point's unit null vectors `v`, `w`, which keeps the bordered matrix well
 //! conditioned and the orientation of `v`, `w` continuous.
 //!
+//! An NS curve is followed the same way in `Y = (x, p, q, kappa)`, `kappa = cos theta` of the
+//! critical pair: `H = 0` with two entries of the bordered `G` of [`super::neimark_sacker`]
+//! (`n + 2` equations in `n + 3` unknowns). Its Jacobian has the exact shooting rows and the
+//! forward-difference gradients of `G` (one run per state component and parameter); after each
+//! point the borders are replaced by the orthonormalized kernel estimates there. A point where
+//! the two chosen entries vanish but not the other two is no NS point: the side ends there.
+//!
 //! # Codimension-two points
 //!
 //! - CP (cusp, on fold curves): two folds meet and the fold's quadratic normal-form
@@ -33,11 +40,17 @@
 //!   resonance (where `w^T v` vanishes instead).
 //! - LPPD (fold-flip): another multiplier crosses `-1` on a fold curve, or `+1` on a flip
 //!   curve: a sign change of `det(Phi + I)`, respectively `det(Phi - I)`, from the multipliers.
+//! - On NS curves: the strong resonances R1 (`kappa = 1`, the pair meets at +1) and R2
+//!   (`kappa = -1`), where the curve ends (beyond, the same system describes neutral saddles,
+//!   real multipliers `mu`, `1/mu`, which are no bifurcation), R3 (`kappa = -1/2`), R4
+//!   (`kappa = 0`), and LPNS / PDNS, another multiplier at +1 / -1: sign changes of
+//!   `prod (mu - 1)`, `prod (mu + 1)` over the multipliers other than the critical pair.
 
 use super::bifurcation::test_values;
 use super::error::OrbitError;
 use super::extended::{Borders, ExtendedKind, extended_eval, initial_borders};
 use super::floquet::floquet;
+use super::neimark_sacker::NsBorders;
 use super::options::OrbitOptions;
 use super::stroboscopic::{Stroboscopic, parameter_index};
 use crate::continuation::corrector::correct;
@@ -57,6 +70,18 @@ pub enum CurveSpecialKind {
     CP,
     /// Fold-flip: multipliers +1 and -1 together.
     LPPD,
+    /// 1:1 resonance on an NS curve (the pair meets at +1).
+    R1,
+    /// 1:2 resonance (the pair meets at -1).
+    R2,
+    /// 1:3 resonance (`theta = 2 pi / 3`).
+    R3,
+    /// 1:4 resonance (`theta = pi / 2`).
+    R4,
+    /// Fold-NS: another multiplier at +1 on an NS curve.
+    LPNS,
+    /// Flip-NS: another multiplier at -1 on an NS curve.
+    PDNS,
     /// End point of the computed curve.
     EP,
 }
@@ -66,7 +91,67 @@ impl CurveSpecialKind {
         match self {
             CurveSpecialKind::CP => "CP",
             CurveSpecialKind::LPPD => "LPPD",
+            CurveSpecialKind::R1 => "R1",
+            CurveSpecialKind::R2 => "R2",
+            CurveSpecialKind::R3 => "R3",
+            CurveSpecialKind::R4 => "R4",
+            CurveSpecialKind::LPNS => "LPNS",
+            CurveSpecialKind::PDNS => "PDNS",
             CurveSpecialKind::EP => "EP",
+        }
+    }
+
+    fn from_label(label: &str) -> Option<Self> {
+        [
+            CurveSpecialKind::CP,
+            CurveSpecialKind::LPPD,
+            CurveSpecialKind::R1,
+            CurveSpecialKind::R2,
+            CurveSpecialKind::R3,
+            CurveSpecialKind::R4,
+            CurveSpecialKind::LPNS,
+            CurveSpecialKind::PDNS,
+        ]
+        .into_iter()
+        .find(|k| k.label() == label)
+    }
+}
+
+/// Which codimension-one points a curve follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CurveKind {
+    /// Folds (LP).
+    Fold,
+    /// Flips (PD).
+    Flip,
+    /// Neimark-Sacker points (NS).
+    NeimarkSacker,
+}
+
+impl CurveKind {
+    pub fn label(&self) -> &'static str {
+        match self {
+            CurveKind::Fold => "LP",
+            CurveKind::Flip => "PD",
+            CurveKind::NeimarkSacker => "NS",
+        }
+    }
+
+    /// The minimally augmented system of a fold or flip.
+    fn extended(self) -> Option<ExtendedKind> {
+        match self {
+            CurveKind::Fold => Some(ExtendedKind::Fold),
+            CurveKind::Flip => Some(ExtendedKind::Flip),
+            CurveKind::NeimarkSacker => None,
+        }
+    }
+}
+
+impl From<ExtendedKind> for CurveKind {
+    fn from(kind: ExtendedKind) -> Self {
+        match kind {
+            ExtendedKind::Fold => CurveKind::Fold,
+            ExtendedKind::Flip => CurveKind::Flip,
         }
     }
 }
@@ -138,6 +223,8 @@ pub struct CurvePoint {
     pub arclength: f64,
     /// The cusp test numerator `w^T (D_v Phi) v` (fold curves).
     pub quadratic: f64,
+    /// `cos theta` of the critical pair `e^(+-i theta)` (NS curves).
+    pub kappa: Option<f64>,
 }
 
 /// A special point of the curve.
@@ -156,7 +243,7 @@ pub struct CurveSpecialPoint {
 /// A curve of folds or flips in two parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BifurcationCurve {
-    pub kind: ExtendedKind,
+    pub kind: CurveKind,
     pub param_name: String,
     pub param2_name: String,
     /// Ordered along the curve.
@@ -186,11 +273,13 @@ struct ShootCache {
 pub struct CurveProblem<'a, M: Model + ?Sized> {
     model: &'a mut M,
     strobe: Stroboscopic,
-    kind: ExtendedKind,
+    kind: CurveKind,
     p: usize,
     q: usize,
     n: usize,
     borders: Borders,
+    /// The NS system's borders and defining pair (NS curves).
+    ns: Option<NsBorders>,
     window: [(f64, f64); 2],
     /// The last few evaluations (the Jacobian's two shifted ones must not evict the point's own).
     cache: Vec<ShootCache>,
@@ -222,10 +311,18 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         Ok(())
     }
 
-    /// Replace the borders by the unit null vectors at `y`.
+    /// Replace the borders by the unit null vectors at `y` (NS: the kernel estimates).
     fn update_borders(&mut self, y: &[f64]) -> Result<(), OrbitError> {
+        let Some(kind) = self.kind.extended() else {
+            let ns = self
+                .ns
+                .clone()
+                .ok_or_else(|| OrbitError::invalid("internal: NS borders missing"))?;
+            self.ns = Some(ns.updated(self, y)?);
+            return Ok(());
+        };
         let borders = self.borders.clone();
-        let e = extended_eval(self, y, self.kind, &borders, false)?;
+        let e = extended_eval(self, y, kind, &borders, false)?;
         let unit = |v: &[f64]| -> Option<Vec<f64>> {
             let s = v.iter().map(|x| x * x).sum::<f64>().sqrt();
             (s > 0.0 && s.is_finite()).then(|| v.iter().map(|x| x / s).collect())
@@ -238,6 +335,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
 
     fn multipliers_at(&mut self, y: &[f64]) -> Result<(Vec<(f64, f64)>, f64), OrbitError> {
         let n = self.n;
+        let y = &y[..n + 2];
         let (_, jac) = super::extended::ShootingJacobian::shooting(self, y, false)?;
         let mut phi = vec![0.0; n * n];
         for i in 0..n {
@@ -253,6 +351,62 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         let fl = floquet(&phi, n, defect, f64::NAN, self.spread_limit, self.liouville_limit)?;
         Ok((fl.multipliers, defect))
     }
+}
+
+impl<M: Model + ?Sized> CurveProblem<'_, M> {
+    /// `[H; G_i; G_j]` of the NS curve at `y = (x, p, q, kappa)`, its Jacobian, all of `G`.
+    fn ns_system(&mut self, y: &[f64], jacobian: bool) -> Result<(Vec<f64>, Option<Vec<f64>>, [f64; 4]), OrbitError> {
+        let ns = self
+            .ns
+            .clone()
+            .ok_or_else(|| OrbitError::invalid("internal: NS borders missing"))?;
+        ns.system(self, y, jacobian)
+    }
+
+    /// Why `y` (a corrected point of an NS curve) is not a Neimark-Sacker point, if it is not:
+    /// the two entries of `G` that are not solved for must vanish as well.
+    fn ns_spurious(&mut self, y: &[f64]) -> Option<String> {
+        let pair = self.ns.as_ref()?.pair;
+        let g = match self.ns_system(y, false) {
+            Ok((_, _, g)) => g,
+            Err(e) => return Some(e.to_string()),
+        };
+        let other = (0..4)
+            .filter(|&e| e != pair.0 && e != pair.1)
+            .map(|e| g[e].abs())
+            .fold(0.0, f64::max);
+        (other.is_nan() || other > NS_OTHER_ENTRIES_TOL).then(|| {
+            format!(
+                "the Neimark-Sacker system is solved but the other entries of G are {other:.1e} there: no pair of \
+                 multipliers on the unit circle (the curve left the NS points)"
+            )
+        })
+    }
+}
+
+/// The largest the two unsolved entries of `G` may be at a point of an NS curve (the solved
+/// ones are below the corrector's tolerance, 1e-10; at a spurious root the others are of
+/// order one).
+const NS_OTHER_ENTRIES_TOL: f64 = 1e-6;
+
+/// `prod (mu - target)` over the multipliers other than the critical pair nearest to
+/// `e^(+-i theta)`, `cos theta = kappa` (real: the others are real or conjugate pairs).
+fn others_product(multipliers: &[(f64, f64)], kappa: f64, target: f64) -> f64 {
+    let sin = (1.0 - kappa * kappa).max(0.0).sqrt();
+    let mut rest: Vec<(f64, f64)> = multipliers.to_vec();
+    for im in [sin, -sin] {
+        if let Some(k) = (0..rest.len()).min_by(|&a, &b| {
+            let d = |m: (f64, f64)| (m.0 - kappa).hypot(m.1 - im);
+            d(rest[a]).total_cmp(&d(rest[b]))
+        }) {
+            rest.remove(k);
+        }
+    }
+    let (mut re, mut im) = (1.0, 0.0);
+    for (a, b) in rest {
+        (re, im) = (re * (a - target) - im * b, re * b + im * (a - target));
+    }
+    re
 }
 
 impl<M: Model + ?Sized> super::extended::ShootingJacobian for CurveProblem<'_, M> {
@@ -317,7 +471,7 @@ fn problem_error(e: OrbitError) -> ProblemError {
 
 impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
     fn dim(&self) -> usize {
-        self.n + 2
+        self.n + 2 + usize::from(self.kind == CurveKind::NeimarkSacker)
     }
 
     fn param_index(&self) -> usize {
@@ -325,8 +479,14 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
     }
 
     fn residual_and_jacobian(&mut self, y: &[f64], h: &mut [f64], jac: &mut [f64]) -> Result<(), ProblemError> {
+        let Some(kind) = self.kind.extended() else {
+            let (r, j, _) = self.ns_system(y, true).map_err(problem_error)?;
+            h.copy_from_slice(&r);
+            jac.copy_from_slice(&j.ok_or_else(|| ProblemError::new("internal: NS Jacobian missing"))?);
+            return Ok(());
+        };
         let borders = self.borders.clone();
-        let e = extended_eval(self, y, self.kind, &borders, true).map_err(problem_error)?;
+        let e = extended_eval(self, y, kind, &borders, true).map_err(problem_error)?;
         h[..self.n].copy_from_slice(&e.h);
         h[self.n] = e.test.g;
         let full = e
@@ -340,31 +500,56 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
     fn residual(&mut self, y: &[f64], h: &mut [f64]) -> Result<(), ProblemError> {
         // With the sensitivities already: Newton asks for the Jacobian at this point next
         // unless it has converged, and then the tangent needs it.
-        super::extended::ShootingJacobian::shooting(self, y, true).map_err(problem_error)?;
+        super::extended::ShootingJacobian::shooting(self, &y[..self.n + 2], true).map_err(problem_error)?;
+        let Some(kind) = self.kind.extended() else {
+            let (r, _, _) = self.ns_system(y, false).map_err(problem_error)?;
+            h.copy_from_slice(&r);
+            return Ok(());
+        };
         let borders = self.borders.clone();
-        let e = extended_eval(self, y, self.kind, &borders, false).map_err(problem_error)?;
+        let e = extended_eval(self, y, kind, &borders, false).map_err(problem_error)?;
         h[..self.n].copy_from_slice(&e.h);
         h[self.n] = e.test.g;
         Ok(())
     }
 
     fn test_function_names(&self) -> Vec<String> {
-        match self.kind {
-            ExtendedKind::Fold => vec!["CP".into(), "LPPD".into()],
-            ExtendedKind::Flip => vec!["LPPD".into()],
-        }
+        let names: &[CurveSpecialKind] = match self.kind {
+            CurveKind::Fold => &[CurveSpecialKind::CP, CurveSpecialKind::LPPD],
+            CurveKind::Flip => &[CurveSpecialKind::LPPD],
+            CurveKind::NeimarkSacker => &[
+                CurveSpecialKind::R1,
+                CurveSpecialKind::R2,
+                CurveSpecialKind::R3,
+                CurveSpecialKind::R4,
+                CurveSpecialKind::LPNS,
+                CurveSpecialKind::PDNS,
+            ],
+        };
+        names.iter().map(|k| k.label().into()).collect()
     }
 
     fn test_functions(&mut self, y: &[f64], _tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
         let (mults, _) = self.multipliers_at(y).map_err(problem_error)?;
         let [lp, pd, _] = test_values(&mults);
         match self.kind {
-            ExtendedKind::Fold => {
+            CurveKind::NeimarkSacker => {
+                let kappa = y[self.n + 2];
+                Ok(vec![
+                    kappa - 1.0,
+                    kappa + 1.0,
+                    kappa + 0.5,
+                    kappa,
+                    others_product(&mults, kappa, 1.0),
+                    others_product(&mults, kappa, -1.0),
+                ])
+            }
+            CurveKind::Fold => {
                 let quadratic = match &self.quadratic {
                     Some((qy, a)) if qy.as_slice() == y => *a,
                     _ => {
                         let borders = self.borders.clone();
-                        extended_eval(self, y, self.kind, &borders, true)
+                        extended_eval(self, y, ExtendedKind::Fold, &borders, true)
                             .map_err(problem_error)?
                             .quadratic
                             .unwrap_or(f64::NAN)
@@ -372,13 +557,14 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                 };
                 Ok(vec![quadratic, pd])
             }
-            ExtendedKind::Flip => Ok(vec![lp]),
+            CurveKind::Flip => Ok(vec![lp]),
         }
     }
 }
 
-/// Follow the fold (`Fold`) or flip (`Flip`) through the special point `(state0, p*)` of a
-/// branch in `param`, as a curve in (`param`, `param2`) from the model's current `param2`.
+/// Follow the fold (`Fold`), flip (`Flip`) or Neimark-Sacker point (`NeimarkSacker`) through
+/// the special point `(state0, p*)` of a branch in `param`, as a curve in (`param`, `param2`)
+/// from the model's current `param2`.
 ///
 /// `model` is left with its parameters as they were on entry.
 #[allow(clippy::too_many_arguments)]
@@ -386,11 +572,12 @@ pub fn continue_bifurcation<M: Model + ?Sized>(
     model: &mut M,
     state0: &[f64],
     param_value: f64,
-    kind: ExtendedKind,
+    kind: impl Into<CurveKind>,
     param: &str,
     param2: &str,
     options: &CurveOptions,
 ) -> Result<BifurcationCurve, OrbitError> {
+    let kind = kind.into();
     let p = parameter_index(&*model, param)?;
     let q = parameter_index(&*model, param2)?;
     if p == q {
@@ -416,7 +603,7 @@ fn run_curve<M: Model + ?Sized>(
     model: &mut M,
     state0: &[f64],
     p0: f64,
-    kind: ExtendedKind,
+    kind: CurveKind,
     p: usize,
     q: usize,
     options: &CurveOptions,
@@ -456,6 +643,7 @@ fn run_curve<M: Model + ?Sized>(
             b: vec![0.0; n],
             c: vec![0.0; n],
         },
+        ns: None,
         window: [
             window(options.range, copts.max_step),
             window(options.range2, copts.max_step),
@@ -467,15 +655,27 @@ fn run_curve<M: Model + ?Sized>(
         evaluations: 0,
     };
     // Borders from the eigenvectors of the critical multiplier at the start.
-    let (_, jac) = super::extended::ShootingJacobian::shooting(&mut problem, &y0, false)?;
-    let mut phi = vec![0.0; n * n];
-    for i in 0..n {
-        phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * (n + 2)..i * (n + 2) + n]);
-        phi[i * n + i] += 1.0;
+    match kind.extended() {
+        Some(extended) => {
+            let (_, jac) = super::extended::ShootingJacobian::shooting(&mut problem, &y0, false)?;
+            let mut phi = vec![0.0; n * n];
+            for i in 0..n {
+                phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * (n + 2)..i * (n + 2) + n]);
+                phi[i * n + i] += 1.0;
+            }
+            problem.borders = initial_borders(&phi, n, extended)?;
+        }
+        None => {
+            // The defining pair is chosen for the system without the column of q, the
+            // parameter the start is corrected at.
+            let (ns, kappa) = NsBorders::at(&mut problem, &y0, Some(n + 1))?;
+            problem.ns = Some(ns);
+            y0.push(kappa);
+        }
     }
-    problem.borders = initial_borders(&phi, n, kind)?;
-    // Correct the start at fixed q: the square system [H; g; q - q0] in (x, p, q).
-    let mut e_q = vec![0.0; n + 2];
+    let dim = problem.dim();
+    // Correct the start at fixed q: the square system [H; g; q - q0] in (x, p, q[, kappa]).
+    let mut e_q = vec![0.0; dim];
     e_q[n + 1] = 1.0;
     let start_newton = NewtonOptions {
         max_iterations: 20,
@@ -489,9 +689,9 @@ fn run_curve<M: Model + ?Sized>(
         error,
     })?;
     problem.update_borders(&sol.x)?;
-    let m1 = n + 2;
-    let mut h = vec![0.0; n + 1];
-    let mut jac = vec![0.0; (n + 1) * m1];
+    let m1 = dim;
+    let mut h = vec![0.0; m1 - 1];
+    let mut jac = vec![0.0; (m1 - 1) * m1];
     problem
         .residual_and_jacobian(&sol.x, &mut h, &mut jac)
         .map_err(|e| OrbitError::invalid(e.message))?;
@@ -530,7 +730,11 @@ fn run_curve<M: Model + ?Sized>(
         multipliers: mults,
         liouville_defect: defect,
         arclength: 0.0,
-        quadratic: start.tests.user.first().copied().unwrap_or(f64::NAN),
+        quadratic: match kind {
+            CurveKind::Fold => start.tests.user.first().copied().unwrap_or(f64::NAN),
+            _ => f64::NAN,
+        },
+        kappa: start.y.get(n + 2).copied(),
     });
     points.extend(fwd.points);
     specials.extend(fwd.specials);
@@ -565,9 +769,10 @@ fn curve_point<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, s: &PointSt
         liouville_defect,
         arclength,
         quadratic: match problem.kind {
-            ExtendedKind::Fold => s.tests.user.first().copied().unwrap_or(f64::NAN),
-            ExtendedKind::Flip => f64::NAN,
+            CurveKind::Fold => s.tests.user.first().copied().unwrap_or(f64::NAN),
+            _ => f64::NAN,
         },
+        kappa: s.y.get(n + 2).copied(),
     }
 }
 
@@ -588,6 +793,17 @@ fn end_point<M: Model + ?Sized>(
         arclength,
         located: true,
         note: Some(note),
+    }
+}
+
+/// The `cos theta` of a strong resonance.
+fn resonance(kind: CurveSpecialKind) -> Option<f64> {
+    match kind {
+        CurveSpecialKind::R1 => Some(1.0),
+        CurveSpecialKind::R2 => Some(-1.0),
+        CurveSpecialKind::R3 => Some(-0.5),
+        CurveSpecialKind::R4 => Some(0.0),
+        _ => None,
     }
 }
 
@@ -642,7 +858,7 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
                     break format!("range end: parameter {} reached {bound}", k + 1);
                 }
                 let guess: Vec<f64> = cur.y.iter().zip(&next.y).map(|(a, b)| a + theta * (b - a)).collect();
-                let mut e = vec![0.0; n + 2];
+                let mut e = vec![0.0; cur.y.len()];
                 e[n + k] = 1.0;
                 let landed = correct(&mut *problem, &guess, &e, bound, &copts.corrector)
                     .map_err(|e| e.to_string())
@@ -677,31 +893,72 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
             if !crosses(a, b) {
                 continue;
             }
-            let located = locate(&mut *problem, &cur, &next, s_next, TestKind::User(i), copts);
-            let kind = if name == "CP" {
-                CurveSpecialKind::CP
-            } else {
-                CurveSpecialKind::LPPD
+            let Some(kind) = CurveSpecialKind::from_label(name) else {
+                continue;
             };
-            let multipliers = problem
-                .multipliers_at(&located.point.y)
-                .map(|m| m.0)
-                .unwrap_or_default();
+            // A resonance is a value of the unknown kappa: the corrector lands on it directly
+            // (as on a range bound), from the point of the step where the test interpolates to
+            // zero; the arclength search is the fallback.
+            let landed = resonance(kind).and_then(|level| {
+                let theta = a / (a - b);
+                let guess: Vec<f64> = cur.y.iter().zip(&next.y).map(|(u, v)| u + theta * (v - u)).collect();
+                let mut e = vec![0.0; cur.y.len()];
+                e[n + 2] = 1.0;
+                // At R1 and R2 the pair is double and the system degenerates (G no longer
+                // separates c T from the product of the pair: a residual of 1e-8 allowed c =
+                // -5e-4 on the Duffing curve, whose NS points all have c = 0), so the corrector
+                // keeps its own tolerance; where it stalls, the arclength search reports its
+                // last trial and says so.
+                let sol = correct(&mut *problem, &guess, &e, level, &copts.corrector).ok()?;
+                let s = sol
+                    .x
+                    .iter()
+                    .zip(&cur.y)
+                    .zip(&cur.tangent)
+                    .map(|((u, v), t)| (u - v) * t)
+                    .sum::<f64>();
+                Some((
+                    sol.x,
+                    s,
+                    format!("landed on cos theta = {level} in {} Newton iterations", sol.iterations),
+                ))
+            });
+            let (y, s, converged, note) = match landed {
+                Some((y, s, note)) => (y, s, true, note),
+                None => {
+                    let located = locate(&mut *problem, &cur, &next, s_next, TestKind::User(i), copts);
+                    let note = located.note.unwrap_or_else(|| {
+                        format!(
+                            "located on the arclength in {} re-corrected trials",
+                            located.evaluations
+                        )
+                    });
+                    (located.point.y, located.s, located.converged, note)
+                }
+            };
+            let multipliers = problem.multipliers_at(&y).map(|m| m.0).unwrap_or_default();
             specials.push(CurveSpecialPoint {
                 kind,
-                param: located.point.y[n],
-                param2: located.point.y[n + 1],
-                state0: located.point.y[..n].to_vec(),
+                param: y[n],
+                param2: y[n + 1],
+                state0: y[..n].to_vec(),
                 multipliers,
-                arclength: arclength + located.s,
-                located: located.converged,
-                note: located.note.or_else(|| {
-                    Some(format!(
-                        "located on the arclength in {} re-corrected trials",
-                        located.evaluations
-                    ))
-                }),
+                arclength: arclength + s,
+                located: converged,
+                note: Some(note),
             });
+        }
+        if let Some(why) = problem.ns_spurious(&next.y) {
+            break why;
+        }
+        if let Some(&kappa) = next.y.get(n + 2).filter(|k| k.abs() > 1.0) {
+            // Past R1 or R2 the pair is real, mu and 1/mu: the system goes on through neutral
+            // saddles, which are no bifurcation.
+            let resonance = if kappa > 0.0 { "1:1 (R1)" } else { "1:2 (R2)" };
+            break format!(
+                "the {resonance} resonance: the pair of multipliers became real there (cos theta = {kappa:.6} at the \
+                 next point), the Neimark-Sacker curve ends"
+            );
         }
         arclength += s_next;
         let fast = next.iterations <= copts.fast_iterations;

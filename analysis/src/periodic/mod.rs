@@ -113,7 +113,7 @@ pub use branch::{
     OrbitBranch, OrbitBranchPoint, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit, continue_orbit_from,
 };
 pub use codim2::{
-    BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, continue_bifurcation,
+    BifurcationCurve, CurveKind, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, continue_bifurcation,
 };
 pub use error::OrbitError;
 pub use extended::{ExtendedKind, refine_special};

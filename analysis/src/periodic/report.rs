@@ -125,9 +125,11 @@ pub struct CurvePointReport {
     pub param2: f64,
     pub state0: Vec<f64>,
     pub multipliers: Vec<[f64; 2]>,
+    /// `cos theta` of the critical pair (NS curves; the JSON field `cos_theta`).
+    pub cos_theta: Option<f64>,
 }
 
-/// A special point of `continue-bifurcation` (`type`: CP, LPPD or EP).
+/// A special point of `continue-bifurcation` (`type`: CP, LPPD, R1..R4, LPNS, PDNS or EP).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveSpecialReport {
     /// The JSON field `type`.
@@ -155,6 +157,7 @@ impl ContinueBifurcationReport {
                     param2: p.param2,
                     state0: p.state0.clone(),
                     multipliers: pairs(&p.multipliers),
+                    cos_theta: p.kappa,
                 })
                 .collect(),
             special_points: curve
