@@ -381,8 +381,9 @@ fn continue_bifurcation_follows_a_neimark_sacker_curve() {
     assert!(omegas("EP").contains(&1.3), "{specials:?}");
     // Below Omega = 1.2 the pair reaches +1 before the range ends: R1, where the curve stops.
     // At c = 0 the map preserves area, and a double multiplier +1 is a fold of its orbits in
-    // Omega: the LP of `continue-orbit` at c = 0 is the same point (the system degenerates at
-    // R1, which is located to about 1e-8).
+    // Omega: the LP of `continue-orbit` at c = 0 is the same point. The NS system is singular
+    // at R1, whose estimate comes from the cubic through the curve points either side, good to
+    // about the fourth power of the step (0.13 here: 3e-4; it is 1.5e-5 off).
     let r1 = omegas("R1");
     assert_eq!(r1.len(), 1, "{specials:?}");
     let branch = json(&[
@@ -407,7 +408,7 @@ fn continue_bifurcation_follows_a_neimark_sacker_curve() {
         .collect();
     assert_eq!(lp.len(), 1, "{branch}");
     assert!(
-        (r1[0] - lp[0]).abs() < 1e-6,
+        (r1[0] - lp[0]).abs() < 1e-4,
         "R1 at {} against the LP at c = 0, {}",
         r1[0],
         lp[0]

@@ -50,6 +50,7 @@ use super::bifurcation::test_values;
 use super::error::OrbitError;
 use super::extended::{Borders, ExtendedKind, extended_eval, initial_borders};
 use super::floquet::floquet;
+use super::locate::{hermite, hermite_level};
 use super::neimark_sacker::NsBorders;
 use super::options::OrbitOptions;
 use super::stroboscopic::{Stroboscopic, parameter_index};
@@ -57,6 +58,7 @@ use crate::continuation::corrector::correct;
 use crate::continuation::events::TestKind;
 use crate::continuation::locate::locate;
 use crate::continuation::point::{PointState, evaluate_point};
+use crate::continuation::predictor::curvature;
 use crate::continuation::step::step;
 use crate::continuation::tangent::initial_tangent;
 use crate::continuation::{ContinuationOptions, ContinuationProblem, ProblemError};
@@ -923,8 +925,23 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
                     format!("landed on cos theta = {level} in {} Newton iterations", sol.iterations),
                 ))
             });
+            let degenerate = matches!(kind, CurveSpecialKind::R1 | CurveSpecialKind::R2);
             let (y, s, converged, note) = match landed {
                 Some((y, s, note)) => (y, s, true, note),
+                None if degenerate => {
+                    // The system is singular at the double multiplier; its points on either side
+                    // are regular, so the curve between them is the cubic through both points
+                    // and tangents, on which cos theta = +-1 is found.
+                    let level = resonance(kind).unwrap_or(f64::NAN);
+                    let sigma = hermite_level(&cur.y, &cur.tangent, &next.y, &next.tangent, n + 2, level);
+                    let y = hermite(&cur.y, &cur.tangent, &next.y, &next.tangent, sigma);
+                    let note = format!(
+                        "estimated on the cubic through the neighbouring points of the curve (the Neimark-Sacker \
+                         system is singular at the double multiplier {level:+}): accurate to about the fourth power \
+                         of the step, {s_next:.1e}"
+                    );
+                    (y, sigma * s_next, false, note)
+                }
                 None => {
                     let located = locate(&mut *problem, &cur, &next, s_next, TestKind::User(i), copts);
                     let note = located.note.unwrap_or_else(|| {
@@ -967,6 +984,8 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
             cur = next;
             break "the bordering vectors could not be updated (the critical multiplier is no longer simple?)".into();
         }
+        let mut next = next;
+        next.curvature = curvature(&cur.tangent, &next.tangent, s_next);
         cur = next;
         if let Some(note) = end {
             break note;

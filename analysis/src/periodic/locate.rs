@@ -68,7 +68,7 @@ fn fraction(y: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
 
 /// The cubic Hermite interpolant of a step from `a` (unit tangent `t_a`) to `b` (`t_b`), with
 /// the tangents scaled by the chord length, at `sigma` in `[0, 1]`.
-fn hermite(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], sigma: f64) -> Vec<f64> {
+pub(crate) fn hermite(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], sigma: f64) -> Vec<f64> {
     let chord = a.iter().zip(b).map(|(p, q)| (q - p) * (q - p)).sum::<f64>().sqrt();
     let (s2, s3) = (sigma * sigma, sigma * sigma * sigma);
     let (h00, h10, h01, h11) = (
@@ -105,6 +105,23 @@ fn hermite_turn(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], p: usize) -> f64
         .filter(|r| (0.0..=1.0).contains(r))
         .min_by(|x, y| (x - secant).abs().total_cmp(&(y - secant).abs()))
         .unwrap_or(secant)
+}
+
+/// Where the component `p` of the Hermite interpolant takes the value `level`, given that it
+/// lies between `a[p]` and `b[p]`: bisection on the cubic (no evaluations of the problem).
+pub(crate) fn hermite_level(a: &[f64], t_a: &[f64], b: &[f64], t_b: &[f64], p: usize, level: f64) -> f64 {
+    let value = |sigma: f64| hermite(a, t_a, b, t_b, sigma)[p] - level;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let below = value(lo) < 0.0;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (value(mid) < 0.0) == below {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// Where the secant through `(0, psi_a)` and `(1, psi_b)` vanishes, in `[0, 1]`.
