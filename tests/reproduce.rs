@@ -139,6 +139,29 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
         }
     }
 
+    // The torus curves of the period-2 gait: each passes through its NS point at A = 1, where
+    // the critical pair is on the unit circle (|cos theta| < 1), and spans the A range.
+    let ns = rows(&dir.join("data/ns_curves.csv"));
+    let curves: Vec<f64> = ns.iter().map(|r| r[0]).fold(Vec::new(), |mut v, c| {
+        if !v.contains(&c) {
+            v.push(c);
+        }
+        v
+    });
+    assert_eq!(curves.len(), 2, "two NS points on the period-2 branch");
+    for c in curves {
+        let pts: Vec<&Vec<f64>> = ns.iter().filter(|r| r[0] == c).collect();
+        assert!(pts.iter().any(|r| r[2] == 1.0), "curve {c} starts at A = 1");
+        assert!(
+            pts.iter().any(|r| r[2] == 0.5) && pts.iter().any(|r| r[2] == 1.5),
+            "curve {c} spans A"
+        );
+        assert!(
+            pts.iter().all(|r| r[3].abs() < 1.0),
+            "curve {c}: a pair on the unit circle"
+        );
+    }
+
     // Omega stepped in time: turning at Omega = 21 before, straight after the passage at the
     // lower Omega and for good once Omega is back at 21.
     let steps = rows(&dir.join("data/omega_steps.csv"));

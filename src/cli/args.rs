@@ -279,7 +279,7 @@ pub struct ContinueBifurcationArgs {
     /// Second parameter of the curve.
     #[arg(long)]
     pub param2: String,
-    /// LP (fold) or PD (flip).
+    /// LP (fold), PD (flip) or NS (Neimark-Sacker).
     #[arg(long = "type")]
     pub kind: String,
     #[arg(long, allow_hyphen_values = true)]

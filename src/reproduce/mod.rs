@@ -9,6 +9,7 @@ mod equilibria;
 pub mod orbits;
 mod report;
 mod switching;
+mod torus;
 
 pub use context::{Context, ReproduceError};
 
@@ -38,6 +39,9 @@ pub fn run(options: &Options) -> Result<PathBuf, ReproduceError> {
     if let Some(g) = &gaits {
         sections.push(cx.step("the gait families against the amplitude", |cx| orbits::amplitude(cx, g))?);
         sections.push(cx.step("fold and flip curves in (Omega, A)", |cx| orbits::fold_curve(cx, g))?);
+        sections.push(cx.step("the period-2 gait and its torus curves", |cx| {
+            torus::torus_curves(cx, g)
+        })?);
         sections.push(cx.step("stepping the forcing frequency over time", |cx| {
             switching::in_time(cx, g)
         })?);

@@ -50,7 +50,7 @@ fn fmt_moduli(m: &[(f64, f64)]) -> String {
 }
 
 /// The parameter intervals of the maximal runs of stable points along the branch.
-fn stable_runs(branch: &OrbitBranch) -> String {
+pub(super) fn stable_runs(branch: &OrbitBranch) -> String {
     let mut runs: Vec<(f64, f64)> = Vec::new();
     let mut open: Option<(f64, f64)> = None;
     for p in &branch.points {

@@ -24,7 +24,8 @@
 //!   minimally augmented systems ([`extended`] for LP and PD, [`neimark_sacker`] for NS), on
 //!   the arclength with every trial point re-corrected where those fail.
 //! - Branch switching at a flip onto the period-`2K` branch ([`switching`]), two-parameter
-//!   continuation of LP and PD points with cusp detection ([`codim2`]).
+//!   continuation of LP, PD and NS points with cusp detection on fold curves and the strong
+//!   resonances, fold-NS and flip-NS points on NS curves ([`codim2`]).
 //! - Summaries ([`summary`], [`path`]): energy range, time averages, turning rate, gait class,
 //!   and the path in the plane from the reconstruction equations.
 //! - The results in the shape of the command line's JSON ([`report`]).
