@@ -167,7 +167,7 @@ def main():
 
     # Periodic orbits, and the SciPy sweep.
     per = {k: ours.seconds("periodic", k) for k in
-           ("map_plain", "map_omega_sensitivity", "orbit", "omega_continuation", "fold_curve")}
+           ("map_plain", "map_omega_sensitivity", "orbit", "omega_continuation", "fold_curve", "ns_curve")}
     out["ours"].update({f"periodic/{k}": v for k, v in per.items()})
     targets = {"orbit": 2e-3, "omega_continuation": 0.05, "fold_curve": 0.4}
     rows = [[k, fmt_time(v), fmt_time(targets.get(k)), "met" if v is not None and k in targets and v <= targets[k]

@@ -9,7 +9,9 @@
 //! - `omega_continuation`: the whole continuation of the buckled family in Omega over [17, 27]
 //!   with its special points located (target 0.05 s);
 //! - `fold_curve`: the fold curve in (Omega, A) from the first fold across Omega in [17, 27]
-//!   (target 0.4 s).
+//!   (target 0.4 s);
+//! - `ns_curve`: the curve in (Omega, A) of a Neimark-Sacker point of the period-2 gait born at
+//!   the flip, A in [0.5, 1.5].
 //!
 //! What each measured computation found (points, special points, map runs) is printed before
 //! it is timed, so that a figure cannot silently come from a run that failed early.
@@ -17,8 +19,8 @@
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::periodic::{
-    CurveOptions, ExtendedKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, Stroboscopic,
-    continue_bifurcation, continue_orbit, find_orbit,
+    CurveKind, CurveOptions, ExtendedKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, Stroboscopic,
+    continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit,
 };
 use std::hint::black_box;
 use std::time::Duration;
@@ -112,6 +114,44 @@ fn periodic(c: &mut Criterion) {
         curve.map_evaluations
     );
     group.bench_function("fold_curve", |b| b.iter(|| fold_curve(&mut m).points.len()));
+
+    // The period-2 gait born at the flip, and the curve of its NS point near Omega = 26.5057.
+    let pd = branch
+        .special(OrbitSpecialKind::PD)
+        .next()
+        .cloned()
+        .expect("a flip on the Omega branch");
+    let (_, doubled) = continue_period_doubled(&mut m, &branch, &pd, &copts, 1e-3).expect("period-2 branch");
+    let ns = doubled
+        .special(OrbitSpecialKind::NS)
+        .max_by(|a, b| a.param.total_cmp(&b.param))
+        .cloned()
+        .expect("an NS point on the period-2 branch");
+    let ns_options = CurveOptions::default()
+        .with_orbit(OrbitOptions::default().with_periods(2))
+        .with_ranges((17.0, 27.0), (0.5, 1.5));
+    let ns_curve = |m: &mut TwoLinkSleigh| {
+        continue_bifurcation(
+            m,
+            &ns.state0,
+            ns.param,
+            CurveKind::NeimarkSacker,
+            "Omega",
+            "A",
+            &ns_options,
+        )
+        .expect("NS curve")
+    };
+    let curve = ns_curve(&mut m);
+    eprintln!(
+        "periodic/ns_curve: the period-2 gait's NS point at Omega = {:.6} in (Omega, A), A in [0.5, 1.5], {} points, {} map runs",
+        ns.param,
+        curve.points.len(),
+        curve.map_evaluations
+    );
+    // About 0.2 s a curve: 10 samples.
+    group.sample_size(10);
+    group.bench_function("ns_curve", |b| b.iter(|| ns_curve(&mut m).points.len()));
     group.finish();
 }
 
