@@ -19,8 +19,8 @@
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::periodic::{
-    CurveKind, CurveOptions, ExtendedKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, Stroboscopic,
-    continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit,
+    BifurcationCurve, CurveKind, CurveOptions, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
+    OrbitSpecialPoint, Stroboscopic, continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit,
 };
 use std::hint::black_box;
 use std::time::Duration;
@@ -94,26 +94,20 @@ fn periodic(c: &mut Criterion) {
         .cloned()
         .expect("a fold on the Omega branch");
     let curve_options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
-    let fold_curve = |m: &mut TwoLinkSleigh| {
-        continue_bifurcation(
-            m,
-            &lp.state0,
-            lp.param,
-            ExtendedKind::Fold,
-            "Omega",
-            "A",
-            &curve_options,
-        )
-        .expect("fold curve")
-    };
-    let curve = fold_curve(&mut m);
+    let curve = in_omega_and_a(&mut m, &lp, CurveKind::Fold, &curve_options);
     eprintln!(
         "periodic/fold_curve: in (Omega, A) from Omega = {:.6} across [17, 27], {} points, {} map runs",
         lp.param,
         curve.points.len(),
         curve.map_evaluations
     );
-    group.bench_function("fold_curve", |b| b.iter(|| fold_curve(&mut m).points.len()));
+    group.bench_function("fold_curve", |b| {
+        b.iter(|| {
+            in_omega_and_a(&mut m, &lp, CurveKind::Fold, &curve_options)
+                .points
+                .len()
+        })
+    });
 
     // The period-2 gait born at the flip, and the curve of its NS point near Omega = 26.5057.
     let pd = branch
@@ -130,19 +124,7 @@ fn periodic(c: &mut Criterion) {
     let ns_options = CurveOptions::default()
         .with_orbit(OrbitOptions::default().with_periods(2))
         .with_ranges((17.0, 27.0), (0.5, 1.5));
-    let ns_curve = |m: &mut TwoLinkSleigh| {
-        continue_bifurcation(
-            m,
-            &ns.state0,
-            ns.param,
-            CurveKind::NeimarkSacker,
-            "Omega",
-            "A",
-            &ns_options,
-        )
-        .expect("NS curve")
-    };
-    let curve = ns_curve(&mut m);
+    let curve = in_omega_and_a(&mut m, &ns, CurveKind::NeimarkSacker, &ns_options);
     eprintln!(
         "periodic/ns_curve: the period-2 gait's NS point at Omega = {:.6} in (Omega, A), A in [0.5, 1.5], {} points, {} map runs",
         ns.param,
@@ -151,8 +133,24 @@ fn periodic(c: &mut Criterion) {
     );
     // About 0.2 s a curve: 10 samples.
     group.sample_size(10);
-    group.bench_function("ns_curve", |b| b.iter(|| ns_curve(&mut m).points.len()));
+    group.bench_function("ns_curve", |b| {
+        b.iter(|| {
+            in_omega_and_a(&mut m, &ns, CurveKind::NeimarkSacker, &ns_options)
+                .points
+                .len()
+        })
+    });
     group.finish();
+}
+
+/// The curve in (Omega, A) of the special point `start` of an Omega branch.
+fn in_omega_and_a(
+    m: &mut TwoLinkSleigh,
+    start: &OrbitSpecialPoint,
+    kind: CurveKind,
+    options: &CurveOptions,
+) -> BifurcationCurve {
+    continue_bifurcation(m, &start.state0, start.param, kind, "Omega", "A", options).expect("a curve in (Omega, A)")
 }
 
 criterion_group! {

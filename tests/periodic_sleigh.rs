@@ -10,9 +10,9 @@ use sleigh::models::duffing::Duffing;
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::periodic::{
-    CurveKind, CurveOptions, CurveSpecialKind, ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions,
-    OrbitOptions, OrbitSpecialKind, Stroboscopic, SummaryOptions, continue_bifurcation, continue_orbit,
-    continue_period_doubled, find_orbit, orbit_path, summarize,
+    CurveKind, CurveOptions, CurveSpecialKind, DoubledStart, ExtendedKind, Gait, Orbit, OrbitBranch,
+    OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, OrbitSpecialPoint, Stroboscopic, SummaryOptions,
+    continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit, orbit_path, summarize,
 };
 use sleigh_generated::Model;
 use std::f64::consts::PI;
@@ -278,19 +278,24 @@ fn fold_curve_in_omega_and_amplitude() {
     );
 }
 
-#[test]
-fn flip_switches_onto_the_period_doubled_branch() {
-    let mut m = TwoLinkSleigh::default();
-    let start = buckled(&m).state0;
+/// The flip of the buckled gait's Omega branch, the switch there and the period-2 branch.
+fn period_doubled(m: &mut TwoLinkSleigh) -> (OrbitSpecialPoint, DoubledStart, OrbitBranch) {
+    let start = buckled(m).state0;
     let options = OrbitContinuationOptions::default().with_range(17.0, 27.0);
-    let b = branch(&mut m, &start, &options);
+    let b = branch(m, &start, &options);
     let pd = b
         .special(OrbitSpecialKind::PD)
         .next()
         .cloned()
         .unwrap_or_else(|| panic!("no flip"));
-    let (doubled_start, doubled) =
-        continue_period_doubled(&mut m, &b, &pd, &options, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    let (switch, doubled) = continue_period_doubled(m, &b, &pd, &options, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    (pd, switch, doubled)
+}
+
+#[test]
+fn flip_switches_onto_the_period_doubled_branch() {
+    let mut m = TwoLinkSleigh::default();
+    let (pd, doubled_start, doubled) = period_doubled(&mut m);
     println!("switched at Omega = {:.10}: {doubled_start:?}", pd.param);
     assert_eq!(doubled.periods, 2);
     assert!(doubled_start.distance_from_primary > 1e-4);
@@ -341,15 +346,7 @@ fn neimark_sacker_curve_of_the_period_doubled_gait() {
     // curve in (Omega, A) is checked where it ends on A = 1.5 against a one-parameter
     // continuation of the period-2 orbits in Omega at that A, an independent computation.
     let mut m = TwoLinkSleigh::default();
-    let start = buckled(&m).state0;
-    let options = OrbitContinuationOptions::default().with_range(17.0, 27.0);
-    let b = branch(&mut m, &start, &options);
-    let pd = b
-        .special(OrbitSpecialKind::PD)
-        .next()
-        .cloned()
-        .unwrap_or_else(|| panic!("no flip"));
-    let (_, doubled) = continue_period_doubled(&mut m, &b, &pd, &options, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    let (_, _, doubled) = period_doubled(&mut m);
     let ns = doubled
         .special(OrbitSpecialKind::NS)
         .max_by(|a, b| a.param.total_cmp(&b.param))

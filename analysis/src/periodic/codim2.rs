@@ -104,20 +104,24 @@ impl CurveSpecialKind {
     }
 
     fn from_label(label: &str) -> Option<Self> {
-        [
-            CurveSpecialKind::CP,
-            CurveSpecialKind::LPPD,
-            CurveSpecialKind::R1,
-            CurveSpecialKind::R2,
-            CurveSpecialKind::R3,
-            CurveSpecialKind::R4,
-            CurveSpecialKind::LPNS,
-            CurveSpecialKind::PDNS,
-        ]
-        .into_iter()
-        .find(|k| k.label() == label)
+        FOLD_CURVE_TESTS
+            .iter()
+            .chain(&NS_CURVE_TESTS)
+            .copied()
+            .find(|k| k.label() == label)
     }
 }
+
+/// The codimension-two points detected on fold and flip curves, and on NS curves.
+const FOLD_CURVE_TESTS: [CurveSpecialKind; 2] = [CurveSpecialKind::CP, CurveSpecialKind::LPPD];
+const NS_CURVE_TESTS: [CurveSpecialKind; 6] = [
+    CurveSpecialKind::R1,
+    CurveSpecialKind::R2,
+    CurveSpecialKind::R3,
+    CurveSpecialKind::R4,
+    CurveSpecialKind::LPNS,
+    CurveSpecialKind::PDNS,
+];
 
 /// Which codimension-one points a curve follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -517,16 +521,9 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
 
     fn test_function_names(&self) -> Vec<String> {
         let names: &[CurveSpecialKind] = match self.kind {
-            CurveKind::Fold => &[CurveSpecialKind::CP, CurveSpecialKind::LPPD],
-            CurveKind::Flip => &[CurveSpecialKind::LPPD],
-            CurveKind::NeimarkSacker => &[
-                CurveSpecialKind::R1,
-                CurveSpecialKind::R2,
-                CurveSpecialKind::R3,
-                CurveSpecialKind::R4,
-                CurveSpecialKind::LPNS,
-                CurveSpecialKind::PDNS,
-            ],
+            CurveKind::Fold => &FOLD_CURVE_TESTS,
+            CurveKind::Flip => &FOLD_CURVE_TESTS[1..],
+            CurveKind::NeimarkSacker => &NS_CURVE_TESTS,
         };
         names.iter().map(|k| k.label().into()).collect()
     }
