@@ -381,9 +381,9 @@ fn continue_bifurcation_follows_a_neimark_sacker_curve() {
     assert!(omegas("EP").contains(&1.3), "{specials:?}");
     // Below Omega = 1.2 the pair reaches +1 before the range ends: R1, where the curve stops.
     // At c = 0 the map preserves area, and a double multiplier +1 is a fold of its orbits in
-    // Omega: the LP of `continue-orbit` at c = 0 is the same point. The NS system is singular
-    // at R1, whose estimate comes from the cubic through the curve points either side, good to
-    // about the fourth power of the step (0.13 here: 3e-4; it is 1.5e-5 off).
+    // Omega: the LP of `continue-orbit` at c = 0 is the same point. So is the R1 on the fold
+    // curve in (Omega, c) through the fold of the damped orbits (c = 0.02), found there by the
+    // sign change of w^T v.
     let r1 = omegas("R1");
     assert_eq!(r1.len(), 1, "{specials:?}");
     let branch = json(&[
@@ -408,9 +408,40 @@ fn continue_bifurcation_follows_a_neimark_sacker_curve() {
         .collect();
     assert_eq!(lp.len(), 1, "{branch}");
     assert!(
-        (r1[0] - lp[0]).abs() < 1e-4,
+        (r1[0] - lp[0]).abs() < 1e-9,
         "R1 at {} against the LP at c = 0, {}",
         r1[0],
         lp[0]
+    );
+    let fold_curve = json(&[
+        "continue-bifurcation",
+        "duffing",
+        "--set",
+        "c=0.02,A=0.05",
+        "--guess",
+        "0,-0.116",
+        "--param",
+        "Omega",
+        "--param2",
+        "c",
+        "--type",
+        "LP",
+        "--range",
+        "0.9:1.3",
+        "--range2=-0.05:0.05",
+        "--json",
+    ]);
+    let r1_on_fold: Vec<(f64, f64)> = fold_curve["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "R1")
+        .map(|s| (s["param"].as_f64().unwrap(), s["param2"].as_f64().unwrap()))
+        .collect();
+    assert_eq!(r1_on_fold.len(), 1, "{fold_curve}");
+    let (omega, c) = r1_on_fold[0];
+    assert!(
+        c.abs() < 1e-9 && (omega - lp[0]).abs() < 1e-9,
+        "R1 on the fold curve at ({omega}, {c})"
     );
 }

@@ -40,6 +40,10 @@
 //!   resonance (where `w^T v` vanishes instead).
 //! - LPPD (fold-flip): another multiplier crosses `-1` on a fold curve, or `+1` on a flip
 //!   curve: a sign change of `det(Phi + I)`, respectively `det(Phi - I)`, from the multipliers.
+//! - R1 on fold curves, R2 on flip curves: the critical multiplier becomes double (a Jordan
+//!   block, where an NS curve ends): a sign change of `w^T v` of the unit, continuously
+//!   oriented null vectors. The fold or flip system stays regular there (the kernel stays one
+//!   dimensional), so these are located to the arclength tolerance, unlike on the NS curve.
 //! - On NS curves: the strong resonances R1 (`kappa = 1`, the pair meets at +1) and R2
 //!   (`kappa = -1`), where the curve ends (beyond, the same system describes neutral saddles,
 //!   real multipliers `mu`, `1/mu`, which are no bifurcation), R3 (`kappa = -1/2`), R4
@@ -62,6 +66,7 @@ use crate::continuation::predictor::curvature;
 use crate::continuation::step::step;
 use crate::continuation::tangent::initial_tangent;
 use crate::continuation::{ContinuationOptions, ContinuationProblem, ProblemError};
+use crate::linalg::Lu;
 use crate::newton::NewtonOptions;
 use sleigh_generated::Model;
 
@@ -106,14 +111,17 @@ impl CurveSpecialKind {
     fn from_label(label: &str) -> Option<Self> {
         FOLD_CURVE_TESTS
             .iter()
+            .chain(&FLIP_CURVE_TESTS)
             .chain(&NS_CURVE_TESTS)
             .copied()
             .find(|k| k.label() == label)
     }
 }
 
-/// The codimension-two points detected on fold and flip curves, and on NS curves.
-const FOLD_CURVE_TESTS: [CurveSpecialKind; 2] = [CurveSpecialKind::CP, CurveSpecialKind::LPPD];
+/// The codimension-two points detected on fold, flip and NS curves (in the order of the
+/// test functions).
+const FOLD_CURVE_TESTS: [CurveSpecialKind; 3] = [CurveSpecialKind::CP, CurveSpecialKind::LPPD, CurveSpecialKind::R1];
+const FLIP_CURVE_TESTS: [CurveSpecialKind; 2] = [CurveSpecialKind::LPPD, CurveSpecialKind::R2];
 const NS_CURVE_TESTS: [CurveSpecialKind; 6] = [
     CurveSpecialKind::R1,
     CurveSpecialKind::R2,
@@ -289,8 +297,8 @@ pub struct CurveProblem<'a, M: Model + ?Sized> {
     window: [(f64, f64); 2],
     /// The last few evaluations (the Jacobian's two shifted ones must not evict the point's own).
     cache: Vec<ShootCache>,
-    /// `(Y, quadratic)` of the last Jacobian evaluation.
-    quadratic: Option<(Vec<f64>, f64)>,
+    /// `(Y, quadratic, w^T v)` of the last Jacobian evaluation (fold and flip curves).
+    tests_at: Option<(Vec<f64>, f64, f64)>,
     spread_limit: f64,
     liouville_limit: f64,
     pub evaluations: usize,
@@ -369,6 +377,60 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         ns.system(self, y, jacobian)
     }
 
+    /// A point `(x, p, q)` with a double multiplier +1 (`Fold`: R1) or -1 (`Flip`: R2) near
+    /// `y0`: Newton on `[H; g; w^T v] = 0` (`g` the bordered test of `Phi -+ I`, `v`, `w` its
+    /// unit null vectors, orthogonal where the multiplier is double), with the borders of
+    /// `y0` held fixed and the gradient of `w^T v` by forward differences. Returns the point
+    /// and the iterations.
+    fn refine_double_multiplier(&mut self, y0: &[f64], kind: ExtendedKind) -> Result<(Vec<f64>, usize), OrbitError> {
+        let n = self.n;
+        let m = n + 2;
+        let (_, jac) = super::extended::ShootingJacobian::shooting(self, y0, false)?;
+        let mut phi = vec![0.0; n * n];
+        for i in 0..n {
+            phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * m..i * m + n]);
+            phi[i * n + i] += 1.0;
+        }
+        let borders = initial_borders(&phi, n, kind)?;
+        let scale = 1.0 + y0.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        let mut y = y0.to_vec();
+        for it in 1..=DOUBLE_MULTIPLIER_ITERATIONS {
+            let e = extended_eval(self, &y, kind, &borders, true)?;
+            let full = e
+                .jac
+                .ok_or_else(|| OrbitError::invalid("internal: extended Jacobian missing"))?;
+            let mut a = full.clone();
+            for k in 0..m {
+                let hk = 1e-7 * (1.0 + y[k].abs());
+                let mut yk = y.clone();
+                yk[k] += hk;
+                a.push((extended_eval(self, &yk, kind, &borders, false)?.wv - e.wv) / hk);
+            }
+            let mut step: Vec<f64> = e.h.iter().chain([&e.test.g, &e.wv]).map(|v| -v).collect();
+            let lu = Lu::factor(&a, m).map_err(|error| OrbitError::Linalg {
+                context: "Newton on the double-multiplier system".into(),
+                error,
+            })?;
+            lu.solve(&mut step).map_err(|error| OrbitError::Linalg {
+                context: "Newton on the double-multiplier system".into(),
+                error,
+            })?;
+            for (yi, d) in y.iter_mut().zip(&step) {
+                *yi += d;
+            }
+            let size = step.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+            if !size.is_finite() {
+                return Err(OrbitError::invalid("Newton on the double-multiplier system diverged"));
+            }
+            if size <= 1e-11 * scale {
+                return Ok((y, it));
+            }
+        }
+        Err(OrbitError::invalid(format!(
+            "Newton on the double-multiplier system did not converge in {DOUBLE_MULTIPLIER_ITERATIONS} iterations"
+        )))
+    }
+
     /// Why `y` (a corrected point of an NS curve) is not a Neimark-Sacker point, if it is not:
     /// the two entries of `G` that are not solved for must vanish as well.
     fn ns_spurious(&mut self, y: &[f64]) -> Option<String> {
@@ -389,6 +451,9 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         })
     }
 }
+
+/// Newton iterations of the double-multiplier (R1, R2) refinement.
+const DOUBLE_MULTIPLIER_ITERATIONS: usize = 12;
 
 /// The largest the two unsolved entries of `G` may be at a point of an NS curve (the solved
 /// ones are below the corrector's tolerance, 1e-10; at a spurious root the others are of
@@ -499,7 +564,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
             .jac
             .ok_or_else(|| ProblemError::new("internal: extended Jacobian missing"))?;
         jac.copy_from_slice(&full);
-        self.quadratic = e.quadratic.map(|a| (y.to_vec(), a));
+        self.tests_at = Some((y.to_vec(), e.quadratic.unwrap_or(f64::NAN), e.wv));
         Ok(())
     }
 
@@ -522,7 +587,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
     fn test_function_names(&self) -> Vec<String> {
         let names: &[CurveSpecialKind] = match self.kind {
             CurveKind::Fold => &FOLD_CURVE_TESTS,
-            CurveKind::Flip => &FOLD_CURVE_TESTS[1..],
+            CurveKind::Flip => &FLIP_CURVE_TESTS,
             CurveKind::NeimarkSacker => &NS_CURVE_TESTS,
         };
         names.iter().map(|k| k.label().into()).collect()
@@ -543,20 +608,24 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                     others_product(&mults, kappa, -1.0),
                 ])
             }
-            CurveKind::Fold => {
-                let quadratic = match &self.quadratic {
-                    Some((qy, a)) if qy.as_slice() == y => *a,
+            CurveKind::Fold | CurveKind::Flip => {
+                let (quadratic, wv) = match &self.tests_at {
+                    Some((ty, a, wv)) if ty.as_slice() == y => (*a, *wv),
                     _ => {
-                        let borders = self.borders.clone();
-                        extended_eval(self, y, ExtendedKind::Fold, &borders, true)
-                            .map_err(problem_error)?
-                            .quadratic
-                            .unwrap_or(f64::NAN)
+                        let (borders, kind) = (self.borders.clone(), self.kind.extended());
+                        let kind = kind.ok_or_else(|| ProblemError::new("internal: not a fold or flip curve"))?;
+                        // The quadratic coefficient needs the Jacobian's directional difference.
+                        let fold = kind == ExtendedKind::Fold;
+                        let e = extended_eval(self, y, kind, &borders, fold).map_err(problem_error)?;
+                        (e.quadratic.unwrap_or(f64::NAN), e.wv)
                     }
                 };
-                Ok(vec![quadratic, pd])
+                Ok(if self.kind == CurveKind::Fold {
+                    vec![quadratic, pd, wv]
+                } else {
+                    vec![lp, wv]
+                })
             }
-            CurveKind::Flip => Ok(vec![lp]),
         }
     }
 }
@@ -648,7 +717,7 @@ fn run_curve<M: Model + ?Sized>(
             window(options.range2, copts.max_step),
         ],
         cache: Vec::new(),
-        quadratic: None,
+        tests_at: None,
         spread_limit: options.orbit.spread_limit,
         liouville_limit: options.orbit.liouville_limit,
         evaluations: 0,
@@ -898,7 +967,8 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
             // A resonance is a value of the unknown kappa: the corrector lands on it directly
             // (as on a range bound), from the point of the step where the test interpolates to
             // zero; the arclength search is the fallback.
-            let landed = resonance(kind).and_then(|level| {
+            let ns_curve = problem.kind == CurveKind::NeimarkSacker;
+            let landed = resonance(kind).filter(|_| ns_curve).and_then(|level| {
                 let theta = a / (a - b);
                 let guess: Vec<f64> = cur.y.iter().zip(&next.y).map(|(u, v)| u + theta * (v - u)).collect();
                 let mut e = vec![0.0; cur.y.len()];
@@ -922,22 +992,48 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
                     format!("landed on cos theta = {level} in {} Newton iterations", sol.iterations),
                 ))
             });
-            let degenerate = matches!(kind, CurveSpecialKind::R1 | CurveSpecialKind::R2);
+            let degenerate = ns_curve && matches!(kind, CurveSpecialKind::R1 | CurveSpecialKind::R2);
             let (y, s, converged, note) = match landed {
                 Some((y, s, note)) => (y, s, true, note),
                 None if degenerate => {
-                    // The system is singular at the double multiplier; its points on either side
-                    // are regular, so the curve between them is the cubic through both points
-                    // and tangents, on which cos theta = +-1 is found.
+                    // The NS system is singular at the double multiplier; its points on either
+                    // side are regular, so the cubic through both points and tangents gives an
+                    // estimate, which the fold (flip) system with w^T v = 0, regular there,
+                    // refines.
                     let level = resonance(kind).unwrap_or(f64::NAN);
                     let sigma = hermite_level(&cur.y, &cur.tangent, &next.y, &next.tangent, n + 2, level);
-                    let y = hermite(&cur.y, &cur.tangent, &next.y, &next.tangent, sigma);
-                    let note = format!(
-                        "estimated on the cubic through the neighbouring points of the curve (the Neimark-Sacker \
-                         system is singular at the double multiplier {level:+}): accurate to about the fourth power \
-                         of the step, {s_next:.1e}"
-                    );
-                    (y, sigma * s_next, false, note)
+                    let estimate = hermite(&cur.y, &cur.tangent, &next.y, &next.tangent, sigma);
+                    let critical = if kind == CurveSpecialKind::R1 {
+                        ExtendedKind::Fold
+                    } else {
+                        ExtendedKind::Flip
+                    };
+                    match problem.refine_double_multiplier(&estimate[..n + 2], critical) {
+                        Ok((mut y, iterations)) => {
+                            y.push(level);
+                            let s = y
+                                .iter()
+                                .zip(&cur.y)
+                                .zip(&cur.tangent)
+                                .map(|((u, v), t)| (u - v) * t)
+                                .sum();
+                            let note = format!(
+                                "the {} system with w^T v = 0 (a double multiplier {level:+}) from the cubic \
+                                 estimate of the step: {iterations} Newton iterations",
+                                if critical == ExtendedKind::Fold { "fold" } else { "flip" }
+                            );
+                            (y, s, true, note)
+                        }
+                        Err(e) => {
+                            let note = format!(
+                                "estimated on the cubic through the neighbouring points of the curve (the \
+                                 Neimark-Sacker system is singular at the double multiplier {level:+}; the fold/flip \
+                                 system with w^T v = 0 failed: {e}): accurate to about the fourth power of the step, \
+                                 {s_next:.1e}"
+                            );
+                            (estimate, sigma * s_next, false, note)
+                        }
+                    }
                 }
                 None => {
                     let located = locate(&mut *problem, &cur, &next, s_next, TestKind::User(i), copts);
