@@ -55,7 +55,7 @@ use super::error::OrbitError;
 use super::extended::{Borders, ExtendedKind, extended_eval, initial_borders};
 use super::floquet::floquet;
 use super::locate::{hermite, hermite_level};
-use super::neimark_sacker::NsBorders;
+use super::neimark_sacker::{NsBorders, NsSystem};
 use super::options::OrbitOptions;
 use super::stroboscopic::{Stroboscopic, parameter_index};
 use crate::continuation::corrector::correct;
@@ -369,7 +369,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
 
 impl<M: Model + ?Sized> CurveProblem<'_, M> {
     /// `[H; G_i; G_j]` of the NS curve at `y = (x, p, q, kappa)`, its Jacobian, all of `G`.
-    fn ns_system(&mut self, y: &[f64], jacobian: bool) -> Result<(Vec<f64>, Option<Vec<f64>>, [f64; 4]), OrbitError> {
+    fn ns_system(&mut self, y: &[f64], jacobian: bool) -> Result<NsSystem, OrbitError> {
         let ns = self
             .ns
             .clone()
@@ -436,7 +436,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
     fn ns_spurious(&mut self, y: &[f64]) -> Option<String> {
         let pair = self.ns.as_ref()?.pair;
         let g = match self.ns_system(y, false) {
-            Ok((_, _, g)) => g,
+            Ok(system) => system.g,
             Err(e) => return Some(e.to_string()),
         };
         let other = (0..4)
@@ -551,9 +551,12 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
 
     fn residual_and_jacobian(&mut self, y: &[f64], h: &mut [f64], jac: &mut [f64]) -> Result<(), ProblemError> {
         let Some(kind) = self.kind.extended() else {
-            let (r, j, _) = self.ns_system(y, true).map_err(problem_error)?;
-            h.copy_from_slice(&r);
-            jac.copy_from_slice(&j.ok_or_else(|| ProblemError::new("internal: NS Jacobian missing"))?);
+            let system = self.ns_system(y, true).map_err(problem_error)?;
+            h.copy_from_slice(&system.residual);
+            let full = system
+                .jacobian
+                .ok_or_else(|| ProblemError::new("internal: NS Jacobian missing"))?;
+            jac.copy_from_slice(&full);
             return Ok(());
         };
         let borders = self.borders.clone();
@@ -573,8 +576,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
         // unless it has converged, and then the tangent needs it.
         super::extended::ShootingJacobian::shooting(self, &y[..self.n + 2], true).map_err(problem_error)?;
         let Some(kind) = self.kind.extended() else {
-            let (r, _, _) = self.ns_system(y, false).map_err(problem_error)?;
-            h.copy_from_slice(&r);
+            h.copy_from_slice(&self.ns_system(y, false).map_err(problem_error)?.residual);
             return Ok(());
         };
         let borders = self.borders.clone();

@@ -250,6 +250,16 @@ impl NsParts {
     }
 }
 
+/// The NS system `[H; G_i; G_j]` at one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NsSystem {
+    pub residual: Vec<f64>,
+    /// Row-major `(n + 2) x len(z)`, when asked for.
+    pub jacobian: Option<Vec<f64>>,
+    /// All four entries of `G` (the two unsolved ones vanish too at an NS point).
+    pub g: [f64; 4],
+}
+
 /// The bordering planes of the NS system and the two entries of `G` that define it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NsBorders {
@@ -288,25 +298,28 @@ impl NsBorders {
         Ok((NsBorders { b, c, pair }, kappa))
     }
 
-    /// `[H; G_i; G_j]` at `z = (y, kappa)`, with `jacobian` its Jacobian (row-major
-    /// `(n + 2) x len(z)`), and all four entries of `G`.
+    /// The system at `z = (y, kappa)` (with `jacobian`, its Jacobian).
     pub fn system<S: ShootingJacobian + ?Sized>(
         &self,
         source: &mut S,
         z: &[f64],
         jacobian: bool,
-    ) -> Result<(Vec<f64>, Option<Vec<f64>>, [f64; 4]), OrbitError> {
+    ) -> Result<NsSystem, OrbitError> {
         let n = source.state_dim();
         let m1 = z.len() - 1;
         let parts = ns_parts(source, &z[..m1], z[m1], &self.b, &self.c, jacobian)?;
         let mut residual = parts.h.clone();
         residual.extend([parts.g[self.pair.0], parts.g[self.pair.1]]);
-        let jac = if jacobian {
+        let jacobian = if jacobian {
             parts.system_jacobian(n, self.pair)
         } else {
             None
         };
-        Ok((residual, jac, parts.g))
+        Ok(NsSystem {
+            residual,
+            jacobian,
+            g: parts.g,
+        })
     }
 
     /// The borders for the steps after `z = (y, kappa)`: the kernel estimates of the bordered
@@ -349,7 +362,11 @@ pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
     let mut last_step = f64::INFINITY;
     let mut last_param_step = f64::NAN;
     for it in 1..=MAX_ITERATIONS {
-        let (residual, matrix, _) = borders.system(source, &z, true)?;
+        let NsSystem {
+            residual,
+            jacobian: matrix,
+            ..
+        } = borders.system(source, &z, true)?;
         let matrix = matrix.ok_or_else(|| OrbitError::invalid("internal: Neimark-Sacker gradient missing"))?;
         let lu = Lu::factor(&matrix, m1 + 1).map_err(lin)?;
         let mut rhs: Vec<f64> = residual.iter().map(|v| -v).collect();
