@@ -318,6 +318,12 @@ fn flip_switches_onto_the_period_doubled_branch() {
         );
     }
     assert!(doubled.points.len() > 5);
+    // Every NS point by its extended system (on one side, the best conditioned pair of entries
+    // of G converges to a root where only those two vanish; the next pair finds the NS point).
+    for s in doubled.special(OrbitSpecialKind::NS) {
+        let note = s.note.as_deref().unwrap_or("");
+        assert!(note.starts_with("Neimark-Sacker system"), "{note}");
+    }
     // The two sides of the switch are one orbit (x and P(x) are both fixed points of P^2, with
     // similar monodromies): the same NS and PD points on both, found independently.
     for kind in [OrbitSpecialKind::NS, OrbitSpecialKind::PD] {

@@ -738,7 +738,7 @@ fn run_curve<M: Model + ?Sized>(
         None => {
             // The defining pair is chosen for the system without the column of q, the
             // parameter the start is corrected at.
-            let (ns, kappa) = NsBorders::at(&mut problem, &y0, Some(n + 1))?;
+            let (ns, kappa, _) = NsBorders::at(&mut problem, &y0, Some(n + 1))?;
             problem.ns = Some(ns);
             y0.push(kappa);
         }

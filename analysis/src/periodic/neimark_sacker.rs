@@ -30,7 +30,8 @@
 //! error, about `1e-7` relative, only makes Newton converge linearly with a tiny rate; the root
 //! is defined by `H` and `G`, which are evaluated without difference quotients. Two entries of
 //! `G` can also vanish together away from an NS point; a root is therefore accepted only when
-//! the monodromy there has a complex pair on the unit circle at the angle found.
+//! the monodromy there has a complex pair on the unit circle at the angle found, and the other
+//! regular pairs are tried in turn when it has not.
 
 use super::error::OrbitError;
 use super::extended::{ShootingJacobian, eigenpair_nearest};
@@ -229,12 +230,15 @@ impl NsParts {
         Some(a)
     }
 
-    /// The pair of entries of `G` whose system is best conditioned, with column `skip` left
-    /// out (the continuation parameter of a curve, which makes the system square).
-    fn best_pair(&self, n: usize, skip: Option<usize>) -> Option<(usize, usize)> {
-        let m = self.grad.as_ref()?.len();
+    /// The pairs of entries of `G` whose system is regular, best conditioned first, with
+    /// column `skip` left out (the continuation parameter of a curve, which makes the system
+    /// square).
+    fn ranked_pairs(&self, n: usize, skip: Option<usize>) -> Vec<(usize, usize)> {
+        let Some(m) = self.grad.as_ref().map(|g| g.len()) else {
+            return Vec::new();
+        };
         let keep: Vec<usize> = (0..m).filter(|&k| Some(k) != skip).collect();
-        PAIRS
+        let mut ranked: Vec<((usize, usize), f64)> = PAIRS
             .iter()
             .copied()
             .filter_map(|p| {
@@ -245,8 +249,9 @@ impl NsParts {
                     .collect();
                 Lu::factor(&square, keep.len()).ok().map(|lu| (p, lu.rcond()))
             })
-            .max_by(|x, y| x.1.total_cmp(&y.1))
-            .map(|(p, _)| p)
+            .collect();
+        ranked.sort_by(|x, y| y.1.total_cmp(&x.1));
+        ranked.into_iter().map(|(p, _)| p).collect()
     }
 }
 
@@ -275,12 +280,13 @@ impl NsBorders {
     /// At `y = (x, params)` near an NS point: the invariant planes of the complex pair of `Phi`
     /// (and `Phi^T`) closest to the unit circle, that pair's `cos theta`, and the pair of
     /// entries of `G` whose system in `(y, kappa)` is best conditioned (with column `skip`
-    /// left out: the continuation parameter of a curve).
+    /// left out: the continuation parameter of a curve); the other regular pairs follow, best
+    /// conditioned first.
     pub fn at<S: ShootingJacobian + ?Sized>(
         source: &mut S,
         y: &[f64],
         skip: Option<usize>,
-    ) -> Result<(NsBorders, f64), OrbitError> {
+    ) -> Result<(NsBorders, f64, Vec<(usize, usize)>), OrbitError> {
         let n = source.state_dim();
         let (_, jac) = source.shooting(y, false)?;
         let phi = monodromy(&jac, n, y.len());
@@ -292,10 +298,14 @@ impl NsBorders {
             }
         }
         let (b, _) = critical_plane(&phi_t, n)?;
-        let pair = ns_parts(source, y, kappa, &b, &c, true)?
-            .best_pair(n, skip)
-            .ok_or_else(|| OrbitError::invalid("every Neimark-Sacker system is singular at the start"))?;
-        Ok((NsBorders { b, c, pair }, kappa))
+        let mut ranked = ns_parts(source, y, kappa, &b, &c, true)?.ranked_pairs(n, skip);
+        if ranked.is_empty() {
+            return Err(OrbitError::invalid(
+                "every Neimark-Sacker system is singular at the start",
+            ));
+        }
+        let pair = ranked.remove(0);
+        Ok((NsBorders { b, c, pair }, kappa, ranked))
     }
 
     /// The system at `z = (y, kappa)` (with `jacobian`, its Jacobian).
@@ -352,7 +362,32 @@ pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
     if m1 != n + 1 {
         return Err(OrbitError::invalid("the Neimark-Sacker system needs y = (x, p)"));
     }
-    let (borders, kappa0) = NsBorders::at(source, y0, None)?;
+    let (mut borders, kappa0, others) = NsBorders::at(source, y0, None)?;
+    // Two entries of G can vanish together away from the NS point (the root is then refused by
+    // `confirmed`); the other pairs, next best conditioned first, get their turn.
+    let mut first_error = None;
+    for pair in std::iter::once(borders.pair).chain(others) {
+        borders.pair = pair;
+        match newton(source, &borders, y0, kappa0, max_move).and_then(|found| confirmed(source, found)) {
+            Ok(found) => return Ok(found),
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    Err(first_error.unwrap_or_else(|| OrbitError::invalid("no Neimark-Sacker system to solve")))
+}
+
+/// Newton on the NS system with `borders` from `(y0, kappa0)` (see [`refine_neimark_sacker`]).
+fn newton<S: ShootingJacobian + ?Sized>(
+    source: &mut S,
+    borders: &NsBorders,
+    y0: &[f64],
+    kappa0: f64,
+    max_move: f64,
+) -> Result<NeimarkSacker, OrbitError> {
+    let n = source.state_dim();
+    let m1 = y0.len();
     let scale = 1.0 + y0.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
     let lin = |error| OrbitError::Linalg {
         context: "Newton on the Neimark-Sacker system".into(),
@@ -374,8 +409,7 @@ pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
         let step = rhs.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
         if !(step.is_finite() && step <= last_step.max(1e-9 * scale)) {
             if step <= 1e-9 * scale {
-                let found = finish(y0, z, it - 1, last_param_step, max_move * scale)?;
-                return confirmed(source, found);
+                return finish(y0, z, it - 1, last_param_step, max_move * scale);
             }
             return Err(OrbitError::invalid(format!(
                 "Newton on the Neimark-Sacker system does not contract (step {step:.2e} after {last_step:.2e})"
@@ -386,8 +420,7 @@ pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
         }
         last_param_step = rhs[n].abs();
         if step <= 1e-12 * scale || (step <= 1e-9 * scale && step > 0.5 * last_step) {
-            let found = finish(y0, z, it, last_param_step, max_move * scale)?;
-            return confirmed(source, found);
+            return finish(y0, z, it, last_param_step, max_move * scale);
         }
         last_step = step;
     }
