@@ -318,6 +318,13 @@ fn flip_switches_onto_the_period_doubled_branch() {
         );
     }
     assert!(doubled.points.len() > 5);
+    // The doubled branch passes through the flip it was born at: a branch point there, which
+    // is the PD point of the primary branch.
+    let births: Vec<_> = doubled.special(OrbitSpecialKind::BP).collect();
+    assert!(
+        !births.is_empty() && births.iter().all(|s| s.param == pd.param && s.state0 == pd.state0),
+        "{births:?}"
+    );
     // Every NS point by its extended system (on one side, the best conditioned pair of entries
     // of G converges to a root where only those two vanish; the next pair finds the NS point).
     for s in doubled.special(OrbitSpecialKind::NS) {

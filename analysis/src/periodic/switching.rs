@@ -15,7 +15,7 @@
 //! fixed point of `P` itself (`|P(x) - x| > 1e3 x` Newton's tolerance), i.e. when it is a
 //! genuine `2 K T` orbit; otherwise `eps` is tried larger (up to three times, by 4 each).
 
-use super::bifurcation::closest_multiplier;
+use super::bifurcation::{OrbitSpecialKind, closest_multiplier};
 use super::branch::{OrbitBranch, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit_from};
 use super::error::OrbitError;
 use super::options::OrbitOptions;
@@ -192,5 +192,45 @@ pub fn continue_period_doubled<M: Model + ?Sized>(
     model.set_param(branch.param_index, start.param);
     let result = continue_orbit_from(model, &start.state0, &branch.param_name, &doubled);
     model.set_params(&saved);
-    Ok((start, result?))
+    let mut result = result?;
+    for s in result.special_points.iter_mut() {
+        if s.kind == OrbitSpecialKind::BP && is_the_flip(s, pd) {
+            *s = birth_point(s, pd);
+        }
+    }
+    Ok((start, result))
+}
+
+/// Whether a branch point of the doubled branch is the flip it was born at: the doubled branch
+/// passes through it (a pitchfork of `P^2`, singular, where the arclength location stalls
+/// within about 1e-6 of it on the sleigh).
+fn is_the_flip(bp: &OrbitSpecialPoint, pd: &OrbitSpecialPoint) -> bool {
+    let near = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol * (1.0 + b.abs());
+    near(bp.param, pd.param, 1e-5) && bp.state0.iter().zip(&pd.state0).all(|(a, b)| near(*a, *b, 1e-4))
+}
+
+/// The branch point at the flip, as the flip located on the primary branch: its state and
+/// parameter, and the multipliers of `P^2` there (the squares of those of `P`).
+fn birth_point(bp: &OrbitSpecialPoint, pd: &OrbitSpecialPoint) -> OrbitSpecialPoint {
+    // (+ 0.0 makes the imaginary part of a squared real multiplier +0, not -0.)
+    let multipliers: Vec<(f64, f64)> = pd
+        .multipliers
+        .iter()
+        .map(|&(a, b)| (a * a - b * b, 2.0 * a * b + 0.0))
+        .collect();
+    OrbitSpecialPoint {
+        kind: OrbitSpecialKind::BP,
+        param: pd.param,
+        state0: pd.state0.clone(),
+        stable: multipliers.iter().all(|m| m.0.hypot(m.1) < 1.0),
+        multipliers,
+        located: pd.located,
+        polish_shift: None,
+        note: Some(format!(
+            "the flip of the primary branch where this branch is born (a pitchfork of the doubled map, singular \
+             there): the PD point as located on the primary branch (the search on this branch stopped {:.1e} away)",
+            (bp.param - pd.param).abs()
+        )),
+        ..bp.clone()
+    }
 }
