@@ -67,11 +67,35 @@ pub fn torus_curves(cx: &mut Context, gaits: &Gaits) -> Result<String, Reproduce
     );
 
     let mut fig = Figure::new(
-        "Torus (Neimark-Sacker) curves of the period-2 gait in (Ω, A)",
+        "Where the period-2 gait is born and where it loses stability to a torus",
         "Ω (rad/s)",
         "A",
     );
     let mut rows = Vec::new();
+    // The flip curve of the turning gait, where the period-2 gait is born (also in the fold
+    // and flip figure): the period-2 gait lives on one side of it.
+    let flip_options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
+    match continue_bifurcation(
+        &mut m,
+        &pd.state0,
+        pd.param,
+        CurveKind::Flip,
+        "Omega",
+        "A",
+        &flip_options,
+    ) {
+        Ok(flip) => {
+            let points: Vec<(f64, f64)> = flip.points.iter().map(|p| (p.param, p.param2)).collect();
+            fig = fig.with(Series::line("PD curve (period-2 gait born)", points, 2));
+        }
+        Err(e) => {
+            let _ = writeln!(
+                body,
+                "- the flip curve through Ω = {:.6} could not be followed: {e}",
+                pd.param
+            );
+        }
+    }
     for (k, (param, state0, theta)) in ns.iter().enumerate() {
         let curve_options = CurveOptions::default()
             .with_orbit(OrbitOptions::default().with_periods(2))
@@ -121,7 +145,7 @@ pub fn torus_curves(cx: &mut Context, gaits: &Gaits) -> Result<String, Reproduce
     body += &cx.figure(
         "ns_curves",
         &fig,
-        "Neimark-Sacker curves of the period-2 gait in the (Ω, A) plane (each point has a pair of multipliers on the unit circle); the line A = 1 is the branch above",
+        "Neimark-Sacker curves of the period-2 gait (each point has a pair of multipliers on the unit circle) and the flip curve of the turning gait where the period-2 gait is born, in the (Ω, A) plane; the line A = 1 is the branch above",
     )?;
     Ok(body)
 }
