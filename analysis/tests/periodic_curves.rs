@@ -5,7 +5,7 @@
 
 mod common_periodic;
 
-use common_periodic::{Duffing, MathieuPair, Oscillator, Simple};
+use common_periodic::{Duffing, MathieuPair, NormalFormNs, Oscillator, Simple};
 use sleigh_analysis::periodic::{
     CurveKind, CurveOptions, CurveSpecialKind, ExtendedKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
     continue_bifurcation, continue_orbit, find_orbit,
@@ -213,4 +213,108 @@ fn neimark_sacker_curve_of_the_undamped_oscillator_with_its_resonances() {
         assert_eq!(curve.special(kind).count(), 0, "{:?}", curve.special_points);
     }
     assert_eq!(curve.special(CurveSpecialKind::EP).count(), 2);
+}
+
+#[test]
+fn normal_form_jacobians_match_differences() {
+    // The hand-written derivatives of the test field, against central differences.
+    let m = Simple::new(NormalFormNs, &[0.1, 1.0, 0.3, -0.2, 0.7, 1.3]);
+    let u = [0.3, -0.4];
+    let (mut jac, mut pjac) = ([0.0; 4], [0.0; 12]);
+    m.jacobian(0.0, &u, &mut jac);
+    m.param_jacobian(0.0, &u, &mut pjac);
+    let h = 1e-6;
+    for k in 0..2 {
+        let (mut a, mut b) = (u, u);
+        a[k] += h;
+        b[k] -= h;
+        let (mut fa, mut fb) = ([0.0; 2], [0.0; 2]);
+        m.rhs(0.0, &a, &mut fa);
+        m.rhs(0.0, &b, &mut fb);
+        for r in 0..2 {
+            assert!(
+                ((fa[r] - fb[r]) / (2.0 * h) - jac[r * 2 + k]).abs() < 1e-8,
+                "J[{r}][{k}]"
+            );
+        }
+    }
+    for k in 0..6 {
+        let mut mp = Simple::new(NormalFormNs, &[0.1, 1.0, 0.3, -0.2, 0.7, 1.3]);
+        let base = mp.params().to_vec();
+        let (mut fa, mut fb) = ([0.0; 2], [0.0; 2]);
+        mp.set_param(k, base[k] + h);
+        mp.rhs(0.0, &u, &mut fa);
+        mp.set_param(k, base[k] - h);
+        mp.rhs(0.0, &u, &mut fb);
+        for r in 0..2 {
+            assert!(
+                ((fa[r] - fb[r]) / (2.0 * h) - pjac[r * 6 + k]).abs() < 1e-8,
+                "dF{r}/dp{k}"
+            );
+        }
+    }
+}
+
+#[test]
+fn chenciner_point_of_a_normal_form_in_curved_coordinates() {
+    // r' = mu r + a r^3 + b r^5 in coordinates with quadratic terms: the NS curve in (mu, a) is
+    // mu = 0, its first Lyapunov coefficient is proportional to a (the curved coordinates
+    // change it by no offset: the quadratic terms' contributions must cancel, which checks
+    // them), so the Chenciner point is at a = 0.
+    let mut m = Simple::new(NormalFormNs, &[-0.02, 1.0, 0.3, -1.0, 0.7, 1.3]);
+    let branch = continue_orbit(
+        &mut m,
+        &[0.0, 0.0],
+        "mu",
+        &OrbitContinuationOptions::default().with_range(-0.05, 0.05),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let ns = branch
+        .special(OrbitSpecialKind::NS)
+        .next()
+        .unwrap_or_else(|| panic!("no NS point: {:?}", branch.special_points))
+        .clone();
+    assert!(ns.param.abs() < 1e-10, "NS at mu = {}", ns.param);
+    let options = CurveOptions::default().with_ranges((-0.05, 0.05), (-0.5, 0.5));
+    let curve = continue_bifurcation(
+        &mut m,
+        &ns.state0,
+        ns.param,
+        CurveKind::NeimarkSacker,
+        "mu",
+        "a",
+        &options,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    for s in &curve.special_points {
+        println!(
+            "{} at (mu, a) = ({:.3e}, {:.10}): {:?}",
+            s.kind.label(),
+            s.param,
+            s.param2,
+            s.note
+        );
+    }
+    let ratios: Vec<f64> = curve
+        .points
+        .iter()
+        .filter(|p| p.param2.abs() > 0.05)
+        .map(|p| p.first_lyapunov.unwrap_or(f64::NAN) / p.param2)
+        .collect();
+    println!("d / a along the curve: {ratios:?}");
+    for p in &curve.points {
+        assert!(p.param.abs() < 1e-9, "mu = {:e} at a = {}", p.param, p.param2);
+    }
+    // In polar form the map is r -> r (1 + a T r^2 + ...); with |q| = 1 the state is
+    // x = z q + conj(z q), |x|^2 = 2 |z|^2, so d = 2 a T. The second differences of the
+    // monodromy (step 1e-3) carry a relative error of about 2e-5.
+    let t = 2.0 * std::f64::consts::PI / 1.3;
+    assert!(
+        ratios.iter().all(|r| (r / (2.0 * t) - 1.0).abs() < 1e-4),
+        "{ratios:?} vs 2T = {}",
+        2.0 * t
+    );
+    // Its zero: d = 0 at a = 0, to that error over the slope 2T (about 1e-5 in a).
+    let ch: Vec<f64> = curve.special(CurveSpecialKind::CH).map(|s| s.param2).collect();
+    assert!(ch.len() == 1 && ch[0].abs() < 2e-5, "Chenciner at a = {ch:?}");
 }

@@ -261,6 +261,9 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             if let Some(kappa) = p.cos_theta {
                 v["cos_theta"] = json!(kappa);
             }
+            if let Some(d) = p.first_lyapunov {
+                v["first_lyapunov_coefficient"] = json!(d);
+            }
             v
         }).collect::<Vec<_>>(),
         "special_points": r.special_points.iter().map(|s| json!({

@@ -115,11 +115,29 @@ pub fn torus_curves(cx: &mut Context, gaits: &Gaits) -> Result<String, Reproduce
                 continue;
             }
         };
+        let at_start = curve
+            .points
+            .iter()
+            .find(|p| p.param2 == 1.0)
+            .and_then(|p| p.first_lyapunov)
+            .unwrap_or(f64::NAN);
+        let (lo, hi) = curve
+            .points
+            .iter()
+            .filter_map(|p| p.first_lyapunov)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), d| (a.min(d), b.max(d)));
         let _ = writeln!(
             body,
             "- NS at Ω = {param:.10} (A = 1), the pair at angle θ = {theta:.6} rad (a rotation number θ/2π = {:.5} \
-             per 2T): a curve of {} points, {} map evaluations; {}.",
+             per 2T), first Lyapunov coefficient d = {at_start:.3e} ({}: the invariant torus born there {}); a curve \
+             of {} points, {} map evaluations, d from {lo:.3e} to {hi:.3e} along it; {}.",
             theta / std::f64::consts::TAU,
+            if at_start < 0.0 { "supercritical" } else { "subcritical" },
+            if at_start < 0.0 {
+                "attracts: a quasi-periodic gait on the unstable side"
+            } else {
+                "repels: no small quasi-periodic gait takes over, the motion jumps away"
+            },
             curve.points.len(),
             curve.map_evaluations,
             curve

@@ -48,13 +48,16 @@
 //!   (`kappa = -1`), where the curve ends (beyond, the same system describes neutral saddles,
 //!   real multipliers `mu`, `1/mu`, which are no bifurcation), R3 (`kappa = -1/2`), R4
 //!   (`kappa = 0`), and LPNS / PDNS, another multiplier at +1 / -1: sign changes of
-//!   `prod (mu - 1)`, `prod (mu + 1)` over the multipliers other than the critical pair.
+//!   `prod (mu - 1)`, `prod (mu + 1)` over the multipliers other than the critical pair; CH
+//!   (Chenciner), a sign change of the first Lyapunov coefficient ([`super::lyapunov`]),
+//!   located on the arclength.
 
 use super::bifurcation::test_values;
 use super::error::OrbitError;
 use super::extended::{Borders, ExtendedKind, extended_eval, initial_borders};
 use super::floquet::floquet;
 use super::locate::{hermite, hermite_level};
+use super::lyapunov::ns_lyapunov_coefficient;
 use super::neimark_sacker::{NsBorders, NsSystem};
 use super::options::OrbitOptions;
 use super::stroboscopic::{Stroboscopic, parameter_index};
@@ -89,6 +92,8 @@ pub enum CurveSpecialKind {
     LPNS,
     /// Flip-NS: another multiplier at -1 on an NS curve.
     PDNS,
+    /// Chenciner (generalized NS): the first Lyapunov coefficient of the NS point vanishes.
+    CH,
     /// End point of the computed curve.
     EP,
 }
@@ -104,6 +109,7 @@ impl CurveSpecialKind {
             CurveSpecialKind::R4 => "R4",
             CurveSpecialKind::LPNS => "LPNS",
             CurveSpecialKind::PDNS => "PDNS",
+            CurveSpecialKind::CH => "CH",
             CurveSpecialKind::EP => "EP",
         }
     }
@@ -122,13 +128,14 @@ impl CurveSpecialKind {
 /// test functions).
 const FOLD_CURVE_TESTS: [CurveSpecialKind; 3] = [CurveSpecialKind::CP, CurveSpecialKind::LPPD, CurveSpecialKind::R1];
 const FLIP_CURVE_TESTS: [CurveSpecialKind; 2] = [CurveSpecialKind::LPPD, CurveSpecialKind::R2];
-const NS_CURVE_TESTS: [CurveSpecialKind; 6] = [
+const NS_CURVE_TESTS: [CurveSpecialKind; 7] = [
     CurveSpecialKind::R1,
     CurveSpecialKind::R2,
     CurveSpecialKind::R3,
     CurveSpecialKind::R4,
     CurveSpecialKind::LPNS,
     CurveSpecialKind::PDNS,
+    CurveSpecialKind::CH,
 ];
 
 /// Which codimension-one points a curve follows.
@@ -239,6 +246,9 @@ pub struct CurvePoint {
     pub quadratic: f64,
     /// `cos theta` of the critical pair `e^(+-i theta)` (NS curves).
     pub kappa: Option<f64>,
+    /// The first Lyapunov coefficient `d` of the NS point (NS curves; see
+    /// [`super::lyapunov`]): negative where the torus born there attracts.
+    pub first_lyapunov: Option<f64>,
 }
 
 /// A special point of the curve.
@@ -601,6 +611,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
         match self.kind {
             CurveKind::NeimarkSacker => {
                 let kappa = y[self.n + 2];
+                let lyapunov = ns_lyapunov_coefficient(self, &y[..self.n + 2], kappa).map_err(problem_error)?;
                 Ok(vec![
                     kappa - 1.0,
                     kappa + 1.0,
@@ -608,6 +619,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                     kappa,
                     others_product(&mults, kappa, 1.0),
                     others_product(&mults, kappa, -1.0),
+                    lyapunov,
                 ])
             }
             CurveKind::Fold | CurveKind::Flip => {
@@ -805,6 +817,9 @@ fn run_curve<M: Model + ?Sized>(
             _ => f64::NAN,
         },
         kappa: start.y.get(n + 2).copied(),
+        first_lyapunov: (kind == CurveKind::NeimarkSacker)
+            .then(|| start.tests.user.last().copied())
+            .flatten(),
     });
     points.extend(fwd.points);
     specials.extend(fwd.specials);
@@ -843,6 +858,9 @@ fn curve_point<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, s: &PointSt
             _ => f64::NAN,
         },
         kappa: s.y.get(n + 2).copied(),
+        first_lyapunov: (problem.kind == CurveKind::NeimarkSacker)
+            .then(|| s.tests.user.last().copied())
+            .flatten(),
     }
 }
 

@@ -127,9 +127,11 @@ pub struct CurvePointReport {
     pub multipliers: Vec<[f64; 2]>,
     /// `cos theta` of the critical pair (NS curves; the JSON field `cos_theta`).
     pub cos_theta: Option<f64>,
+    /// The first Lyapunov coefficient (NS curves; `first_lyapunov_coefficient`).
+    pub first_lyapunov: Option<f64>,
 }
 
-/// A special point of `continue-bifurcation` (`type`: CP, LPPD, R1..R4, LPNS, PDNS or EP).
+/// A special point of `continue-bifurcation` (`type`: CP, LPPD, R1..R4, LPNS, PDNS, CH or EP).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveSpecialReport {
     /// The JSON field `type`.
@@ -158,6 +160,7 @@ impl ContinueBifurcationReport {
                     state0: p.state0.clone(),
                     multipliers: pairs(&p.multipliers),
                     cos_theta: p.kappa,
+                    first_lyapunov: p.first_lyapunov,
                 })
                 .collect(),
             special_points: curve

@@ -420,3 +420,92 @@ pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
+
+/// The Neimark-Sacker normal form of a flow, `r' = mu r + a r^3 + b r^5`, `phi' = omega`, in
+/// the curved coordinates `u1 = xi1 + alpha xi2^2`, `u2 = xi2` (which give it quadratic terms);
+/// autonomous, so the stroboscopic map over `2 pi / Omega` has the fixed point `u = 0` with the
+/// multipliers `exp((mu +- i omega) T)`. Its first Lyapunov coefficient is proportional to `a`
+/// whatever `alpha`: NS at `mu = 0`, Chenciner at `mu = a = 0`.
+pub struct NormalFormNs;
+
+impl NormalFormNs {
+    /// `xi`, `F(xi)`, `dF/dxi` (row-major) and `drho`-free pieces at `u`.
+    fn parts(p: &[f64], u: &[f64]) -> ([f64; 2], [f64; 2], [f64; 4]) {
+        let (mu, omega, a, b, alpha) = (p[0], p[1], p[2], p[3], p[4]);
+        let xi = [u[0] - alpha * u[1] * u[1], u[1]];
+        let rho = xi[0] * xi[0] + xi[1] * xi[1];
+        let g = a * rho + b * rho * rho;
+        let dg = a + 2.0 * b * rho;
+        let f = [
+            mu * xi[0] - omega * xi[1] + g * xi[0],
+            omega * xi[0] + mu * xi[1] + g * xi[1],
+        ];
+        let df = [
+            mu + g + 2.0 * dg * xi[0] * xi[0],
+            -omega + 2.0 * dg * xi[0] * xi[1],
+            omega + 2.0 * dg * xi[1] * xi[0],
+            mu + g + 2.0 * dg * xi[1] * xi[1],
+        ];
+        (xi, f, df)
+    }
+}
+
+impl Field for NormalFormNs {
+    fn name(&self) -> &'static str {
+        "ns_normal_form"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["u1", "u2"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["mu", "omega", "a", "b", "alpha", "Omega"]
+    }
+    fn rhs(&self, p: &[f64], _t: f64, u: &[f64], out: &mut [f64]) {
+        let (_, f, _) = Self::parts(p, u);
+        out[0] = f[0] + 2.0 * p[4] * u[1] * f[1];
+        out[1] = f[1];
+    }
+    fn jac(&self, p: &[f64], _t: f64, u: &[f64], out: &mut [f64]) {
+        let alpha = p[4];
+        let (_, f, df) = Self::parts(p, u);
+        // dF/du = dF/dxi [[1, -2 alpha u2], [0, 1]].
+        let du = |r: usize| [df[2 * r], -2.0 * alpha * u[1] * df[2 * r] + df[2 * r + 1]];
+        let (f1, f2) = (du(0), du(1));
+        out[0] = f1[0] + 2.0 * alpha * u[1] * f2[0];
+        out[1] = f1[1] + 2.0 * alpha * u[1] * f2[1] + 2.0 * alpha * f[1];
+        out[2] = f2[0];
+        out[3] = f2[1];
+    }
+    fn pjac(&self, p: &[f64], _t: f64, u: &[f64], out: &mut [f64]) {
+        let alpha = p[4];
+        let (xi, f, df) = Self::parts(p, u);
+        let rho = xi[0] * xi[0] + xi[1] * xi[1];
+        // dF/dp for mu, omega, a, b at fixed xi; alpha moves xi1 by -u2^2; Omega not at all.
+        let at_fixed_xi = [
+            [xi[0], xi[1]],
+            [-xi[1], xi[0]],
+            [rho * xi[0], rho * xi[1]],
+            [rho * rho * xi[0], rho * rho * xi[1]],
+        ];
+        out.fill(0.0);
+        for (k, d) in at_fixed_xi.iter().enumerate() {
+            out[k] = d[0] + 2.0 * alpha * u[1] * d[1];
+            out[6 + k] = d[1];
+        }
+        let dxi1 = -u[1] * u[1];
+        let (d1, d2) = (df[0] * dxi1, df[2] * dxi1);
+        out[4] = d1 + 2.0 * u[1] * f[1] + 2.0 * alpha * u[1] * d2;
+        out[10] = d2;
+    }
+    fn forcing(&self, _p: &[f64], _t: f64, _u: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+    }
+    fn energy(&self, _p: &[f64], u: &[f64]) -> f64 {
+        0.5 * (u[0] * u[0] + u[1] * u[1])
+    }
+    fn power(&self, p: &[f64], t: f64, u: &[f64]) -> f64 {
+        let mut f = [0.0; 2];
+        self.rhs(p, t, u, &mut f);
+        u[0] * f[0] + u[1] * f[1]
+    }
+}
