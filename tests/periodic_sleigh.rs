@@ -11,8 +11,9 @@ use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::periodic::{
     CurveKind, CurveOptions, CurveSpecialKind, DoubledStart, ExtendedKind, Gait, Orbit, OrbitBranch,
-    OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, OrbitSpecialPoint, Stroboscopic, SummaryOptions,
-    continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit, orbit_path, summarize,
+    OrbitContinuationOptions, OrbitOptions, OrbitProblem, OrbitSpecialKind, OrbitSpecialPoint, Stroboscopic,
+    SummaryOptions, continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit, ns_lyapunov_coefficient,
+    orbit_path, summarize,
 };
 use sleigh_generated::Model;
 use std::f64::consts::PI;
@@ -430,6 +431,86 @@ fn neimark_sacker_curve_of_the_period_doubled_gait() {
         top.param
     );
     m.set_param(5, 1.0);
+    m.set_param(OMEGA, 21.0);
+}
+
+#[test]
+fn the_supercritical_torus_of_the_period_doubled_gait_has_the_predicted_size() {
+    // The NS point of the period-2 gait at Omega = 26.4317 has a negative first Lyapunov
+    // coefficient d: just past it, where the period-2 orbit has a pair |mu| = 1 + eps, the
+    // iterates of P^2 settle on an invariant curve, in normal-form coordinates the circle
+    // |z|^2 = eps / |d|. With |q| = 1 the state is x* + z q + conj(z q), so the largest distance
+    // from x* on that curve is 2 |z| sigma_1, sigma_1 the larger singular value of [Re q, Im q].
+    // Simulated here against that prediction, which only holds to leading order in eps.
+    let mut m = TwoLinkSleigh::default();
+    let (_, _, doubled) = period_doubled(&mut m);
+    let ns = doubled
+        .special(OrbitSpecialKind::NS)
+        .min_by(|a, b| a.param.total_cmp(&b.param))
+        .cloned()
+        .unwrap_or_else(|| panic!("no NS on the doubled branch"));
+    let twice = OrbitOptions::default().with_periods(2);
+    let kappa = ns
+        .multipliers
+        .iter()
+        .filter(|m| m.1 > 0.0)
+        .map(|m| m.0 / m.0.hypot(m.1))
+        .next()
+        .unwrap_or(f64::NAN);
+    m.set_param(OMEGA, ns.param);
+    let d = {
+        let mut problem = OrbitProblem::new(&mut m, OMEGA, &twice).unwrap_or_else(|e| panic!("{e}"));
+        let mut y = ns.state0.clone();
+        y.push(ns.param);
+        ns_lyapunov_coefficient(&mut problem, &y, kappa).unwrap_or_else(|e| panic!("{e}"))
+    };
+    assert!(d < 0.0, "supercritical: d = {d}");
+    let omega = ns.param + 0.002;
+    m.set_param(OMEGA, omega);
+    let fixed = find_orbit(&m, &ns.state0, &twice).unwrap_or_else(|e| panic!("{e}"));
+    let eps = fixed.floquet.moduli()[0] - 1.0;
+    assert!(
+        eps > 0.0 && eps < 0.01,
+        "just past the NS point: {:?}",
+        fixed.floquet.multipliers
+    );
+    let mut strobe = Stroboscopic::new(&m, &twice).unwrap_or_else(|e| panic!("{e}"));
+    let phi = strobe
+        .map_with_variations(&m, &fixed.state0, None)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .monodromy;
+    let evd = sleigh_analysis::linalg::eigen(&phi, 4).unwrap_or_else(|e| panic!("{e}"));
+    let k = (0..4)
+        .max_by(|&i, &j| {
+            let r = |v: (f64, f64)| v.0.hypot(v.1);
+            r(evd.values[i]).total_cmp(&r(evd.values[j]))
+        })
+        .unwrap_or(0);
+    let (a, b): (Vec<f64>, Vec<f64>) = evd.vectors[k].iter().copied().unzip();
+    let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(x, y)| x * y).sum::<f64>();
+    let (aa, bb, ab) = (dot(&a, &a), dot(&b, &b), dot(&a, &b));
+    let sigma1 = (0.5 * (aa + bb) + (0.25 * (aa - bb).powi(2) + ab * ab).sqrt()).sqrt();
+    let predicted = 2.0 * (eps / d.abs()).sqrt() * sigma1;
+    // 6000 iterates: the transient decays like (1 + eps)^-k, e^-14 here.
+    let mut x: Vec<f64> = fixed.state0.iter().map(|v| v * (1.0 + 1e-4)).collect();
+    let mut largest: f64 = 0.0;
+    for k in 0..6000 {
+        x = strobe.map(&m, &x).unwrap_or_else(|e| panic!("{e}"));
+        if k >= 5000 {
+            let dist = x
+                .iter()
+                .zip(&fixed.state0)
+                .map(|(p, q)| (p - q).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            largest = largest.max(dist);
+        }
+    }
+    println!(
+        "Omega = NS + 0.002: eps = {eps:.3e}, d = {d:.3e}: invariant curve up to {largest:.4} from the orbit, \
+         predicted {predicted:.4}"
+    );
+    assert!((largest / predicted - 1.0).abs() < 0.15, "{largest} vs {predicted}");
     m.set_param(OMEGA, 21.0);
 }
 
