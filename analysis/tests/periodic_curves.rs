@@ -7,8 +7,8 @@ mod common_periodic;
 
 use common_periodic::{Duffing, MathieuPair, NormalFormNs, Oscillator, Simple};
 use sleigh_analysis::periodic::{
-    CurveKind, CurveOptions, CurveSpecialKind, ExtendedKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
-    continue_bifurcation, continue_orbit, find_orbit,
+    BifurcationCurve, CurveKind, CurveOptions, CurveSpecialKind, ExtendedKind, OrbitContinuationOptions, OrbitOptions,
+    OrbitSpecialKind, OrbitSpecialPoint, continue_bifurcation, continue_orbit, find_orbit,
 };
 use sleigh_generated::Model;
 
@@ -146,29 +146,7 @@ fn neimark_sacker_curve_of_the_undamped_oscillator_with_its_resonances() {
     // [0.5, 1.6]: R3 where sqrt(k) T = 4 pi / 3, R4 where sqrt(k) T = 3 pi / 2.
     let omega = 1.3;
     let mut m = Simple::new(Oscillator, &[0.05, 1.0, 0.7, omega]);
-    let branch = continue_orbit(
-        &mut m,
-        &[0.0, 0.0],
-        "c",
-        &OrbitContinuationOptions::default().with_range(-0.05, 0.05),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    let ns = branch
-        .special(OrbitSpecialKind::NS)
-        .next()
-        .unwrap_or_else(|| panic!("no NS point: {:?}", branch.special_points))
-        .clone();
-    let options = CurveOptions::default().with_ranges((-0.05, 0.05), (0.5, 1.6));
-    let curve = continue_bifurcation(
-        &mut m,
-        &ns.state0,
-        ns.param,
-        CurveKind::NeimarkSacker,
-        "c",
-        "k",
-        &options,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let (_, curve) = ns_curve_from_rest(&mut m, "c", "k", (0.5, 1.6));
     for s in &curve.special_points {
         println!(
             "{} at (c, k) = ({:.3e}, {:.10}): {:?}",
@@ -262,30 +240,8 @@ fn chenciner_point_of_a_normal_form_in_curved_coordinates() {
     // change it by no offset: the quadratic terms' contributions must cancel, which checks
     // them), so the Chenciner point is at a = 0.
     let mut m = Simple::new(NormalFormNs, &[-0.02, 1.0, 0.3, -1.0, 0.7, 1.3]);
-    let branch = continue_orbit(
-        &mut m,
-        &[0.0, 0.0],
-        "mu",
-        &OrbitContinuationOptions::default().with_range(-0.05, 0.05),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    let ns = branch
-        .special(OrbitSpecialKind::NS)
-        .next()
-        .unwrap_or_else(|| panic!("no NS point: {:?}", branch.special_points))
-        .clone();
+    let (ns, curve) = ns_curve_from_rest(&mut m, "mu", "a", (-0.5, 0.5));
     assert!(ns.param.abs() < 1e-10, "NS at mu = {}", ns.param);
-    let options = CurveOptions::default().with_ranges((-0.05, 0.05), (-0.5, 0.5));
-    let curve = continue_bifurcation(
-        &mut m,
-        &ns.state0,
-        ns.param,
-        CurveKind::NeimarkSacker,
-        "mu",
-        "a",
-        &options,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
     for s in &curve.special_points {
         println!(
             "{} at (mu, a) = ({:.3e}, {:.10}): {:?}",
@@ -317,4 +273,38 @@ fn chenciner_point_of_a_normal_form_in_curved_coordinates() {
     // Its zero: d = 0 at a = 0, to that error over the slope 2T (about 1e-5 in a).
     let ch: Vec<f64> = curve.special(CurveSpecialKind::CH).map(|s| s.param2).collect();
     assert!(ch.len() == 1 && ch[0].abs() < 2e-5, "Chenciner at a = {ch:?}");
+}
+
+/// The NS point of the fixed point 0 in `param` over [-0.05, 0.05] (the start value inside),
+/// and its curve in (`param`, `param2`) over `range2`.
+fn ns_curve_from_rest<F: common_periodic::Field>(
+    m: &mut Simple<F>,
+    param: &str,
+    param2: &str,
+    range2: (f64, f64),
+) -> (OrbitSpecialPoint, BifurcationCurve) {
+    let branch = continue_orbit(
+        m,
+        &[0.0, 0.0],
+        param,
+        &OrbitContinuationOptions::default().with_range(-0.05, 0.05),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let ns = branch
+        .special(OrbitSpecialKind::NS)
+        .next()
+        .unwrap_or_else(|| panic!("no NS point: {:?}", branch.special_points))
+        .clone();
+    let options = CurveOptions::default().with_ranges((-0.05, 0.05), range2);
+    let curve = continue_bifurcation(
+        m,
+        &ns.state0,
+        ns.param,
+        CurveKind::NeimarkSacker,
+        param,
+        param2,
+        &options,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    (ns, curve)
 }
