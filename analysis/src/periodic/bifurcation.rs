@@ -63,7 +63,8 @@ impl fmt::Display for OrbitSpecialKind {
 /// The names of the three test functions, in the order of [`test_values`].
 pub const TEST_NAMES: [&str; 3] = ["LP", "PD", "NS"];
 
-fn cmul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+/// The product of two complex numbers `(re, im)`.
+pub(crate) fn cmul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
     (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
 }
 

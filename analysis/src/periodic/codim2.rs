@@ -54,7 +54,7 @@
 
 use super::bifurcation::test_values;
 use super::error::OrbitError;
-use super::extended::{Borders, ExtendedKind, extended_eval, initial_borders};
+use super::extended::{Borders, ExtendedKind, extended_eval, initial_borders, monodromy};
 use super::floquet::floquet;
 use super::locate::{hermite, hermite_level};
 use super::lyapunov::ns_lyapunov_coefficient;
@@ -69,8 +69,7 @@ use crate::continuation::predictor::curvature;
 use crate::continuation::step::step;
 use crate::continuation::tangent::initial_tangent;
 use crate::continuation::{ContinuationOptions, ContinuationProblem, ProblemError};
-use crate::linalg::Lu;
-use crate::newton::NewtonOptions;
+use crate::newton::{NewtonOptions, solve};
 use sleigh_generated::Model;
 
 /// The label of a point of a bifurcation curve.
@@ -113,15 +112,6 @@ impl CurveSpecialKind {
             CurveSpecialKind::EP => "EP",
         }
     }
-
-    fn from_label(label: &str) -> Option<Self> {
-        FOLD_CURVE_TESTS
-            .iter()
-            .chain(&FLIP_CURVE_TESTS)
-            .chain(&NS_CURVE_TESTS)
-            .copied()
-            .find(|k| k.label() == label)
-    }
 }
 
 /// The codimension-two points detected on fold, flip and NS curves (in the order of the
@@ -156,6 +146,22 @@ impl CurveKind {
             CurveKind::Flip => "PD",
             CurveKind::NeimarkSacker => "NS",
         }
+    }
+
+    /// The codimension-two points detected on the curve, in the order of its test functions.
+    fn tests(self) -> &'static [CurveSpecialKind] {
+        match self {
+            CurveKind::Fold => &FOLD_CURVE_TESTS,
+            CurveKind::Flip => &FLIP_CURVE_TESTS,
+            CurveKind::NeimarkSacker => &NS_CURVE_TESTS,
+        }
+    }
+
+    /// The value of the test function of `which` among `values` (those of a point), if the
+    /// curve has that test.
+    fn test_value(self, values: &[f64], which: CurveSpecialKind) -> Option<f64> {
+        let k = self.tests().iter().position(|&t| t == which)?;
+        values.get(k).copied()
     }
 
     /// The minimally augmented system of a fold or flip.
@@ -361,11 +367,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         let n = self.n;
         let y = &y[..n + 2];
         let (_, jac) = super::extended::ShootingJacobian::shooting(self, y, false)?;
-        let mut phi = vec![0.0; n * n];
-        for i in 0..n {
-            phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * (n + 2)..i * (n + 2) + n]);
-            phi[i * n + i] += 1.0;
-        }
+        let phi = monodromy(&jac, n, n + 2);
         let defect = self
             .cache
             .iter()
@@ -396,49 +398,41 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         let n = self.n;
         let m = n + 2;
         let (_, jac) = super::extended::ShootingJacobian::shooting(self, y0, false)?;
-        let mut phi = vec![0.0; n * n];
-        for i in 0..n {
-            phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * m..i * m + n]);
-            phi[i * n + i] += 1.0;
-        }
-        let borders = initial_borders(&phi, n, kind)?;
-        let scale = 1.0 + y0.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
-        let mut y = y0.to_vec();
-        for it in 1..=DOUBLE_MULTIPLIER_ITERATIONS {
-            let e = extended_eval(self, &y, kind, &borders, true)?;
-            let full = e
-                .jac
-                .ok_or_else(|| OrbitError::invalid("internal: extended Jacobian missing"))?;
-            let mut a = full.clone();
-            for k in 0..m {
-                let hk = 1e-7 * (1.0 + y[k].abs());
-                let mut yk = y.clone();
-                yk[k] += hk;
-                a.push((extended_eval(self, &yk, kind, &borders, false)?.wv - e.wv) / hk);
+        let borders = initial_borders(&monodromy(&jac, n, m), n, kind)?;
+        let eval = |y: &[f64], f: &mut [f64], jac: Option<&mut [f64]>| -> Result<(), OrbitError> {
+            // With the sensitivities at once: the Jacobian at this point is asked for next
+            // unless Newton stops here.
+            super::extended::ShootingJacobian::shooting(self, y, true)?;
+            let e = extended_eval(self, y, kind, &borders, jac.is_some())?;
+            f[..n].copy_from_slice(&e.h);
+            f[n] = e.test.g;
+            f[n + 1] = e.wv;
+            if let Some(jac) = jac {
+                let full = e
+                    .jac
+                    .ok_or_else(|| OrbitError::invalid("internal: extended Jacobian missing"))?;
+                jac[..(n + 1) * m].copy_from_slice(&full);
+                for k in 0..m {
+                    let hk = 1e-7 * (1.0 + y[k].abs());
+                    let mut yk = y.to_vec();
+                    yk[k] += hk;
+                    jac[(n + 1) * m + k] = (extended_eval(self, &yk, kind, &borders, false)?.wv - e.wv) / hk;
+                }
             }
-            let mut step: Vec<f64> = e.h.iter().chain([&e.test.g, &e.wv]).map(|v| -v).collect();
-            let lu = Lu::factor(&a, m).map_err(|error| OrbitError::Linalg {
-                context: "Newton on the double-multiplier system".into(),
-                error,
-            })?;
-            lu.solve(&mut step).map_err(|error| OrbitError::Linalg {
-                context: "Newton on the double-multiplier system".into(),
-                error,
-            })?;
-            for (yi, d) in y.iter_mut().zip(&step) {
-                *yi += d;
-            }
-            let size = step.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
-            if !size.is_finite() {
-                return Err(OrbitError::invalid("Newton on the double-multiplier system diverged"));
-            }
-            if size <= 1e-11 * scale {
-                return Ok((y, it));
-            }
-        }
-        Err(OrbitError::invalid(format!(
-            "Newton on the double-multiplier system did not converge in {DOUBLE_MULTIPLIER_ITERATIONS} iterations"
-        )))
+            Ok(())
+        };
+        let options = NewtonOptions {
+            max_iterations: DOUBLE_MULTIPLIER_ITERATIONS,
+            residual_tol: 0.0,
+            step_tol: 1e-11,
+            damped: false,
+            max_backtracks: 0,
+        };
+        let sol = solve(eval, y0, &options).map_err(|error| OrbitError::Newton {
+            context: "the double-multiplier system (fold or flip with w^T v = 0)".into(),
+            error,
+        })?;
+        Ok((sol.x, sol.iterations))
     }
 
     /// Why `y` (a corrected point of an NS curve) is not a Neimark-Sacker point, if it is not:
@@ -597,12 +591,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
     }
 
     fn test_function_names(&self) -> Vec<String> {
-        let names: &[CurveSpecialKind] = match self.kind {
-            CurveKind::Fold => &FOLD_CURVE_TESTS,
-            CurveKind::Flip => &FLIP_CURVE_TESTS,
-            CurveKind::NeimarkSacker => &NS_CURVE_TESTS,
-        };
-        names.iter().map(|k| k.label().into()).collect()
+        self.kind.tests().iter().map(|k| k.label().into()).collect()
     }
 
     fn test_functions(&mut self, y: &[f64], _tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
@@ -740,19 +729,14 @@ fn run_curve<M: Model + ?Sized>(
     match kind.extended() {
         Some(extended) => {
             let (_, jac) = super::extended::ShootingJacobian::shooting(&mut problem, &y0, false)?;
-            let mut phi = vec![0.0; n * n];
-            for i in 0..n {
-                phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * (n + 2)..i * (n + 2) + n]);
-                phi[i * n + i] += 1.0;
-            }
-            problem.borders = initial_borders(&phi, n, extended)?;
+            problem.borders = initial_borders(&monodromy(&jac, n, n + 2), n, extended)?;
         }
         None => {
             // The defining pair is chosen for the system without the column of q, the
             // parameter the start is corrected at.
-            let (ns, kappa, _) = NsBorders::at(&mut problem, &y0, Some(n + 1))?;
-            problem.ns = Some(ns);
-            y0.push(kappa);
+            let start = NsBorders::at(&mut problem, &y0, Some(n + 1))?;
+            problem.ns = Some(start.borders);
+            y0.push(start.kappa);
         }
     }
     let dim = problem.dim();
@@ -812,14 +796,11 @@ fn run_curve<M: Model + ?Sized>(
         multipliers: mults,
         liouville_defect: defect,
         arclength: 0.0,
-        quadratic: match kind {
-            CurveKind::Fold => start.tests.user.first().copied().unwrap_or(f64::NAN),
-            _ => f64::NAN,
-        },
+        quadratic: kind
+            .test_value(&start.tests.user, CurveSpecialKind::CP)
+            .unwrap_or(f64::NAN),
         kappa: start.y.get(n + 2).copied(),
-        first_lyapunov: (kind == CurveKind::NeimarkSacker)
-            .then(|| start.tests.user.last().copied())
-            .flatten(),
+        first_lyapunov: kind.test_value(&start.tests.user, CurveSpecialKind::CH),
     });
     points.extend(fwd.points);
     specials.extend(fwd.specials);
@@ -853,14 +834,12 @@ fn curve_point<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, s: &PointSt
         multipliers,
         liouville_defect,
         arclength,
-        quadratic: match problem.kind {
-            CurveKind::Fold => s.tests.user.first().copied().unwrap_or(f64::NAN),
-            _ => f64::NAN,
-        },
+        quadratic: problem
+            .kind
+            .test_value(&s.tests.user, CurveSpecialKind::CP)
+            .unwrap_or(f64::NAN),
         kappa: s.y.get(n + 2).copied(),
-        first_lyapunov: (problem.kind == CurveKind::NeimarkSacker)
-            .then(|| s.tests.user.last().copied())
-            .flatten(),
+        first_lyapunov: problem.kind.test_value(&s.tests.user, CurveSpecialKind::CH),
     }
 }
 
@@ -905,7 +884,7 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
     let mut arclength = 0.0;
     let mut points = Vec::new();
     let mut specials = Vec::new();
-    let names = problem.test_function_names();
+    let tests = problem.kind.tests();
     let note = loop {
         if points.len() >= copts.max_points {
             break format!("maximum number of points ({}) reached", copts.max_points);
@@ -973,7 +952,7 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
             .zip(&cur.tangent)
             .map(|((a, b), t)| (a - b) * t)
             .sum();
-        for (i, name) in names.iter().enumerate() {
+        for (i, &kind) in tests.iter().enumerate() {
             let (a, b) = (
                 cur.tests.user.get(i).copied().unwrap_or(f64::NAN),
                 next.tests.user.get(i).copied().unwrap_or(f64::NAN),
@@ -981,9 +960,6 @@ fn run_side<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, init: PointSta
             if !crosses(a, b) {
                 continue;
             }
-            let Some(kind) = CurveSpecialKind::from_label(name) else {
-                continue;
-            };
             // A resonance is a value of the unknown kappa: the corrector lands on it directly
             // (as on a range bound), from the point of the step where the test interpolates to
             // zero; the arclength search is the fallback.

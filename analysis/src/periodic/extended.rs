@@ -87,7 +87,17 @@ fn unit(v: &[f64]) -> Option<Vec<f64>> {
     (norm > 0.0 && norm.is_finite()).then(|| v.iter().map(|x| x / norm).collect())
 }
 
-fn transpose(a: &[f64], n: usize) -> Vec<f64> {
+/// `Phi` from a shooting Jacobian `[Phi - I | dP/dparams]` (`n x m1`, row-major).
+pub(crate) fn monodromy(jac: &[f64], n: usize, m1: usize) -> Vec<f64> {
+    let mut phi = vec![0.0; n * n];
+    for i in 0..n {
+        phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * m1..i * m1 + n]);
+        phi[i * n + i] += 1.0;
+    }
+    phi
+}
+
+pub(crate) fn transpose(a: &[f64], n: usize) -> Vec<f64> {
     let mut t = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..n {
@@ -325,12 +335,7 @@ pub fn refine_special<S: ShootingJacobian + ?Sized>(
         return Err(OrbitError::invalid("refinement needs y = (x, p)"));
     }
     let (_, jac0) = source.shooting(y0, false)?;
-    // critical_matrix(Fold) is Phi - I: add I back for the eigenvectors of Phi.
-    let mut phi = critical_matrix(&jac0, n, m1, ExtendedKind::Fold);
-    for i in 0..n {
-        phi[i * n + i] += 1.0;
-    }
-    let borders = initial_borders(&phi, n, kind)?;
+    let borders = initial_borders(&monodromy(&jac0, n, m1), n, kind)?;
     let scale = 1.0 + y0.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
     let lin = |error| OrbitError::Linalg {
         context: "Newton on the minimally augmented system".into(),

@@ -16,24 +16,34 @@
 //! exactly for the numerical map: with `q = a + i b`, four runs at `x +- h a`, `x +- h b` give
 //! `B(a, v) = (Phi(x + h a) - Phi(x - h a)) v / 2h` and `C(a, a, v) = (Phi(x + h a) - 2 Phi(x) +
 //! Phi(x - h a)) v / h^2` for every `v` (errors `O(h^2)`), and everything in the formula is
-//! built from those by (bi)linearity: `C(q, q, conj q) = C(a, a, a) + C(b, b, a) + i (C(a, a, b)
-//! + C(b, b, b))`, `B(q, conj q) = B(a, a) + B(b, b)`, `B(q, q) = B(a, a) - B(b, b) + 2 i
-//! B(a, b)`. `d` is invariant under changes of coordinates up to a positive factor (the
+//! built from those by (bi)linearity:
+//!
+//! ```text
+//!     C(q, q, conj q) = C(a, a, a) + C(b, b, a) + i (C(a, a, b) + C(b, b, b)),
+//!     B(q, conj q) = B(a, a) + B(b, b),      B(q, q) = B(a, a) - B(b, b) + 2 i B(a, b).
+//! ```
+//!
+//! `d` is invariant under changes of coordinates up to a positive factor (the
 //! normalization of `q`), so its zeros are too: the tests put a Chenciner point of a normal
 //! form through a nonlinear change of coordinates and find it where it was.
 
+use super::bifurcation::cmul as mul;
 use super::error::OrbitError;
-use super::extended::ShootingJacobian;
-use crate::linalg::{Lu, eigen};
+use super::extended::{ShootingJacobian, eigenpair_nearest, monodromy, transpose};
+use crate::linalg::Lu;
 
 type Complex = (f64, f64);
 
-fn mul(a: Complex, b: Complex) -> Complex {
-    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
-}
-
 fn conj(a: Complex) -> Complex {
     (a.0, -a.1)
+}
+
+/// `<p, v> = conj(p)^T v`.
+fn inner(p: &[Complex], v: &[Complex]) -> Complex {
+    p.iter().zip(v).fold((0.0, 0.0), |acc, (&pi, &vi)| {
+        let t = mul(conj(pi), vi);
+        (acc.0 + t.0, acc.1 + t.1)
+    })
 }
 
 /// `m v` for a real row-major `n x n` matrix.
@@ -89,19 +99,12 @@ fn solve_shifted(a: &[f64], n: usize, s: Complex, r: &[Complex]) -> Result<Vec<C
     Ok((0..n).map(|i| (rhs[i], rhs[n + i])).collect())
 }
 
-/// The eigenvector of `a` for the eigenvalue closest to `target`, unit, as complex entries.
+/// The unit eigenvector of `a` for the eigenvalue closest to `target`, as complex entries.
 fn eigenvector(a: &[f64], n: usize, target: Complex) -> Result<(Complex, Vec<Complex>), OrbitError> {
-    let evd = eigen(a, n).map_err(|error| OrbitError::Linalg {
-        context: "the eigenvectors of the Neimark-Sacker pair".into(),
-        error,
-    })?;
-    let k = (0..n)
-        .min_by(|&i, &j| {
-            let d = |v: Complex| (v.0 - target.0).hypot(v.1 - target.1);
-            d(evd.values[i]).total_cmp(&d(evd.values[j]))
-        })
+    let distance = |v: Complex| Some((v.0 - target.0).hypot(v.1 - target.1));
+    let (value, re, im) = eigenpair_nearest(a, n, "the Neimark-Sacker pair", distance)?
         .ok_or_else(|| OrbitError::invalid("no multipliers"))?;
-    Ok((evd.values[k], evd.vectors[k].clone()))
+    Ok((value, re.into_iter().zip(im).collect()))
 }
 
 /// `d`, the real part of the critical normal form coefficient, at the fixed point `y = (x,
@@ -114,36 +117,19 @@ pub fn ns_lyapunov_coefficient<S: ShootingJacobian + ?Sized>(
 ) -> Result<f64, OrbitError> {
     let n = source.state_dim();
     let m1 = y.len();
-    let monodromy = |jac: &[f64]| -> Vec<f64> {
-        let mut phi = vec![0.0; n * n];
-        for i in 0..n {
-            phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * m1..i * m1 + n]);
-            phi[i * n + i] += 1.0;
-        }
-        phi
-    };
-    let phi = monodromy(&source.shooting(y, false)?.1);
+    let phi = monodromy(&source.shooting(y, false)?.1, n, m1);
     let sin = (1.0 - kappa * kappa).max(0.0).sqrt();
     let (lambda, q) = eigenvector(&phi, n, (kappa, sin))?;
     let r = lambda.0.hypot(lambda.1);
     let e = (lambda.0 / r, (lambda.1 / r).abs());
-    let mut phi_t = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            phi_t[j * n + i] = phi[i * n + j];
-        }
-    }
-    let (_, p0) = eigenvector(&phi_t, n, conj(e))?;
+    let (_, p0) = eigenvector(&transpose(&phi, n), n, conj(e))?;
     // q with a positive imaginary-part eigenvalue; <p, q> = 1.
     let q: Vec<Complex> = if lambda.1 >= 0.0 {
         q
     } else {
         q.into_iter().map(conj).collect()
     };
-    let s = p0.iter().zip(&q).fold((0.0, 0.0), |acc, (&pi, &qi)| {
-        let t = mul(conj(pi), qi);
-        (acc.0 + t.0, acc.1 + t.1)
-    });
+    let s = inner(&p0, &q);
     let inv_conj_s = {
         let cs = conj(s);
         let d = cs.0 * cs.0 + cs.1 * cs.1;
@@ -159,7 +145,7 @@ pub fn ns_lyapunov_coefficient<S: ShootingJacobian + ?Sized>(
         for (yi, d) in yk.iter_mut().zip(dir) {
             *yi += sign * h * d;
         }
-        Ok(monodromy(&source.shooting(&yk, false)?.1))
+        Ok(monodromy(&source.shooting(&yk, false)?.1, n, m1))
     };
     let (pa, ma, pb, mb) = (
         shifted(&a, 1.0)?,
@@ -208,10 +194,7 @@ pub fn ns_lyapunov_coefficient<S: ShootingJacobian + ?Sized>(
             )
         })
         .collect();
-    let pt = p.iter().zip(&total).fold((0.0, 0.0), |acc, (&pi, &ti)| {
-        let t = mul(conj(pi), ti);
-        (acc.0 + t.0, acc.1 + t.1)
-    });
+    let pt = inner(&p, &total);
     let c1 = mul(conj(e), pt);
     Ok(0.5 * c1.0)
 }

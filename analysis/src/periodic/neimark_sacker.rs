@@ -34,7 +34,7 @@
 //! regular pairs are tried in turn when it has not.
 
 use super::error::OrbitError;
-use super::extended::{ShootingJacobian, eigenpair_nearest};
+use super::extended::{ShootingJacobian, eigenpair_nearest, monodromy, transpose};
 use crate::linalg::Lu;
 
 /// A located NS point.
@@ -150,16 +150,6 @@ fn bordered_solve(
     Ok((g, vectors.then_some((v, w))))
 }
 
-/// `Phi` from the shooting Jacobian `[Phi - I | ...]` (`n x m1`).
-fn monodromy(jac: &[f64], n: usize, m1: usize) -> Vec<f64> {
-    let mut phi = vec![0.0; n * n];
-    for i in 0..n {
-        phi[i * n..(i + 1) * n].copy_from_slice(&jac[i * m1..i * m1 + n]);
-        phi[i * n + i] += 1.0;
-    }
-    phi
-}
-
 /// The pairs of entries of `G` that can serve as the two defining equations.
 const PAIRS: [(usize, usize); 6] = [(0, 3), (1, 2), (0, 1), (0, 2), (1, 3), (2, 3)];
 
@@ -265,6 +255,17 @@ pub struct NsSystem {
     pub g: [f64; 4],
 }
 
+/// What [`NsBorders::at`] finds near an NS point.
+pub struct NsStart {
+    pub borders: NsBorders,
+    /// `cos theta` of the critical pair there.
+    pub kappa: f64,
+    /// The other regular pairs of entries of `G`, best conditioned first.
+    pub others: Vec<(usize, usize)>,
+    /// The system's parts there (the same whatever the pair).
+    parts: NsParts,
+}
+
 /// The bordering planes of the NS system and the two entries of `G` that define it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NsBorders {
@@ -286,26 +287,26 @@ impl NsBorders {
         source: &mut S,
         y: &[f64],
         skip: Option<usize>,
-    ) -> Result<(NsBorders, f64, Vec<(usize, usize)>), OrbitError> {
+    ) -> Result<NsStart, OrbitError> {
         let n = source.state_dim();
         let (_, jac) = source.shooting(y, false)?;
         let phi = monodromy(&jac, n, y.len());
         let (c, kappa) = critical_plane(&phi, n)?;
-        let mut phi_t = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                phi_t[j * n + i] = phi[i * n + j];
-            }
-        }
-        let (b, _) = critical_plane(&phi_t, n)?;
-        let mut ranked = ns_parts(source, y, kappa, &b, &c, true)?.ranked_pairs(n, skip);
+        let (b, _) = critical_plane(&transpose(&phi, n), n)?;
+        let parts = ns_parts(source, y, kappa, &b, &c, true)?;
+        let mut ranked = parts.ranked_pairs(n, skip);
         if ranked.is_empty() {
             return Err(OrbitError::invalid(
                 "every Neimark-Sacker system is singular at the start",
             ));
         }
         let pair = ranked.remove(0);
-        Ok((NsBorders { b, c, pair }, kappa, ranked))
+        Ok(NsStart {
+            borders: NsBorders { b, c, pair },
+            kappa,
+            others: ranked,
+            parts,
+        })
     }
 
     /// The system at `z = (y, kappa)` (with `jacobian`, its Jacobian).
@@ -315,9 +316,13 @@ impl NsBorders {
         z: &[f64],
         jacobian: bool,
     ) -> Result<NsSystem, OrbitError> {
-        let n = source.state_dim();
         let m1 = z.len() - 1;
         let parts = ns_parts(source, &z[..m1], z[m1], &self.b, &self.c, jacobian)?;
+        Ok(self.system_of(source.state_dim(), &parts, jacobian))
+    }
+
+    /// The system from its parts at a point (computed with these borders).
+    fn system_of(&self, n: usize, parts: &NsParts, jacobian: bool) -> NsSystem {
         let mut residual = parts.h.clone();
         residual.extend([parts.g[self.pair.0], parts.g[self.pair.1]]);
         let jacobian = if jacobian {
@@ -325,11 +330,11 @@ impl NsBorders {
         } else {
             None
         };
-        Ok(NsSystem {
+        NsSystem {
             residual,
             jacobian,
             g: parts.g,
-        })
+        }
     }
 
     /// The borders for the steps after `z = (y, kappa)`: the kernel estimates of the bordered
@@ -362,13 +367,18 @@ pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
     if m1 != n + 1 {
         return Err(OrbitError::invalid("the Neimark-Sacker system needs y = (x, p)"));
     }
-    let (mut borders, kappa0, others) = NsBorders::at(source, y0, None)?;
+    let NsStart {
+        mut borders,
+        kappa: kappa0,
+        others,
+        parts: at_start,
+    } = NsBorders::at(source, y0, None)?;
     // Two entries of G can vanish together away from the NS point (the root is then refused by
     // `confirmed`); the other pairs, next best conditioned first, get their turn.
     let mut first_error = None;
     for pair in std::iter::once(borders.pair).chain(others) {
         borders.pair = pair;
-        match newton(source, &borders, y0, kappa0, max_move).and_then(|found| confirmed(source, found)) {
+        match newton(source, &borders, y0, kappa0, &at_start, max_move).and_then(|found| confirmed(source, found)) {
             Ok(found) => return Ok(found),
             Err(e) => {
                 first_error.get_or_insert(e);
@@ -378,12 +388,14 @@ pub fn refine_neimark_sacker<S: ShootingJacobian + ?Sized>(
     Err(first_error.unwrap_or_else(|| OrbitError::invalid("no Neimark-Sacker system to solve")))
 }
 
-/// Newton on the NS system with `borders` from `(y0, kappa0)` (see [`refine_neimark_sacker`]).
+/// Newton on the NS system with `borders` from `(y0, kappa0)` (see [`refine_neimark_sacker`]),
+/// whose parts there are `at_start` (computed once for every pair tried).
 fn newton<S: ShootingJacobian + ?Sized>(
     source: &mut S,
     borders: &NsBorders,
     y0: &[f64],
     kappa0: f64,
+    at_start: &NsParts,
     max_move: f64,
 ) -> Result<NeimarkSacker, OrbitError> {
     let n = source.state_dim();
@@ -401,7 +413,11 @@ fn newton<S: ShootingJacobian + ?Sized>(
             residual,
             jacobian: matrix,
             ..
-        } = borders.system(source, &z, true)?;
+        } = if it == 1 {
+            borders.system_of(n, at_start, true)
+        } else {
+            borders.system(source, &z, true)?
+        };
         let matrix = matrix.ok_or_else(|| OrbitError::invalid("internal: Neimark-Sacker gradient missing"))?;
         let lu = Lu::factor(&matrix, m1 + 1).map_err(lin)?;
         let mut rhs: Vec<f64> = residual.iter().map(|v| -v).collect();
