@@ -386,6 +386,8 @@ fn continue_bifurcation_follows_a_neimark_sacker_curve() {
     // sign change of w^T v.
     let r1 = omegas("R1");
     assert_eq!(r1.len(), 1, "{specials:?}");
+    // Beyond R1 there is no complex pair, hence no Lyapunov coefficient to change sign.
+    assert!(omegas("CH").is_empty(), "{specials:?}");
     let branch = json(&[
         "continue-orbit",
         "duffing",

@@ -600,7 +600,13 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
         match self.kind {
             CurveKind::NeimarkSacker => {
                 let kappa = y[self.n + 2];
-                let lyapunov = ns_lyapunov_coefficient(self, &y[..self.n + 2], kappa).map_err(problem_error)?;
+                // Past R1 or R2 (|cos theta| > 1, the step that ends the curve) there is no
+                // complex pair and no Lyapunov coefficient: NaN, which no sign change matches.
+                let lyapunov = if kappa.abs() < 1.0 {
+                    ns_lyapunov_coefficient(self, &y[..self.n + 2], kappa).map_err(problem_error)?
+                } else {
+                    f64::NAN
+                };
                 Ok(vec![
                     kappa - 1.0,
                     kappa + 1.0,
