@@ -250,7 +250,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         return Ok(());
     }
     json::print(&json!({
-        "type": a.kind,
+        "type": curve.kind.label(),
         "param": a.param,
         "param2": a.param2,
         "start": {"param": start.param, "state0": start.state0},
