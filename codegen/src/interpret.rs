@@ -54,6 +54,7 @@ fn run(kernel: &Kernel, inputs: &Inputs, outs: &mut [&mut [f64]]) {
                 Op::Neg(a) => -r(a),
                 Op::Powf(a, bits) => r(a).powf(f64::from_bits(bits)),
                 Op::Sqrt(a) => r(a).sqrt(),
+                Op::Abs(a) => r(a).abs(),
                 Op::Sin(a) => r(a).sin(),
                 Op::Cos(a) => r(a).cos(),
                 Op::Tan(a) => r(a).tan(),

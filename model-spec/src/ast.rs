@@ -52,10 +52,19 @@ pub enum Func {
     Exp,
     Ln,
     Sqrt,
+    Abs,
 }
 
 impl Func {
-    pub const ALL: [Func; 6] = [Func::Sin, Func::Cos, Func::Tan, Func::Exp, Func::Ln, Func::Sqrt];
+    pub const ALL: [Func; 7] = [
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Exp,
+        Func::Ln,
+        Func::Sqrt,
+        Func::Abs,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -65,6 +74,7 @@ impl Func {
             Func::Exp => "exp",
             Func::Ln => "ln",
             Func::Sqrt => "sqrt",
+            Func::Abs => "abs",
         }
     }
 
@@ -85,6 +95,8 @@ pub enum Name {
     Velocity(usize),
     Shape(usize),
     Time,
+    /// The number pi.
+    Pi,
 }
 
 impl Expr {

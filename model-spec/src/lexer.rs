@@ -32,7 +32,7 @@ pub(crate) struct Token {
 }
 
 const LANGUAGE: &str = "expressions use numbers, names, + - * / ^, parentheses and the \
-                        functions sin cos tan exp ln sqrt";
+                        functions sin cos tan exp ln sqrt abs, and the constant pi";
 
 /// Whether `s` is a name the expression language can refer to: `[A-Za-z_][A-Za-z0-9_]*`.
 pub(crate) fn is_identifier(s: &str) -> bool {

@@ -58,10 +58,10 @@ impl fmt::Display for ExprError {
 
 impl std::error::Error for ExprError {}
 
-const METHODS: [&str; 8] = ["sin", "cos", "tan", "exp", "ln", "sqrt", "powi", "powf"];
-const METHODS_HELP: &str = "the methods are sin, cos, tan, exp, ln, sqrt (as in `x.sin()`), \
+const METHODS: [&str; 9] = ["sin", "cos", "tan", "exp", "ln", "sqrt", "abs", "powi", "powf"];
+const METHODS_HELP: &str = "the methods are sin, cos, tan, exp, ln, sqrt, abs (as in `x.sin()`), \
                             powi and powf (as in `x.powi(2)`)";
-const FUNCTIONS_HELP: &str = "the functions are sin, cos, tan, exp, ln and sqrt";
+const FUNCTIONS_HELP: &str = "the functions are sin, cos, tan, exp, ln, sqrt and abs";
 
 /// Parses one expression. Names stay unresolved; spans are byte offsets into `text`.
 pub fn parse_expression(text: &str) -> Result<RawExpr, ExprError> {

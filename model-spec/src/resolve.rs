@@ -36,6 +36,7 @@ enum Sym {
     Velocity(usize),
     Shape(usize),
     Time,
+    Pi,
 }
 
 /// Kinds of names a place may use, as bits. Parameters are allowed everywhere and are no kind;
@@ -188,6 +189,8 @@ fn check_declarations(src: &Source<'_>, doc: &Document) -> R<()> {
             Some(format!("`{}` cannot be {a} {} name: it is a function", d.name, d.kind))
         } else if d.name == "t" {
             Some(format!("`t` cannot be {a} {} name: it is time", d.kind))
+        } else if d.name == "pi" {
+            Some(format!("`pi` cannot be {a} {} name: it is the number pi", d.kind))
         } else {
             d.name
                 .strip_suffix("_dot")
@@ -428,6 +431,7 @@ fn symbols(doc: &Document) -> BTreeMap<String, Sym> {
         symbols.insert(v.name.clone(), Sym::Velocity(i));
     }
     symbols.insert("t".to_string(), Sym::Time);
+    symbols.insert("pi".to_string(), Sym::Pi);
     symbols
 }
 
@@ -593,7 +597,7 @@ fn definition_order(src: &Source<'_>, doc: &Document, symbols: &BTreeMap<String,
 
 fn direct_kind(sym: Sym) -> Kinds {
     match sym {
-        Sym::Parameter(_) | Sym::Definition(_) => Kinds::default(),
+        Sym::Parameter(_) | Sym::Definition(_) | Sym::Pi => Kinds::default(),
         Sym::Coordinate(_) => COORDINATES,
         Sym::Rate(_) => RATES,
         Sym::Velocity(_) => VELOCITIES,
@@ -718,6 +722,7 @@ fn build(
             Sym::Velocity(i) => Name::Velocity(i),
             Sym::Shape(i) => Name::Shape(i),
             Sym::Time => Name::Time,
+            Sym::Pi => Name::Pi,
         })
     };
     let ex = |e: &LExpr| -> Expr { e.expr.resolve(&name_of) };

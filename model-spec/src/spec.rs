@@ -206,6 +206,7 @@ impl Spec {
             Name::Velocity(i) => self.reduction.velocities.get(i).map(|v| v.name.as_str()),
             Name::Shape(i) => self.reduction.shape.get(i).map(|s| s.name.as_str()),
             Name::Time => Some("t"),
+            Name::Pi => Some("pi"),
         };
         text.unwrap_or("?")
     }

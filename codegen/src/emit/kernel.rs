@@ -70,6 +70,7 @@ fn live(kernel: &Kernel) -> Vec<bool> {
             Op::Neg(a)
             | Op::Powf(a, _)
             | Op::Sqrt(a)
+            | Op::Abs(a)
             | Op::Sin(a)
             | Op::Cos(a)
             | Op::Tan(a)
@@ -125,6 +126,7 @@ pub fn body(kernel: &Kernel, inputs: &Inputs) -> TokenStream {
                 quote!(#a.powf(#e))
             }
             Op::Sqrt(a) => unary(operand(a), "sqrt"),
+            Op::Abs(a) => unary(operand(a), "abs"),
             Op::Sin(a) => unary(operand(a), "sin"),
             Op::Cos(a) => unary(operand(a), "cos"),
             Op::Tan(a) => unary(operand(a), "tan"),

@@ -37,12 +37,14 @@ pub fn to_f64(r: &Rational) -> f64 {
 fn atom_expr(atom: &Atom) -> Expr {
     match atom {
         Atom::Symbol(s) => Expr::symbol(*s),
+        Atom::Pi => Expr::pi(),
         // Rebuilding an atom that the canonical form produced cannot fail: it is the same base and
         // exponent that were accepted when the atom was made.
         Atom::Pow(b, r) => b.pow(&Expr::constant(r.clone())).unwrap_or_else(|_| Expr::zero()),
         Atom::Func(Func::Exp, a) => a.exp(),
         Atom::Func(Func::Tan, a) => a.tan(),
         Atom::Func(Func::Ln, a) => a.ln().unwrap_or_else(|_| Expr::zero()),
+        Atom::Func(Func::Abs, a) => a.abs(),
     }
 }
 
@@ -81,6 +83,8 @@ impl<'a> Lowerer<'a> {
     fn atom_is_parametric(&self, atom: &Atom) -> bool {
         match atom {
             Atom::Symbol(s) => (self.classify)(*s).is_none(),
+            // A constant, not a parameter: stays on the per-call tape as a literal.
+            Atom::Pi => false,
             Atom::Pow(b, _) => self.is_parametric(b),
             Atom::Func(_, a) => self.is_parametric(a),
         }
@@ -189,6 +193,7 @@ impl<'a> Lowerer<'a> {
                 Some(input) => self.tape.input(input),
                 None => self.lower(&Expr::symbol(*s)),
             },
+            Atom::Pi => self.tape.literal(std::f64::consts::PI),
             Atom::Pow(b, r) => {
                 let x = self.lower(b);
                 if *r == Rational::new(1.into(), 2.into()) {
@@ -203,6 +208,7 @@ impl<'a> Lowerer<'a> {
                     Func::Exp => Op::Exp(x),
                     Func::Ln => Op::Ln(x),
                     Func::Tan => Op::Tan(x),
+                    Func::Abs => Op::Abs(x),
                 })
             }
         }

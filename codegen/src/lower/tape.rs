@@ -35,6 +35,7 @@ pub enum Op {
     Neg(Val),
     Powf(Val, u64),
     Sqrt(Val),
+    Abs(Val),
     Sin(Val),
     Cos(Val),
     Tan(Val),

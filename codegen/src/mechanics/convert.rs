@@ -5,6 +5,7 @@
 //! at the node where it happens, and so is an exhausted size budget (see [`super::too_large`]):
 //! the budget is checked after every node.
 
+use super::identity::Identities;
 use super::symbols::SymbolTable;
 use super::too_large::{self, Reporter, Subject, Suspect};
 use crate::symbolic::budget::{self, Budget};
@@ -15,6 +16,8 @@ pub struct Converter<'a> {
     pub spec: &'a Spec,
     pub symbols: &'a SymbolTable,
     pub definitions: Vec<Expr>,
+    /// Decides the identities the spec contract requires, with witnesses.
+    pub identities: Identities<'a>,
     reporter: &'a Reporter,
     /// The budget the derivation runs under, for tests of single items on an excess.
     limits: Budget,
@@ -33,6 +36,7 @@ impl<'a> Converter<'a> {
             spec,
             symbols,
             definitions: Vec::with_capacity(spec.definitions.len()),
+            identities: Identities::new(symbols, spec.parameters.iter().map(|p| p.value).collect()),
             reporter,
             limits,
         };
@@ -56,6 +60,7 @@ impl<'a> Converter<'a> {
             spec: self.spec,
             symbols: self.symbols,
             definitions: self.definitions.clone(),
+            identities: Identities::new(self.symbols, self.spec.parameters.iter().map(|p| p.value).collect()),
             reporter,
             limits: self.limits,
         }
@@ -117,6 +122,7 @@ impl<'a> Converter<'a> {
                     ));
                 }
             },
+            ExprKind::Name(Name::Pi) => Expr::pi(),
             ExprKind::Name(name) => match self.symbols.of(*name) {
                 Some(s) => Expr::symbol(s),
                 None => return Err(self.spec.diagnostic(e.span, "unresolved name", None)),
@@ -141,6 +147,7 @@ impl<'a> Converter<'a> {
                     Func::Exp => a.exp(),
                     Func::Ln => a.ln().map_err(fail)?,
                     Func::Sqrt => a.sqrt().map_err(fail)?,
+                    Func::Abs => a.abs(),
                 }
             }
         })

@@ -6,7 +6,8 @@
 //! `W S = 0` is then an identity of canonical forms, not a numerical test.
 
 use super::convert::Converter;
-use super::kinetic::is_homogeneous;
+use super::identity::Verdict;
+use super::kinetic::homogeneity;
 use super::too_large::Subject;
 use crate::symbolic::Expr;
 use model_spec::{ConstraintForm, Diagnostic};
@@ -33,10 +34,10 @@ pub fn kinematics(conv: &Converter) -> Result<Kinematics, Diagnostic> {
             acc.add(&Expr::symbol(conv.symbols.velocity(a)).mul(&row[a]))
         });
         conv.fits(e.span, Subject::Derived("the derivatives of this kinematics entry"))?;
-        if euler != rate {
+        if let Verdict::Fails(w) = conv.identities.decide(&euler.sub(&rate)) {
             return Err(spec.diagnostic(
                 e.span,
-                "the kinematics must be linear in the quasi-velocities (q_dot = S(q) nu)",
+                format!("the kinematics must be linear in the quasi-velocities (q_dot = S(q) nu; sum nu dq_dot/dnu - q_dot: {w})"),
                 Some("each term must contain exactly one quasi-velocity to the first power".into()),
             ));
         }
@@ -69,12 +70,12 @@ pub fn check_constraints(conv: &Converter, kin: &Kinematics) -> Result<(), Diagn
             }
             ConstraintForm::Expression(e) => {
                 let expr = conv.convert(e)?;
-                let homogeneous = is_homogeneous(conv, &expr, 1);
+                let homogeneous = homogeneity(conv, &expr, 1);
                 conv.fits(e.span, Subject::Derived("the derivatives of this constraint"))?;
-                if !homogeneous {
+                if let Verdict::Fails(w) = homogeneous {
                     return Err(spec.diagnostic(
                         e.span,
-                        format!("constraint `{}` is not linear in the velocities", c.name),
+                        format!("constraint `{}` is not linear in the velocities (sum q_dot dc/dq_dot - c: {w})", c.name),
                         Some("a Pfaffian constraint is W(q) q_dot = 0: every term has exactly one q_dot, to the first power".into()),
                     ));
                 }
@@ -87,7 +88,7 @@ pub fn check_constraints(conv: &Converter, kin: &Kinematics) -> Result<(), Diagn
         for a in 0..k {
             let ws = (0..n).fold(Expr::zero(), |acc, j| acc.add(&row[j].mul(&kin.s[j][a])));
             conv.fits(c.span, Subject::Derived("W S for this constraint"))?;
-            if !ws.is_zero() {
+            if let Verdict::Fails(w) = conv.identities.decide(&ws) {
                 let nu = &spec.reduction.velocities[a].name;
                 // Printed only when short: the message is one line of a terminal.
                 let shown = if ws.size() <= SHOWN_SIZE {
@@ -98,7 +99,7 @@ pub fn check_constraints(conv: &Converter, kin: &Kinematics) -> Result<(), Diagn
                 return Err(spec.diagnostic(
                     spec.reduction.kinematics_span,
                     format!(
-                        "the kinematics violate constraint `{}`: W S is not zero in the column of `{nu}` (it is {shown})",
+                        "the kinematics violate constraint `{}`: W S is not zero in the column of `{nu}` (it is {shown}; {w})",
                         c.name,
                     ),
                     Some("choose q_dot = S(q) nu so that every constraint holds for all nu".into()),

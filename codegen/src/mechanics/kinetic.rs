@@ -7,6 +7,7 @@
 //!   `d r/dt = sum_k (d r/d q_k) q_dot_k`, then as for an expression.
 
 use super::convert::Converter;
+use super::identity::Verdict;
 use super::too_large::Subject;
 use crate::symbolic::{Expr, Rational};
 use model_spec::{Diagnostic, Kinetic};
@@ -25,10 +26,11 @@ pub fn euler_operator(conv: &Converter, e: &Expr) -> Expr {
     })
 }
 
-pub fn is_homogeneous(conv: &Converter, e: &Expr, degree: i64) -> bool {
-    euler_operator(conv, e)
-        .sub(&e.scale(&Rational::from_integer(degree.into())))
-        .is_zero()
+/// Whether `e` is homogeneous of `degree` in the coordinate velocities: Euler's identity
+/// `sum_i q_dot_i de/dq_dot_i = degree e`, decided with a witness of its failure.
+pub fn homogeneity(conv: &Converter, e: &Expr, degree: i64) -> Verdict {
+    let defect = euler_operator(conv, e).sub(&e.scale(&Rational::from_integer(degree.into())));
+    conv.identities.decide(&defect)
 }
 
 /// `d/dt` of a function of `q` along `q_dot`.
@@ -62,11 +64,11 @@ pub fn kinetic_energy(conv: &Converter) -> Result<KineticEnergy, Diagnostic> {
             }
             for i in 0..n {
                 for j in (i + 1)..n {
-                    if mass[i][j] != mass[j][i] {
+                    if let Verdict::Fails(w) = conv.identities.decide(&mass[i][j].sub(&mass[j][i])) {
                         return Err(spec.diagnostic(
                             rows[j][i].span,
                             format!(
-                                "the mass matrix is not symmetric: entry ({}, {}) differs from entry ({}, {})",
+                                "the mass matrix is not symmetric: entry ({}, {}) differs from entry ({}, {}) (the difference: {w})",
                                 j + 1,
                                 i + 1,
                                 i + 1,
@@ -104,12 +106,12 @@ pub fn kinetic_energy(conv: &Converter) -> Result<KineticEnergy, Diagnostic> {
 }
 
 fn from_energy(conv: &Converter, t: &Expr, span: model_spec::Span) -> Result<KineticEnergy, Diagnostic> {
-    let homogeneous = is_homogeneous(conv, t, 2);
+    let homogeneous = homogeneity(conv, t, 2);
     conv.fits(span, Subject::Derived("the derivatives of this kinetic energy"))?;
-    if !homogeneous {
+    if let Verdict::Fails(w) = homogeneous {
         return Err(conv.spec.diagnostic(
             span,
-            "the kinetic energy is not quadratic in the velocities",
+            format!("the kinetic energy is not quadratic in the velocities (sum q_dot dT/dq_dot - 2 T: {w})"),
             Some(
                 "every term of T must be a product of exactly two coordinate velocities (q_dot) times a function of q"
                     .into(),

@@ -22,8 +22,9 @@
 //! on the derivation.
 
 use super::convert::Converter;
+use super::identity::Verdict;
 use super::kinematics::Kinematics;
-use super::kinetic::{KineticEnergy, is_homogeneous};
+use super::kinetic::{KineticEnergy, homogeneity};
 use super::too_large::{Subject, kinematics_suspects};
 use crate::symbolic::{Expr, Rational, Symbol};
 use model_spec::Diagnostic;
@@ -71,12 +72,14 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
     let rayleigh = match &spec.rayleigh {
         Some(e) => {
             let r = conv.convert(e)?;
-            let homogeneous = is_homogeneous(conv, &r, 2);
+            let homogeneous = homogeneity(conv, &r, 2);
             conv.fits(e.span, Subject::Derived("the derivatives of this Rayleigh function"))?;
-            if !homogeneous {
+            if let Verdict::Fails(w) = homogeneous {
                 return Err(spec.diagnostic(
                     e.span,
-                    "the Rayleigh function is not quadratic in the velocities",
+                    format!(
+                        "the Rayleigh function is not quadratic in the velocities (sum q_dot dR/dq_dot - 2 R: {w})"
+                    ),
                     Some(
                         "every term of R must be a product of exactly two coordinate velocities times a function of q"
                             .into(),

@@ -14,6 +14,7 @@
 //! is blamed).
 
 mod convert;
+mod identity;
 mod jacobian;
 mod kinematics;
 mod kinetic;

@@ -8,6 +8,7 @@
 //! unit rows in `N`.
 
 use super::convert::Converter;
+use super::identity::{Verdict, Witness};
 use super::kinematics::Kinematics;
 use super::maggi::Projected;
 use super::too_large::Subject;
@@ -62,6 +63,57 @@ fn invert(mut a: Vec<Vec<Rational>>) -> Option<Vec<Vec<Rational>>> {
         }
     }
     Some(inv)
+}
+
+/// `e` written without the group coordinates, when it does not depend on them.
+///
+/// The canonical form may keep a group coordinate in an expression that does not depend on it
+/// (`sin(theta)^-1 sin(theta) u`, the mass matrix of a body on SO(3) in Euler angles with body
+/// velocities). Then every derivative `de/dg` vanishes identically (decided with a witness), and
+/// `e` equals its value at any point of the group where it is defined: the group coordinates are
+/// set, one by one, to the first of a few simple values at which no denominator becomes exactly
+/// zero.
+/// Why a group coordinate could not be dropped.
+enum GroupDependence {
+    /// `e` depends on it: its derivative there is the witness.
+    Depends(Symbol, Witness),
+    /// `e` does not depend on it, but has a zero denominator at every value tried.
+    NoRegularValue(Symbol),
+}
+
+fn drop_group(conv: &Converter, e: &Expr, group: &[Symbol]) -> Result<Expr, GroupDependence> {
+    let present: Vec<Symbol> = group.iter().copied().filter(|g| e.depends_on(*g)).collect();
+    for &g in &present {
+        if let Verdict::Fails(w) = conv.identities.decide(&e.diff(g)) {
+            return Err(GroupDependence::Depends(g, w));
+        }
+    }
+    let mut out = e.clone();
+    for &g in &present {
+        let regular = group_values()
+            .into_iter()
+            .find_map(|value| out.try_subs(&BTreeMap::from([(g, value)])).ok());
+        match regular {
+            Some(v) => out = v,
+            None => return Err(GroupDependence::NoRegularValue(g)),
+        }
+    }
+    Ok(out)
+}
+
+/// The values a group coordinate is set to when an expression is independent of it, simplest
+/// first: 0 makes sines vanish and cosines one, pi/2 the other way round (the nutation angle of
+/// Euler angles, whose sine divides); the rational ones avoid the zeros of sines and cosines of
+/// every rational multiple of the coordinate.
+fn group_values() -> Vec<Expr> {
+    let q = |n: i64, d: i64| Expr::constant(Rational::new(n.into(), d.into()));
+    vec![
+        Expr::zero(),
+        Expr::pi().scale(&Rational::new(1.into(), 2.into())),
+        q(1, 2),
+        q(1, 3),
+        q(2, 7),
+    ]
 }
 
 pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Result<ReducedEquations, Diagnostic> {
@@ -142,22 +194,33 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         .collect();
 
     let reduce_one = |e: &Expr| e.subs(&q_of);
-    let depends_on_group = |e: &Expr| group.iter().copied().find(|g| e.depends_on(*g));
-    let symmetry_error = |what: &str, g: Symbol, span| {
-        spec.diagnostic(
+    let depends_on_group = |e: &Expr| drop_group(conv, e, &group);
+    let symmetry_error = |what: &str, dependence: GroupDependence, span| {
+        match dependence {
+        GroupDependence::Depends(g, w) => spec.diagnostic(
             span,
             format!(
-                "the declared symmetry is not one: {what} still depends on group coordinate `{}` after reduction",
+                "the declared symmetry is not one: {what} still depends on group coordinate `{}` after reduction (its derivative in `{}`: {w})",
+                sym.name(g),
                 sym.name(g)
             ),
             Some("remove it from [reduction] group, or make the model independent of it".into()),
-        )
+        ),
+        GroupDependence::NoRegularValue(g) => spec.diagnostic(
+            span,
+            format!(
+                "{what} does not depend on group coordinate `{}`, but is undefined at every value of it tried (0, 1/2, 1/3, 2/7, pi/2)",
+                sym.name(g)
+            ),
+            Some("write the kinematics so that the reduced equations are defined at generic values of the group coordinates".into()),
+        ),
+    }
     };
     // Blame the most specific source first.
     if let Some(p) = &spec.potential {
         let reduced = reduce_one(&conv.convert(p)?);
         conv.fits(p.span, Subject::Derived("this potential in the shape variables"))?;
-        if let Some(g) = depends_on_group(&reduced) {
+        if let Err(g) = depends_on_group(&reduced) {
             return Err(symmetry_error("the potential", g, p.span));
         }
     }
@@ -208,17 +271,15 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         for b in 0..k {
             let e = reduce_one(&projected.n[a][b]);
             conv.fits(red.span, reduced)?;
-            if let Some(g) = depends_on_group(&e) {
-                return Err(symmetry_error("the mass matrix N", g, group_span));
-            }
+            let e = depends_on_group(&e).map_err(|g| symmetry_error("the mass matrix N", g, group_span))?;
+            conv.fits(red.span, reduced)?;
             nmat[state_of_velocity[a]][state_of_velocity[b]] = e;
         }
         for (slot, (src, label)) in sources.iter().zip(labels).enumerate() {
             let e = reduce_one(&src[a]);
             conv.fits(red.span, reduced)?;
-            if let Some(g) = depends_on_group(&e) {
-                return Err(symmetry_error(label, g, group_span));
-            }
+            let e = depends_on_group(&e).map_err(|g| symmetry_error(label, g, group_span))?;
+            conv.fits(red.span, reduced)?;
             vectors[slot][state_of_velocity[a]] = e;
         }
     }
@@ -228,20 +289,15 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         let rate = (0..n).fold(Expr::zero(), |acc, j| acc.add(&kinem.rates[j].scale(&coeffs[j])));
         let rate = reduce_one(&rate);
         conv.fits(red.span, reduced)?;
-        if let Some(g) = depends_on_group(&rate) {
-            return Err(symmetry_error(
-                &format!("the rate of shape `{}`", red.shape[s].name),
-                g,
-                group_span,
-            ));
-        }
+        let rate = depends_on_group(&rate)
+            .map_err(|g| symmetry_error(&format!("the rate of shape `{}`", red.shape[s].name), g, group_span))?;
+        conv.fits(red.span, reduced)?;
         vectors[0][i] = rate;
     }
     let energy = reduce_one(&projected.energy);
     conv.fits(red.span, reduced)?;
-    if let Some(g) = depends_on_group(&energy) {
-        return Err(symmetry_error("the energy", g, group_span));
-    }
+    let energy = depends_on_group(&energy).map_err(|g| symmetry_error("the energy", g, group_span))?;
+    conv.fits(red.span, reduced)?;
     let group_rates = red.group.iter().map(|(i, _)| reduce_one(&kinem.rates[*i])).collect();
     conv.fits(red.span, reduced)?;
     let mut outputs = Vec::with_capacity(spec.outputs.len());

@@ -97,7 +97,8 @@ impl SymbolTable {
         self.names.get(s.0 as usize).map(String::as_str).unwrap_or("?")
     }
 
-    /// The symbol of a resolved spec name; definitions have none (they are substituted).
+    /// The symbol of a resolved spec name; definitions have none (they are substituted), nor has
+    /// the constant pi.
     pub fn of(&self, name: Name) -> Option<Symbol> {
         Some(match name {
             Name::Parameter(i) => self.param(i),
@@ -106,7 +107,7 @@ impl SymbolTable {
             Name::Velocity(i) => self.velocity(i),
             Name::Shape(i) => self.shape(i),
             Name::Time => self.time(),
-            Name::Definition(_) => return None,
+            Name::Definition(_) | Name::Pi => return None,
         })
     }
 }

@@ -29,6 +29,8 @@ pub enum Func {
     Ln,
     /// The tangent.
     Tan,
+    /// The absolute value. In a monomial its exponent is always 1 or -1: `|a|^2 = a^2`.
+    Abs,
 }
 
 impl Func {
@@ -38,6 +40,7 @@ impl Func {
             Func::Exp => "exp",
             Func::Ln => "ln",
             Func::Tan => "tan",
+            Func::Abs => "abs",
         }
     }
 
@@ -47,6 +50,7 @@ impl Func {
             Func::Exp => Ok(arg.exp()),
             Func::Ln => arg.ln(),
             Func::Tan => Ok(arg.tan()),
+            Func::Abs => Ok(arg.abs()),
         }
     }
 
@@ -56,6 +60,7 @@ impl Func {
             Func::Exp => arg.exp(),
             Func::Ln => super::func::ln_lenient(arg, err),
             Func::Tan => arg.tan(),
+            Func::Abs => arg.abs(),
         }
     }
 }
@@ -69,6 +74,9 @@ pub enum Atom {
     Pow(Expr, Rational),
     /// An opaque function of a canonical argument.
     Func(Func, Expr),
+    /// The number pi: an atom, so that the sines and cosines of its multiples can be reduced
+    /// exactly (see [`super::trig`]) while its value stays transcendental.
+    Pi,
 }
 
 impl Atom {
@@ -88,6 +96,7 @@ impl Atom {
             Atom::Symbol(t) => *t == s,
             Atom::Pow(b, _) => b.depends_on(s),
             Atom::Func(_, a) => a.depends_on(s),
+            Atom::Pi => false,
         }
     }
 
@@ -97,13 +106,14 @@ impl Atom {
             Atom::Symbol(t) => pred(*t),
             Atom::Pow(b, _) => b.depends_on_any(pred),
             Atom::Func(_, a) => a.depends_on_any(pred),
+            Atom::Pi => false,
         }
     }
 
     /// The size of what the atom contains (0 for a symbol): its base and exponent, or its argument.
     pub(crate) fn size(&self) -> u64 {
         match self {
-            Atom::Symbol(_) => 0,
+            Atom::Symbol(_) | Atom::Pi => 0,
             Atom::Pow(b, r) => b.size() + size::number_weight(r),
             Atom::Func(_, a) => a.size(),
         }
@@ -112,7 +122,7 @@ impl Atom {
     /// Nesting depth: 0 for a symbol, one more than the base or argument otherwise.
     pub(crate) fn depth(&self) -> u32 {
         match self {
-            Atom::Symbol(_) => 0,
+            Atom::Symbol(_) | Atom::Pi => 0,
             Atom::Pow(b, _) | Atom::Func(_, b) => b.depth().saturating_add(1),
         }
     }
@@ -124,6 +134,7 @@ impl Atom {
             }
             Atom::Pow(b, _) => b.collect_symbols(out),
             Atom::Func(_, a) => a.collect_symbols(out),
+            Atom::Pi => {}
         }
     }
 
@@ -135,6 +146,7 @@ impl Atom {
             Atom::Symbol(s) => Expr::symbol(*s),
             Atom::Pow(b, r) => pow_rat_lenient(b, r, &mut None),
             Atom::Func(f, a) => f.apply_lenient(a, &mut None),
+            Atom::Pi => Expr::pi(),
         }
     }
 }

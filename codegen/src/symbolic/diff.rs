@@ -18,6 +18,7 @@
 use super::budget::{self, Meter};
 use super::error::{Flag, raise};
 use super::expr::{Term, mul_terms_into};
+use super::func::abs_power;
 use super::power::{pow_rat_lenient, powi_lenient};
 use super::rational::int;
 use super::{Atom, Expr, Func, Monomial, Rational, Symbol, SymbolicError, Trig};
@@ -55,6 +56,7 @@ fn diff_term_into(t: &Term, s: Symbol, out: &mut Vec<Term>, err: &mut Flag, mete
                     out.extend(rest.terms_slice().iter().cloned());
                 }
             }
+            Atom::Pi => {}
             _ if !atom.depends_on(s) => {}
             Atom::Pow(b, r) => {
                 let db = b.diff(s);
@@ -69,6 +71,8 @@ fn diff_term_into(t: &Term, s: Symbol, out: &mut Vec<Term>, err: &mut Flag, mete
                     Func::Exp => Expr::atom_power(atom.clone(), 1),
                     Func::Ln => powi_lenient(a, -1, err),
                     Func::Tan => Expr::one().add(&Expr::atom_power(atom.clone(), 2)),
+                    // d|a| = a |a|^-1 da (undefined at a = 0, like |a| is not differentiable).
+                    Func::Abs => a.mul_lenient(&abs_power(atom, a, -1, err), err),
                 };
                 let inner = fprime.mul_lenient(&da, err);
                 multiply_into(&lowered(t, idx, *e, int(i64::from(*e)), err), &inner, out, err, meter);
@@ -107,6 +111,9 @@ fn lowered(t: &Term, idx: usize, e: i32, scale: Rational, err: &mut Flag) -> Exp
     for (j, (a, ea)) in factors.iter().enumerate() {
         if j != idx {
             kept.push((a.clone(), *ea));
+        } else if let (Atom::Func(Func::Abs, inner), true) = (a, lower != 0 && lower % 2 == 0) {
+            // |a|^-2 is a^-2: the exponent of an abs atom stays 1 or -1.
+            marker = Some(powi_lenient(inner, lower, err));
         } else if lower != 0 {
             match i32::try_from(lower) {
                 Ok(l) => kept.push((a.clone(), l)),

@@ -109,6 +109,7 @@ fn write_rational(c: &Rational, f: &mut dyn Write) -> fmt::Result {
 fn write_atom(a: &Atom, names: &dyn Fn(Symbol) -> String, f: &mut dyn Write) -> fmt::Result {
     match a {
         Atom::Symbol(s) => f.write_str(&names(*s)),
+        Atom::Pi => f.write_str("pi"),
         Atom::Pow(b, r) => {
             if *r.numer() == 1.into() && *r.denom() == 2.into() {
                 f.write_str("sqrt(")?;

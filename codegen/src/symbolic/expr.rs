@@ -411,7 +411,13 @@ impl Expr {
 
     /// `cos(self)`.
     pub fn cos(&self) -> Expr {
-        Expr::kernel(cos_kernel(self.clone()))
+        let (s, k) = cos_kernel(self.clone());
+        Expr::single(Rational::from_integer(s.into()), Monomial::one(), k)
+    }
+
+    /// The number pi.
+    pub fn pi() -> Expr {
+        Expr::atom_power(Atom::Pi, 1)
     }
 
     // ----- queries ------------------------------------------------------------------------

@@ -83,6 +83,7 @@ pub mod display;
 pub mod error;
 pub mod eval;
 pub mod expr;
+pub mod fraction;
 pub mod func;
 pub mod monomial;
 pub mod ops;

@@ -13,10 +13,11 @@ use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
 use super::error::{Flag, raise};
+use super::func::abs_power;
 use super::power::pow_rat_lenient;
 use super::rational::int;
 use super::size;
-use super::{Atom, Expr, Symbol, SymbolicError};
+use super::{Atom, Expr, Func, Symbol, SymbolicError};
 
 /// A product of atoms raised to nonzero integer powers, sorted by atom, each atom at most once.
 /// Cloning is a reference-count increment.
@@ -163,6 +164,10 @@ pub(crate) fn mono_mul(a: &Monomial, b: &Monomial, err: &mut Flag) -> (Monomial,
                         // Pow atoms carry monomial exponent 1, but honour the exponents anyway.
                         let total = r * int(i64::from(*ex)) + s * int(i64::from(*ey));
                         Some(pow_rat_lenient(base, &total, err))
+                    }
+                    (Atom::Func(Func::Abs, inner), _) => {
+                        let total = i64::from(*ex) + i64::from(*ey);
+                        (total != 0).then(|| abs_power(x, inner, total, err))
                     }
                     _ => match ex.checked_add(*ey) {
                         Some(0) => None,

@@ -36,8 +36,9 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 use super::budget;
 use super::error::{Flag, checked, raise};
 use super::expr::Term;
+use super::func::abs_power;
 use super::rational::{MAX_ROOT_DEGREE, exact_i64, exact_root, floor_frac, int, pow_i32, split_perfect_power};
-use super::{Atom, Expr, Monomial, Rational, SymbolicError, Trig};
+use super::{Atom, Expr, Func, Monomial, Rational, SymbolicError, Trig};
 
 /// `base^n` for an integer `n`; total, recording errors in `err`.
 pub(crate) fn powi_lenient(base: &Expr, n: i64, err: &mut Flag) -> Expr {
@@ -108,6 +109,7 @@ fn powi_term(t: &Term, n: i32, err: &mut Flag) -> Expr {
         let total = i64::from(*e) * i64::from(n);
         match atom {
             Atom::Pow(b, r) => extras.push(pow_rat_lenient(b, &(r * int(total)), err)),
+            Atom::Func(Func::Abs, inner) => extras.push(abs_power(atom, inner, total, err)),
             _ => match i32::try_from(total) {
                 Ok(en) => kept.push((atom.clone(), en)),
                 Err(_) => {
@@ -156,54 +158,80 @@ pub(crate) fn pow_rat_lenient(base: &Expr, r: &Rational, err: &mut Flag) -> Expr
     if let [t] = base.terms_slice() {
         return pow_rat_term(t, r, err);
     }
-    let c = base.terms_slice()[0].coeff.clone();
-    let even_root = r.denom().is_even();
-    let c_abs = c.abs();
-    // Keep the sign inside the base for even roots; pull (-1)^r out for odd ones.
-    let divisor = if c.is_negative() && even_root {
-        c_abs.clone()
-    } else {
-        c.clone()
-    };
-    let Some(inv) = pow_i32(&divisor, -1) else {
+    let c_abs = base.terms_slice()[0].coeff.abs();
+    // The sign stays inside the base: a fractional power is computed as `powf`, defined for a
+    // non-negative base, and pulling `(-1)^r` out would define it where the base is negative.
+    let Some(inv) = pow_i32(&c_abs, -1) else {
         // Leading coefficients are nonzero; the marker keeps the value regardless.
         return Expr::pow_atom(base.clone(), r.clone());
     };
-    let mut outer = const_pow(&c_abs, r, err);
-    if c.is_negative() && !even_root && r.numer().is_odd() {
-        outer = outer.neg();
-    }
+    let outer = const_pow(&c_abs, r, err);
     outer.mul_lenient(&opaque_pow(&base.scale(&inv), r, err), err)
 }
 
 /// `(c m k)^r` for a non-integer `r`.
+///
+/// Only rewrites that keep the value wherever the power is defined (a non-negative base): the
+/// positive constant `|c|^r` comes out; a single factor `(a^s)^r` is `a^(s r)` for odd or
+/// fractional `s` (where `a^s >= 0`, so is `a`) and `|a|^(s r)` for even `s` (`sqrt(x^2) = |x|`);
+/// a product of several factors, a kernel or a negative sign stays inside one atom
+/// (`sqrt(k x)` is not `sqrt(k) sqrt(x)`, which is undefined where both are negative).
 fn pow_rat_term(t: &Term, r: &Rational, err: &mut Flag) -> Expr {
     let c = &t.coeff;
-    let even_root = r.denom().is_even();
-    if c.is_negative() && even_root {
-        if t.mono.is_one() && t.trig == Trig::One {
-            raise(err, SymbolicError::FractionalPowerOfNegative);
-        }
-        let rest = Expr::single(-Rational::one(), t.mono.clone(), t.trig.clone());
-        return const_pow(&c.abs(), r, err).mul_lenient(&opaque_pow(&rest, r, err), err);
+    if t.mono.is_one() && t.trig == Trig::One {
+        return const_power(c, r, err);
     }
-    let mut result = const_pow(&c.abs(), r, err);
+    let outer = const_pow(&c.abs(), r, err);
+    let unit = if c.is_negative() {
+        -Rational::one()
+    } else {
+        Rational::one()
+    };
+    let inner = match (t.mono.factors(), &t.trig) {
+        ([(atom, e)], Trig::One) if !c.is_negative() => factor_pow_rat(atom, *e, r, err),
+        _ => opaque_pow(&Expr::single(unit, t.mono.clone(), t.trig.clone()), r, err),
+    };
+    outer.mul_lenient(&inner, err)
+}
+
+/// `c^r` for a nonzero constant: exact for positive `c`; for negative `c` the real odd root
+/// (`(-8)^(1/3) = -2`), and an error for an even root.
+fn const_power(c: &Rational, r: &Rational, err: &mut Flag) -> Expr {
+    if c.is_negative() && r.denom().is_even() {
+        raise(err, SymbolicError::FractionalPowerOfNegative);
+        return Expr::pow_atom(Expr::constant(c.clone()), r.clone());
+    }
+    let magnitude = const_pow(&c.abs(), r, err);
     if c.is_negative() && r.numer().is_odd() {
-        result = result.neg();
+        magnitude.neg()
+    } else {
+        magnitude
     }
-    for (atom, e) in t.mono.factors() {
-        let q = r * int(i64::from(*e));
-        let f = match atom {
-            Atom::Pow(b, s) => pow_rat_lenient(b, &(s * &q), err),
-            _ => atom_pow_rat(atom, &q, err),
-        };
-        result = result.mul_lenient(&f, err);
+}
+
+/// `(a^e)^r` for one factor of a monomial (see [`pow_rat_term`]).
+fn factor_pow_rat(atom: &Atom, e: i32, r: &Rational, err: &mut Flag) -> Expr {
+    let q = r * int(i64::from(e));
+    match atom {
+        // A power atom carries exponent 1: (b^s)^r = b^(s r), unless s is an even integer.
+        Atom::Pow(b, s) if !(s.is_integer() && s.to_integer().is_even()) => pow_rat_lenient(b, &(s * r), err),
+        Atom::Pow(b, s) => abs_pow_rat(&b.abs(), &(s * r), err),
+        _ if e % 2 == 0 => abs_pow_rat(&Expr::atom_power(atom.clone(), 1).abs(), &q, err),
+        _ => atom_pow_rat(atom, &q, err),
     }
-    if t.trig != Trig::One {
-        let kernel = Expr::kernel(t.trig.clone());
-        result = result.mul_lenient(&opaque_pow(&kernel, r, err), err);
+}
+
+/// `|a|^q` for the canonical `abs = |a|`: an integer power normalised by [`abs_power`], a
+/// fractional one as the power of the absolute value.
+fn abs_pow_rat(abs: &Expr, q: &Rational, err: &mut Flag) -> Expr {
+    if let Some(n) = exact_i64(q) {
+        return powi_lenient(abs, n, err);
     }
-    result
+    match abs.single_atom() {
+        Some(Atom::Func(Func::Abs, _)) => opaque_pow(abs, q, err),
+        // |a| was simplified away (a square, a constant): an ordinary power of it.
+        _ => pow_rat_lenient(abs, q, err),
+    }
 }
 
 /// `a^q` for a symbol or function atom: Laurent part `a^floor(q)` times the atom `a^frac(q)`.

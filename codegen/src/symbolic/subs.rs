@@ -56,6 +56,8 @@ impl Expr {
                     continue;
                 }
                 let value = match atom {
+                    // Constant atoms were kept above.
+                    Atom::Pi => Expr::pi(),
                     Atom::Symbol(x) => match map.get(x) {
                         Some(v) => powi_lenient(v, i64::from(*e), err),
                         None => Expr::atom_power(atom.clone(), *e),

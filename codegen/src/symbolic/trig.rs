@@ -25,9 +25,9 @@
 
 use std::collections::BTreeSet;
 
-use num_traits::Signed;
+use num_traits::{Signed, ToPrimitive};
 
-use super::{Expr, Symbol};
+use super::{Atom, Expr, Rational, Symbol};
 
 /// The trigonometric factor of a term.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -92,23 +92,65 @@ pub(crate) fn negative_position(a: &Expr) -> bool {
 
 /// `sin(a)` as `(sign, kernel)` with `sign` in {-1, 0, 1}; sign 0 means `sin(0) = 0`.
 pub(crate) fn sin_kernel(a: Expr) -> (i8, Trig) {
-    if a.is_zero() {
-        (0, Trig::One)
-    } else if negative_position(&a) {
-        (-1, Trig::Sin(a.neg()))
-    } else {
-        (1, Trig::Sin(a))
-    }
+    kernel(a, false)
 }
 
-/// `cos(a)` as a kernel (`cos(0)` is the kernel `One`).
-pub(crate) fn cos_kernel(a: Expr) -> Trig {
+/// `cos(a)` as `(sign, kernel)` with `sign` in {-1, 1} (`cos(0)` is the kernel `One`).
+pub(crate) fn cos_kernel(a: Expr) -> (i8, Trig) {
+    kernel(a, true)
+}
+
+/// `sin(a)` or `cos(a)` in canonical form: whole quarter turns of `pi` in the argument turned
+/// into signs and a swap of sine and cosine (`sin(x + pi/2) = cos(x)`, `cos(x + pi) = -cos(x)`),
+/// other multiples of `pi` reduced into `[0, 2 pi)`, the argument brought into positive position
+/// by parity.
+fn kernel(a: Expr, cosine: bool) -> (i8, Trig) {
+    let (mut a, quarter_turns) = reduce_pi(a);
+    let (mut sign, mut is_cos) = (1i8, cosine);
+    for _ in 0..quarter_turns {
+        // sin(x + pi/2) = cos(x), cos(x + pi/2) = -sin(x).
+        if is_cos {
+            sign = -sign;
+        }
+        is_cos = !is_cos;
+    }
     if a.is_zero() {
-        Trig::One
-    } else if negative_position(&a) {
-        Trig::Cos(a.neg())
+        return if is_cos { (sign, Trig::One) } else { (0, Trig::One) };
+    }
+    if negative_position(&a) {
+        // The pi coefficient was in [0, 2) and may now be in (-2, 0]: reduce it again (no whole
+        // quarter turns can appear, and the leading term is not the pi term, whose coefficient
+        // was positive).
+        a = reduce_pi(a.neg()).0;
+        if !is_cos {
+            sign = -sign;
+        }
+    }
+    (sign, if is_cos { Trig::Cos(a) } else { Trig::Sin(a) })
+}
+
+/// Splits `a = rest + c pi` (`c` rational) into `rest + c' pi` with `c'` in `[0, 2)` and not a
+/// multiple of 1/2, and the number of quarter turns `c - c'` holds modulo 4.
+fn reduce_pi(a: Expr) -> (Expr, u8) {
+    let pi_term = a
+        .terms_slice()
+        .iter()
+        .find(|t| t.trig == Trig::One && matches!(t.mono.factors(), [(Atom::Pi, 1)]));
+    let Some(t) = pi_term else {
+        return (a, 0);
+    };
+    let c = t.coeff.clone();
+    let two = Rational::from_integer(2.into());
+    // c mod 2 in [0, 2).
+    let reduced = &c - (&c / &two).floor() * &two;
+    let doubled = &reduced * &two;
+    let pi = Expr::pi();
+    let rest = a.sub(&pi.scale(&c));
+    if doubled.is_integer() {
+        let quarter_turns = doubled.to_integer().to_u8().unwrap_or(0);
+        (rest, quarter_turns)
     } else {
-        Trig::Cos(a)
+        (rest.add(&pi.scale(&reduced)), 0)
     }
 }
 
@@ -122,15 +164,15 @@ pub(crate) enum TrigProduct {
 
 /// Product-to-sum for two kernels.
 pub(crate) fn trig_mul(x: &Trig, y: &Trig) -> TrigProduct {
+    let negated = |(s, k): (i8, Trig)| (-s, k);
     match (x, y) {
         (Trig::One, k) | (k, Trig::One) => TrigProduct::Single(k.clone()),
-        (Trig::Sin(a), Trig::Sin(b)) => TrigProduct::Half([(1, cos_kernel(a.sub(b))), (-1, cos_kernel(a.add(b)))]),
-        (Trig::Cos(a), Trig::Cos(b)) => TrigProduct::Half([(1, cos_kernel(a.sub(b))), (1, cos_kernel(a.add(b)))]),
+        (Trig::Sin(a), Trig::Sin(b)) => TrigProduct::Half([cos_kernel(a.sub(b)), negated(cos_kernel(a.add(b)))]),
+        (Trig::Cos(a), Trig::Cos(b)) => TrigProduct::Half([cos_kernel(a.sub(b)), cos_kernel(a.add(b))]),
         (Trig::Sin(a), Trig::Cos(b)) => TrigProduct::Half([sin_kernel(a.add(b)), sin_kernel(a.sub(b))]),
         (Trig::Cos(a), Trig::Sin(b)) => {
             // cos a sin b = (sin(a + b) - sin(a - b)) / 2
-            let (s, k) = sin_kernel(a.sub(b));
-            TrigProduct::Half([sin_kernel(a.add(b)), (-s, k)])
+            TrigProduct::Half([sin_kernel(a.add(b)), negated(sin_kernel(a.sub(b)))])
         }
     }
 }

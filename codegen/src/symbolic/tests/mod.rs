@@ -4,3 +4,4 @@
 mod facts;
 mod mechanics;
 mod props;
+mod radicals;
