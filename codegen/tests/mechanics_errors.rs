@@ -65,6 +65,16 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "kinematics_not_linear.toml:9:25:",
         "linear in the quasi-velocities",
     ),
+    (
+        "kinematics_add_a_constraint.toml",
+        "kinematics_add_a_constraint.toml:13:14:",
+        "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1; the velocity x_dot = 0.707107, y_dot = -0.707107",
+    ),
+    (
+        "dependent_quasi_velocities.toml",
+        "dependent_quasi_velocities.toml:12:14:",
+        "the quasi-velocities are not independent",
+    ),
 ];
 
 /// The specs that exceed the size budget: (file, location, message).

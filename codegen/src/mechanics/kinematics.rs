@@ -48,10 +48,11 @@ pub fn kinematics(conv: &Converter) -> Result<Kinematics, Diagnostic> {
 }
 
 /// Checks every constraint: linear in the velocities, and satisfied identically by the
-/// kinematics (`W(q) S(q) nu = 0` for all `q`, `nu`).
-pub fn check_constraints(conv: &Converter, kin: &Kinematics) -> Result<(), Diagnostic> {
+/// kinematics (`W(q) S(q) nu = 0` for all `q`, `nu`). Returns the rows of `W`.
+pub fn check_constraints(conv: &Converter, kin: &Kinematics) -> Result<Vec<Vec<Expr>>, Diagnostic> {
     let spec = conv.spec;
     let n = spec.coordinates.len();
+    let mut rows = Vec::with_capacity(spec.constraints.len());
     for c in &spec.constraints {
         let row: Vec<Expr> = match &c.form {
             ConstraintForm::Row(entries) => {
@@ -106,6 +107,7 @@ pub fn check_constraints(conv: &Converter, kin: &Kinematics) -> Result<(), Diagn
                 ));
             }
         }
+        rows.push(row);
     }
-    Ok(())
+    Ok(rows)
 }

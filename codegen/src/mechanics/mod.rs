@@ -5,8 +5,10 @@
 //! -> the Jacobians of the forces and of `N`.
 //! Every check of the spec contract that needs algebra happens here, with a located diagnostic:
 //! symmetric mass matrix, quadratic `T` and `R`, linear constraints and kinematics, `W S = 0`,
-//! solvable shape variables, group coordinates that drop out, and `N` nonsingular at the
-//! parameter defaults.
+//! kinematics that span exactly the velocities the constraints allow, solvable shape variables,
+//! group coordinates that drop out, and `N` nonsingular at the parameter defaults. Each identity
+//! is decided exactly where the algebra allows and otherwise numerically, and refused only with
+//! a witness ([`identity`]).
 //!
 //! The whole derivation runs under a size [`Budget`] (see [`crate::symbolic::budget`]): a spec
 //! whose expressions, equations or Jacobians would grow beyond it gets a located "expression too
@@ -14,6 +16,7 @@
 //! is blamed).
 
 mod convert;
+mod freedom;
 mod identity;
 mod jacobian;
 mod kinematics;
@@ -75,7 +78,8 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Di
     let conv = convert::Converter::new(spec, &symbols, reporter, limits)?;
     let kin = kinetic::kinetic_energy(&conv)?;
     let kinem = kinematics::kinematics(&conv)?;
-    kinematics::check_constraints(&conv, &kinem)?;
+    let constraint_rows = kinematics::check_constraints(&conv, &kinem)?;
+    freedom::check(&conv, &kinem, &constraint_rows)?;
     let projected = maggi::project(&conv, &kin, &kinem)?;
     let equations = reduction::reduce(&conv, &kinem, &projected)?;
     let power = |part: &[Expr]| {

@@ -1,26 +1,33 @@
 //! `N` must be invertible where the model is used. The check is numerical, at the parameter
-//! defaults, on a fixed set of sample shape values (deterministic): relative pivots of an LU
-//! factorization below `1e-12` mean singular. `N` depends on the shape variables only, so the
-//! velocities need no sampling.
+//! defaults, at pseudo-random shape values (deterministic, the samples of [`super::identity`]):
+//! relative pivots of an LU factorization below `1e-12` mean singular. `N` depends on the shape
+//! variables only, so the velocities need no sampling.
+//!
+//! A spec is refused only when `N` is singular at every sample: then it is singular everywhere
+//! (the determinant is analytic in the shapes, and a nonzero one vanishes only on a thin set), and
+//! the kinematics or the masses are wrong. Singular at some samples only is a singularity of the
+//! chart (polar radius 0, Euler angle theta = 0), which a correct spec may have; the generated
+//! model reports it at run time where a state meets it.
 
 use super::Derived;
+use super::identity::Identities;
 use model_spec::{Diagnostic, Spec};
 use sleigh_generated::linalg::lu_factor;
 
-const SAMPLES: [f64; 4] = [0.0, 0.37, -1.13, 2.41];
+/// Shape samples tried.
+const SAMPLES: u64 = 8;
 
 pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
+    let identities = Identities::new(&d.symbols, d.parameter_defaults.clone());
     let eq = &d.equations;
     let dim = eq.state.len();
-    let shape_positions: Vec<usize> = (0..dim).filter(|i| !eq.velocity_indices.contains(i)).collect();
-    for (sample, base) in SAMPLES.iter().enumerate() {
+    let mut example = None;
+    for sample in 0..SAMPLES {
         let value = |s: crate::symbolic::Symbol| {
             if d.symbols.is_param(s) {
-                return d.parameter_defaults[s.0 as usize];
-            }
-            match shape_positions.iter().position(|&i| eq.state[i] == s) {
-                Some(j) => base + 0.29 * j as f64 * (sample as f64 + 1.0),
-                None => 0.0,
+                d.parameter_defaults[s.0 as usize]
+            } else {
+                identities.sample(s, sample)
             }
         };
         let mut n: Vec<f64> = eq.n.iter().flatten().map(|e| e.eval(&value)).collect();
@@ -28,13 +35,27 @@ pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
         let mut piv = vec![0; dim];
         let regular = lu_factor(&mut n, dim, &mut piv);
         let smallest = (0..dim).map(|i| n[i * dim + i].abs()).fold(f64::INFINITY, f64::min);
-        if !regular || !smallest.is_finite() || !(smallest > 1e-12 * scale) {
-            return Err(spec.diagnostic(
-                super::kinetic_span(spec),
-                "the reduced mass matrix N is singular at the parameter defaults",
-                Some("the kinetic energy must involve every quasi-velocity independently (check the kinematics and masses)".into()),
-            ));
+        if regular && smallest.is_finite() && smallest > 1e-12 * scale {
+            return Ok(());
+        }
+        if example.is_none() {
+            let shapes: Vec<String> = (0..dim)
+                .filter(|i| !eq.velocity_indices.contains(i))
+                .map(|i| format!("{} = {:.6}", d.symbols.name(eq.state[i]), value(eq.state[i])))
+                .collect();
+            example = Some(shapes.join(", "));
         }
     }
-    Ok(())
+    let at = match example.as_deref() {
+        Some("") | None => String::new(),
+        Some(shapes) => format!(" (for example at {shapes})"),
+    };
+    Err(spec.diagnostic(
+        super::kinetic_span(spec),
+        format!("the reduced mass matrix N is singular at the parameter defaults for every shape tried{at}"),
+        Some(
+            "the kinetic energy must involve every quasi-velocity independently (check the kinematics and masses)"
+                .into(),
+        ),
+    ))
 }

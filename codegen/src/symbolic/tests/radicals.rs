@@ -90,6 +90,20 @@ impl Rad {
     }
 }
 
+impl Rad {
+    /// Whether every base of a fractional power is away from zero at `v`: there `powf` turns the
+    /// rounding of a base that is exactly zero (`cos(-pi/2)` is 6e-17 in floating point) into a
+    /// large value (`(6e-17)^(1/3)` is 4e-6), so the tree's own value is not an oracle.
+    fn well_conditioned(&self, v: &[f64]) -> bool {
+        match self {
+            Rad::Sym(_) | Rad::Int(_) => true,
+            Rad::Add(a, b) | Rad::Mul(a, b) => a.well_conditioned(v) && b.well_conditioned(v),
+            Rad::Neg(a) | Rad::Abs(a) | Rad::Sin(a, _) | Rad::Cos(a, _) | Rad::Powi(a, _) => a.well_conditioned(v),
+            Rad::Pow(a, _) => a.well_conditioned(v) && a.value(v).abs() > 1e-6,
+        }
+    }
+}
+
 fn rad() -> impl Strategy<Value = Rad> {
     let leaf = prop_oneof![(0..NSYM).prop_map(Rad::Sym), (-2i64..=3).prop_map(Rad::Int)];
     leaf.prop_recursive(4, 16, 2, |inner| {
@@ -117,7 +131,7 @@ proptest! {
     fn rewrites_keep_the_value_wherever_it_is_defined(t in rad(), v in signed_point()) {
         prop_assume!(!t.exact_error());
         let direct = t.value(&v);
-        prop_assume!(direct.is_finite() && direct.abs() < 1e8);
+        prop_assume!(direct.is_finite() && direct.abs() < 1e8 && t.well_conditioned(&v));
         let e = t.expr();
         let (canonical, magnitude) = e.eval_with_magnitude(&|s: Symbol| v[s.0 as usize]);
         let tol = 1e-9 * (1.0 + magnitude + direct.abs());
