@@ -82,7 +82,7 @@ const CASES: &[Case] = &[
     case("unknown_function", 12, 16, "unknown function `sine` in [energy] potential", Some("did you mean `sin`?")),
     case("unknown_key", 12, 1, "unknown key `potentail` in [energy]", Some("did you mean `potential`?")),
     case("unknown_key_no_suggestion", 3, 1, "unknown key `author` in [model]", Some("the keys of [model] are `name` and `description`")),
-    case("unknown_method", 12, 18, "unknown method `.abs()`", None),
+    case("unknown_method", 12, 18, "unknown method `.cosh()`", None),
     case("unknown_name", 12, 16, "unknown name `xx` in [energy] potential", Some("did you mean `x`?")),
     case("unknown_section", 10, 2, "unknown section [energie]", Some("did you mean [energy]?")),
     case("velocity_in_potential", 12, 16, "velocity `u` cannot appear in [energy] potential", None),

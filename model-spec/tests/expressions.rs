@@ -106,7 +106,7 @@ fn errors_have_positions() {
         ("sin x", 0, "needs an argument in parentheses"),
         ("x.sin(y)", 6, "`.sin()` takes no arguments"),
         ("x.sin", 2, "needs parentheses"),
-        ("x.abs()", 2, "unknown method `.abs()`"),
+        ("x.cosh()", 2, "unknown method `.cosh()`"),
         ("x.powi(y)", 7, "integer exponent"),
         ("x.powi()", 7, "found no argument"),
         ("x.powf(1, 2)", 8, "found 2 arguments"),
