@@ -1,6 +1,7 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code)]
 
+pub mod lagrange;
 pub mod reference;
 
 use sleigh_generated::Model;
@@ -78,4 +79,31 @@ pub fn all_outputs(m: &dyn Model, t: f64, x: &[f64], group: &[f64]) -> Vec<(Stri
     m.outputs(x, group, &mut o);
     out.push(("outputs".into(), o));
     out
+}
+
+/// Classical fixed-step Runge-Kutta 4 of `y' = f(t, y)` from `t0`, `steps` steps of `h`, in
+/// place: the physical-fact tests integrate with it, independently of the library's integrators.
+pub fn rk4(f: impl Fn(f64, &[f64], &mut [f64]), t0: f64, y: &mut [f64], h: f64, steps: usize) {
+    let n = y.len();
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for step in 0..steps {
+        let t = t0 + step as f64 * h;
+        f(t, y, &mut k1);
+        for i in 0..n {
+            tmp[i] = y[i] + 0.5 * h * k1[i];
+        }
+        f(t + 0.5 * h, &tmp, &mut k2);
+        for i in 0..n {
+            tmp[i] = y[i] + 0.5 * h * k2[i];
+        }
+        f(t + 0.5 * h, &tmp, &mut k3);
+        for i in 0..n {
+            tmp[i] = y[i] + h * k3[i];
+        }
+        f(t + h, &tmp, &mut k4);
+        for i in 0..n {
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
 }
