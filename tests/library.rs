@@ -12,7 +12,7 @@
 mod common;
 
 use codegen::Interpreted;
-use common::lagrange::{D, Oracle, P, Unreduced, add_body, add_rotation, c, euler_zxz, oracle, zeros};
+use common::lagrange::{D, P, Unreduced, add_body, add_rotation, c, euler_zxz, oracle, zeros};
 use common::rk4;
 use sleigh_generated::Model;
 
@@ -49,6 +49,25 @@ struct Ranges {
     params: &'static [(&'static str, f64, f64)],
     state: &'static [(f64, f64)],
     group: &'static [(f64, f64)],
+}
+
+impl Ranges {
+    /// Parameters in the order of the ranges: what the oracle alone needs (it looks them up by
+    /// name).
+    fn params_from(&self, values: Vec<f64>) -> P {
+        P {
+            names: self.params.iter().map(|(n, _, _)| n.to_string()).collect(),
+            values,
+        }
+    }
+
+    fn sample_params(&self, rng: &mut Rng) -> P {
+        self.params_from(self.params.iter().map(|&(_, lo, hi)| rng.uniform(lo, hi)).collect())
+    }
+
+    fn sample_state(&self, rng: &mut Rng) -> Vec<f64> {
+        self.state.iter().map(|&(lo, hi)| rng.uniform(lo, hi)).collect()
+    }
 }
 
 fn params_of(model: &dyn Model, values: Vec<f64>) -> P {
@@ -190,6 +209,19 @@ fn row(n: usize, entries: &[(usize, D)]) -> Vec<D> {
     r
 }
 
+/// The kinematics of a sleigh-like body (its body velocities): x' = u cos(theta),
+/// y' = u sin(theta), theta' = w for q = (x, y, theta, rest...), and each further coordinate at
+/// its own rate, in an `n`-coordinate system.
+fn sleigh_kinematics(n: usize, theta: D) -> Vec<Vec<D>> {
+    let mut s = vec![zeros(n - 1); n];
+    s[0][0] = theta.cos();
+    s[1][0] = theta.sin();
+    for i in 2..n {
+        s[i][i - 1] = c(1.0);
+    }
+    s
+}
+
 fn values(v: &[D]) -> Vec<f64> {
     v.iter().map(|x| x.v).collect()
 }
@@ -234,10 +266,7 @@ fn polar_particle_oracle_is_goldsteins_equations() {
     // d/dt (m r^2 phi') = 0.
     let mut rng = Rng(1);
     for _ in 0..100 {
-        let p = P {
-            names: ["m", "k", "L0", "c"].map(String::from).to_vec(),
-            values: POLAR_PARAMS.iter().map(|&(_, lo, hi)| rng.uniform(lo, hi)).collect(),
-        };
+        let p = POLAR_RANGES.sample_params(&mut rng);
         let (v, w, r) = (rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(0.3, 2.0));
         let o = oracle(&Polar { shift: 0.0 }, &p, 0.0, &[v, w, r], &[0.4]);
         let hand = [
@@ -399,10 +428,9 @@ const DISK_RANGES: Ranges = Ranges {
 #[test]
 fn rolling_disk_oracle_is_blochs_equations() {
     // (I + m R^2) theta'' = u_theta, J phi'' = u_phi.
-    let model = interpret("rolling_disk");
     let mut rng = Rng(2);
     for _ in 0..100 {
-        let p = sample_params(&model, &DISK_RANGES, &mut rng);
+        let p = DISK_RANGES.sample_params(&mut rng);
         let t = rng.uniform(0.0, 10.0);
         let o = oracle(
             &RollingDisk,
@@ -613,13 +641,7 @@ impl Unreduced for ThreeLink {
         ]
     }
     fn kinematics(&self, _p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
-        let mut s = vec![zeros(4); 5];
-        s[0][0] = q[2].cos();
-        s[1][0] = q[2].sin();
-        s[2][1] = c(1.0);
-        s[3][2] = c(1.0);
-        s[4][3] = c(1.0);
-        s
+        sleigh_kinematics(5, q[2])
     }
     fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
         group.iter().chain(shape).copied().collect()
@@ -705,12 +727,7 @@ impl Unreduced for SlidingMass {
         vec![0.0, 0.0, 0.0, p["A"] * (p["Omega"] * t).sin() - p["c"] * qd[3]]
     }
     fn kinematics(&self, _p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
-        let mut s = vec![zeros(3); 4];
-        s[0][0] = q[2].cos();
-        s[1][0] = q[2].sin();
-        s[2][1] = c(1.0);
-        s[3][2] = c(1.0);
-        s
+        sleigh_kinematics(4, q[2])
     }
     fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
         group.iter().chain(shape).copied().collect()
@@ -855,7 +872,7 @@ impl Unreduced for InclinedKnifeEdge {
         vec![row(3, &[(0, q[2].sin()), (1, -q[2].cos())])]
     }
     fn kinematics(&self, _p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
-        vec![vec![q[2].cos(), c(0.0)], vec![q[2].sin(), c(0.0)], vec![c(0.0), c(1.0)]]
+        sleigh_kinematics(3, q[2])
     }
     fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
         vec![shape[0], group[0], shape[1]]
@@ -874,15 +891,10 @@ const INCLINED_RANGES: Ranges = Ranges {
 #[test]
 fn inclined_knife_edge_oracle_is_blochs_equations() {
     // m u' = m g sin(alpha) cos(theta), J w' = 0.
-    let model = interpret("inclined_knife_edge");
     let mut rng = Rng(3);
     for _ in 0..100 {
-        let p = sample_params(&model, &INCLINED_RANGES, &mut rng);
-        let xi: Vec<f64> = INCLINED_RANGES
-            .state
-            .iter()
-            .map(|&(lo, hi)| rng.uniform(lo, hi))
-            .collect();
+        let p = INCLINED_RANGES.sample_params(&mut rng);
+        let xi = INCLINED_RANGES.sample_state(&mut rng);
         let o = oracle(&InclinedKnifeEdge, &p, 0.0, &xi, &[0.3]);
         let hand = [p["g"] * p["alpha"].sin() * xi[3].cos(), 0.0, xi[0] * xi[3].cos(), xi[1]];
         common::assert_close("inclined oracle", &o.rates, &hand, 1e-14);
@@ -950,15 +962,10 @@ const PARTICLE_RANGES: Ranges = Ranges {
 #[test]
 fn nonholonomic_particle_oracle_is_blochs_equations() {
     // (1 + y^2) v1' = -y v1 v2, v2' = -k y - c v2.
-    let model = interpret("nonholonomic_particle");
     let mut rng = Rng(4);
     for _ in 0..100 {
-        let p = sample_params(&model, &PARTICLE_RANGES, &mut rng);
-        let xi: Vec<f64> = PARTICLE_RANGES
-            .state
-            .iter()
-            .map(|&(lo, hi)| rng.uniform(lo, hi))
-            .collect();
+        let p = PARTICLE_RANGES.sample_params(&mut rng);
+        let xi = PARTICLE_RANGES.sample_state(&mut rng);
         let o = oracle(&NonholonomicParticle, &p, 0.0, &xi, &[0.3, -0.2]);
         let (v1, v2, y) = (xi[0], xi[1], xi[2]);
         let hand = [-y * v1 * v2 / (1.0 + y * y), -p["k"] * y - p["c"] * v2, v2];
@@ -980,4 +987,690 @@ fn nonholonomic_particle_keeps_its_momentum() {
     let i0 = invariant(&x);
     rk4(|t, y, out| model.rhs(t, y, out), 0.0, &mut x, 1e-3, 5000);
     assert!((invariant(&x) - i0).abs() < 1e-10, "{} vs {i0}", invariant(&x));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rigid bodies in ZXZ Euler angles (Suslov, the Chaplygin ball, the turntable ball).
+
+/// The rows of the body angular velocity `Omega = J(q) q_dot`, for the Euler angles
+/// (phi, theta, psi) at `q[at..at + 3]` among `n` coordinates.
+fn body_rate_rows(n: usize, at: usize, q: &[D]) -> [Vec<D>; 3] {
+    let (theta, psi) = (q[at + 1], q[at + 2]);
+    let (st, ct, sp, cp) = (theta.sin(), theta.cos(), psi.sin(), psi.cos());
+    [
+        row(n, &[(at, st * sp), (at + 1, cp)]),
+        row(n, &[(at, st * cp), (at + 1, -sp)]),
+        row(n, &[(at, ct), (at + 2, c(1.0))]),
+    ]
+}
+
+/// `(phi', theta', psi') = B Omega`, the inverse of [`body_rate_rows`] (singular at sin(theta) = 0).
+fn euler_rates(theta: D, psi: D) -> [[D; 3]; 3] {
+    let (st, ct, sp, cp) = (theta.sin(), theta.cos(), psi.sin(), psi.cos());
+    [
+        [sp / st, cp / st, c(0.0)],
+        [cp, -sp, c(0.0)],
+        [-ct * sp / st, -ct * cp / st, c(1.0)],
+    ]
+}
+
+fn rotation(q: &[D], at: usize) -> [[D; 3]; 3] {
+    euler_zxz(q[at], q[at + 1], q[at + 2])
+}
+
+/// The rows of the space angular velocity `omega = Rot J(q) q_dot`.
+fn space_rate_rows(n: usize, at: usize, q: &[D]) -> [Vec<D>; 3] {
+    let (rot, body) = (rotation(q, at), body_rate_rows(n, at, q));
+    [0, 1, 2].map(|i| {
+        (0..n)
+            .map(|j| (0..3).fold(c(0.0), |s, k| s + rot[i][k] * body[k][j]))
+            .collect()
+    })
+}
+
+fn seed(q: &[f64], i: usize) -> Vec<D> {
+    q.iter()
+        .enumerate()
+        .map(|(j, &v)| D {
+            v,
+            d: if i == j { 1.0 } else { 0.0 },
+        })
+        .collect()
+}
+
+#[test]
+fn euler_angle_jacobians_agree_with_the_rotation() {
+    // Omega^ = Rot^T dRot/dt, column by column of J; B J = 1; and the offset centre of mass
+    // e Rot e3 of the Chaplygin ball moves with the hand-written Jacobian used below.
+    let mut rng = Rng(5);
+    for _ in 0..100 {
+        let q: Vec<f64> = [(-3.0, 3.0), (0.2, 3.0), (-3.0, 3.0)]
+            .map(|(lo, hi)| rng.uniform(lo, hi))
+            .to_vec();
+        let qv: Vec<D> = q.iter().map(|&v| c(v)).collect();
+        let rows = body_rate_rows(3, 0, &qv);
+        let rot = rotation(&qv, 0);
+        let offset = ball_offset_rows(5, 0.7, &[c(0.0), c(0.0), qv[0], qv[1], qv[2]]);
+        for i in 0..3 {
+            let dr = rotation(&seed(&q, i), 0);
+            let w = |a: usize, b: usize| (0..3).map(|k| rot[k][a].v * dr[k][b].d).sum::<f64>();
+            common::assert_close(
+                "Omega from Rot",
+                &[w(2, 1), w(0, 2), w(1, 0)],
+                &values(&[rows[0][i], rows[1][i], rows[2][i]]),
+                1e-14,
+            );
+            let moved: Vec<f64> = (0..3).map(|k| 0.7 * dr[k][2].d).collect();
+            common::assert_close(
+                "centre of mass",
+                &moved,
+                &values(&[offset[0][i + 2], offset[1][i + 2], offset[2][i + 2]]),
+                1e-14,
+            );
+        }
+        let b = euler_rates(qv[1], qv[2]);
+        for i in 0..3 {
+            let product: Vec<f64> = (0..3).map(|j| (0..3).map(|k| rows[i][k].v * b[k][j].v).sum()).collect();
+            let unit: Vec<f64> = (0..3).map(|j| if i == j { 1.0 } else { 0.0 }).collect();
+            common::assert_close("J B", &product, &unit, 1e-13);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8. The Suslov problem.
+
+struct Suslov;
+
+fn inertia_tensor(p: &P) -> [[f64; 3]; 3] {
+    [
+        [p["I11"], p["I12"], p["I13"]],
+        [p["I12"], p["I22"], p["I23"]],
+        [p["I13"], p["I23"], p["I33"]],
+    ]
+}
+
+impl Unreduced for Suslov {
+    fn coordinates(&self) -> usize {
+        3
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let mut m = zeros(9);
+        add_rotation(&mut m, &inertia_tensor(p), &body_rate_rows(3, 0, q));
+        m
+    }
+    fn constraints(&self, _p: &P, q: &[D]) -> Vec<Vec<D>> {
+        let [_, _, third] = body_rate_rows(3, 0, q);
+        vec![third]
+    }
+    fn kinematics(&self, _p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        euler_rates(q[1], q[2]).iter().map(|r| vec![r[0], r[1]]).collect()
+    }
+    fn configuration(&self, _p: &P, _shape: &[f64], group: &[f64]) -> Vec<f64> {
+        group.to_vec()
+    }
+}
+
+const SUSLOV_RANGES: Ranges = Ranges {
+    params: &[
+        ("I11", 2.0, 3.0),
+        ("I22", 2.0, 3.0),
+        ("I33", 2.0, 3.0),
+        ("I12", -0.5, 0.5),
+        ("I13", -0.5, 0.5),
+        ("I23", -0.5, 0.5),
+    ],
+    state: &[(-2.0, 2.0), (-2.0, 2.0)],
+    // theta away from the chart singularity sin(theta) = 0.
+    group: &[(-3.2, 3.2), (0.3, 2.8), (-3.2, 3.2)],
+};
+
+#[test]
+fn suslov_oracle_is_the_euler_poincare_suslov_equations() {
+    // I11 W1' + I12 W2' = -W2 (I13 W1 + I23 W2), I12 W1' + I22 W2' = W1 (I13 W1 + I23 W2).
+    let mut rng = Rng(6);
+    for _ in 0..100 {
+        let p = SUSLOV_RANGES.sample_params(&mut rng);
+        let (w1, w2) = (rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
+        let group = [rng.uniform(-3.0, 3.0), rng.uniform(0.3, 2.8), rng.uniform(-3.0, 3.0)];
+        let o = oracle(&Suslov, &p, 0.0, &[w1, w2], &group);
+        let k = p["I13"] * w1 + p["I23"] * w2;
+        let hand = common::reference::solve([[p["I11"], p["I12"]], [p["I12"], p["I22"]]], [-w2 * k, w1 * k]);
+        common::assert_close("Suslov oracle", &o.rates, &hand, 1e-13);
+    }
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the declared symmetry is not one: the mass matrix N still depends \
+            on group coordinate `theta` after reduction` (N = the constant 2 x 2 inertia block; issue 12)"]
+fn suslov_matches_lagrange() {
+    compare("suslov", &Suslov, &SUSLOV_RANGES);
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the declared symmetry is not one: the mass matrix N still depends \
+            on group coordinate `theta` after reduction` (issue 12)"]
+fn suslov_steady_rotations_and_energy() {
+    // Every Omega on the line I13 W1 + I23 W2 = 0 is an equilibrium (Bloch); the energy is
+    // conserved along every motion.
+    let model = interpret("suslov");
+    let p = params_of(&model, model.params().to_vec());
+    let mut rates = [0.0; 2];
+    model.rhs(0.0, &[0.7 * p["I23"], -0.7 * p["I13"]], &mut rates);
+    assert!(rates.iter().all(|r| r.abs() < 1e-15), "{rates:?}");
+    assert_conserves_energy(&model, &[1.0, 0.5], 5.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 9. The Chaplygin ball with an offset centre of mass.
+
+struct ChaplyginBall;
+
+/// Rows of the velocity of e Rot(q) e3 (the offset of the centre of mass), Euler angles at 2.
+fn ball_offset_rows(n: usize, e: f64, q: &[D]) -> [Vec<D>; 3] {
+    let (phi, theta) = (q[2], q[3]);
+    let (sf, cf, st, ct) = (phi.sin(), phi.cos(), theta.sin(), theta.cos());
+    [
+        row(n, &[(2, e * cf * st), (3, e * sf * ct)]),
+        row(n, &[(2, e * sf * st), (3, -e * cf * ct)]),
+        row(n, &[(3, -e * st)]),
+    ]
+}
+
+impl Unreduced for ChaplyginBall {
+    fn coordinates(&self) -> usize {
+        5
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let mut m = zeros(25);
+        let [ox, oy, oz] = ball_offset_rows(5, p["e"], q);
+        let centre = [
+            (0..5).map(|j| ox[j] + if j == 0 { 1.0 } else { 0.0 }).collect(),
+            (0..5).map(|j| oy[j] + if j == 1 { 1.0 } else { 0.0 }).collect(),
+            oz,
+        ];
+        add_body(&mut m, c(p["m"]), &centre);
+        let inertia = [[p["I1"], 0.0, 0.0], [0.0, p["I2"], 0.0], [0.0, 0.0, p["I3"]]];
+        add_rotation(&mut m, &inertia, &body_rate_rows(5, 2, q));
+        m
+    }
+    fn potential(&self, p: &P, q: &[D]) -> D {
+        p["m"] * p["g"] * p["e"] * q[3].cos()
+    }
+    fn constraints(&self, p: &P, q: &[D]) -> Vec<Vec<D>> {
+        // The contact point O - R e_z has zero velocity: (x', y') + omega x (-R e_z) = 0.
+        let [wx, wy, _] = space_rate_rows(5, 2, q);
+        let r = p["R"];
+        vec![
+            (0..5).map(|j| -r * wy[j] + if j == 0 { 1.0 } else { 0.0 }).collect(),
+            (0..5).map(|j| r * wx[j] + if j == 1 { 1.0 } else { 0.0 }).collect(),
+        ]
+    }
+    fn kinematics(&self, p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        let (rot, b, r) = (rotation(q, 2), euler_rates(q[3], q[4]), p["R"]);
+        vec![
+            rot[1].iter().map(|&x| r * x).collect(),
+            rot[0].iter().map(|&x| -r * x).collect(),
+            b[0].to_vec(),
+            b[1].to_vec(),
+            b[2].to_vec(),
+        ]
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        group.iter().chain(shape).copied().collect()
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        q[3..].to_vec()
+    }
+}
+
+const BALL_RANGES: Ranges = Ranges {
+    params: &[
+        ("m", 0.5, 2.0),
+        ("R", 0.5, 1.5),
+        ("e", -0.4, 0.4),
+        ("I1", 0.2, 0.6),
+        ("I2", 0.2, 0.6),
+        ("I3", 0.2, 0.6),
+        ("g", 5.0, 10.0),
+    ],
+    state: &[(-2.0, 2.0), (-2.0, 2.0), (-2.0, 2.0), (0.3, 2.8), (-3.2, 3.2)],
+    group: &[(-2.0, 2.0), (-2.0, 2.0), (-3.2, 3.2)],
+};
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[test]
+fn chaplygin_ball_oracle_is_borisov_mamaevs_equations() {
+    // K' = K x Omega + m r' x (Omega x r) + m g gamma x r with K = I Omega + m r x (Omega x r),
+    // r = e e3 + R gamma, gamma' = gamma x Omega: linear in Omega',
+    // (I + m (|r|^2 - r r^T)) Omega' = K x Omega + m g gamma x r - m r x (Omega x r').
+    let mut rng = Rng(7);
+    for _ in 0..100 {
+        let p = BALL_RANGES.sample_params(&mut rng);
+        let xi = BALL_RANGES.sample_state(&mut rng);
+        let o = oracle(&ChaplyginBall, &p, 0.0, &xi, &[0.1, -0.3, 0.8]);
+        let (m, rr, e, g) = (p["m"], p["R"], p["e"], p["g"]);
+        let w = [xi[0], xi[1], xi[2]];
+        let (theta, psi) = (xi[3], xi[4]);
+        let gamma = [theta.sin() * psi.sin(), theta.sin() * psi.cos(), theta.cos()];
+        let r = [rr * gamma[0], rr * gamma[1], e + rr * gamma[2]];
+        let gamma_dot = cross(gamma, w);
+        let r_dot = gamma_dot.map(|x| rr * x);
+        let inertia = [p["I1"], p["I2"], p["I3"]];
+        let wxr = cross(w, r);
+        let rxwxr = cross(r, wxr);
+        let k: [f64; 3] = [0, 1, 2].map(|i| inertia[i] * w[i] + m * rxwxr[i]);
+        let (kxw, gxr, tail) = (cross(k, w), cross(gamma, r), cross(r, cross(w, r_dot)));
+        let b: [f64; 3] = [0, 1, 2].map(|i| kxw[i] + m * g * gxr[i] - m * tail[i]);
+        let rr2 = r.iter().map(|x| x * x).sum::<f64>();
+        let a: [[f64; 3]; 3] = [0, 1, 2].map(|i| {
+            [0, 1, 2]
+                .map(|j| if i == j { inertia[i] } else { 0.0 } + m * (if i == j { rr2 } else { 0.0 } - r[i] * r[j]))
+        });
+        let w_dot = common::reference::solve(a, b);
+        // gamma' = gamma x Omega in the Euler angles: theta' = Omega1 cos(psi) - Omega2 sin(psi),
+        // psi' = Omega3 - cos(theta) phi'.
+        let b_euler = euler_rates(c(theta), c(psi));
+        let angles: Vec<f64> = [1, 2]
+            .iter()
+            .map(|&i| (0..3).map(|j| b_euler[i][j].v * w[j]).sum())
+            .collect();
+        let hand = [w_dot[0], w_dot[1], w_dot[2], angles[0], angles[1]];
+        common::assert_close("Chaplygin ball oracle", &o.rates, &hand, 1e-13);
+        let gamma_from_angles = [
+            theta.cos() * psi.sin() * angles[0] + theta.sin() * psi.cos() * angles[1],
+            theta.cos() * psi.cos() * angles[0] - theta.sin() * psi.sin() * angles[1],
+            -theta.sin() * angles[0],
+        ];
+        common::assert_close("gamma' = gamma x Omega", &gamma_from_angles, &gamma_dot, 1e-13);
+    }
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the kinematics violate constraint `roll_x`: W S is not zero in the \
+            column of `Omega1` (it is a sum of 8 terms)`, which is identically 0 (issue 12)"]
+fn chaplygin_ball_matches_lagrange() {
+    compare("chaplygin_ball", &ChaplyginBall, &BALL_RANGES);
+}
+
+/// Chaplygin's integrals of the balanced ball (e = 0): |K|^2 and (K, gamma), K = I Omega +
+/// m r x (Omega x r) the angular momentum about the contact point, r = R gamma.
+fn chaplygin_integrals(p: &P, xi: &[f64]) -> [f64; 2] {
+    let (theta, psi) = (xi[3], xi[4]);
+    let gamma = [theta.sin() * psi.sin(), theta.sin() * psi.cos(), theta.cos()];
+    let r = gamma.map(|g| p["R"] * g);
+    let w = [xi[0], xi[1], xi[2]];
+    let rxwxr = cross(r, cross(w, r));
+    let inertia = [p["I1"], p["I2"], p["I3"]];
+    let k: [f64; 3] = [0, 1, 2].map(|i| inertia[i] * w[i] + p["m"] * rxwxr[i]);
+    [k.iter().map(|x| x * x).sum(), (0..3).map(|i| k[i] * gamma[i]).sum()]
+}
+
+/// Integrates `flow` from `x0` and returns the largest relative change of `invariants`.
+fn invariant_drift(flow: impl Fn(f64, &[f64], &mut [f64]), invariants: impl Fn(&[f64]) -> Vec<f64>, x0: &[f64]) -> f64 {
+    let start = invariants(x0);
+    let mut x = x0.to_vec();
+    let h = 1e-3;
+    let mut worst = 0.0f64;
+    for chunk in 0..10 {
+        rk4(&flow, chunk as f64 * 0.3, &mut x, h, 300);
+        for (a, b) in invariants(&x).iter().zip(&start) {
+            worst = worst.max((a - b).abs() / b.abs());
+        }
+    }
+    worst
+}
+
+const BALL_START: [f64; 5] = [0.5, -0.4, 1.2, 1.0, 0.3];
+
+#[test]
+fn balanced_chaplygin_ball_oracle_keeps_chaplygins_integrals() {
+    // A physical check of the oracle itself: integrate its reduced rates.
+    let values = [1.0, 1.0, 0.0, 0.3, 0.4, 0.5, 9.81];
+    let p = BALL_RANGES.params_from(values.to_vec());
+    let flow = |t: f64, x: &[f64], out: &mut [f64]| {
+        out.copy_from_slice(&oracle(&ChaplyginBall, &p, t, x, &[0.0, 0.0, 0.0]).rates)
+    };
+    let drift = invariant_drift(flow, |x| chaplygin_integrals(&p, x).to_vec(), &BALL_START);
+    assert!(drift < 1e-9, "drift {drift:e}");
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the kinematics violate constraint `roll_x`: W S is not zero` (issue 12)"]
+fn chaplygin_ball_keeps_energy_and_chaplygins_integrals() {
+    let model = interpret("chaplygin_ball");
+    assert_conserves_energy(&model, &BALL_START, 3.0);
+    let balanced = with("chaplygin_ball", &[("e", 0.0)]);
+    let p = params_of(&balanced, balanced.params().to_vec());
+    let flow = |t: f64, x: &[f64], out: &mut [f64]| balanced.rhs(t, x, out);
+    let drift = invariant_drift(flow, |x| chaplygin_integrals(&p, x).to_vec(), &BALL_START);
+    assert!(drift < 1e-9, "drift {drift:e}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 11. The four-bar linkage.
+
+struct FourBar;
+
+impl FourBar {
+    fn closure_rows(p: &P, q: &[D]) -> Vec<Vec<D>> {
+        // d/dt of l1 e(th1) + l2 e(th2) - l3 e(th3).
+        let (l1, l2, l3) = (p["l1"], p["l2"], p["l3"]);
+        vec![
+            vec![-l1 * q[0].sin(), -l2 * q[1].sin(), l3 * q[2].sin()],
+            vec![l1 * q[0].cos(), l2 * q[1].cos(), -l3 * q[2].cos()],
+        ]
+    }
+}
+
+impl Unreduced for FourBar {
+    fn coordinates(&self) -> usize {
+        3
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let (l1, l2, l3) = (p["l1"], p["l2"], p["l3"]);
+        let (s1, c1, s2, c2, s3, c3) = (q[0].sin(), q[0].cos(), q[1].sin(), q[1].cos(), q[2].sin(), q[2].cos());
+        let mut m = zeros(9);
+        add_body(
+            &mut m,
+            c(p["m1"]),
+            &[row(3, &[(0, -l1 / 2.0 * s1)]), row(3, &[(0, l1 / 2.0 * c1)])],
+        );
+        let coupler = [
+            row(3, &[(0, -l1 * s1), (1, -l2 / 2.0 * s2)]),
+            row(3, &[(0, l1 * c1), (1, l2 / 2.0 * c2)]),
+        ];
+        add_body(&mut m, c(p["m2"]), &coupler);
+        add_body(
+            &mut m,
+            c(p["m3"]),
+            &[row(3, &[(2, -l3 / 2.0 * s3)]), row(3, &[(2, l3 / 2.0 * c3)])],
+        );
+        for (i, (mass, l)) in [(p["m1"], l1), (p["m2"], l2), (p["m3"], l3)].into_iter().enumerate() {
+            m[i * 4] = m[i * 4] + mass * l * l / 12.0;
+        }
+        m
+    }
+    fn potential(&self, p: &P, q: &[D]) -> D {
+        let (l1, l2, l3) = (p["l1"], p["l2"], p["l3"]);
+        p["g"]
+            * (p["m1"] * l1 / 2.0 * q[0].sin()
+                + p["m2"] * (l1 * q[0].sin() + l2 / 2.0 * q[1].sin())
+                + p["m3"] * l3 / 2.0 * q[2].sin())
+    }
+    fn constraints(&self, p: &P, q: &[D]) -> Vec<Vec<D>> {
+        Self::closure_rows(p, q)
+    }
+    fn force(&self, p: &P, t: f64, _q: &[f64], qd: &[f64]) -> Vec<f64> {
+        vec![p["A"] * (p["Omega"] * t).sin() - p["c"] * qd[0], 0.0, 0.0]
+    }
+    fn kinematics(&self, p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        // th1' = 1 and the closure solved for (th2', th3') by Cramer's rule.
+        let w = Self::closure_rows(p, q);
+        let det = w[0][1] * w[1][2] - w[0][2] * w[1][1];
+        let (r0, r1) = (-w[0][0], -w[1][0]);
+        vec![
+            vec![c(1.0)],
+            vec![(r0 * w[1][2] - w[0][2] * r1) / det],
+            vec![(w[0][1] * r1 - r0 * w[1][1]) / det],
+        ]
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], _group: &[f64]) -> Vec<f64> {
+        shape.to_vec()
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        q.to_vec()
+    }
+    fn admissible(&self, p: &P, xi: &mut [f64]) {
+        // Assemble the linkage for the crank angle xi[1]: the coupler-rocker joint B lies at l2
+        // from the crank pin A and at l3 from the ground pivot (l0, 0) (the open branch).
+        let a = [p["l1"] * xi[1].cos(), p["l1"] * xi[1].sin()];
+        let d = [p["l0"] - a[0], -a[1]];
+        let dist = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        let along = (p["l2"].powi(2) - p["l3"].powi(2) + dist * dist) / (2.0 * dist);
+        let across = (p["l2"].powi(2) - along * along).sqrt();
+        let b = [
+            a[0] + (along * d[0] - across * d[1]) / dist,
+            a[1] + (along * d[1] + across * d[0]) / dist,
+        ];
+        xi[2] = (b[1] - a[1]).atan2(b[0] - a[0]);
+        xi[3] = b[1].atan2(b[0] - p["l0"]);
+    }
+}
+
+const FOUR_BAR_RANGES: Ranges = Ranges {
+    // Grashof crank-rocker (l1 + l2 < l0 + l3): the crank turns fully.
+    params: &[
+        ("l0", 1.0, 1.0),
+        ("l1", 0.3, 0.45),
+        ("l2", 0.9, 1.1),
+        ("l3", 0.7, 0.9),
+        ("m1", 0.2, 1.0),
+        ("m2", 0.5, 1.5),
+        ("m3", 0.5, 1.5),
+        ("g", 5.0, 10.0),
+        ("c", 0.0, 0.1),
+        ("A", 0.0, 2.0),
+        ("Omega", 0.5, 4.0),
+    ],
+    state: &[(-3.0, 3.0), (-3.2, 3.2), (0.0, 0.0), (0.0, 0.0)],
+    group: &[],
+};
+
+#[test]
+fn four_bar_oracle_keeps_the_loop_closed_and_the_energy() {
+    // The oracle's reduced flow, integrated, must keep the bars assembled (the velocity
+    // constraints integrate to the loop closure) and, unforced, the energy.
+    let values = [1.0, 0.4, 1.0, 0.8, 0.4, 1.0, 0.8, 9.81, 0.0, 0.0, 3.0];
+    let p = FOUR_BAR_RANGES.params_from(values.to_vec());
+    let mut x0 = [2.0, 0.5, 0.0, 0.0];
+    FourBar.admissible(&p, &mut x0);
+    let flow = |t: f64, x: &[f64], out: &mut [f64]| out.copy_from_slice(&oracle(&FourBar, &p, t, x, &[]).rates);
+    let energy = |x: &[f64]| oracle(&FourBar, &p, 0.0, x, &[]).energy;
+    let closure = |x: &[f64]| {
+        let gap = [
+            p["l1"] * x[1].cos() + p["l2"] * x[2].cos() - p["l3"] * x[3].cos() - p["l0"],
+            p["l1"] * x[1].sin() + p["l2"] * x[2].sin() - p["l3"] * x[3].sin(),
+        ];
+        gap[0].hypot(gap[1])
+    };
+    let drift = invariant_drift(flow, |x| vec![energy(x)], &x0);
+    assert!(drift < 1e-9, "energy drift {drift:e}");
+    let mut x = x0.to_vec();
+    rk4(flow, 0.0, &mut x, 1e-3, 3000);
+    assert!(closure(&x) < 1e-10, "loop gap {:e}", closure(&x));
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the kinematics violate constraint `closure_x`: W S is not zero in the \
+            column of `w` (it is -l1*sin(th1) + 1/2*l1*(sin(th2 - th3))^(-1)*cos(th1 - th2 + th3) - \
+            1/2*l1*(sin(th2 - th3))^(-1)*cos(th1 + th2 - th3))`, which is identically 0 (issue 12)"]
+fn four_bar_matches_lagrange() {
+    compare("four_bar", &FourBar, &FOUR_BAR_RANGES);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 12. The sleigh on a moving belt, and the ball on a turntable: affine, rheonomic constraints.
+
+struct BeltSleigh;
+
+fn belt_speed(p: &P, t: D) -> D {
+    p["U0"] * (p["Omega"] * t).sin()
+}
+
+impl Unreduced for BeltSleigh {
+    fn coordinates(&self) -> usize {
+        3
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let (a, th) = (p["a"], q[2]);
+        let mut m = zeros(9);
+        let centre = [
+            row(3, &[(0, c(1.0)), (2, -a * th.sin())]),
+            row(3, &[(1, c(1.0)), (2, a * th.cos())]),
+        ];
+        add_body(&mut m, c(p["m"]), &centre);
+        add_body(&mut m, c(p["I"]), &[row(3, &[(2, c(1.0))])]);
+        m
+    }
+    fn constraints(&self, _p: &P, q: &[D]) -> Vec<Vec<D>> {
+        vec![row(3, &[(0, -q[2].sin()), (1, q[2].cos())])]
+    }
+    fn affine(&self, p: &P, t: D, q: &[D]) -> Vec<D> {
+        // No sideways velocity relative to the belt: n(theta) . ((x', y') - (U, 0)) = 0.
+        vec![q[2].sin() * belt_speed(p, t)]
+    }
+    fn kinematics(&self, _p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        sleigh_kinematics(3, q[2])
+    }
+    fn drift(&self, p: &P, t: D, _q: &[D]) -> Vec<D> {
+        vec![belt_speed(p, t), c(0.0), c(0.0)]
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        vec![group[0], group[1], shape[0]]
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        vec![q[2]]
+    }
+}
+
+const BELT_RANGES: Ranges = Ranges {
+    params: &[
+        ("m", 0.5, 2.0),
+        ("I", 0.02, 0.3),
+        ("a", -0.8, 0.8),
+        ("U0", 0.0, 1.5),
+        ("Omega", 0.5, 4.0),
+    ],
+    state: &[(-2.0, 2.0), (-2.0, 2.0), (-3.2, 3.2)],
+    group: &[(-2.0, 2.0), (-2.0, 2.0)],
+};
+
+#[test]
+fn belt_sleigh_oracle_is_the_sleigh_in_the_belts_frame() {
+    // In the belt's frame the inertial force -m U' e_x acts at the centre of mass:
+    // u' = a w^2 - U' cos(theta), (I + m a^2) w' = -m a u w + m a U' sin(theta).
+    let mut rng = Rng(8);
+    for _ in 0..100 {
+        let p = BELT_RANGES.sample_params(&mut rng);
+        let xi = BELT_RANGES.sample_state(&mut rng);
+        let t = rng.uniform(0.0, 10.0);
+        let o = oracle(&BeltSleigh, &p, t, &xi, &[0.2, 0.1]);
+        let (m, i, a) = (p["m"], p["I"], p["a"]);
+        let (u, w, th) = (xi[0], xi[1], xi[2]);
+        let accel = p["U0"] * p["Omega"] * (p["Omega"] * t).cos();
+        let hand = [
+            a * w * w - accel * th.cos(),
+            (-m * a * u * w + m * a * accel * th.sin()) / (i + m * a * a),
+            w,
+        ];
+        common::assert_close("belt oracle", &o.rates, &hand, 1e-13);
+    }
+}
+
+#[test]
+#[ignore = "refused by today's generator: `time `t` cannot appear in [[constraints]] `knife_edge_on_belt` expr` \
+            (affine, rheonomic constraints are not supported yet; issue 12)"]
+fn belt_sleigh_matches_lagrange() {
+    compare("belt_sleigh", &BeltSleigh, &BELT_RANGES);
+}
+
+struct TurntableBall;
+
+impl Unreduced for TurntableBall {
+    fn coordinates(&self) -> usize {
+        5
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let mut m = zeros(25);
+        add_body(&mut m, c(p["m"]), &[row(5, &[(0, c(1.0))]), row(5, &[(1, c(1.0))])]);
+        add_body(&mut m, c(p["I"]), &body_rate_rows(5, 2, q));
+        m
+    }
+    fn constraints(&self, p: &P, q: &[D]) -> Vec<Vec<D>> {
+        // The contact point (x, y) + omega x (-r e_z) moves with the table, Omega e_z x (x, y).
+        let [wx, wy, _] = space_rate_rows(5, 2, q);
+        let r = p["r"];
+        vec![
+            (0..5).map(|j| -r * wy[j] + if j == 0 { 1.0 } else { 0.0 }).collect(),
+            (0..5).map(|j| r * wx[j] + if j == 1 { 1.0 } else { 0.0 }).collect(),
+        ]
+    }
+    fn affine(&self, p: &P, _t: D, q: &[D]) -> Vec<D> {
+        vec![p["Omega"] * q[1], -p["Omega"] * q[0]]
+    }
+    fn kinematics(&self, p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        // Euler rates = B Rot^T omega.
+        let (rot, b, r) = (rotation(q, 2), euler_rates(q[3], q[4]), p["r"]);
+        let mut s = vec![vec![c(0.0), c(r), c(0.0)], vec![c(-r), c(0.0), c(0.0)]];
+        for bi in b {
+            s.push(
+                (0..3)
+                    .map(|j| (0..3).fold(c(0.0), |acc, k| acc + bi[k] * rot[j][k]))
+                    .collect(),
+            );
+        }
+        s
+    }
+    fn drift(&self, p: &P, _t: D, q: &[D]) -> Vec<D> {
+        vec![-p["Omega"] * q[1], p["Omega"] * q[0], c(0.0), c(0.0), c(0.0)]
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        shape.iter().chain(group).copied().collect()
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        q[..2].to_vec()
+    }
+}
+
+const TURNTABLE_RANGES: Ranges = Ranges {
+    params: &[("m", 0.5, 2.0), ("r", 0.2, 1.0), ("I", 0.02, 0.5), ("Omega", -2.0, 2.0)],
+    state: &[(-2.0, 2.0), (-2.0, 2.0), (-2.0, 2.0), (-2.0, 2.0), (-2.0, 2.0)],
+    group: &[(-3.2, 3.2), (0.3, 2.8), (-3.2, 3.2)],
+};
+
+#[test]
+fn turntable_ball_oracle_moves_the_centre_at_the_textbook_rate() {
+    // x'' = -k y', y'' = k x', k = I Omega / (I + m r^2) (2/7 Omega when homogeneous), wz' = 0.
+    let mut rng = Rng(9);
+    for _ in 0..100 {
+        let p = TURNTABLE_RANGES.sample_params(&mut rng);
+        let xi = TURNTABLE_RANGES.sample_state(&mut rng);
+        let group = [rng.uniform(-3.0, 3.0), rng.uniform(0.3, 2.8), rng.uniform(-3.0, 3.0)];
+        let o = oracle(&TurntableBall, &p, 0.0, &xi, &group);
+        let k = p["I"] * p["Omega"] / (p["I"] + p["m"] * p["r"] * p["r"]);
+        common::assert_close("centre", &o.qdd[..2], &[-k * o.qd[1], k * o.qd[0]], 1e-13);
+        assert!(o.rates[2].abs() < 1e-13, "wz' = {}", o.rates[2]);
+    }
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the kinematics must be linear in the quasi-velocities (q_dot = S(q) nu); \
+            each term must contain exactly one quasi-velocity to the first power` (affine kinematics and \
+            constraints are not supported yet; issue 12)"]
+fn turntable_ball_matches_lagrange() {
+    compare("turntable_ball", &TurntableBall, &TURNTABLE_RANGES);
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the kinematics must be linear in the quasi-velocities` (issue 12)"]
+fn homogeneous_ball_circles_at_two_sevenths_of_the_table_rate() {
+    // With I = 2/5 m r^2 the centre's velocity turns at 2/7 Omega: after a quarter turn of it
+    // (t = pi / 2 / (2/7 Omega)) the velocity is the start velocity turned by 90 degrees.
+    let model = interpret("turntable_ball");
+    let (m, r, omega) = (model.params()[0], model.params()[1], model.params()[3]);
+    let model = with("turntable_ball", &[("I", 0.4 * m * r * r)]);
+    let velocity = |x: &[f64]| [r * x[1] - omega * x[4], -r * x[0] + omega * x[3]];
+    let mut x = vec![0.3, -0.5, 0.8, 0.4, 0.2];
+    let v0 = velocity(&x);
+    let span = std::f64::consts::FRAC_PI_2 / (2.0 / 7.0 * omega);
+    rk4(|t, y, out| model.rhs(t, y, out), 0.0, &mut x, span / 4000.0, 4000);
+    common::assert_close("velocity", &velocity(&x), &[-v0[1], v0[0]], 1e-10);
 }
