@@ -1674,3 +1674,223 @@ fn homogeneous_ball_circles_at_two_sevenths_of_the_table_rate() {
     rk4(|t, y, out| model.rhs(t, y, out), 0.0, &mut x, span / 4000.0, 4000);
     common::assert_close("velocity", &velocity(&x), &[-v0[1], v0[0]], 1e-10);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The falling rolling disk.
+
+struct FallingDisk;
+
+/// The frame F = Rz(phi) Rx(theta) of the disk without its spin (the axis is F e2).
+fn disk_frame(q: &[D]) -> [[D; 3]; 3] {
+    common::lagrange::matmul3(&common::lagrange::rot_z(q[2]), &common::lagrange::rot_x(q[3]))
+}
+
+impl FallingDisk {
+    /// Rows of the centre's velocity, C = (x, y, 0) + r F e3.
+    fn centre_rows(p: &P, q: &[D]) -> [Vec<D>; 3] {
+        let (r, phi, theta) = (p["r"], q[2], q[3]);
+        let (sf, cf, st, ct) = (phi.sin(), phi.cos(), theta.sin(), theta.cos());
+        [
+            row(5, &[(0, c(1.0)), (2, r * cf * st), (3, r * sf * ct)]),
+            row(5, &[(1, c(1.0)), (2, r * sf * st), (3, -r * cf * ct)]),
+            row(5, &[(3, -r * st)]),
+        ]
+    }
+
+    /// Rows of the angular velocity in F: (theta', phi' sin(theta) + psi', phi' cos(theta)).
+    fn spin_rows(q: &[D]) -> [Vec<D>; 3] {
+        [
+            row(5, &[(3, c(1.0))]),
+            row(5, &[(2, q[3].sin()), (4, c(1.0))]),
+            row(5, &[(2, q[3].cos())]),
+        ]
+    }
+}
+
+impl Unreduced for FallingDisk {
+    fn coordinates(&self) -> usize {
+        5
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let mut m = zeros(25);
+        add_body(&mut m, c(p["m"]), &Self::centre_rows(p, q));
+        let (a, b) = (p["A"], p["B"]);
+        add_rotation(
+            &mut m,
+            &[[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, a]],
+            &Self::spin_rows(q),
+        );
+        m
+    }
+    fn potential(&self, p: &P, q: &[D]) -> D {
+        p["m"] * p["g"] * p["r"] * q[3].cos()
+    }
+    fn constraints(&self, p: &P, q: &[D]) -> Vec<Vec<D>> {
+        // The rim point at C - r F e3 is at rest: v_C - r omega x F e3 = 0 (x and y rows; the z
+        // row holds identically, the height of C being r cos(theta)).
+        let (f, centre, spin) = (disk_frame(q), Self::centre_rows(p, q), Self::spin_rows(q));
+        let up = [f[0][2], f[1][2], f[2][2]];
+        (0..2)
+            .map(|i| {
+                (0..5)
+                    .map(|j| {
+                        let w: Vec<D> = (0..3)
+                            .map(|a| (0..3).fold(c(0.0), |s, k| s + f[a][k] * spin[k][j]))
+                            .collect();
+                        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+                        centre[i][j] - p["r"] * (w[i1] * up[i2] - w[i2] * up[i1])
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+    fn kinematics(&self, p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        // (theta', phi', psi') free; the constraints, unit in x' and y', give the contact's rate.
+        let w = self.constraints(p, q);
+        let free = [3, 2, 4];
+        let mut s = vec![zeros(3); 5];
+        for (a, &j) in free.iter().enumerate() {
+            s[0][a] = -w[0][j];
+            s[1][a] = -w[1][j];
+            s[j][a] = c(1.0);
+        }
+        s
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        vec![group[0], group[1], group[2], shape[0], group[3]]
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        vec![q[3]]
+    }
+}
+
+#[test]
+fn falling_disk_rows_agree_with_the_rotation() {
+    // omega = F omega_F with omega^ = R' R^T for R = Rz(phi) Rx(theta) Ry(psi), and
+    // C = (x, y, 0) + r F e3, by dual numbers.
+    let p = P {
+        names: vec!["r".into()],
+        values: vec![0.7],
+    };
+    let mut rng = Rng(10);
+    for _ in 0..100 {
+        let q: Vec<f64> = (0..5).map(|_| rng.uniform(-3.0, 3.0)).collect();
+        let qv: Vec<D> = q.iter().map(|&v| c(v)).collect();
+        let f = disk_frame(&qv);
+        let (centre, spin) = (FallingDisk::centre_rows(&p, &qv), FallingDisk::spin_rows(&qv));
+        for j in 0..5 {
+            let qs = seed(&q, j);
+            let fs = disk_frame(&qs);
+            let rot = common::lagrange::matmul3(&fs, &common::lagrange::rot_y(qs[4]));
+            let wm = |a: usize, b: usize| (0..3).map(|k| rot[a][k].d * rot[b][k].v).sum::<f64>();
+            let omega = [wm(2, 1), wm(0, 2), wm(1, 0)];
+            let from_rows: Vec<f64> = (0..3).map(|a| (0..3).map(|k| f[a][k].v * spin[k][j].v).sum()).collect();
+            common::assert_close("omega", &from_rows, &omega, 1e-14);
+            let c_dot = [qs[0].d + 0.7 * fs[0][2].d, qs[1].d + 0.7 * fs[1][2].d, 0.7 * fs[2][2].d];
+            common::assert_close(
+                "C'",
+                &values(&[centre[0][j], centre[1][j], centre[2][j]]),
+                &c_dot,
+                1e-14,
+            );
+        }
+    }
+}
+
+const FALLING_DISK_RANGES: Ranges = Ranges {
+    params: &[
+        ("m", 0.5, 2.0),
+        ("r", 0.2, 1.0),
+        ("A", 0.02, 0.3),
+        ("B", 0.04, 0.6),
+        ("g", 5.0, 10.0),
+    ],
+    state: &[(-2.0, 2.0), (-2.0, 2.0), (-3.0, 3.0), (-1.4, 1.4)],
+    group: &[(-2.0, 2.0), (-2.0, 2.0), (-3.2, 3.2), (-3.2, 3.2)],
+};
+
+#[test]
+fn falling_disk_matches_lagrange() {
+    compare("falling_disk", &FallingDisk, &FALLING_DISK_RANGES);
+}
+
+#[test]
+fn falling_disk_rolls_upright_steadily_and_keeps_its_energy() {
+    let model = interpret("falling_disk");
+    let mut rates = [1.0; 4];
+    model.rhs(0.0, &[0.0, 0.0, 2.5, 0.0], &mut rates);
+    assert!(rates.iter().all(|r| r.abs() < 1e-15), "{rates:?}");
+    assert_conserves_energy(&model, &[0.3, 1.5, 6.0, 0.2], 3.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The elastic pendulum in Cartesian coordinates.
+
+struct ElasticPendulum;
+
+impl Unreduced for ElasticPendulum {
+    fn coordinates(&self) -> usize {
+        2
+    }
+    fn mass(&self, p: &P, _q: &[D]) -> Vec<D> {
+        vec![c(p["m"]), c(0.0), c(0.0), c(p["m"])]
+    }
+    fn potential(&self, p: &P, q: &[D]) -> D {
+        let length = (q[0] * q[0] + q[1] * q[1]).sqrt();
+        0.5 * p["k"] * (length - p["L0"]).powi(2) + p["m"] * p["g"] * q[1]
+    }
+    fn force(&self, p: &P, _t: f64, _q: &[f64], qd: &[f64]) -> Vec<f64> {
+        qd.iter().map(|v| -p["c"] * v).collect()
+    }
+    fn kinematics(&self, _p: &P, _t: D, _q: &[D]) -> Vec<Vec<D>> {
+        identity(2)
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], _group: &[f64]) -> Vec<f64> {
+        shape.to_vec()
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        q.to_vec()
+    }
+}
+
+const ELASTIC_RANGES: Ranges = Ranges {
+    params: &[
+        ("m", 0.5, 2.0),
+        ("k", 1.0, 30.0),
+        ("L0", 0.5, 1.5),
+        ("g", 5.0, 10.0),
+        ("c", 0.0, 0.3),
+    ],
+    // Both signs of x and y: sqrt(x^2 + y^2) is |r|, never x.
+    state: &[(-2.0, 2.0), (-2.0, 2.0), (-2.0, 2.0), (-2.0, 2.0)],
+    group: &[],
+};
+
+#[test]
+fn elastic_pendulum_oracle_is_the_textbook_equations() {
+    let mut rng = Rng(11);
+    for _ in 0..100 {
+        let p = ELASTIC_RANGES.sample_params(&mut rng);
+        let xi = ELASTIC_RANGES.sample_state(&mut rng);
+        let o = oracle(&ElasticPendulum, &p, 0.0, &xi, &[]);
+        let (vx, vy, x, y) = (xi[0], xi[1], xi[2], xi[3]);
+        let pull = p["k"] * (1.0 - p["L0"] / x.hypot(y));
+        let hand = [
+            (-pull * x - p["c"] * vx) / p["m"],
+            (-pull * y - p["m"] * p["g"] - p["c"] * vy) / p["m"],
+            vx,
+            vy,
+        ];
+        common::assert_close("elastic oracle", &o.rates, &hand, 1e-14);
+    }
+}
+
+#[test]
+fn elastic_pendulum_matches_lagrange() {
+    compare("elastic_pendulum", &ElasticPendulum, &ELASTIC_RANGES);
+}
+
+#[test]
+fn elastic_pendulum_conserves_energy_undamped() {
+    assert_conserves_energy(&interpret("elastic_pendulum"), &[0.5, -0.3, -0.8, -0.9], 2.0);
+}

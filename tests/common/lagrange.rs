@@ -144,6 +144,11 @@ pub fn rot_x(a: D) -> M3 {
     [[c(1.0), c(0.0), c(0.0)], [c(0.0), co, -s], [c(0.0), s, co]]
 }
 
+pub fn rot_y(a: D) -> M3 {
+    let (s, co) = (a.sin(), a.cos());
+    [[co, c(0.0), s], [c(0.0), c(1.0), c(0.0)], [-s, c(0.0), co]]
+}
+
 /// The ZXZ Euler rotation `Rz(phi) Rx(theta) Rz(psi)` (body to space), as a product of the
 /// elementary rotations rather than its expanded entries.
 pub fn euler_zxz(phi: D, theta: D, psi: D) -> M3 {
