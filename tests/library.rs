@@ -1894,3 +1894,269 @@ fn elastic_pendulum_matches_lagrange() {
 fn elastic_pendulum_conserves_energy_undamped() {
     assert_conserves_energy(&interpret("elastic_pendulum"), &[0.5, -0.3, -0.8, -0.9], 2.0);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The differential-drive robot.
+
+struct DifferentialDrive;
+
+impl Unreduced for DifferentialDrive {
+    fn coordinates(&self) -> usize {
+        5
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let (d, b, th) = (p["d"], p["b"], q[2]);
+        let (s, co) = (th.sin(), th.cos());
+        let mut m = zeros(25);
+        let platform = [row(5, &[(0, c(1.0)), (2, -d * s)]), row(5, &[(1, c(1.0)), (2, d * co)])];
+        add_body(&mut m, c(p["mc"]), &platform);
+        // The wheels at (x, y) -+ b n(theta), right then left.
+        for side in [1.0, -1.0] {
+            let wheel = [
+                row(5, &[(0, c(1.0)), (2, side * b * co)]),
+                row(5, &[(1, c(1.0)), (2, side * b * s)]),
+            ];
+            add_body(&mut m, c(p["mw"]), &wheel);
+            add_body(&mut m, c(p["Id"]), &[row(5, &[(2, c(1.0))])]);
+        }
+        add_body(&mut m, c(p["Ic"]), &[row(5, &[(2, c(1.0))])]);
+        add_body(&mut m, c(p["Iw"]), &[row(5, &[(3, c(1.0))])]);
+        add_body(&mut m, c(p["Iw"]), &[row(5, &[(4, c(1.0))])]);
+        m
+    }
+    fn constraints(&self, p: &P, q: &[D]) -> Vec<Vec<D>> {
+        // No side slip of the axle; each wheel's centre moves along the heading at r phi'.
+        let (b, r, th) = (p["b"], p["r"], q[2]);
+        let (s, co) = (th.sin(), th.cos());
+        vec![
+            row(5, &[(0, -s), (1, co)]),
+            row(5, &[(0, co), (1, s), (2, c(b)), (3, c(-r))]),
+            row(5, &[(0, co), (1, s), (2, c(-b)), (4, c(-r))]),
+        ]
+    }
+    fn force(&self, p: &P, t: f64, _q: &[f64], qd: &[f64]) -> Vec<f64> {
+        let periodic = p["A"] * (p["Omega"] * t).sin();
+        vec![
+            0.0,
+            0.0,
+            0.0,
+            p["tau"] + periodic - p["c"] * qd[3],
+            p["tau"] - periodic - p["c"] * qd[4],
+        ]
+    }
+    fn kinematics(&self, p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        let (r, b, th) = (p["r"], p["b"], q[2]);
+        let half = r / 2.0;
+        vec![
+            vec![half * th.cos(), half * th.cos()],
+            vec![half * th.sin(), half * th.sin()],
+            vec![c(r / (2.0 * b)), c(-r / (2.0 * b))],
+            vec![c(1.0), c(0.0)],
+            vec![c(0.0), c(1.0)],
+        ]
+    }
+    fn configuration(&self, _p: &P, _shape: &[f64], group: &[f64]) -> Vec<f64> {
+        group.to_vec()
+    }
+}
+
+#[test]
+fn differential_drive_matches_lagrange() {
+    let ranges = Ranges {
+        params: &[
+            ("mc", 1.0, 5.0),
+            ("Ic", 0.05, 0.5),
+            ("d", -0.2, 0.2),
+            ("mw", 0.1, 0.5),
+            ("Iw", 0.001, 0.01),
+            ("Id", 0.0005, 0.005),
+            ("r", 0.03, 0.1),
+            ("b", 0.1, 0.3),
+            ("c", 0.0, 0.01),
+            ("tau", -0.05, 0.05),
+            ("A", 0.0, 0.05),
+            ("Omega", 0.5, 3.0),
+        ],
+        state: &[(-20.0, 20.0), (-20.0, 20.0)],
+        group: &[(-2.0, 2.0), (-2.0, 2.0), (-3.2, 3.2), (-3.2, 3.2), (-3.2, 3.2)],
+    };
+    compare("differential_drive", &DifferentialDrive, &ranges);
+}
+
+#[test]
+fn differential_drive_speeds_up_straight_to_its_terminal_speed() {
+    // Equal torques from rest: the robot goes straight (wR = wL) and, since the power is
+    // 2 (tau - c w) w = dE/dt with E = ((mc + 2 mw) r^2 / 2 + Iw) w^2,
+    // w(t) = tau / c (1 - exp(-c t / J)), J = (mc / 2 + mw) r^2 + Iw.
+    let model = with("differential_drive", &[("A", 0.0)]);
+    let p = params_of(&model, model.params().to_vec());
+    let mut x = vec![0.0, 0.0];
+    let span = 20.0;
+    rk4(|t, y, out| model.rhs(t, y, out), 0.0, &mut x, span / 4000.0, 4000);
+    let j = (p["mc"] / 2.0 + p["mw"]) * p["r"] * p["r"] + p["Iw"];
+    let w = p["tau"] / p["c"] * (1.0 - (-p["c"] * span / j).exp());
+    assert!((x[0] - x[1]).abs() < 1e-14 * w, "{x:?}");
+    assert!((x[0] - w).abs() < 1e-10 * w, "{} vs {w}", x[0]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The spherical pendulum and the bead on a rotating hoop: a point on a sphere.
+
+/// Rows of the velocity of `radius (sin(theta) cos(phi), sin(theta) sin(phi), -cos(theta))`,
+/// for q = (theta, phi).
+fn on_sphere(radius: f64, q: &[D]) -> [Vec<D>; 3] {
+    let (st, ct, sf, cf) = (q[0].sin(), q[0].cos(), q[1].sin(), q[1].cos());
+    [
+        vec![radius * ct * cf, -radius * st * sf],
+        vec![radius * ct * sf, radius * st * cf],
+        vec![radius * st, c(0.0)],
+    ]
+}
+
+struct SphericalPendulum;
+
+impl Unreduced for SphericalPendulum {
+    fn coordinates(&self) -> usize {
+        2
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let mut m = zeros(4);
+        add_body(&mut m, c(p["m"]), &on_sphere(p["l"], q));
+        m
+    }
+    fn potential(&self, p: &P, q: &[D]) -> D {
+        -p["m"] * p["g"] * p["l"] * q[0].cos()
+    }
+    fn force(&self, p: &P, _t: f64, _q: &[f64], _qd: &[f64]) -> Vec<f64> {
+        vec![0.0, p["tau"]]
+    }
+    fn kinematics(&self, _p: &P, _t: D, _q: &[D]) -> Vec<Vec<D>> {
+        identity(2)
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        vec![shape[0], group[0]]
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        vec![q[0]]
+    }
+}
+
+const SPHERICAL_RANGES: Ranges = Ranges {
+    params: &[("m", 0.5, 2.0), ("l", 0.5, 2.0), ("g", 5.0, 10.0), ("tau", -1.0, 1.0)],
+    state: &[(-2.0, 2.0), (-2.0, 2.0), (0.3, 2.8)],
+    group: &[(-3.2, 3.2)],
+};
+
+#[test]
+fn spherical_pendulum_oracle_is_the_textbook_equations() {
+    let mut rng = Rng(13);
+    for _ in 0..100 {
+        let p = SPHERICAL_RANGES.sample_params(&mut rng);
+        let xi = SPHERICAL_RANGES.sample_state(&mut rng);
+        let o = oracle(&SphericalPendulum, &p, 0.0, &xi, &[0.5]);
+        let (wt, wp, th) = (xi[0], xi[1], xi[2]);
+        let ml2 = p["m"] * p["l"] * p["l"];
+        let hand = [
+            th.sin() * th.cos() * wp * wp - p["g"] / p["l"] * th.sin(),
+            (p["tau"] / ml2 - 2.0 * th.sin() * th.cos() * wt * wp) / th.sin().powi(2),
+            wt,
+        ];
+        common::assert_close("spherical oracle", &o.rates, &hand, 1e-14);
+    }
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` \
+            (N = diag(m l^2, m l^2 sin(theta)^2) is sampled at the pole theta = 0; issue 12)"]
+fn spherical_pendulum_matches_lagrange() {
+    compare("spherical_pendulum", &SphericalPendulum, &SPHERICAL_RANGES);
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` (issue 12)"]
+fn conical_pendulum_is_steady_and_the_azimuthal_momentum_is_kept() {
+    let model = interpret("spherical_pendulum");
+    let p = params_of(&model, model.params().to_vec());
+    let theta: f64 = 0.6;
+    let wphi = (p["g"] / (p["l"] * theta.cos())).sqrt();
+    let mut rates = [1.0; 3];
+    model.rhs(0.0, &[0.0, wphi, theta], &mut rates);
+    assert!(rates.iter().all(|r| r.abs() < 1e-13), "{rates:?}");
+    let momentum = |x: &[f64]| x[2].sin().powi(2) * x[1];
+    let drift = invariant_drift(
+        |t, y, out| model.rhs(t, y, out),
+        |x| vec![momentum(x)],
+        &[0.4, 1.5, 0.9],
+    );
+    assert!(drift < 1e-10, "drift {drift:e}");
+}
+
+struct RotatingHoop;
+
+impl Unreduced for RotatingHoop {
+    fn coordinates(&self) -> usize {
+        2
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let mut m = zeros(4);
+        add_body(&mut m, c(p["m"]), &on_sphere(p["R"], q));
+        m
+    }
+    fn potential(&self, p: &P, q: &[D]) -> D {
+        -p["m"] * p["g"] * p["R"] * q[0].cos()
+    }
+    fn constraints(&self, _p: &P, _q: &[D]) -> Vec<Vec<D>> {
+        vec![vec![c(0.0), c(1.0)]]
+    }
+    fn affine(&self, p: &P, _t: D, _q: &[D]) -> Vec<D> {
+        vec![c(-p["omega"])]
+    }
+    fn kinematics(&self, _p: &P, _t: D, _q: &[D]) -> Vec<Vec<D>> {
+        vec![vec![c(1.0)], vec![c(0.0)]]
+    }
+    fn drift(&self, p: &P, _t: D, _q: &[D]) -> Vec<D> {
+        vec![c(0.0), c(p["omega"])]
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        vec![shape[0], group[0]]
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        vec![q[0]]
+    }
+}
+
+const HOOP_RANGES: Ranges = Ranges {
+    params: &[("m", 0.5, 2.0), ("R", 0.2, 1.0), ("g", 5.0, 10.0), ("omega", -8.0, 8.0)],
+    state: &[(-3.0, 3.0), (-3.2, 3.2)],
+    group: &[(-3.2, 3.2)],
+};
+
+#[test]
+fn rotating_hoop_oracle_is_the_textbook_equation() {
+    // R theta'' = sin(theta) (R omega^2 cos(theta) - g), at rest relative to the hoop at
+    // cos(theta) = g / (R omega^2).
+    let mut rng = Rng(14);
+    for _ in 0..100 {
+        let p = HOOP_RANGES.sample_params(&mut rng);
+        let xi = HOOP_RANGES.sample_state(&mut rng);
+        let o = oracle(&RotatingHoop, &p, 0.0, &xi, &[0.5]);
+        let (w, th, omega) = (xi[0], xi[1], p["omega"]);
+        let hand = [th.sin() * (omega * omega * th.cos() - p["g"] / p["R"]), w];
+        common::assert_close("hoop oracle", &o.rates, &hand, 1e-14);
+        // The motor holds phi' = omega against d/dt (m R^2 sin^2 phi'), so it supplies the
+        // power omega d/dt (m R^2 sin(theta)^2 omega).
+        let motor = omega * p["m"] * p["R"].powi(2) * omega * 2.0 * th.sin() * th.cos() * w;
+        assert!(
+            (o.power - motor).abs() < 1e-12 * (1.0 + motor.abs()),
+            "{} vs {motor}",
+            o.power
+        );
+    }
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the kinematics must be linear in the quasi-velocities (q_dot = S(q) nu); \
+            each term must contain exactly one quasi-velocity to the first power` (issue 12)"]
+fn rotating_hoop_matches_lagrange() {
+    compare("rotating_hoop", &RotatingHoop, &HOOP_RANGES);
+}
