@@ -2013,25 +2013,57 @@ fn on_sphere(radius: f64, q: &[D]) -> [Vec<D>; 3] {
     ]
 }
 
-struct SphericalPendulum;
+/// A point mass on a sphere of radius `p[radius]` under gravity: the spherical pendulum (with a
+/// torque `tau` about the vertical), or, with `motor`, the bead on a hoop spun at the rate
+/// `omega` (the rheonomic constraint phi' = omega, the only quasi-velocity theta').
+struct OnSphere {
+    radius: &'static str,
+    motor: bool,
+}
 
-impl Unreduced for SphericalPendulum {
+const SPHERICAL_PENDULUM: OnSphere = OnSphere {
+    radius: "l",
+    motor: false,
+};
+const ROTATING_HOOP: OnSphere = OnSphere {
+    radius: "R",
+    motor: true,
+};
+
+impl Unreduced for OnSphere {
     fn coordinates(&self) -> usize {
         2
     }
     fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
         let mut m = zeros(4);
-        add_body(&mut m, c(p["m"]), &on_sphere(p["l"], q));
+        add_body(&mut m, c(p["m"]), &on_sphere(p[self.radius], q));
         m
     }
     fn potential(&self, p: &P, q: &[D]) -> D {
-        -p["m"] * p["g"] * p["l"] * q[0].cos()
+        -p["m"] * p["g"] * p[self.radius] * q[0].cos()
+    }
+    fn constraints(&self, _p: &P, _q: &[D]) -> Vec<Vec<D>> {
+        if self.motor {
+            vec![vec![c(0.0), c(1.0)]]
+        } else {
+            Vec::new()
+        }
+    }
+    fn affine(&self, p: &P, _t: D, _q: &[D]) -> Vec<D> {
+        if self.motor { vec![c(-p["omega"])] } else { Vec::new() }
     }
     fn force(&self, p: &P, _t: f64, _q: &[f64], _qd: &[f64]) -> Vec<f64> {
-        vec![0.0, p["tau"]]
+        vec![0.0, if self.motor { 0.0 } else { p["tau"] }]
     }
     fn kinematics(&self, _p: &P, _t: D, _q: &[D]) -> Vec<Vec<D>> {
-        identity(2)
+        if self.motor {
+            vec![vec![c(1.0)], vec![c(0.0)]]
+        } else {
+            identity(2)
+        }
+    }
+    fn drift(&self, p: &P, _t: D, _q: &[D]) -> Vec<D> {
+        vec![c(0.0), if self.motor { c(p["omega"]) } else { c(0.0) }]
     }
     fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
         vec![shape[0], group[0]]
@@ -2053,7 +2085,7 @@ fn spherical_pendulum_oracle_is_the_textbook_equations() {
     for _ in 0..100 {
         let p = SPHERICAL_RANGES.sample_params(&mut rng);
         let xi = SPHERICAL_RANGES.sample_state(&mut rng);
-        let o = oracle(&SphericalPendulum, &p, 0.0, &xi, &[0.5]);
+        let o = oracle(&SPHERICAL_PENDULUM, &p, 0.0, &xi, &[0.5]);
         let (wt, wp, th) = (xi[0], xi[1], xi[2]);
         let ml2 = p["m"] * p["l"] * p["l"];
         let hand = [
@@ -2069,7 +2101,7 @@ fn spherical_pendulum_oracle_is_the_textbook_equations() {
 #[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` \
             (N = diag(m l^2, m l^2 sin(theta)^2) is sampled at the pole theta = 0; issue 12)"]
 fn spherical_pendulum_matches_lagrange() {
-    compare("spherical_pendulum", &SphericalPendulum, &SPHERICAL_RANGES);
+    compare("spherical_pendulum", &SPHERICAL_PENDULUM, &SPHERICAL_RANGES);
 }
 
 #[test]
@@ -2091,40 +2123,6 @@ fn conical_pendulum_is_steady_and_the_azimuthal_momentum_is_kept() {
     assert!(drift < 1e-10, "drift {drift:e}");
 }
 
-struct RotatingHoop;
-
-impl Unreduced for RotatingHoop {
-    fn coordinates(&self) -> usize {
-        2
-    }
-    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
-        let mut m = zeros(4);
-        add_body(&mut m, c(p["m"]), &on_sphere(p["R"], q));
-        m
-    }
-    fn potential(&self, p: &P, q: &[D]) -> D {
-        -p["m"] * p["g"] * p["R"] * q[0].cos()
-    }
-    fn constraints(&self, _p: &P, _q: &[D]) -> Vec<Vec<D>> {
-        vec![vec![c(0.0), c(1.0)]]
-    }
-    fn affine(&self, p: &P, _t: D, _q: &[D]) -> Vec<D> {
-        vec![c(-p["omega"])]
-    }
-    fn kinematics(&self, _p: &P, _t: D, _q: &[D]) -> Vec<Vec<D>> {
-        vec![vec![c(1.0)], vec![c(0.0)]]
-    }
-    fn drift(&self, p: &P, _t: D, _q: &[D]) -> Vec<D> {
-        vec![c(0.0), c(p["omega"])]
-    }
-    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
-        vec![shape[0], group[0]]
-    }
-    fn shape(&self, q: &[D]) -> Vec<D> {
-        vec![q[0]]
-    }
-}
-
 const HOOP_RANGES: Ranges = Ranges {
     params: &[("m", 0.5, 2.0), ("R", 0.2, 1.0), ("g", 5.0, 10.0), ("omega", -8.0, 8.0)],
     state: &[(-3.0, 3.0), (-3.2, 3.2)],
@@ -2139,7 +2137,7 @@ fn rotating_hoop_oracle_is_the_textbook_equation() {
     for _ in 0..100 {
         let p = HOOP_RANGES.sample_params(&mut rng);
         let xi = HOOP_RANGES.sample_state(&mut rng);
-        let o = oracle(&RotatingHoop, &p, 0.0, &xi, &[0.5]);
+        let o = oracle(&ROTATING_HOOP, &p, 0.0, &xi, &[0.5]);
         let (w, th, omega) = (xi[0], xi[1], p["omega"]);
         let hand = [th.sin() * (omega * omega * th.cos() - p["g"] / p["R"]), w];
         common::assert_close("hoop oracle", &o.rates, &hand, 1e-14);
@@ -2158,5 +2156,5 @@ fn rotating_hoop_oracle_is_the_textbook_equation() {
 #[ignore = "refused by today's generator: `the kinematics must be linear in the quasi-velocities (q_dot = S(q) nu); \
             each term must contain exactly one quasi-velocity to the first power` (issue 12)"]
 fn rotating_hoop_matches_lagrange() {
-    compare("rotating_hoop", &RotatingHoop, &HOOP_RANGES);
+    compare("rotating_hoop", &ROTATING_HOOP, &HOOP_RANGES);
 }
