@@ -2158,3 +2158,30 @@ fn rotating_hoop_oracle_is_the_textbook_equation() {
 fn rotating_hoop_matches_lagrange() {
     compare("rotating_hoop", &ROTATING_HOOP, &HOOP_RANGES);
 }
+
+#[test]
+fn every_library_spec_is_listed_and_compared() {
+    // A spec added to library/ without a row in its README or an oracle comparison here fails.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("library");
+    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    let tests: String = include_str!("library.rs").split_whitespace().collect();
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let path = e.unwrap().path();
+            (path.extension()? == "toml").then(|| path.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 12, "{names:?}");
+    for name in &names {
+        assert!(
+            readme.contains(&format!("| {name} |")),
+            "library/README.md has no row for {name}"
+        );
+        assert!(
+            tests.contains(&format!("compare(\"{name}\"")),
+            "no oracle comparison of {name}"
+        );
+    }
+}
