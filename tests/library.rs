@@ -12,18 +12,21 @@
 mod common;
 
 use codegen::Interpreted;
-use common::lagrange::{D, P, Unreduced, add_body, add_rotation, c, euler_zxz, oracle, zeros};
+use common::lagrange::{D, Oracle, P, Unreduced, add_body, add_rotation, c, euler_zxz, oracle, zeros};
 use common::rk4;
 use sleigh_generated::Model;
 
 const TOL: f64 = 1e-12;
 const CASES: usize = 400;
 
-fn spec(name: &str) -> model_spec::Spec {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+fn spec_path(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("library")
-        .join(format!("{name}.toml"));
-    model_spec::Spec::from_path(&path).unwrap_or_else(|e| panic!("{e}"))
+        .join(format!("{name}.toml"))
+}
+
+fn spec(name: &str) -> model_spec::Spec {
+    model_spec::Spec::from_path(&spec_path(name)).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn interpret(name: &str) -> Interpreted {
@@ -102,6 +105,34 @@ struct Agreement {
     power: f64,
 }
 
+/// A random admissible state, group and time, and the oracle there, whose own consistency is
+/// checked: its kinematics satisfy its constraints, its accelerations its kinematics.
+fn sample_case(
+    name: &str,
+    sys: &dyn Unreduced,
+    ranges: &Ranges,
+    p: &P,
+    rng: &mut Rng,
+) -> (Vec<f64>, Vec<f64>, f64, Oracle) {
+    let mut xi = ranges.sample_state(rng);
+    sys.admissible(p, &mut xi);
+    let group: Vec<f64> = ranges.group.iter().map(|&(lo, hi)| rng.uniform(lo, hi)).collect();
+    let t = rng.uniform(0.0, 10.0);
+    let o = oracle(sys, p, t, &xi, &group);
+    let speed = o.qd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        o.constraint_residual <= 1e-13 * (1.0 + speed) && o.kinematic_residual <= 1e-12 * o.rates_scale,
+        "{name} at {xi:?}: the oracle's kinematics do not satisfy its constraints ({:e}, {:e})",
+        o.constraint_residual,
+        o.kinematic_residual
+    );
+    assert!(
+        o.rates.iter().chain([&o.energy, &o.power]).all(|v| v.is_finite()),
+        "{name} at {xi:?}"
+    );
+    (xi, group, t, o)
+}
+
 /// The interpreted spec against the oracle at `CASES` random points: rhs, energy and power.
 fn compare(name: &str, sys: &dyn Unreduced, ranges: &Ranges) -> Agreement {
     let mut model = interpret(name);
@@ -116,18 +147,7 @@ fn compare(name: &str, sys: &dyn Unreduced, ranges: &Ranges) -> Agreement {
     for case in 0..CASES {
         let p = sample_params(&model, ranges, &mut rng);
         model.set_params(&p.values);
-        let mut xi: Vec<f64> = ranges.state.iter().map(|&(lo, hi)| rng.uniform(lo, hi)).collect();
-        sys.admissible(&p, &mut xi);
-        let group: Vec<f64> = ranges.group.iter().map(|&(lo, hi)| rng.uniform(lo, hi)).collect();
-        let t = rng.uniform(0.0, 10.0);
-        let o = oracle(sys, &p, t, &xi, &group);
-        assert!(
-            o.constraint_residual <= 1e-13 * (1.0 + o.qd.iter().fold(0.0f64, |m, v| m.max(v.abs())))
-                && o.kinematic_residual <= 1e-12 * o.rates_scale,
-            "{name} case {case}: the oracle's kinematics do not satisfy its constraints ({:e}, {:e})",
-            o.constraint_residual,
-            o.kinematic_residual
-        );
+        let (xi, _, t, o) = sample_case(name, sys, ranges, &p, &mut rng);
         let mut rhs = vec![0.0; xi.len()];
         model.rhs(t, &xi, &mut rhs);
         let d_rhs = rhs.iter().zip(&o.rates).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / o.rates_scale;
@@ -2183,5 +2203,40 @@ fn every_library_spec_is_listed_and_compared() {
             tests.contains(&format!("compare(\"{name}\"")),
             "no oracle comparison of {name}"
         );
+    }
+}
+
+#[test]
+fn the_oracles_of_the_refused_specs_are_consistent() {
+    // So that, once the generator accepts them, a failure of their ignored comparison is the
+    // generator's: the oracle's own checks at the same kind of random points.
+    let refused: [(&str, &dyn Unreduced, &Ranges); 9] = [
+        ("polar_particle", &Polar { shift: 0.0 }, &POLAR_RANGES),
+        (
+            "roller_racer_textbook",
+            &RollerRacer { textbook: true },
+            &ROLLER_RACER_RANGES,
+        ),
+        ("suslov", &Suslov, &SUSLOV_RANGES),
+        ("chaplygin_ball", &ChaplyginBall, &BALL_RANGES),
+        ("four_bar", &FourBar, &FOUR_BAR_RANGES),
+        ("belt_sleigh", &BeltSleigh, &BELT_RANGES),
+        ("turntable_ball", &TurntableBall, &TURNTABLE_RANGES),
+        ("spherical_pendulum", &SPHERICAL_PENDULUM, &SPHERICAL_RANGES),
+        ("rotating_hoop", &ROTATING_HOOP, &HOOP_RANGES),
+    ];
+    let mut rng = Rng(15);
+    for (name, sys, ranges) in refused {
+        // The ranges must fit the spec; a spec that does not even parse today (t in a
+        // constraint) is checked when it does.
+        if let Ok(spec) = model_spec::Spec::from_path(&spec_path(name)) {
+            assert_eq!(spec.parameters.len(), ranges.params.len(), "{name}: parameter ranges");
+            assert_eq!(spec.reduction.state.len(), ranges.state.len(), "{name}: state ranges");
+            assert_eq!(spec.reduction.group.len(), ranges.group.len(), "{name}: group ranges");
+        }
+        for _ in 0..CASES {
+            let p = ranges.sample_params(&mut rng);
+            sample_case(name, sys, ranges, &p, &mut rng);
+        }
     }
 }
