@@ -2210,7 +2210,7 @@ fn every_library_spec_is_listed_and_compared() {
 fn the_oracles_of_the_refused_specs_are_consistent() {
     // So that, once the generator accepts them, a failure of their ignored comparison is the
     // generator's: the oracle's own checks at the same kind of random points.
-    let refused: [(&str, &dyn Unreduced, &Ranges); 9] = [
+    let refused: [(&str, &dyn Unreduced, &Ranges); 10] = [
         ("polar_particle", &Polar { shift: 0.0 }, &POLAR_RANGES),
         (
             "roller_racer_textbook",
@@ -2224,6 +2224,7 @@ fn the_oracles_of_the_refused_specs_are_consistent() {
         ("turntable_ball", &TurntableBall, &TURNTABLE_RANGES),
         ("spherical_pendulum", &SPHERICAL_PENDULUM, &SPHERICAL_RANGES),
         ("rotating_hoop", &ROTATING_HOOP, &HOOP_RANGES),
+        ("heavy_top", &HeavyTop, &TOP_RANGES),
     ];
     let mut rng = Rng(15);
     for (name, sys, ranges) in refused {
@@ -2239,4 +2240,182 @@ fn the_oracles_of_the_refused_specs_are_consistent() {
             sample_case(name, sys, ranges, &p, &mut rng);
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The heavy symmetric top (Goldstein 5.7).
+
+struct HeavyTop;
+
+impl Unreduced for HeavyTop {
+    fn coordinates(&self) -> usize {
+        3
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let mut m = zeros(9);
+        let (a, cc) = (p["A"], p["C"]);
+        add_rotation(
+            &mut m,
+            &[[a, 0.0, 0.0], [0.0, a, 0.0], [0.0, 0.0, cc]],
+            &body_rate_rows(3, 0, q),
+        );
+        m
+    }
+    fn potential(&self, p: &P, q: &[D]) -> D {
+        p["M"] * p["g"] * p["l"] * q[1].cos()
+    }
+    fn kinematics(&self, _p: &P, _t: D, _q: &[D]) -> Vec<Vec<D>> {
+        identity(3)
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        vec![group[0], shape[0], group[1]]
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        vec![q[1]]
+    }
+}
+
+const TOP_RANGES: Ranges = Ranges {
+    params: &[
+        ("A", 0.5, 2.0),
+        ("C", 0.2, 1.5),
+        ("M", 0.5, 2.0),
+        ("l", 0.1, 0.5),
+        ("g", 5.0, 10.0),
+    ],
+    state: &[(-3.0, 3.0), (-3.0, 3.0), (-10.0, 10.0), (0.3, 2.8)],
+    group: &[(-3.2, 3.2), (-3.2, 3.2)],
+};
+
+/// A steadily precessing top at tilt `theta` and precession rate `wphi` (Goldstein 5.7):
+/// M g l = phi' (C omega3 - A phi' cos(theta)).
+fn steady_precession(p: &P, theta: f64, wphi: f64) -> Vec<f64> {
+    let omega3 = (p["M"] * p["g"] * p["l"] / wphi + p["A"] * wphi * theta.cos()) / p["C"];
+    vec![wphi, 0.0, omega3 - wphi * theta.cos(), theta]
+}
+
+/// Goldstein's momenta p_phi and p_psi of the top.
+fn top_momenta(p: &P, x: &[f64]) -> Vec<f64> {
+    let omega3 = x[2] + x[0] * x[3].cos();
+    vec![
+        p["A"] * x[0] * x[3].sin().powi(2) + p["C"] * omega3 * x[3].cos(),
+        p["C"] * omega3,
+    ]
+}
+
+#[test]
+fn heavy_top_oracle_precesses_steadily_and_keeps_its_momenta() {
+    let mut rng = Rng(16);
+    for _ in 0..50 {
+        let p = TOP_RANGES.sample_params(&mut rng);
+        let x = steady_precession(&p, rng.uniform(0.3, 2.8), rng.uniform(0.5, 3.0));
+        let o = oracle(&HeavyTop, &p, 0.0, &x, &[0.1, 0.2]);
+        let scale = o.qd.iter().fold(0.0f64, |m, v| m.max(v.abs())).powi(2);
+        assert!(o.rates.iter().all(|r| r.abs() < 1e-13 * scale), "{:?}", o.rates);
+    }
+    let p = TOP_RANGES.params_from(vec![1.0, 0.5, 1.0, 0.3, 9.81]);
+    let flow =
+        |t: f64, x: &[f64], out: &mut [f64]| out.copy_from_slice(&oracle(&HeavyTop, &p, t, x, &[0.0, 0.0]).rates);
+    let drift = invariant_drift(flow, |x| top_momenta(&p, x), &[0.5, 0.3, 8.0, 0.7]);
+    assert!(drift < 1e-10, "drift {drift:e}");
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` \
+            (N is sampled at theta = 0, the Euler-angle singularity; issue 12)"]
+fn heavy_top_matches_lagrange() {
+    compare("heavy_top", &HeavyTop, &TOP_RANGES);
+}
+
+#[test]
+#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` (issue 12)"]
+fn heavy_top_precesses_steadily_and_keeps_its_momenta() {
+    let model = interpret("heavy_top");
+    let p = params_of(&model, model.params().to_vec());
+    let mut rates = [1.0; 4];
+    model.rhs(0.0, &steady_precession(&p, 1.0, 1.5), &mut rates);
+    assert!(rates.iter().all(|r| r.abs() < 1e-12), "{rates:?}");
+    let flow = |t: f64, x: &[f64], out: &mut [f64]| model.rhs(t, x, out);
+    let drift = invariant_drift(flow, |x| top_momenta(&p, x), &[0.5, 0.3, 8.0, 0.7]);
+    assert!(drift < 1e-10, "drift {drift:e}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Chaplygin sleigh with an internal rotor.
+
+struct SleighRotor;
+
+impl Unreduced for SleighRotor {
+    fn coordinates(&self) -> usize {
+        4
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let (a, th) = (p["a"], q[2]);
+        let mut m = zeros(16);
+        let centre = [
+            row(4, &[(0, c(1.0)), (2, -a * th.sin())]),
+            row(4, &[(1, c(1.0)), (2, a * th.cos())]),
+        ];
+        add_body(&mut m, c(p["m"]), &centre);
+        add_body(&mut m, c(p["I"]), &[row(4, &[(2, c(1.0))])]);
+        add_body(&mut m, c(p["J"]), &[row(4, &[(2, c(1.0)), (3, c(1.0))])]);
+        m
+    }
+    fn constraints(&self, _p: &P, q: &[D]) -> Vec<Vec<D>> {
+        vec![row(4, &[(0, -q[2].sin()), (1, q[2].cos())])]
+    }
+    fn force(&self, p: &P, t: f64, q: &[f64], qd: &[f64]) -> Vec<f64> {
+        // Drag -c u along the body axis and -c theta' on the spin; the motor torque on psi.
+        let (s, co) = q[2].sin_cos();
+        let u = co * qd[0] + s * qd[1];
+        vec![
+            -p["c"] * u * co,
+            -p["c"] * u * s,
+            -p["c"] * qd[2],
+            p["A"] * (p["Omega"] * t).sin(),
+        ]
+    }
+    fn kinematics(&self, _p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        sleigh_kinematics(4, q[2])
+    }
+    fn configuration(&self, _p: &P, _shape: &[f64], group: &[f64]) -> Vec<f64> {
+        group.to_vec()
+    }
+}
+
+const ROTOR_RANGES: Ranges = Ranges {
+    params: &[
+        ("m", 0.5, 2.0),
+        ("I", 0.02, 0.3),
+        ("J", 0.01, 0.2),
+        ("a", -0.5, 0.5),
+        ("c", 0.0, 0.1),
+        ("A", 0.0, 1.0),
+        ("Omega", 0.5, 4.0),
+    ],
+    state: &[(-2.0, 2.0), (-2.0, 2.0), (-5.0, 5.0)],
+    group: &[(-2.0, 2.0), (-2.0, 2.0), (-3.2, 3.2), (-3.2, 3.2)],
+};
+
+#[test]
+fn sleigh_rotor_oracle_is_the_papers_equations() {
+    // m u' = m a w^2 - c u, (I + m a^2) w' + J (w' + v') = -m a u w - c w, J (w' + v') = tau.
+    let mut rng = Rng(17);
+    for _ in 0..100 {
+        let p = ROTOR_RANGES.sample_params(&mut rng);
+        let xi = ROTOR_RANGES.sample_state(&mut rng);
+        let t = rng.uniform(0.0, 10.0);
+        let o = oracle(&SleighRotor, &p, t, &xi, &[0.1, 0.2, 0.3, 0.4]);
+        let (m, a, cc) = (p["m"], p["a"], p["c"]);
+        let (u, w) = (xi[0], xi[1]);
+        let tau = p["A"] * (p["Omega"] * t).sin();
+        let w_dot = (-m * a * u * w - cc * w - tau) / (p["I"] + m * a * a);
+        let hand = [a * w * w - cc * u / m, w_dot, tau / p["J"] - w_dot];
+        common::assert_close("rotor oracle", &o.rates, &hand, 1e-14);
+    }
+}
+
+#[test]
+fn sleigh_rotor_matches_lagrange() {
+    compare("sleigh_rotor", &SleighRotor, &ROTOR_RANGES);
 }
