@@ -242,6 +242,17 @@ fn sleigh_kinematics(n: usize, theta: D) -> Vec<Vec<D>> {
     s
 }
 
+/// Adds a sleigh body to an `n`-coordinate mass matrix: q = (x, y, theta, ...), its centre of
+/// mass `a` ahead of (x, y) along the heading, centroidal inertia `inertia`.
+fn add_sleigh(m: &mut [D], n: usize, mass: f64, inertia: f64, a: f64, theta: D) {
+    let centre = [
+        row(n, &[(0, c(1.0)), (2, -a * theta.sin())]),
+        row(n, &[(1, c(1.0)), (2, a * theta.cos())]),
+    ];
+    add_body(m, c(mass), &centre);
+    add_body(m, c(inertia), &[row(n, &[(2, c(1.0))])]);
+}
+
 fn values(v: &[D]) -> Vec<f64> {
     v.iter().map(|x| x.v).collect()
 }
@@ -723,12 +734,7 @@ impl Unreduced for SlidingMass {
         let (a, b) = (p["a"], p["b"]);
         let (sn, cs) = (th.sin(), th.cos());
         let mut m = zeros(16);
-        let sleigh = [
-            row(4, &[(0, c(1.0)), (2, -a * sn)]),
-            row(4, &[(1, c(1.0)), (2, a * cs)]),
-        ];
-        add_body(&mut m, c(p["M"]), &sleigh);
-        add_body(&mut m, c(p["I"]), &[row(4, &[(2, c(1.0))])]);
+        add_sleigh(&mut m, 4, p["M"], p["I"], a, th);
         // The point (x, y) + b e(theta) + s n(theta).
         let point = [
             row(4, &[(0, c(1.0)), (2, -b * sn - s * cs), (3, -sn)]),
@@ -1530,14 +1536,8 @@ impl Unreduced for BeltSleigh {
         3
     }
     fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
-        let (a, th) = (p["a"], q[2]);
         let mut m = zeros(9);
-        let centre = [
-            row(3, &[(0, c(1.0)), (2, -a * th.sin())]),
-            row(3, &[(1, c(1.0)), (2, a * th.cos())]),
-        ];
-        add_body(&mut m, c(p["m"]), &centre);
-        add_body(&mut m, c(p["I"]), &[row(3, &[(2, c(1.0))])]);
+        add_sleigh(&mut m, 3, p["m"], p["I"], p["a"], q[2]);
         m
     }
     fn constraints(&self, _p: &P, q: &[D]) -> Vec<Vec<D>> {
@@ -2350,14 +2350,8 @@ impl Unreduced for SleighRotor {
         4
     }
     fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
-        let (a, th) = (p["a"], q[2]);
         let mut m = zeros(16);
-        let centre = [
-            row(4, &[(0, c(1.0)), (2, -a * th.sin())]),
-            row(4, &[(1, c(1.0)), (2, a * th.cos())]),
-        ];
-        add_body(&mut m, c(p["m"]), &centre);
-        add_body(&mut m, c(p["I"]), &[row(4, &[(2, c(1.0))])]);
+        add_sleigh(&mut m, 4, p["m"], p["I"], p["a"], q[2]);
         add_body(&mut m, c(p["J"]), &[row(4, &[(2, c(1.0)), (3, c(1.0))])]);
         m
     }
