@@ -316,8 +316,6 @@ const POLAR_RANGES: Ranges = Ranges {
 };
 
 #[test]
-#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` \
-            (N = diag(m, m r^2) is sampled at the chart singularity r = 0; issue 12)"]
 fn polar_particle_matches_lagrange() {
     compare("polar_particle", &Polar { shift: 0.0 }, &POLAR_RANGES);
 }
@@ -601,9 +599,6 @@ fn roller_racer_matches_lagrange() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the kinematics violate constraint `second_axle`: W S is not zero \
-            in the column of `u` (it is -sin(phi) + 1/2*d1*(d1*cos(phi) - d2)^(-1)*sin(2*phi) - \
-            d2*(d1*cos(phi) - d2)^(-1)*sin(phi))`, which is identically 0 (issue 12)"]
 fn roller_racer_textbook_matches_lagrange() {
     compare(
         "roller_racer_textbook",
@@ -1167,15 +1162,11 @@ fn suslov_oracle_is_the_euler_poincare_suslov_equations() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the declared symmetry is not one: the mass matrix N still depends \
-            on group coordinate `theta` after reduction` (N = the constant 2 x 2 inertia block; issue 12)"]
 fn suslov_matches_lagrange() {
     compare("suslov", &Suslov, &SUSLOV_RANGES);
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the declared symmetry is not one: the mass matrix N still depends \
-            on group coordinate `theta` after reduction` (issue 12)"]
 fn suslov_steady_rotations_and_energy() {
     // Every Omega on the line I13 W1 + I23 W2 = 0 is an equilibrium (Bloch); the energy is
     // conserved along every motion.
@@ -1320,8 +1311,6 @@ fn chaplygin_ball_oracle_is_borisov_mamaevs_equations() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the kinematics violate constraint `roll_x`: W S is not zero in the \
-            column of `Omega1` (it is a sum of 8 terms)`, which is identically 0 (issue 12)"]
 fn chaplygin_ball_matches_lagrange() {
     compare("chaplygin_ball", &ChaplyginBall, &BALL_RANGES);
 }
@@ -1343,10 +1332,12 @@ fn chaplygin_integrals(p: &P, xi: &[f64]) -> [f64; 2] {
 fn invariant_drift(flow: impl Fn(f64, &[f64], &mut [f64]), invariants: impl Fn(&[f64]) -> Vec<f64>, x0: &[f64]) -> f64 {
     let start = invariants(x0);
     let mut x = x0.to_vec();
-    let h = 1e-3;
+    // At 1e-3 the spherical pendulum's azimuthal momentum drifts by 1.2e-10 from RK4's truncation
+    // alone (7.4e-12 at 5e-4: the factor 16 of a fourth-order method).
+    let h = 5e-4;
     let mut worst = 0.0f64;
     for chunk in 0..10 {
-        rk4(&flow, chunk as f64 * 0.3, &mut x, h, 300);
+        rk4(&flow, chunk as f64 * 0.3, &mut x, h, 600);
         for (a, b) in invariants(&x).iter().zip(&start) {
             worst = worst.max((a - b).abs() / b.abs());
         }
@@ -1369,7 +1360,6 @@ fn balanced_chaplygin_ball_oracle_keeps_chaplygins_integrals() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the kinematics violate constraint `roll_x`: W S is not zero` (issue 12)"]
 fn chaplygin_ball_keeps_energy_and_chaplygins_integrals() {
     let model = interpret("chaplygin_ball");
     assert_conserves_energy(&model, &BALL_START, 3.0);
@@ -1515,9 +1505,6 @@ fn four_bar_oracle_keeps_the_loop_closed_and_the_energy() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the kinematics violate constraint `closure_x`: W S is not zero in the \
-            column of `w` (it is -l1*sin(th1) + 1/2*l1*(sin(th2 - th3))^(-1)*cos(th1 - th2 + th3) - \
-            1/2*l1*(sin(th2 - th3))^(-1)*cos(th1 + th2 - th3))`, which is identically 0 (issue 12)"]
 fn four_bar_matches_lagrange() {
     compare("four_bar", &FourBar, &FOUR_BAR_RANGES);
 }
@@ -2118,14 +2105,11 @@ fn spherical_pendulum_oracle_is_the_textbook_equations() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` \
-            (N = diag(m l^2, m l^2 sin(theta)^2) is sampled at the pole theta = 0; issue 12)"]
 fn spherical_pendulum_matches_lagrange() {
     compare("spherical_pendulum", &SPHERICAL_PENDULUM, &SPHERICAL_RANGES);
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` (issue 12)"]
 fn conical_pendulum_is_steady_and_the_azimuthal_momentum_is_kept() {
     let model = interpret("spherical_pendulum");
     let p = params_of(&model, model.params().to_vec());
@@ -2321,14 +2305,11 @@ fn heavy_top_oracle_precesses_steadily_and_keeps_its_momenta() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` \
-            (N is sampled at theta = 0, the Euler-angle singularity; issue 12)"]
 fn heavy_top_matches_lagrange() {
     compare("heavy_top", &HeavyTop, &TOP_RANGES);
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the reduced mass matrix N is singular at the parameter defaults` (issue 12)"]
 fn heavy_top_precesses_steadily_and_keeps_its_momenta() {
     let model = interpret("heavy_top");
     let p = params_of(&model, model.params().to_vec());
