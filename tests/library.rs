@@ -19,10 +19,16 @@ use sleigh_generated::Model;
 const TOL: f64 = 1e-12;
 const CASES: usize = 400;
 
+/// The spec in library/, or in models/ for the library systems that are also compiled (the
+/// turntable ball, the shipped model with affine constraints).
 fn spec_path(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("library")
-        .join(format!("{name}.toml"))
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let library = root.join("library").join(format!("{name}.toml"));
+    if library.exists() {
+        library
+    } else {
+        root.join("models").join(format!("{name}.toml"))
+    }
 }
 
 fn spec(name: &str) -> model_spec::Spec {
@@ -1659,15 +1665,11 @@ fn turntable_ball_oracle_moves_the_centre_at_the_textbook_rate() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the kinematics must be linear in the quasi-velocities (q_dot = S(q) nu); \
-            each term must contain exactly one quasi-velocity to the first power` (affine kinematics and \
-            constraints are not supported yet; issue 12)"]
 fn turntable_ball_matches_lagrange() {
     compare("turntable_ball", &TurntableBall, &TURNTABLE_RANGES);
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the kinematics must be linear in the quasi-velocities` (issue 12)"]
 fn homogeneous_ball_circles_at_two_sevenths_of_the_table_rate() {
     // With I = 2/5 m r^2 the centre's velocity turns at 2/7 Omega: after a quarter turn of it
     // (t = pi / 2 / (2/7 Omega)) the velocity is the start velocity turned by 90 degrees.
@@ -2157,8 +2159,6 @@ fn rotating_hoop_oracle_is_the_textbook_equation() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `the kinematics must be linear in the quasi-velocities (q_dot = S(q) nu); \
-            each term must contain exactly one quasi-velocity to the first power` (issue 12)"]
 fn rotating_hoop_matches_lagrange() {
     compare("rotating_hoop", &ROTATING_HOOP, &HOOP_RANGES);
 }

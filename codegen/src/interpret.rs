@@ -351,12 +351,20 @@ impl Model for Interpreted {
 
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         let (mut pd, mut pa, mut pt) = ([0.0], [0.0], [0.0]);
+        let inputs = self.inputs(t, state, &[]);
+        if self.program.power.output("drift").is_none() {
+            run(&self.program.power, &inputs, &mut [&mut pd, &mut pa, &mut pt]);
+            return assemble::power(self.parts, pd[0], pa[0], pt[0]);
+        }
+        let dim = self.program.dim;
+        let (mut pc, mut pr, mut rhs) = ([0.0], vec![0.0; dim], vec![0.0; dim]);
         run(
             &self.program.power,
-            &self.inputs(t, state, &[]),
-            &mut [&mut pd, &mut pa, &mut pt],
+            &inputs,
+            &mut [&mut pd, &mut pa, &mut pt, &mut pc, &mut pr],
         );
-        assemble::power(self.parts, pd[0], pa[0], pt[0])
+        self.rhs(t, state, &mut rhs);
+        assemble::power(self.parts, pd[0], pa[0], pt[0]) + assemble::drift_power(pc[0], &pr, &rhs)
     }
 
     fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {

@@ -126,6 +126,13 @@ pub fn power(parts: Parts, dissipative: f64, applied: f64, time: f64) -> f64 {
     p
 }
 
+/// The power of the constraint forces along the drift of affine kinematics, `c0 + c . rhs`
+/// (always included: the constraints are part of every model's conservative part).
+#[inline]
+pub fn drift_power(c0: f64, c: &[f64], rhs: &[f64]) -> f64 {
+    c.iter().zip(rhs).fold(c0, |p, (ci, ri)| p + ci * ri)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

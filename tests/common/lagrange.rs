@@ -348,7 +348,8 @@ pub fn oracle(sys: &dyn Unreduced, p: &P, t: f64, xi: &[f64], group: &[f64]) -> 
         .map(|(row, b)| (0..n).map(|j| row[j].v * qd[j]).sum::<f64>() + b.v)
         .collect();
     // The constraint force -W^T lambda does work -lambda . (W q_dot) = lambda . b.
-    let constraint_power: f64 = lambda.iter().zip(&b).map(|(l, b)| l * b.v).sum();
+    let constraint_terms: Vec<f64> = lambda.iter().zip(&b).map(|(l, b)| l * b.v).collect();
+    let constraint_power: f64 = constraint_terms.iter().sum();
     let applied: Vec<f64> = force.iter().zip(&qd).map(|(f, v)| f * v).collect();
     Oracle {
         rates_scale: inf(&rates).max(inf(qdd)).max(inf(&sdot_nu)),
@@ -358,7 +359,10 @@ pub fn oracle(sys: &dyn Unreduced, p: &P, t: f64, xi: &[f64], group: &[f64]) -> 
         energy: kinetic + potential,
         energy_scale: kinetic.abs() + potential.abs(),
         power: applied.iter().sum::<f64>() + constraint_power,
-        power_scale: applied.iter().map(|x| x.abs()).sum::<f64>() + constraint_power.abs(),
+        // The magnitude of the terms, as for the other scales: the constraint forces of two
+        // constraints can work against each other (the turntable ball), and a total that
+        // cancels to 1e-6 of its terms is no scale for the rounding of a different formula.
+        power_scale: applied.iter().chain(&constraint_terms).map(|x| x.abs()).sum::<f64>(),
         constraint_residual: inf(&residuals),
         kinematic_residual,
         qd,

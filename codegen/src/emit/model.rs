@@ -208,11 +208,41 @@ fn tokens(program: &Program) -> TokenStream {
         })
         .collect();
     let call_energy = kernel_call("kernel_energy", &program.energy, &[quote!(&mut e)]);
-    let call_power = kernel_call(
-        "kernel_power",
-        &program.power,
-        &[quote!(&mut pd), quote!(&mut pa), quote!(&mut pt)],
-    );
+    let power_body = if program.power.output("drift").is_none() {
+        let call_power = kernel_call(
+            "kernel_power",
+            &program.power,
+            &[quote!(&mut pd), quote!(&mut pa), quote!(&mut pt)],
+        );
+        quote! {
+            let x = sleigh_generated::fixed::<#d>(state);
+            let (mut pd, mut pa, mut pt) = ([0.0; 1], [0.0; 1], [0.0; 1]);
+            #call_power;
+            assemble::power(self.parts, pd[0], pa[0], pt[0])
+        }
+    } else {
+        // Affine kinematics: the constraint forces work along the drift, at the accelerations of
+        // the right-hand side (see codegen::mechanics::maggi).
+        let call_power = kernel_call(
+            "kernel_power",
+            &program.power,
+            &[
+                quote!(&mut pd),
+                quote!(&mut pa),
+                quote!(&mut pt),
+                quote!(&mut pc),
+                quote!(&mut pr),
+            ],
+        );
+        quote! {
+            let x = sleigh_generated::fixed::<#d>(state);
+            let (mut pd, mut pa, mut pt, mut pc) = ([0.0; 1], [0.0; 1], [0.0; 1], [0.0; 1]);
+            let (mut pr, mut rhs) = ([0.0; #d], [0.0; #d]);
+            #call_power;
+            self.rhs(t, state, &mut rhs);
+            assemble::power(self.parts, pd[0], pa[0], pt[0]) + assemble::drift_power(pc[0], &pr, &rhs)
+        }
+    };
     let call_group = kernel_call("kernel_group_rates", &program.group_rates, &[quote!(&mut r)]);
     let call_outputs = kernel_call("kernel_outputs", &program.outputs, &[quote!(&mut r)]);
 
@@ -501,10 +531,7 @@ fn tokens(program: &Program) -> TokenStream {
             }
 
             fn power(&self, t: f64, state: &[f64]) -> f64 {
-                let x = sleigh_generated::fixed::<#d>(state);
-                let (mut pd, mut pa, mut pt) = ([0.0; 1], [0.0; 1], [0.0; 1]);
-                #call_power;
-                assemble::power(self.parts, pd[0], pa[0], pt[0])
+                #power_body
             }
 
             fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {

@@ -198,6 +198,9 @@ impl<'a> Lowerer<'a> {
                 let x = self.lower(b);
                 if *r == Rational::new(1.into(), 2.into()) {
                     self.tape.push(Op::Sqrt(x))
+                } else if let Some(n) = r.to_integer().to_i32().filter(|_| r.is_integer()) {
+                    // A negative power of a sum: a division, exact to rounding, not powf.
+                    self.power(x, n)
                 } else {
                     self.tape.push(Op::Powf(x, to_f64(r).to_bits()))
                 }

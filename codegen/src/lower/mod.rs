@@ -18,7 +18,9 @@
 //!   column is assembled from `mass`, its kernel and that right-hand side; the whole parameter
 //!   Jacobian is its columns side by side (one kernel per column keeps the generated code as
 //!   large as a single kernel of all of them would be);
-//! - `energy` (1), `power`: `dissipative`, `applied`, `time` (1 each);
+//! - `energy` (1), `power`: `dissipative`, `applied`, `time` (1 each), and for affine kinematics
+//!   `drift` (1) and `drift_rates` (dim), the power of the constraint forces along the drift as
+//!   `drift + drift_rates . rhs`;
 //! - `group_rates` (group count), `outputs` (output count);
 //! - `constants`: `k` (constant count), from raw parameters.
 
@@ -180,11 +182,16 @@ pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
         .collect();
 
     let energy = b.kernel(vec![("energy", vec![eq.energy.clone()])]);
-    let power = b.kernel(vec![
+    let mut power_arrays = vec![
         ("dissipative", vec![derived.power_dissipative.clone()]),
         ("applied", vec![derived.power_applied.clone()]),
         ("time", vec![derived.power_time.clone()]),
-    ]);
+    ];
+    if let Some((c0, c)) = &eq.drift_power {
+        power_arrays.push(("drift", vec![c0.clone()]));
+        power_arrays.push(("drift_rates", c.clone()));
+    }
+    let power = b.kernel(power_arrays);
     let group_rates = b.kernel(vec![("group_rates", eq.group_rates.clone())]);
     let outputs = b.kernel(vec![("outputs", eq.outputs.clone())]);
 

@@ -16,10 +16,21 @@
 //!     g_dis = -S^T dR/dq_dot,     g_app + f = S^T Q     (f: the terms of Q with explicit t)
 //! ```
 //!
-//! all evaluated at `q_dot = S nu`. The constraint forces do no work along `S`, so the energy
-//! `E = T + V` obeys `dE/dt = nu . (g_dis + g_app + f)`; that is the power emitted, and the tests
-//! check it against the derivative of `E` along the generated flow, which makes it a real check
-//! on the derivation.
+//! all evaluated at `q_dot = S nu + s`. The constraint forces `W^T lambda` do no work along `S`,
+//! so for homogeneous kinematics (`s = 0`) the energy `E = T + V` obeys
+//! `dE/dt = nu . (g_dis + g_app + f)`; that is the power emitted, and the tests check it against
+//! the derivative of `E` along the generated flow, which makes it a real check on the derivation.
+//!
+//! With a drift `s` (affine constraints `W q_dot + b = 0`: a turntable, a motor at a constant
+//! rate) the constraint forces work along it: `dE/dt = q_dot . (Q + W^T lambda)`, and
+//! `Q + W^T lambda = M q_ddot + M_dot q_dot - dT/dq + dV/dq` by the unreduced equations, so
+//!
+//! ```text
+//!     dE/dt = nu . S^T Q  +  s . (M S nu' + bias),     bias = M a + M_dot q_dot - dT/dq + dV/dq,
+//! ```
+//!
+//! the second term being what the constraint supplies (linear in the accelerations `nu'`, which
+//! the model knows once it has its right-hand side).
 
 use super::convert::Converter;
 use super::identity::Verdict;
@@ -38,6 +49,8 @@ pub struct Projected {
     pub g_applied: Vec<Expr>,
     pub f_time: Vec<Expr>,
     pub energy: Expr,
+    /// The power of the drift, `c_0 + sum_a c_a nu'_a`, as `(c_0, c)`; `None` without drift.
+    pub drift_power: Option<(Expr, Vec<Expr>)>,
 }
 
 fn dot(a: &[Expr], b: &[Expr]) -> Expr {
@@ -183,6 +196,13 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
             nmat[a][b] = e;
         }
     }
+    let drift_power = kinem.drift.iter().any(|d| !d.is_zero()).then(|| {
+        let c0 = dot(&kinem.drift, &bias);
+        let c = (0..k)
+            .map(|a| (0..n).fold(Expr::zero(), |acc, i| acc.add(&kinem.drift[i].mul(&ms[i][a]))))
+            .collect();
+        (c0, c)
+    });
     let energy = kinetic.subs(&at_kinematics).add(&potential);
     conv.fits_blaming(equations, motion, || kinematics_suspects(conv, None))?;
     Ok(Projected {
@@ -192,5 +212,6 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
         g_applied,
         f_time,
         energy,
+        drift_power,
     })
 }

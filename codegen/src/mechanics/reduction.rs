@@ -30,6 +30,9 @@ pub struct ReducedEquations {
     pub group: Vec<Symbol>,
     pub group_rates: Vec<Expr>,
     pub outputs: Vec<Expr>,
+    /// The power of the constraint forces along the drift of affine kinematics,
+    /// `c_0 + sum_i c_i xi'_i` as `(c_0, c)` with `c` in state order (see [`super::maggi`]).
+    pub drift_power: Option<(Expr, Vec<Expr>)>,
 }
 
 /// Exact inverse of a square rational matrix, `None` when singular.
@@ -298,6 +301,20 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
     conv.fits(red.span, reduced)?;
     let energy = depends_on_group(&energy).map_err(|g| symmetry_error("the energy", g, group_span))?;
     conv.fits(red.span, reduced)?;
+    let drift_power = match &projected.drift_power {
+        None => None,
+        Some((c0, c)) => {
+            let what = "the power of the constraint forces along the drift";
+            let c0 = depends_on_group(&reduce_one(c0)).map_err(|g| symmetry_error(what, g, group_span))?;
+            let mut in_state = vec![Expr::zero(); dim];
+            for (a, ca) in c.iter().enumerate() {
+                in_state[state_of_velocity[a]] =
+                    depends_on_group(&reduce_one(ca)).map_err(|g| symmetry_error(what, g, group_span))?;
+            }
+            conv.fits(red.span, reduced)?;
+            Some((c0, in_state))
+        }
+    };
     let group_rates = red.group.iter().map(|(i, _)| reduce_one(&kinem.rates[*i])).collect();
     conv.fits(red.span, reduced)?;
     let mut outputs = Vec::with_capacity(spec.outputs.len());
@@ -318,5 +335,6 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         group,
         group_rates,
         outputs,
+        drift_power,
     })
 }
