@@ -1,4 +1,4 @@
-//! The `sleigh` command line (contract: shared/design/cli.md).
+//! The `sleigh` command line (documented in docs/cli.md).
 
 mod cli;
 

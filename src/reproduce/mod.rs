@@ -1,4 +1,4 @@
-//! `sleigh reproduce`: the study of the two-link sleigh (shared/design/model.md) end to end, and
+//! `sleigh reproduce`: the study of the two-link sleigh (docs/model.md) end to end, and
 //! further. Every number in the report is computed in the run that writes it.
 //!
 //! Each step is one file: it computes, writes its data (CSV/JSON under `data/`) and figures

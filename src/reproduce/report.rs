@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 const ERRATA: &str = "\
 The printed equations of the study contain typos; this reproduction uses the consistent model of \
-shared/design/model.md, derived by the generator from the body-form spec (models/two_link_sleigh.toml) \
+docs/model.md, derived by the generator from the body-form spec (models/two_link_sleigh.toml) \
 and checked term for term against the study's mass-matrix form (models/two_link_sleigh_study.toml):
 
 - the printed N22 lacks the `+ gamma r^2` term that N23 and N33 carry; with it everything is consistent;

@@ -1,4 +1,4 @@
-//! The results in the shape of the command line's JSON (shared/design/cli.md): `orbit`,
+//! The results in the shape of the command line's JSON (docs/cli.md): `orbit`,
 //! `continue-orbit` and `continue-bifurcation`. Field names are the contract (complex numbers
 //! are `[re, im]`); the `type` field of a special point is [`SpecialReport::kind`] (a Rust
 //! keyword otherwise), its label the string to print. Serialization is the command line's.
