@@ -6,6 +6,31 @@
 //! - [`overrides`]: parsing of `--set` and state arguments;
 //! - [`figures`]: declarative plots rendered to PNG and SVG with a bundled font;
 //! - [`sweep`]: parallel grids split into shards for job arrays, and their merge.
+//!
+//! The analysis is the crate `sleigh-analysis`, the spec format `model-spec` and the code
+//! generator (and interpreter) `codegen`; every model implements [`Model`]. The user
+//! documentation is in `docs/` of the repository (the spec format, the command line and its JSON,
+//! the model of the study, adding a geometry), runnable examples in `examples/`.
+//!
+//! # Example
+//!
+//! The turning gait of the compiled two-link sleigh at its default parameters (`A = 1`,
+//! `Omega = 21`): a fixed point of the stroboscopic map, found by Newton shooting from a rough
+//! guess, with its Floquet multipliers. `examples/orbit_continuation.rs` continues it in `Omega`.
+//!
+//! ```
+//! use sleigh::models::two_link_sleigh::TwoLinkSleigh;
+//! use sleigh_analysis::periodic::{OrbitOptions, find_orbit};
+//!
+//! let model = TwoLinkSleigh::default();
+//! let guess = [23.085, 20.377, 2.655, 1.890];
+//! let orbit = find_orbit(&model, &guess, &OrbitOptions::default())?;
+//! // Stable: every multiplier inside the unit circle; the heading rate w1 at t = 0 is 20.377.
+//! assert!(orbit.floquet.stable);
+//! assert!(orbit.floquet.multipliers.iter().all(|(re, im)| re.hypot(*im) < 1.0));
+//! assert!((orbit.state0[1] - 20.3774).abs() < 1e-3);
+//! # Ok::<(), sleigh_analysis::periodic::OrbitError>(())
+//! ```
 
 pub mod chain;
 pub mod figures;
