@@ -713,3 +713,174 @@ fn the_readme_and_the_docs_point_only_inside_the_repository() {
         }
     }
 }
+
+/// How to put a name into each place of the table "Where each kind of name may appear": which
+/// example of docs/spec-format.md (by model name) and which text to replace there, `NAME`
+/// standing for the name. Every row of the table must be here and the reverse, so a place
+/// added to the docs gets tested.
+fn places() -> BTreeMap<&'static str, (&'static str, Vec<(&'static str, &'static str)>)> {
+    let one = |example, from, to| (example, vec![(from, to)]);
+    BTreeMap::from([
+        (
+            "[definitions]",
+            // An unused definition: a definition is checked only where it is used.
+            one(
+                "sleigh_matrix_example",
+                "J = \"I + m*a^2\"",
+                "J = \"I + m*a^2\"\nextra = \"NAME\"",
+            ),
+        ),
+        (
+            "[energy] mass_matrix",
+            one(
+                "sleigh_matrix_example",
+                "\"-m*a*sin(theta)\"",
+                "\"-m*a*sin(theta) + 0*NAME\"",
+            ),
+        ),
+        (
+            "[energy] kinetic",
+            one("duffing_example", "\"x_dot^2/2\"", "\"x_dot^2/2 + 0*NAME\""),
+        ),
+        (
+            "[energy] potential",
+            one("duffing_example", "\"k*x^2/2", "\"0*NAME + k*x^2/2"),
+        ),
+        (
+            "[[bodies]] mass",
+            one("sleigh_example", "mass = \"m\"", "mass = \"m + 0*NAME\""),
+        ),
+        (
+            "[[bodies]] inertia",
+            one("sleigh_example", "inertia = \"I\"", "inertia = \"I + 0*NAME\""),
+        ),
+        (
+            "[[bodies]] position",
+            one(
+                "sleigh_example",
+                "[\"x + a*cos(theta)\"",
+                "[\"x + a*cos(theta) + 0*NAME\"",
+            ),
+        ),
+        (
+            "[[bodies]] angle",
+            one("sleigh_example", "angle = \"theta\"", "angle = \"theta + 0*NAME\""),
+        ),
+        (
+            "[[constraints]] W",
+            one(
+                "sleigh_matrix_example",
+                "W = [\"-sin(theta)\"",
+                "W = [\"-sin(theta) + 0*NAME\"",
+            ),
+        ),
+        (
+            "[[constraints]] expr",
+            one("sleigh_example", "expr = \"-sin(theta)", "expr = \"0*NAME - sin(theta)"),
+        ),
+        (
+            "[dissipation] rayleigh",
+            one("sleigh_example", "rayleigh = \"c/2", "rayleigh = \"0*NAME + c/2"),
+        ),
+        (
+            "[forces]",
+            one(
+                "sleigh_matrix_example",
+                "theta = \"A*sin(Omega*t)\"",
+                "theta = \"A*sin(Omega*t) + 0*NAME\"",
+            ),
+        ),
+        (
+            "[reduction] kinematics",
+            one("sleigh_example", "theta_dot = \"w\"", "theta_dot = \"w + 0*NAME\""),
+        ),
+        (
+            "[reduction] shape",
+            // A shape variable named like its coordinate must equal it: use another name.
+            (
+                "duffing_example",
+                vec![
+                    ("shape = { x = \"x\" }", "shape = { q = \"x + 0*NAME\" }"),
+                    ("state = [\"v\", \"x\"]", "state = [\"v\", \"q\"]"),
+                ],
+            ),
+        ),
+        ("[outputs]", one("sleigh_example", "px = \"x\"", "px = \"x + 0*NAME\"")),
+    ])
+}
+
+#[test]
+fn the_documented_places_of_each_kind_of_name_are_the_parsers() {
+    let doc = read("docs/spec-format.md");
+    let examples = toml_blocks(&doc);
+    let example = |name: &str| {
+        examples
+            .iter()
+            .find(|b| b.contains(&format!("name = \"{name}\"")))
+            .unwrap_or_else(|| panic!("docs/spec-format.md has no example `{name}`"))
+            .clone()
+    };
+    let table = sections(&doc, 3)
+        .into_iter()
+        .find(|(t, _)| t == "Where each kind of name may appear")
+        .expect("docs/spec-format.md has the table of places")
+        .1;
+    let rows: BTreeMap<String, String> = code_rows(&table)
+        .into_iter()
+        .map(|r| {
+            (
+                code_span(&r[0]).unwrap_or("").to_string(),
+                r.get(1).cloned().unwrap_or_default(),
+            )
+        })
+        .collect();
+    let places = places();
+    assert_eq!(
+        rows.keys().map(String::as_str).collect::<BTreeSet<_>>(),
+        places.keys().copied().collect::<BTreeSet<_>>(),
+        "the places of the table and those this test knows how to reach"
+    );
+    for (place, allowed) in &rows {
+        // "coordinates, coordinate velocities, `t` (a note)" -> the kinds, the note dropped.
+        let kinds: BTreeSet<String> = allowed
+            .split(" (")
+            .next()
+            .unwrap_or("")
+            .split(", ")
+            .map(|k| k.trim().trim_matches('`').to_string())
+            .collect();
+        let (name, replacements) = &places[place.as_str()];
+        let base = example(name);
+        // The duffing example's velocity is `v`; the sleighs' first is `u`.
+        let velocity = if base.contains("velocities = [\"v\"]") {
+            "v"
+        } else {
+            "u"
+        };
+        for (kind, symbol) in [
+            ("coordinates", "x"),
+            ("coordinate velocities", "x_dot"),
+            ("quasi-velocities", velocity),
+            ("t", "t"),
+        ] {
+            let mut text = base.clone();
+            for (from, to) in replacements {
+                assert!(text.contains(from), "{place}: `{from}` is not in example `{name}`");
+                text = text.replacen(from, &to.replace("NAME", symbol), 1);
+            }
+            let result = model_spec::Spec::parse("t.toml", &text);
+            if kinds.contains(kind) {
+                assert!(
+                    result.is_ok(),
+                    "{place} may use {kind} by the docs, but: {}",
+                    result.unwrap_err()
+                );
+            } else {
+                let err = result
+                    .err()
+                    .unwrap_or_else(|| panic!("{place} accepts {kind} ({symbol}), the docs say not"));
+                assert!(err.message.contains("cannot appear in"), "{place} with {symbol}: {err}");
+            }
+        }
+    }
+}
