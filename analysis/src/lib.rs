@@ -4,6 +4,24 @@
 //! - [`integrate`]: DOP853 with dense output, event location, and variational equations
 //!   (monodromy, parameter sensitivity, Liouville trace) on the same steps as the state: the
 //!   basis of stroboscopic shooting, Floquet multipliers and continuation.
+//! - [`linalg`]: dense linear algebra on row-major slices (LU with a condition estimate,
+//!   eigenvalues by the real Schur form of faer or, for small matrices, a Francis iteration of
+//!   our own, bases of kernels for restrictions to an energy level).
+//! - [`newton`]: damped Newton for `F(x) = 0` with convergence reports, and a bracketing scalar
+//!   root finder.
+//! - [`continuation`]: the pseudo-arclength engine for branches `H(y) = 0`, with detection and
+//!   location of folds, branch points and problem-defined special points.
+//! - [`equilibria`]: equilibria of the conservative part of a model on an energy level (a
+//!   systematic search), their stability restricted to the level, their families in a parameter
+//!   or in the energy.
+//! - [`periodic`]: periodic orbits of the forced system as fixed points of the stroboscopic map
+//!   (single and multiple shooting), Floquet multipliers, continuation with LP, PD, NS and BP
+//!   points, switching at a flip, curves of LP, PD and NS points in two parameters, summaries.
+//! - [`reconstruct`]: the reduced state together with the group coordinates, as a model of its
+//!   own, for the path in the plane.
+//!
+//! The user documentation (docs/ of the repository) shows these from the command line;
+//! `examples/` in the repository uses them from Rust.
 
 pub mod integrate;
 

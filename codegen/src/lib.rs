@@ -5,8 +5,8 @@
 //!   rational coefficients, differentiation, substitution;
 //! - [`mechanics`]: kinetic energy, Maggi's projection, symmetry reduction, energy and power, with
 //!   every check of the spec contract;
-//! - [`lower`], [`emit`] and [`interpret`]: straight-line kernels, their Rust source, and their
-//!   direct evaluation.
+//! - [`lower`], [`emit`] and [`interpret`](mod@interpret): straight-line kernels, their Rust
+//!   source, and their direct evaluation.
 //!
 //! ```no_run
 //! // In a build.rs:

@@ -96,7 +96,7 @@ pub enum StateEntry {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reduction {
     pub velocities: Vec<Named>,
-    /// One per coordinate, in coordinate order: q_dot_i = kinematics[i].
+    /// One per coordinate, in coordinate order: `q_dot_i = kinematics[i]`.
     pub kinematics: Vec<Expr>,
     pub kinematics_span: Span,
     /// Coordinate indices of the symmetry group.
@@ -210,7 +210,7 @@ impl Spec {
         text.unwrap_or("?")
     }
 
-    /// `e` as spec-language text that parses back to the same tree (see [`crate::print`]).
+    /// `e` as spec-language text that parses back to the same tree (see the private module `print`).
     pub fn expr_text(&self, e: &Expr) -> String {
         let mut out = String::new();
         print::write_expr(&mut out, e, &|n| self.name_text(n).to_string());

@@ -5,7 +5,7 @@
 //! - [`lu`]: `P A = L U` with partial pivoting, a Hager-Higham estimate of the reciprocal
 //!   condition number, and the determinant as sign and logarithm; singular systems are refused
 //!   with the estimate rather than solved into garbage.
-//! - [`eigen`]: eigenvalues (and unit right eigenvectors) of a real matrix by the real Schur
+//! - [`eigen`](mod@eigen): eigenvalues (and unit right eigenvectors) of a real matrix by the real Schur
 //!   form, sorted deterministically (decreasing real part, then decreasing imaginary part).
 //! - [`francis`]: eigenvalues alone of small matrices (up to 12 x 12) by Hessenberg reduction
 //!   and the Francis double-shift iteration on the stack, several times faster than the general

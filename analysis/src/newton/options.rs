@@ -1,6 +1,6 @@
 //! Settings of Newton's method.
 
-/// Tolerances and limits of [`super::solve`].
+/// Tolerances and limits of [`super::solve()`].
 ///
 /// Convergence is declared when `|F(x)|_inf <= residual_tol`, or when a full (undamped) Newton
 /// step was small, `|dx|_inf <= step_tol (1 + |x|_inf)`: quadratic convergence then makes the

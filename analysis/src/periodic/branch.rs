@@ -155,7 +155,7 @@ pub struct OrbitBranchPoint {
     /// `(re, im)`, by decreasing modulus.
     pub multipliers: Vec<(f64, f64)>,
     pub stable: bool,
-    /// Relative and absolute Liouville defects (see [`super::floquet`]).
+    /// Relative and absolute Liouville defects (see [`super::floquet`](mod@super::floquet)).
     pub liouville_defect: f64,
     pub liouville_defect_absolute: f64,
     /// Signed pseudo-arclength from the start orbit.

@@ -11,7 +11,7 @@
 //!   monodromy from the variational equations on the steps of the state (the exact derivative
 //!   of the numerical map, hence quadratic convergence). Multiple shooting over `M` segments
 //!   ([`multiple`]) for strongly contracting or expanding orbits.
-//! - Floquet multipliers ([`floquet`]): the eigenvalues `mu_i` of `Phi`; stable when every
+//! - Floquet multipliers ([`floquet`](mod@floquet)): the eigenvalues `mu_i` of `Phi`; stable when every
 //!   `|mu_i| < 1`. Every result carries the Liouville defect
 //!   `|det Phi exp(-int tr J) - 1|` and a warning when `max |mu| / min |mu|` is too large for
 //!   single shooting.

@@ -22,7 +22,7 @@
 //! `max |mu|^(1/M)` within a segment: for strongly contracting or expanding orbits the
 //! segment Jacobians stay well conditioned where `Phi - I` of single shooting mixes scales of
 //! `max |mu| / min |mu|`. The block system (`n M` unknowns) is solved by faer's LU with partial
-//! pivoting inside Newton's method ([`crate::newton::solve`]).
+//! pivoting inside Newton's method ([`crate::newton::solve()`]).
 //!
 //! The monodromy is `Phi = Phi_(M-1) ... Phi_0` (its eigenvalues are the multipliers); the
 //! Liouville defect is that of the product, `|prod_j det Phi_j exp(-sum_j tau_j) - 1|`, each

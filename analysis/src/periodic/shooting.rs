@@ -5,7 +5,7 @@
 //! equations on the steps of the state: the exact derivative of the numerical map for those
 //! steps, so the iteration converges quadratically (`|R_(k+1)| ~ C |R_k|^2`) until the residual
 //! reaches the integration noise. The iteration is Newton's with backtracking on `|R|_inf`
-//! ([`crate::newton::solve`]); the residual history is kept.
+//! ([`crate::newton::solve()`]); the residual history is kept.
 //!
 //! `Phi - I` is singular exactly when a multiplier is 1 (a fold of the orbit family): there
 //! Newton reports a singular Jacobian, and the orbit is found by continuation instead.

@@ -292,7 +292,7 @@ impl Stroboscopic {
     /// `liouville_limit` (relative for an expanding orbit, absolute for a contracting one:
     /// [`super::floquet::checked_liouville_defect`]), the run is repeated with the step size capped at `K T / 16`, then
     /// `/ 64`, `/ 256`, until it does not ([`MapEval::refinements`] counts the repetitions; a
-    /// defect still above the limit is reported as a warning by [`super::floquet`]).
+    /// defect still above the limit is reported as a warning by [`super::floquet()`]).
     pub fn map_with_variations<M: Model + ?Sized>(
         &mut self,
         model: &M,
