@@ -1,4 +1,4 @@
-//! Equilibria of the generated two-link sleigh on energy levels (shared/design/model.md, item 1):
+//! Equilibria of the generated two-link sleigh on energy levels (docs/model.md, item 1):
 //! every fixed point satisfies g = 0 on its level, the buckled angle has its closed form, and the
 //! folds of the buckled families satisfy the fold conditions and are met from both sides.
 

@@ -1,4 +1,4 @@
-//! The generated equations against the equations of shared/design/model.md and the textbook
+//! The generated equations against the equations of docs/model.md and the textbook
 //! single-link sleigh, typed in by hand (tests/common/reference.rs), at random states and
 //! parameters.
 

@@ -5,7 +5,7 @@ gait of the two-link sleigh over the forcing frequency, written the way SciPy us
     bench/peers/.venv/bin/python bench/peers/scipy_shooting.py [--sleigh PATH] [--repeats K] [--step H]
 
 The user's way:
-- the reduced equations N(delta) xi' = g(xi) + f(t) of shared/design/model.md typed in by hand in
+- the reduced equations N(delta) xi' = g(xi) + f(t) of docs/model.md typed in by hand in
   NumPy (as tests/common/reference.rs has them), state xi = (u, w1, w2, delta), with the
   parameters of models/two_link_sleigh.toml (eps = 0.15, gamma = 1/12, r = 1, alpha^2 = 10,
   c = 0.001) and A = 1; the Jacobian of xi' = N^-1 (g + f) derived by hand as well;

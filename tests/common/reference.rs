@@ -1,4 +1,4 @@
-//! Hand-written reduced equations, typed in from shared/design/model.md (two-link sleigh) and
+//! Hand-written reduced equations, typed in from docs/model.md (two-link sleigh) and
 //! from the textbook (single-link Chaplygin sleigh), independently of the generator. Tests and
 //! benchmarks compare the generated models against these.
 

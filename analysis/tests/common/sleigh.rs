@@ -1,4 +1,4 @@
-//! The two-link Chaplygin sleigh of shared/design/model.md, written by hand: the reduced state
+//! The two-link Chaplygin sleigh of docs/model.md, written by hand: the reduced state
 //! `xi = (u, w1, w2, delta)`, `N(delta) xi' = g(xi) + f(t)`, with the study's scaled parameters
 //! `(eps, gamma, r, alpha, c, A, Omega)` (defaults `(0.15, 1/12, 1, sqrt(10), 0.001, 1, 21)`):
 //! `m1 = eps, m2 = 1 - eps, b = eps, a = 2 eps, d = 1 - eps`, `I1 = gamma m1 (16 eps^2 + r^2)`,
