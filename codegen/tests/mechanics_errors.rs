@@ -32,7 +32,7 @@ const CHECKS: &[(&str, &str, &str)] = &[
     (
         "nonlinear_constraint.toml",
         "nonlinear_constraint.toml:9:9:",
-        "not linear in the velocities",
+        "not affine in the velocities",
     ),
     (
         "kinematics_violate_constraint.toml",
@@ -63,7 +63,7 @@ const CHECKS: &[(&str, &str, &str)] = &[
     (
         "kinematics_not_linear.toml",
         "kinematics_not_linear.toml:9:25:",
-        "linear in the quasi-velocities",
+        "must be affine in the quasi-velocities",
     ),
     (
         "kinematics_add_a_constraint.toml",
