@@ -157,7 +157,7 @@ fn compare(name: &str, sys: &dyn Unreduced, ranges: &Ranges) -> Agreement {
         let mut rhs = vec![0.0; xi.len()];
         model.rhs(t, &xi, &mut rhs);
         let d_rhs = rhs.iter().zip(&o.rates).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / o.rates_scale;
-        let d_energy = (model.energy(&xi) - o.energy).abs() / o.energy_scale;
+        let d_energy = (model.energy_at(t, &xi) - o.energy).abs() / o.energy_scale;
         let model_power = model.power(t, &xi);
         let d_power = if o.power_scale > 0.0 {
             (model_power - o.power).abs() / o.power_scale
@@ -170,7 +170,7 @@ fn compare(name: &str, sys: &dyn Unreduced, ranges: &Ranges) -> Agreement {
              energy {} vs {}, power {model_power} vs {} (relative {d_rhs:e}, {d_energy:e}, {d_power:e})",
             p.values,
             o.rates,
-            model.energy(&xi),
+            model.energy_at(t, &xi),
             o.energy,
             o.power
         );
@@ -1589,8 +1589,6 @@ fn belt_sleigh_oracle_is_the_sleigh_in_the_belts_frame() {
 }
 
 #[test]
-#[ignore = "refused by today's generator: `time `t` cannot appear in [[constraints]] `knife_edge_on_belt` expr` \
-            (affine, rheonomic constraints are not supported yet; issue 12)"]
 fn belt_sleigh_matches_lagrange() {
     compare("belt_sleigh", &BeltSleigh, &BELT_RANGES);
 }

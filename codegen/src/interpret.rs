@@ -344,8 +344,12 @@ impl Model for Interpreted {
     }
 
     fn energy(&self, state: &[f64]) -> f64 {
+        self.energy_at(0.0, state)
+    }
+
+    fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
         let mut e = [0.0];
-        run(&self.program.energy, &self.inputs(0.0, state, &[]), &mut [&mut e]);
+        run(&self.program.energy, &self.inputs(t, state, &[]), &mut [&mut e]);
         e[0]
     }
 
@@ -368,7 +372,11 @@ impl Model for Interpreted {
     }
 
     fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
-        run(&self.program.group_rates, &self.inputs(0.0, state, group), &mut [out]);
+        self.group_rates_at(0.0, state, group, out);
+    }
+
+    fn group_rates_at(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        run(&self.program.group_rates, &self.inputs(t, state, group), &mut [out]);
     }
 
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {

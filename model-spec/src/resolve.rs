@@ -73,7 +73,9 @@ const KINDS: [(Kinds, &str, &str); 5] = [
 const IN_Q: Kinds = COORDINATES;
 const IN_Q_QDOT: Kinds = COORDINATES.or(RATES);
 const IN_T_Q_QDOT: Kinds = TIME.or(COORDINATES).or(RATES);
-const IN_Q_NU: Kinds = COORDINATES.or(VELOCITIES);
+/// Kinematics may move with time (`q_dot = S(q) nu + s(q, t)`: a belt, a turntable driven at a
+/// prescribed rate), and so may the constraints they solve.
+const IN_T_Q_NU: Kinds = TIME.or(COORDINATES).or(VELOCITIES);
 /// Definitions may use anything an expression can name; their uses are what is checked.
 const IN_DEFINITIONS: Kinds = COORDINATES.or(RATES).or(VELOCITIES).or(TIME);
 
@@ -455,12 +457,12 @@ fn places(doc: &Document) -> Vec<(&LExpr, Kinds)> {
     for c in &doc.constraints {
         match &c.form {
             RawForm::Row(row) => places.extend(row.iter().map(|e| (e, IN_Q))),
-            RawForm::Expression(e) => places.push((e, IN_Q_QDOT)),
+            RawForm::Expression(e) => places.push((e, IN_T_Q_QDOT)),
         }
     }
     places.extend(doc.rayleigh.iter().map(|e| (e, IN_Q_QDOT)));
     places.extend(doc.forces.iter().map(|f| (&f.expr, IN_T_Q_QDOT)));
-    places.extend(doc.reduction.kinematics.iter().map(|k| (&k.expr, IN_Q_NU)));
+    places.extend(doc.reduction.kinematics.iter().map(|k| (&k.expr, IN_T_Q_NU)));
     places.extend(doc.reduction.shape.iter().map(|s| (&s.expr, IN_Q)));
     places.extend(doc.outputs.iter().map(|o| (&o.expr, IN_Q)));
     places.sort_by_key(|(e, _)| e.expr.span.start);

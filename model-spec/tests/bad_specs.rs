@@ -73,7 +73,7 @@ const CASES: &[Case] = &[
     case("state_extra", 17, 21, "`w` in [reduction] state is neither a velocity nor a shape variable", None),
     case("state_missing", 17, 9, "[reduction] state is missing `v`", None),
     case("stray_operator", 12, 20, "expected an expression after `+`, found `*` in [energy] potential", None),
-    case("time_in_kinematics", 16, 27, "time `t` cannot appear in [reduction] kinematics x_dot", None),
+    case("time_in_rayleigh", 15, 13, "time `t` cannot appear in [dissipation] rayleigh", None),
     case("time_name", 8, 16, "`t` cannot be a coordinate name: it is time", None),
     case("trailing_garbage", 12, 20, "unexpected `y` after a complete expression", None),
     case("two_kinetic_forms", 12, 1, "two kinetic energy forms: `kinetic` and `mass_matrix`", None),

@@ -147,14 +147,30 @@ pub trait Model: Send + Sync {
         self.param_derivative(t, state, rhs, index, dfdp);
     }
 
-    /// Total mechanical energy (kinetic + potential) of the reduced state.
+    /// Total mechanical energy (kinetic + potential) of the reduced state. For a model whose
+    /// constraints move with time (`t` in its kinematics: a belt) the energy depends on `t`
+    /// explicitly; this is then its value at `t = 0`, and [`Model::energy_at`] the one to use.
     fn energy(&self, state: &[f64]) -> f64;
 
-    /// `dE/dt` along the flow at `(t, xi)`: the power of the dissipative and applied forces.
+    /// The energy at time `t` (the same as [`Model::energy`] unless the constraints move).
+    fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
+        let _ = t;
+        self.energy(state)
+    }
+
+    /// `dE/dt` along the flow at `(t, xi)`: the power of the dissipative and applied forces, and
+    /// of the constraint forces where affine constraints prescribe a motion.
     fn power(&self, t: f64, state: &[f64]) -> f64;
 
-    /// Time derivatives of the group coordinates (the reconstruction equations).
+    /// Time derivatives of the group coordinates (the reconstruction equations). For a model
+    /// whose constraints move with time, at `t = 0` (see [`Model::group_rates_at`]).
     fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]);
+
+    /// The reconstruction equations at time `t`.
+    fn group_rates_at(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let _ = t;
+        self.group_rates(state, group, out)
+    }
 
     /// The observables of the spec's `[outputs]` table at `(xi, group)`.
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]);
@@ -220,11 +236,17 @@ impl<M: Model + ?Sized> Model for Box<M> {
     fn energy(&self, state: &[f64]) -> f64 {
         (**self).energy(state)
     }
+    fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
+        (**self).energy_at(t, state)
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         (**self).power(t, state)
     }
     fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         (**self).group_rates(state, group, out)
+    }
+    fn group_rates_at(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        (**self).group_rates_at(t, state, group, out)
     }
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         (**self).outputs(state, group, out)

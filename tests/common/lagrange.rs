@@ -350,6 +350,14 @@ pub fn oracle(sys: &dyn Unreduced, p: &P, t: f64, xi: &[f64], group: &[f64]) -> 
     // The constraint force -W^T lambda does work -lambda . (W q_dot) = lambda . b.
     let constraint_terms: Vec<f64> = lambda.iter().zip(&b).map(|(l, b)| l * b.v).collect();
     let constraint_power: f64 = constraint_terms.iter().sum();
+    // The generator writes the same work along the drift s of the kinematics, from the
+    // equations of motion: s . (M q_ddot - h); the magnitudes of its products count too.
+    let drift_work_terms: Vec<f64> = (0..n)
+        .flat_map(|i| {
+            let m_qdd: f64 = (0..n).map(|j| mass[i * n + j].v * qdd[j]).sum();
+            [drift[i].v * m_qdd, drift[i].v * h[i]]
+        })
+        .collect();
     let applied: Vec<f64> = force.iter().zip(&qd).map(|(f, v)| f * v).collect();
     Oracle {
         rates_scale: inf(&rates).max(inf(qdd)).max(inf(&sdot_nu)),
@@ -362,7 +370,12 @@ pub fn oracle(sys: &dyn Unreduced, p: &P, t: f64, xi: &[f64], group: &[f64]) -> 
         // The magnitude of the terms, as for the other scales: the constraint forces of two
         // constraints can work against each other (the turntable ball), and a total that
         // cancels to 1e-6 of its terms is no scale for the rounding of a different formula.
-        power_scale: applied.iter().chain(&constraint_terms).map(|x| x.abs()).sum::<f64>(),
+        power_scale: applied
+            .iter()
+            .chain(&constraint_terms)
+            .chain(&drift_work_terms)
+            .map(|x| x.abs())
+            .sum::<f64>(),
         constraint_residual: inf(&residuals),
         kinematic_residual,
         qd,

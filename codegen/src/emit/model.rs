@@ -244,6 +244,56 @@ fn tokens(program: &Program) -> TokenStream {
         }
     };
     let call_group = kernel_call("kernel_group_rates", &program.group_rates, &[quote!(&mut r)]);
+    // Constraints that move with time make the energy and the reconstruction depend on it: the
+    // methods without time are then their values at t = 0 (see sleigh_generated::Model).
+    let timed = |k: &Kernel| k.reads(|i| matches!(i, Input::Time));
+    let energy_body = quote! {
+        let x = sleigh_generated::fixed::<#d>(state);
+        let mut e = [0.0; 1];
+        #call_energy;
+        e[0]
+    };
+    let energy_fns = if timed(&program.energy) {
+        quote! {
+            fn energy(&self, state: &[f64]) -> f64 {
+                self.energy_at(0.0, state)
+            }
+
+            fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
+                #energy_body
+            }
+        }
+    } else {
+        quote! {
+            fn energy(&self, state: &[f64]) -> f64 {
+                #energy_body
+            }
+        }
+    };
+    let group_body = quote! {
+        let x = sleigh_generated::fixed::<#d>(state);
+        let grp = sleigh_generated::fixed::<#g>(group);
+        let mut r = [0.0; #g];
+        #call_group;
+        out[..#g].copy_from_slice(&r);
+    };
+    let group_fns = if timed(&program.group_rates) {
+        quote! {
+            fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+                self.group_rates_at(0.0, state, group, out)
+            }
+
+            fn group_rates_at(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+                #group_body
+            }
+        }
+    } else {
+        quote! {
+            fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+                #group_body
+            }
+        }
+    };
     let call_outputs = kernel_call("kernel_outputs", &program.outputs, &[quote!(&mut r)]);
 
     quote! {
@@ -523,24 +573,13 @@ fn tokens(program: &Program) -> TokenStream {
                 self.param_column_at(t, x, &n, &piv, &r, index, dfdp);
             }
 
-            fn energy(&self, state: &[f64]) -> f64 {
-                let x = sleigh_generated::fixed::<#d>(state);
-                let mut e = [0.0; 1];
-                #call_energy;
-                e[0]
-            }
+            #energy_fns
 
             fn power(&self, t: f64, state: &[f64]) -> f64 {
                 #power_body
             }
 
-            fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
-                let x = sleigh_generated::fixed::<#d>(state);
-                let grp = sleigh_generated::fixed::<#g>(group);
-                let mut r = [0.0; #g];
-                #call_group;
-                out[..#g].copy_from_slice(&r);
-            }
+            #group_fns
 
             fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
                 let x = sleigh_generated::fixed::<#d>(state);

@@ -111,9 +111,13 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
         force_span[force.coordinate].get_or_insert(force.expr.span);
     }
 
-    // a_j: the part of q_ddot that does not involve nu'.
+    // a_j: the part of q_ddot that does not involve nu' (with dv/dt for kinematics that move).
     let drift: Vec<Expr> = (0..n)
-        .map(|j| (0..n).fold(Expr::zero(), |acc, l| acc.add(&v[j].diff(sym.coord(l)).mul(&v[l]))))
+        .map(|j| {
+            (0..n).fold(v[j].diff(sym.time()), |acc, l| {
+                acc.add(&v[j].diff(sym.coord(l)).mul(&v[l]))
+            })
+        })
         .collect();
     conv.fits_blaming(
         spec.reduction.kinematics_span,

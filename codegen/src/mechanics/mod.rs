@@ -87,9 +87,18 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Di
             acc.add(&Expr::symbol(equations.state[i]).mul(&part[i]))
         })
     };
-    let power_dissipative = power(&equations.g_dissipative);
+    // The work of the forces as the spec gives them: the dissipative terms that moving
+    // constraints sent to f count as dissipation, and the conservative ones are no work at all
+    // (the constraint forces' work is the drift power).
+    let plus = |a: &[Expr], b: &[Expr]| -> Vec<Expr> { a.iter().zip(b).map(|(x, y)| x.add(y)).collect() };
+    let minus = |a: &[Expr], b: &[Expr]| -> Vec<Expr> { a.iter().zip(b).map(|(x, y)| x.sub(y)).collect() };
+    let power_dissipative = power(&plus(&equations.g_dissipative, &equations.timed_dissipative));
     let power_applied = power(&equations.g_applied);
-    let power_time = power(&equations.f_time);
+    let applied_in_f = minus(
+        &minus(&equations.f_time, &equations.timed_conservative),
+        &equations.timed_dissipative,
+    );
+    let power_time = power(&applied_in_f);
     conv.fits(
         kinetic_span(spec),
         Subject::Derived("the power of the forces derived from this kinetic energy"),

@@ -30,6 +30,11 @@ pub struct ReducedEquations {
     pub group: Vec<Symbol>,
     pub group_rates: Vec<Expr>,
     pub outputs: Vec<Expr>,
+    /// The terms of the conservative and dissipative parts that depend on time explicitly
+    /// (constraints that move), moved into `f_time` so that `g` is autonomous; kept apart for
+    /// the power, where they are not work of the applied forces.
+    pub timed_conservative: Vec<Expr>,
+    pub timed_dissipative: Vec<Expr>,
     /// The power of the constraint forces along the drift of affine kinematics,
     /// `c_0 + sum_i c_i xi'_i` as `(c_0, c)` with `c` in state order (see [`super::maggi`]).
     pub drift_power: Option<(Expr, Vec<Expr>)>,
@@ -297,6 +302,21 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         conv.fits(red.span, reduced)?;
         vectors[0][i] = rate;
     }
+    // g is autonomous by contract: the terms that constraints moving with time bring into the
+    // conservative and dissipative parts (a belt's acceleration) join f(t, xi).
+    let time = sym.time();
+    let mut timed_parts = [vec![Expr::zero(); dim], vec![Expr::zero(); dim]];
+    for (slot, timed_part) in timed_parts.iter_mut().enumerate() {
+        for i in 0..dim {
+            let timed = vectors[slot][i].filter_terms(&|term| term.depends_on(time));
+            if !timed.is_zero() {
+                vectors[slot][i] = vectors[slot][i].sub(&timed);
+                vectors[3][i] = vectors[3][i].add(&timed);
+                timed_part[i] = timed;
+            }
+        }
+    }
+    let [timed_conservative, timed_dissipative] = timed_parts;
     let energy = reduce_one(&projected.energy);
     conv.fits(red.span, reduced)?;
     let energy = depends_on_group(&energy).map_err(|g| symmetry_error("the energy", g, group_span))?;
@@ -335,6 +355,8 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         group,
         group_rates,
         outputs,
+        timed_conservative,
+        timed_dissipative,
         drift_power,
     })
 }
