@@ -10,6 +10,7 @@
 pub mod chain;
 pub mod figures;
 pub mod fuzzing;
+pub mod output_file;
 pub mod overrides;
 pub mod reproduce;
 pub mod source;

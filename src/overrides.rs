@@ -12,10 +12,21 @@ fn number(text: &str, what: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-/// Applies `name=value,...` to a copy of `params`.
+/// Applies `name=value,...` to a copy of `params`. An empty text sets nothing; an empty item
+/// (`k=1,,c=2`) or a parameter given twice is refused, since either is a typo whose intent
+/// cannot be guessed.
 pub fn apply_set(info: &ModelInfo, params: &[f64], set: &str) -> Result<Vec<f64>, String> {
     let mut values = params.to_vec();
-    for item in set.split(',').filter(|s| !s.trim().is_empty()) {
+    if set.trim().is_empty() {
+        return Ok(values);
+    }
+    let mut seen: Vec<&str> = Vec::new();
+    for item in set.split(',') {
+        if item.trim().is_empty() {
+            return Err(format!(
+                "--set: `{set}` has an empty item; give name=value pairs separated by single commas"
+            ));
+        }
         let Some((name, value)) = item.split_once('=') else {
             return Err(format!("--set: `{item}` is not of the form name=value"));
         };
@@ -27,6 +38,10 @@ pub fn apply_set(info: &ModelInfo, params: &[f64], set: &str) -> Result<Vec<f64>
                 info.parameter_names.join(", ")
             ));
         };
+        if seen.contains(&name) {
+            return Err(format!("--set: `{name}` is given twice; give each parameter once"));
+        }
+        seen.push(name);
         values[i] = number(value, &format!("--set {name}"))?;
     }
     Ok(values)

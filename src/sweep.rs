@@ -101,11 +101,20 @@ impl Axis {
     }
 }
 
-/// The points of a sweep: a list of points in named coordinates.
+/// The points of a sweep: a list of points in named coordinates, or the product of axes. A
+/// product grid is never materialised: its points are computed from their index, so a task's
+/// memory follows its share of the sweep, not the size of the whole grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
     axes: Vec<String>,
-    points: Vec<Vec<f64>>,
+    points: Points,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Points {
+    Listed(Vec<Vec<f64>>),
+    /// The values of each axis, and the number of points (their product).
+    Product(Vec<Vec<f64>>, usize),
 }
 
 impl Grid {
@@ -121,51 +130,86 @@ impl Grid {
                     axes.len()
                 )));
             }
-            if let Some(v) = p.iter().find(|v| !v.is_finite()) {
+            if let Some((k, v)) = p.iter().enumerate().find(|(_, v)| !v.is_finite()) {
                 return Err(SweepError::Invalid(format!(
-                    "grid point {i} has a non-finite coordinate {v:?}"
+                    "grid point {i} has a non-finite coordinate {v:?} on axis {:?}",
+                    axes[k]
                 )));
             }
         }
-        Ok(Grid { axes, points })
+        Ok(Grid {
+            axes,
+            points: Points::Listed(points),
+        })
     }
 
     /// The product of the axes in row-major order: the last axis varies fastest.
     pub fn product(axes: Vec<Axis>) -> Result<Self, SweepError> {
         let names: Vec<String> = axes.iter().map(|a| a.name.clone()).collect();
-        let mut points: Vec<Vec<f64>> = vec![Vec::new()];
-        for axis in &axes {
-            points = points
-                .iter()
-                .flat_map(|p| {
-                    axis.values.iter().map(move |&v| {
-                        let mut q = p.clone();
-                        q.push(v);
-                        q
-                    })
-                })
-                .collect();
+        check_names("axis", &names)?;
+        for a in &axes {
+            if let Some((k, v)) = a.values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(SweepError::Invalid(format!(
+                    "value {k} of axis {:?} is not finite ({v:?})",
+                    a.name
+                )));
+            }
         }
-        if axes.is_empty() {
-            points.clear();
-        }
-        Grid::from_points(names, points)
+        let len = if axes.is_empty() {
+            0
+        } else {
+            axes.iter()
+                .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+                .ok_or_else(|| {
+                    SweepError::Invalid(format!(
+                        "the grid of {} has more points than can be counted",
+                        axes.iter()
+                            .map(|a| a.values.len().to_string())
+                            .collect::<Vec<_>>()
+                            .join(" x ")
+                    ))
+                })?
+        };
+        Ok(Grid {
+            axes: names,
+            points: Points::Product(axes.into_iter().map(|a| a.values).collect(), len),
+        })
     }
 
     pub fn axes(&self) -> &[String] {
         &self.axes
     }
 
-    pub fn points(&self) -> &[Vec<f64>] {
-        &self.points
+    /// The coordinates of point `i` (`i < len()`).
+    pub fn point(&self, i: usize) -> Vec<f64> {
+        match &self.points {
+            Points::Listed(points) => points[i].clone(),
+            Points::Product(values, _) => {
+                let mut p = vec![0.0; values.len()];
+                let mut rest = i;
+                for (slot, axis) in p.iter_mut().zip(values).rev() {
+                    *slot = axis[rest % axis.len()];
+                    rest /= axis.len();
+                }
+                p
+            }
+        }
+    }
+
+    /// Every point in order.
+    pub fn iter(&self) -> impl Iterator<Item = Vec<f64>> + '_ {
+        (0..self.len()).map(|i| self.point(i))
     }
 
     pub fn len(&self) -> usize {
-        self.points.len()
+        match &self.points {
+            Points::Listed(points) => points.len(),
+            Points::Product(_, len) => *len,
+        }
     }
 
     pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
+        self.len() == 0
     }
 
     /// A 64-bit FNV-1a hash of the axis names and the exact bits of every coordinate, as 16 hex
@@ -183,8 +227,8 @@ impl Grid {
             eat(a.as_bytes());
             eat(&[0]);
         }
-        eat(&(self.points.len() as u64).to_le_bytes());
-        for p in &self.points {
+        eat(&(self.len() as u64).to_le_bytes());
+        for p in self.iter() {
             for v in p {
                 eat(&v.to_bits().to_le_bytes());
             }
@@ -464,8 +508,8 @@ impl Sweep {
         F: Fn(&[f64]) -> Vec<Cell> + Sync,
     {
         let header = self.header(task)?;
-        let points = &self.grid.points()[header.rows.clone()];
-        let results = run_parallel(points, threads, |p| f(p))?;
+        let indices: Vec<usize> = header.rows.clone().collect();
+        let results = run_parallel(&indices, threads, |&i| f(&self.grid.point(i)))?;
         format_shard(&header, &self.grid, &results)
     }
 
@@ -508,7 +552,7 @@ pub fn format_shard(header: &Header, grid: &Grid, results: &[Vec<Cell>]) -> Resu
             )));
         }
         let _ = write!(out, "{i}");
-        for v in &grid.points()[i] {
+        for v in grid.point(i) {
             let _ = write!(out, ",{v:?}");
         }
         for c in row {
@@ -527,15 +571,10 @@ pub fn write_shard(path: &Path, header: &Header, grid: &Grid, results: &[Vec<Cel
 }
 
 fn write_file(path: &Path, text: &str) -> Result<(), SweepError> {
-    let io = |e: std::io::Error| SweepError::Io {
+    crate::output_file::write(path, text.as_bytes()).map_err(|e| SweepError::Io {
         path: path.to_path_buf(),
         message: e.to_string(),
-    };
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".partial");
-    let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    })
 }
 
 /// A shard read back: its header and its data lines (without the trailing newline).
@@ -783,8 +822,8 @@ mod tests {
     fn product_grid_is_row_major() {
         let g = Grid::product(vec![Axis::new("a", vec![1.0, 2.0]), Axis::linspace("b", 0.0, 1.0, 3)]).unwrap();
         assert_eq!(g.len(), 6);
-        assert_eq!(g.points()[1], vec![1.0, 0.5]);
-        assert_eq!(g.points()[3], vec![2.0, 0.0]);
+        assert_eq!(g.point(1), vec![1.0, 0.5]);
+        assert_eq!(g.point(3), vec![2.0, 0.0]);
         assert_eq!(
             Axis::linspace("c", -1.0, 1.0, 5).values,
             vec![-1.0, -0.5, 0.0, 0.5, 1.0]

@@ -49,6 +49,9 @@ fn violation(o: &Outcome, names: &str) -> Option<String> {
 /// for a normal user; not UTF-8 either, so that it fails the same way when run as root), a
 /// directory, and a path that does not exist.
 struct Files {
+    root: String,
+    /// A copy of models/duffing.toml, to be (not) overwritten.
+    spec: String,
     empty: String,
     unreadable: String,
     dir: String,
@@ -67,8 +70,12 @@ fn files() -> Files {
         use std::os::unix::fs::PermissionsExt;
         std::fs::set_permissions(&unreadable, std::fs::Permissions::from_mode(0o000)).unwrap();
     }
+    let spec = root.join("spec.toml");
+    std::fs::copy(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/duffing.toml"), &spec).unwrap();
     let s = |p: &Path| p.to_str().unwrap().to_string();
     Files {
+        root: s(&root),
+        spec: s(&spec),
         empty: s(&empty),
         unreadable: s(&unreadable),
         dir: s(&root.join("a_directory.toml")),
@@ -187,6 +194,39 @@ const CASES: &[(&str, &str)] = &[
     ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --threshold nan --json", "--threshold"),
     ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --tasks 0 --json", "tasks"),
     ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --task-id 5 --tasks 2 --json", "5"),
+    // Counts: zero where at least one is needed, negative numbers (clap would otherwise take
+    // `-1` for a flag and hide the constraint), sizes that would not fit in memory.
+    ("simulate duffing --state 1,2 --t-end 1 --csv /nonexistent-dir/x.csv --samples 0", "--samples"),
+    ("simulate duffing --state 1,2 --t-end 1 --samples -1 --json", "at least 1"),
+    ("simulate duffing --state 1,2 --t-end 1 --max-steps 0 --json", "--max-steps"),
+    ("orbit two_link_sleigh --guess 0.5,0,0,0 --periods -1 --json", "at least 1"),
+    ("continue-orbit two_link_sleigh --guess 0.5,0,0,0 --param eps --range 0:1 --periods -1 --json", "--periods"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --tasks -1 --json", "--tasks"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --threads -1 --json", "whole number"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --task-id -1 --json", "--task-id"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --periods -1 --json", "--periods"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x u=0:1:3 --y delta=0:1:3 --max-steps 0 --json", "--max-steps"),
+    ("reproduce --threads -1", "--threads"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x w1=0:1:4294967296 --y delta=0:1:3 --json", "--x"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x w1=0:1:3 --y delta=0:1:18446744073709551615 --json", "--y"),
+    // Values out of range: a time whose steps would drown in rounding, a grid whose width
+    // overflows (its points would be NaN), a range that misses the parameter's value.
+    ("simulate duffing --state 1,2 --t-end 1.7e308 --json", "--t-end"),
+    ("basin two_link_sleigh --base 0.5,0,0,0 --x w1=-1e308:1e308:3 --y delta=0:1:3 --json", "--x"),
+    ("continue-bifurcation duffing --guess 0.5,0 --param A --param2 c --type LP --range 0:1 --range2 5:6 --json", "--range2"),
+    // --set with a parameter twice, or empty items.
+    ("eval duffing --state 1,2 --set k=1,k=2 --json", "`k` is given twice"),
+    ("eval duffing --state 1,2 --set ,, --json", "empty item"),
+    ("simulate duffing --state 1,2 --t-end 1 --set k=1,,c=0 --json", "empty item"),
+    // A forcing parameter that is not the forcing's frequency, or a model without forcing.
+    ("orbit duffing --guess 0.5,0 --forcing-param k --json", "--forcing-param k"),
+    ("orbit chaplygin_sleigh --guess 0.5,0 --forcing-param a --json", "no time-dependent forcing"),
+    ("continue-orbit duffing --guess 0.5,0 --param A --range 0:1 --forcing-param k --json", "--forcing-param k"),
+    ("basin chaplygin_sleigh --base 0.5,0 --x u=0:1:3 --y w=0:1:3 --forcing-param a", "no time-dependent forcing"),
+    ("basin chaplygin_sleigh --base 0.5,0 --x u=0:1:3 --y w=0:1:3", "forcing"),
+    // Something endless where a spec belongs.
+    ("check /dev/zero", "larger than 16 MiB"),
+    ("eval /dev/zero --state 1,2 --json", "larger than 16 MiB"),
 ];
 
 /// Where a spec (or a model given as a path) is taken: the command, then SPEC, then the rest.
@@ -223,6 +263,44 @@ fn cases(f: &Files) -> Vec<(Vec<String>, String)> {
     let mut args = split("new chain --links 2 --out");
     args.push(f.empty.clone());
     all.push((args, f.empty.clone()));
+    // A file where reproduce's output folder belongs.
+    all.push((
+        vec!["reproduce".into(), "--out".into(), f.empty.clone()],
+        "--out".into(),
+    ));
+    // An output that is one of the inputs, also through another spelling of its path.
+    let spec = &f.spec;
+    let dotted = format!(
+        "{}/../{}/spec.toml",
+        f.root,
+        Path::new(&f.root).file_name().unwrap().to_str().unwrap()
+    );
+    for line in [
+        format!("codegen {spec} -o {spec}"),
+        format!("codegen {spec} -o {dotted}"),
+        format!("simulate {spec} --state 1,2 --t-end 1 --csv {dotted}"),
+        format!("basin {spec} --base 1,0 --x v=0:1:3 --y x=0:1:3 --observe v -o {spec}"),
+        format!("merge {} {spec} -o {spec}", f.empty),
+    ] {
+        let option = if line.contains("--csv") { "--csv" } else { "-o" };
+        all.push((split(&line), format!("{option} ")));
+    }
+    // Names echoed back are escaped and cut, never printed raw or whole.
+    all.push((
+        split(&format!("eval duffing --state 1,2 --set {}=1", "q".repeat(20_000))),
+        "… (20002 characters)".into(),
+    ));
+    all.push((
+        vec![
+            "eval".into(),
+            "duffing".into(),
+            "--state".into(),
+            "1,2".into(),
+            "--set".into(),
+            "k\u{1}z=1".into(),
+        ],
+        "k\\u{1}z".into(),
+    ));
     all
 }
 
@@ -271,7 +349,7 @@ fn every_misuse_is_one_clear_line_and_exit_code_2() {
     for (args, names) in cases {
         let outcome = sleigh(&args);
         let pending = PENDING.iter().any(|(p, _)| split(p) == args);
-        let shown = format!("sleigh {}", args.join(" "));
+        let shown: String = format!("sleigh {}", args.join(" ")).chars().take(300).collect();
         match (violation(&outcome, &names), pending) {
             (None, false) => {}
             (None, true) => fixed.push(shown),
@@ -290,4 +368,253 @@ fn every_misuse_is_one_clear_line_and_exit_code_2() {
         "these misuses now meet the contract: remove them from PENDING:\n{}",
         fixed.join("\n")
     );
+}
+
+/// How stdout is connected in [`run_with_stdout`].
+#[derive(Clone, Copy, Debug)]
+enum Sink {
+    /// A pipe whose reading end is closed before the program starts (`sleigh ... | head -0`).
+    ClosedPipe,
+    /// A device where every write fails with "no space left".
+    #[cfg(target_os = "linux")]
+    Full,
+}
+
+fn run_with_stdout(args: &[String], sink: Sink, dir: &Path) -> Outcome {
+    let stdout = match sink {
+        Sink::ClosedPipe => {
+            let (reader, writer) = std::io::pipe().expect("pipe");
+            drop(reader);
+            std::process::Stdio::from(writer)
+        }
+        #[cfg(target_os = "linux")]
+        Sink::Full => std::process::Stdio::from(std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap()),
+    };
+    let out = Command::new(env!("CARGO_BIN_EXE_sleigh"))
+        .args(args)
+        .current_dir(dir)
+        .env_remove("RUST_BACKTRACE")
+        .stdout(stdout)
+        .output()
+        .expect("run sleigh");
+    Outcome {
+        code: out.status.code(),
+        stdout: String::new(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// The files in `dir`, hidden ones (temporary files) included.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Every command with stdout on a closed pipe ends quietly with exit code 0, as Unix tools do;
+/// with stdout on a full device it ends with one line and exit code 2, or succeeds if it writes
+/// its output to a file (which is then complete). Nothing panics, no temporary file is left.
+#[test]
+fn every_command_survives_a_closed_or_full_stdout() {
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_sinks_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let manifest = env!("CARGO_MANIFEST_DIR");
+    let duffing = format!("{manifest}/models/duffing.toml");
+    let basin = "basin duffing --base 0.5,0 --x v=0:1:2 --y x=0:1:2 --periods 2 --observe v";
+    // Shards for merge, made once.
+    for t in 0..2 {
+        let o = sleigh(&split(&format!(
+            "{basin} --tasks 2 --task-id {t} -o {}/shard{t}.csv",
+            root.display()
+        )));
+        assert_eq!(o.code, Some(0), "{}", o.stderr);
+    }
+    // (command line, whether it writes to stdout, files it writes in its folder)
+    #[rustfmt::skip]
+    let cases: Vec<(String, bool, Vec<&str>)> = vec![
+        ("--help".into(), true, vec![]),
+        ("--version".into(), true, vec![]),
+        ("basin --help".into(), true, vec![]),
+        ("models".into(), true, vec![]),
+        ("models --json".into(), true, vec![]),
+        (format!("check {duffing}"), true, vec![]),
+        (format!("codegen {duffing}"), true, vec![]),
+        (format!("codegen {duffing} -o gen.rs"), false, vec!["gen.rs"]),
+        ("eval duffing --state 1,2".into(), true, vec![]),
+        ("eval duffing --state 1,2 --json".into(), true, vec![]),
+        ("simulate duffing --state 1,2 --t-end 1".into(), true, vec![]),
+        ("simulate duffing --state 1,2 --t-end 1 --json --csv run.csv".into(), true, vec!["run.csv"]),
+        ("new chain --links 2".into(), true, vec![]),
+        ("new chain --links 2 --out chain.toml".into(), false, vec!["chain.toml"]),
+        ("equilibria two_link_sleigh --energy 1".into(), true, vec![]),
+        ("equilibria two_link_sleigh --energy 1 --json".into(), true, vec![]),
+        ("continue-equilibria two_link_sleigh --energy 1 --param eps --range 0.1:0.2 --json".into(), true, vec![]),
+        ("orbit duffing --guess 0.5,0".into(), true, vec![]),
+        ("orbit duffing --guess 0.5,0 --json".into(), true, vec![]),
+        ("continue-orbit duffing --guess 0.5,0 --param A --range 0.2:0.4".into(), true, vec![]),
+        ("continue-orbit duffing --guess 0.5,0 --param A --range 0.2:0.4 --json".into(), true, vec![]),
+        ("continue-bifurcation duffing --set c=0.02,A=0.05 --guess 0,-0.116 --param Omega --param2 c --type LP --range 0.9:1.3 --range2=-0.05:0.05 --json".into(), true, vec![]),
+        (basin.into(), true, vec![]),
+        (format!("{basin} -o basin.csv"), false, vec!["basin.csv"]),
+        (format!("merge {0}/shard0.csv {0}/shard1.csv", root.display()), true, vec![]),
+        (format!("merge {0}/shard0.csv {0}/shard1.csv -o merged.csv", root.display()), false, vec!["merged.csv"]),
+    ];
+    let mut sinks = vec![Sink::ClosedPipe];
+    #[cfg(target_os = "linux")]
+    sinks.push(Sink::Full);
+    let mut failures = Vec::new();
+    for (k, (line, to_stdout, files)) in cases.iter().enumerate() {
+        for sink in &sinks {
+            let dir = root.join(format!("case{k}_{sink:?}"));
+            std::fs::create_dir_all(&dir).unwrap();
+            let o = run_with_stdout(&split(line), *sink, &dir);
+            let shown = format!("sleigh {line} > {sink:?}");
+            let lines: Vec<&str> = o.stderr.lines().collect();
+            let full = !matches!(sink, Sink::ClosedPipe);
+            if o.stderr.contains("panicked") || o.stderr.contains("RUST_BACKTRACE") {
+                failures.push(format!("{shown}: panicked: {}", o.stderr));
+            } else if full && *to_stdout {
+                if o.code != Some(2) || lines.len() != 1 || !lines[0].contains("No space left") {
+                    failures.push(format!("{shown}: exit {:?}, stderr {:?}", o.code, o.stderr));
+                }
+            } else if o.code != Some(0) {
+                failures.push(format!("{shown}: exit {:?}, stderr {:?}", o.code, o.stderr));
+            }
+            // The files are all there when the command succeeded, and nothing else ever is:
+            // no temporary file. (A file written before stdout failed is complete.)
+            let found = listing(&dir);
+            let missing = o.code == Some(0) && found.len() != files.len();
+            if missing || found.iter().any(|f| !files.contains(&f.as_str())) {
+                failures.push(format!("{shown}: the folder holds {found:?}, expected {files:?}"));
+            }
+            for f in &found {
+                let text = std::fs::read_to_string(dir.join(f)).unwrap_or_default();
+                if !text.ends_with('\n') {
+                    failures.push(format!("{shown}: {f} is incomplete"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    std::fs::remove_dir_all(&root).ok();
+}
+
+/// A run that fails half-way leaves no output file, complete-looking or not, and no temporary
+/// file; the file it would replace is kept as it was.
+#[test]
+fn a_failed_run_leaves_no_partial_output_file() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_partial_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    let args = |path: &Path| {
+        split(&format!(
+            "simulate duffing --state 1,2 --t-end 1000 --max-steps 200 --samples 100000 --csv {}",
+            path.display()
+        ))
+    };
+    let o = sleigh(&args(&csv));
+    assert_eq!(o.code, Some(1), "{}", o.stderr);
+    assert!(o.stderr.contains("max_steps"), "{}", o.stderr);
+    assert_eq!(listing(&dir), Vec::<String>::new());
+    std::fs::write(&csv, "an earlier run\n").unwrap();
+    let o = sleigh(&args(&csv));
+    assert_eq!(o.code, Some(1), "{}", o.stderr);
+    assert_eq!(listing(&dir), vec!["run.csv".to_string()]);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an earlier run\n");
+    // A device is written in place (never renamed over), and its failure is one line.
+    #[cfg(target_os = "linux")]
+    for line in [
+        "simulate duffing --state 1,2 --t-end 1 --csv /dev/full --json",
+        "codegen models/duffing.toml -o /dev/full",
+        "basin duffing --base 0.5,0 --x v=0:1:2 --y x=0:1:2 --periods 2 --observe v -o /dev/full",
+    ] {
+        let o = sleigh(&split(line));
+        assert_eq!(o.code, Some(2), "{line}: {}", o.stderr);
+        assert_eq!(o.stderr.lines().count(), 1, "{line}: {}", o.stderr);
+        assert!(o.stderr.contains("/dev/full: No space left"), "{line}: {}", o.stderr);
+        assert!(o.stdout.is_empty(), "{line}: {}", o.stdout);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--samples` is streamed: a million rows are written without a million-entry list first (the
+/// list of times alone was 8 bytes a row, the text 100), and the rows are all there.
+#[test]
+fn many_samples_are_streamed_to_the_file() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_stream_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    let o = sleigh(&split(&format!(
+        "simulate duffing --state 1,2 --t-end 10 --samples 1000000 --csv {}",
+        csv.display()
+    )));
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 1_000_002);
+    assert!(
+        text.lines().last().unwrap().starts_with("1e1,"),
+        "{:?}",
+        text.lines().last()
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Numerical failures: exit code 1, one line saying why.
+#[test]
+fn a_meaningless_answer_is_a_numerical_failure() {
+    for (line, names) in [
+        (
+            "orbit duffing --guess 0.5,0 --set Omega=1e12 --json",
+            "too short for the integrator",
+        ),
+        (
+            "orbit duffing --guess 0.5,0 --set Omega=1e300 --json",
+            "too short for the integrator",
+        ),
+        (
+            "continue-orbit duffing --guess 0.5,0 --set Omega=1e12 --param A --range 0:1 --json",
+            "too short",
+        ),
+    ] {
+        let o = sleigh(&split(line));
+        assert_eq!(o.code, Some(1), "{line}: {}", o.stderr);
+        assert!(o.stdout.is_empty(), "{line}: {}", o.stdout);
+        assert_eq!(o.stderr.lines().count(), 1, "{line}: {}", o.stderr);
+        assert!(o.stderr.contains(names), "{line}: {}", o.stderr);
+    }
+    // The same orbit at an ordinary frequency is found.
+    let o = sleigh(&split("orbit duffing --guess 0.5,0 --set Omega=1.2 --json"));
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+}
+
+/// Basin cells that fail say why, in their row and on stderr, and the limit is an option.
+#[test]
+fn failed_basin_cells_say_why() {
+    let line = "basin duffing --base 0.5,0 --x v=0:1:2 --y x=0:1:2 --periods 30 --observe v --max-steps 50";
+    let o = sleigh(&split(line));
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    let rows: Vec<&str> = o.stdout.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows[0], "index,v,x,mean_v,gait,failure", "{}", o.stdout);
+    assert_eq!(rows.len(), 5);
+    for row in &rows[1..] {
+        assert!(row.ends_with(",NaN,failed,step_limit"), "{row}");
+    }
+    let lines: Vec<&str> = o.stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{}", o.stderr);
+    assert!(
+        lines[0].contains("4 of the task's cells failed: 4 hit the step limit")
+            && lines[0].contains("--max-steps (now 50)"),
+        "{}",
+        lines[0]
+    );
+    // With room for the steps, the same cells are classified.
+    let o = sleigh(&split(&line.replace("--max-steps 50", "--max-steps 100000")));
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert!(o.stderr.is_empty(), "{}", o.stderr);
+    assert!(!o.stdout.contains("failed"), "{}", o.stdout);
 }

@@ -144,6 +144,10 @@ pub struct Spec {
     pub outputs: Vec<Output>,
 }
 
+/// The largest spec file read: far above any real spec (the 64-link chain template is about
+/// 70 KB), far below what would strain the memory.
+pub const MAX_SPEC_BYTES: u64 = 16 << 20;
+
 impl Spec {
     /// Parses and checks a spec. On failure, the first error found, deterministically:
     /// TOML syntax first, then the structure of the sections (in file order), then the names.
@@ -156,28 +160,36 @@ impl Spec {
     /// Reads and parses a spec file. A file that cannot be read is reported at 1:1.
     pub fn from_path(path: &Path) -> Result<Spec, Diagnostic> {
         let file = path.display().to_string();
-        match std::fs::read_to_string(path) {
+        let fail = |message: String, help: &str| Diagnostic {
+            file: file.clone(),
+            line: 1,
+            column: 1,
+            message,
+            help: Some(help.to_string()),
+        };
+        let mut bytes = Vec::new();
+        // Bounded, so that `/dev/zero` or a multi-gigabyte file given by mistake is refused
+        // instead of filling the memory.
+        let read = std::fs::File::open(path)
+            .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, MAX_SPEC_BYTES + 1), &mut bytes));
+        if let Err(error) = read {
+            return Err(fail(
+                format!("cannot read the spec file: {error}"),
+                "check that the path exists and is a readable file",
+            ));
+        }
+        if bytes.len() as u64 > MAX_SPEC_BYTES {
+            return Err(fail(
+                format!("the spec file is larger than {} MiB", MAX_SPEC_BYTES >> 20),
+                "a spec is a few kilobytes of TOML: check that this is the right file",
+            ));
+        }
+        match String::from_utf8(bytes) {
             Ok(source) => Spec::parse(&file, &source),
-            Err(error) => {
-                let (message, help) = if error.kind() == std::io::ErrorKind::InvalidData {
-                    (
-                        "cannot read the spec file: it is not valid UTF-8".to_string(),
-                        "save it as UTF-8 text".to_string(),
-                    )
-                } else {
-                    (
-                        format!("cannot read the spec file: {error}"),
-                        "check that the path exists and is a readable file".to_string(),
-                    )
-                };
-                Err(Diagnostic {
-                    file,
-                    line: 1,
-                    column: 1,
-                    message,
-                    help: Some(help),
-                })
-            }
+            Err(_) => Err(fail(
+                "cannot read the spec file: it is not valid UTF-8".to_string(),
+                "save it as UTF-8 text",
+            )),
         }
     }
 

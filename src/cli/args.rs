@@ -120,7 +120,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub csv: Option<PathBuf>,
     /// Number of intervals between CSV rows.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, value_parser = at_least_one, allow_negative_numbers = true)]
     pub samples: usize,
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
@@ -129,7 +129,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 1e-12, allow_hyphen_values = true)]
     pub atol: f64,
     /// Largest number of integration steps.
-    #[arg(long = "max-steps", default_value_t = 10_000_000)]
+    #[arg(long = "max-steps", default_value_t = 10_000_000, value_parser = at_least_one, allow_negative_numbers = true)]
     pub max_steps: usize,
 }
 
@@ -204,7 +204,7 @@ pub struct ReproduceArgs {
     #[arg(long)]
     pub progress: bool,
     /// Threads for the parallel sweeps (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one, allow_negative_numbers = true)]
     pub threads: Option<usize>,
 }
 
@@ -224,13 +224,13 @@ pub struct MergeArgs {
 #[derive(Args, Debug, Clone, Copy)]
 pub struct ShardArgs {
     /// This process's task, from 0 to TASKS - 1.
-    #[arg(long = "task-id", default_value_t = 0)]
+    #[arg(long = "task-id", default_value_t = 0, value_parser = whole_number, allow_negative_numbers = true)]
     pub task_id: usize,
     /// The number of tasks the sweep is split into.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub tasks: usize,
     /// Worker threads (0: all cores).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = whole_number, allow_negative_numbers = true)]
     pub threads: usize,
 }
 
@@ -242,7 +242,7 @@ pub struct OrbitArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub guess: String,
     /// Period in forcing periods K (period K 2 pi / Omega).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
     /// The forcing-frequency parameter.
     #[arg(long = "forcing-param", default_value = "Omega")]
@@ -261,7 +261,7 @@ pub struct ContinueOrbitArgs {
     /// The parameter interval LO:HI; it must contain the current value.
     #[arg(long, allow_hyphen_values = true)]
     pub range: String,
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
     #[arg(long = "forcing-param", default_value = "Omega")]
     pub forcing_param: String,
@@ -286,7 +286,7 @@ pub struct ContinueBifurcationArgs {
     pub range: String,
     #[arg(long, allow_hyphen_values = true)]
     pub range2: String,
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
     #[arg(long = "forcing-param", default_value = "Omega")]
     pub forcing_param: String,
@@ -306,7 +306,7 @@ pub struct BasinArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub y: String,
     /// Forcing periods to integrate before classifying.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
     /// The state component whose mean over one period classifies the gait.
     #[arg(long, default_value = "w1")]
@@ -316,9 +316,29 @@ pub struct BasinArgs {
     pub threshold: f64,
     #[arg(long = "forcing-param", default_value = "Omega")]
     pub forcing_param: String,
+    /// Largest number of integration steps per cell; a cell that needs more is `failed` with
+    /// the reason `step_limit`.
+    #[arg(long = "max-steps", default_value_t = 100_000, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub max_steps: usize,
     #[command(flatten)]
     pub shard: ShardArgs,
     /// Write the shard file here instead of stdout.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+}
+
+/// A count of at least 1. Given to clap as the parser (with negative numbers allowed as values)
+/// so that `--tasks -1` says what is expected rather than "unexpected argument '-1'".
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err("expected a whole number of at least 1".into()),
+    }
+}
+
+/// A count that may be 0 (`--threads 0`: all cores; `--task-id 0`: the first task).
+fn whole_number(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse::<usize>()
+        .map_err(|_| "expected a whole number: 0, 1, 2, ...".into())
 }

@@ -4,12 +4,19 @@
 //! sweep (`--task-id I --tasks N`, one shard per task, `sleigh merge` joins them byte for byte).
 
 use super::args::BasinArgs;
+use super::orbit;
+use super::out::{self, note, out};
 use super::{Failure, Outcome};
 use sleigh::sweep::{Axis, Cell, Grid, Sweep, Task};
 use sleigh::{overrides, source};
-use sleigh_analysis::integrate::Options;
+use sleigh_analysis::integrate::{IntegrationError, Options};
 use sleigh_analysis::periodic::settled_mean;
 use sleigh_generated::Model;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Points along one axis at most: the axis values are kept in memory (8 bytes each), and a
+/// million by a million cells is already beyond any cluster's time.
+const MAX_AXIS_POINTS: usize = 1_000_000;
 
 /// `NAME=LO:HI:N`.
 fn axis(text: &str, flag: &str) -> Result<(String, f64, f64, usize), Failure> {
@@ -27,6 +34,16 @@ fn axis(text: &str, flag: &str) -> Result<(String, f64, f64, usize), Failure> {
             "{flag}: need LO < HI and at least 2 points, got `{text}`"
         )));
     }
+    if !(hi - lo).is_finite() {
+        return Err(Failure::Input(format!(
+            "{flag}: the width HI - LO of `{text}` overflows a float, so the grid points would be NaN; give a narrower range"
+        )));
+    }
+    if n > MAX_AXIS_POINTS {
+        return Err(Failure::Input(format!(
+            "{flag}: {n} points along one axis is more than the {MAX_AXIS_POINTS} allowed; use fewer points"
+        )));
+    }
     Ok((name.trim().to_string(), lo, hi, n))
 }
 
@@ -35,7 +52,7 @@ pub fn run(a: BasinArgs) -> Outcome {
     let params =
         overrides::apply_set(loaded.model.info(), loaded.model.params(), &a.model.set).map_err(Failure::Input)?;
     loaded.model.set_params(&params);
-    let model = loaded.model;
+    let (model, origin) = (loaded.model, loaded.origin);
     let info = model.info().clone();
     let base = overrides::parse_state(&info, &a.base, "--base").map_err(Failure::Input)?;
     let index = |name: &str, flag: &str| {
@@ -50,23 +67,28 @@ pub fn run(a: BasinArgs) -> Outcome {
     let (xn, xlo, xhi, xcount) = axis(&a.x, "--x")?;
     let (yn, ylo, yhi, ycount) = axis(&a.y, "--y")?;
     let (ix, iy) = (index(&xn, "--x")?, index(&yn, "--y")?);
-    let observe = index(&a.observe, "--observe")?;
+    // The forcing first: without one, no other setting of a basin means anything.
     let Some(omega) = info.parameter_index(&a.forcing_param).map(|k| model.params()[k]) else {
         return Err(Failure::Input(format!(
-            "model `{}` has no parameter `{}`",
+            "model `{}` has no forcing-frequency parameter `{}`; a basin of gaits needs a periodically forced model (name its frequency with --forcing-param)",
             info.name, a.forcing_param
         )));
     };
+    if !(omega > 0.0) || a.periods == 0 {
+        return Err(Failure::Input(
+            "the forcing frequency must be positive and --periods at least 1".into(),
+        ));
+    }
+    orbit::check_forcing(&*model, &a.forcing_param, &base)?;
+    let observe = index(&a.observe, "--observe")?;
     if !(a.threshold.is_finite() && a.threshold >= 0.0) {
         return Err(Failure::Input(format!(
             "--threshold: {} must be a finite non-negative number",
             a.threshold
         )));
     }
-    if !(omega > 0.0) || a.periods == 0 {
-        return Err(Failure::Input(
-            "the forcing frequency must be positive and --periods at least 1".into(),
-        ));
+    if let (Some(path), sleigh::source::Origin::Interpreted(spec)) = (&a.output, &origin) {
+        out::refuse_overwrite(path, "-o", &[spec])?;
     }
     let task = Task::new(a.shard.task_id, a.shard.tasks).map_err(|e| Failure::Input(e.to_string()))?;
     let grid = Grid::product(vec![
@@ -75,18 +97,23 @@ pub fn run(a: BasinArgs) -> Outcome {
     ])
     .map_err(|e| Failure::Input(e.to_string()))?;
     let identity = format!(
-        "basin {} params={:?} base={:?} periods={} observe={} threshold={:?}",
+        "basin {} params={:?} base={:?} periods={} observe={} threshold={:?} max_steps={}",
         info.name,
         model.params(),
         base,
         a.periods,
         a.observe,
-        a.threshold
+        a.threshold,
+        a.max_steps
     );
-    let columns = vec![format!("mean_{}", a.observe), "gait".to_string()];
+    let columns = vec![format!("mean_{}", a.observe), "gait".to_string(), "failure".to_string()];
     let sweep = Sweep::new(identity, grid, columns).map_err(|e| Failure::Input(e.to_string()))?;
     let period = 2.0 * std::f64::consts::PI / omega;
-    let opts = Options::with_tol(1e-9, 1e-11);
+    let opts = Options {
+        max_steps: a.max_steps,
+        ..Options::with_tol(1e-9, 1e-11)
+    };
+    let failures: [AtomicUsize; FAILURES.len()] = Default::default();
     let classify = |p: &[f64]| -> Vec<Cell> {
         let mut x0 = base.clone();
         x0[ix] = p[0];
@@ -98,21 +125,60 @@ pub fn run(a: BasinArgs) -> Outcome {
                 } else {
                     "straight"
                 };
-                vec![Cell::Float(mean), Cell::Text(gait.into())]
+                vec![Cell::Float(mean), Cell::Text(gait.into()), Cell::Text(String::new())]
             }
-            Err(_) => vec![Cell::Float(f64::NAN), Cell::Text("failed".into())],
+            Err(e) => {
+                let k = failure_kind(&e);
+                failures[k].fetch_add(1, Ordering::Relaxed);
+                vec![
+                    Cell::Float(f64::NAN),
+                    Cell::Text("failed".into()),
+                    Cell::Text(FAILURES[k].0.into()),
+                ]
+            }
         }
     };
     let text = sweep
         .run(task, a.shard.threads, classify)
         .map_err(|e| Failure::Numerical(e.to_string()))?;
+    let counts: Vec<usize> = failures.iter().map(|c| c.load(Ordering::Relaxed)).collect();
+    let failed: usize = counts.iter().sum();
+    if failed > 0 {
+        let reasons: Vec<String> = counts
+            .iter()
+            .zip(FAILURES)
+            .filter(|(c, _)| **c > 0)
+            .map(|(c, (word, why))| format!("{c} {why} ({word})"))
+            .collect();
+        let hint = if counts[0] > 0 {
+            format!("; raise --max-steps (now {}) or lower --periods", a.max_steps)
+        } else {
+            String::new()
+        };
+        note!(
+            "warning: {failed} of the task's cells failed: {}{hint}; their gait is `failed` and the failure column says why",
+            reasons.join(", ")
+        );
+    }
     match &a.output {
-        Some(path) => {
-            std::fs::write(path, text).map_err(|e| Failure::Input(format!("cannot write {}: {e}", path.display())))
-        }
-        None => {
-            print!("{text}");
-            Ok(())
-        }
+        Some(path) => out::write_file(path, text.as_bytes()),
+        None => out!("{text}"),
+    }
+}
+
+/// The failure column's words, and what they mean. The step limit comes first (see the hint).
+const FAILURES: [(&str, &str); 4] = [
+    ("step_limit", "hit the step limit"),
+    ("step_underflow", "needed steps below the time resolution"),
+    ("blow_up", "blew up (non-finite state)"),
+    ("invalid", "could not be integrated"),
+];
+
+fn failure_kind(e: &IntegrationError) -> usize {
+    match e {
+        IntegrationError::MaxStepsExceeded { .. } => 0,
+        IntegrationError::StepSizeUnderflow { .. } => 1,
+        IntegrationError::NonFinite { .. } => 2,
+        IntegrationError::InvalidInput { .. } => 3,
     }
 }

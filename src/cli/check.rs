@@ -1,6 +1,7 @@
 //! `sleigh check SPEC`: validates a spec and prints what the derivation found.
 
 use super::args::CheckArgs;
+use super::out::outln;
 use super::{Failure, Outcome};
 
 pub fn run(a: CheckArgs) -> Outcome {
@@ -15,51 +16,51 @@ pub fn run(a: CheckArgs) -> Outcome {
             v.join(", ")
         }
     };
-    println!("{}: model `{}` is valid", spec.file, spec.name);
-    println!(
+    outln!("{}: model `{}` is valid", spec.file, spec.name)?;
+    outln!(
         "  coordinates:     {}",
         list(spec.coordinates.iter().map(|c| c.name.as_str()).collect())
-    );
-    println!(
+    )?;
+    outln!(
         "  quasi-velocities: {}",
         list(spec.reduction.velocities.iter().map(|v| v.name.as_str()).collect())
-    );
-    println!(
+    )?;
+    outln!(
         "  shape variables: {}",
         list(spec.reduction.shape.iter().map(|s| s.name.as_str()).collect())
-    );
+    )?;
     let state: Vec<String> = eq.state.iter().map(|s| names(*s)).collect();
-    println!("  reduced state:   {}", state.join(", "));
-    println!(
+    outln!("  reduced state:   {}", state.join(", "))?;
+    outln!(
         "  constraints:     {} (W S = 0 holds identically)",
         spec.constraints.len()
-    );
+    )?;
     let group: Vec<String> = eq.group.iter().map(|s| names(*s)).collect();
     if group.is_empty() {
-        println!("  symmetry:        none declared");
+        outln!("  symmetry:        none declared")?;
     } else {
-        println!(
+        outln!(
             "  symmetry:        {} drop out of N, g, f and E: the reduction is exact",
             group.join(", ")
-        );
+        )?;
     }
-    println!("  N nonsingular at the parameter defaults");
-    println!("reduced equations N(xi) xi' = g(xi) + f(t, xi):");
+    outln!("  N nonsingular at the parameter defaults")?;
+    outln!("reduced equations N(xi) xi' = g(xi) + f(t, xi):")?;
     let dim = eq.state.len();
     for i in 0..dim {
         for j in i..dim {
             if !eq.n[i][j].is_zero() {
-                println!("  N[{},{}] = {}", state[i], state[j], eq.n[i][j].display(&names));
+                outln!("  N[{},{}] = {}", state[i], state[j], eq.n[i][j].display(&names))?;
             }
         }
     }
     for i in 0..dim {
         let g = eq.g_conservative[i].add(&eq.g_dissipative[i]).add(&eq.g_applied[i]);
-        println!("  g[{}] = {}", state[i], g.display(&names));
+        outln!("  g[{}] = {}", state[i], g.display(&names))?;
         if !eq.f_time[i].is_zero() {
-            println!("  f[{}] = {}", state[i], eq.f_time[i].display(&names));
+            outln!("  f[{}] = {}", state[i], eq.f_time[i].display(&names))?;
         }
     }
-    println!("  E = {}", eq.energy.display(&names));
+    outln!("  E = {}", eq.energy.display(&names))?;
     Ok(())
 }

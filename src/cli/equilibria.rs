@@ -2,6 +2,7 @@
 //! of a model on an energy level, and their families in a parameter or in the energy.
 
 use super::args::{ContinueEquilibriaArgs, EquilibriaArgs};
+use super::out::outln;
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::{overrides, source};
@@ -69,24 +70,24 @@ pub fn run(a: EquilibriaArgs) -> Outcome {
     let report = find_equilibria(&mut **m, energy, &options).map_err(failure)?;
     let info = m.info();
     if !a.model.json {
-        println!(
+        outln!(
             "{} equilibria of {} on E = {energy} ({} starts, {} converged):",
             report.equilibria.len(),
             info.name,
             report.starts,
             report.converged
-        );
+        )?;
         for e in &report.equilibria {
             let ev: Vec<String> = e.eigenvalues.iter().map(|(r, i)| format!("{r:.6}{i:+.6}i")).collect();
-            println!(
+            outln!(
                 "  {:?} {} [{}]",
                 e.state,
                 if e.stable { "stable" } else { "unstable" },
                 ev.join(", ")
-            );
+            )?;
         }
         if report.equilibria.is_empty() {
-            println!("  none: the level may lie below the lowest equilibrium energy, or outside the shape box");
+            outln!("  none: the level may lie below the lowest equilibrium energy, or outside the shape box")?;
         }
         return Ok(());
     }
@@ -119,7 +120,7 @@ pub fn run(a: EquilibriaArgs) -> Outcome {
             "outside_shape_box": report.outside,
             "shape_box": options.shape_ranges.first().map(|r| json!([r.0, r.1])).unwrap_or(json!([-std::f64::consts::PI, std::f64::consts::PI])),
         },
-    }));
+    }))?;
     Ok(())
 }
 
@@ -213,24 +214,24 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
     };
     let info = m.info();
     if !a.model.json {
-        println!(
+        outln!(
             "{} branches of {} on E = {energy}, {} in [{}, {}]:",
             branches.len(),
             info.name,
             a.param,
             range.0,
             range.1
-        );
+        )?;
         for (i, b) in branches.iter().enumerate() {
-            println!("  branch {i}: {} points", b.points.len());
+            outln!("  branch {i}: {} points", b.points.len())?;
             for s in &b.special_points {
-                println!(
+                outln!(
                     "    {} at {} = {:.12} state {:?}",
                     s.kind.label(),
                     a.param,
                     s.param,
                     s.state
-                );
+                )?;
             }
         }
         return Ok(());
@@ -242,6 +243,6 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
         "energy": energy,
         "range": [range.0, range.1],
         "branches": branches.iter().map(branch_json).collect::<Vec<_>>(),
-    }));
+    }))?;
     Ok(())
 }

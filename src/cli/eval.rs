@@ -1,6 +1,7 @@
 //! `sleigh eval MODEL --state S [--t T]`: every generated quantity at one point.
 
 use super::args::EvalArgs;
+use super::out::outln;
 use super::{Failure, Outcome, json};
 use serde_json::json;
 use sleigh::{overrides, source};
@@ -30,11 +31,11 @@ pub fn run(a: EvalArgs) -> Outcome {
     let power = m.power(a.t, &x);
     let info = m.info();
     if !a.model.json {
-        println!("model {} at t = {}", info.name, a.t);
+        outln!("model {} at t = {}", info.name, a.t)?;
         for (i, name) in info.state_names.iter().enumerate() {
-            println!("  {name:>8} = {:>24.16e}   rhs = {:>24.16e}", x[i], rhs[i]);
+            outln!("  {name:>8} = {:>24.16e}   rhs = {:>24.16e}", x[i], rhs[i])?;
         }
-        println!("  energy = {energy:.16e}, power = {power:.16e}");
+        outln!("  energy = {energy:.16e}, power = {power:.16e}")?;
         return Ok(());
     }
     json::print(&json!({
@@ -48,6 +49,6 @@ pub fn run(a: EvalArgs) -> Outcome {
         "jacobian": json::matrix(&jac, n),
         "energy": energy,
         "power": power,
-    }));
+    }))?;
     Ok(())
 }

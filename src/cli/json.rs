@@ -16,6 +16,6 @@ pub fn params(info: &ModelInfo, values: &[f64]) -> Value {
     Value::Object(map)
 }
 
-pub fn print(v: &Value) {
-    println!("{}", serde_json::to_string_pretty(v).unwrap_or_else(|_| "null".into()));
+pub fn print(v: &Value) -> Result<(), super::Failure> {
+    super::out::outln!("{}", serde_json::to_string_pretty(v).unwrap_or_else(|_| "null".into()))
 }

@@ -3,26 +3,24 @@
 //! (sleigh::sweep::merge). Without `-o` the merged CSV goes to stdout.
 
 use super::args::MergeArgs;
+use super::out::{self, note, out};
 use super::{Failure, Outcome};
 use sleigh::sweep;
-use std::io::Write;
+use std::path::Path;
 
 pub fn run(a: MergeArgs) -> Outcome {
-    // Every merge failure is about the files given (missing, foreign, truncated): bad input.
-    let fail = |e: sweep::SweepError| Failure::Input(e.to_string());
-    match a.output {
-        Some(out) => {
-            sweep::merge_to_file(&a.files, &out).map_err(fail)?;
-            eprintln!("merged {} shard file(s) into {}", a.files.len(), out.display());
-        }
-        None => {
-            let text = sweep::merge(&a.files).map_err(fail)?;
-            let mut stdout = std::io::stdout().lock();
-            stdout
-                .write_all(text.as_bytes())
-                .and_then(|()| stdout.flush())
-                .map_err(|e| Failure::Input(format!("cannot write the merged sweep to stdout: {e}")))?;
-        }
+    if let Some(path) = &a.output {
+        let inputs: Vec<&Path> = a.files.iter().map(|f| f.as_path()).collect();
+        out::refuse_overwrite(path, "-o", &inputs)?;
     }
-    Ok(())
+    // Every merge failure is about the files given (missing, foreign, truncated): bad input.
+    let text = sweep::merge(&a.files).map_err(|e| Failure::Input(e.to_string()))?;
+    match a.output {
+        Some(path) => {
+            out::write_file(&path, text.as_bytes())?;
+            note!("merged {} shard file(s) into {}", a.files.len(), path.display());
+            Ok(())
+        }
+        None => out!("{text}"),
+    }
 }

@@ -12,10 +12,12 @@ mod merge;
 mod models;
 mod new;
 mod orbit;
+mod out;
 mod reproduce;
 mod simulate;
 
 use clap::Parser;
+use out::note;
 
 /// What went wrong, and how the process should end.
 #[derive(Debug)]
@@ -24,6 +26,9 @@ pub enum Failure {
     Input(String),
     /// The numbers failed: no convergence, a blow-up. Exit code 1.
     Numerical(String),
+    /// Writing the output failed: stdout or a file. A closed pipe ends the program quietly
+    /// with exit code 0 (the reader has all it wanted); anything else is exit code 2.
+    Output { target: String, error: std::io::Error },
 }
 
 impl From<sleigh::source::LoadError> for Failure {
@@ -41,25 +46,33 @@ pub fn main() -> i32 {
             let code = e.exit_code();
             if code == 0 {
                 // --help and --version.
-                let _ = e.print();
-            } else {
-                // clap's usage block is several lines; the contract is one line that says what
-                // is wrong and what to do.
-                // The first paragraph (the error and, for missing arguments, their names).
-                let text = e.to_string();
-                let paragraph: Vec<&str> = text
-                    .lines()
-                    .skip_while(|l| l.trim().is_empty())
-                    .take_while(|l| !l.trim().is_empty())
-                    .map(str::trim)
-                    .collect();
-                let message = if paragraph.is_empty() {
-                    "error: invalid arguments".to_string()
-                } else {
-                    paragraph.join(" ")
+                return match e.print() {
+                    Ok(()) => exit_code(out::flush_stdout()),
+                    Err(error) => exit_code(Err(Failure::Output {
+                        target: "stdout".into(),
+                        error,
+                    })),
                 };
-                eprintln!("{message}; run `sleigh --help` or `sleigh <command> --help` for the usage");
             }
+            // clap's usage block is several lines; the contract is one line that says what
+            // is wrong and what to do.
+            // The first paragraph (the error and, for missing arguments, their names).
+            let text = e.to_string();
+            let paragraph: Vec<&str> = text
+                .lines()
+                .skip_while(|l| l.trim().is_empty())
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let message = if paragraph.is_empty() {
+                "error: invalid arguments".to_string()
+            } else {
+                paragraph.join(" ")
+            };
+            note!(
+                "{}; run `sleigh --help` or `sleigh <command> --help` for the usage",
+                out::printable(&message)
+            );
             return code;
         }
     };
@@ -79,15 +92,25 @@ pub fn main() -> i32 {
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
         args::Command::Merge(a) => merge::run(a),
     };
+    exit_code(result.and_then(|()| out::flush_stdout()))
+}
+
+/// Reports a failure on stderr (one line) and returns the exit code.
+fn exit_code(result: Outcome) -> i32 {
     match result {
         Ok(()) => 0,
+        Err(Failure::Output { error, .. }) if error.kind() == std::io::ErrorKind::BrokenPipe => 0,
         Err(Failure::Input(m)) => {
-            eprintln!("error: {m}");
+            note!("error: {}", out::printable(&m));
             2
         }
         Err(Failure::Numerical(m)) => {
-            eprintln!("error: {m}");
+            note!("error: {}", out::printable(&m));
             1
+        }
+        Err(Failure::Output { target, error }) => {
+            note!("error: cannot write {}: {error}", out::printable(&target));
+            2
         }
     }
 }

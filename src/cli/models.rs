@@ -1,6 +1,7 @@
 //! `sleigh models`: the compiled models.
 
 use super::args::ModelsArgs;
+use super::out::outln;
 use super::{Outcome, json};
 use serde_json::{Value, json};
 use sleigh::models;
@@ -11,15 +12,15 @@ pub fn run(a: ModelsArgs) -> Outcome {
         let Some(m) = models::by_name(name) else { continue };
         let info = m.info();
         if !a.json {
-            println!("{name}: {}", info.description);
-            println!("  state: {}", info.state_names.join(", "));
+            outln!("{name}: {}", info.description)?;
+            outln!("  state: {}", info.state_names.join(", "))?;
             let params: Vec<String> = info
                 .parameter_names
                 .iter()
                 .zip(&info.parameter_defaults)
                 .map(|(n, v)| format!("{n} = {v}"))
                 .collect();
-            println!("  parameters: {}", params.join(", "));
+            outln!("  parameters: {}", params.join(", "))?;
         }
         list.push(json!({
             "name": info.name,
@@ -29,7 +30,7 @@ pub fn run(a: ModelsArgs) -> Outcome {
         }));
     }
     if a.json {
-        json::print(&json!({ "models": Value::Array(list) }));
+        json::print(&json!({ "models": Value::Array(list) }))?;
     }
     Ok(())
 }

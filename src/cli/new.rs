@@ -6,7 +6,9 @@
 //! unless `--force` is given, because a user's edited spec is worth more than a regenerated one.
 
 use super::args::{NewArgs, NewTemplate};
+use super::out::{self, note, out};
 use super::{Failure, Outcome};
+use sleigh::output_file::OutputFile;
 use std::io::Write;
 
 pub fn run(a: NewArgs) -> Outcome {
@@ -14,13 +16,10 @@ pub fn run(a: NewArgs) -> Outcome {
         NewTemplate::Chain(c) => {
             let text = sleigh::chain::chain_spec(c.links).map_err(Failure::Input)?;
             match c.out {
-                None => {
-                    print!("{text}");
-                    Ok(())
-                }
+                None => out!("{text}"),
                 Some(path) => {
                     write_spec(&path, &text, c.force)?;
-                    eprintln!(
+                    note!(
                         "wrote {}: a {}-link sleigh chain; try `sleigh check {}`",
                         path.display(),
                         c.links,
@@ -33,26 +32,21 @@ pub fn run(a: NewArgs) -> Outcome {
     }
 }
 
-/// Writes `text` to `path`; without `force` the file must not exist yet. `create_new` makes the
-/// existence test and the creation one step, so a file appearing in between is not clobbered.
+/// Writes `text` to `path` all or nothing; without `force` the file must not exist yet, and
+/// the test and the creation are one step, so a file appearing in between is not clobbered.
 fn write_spec(path: &std::path::Path, text: &str, force: bool) -> Outcome {
-    let mut options = std::fs::OpenOptions::new();
-    options.write(true);
-    if force {
-        options.create(true).truncate(true);
-    } else {
-        options.create_new(true);
-    }
-    let mut file = options.open(path).map_err(|e| {
+    let written = OutputFile::create(path).and_then(|mut file| {
+        file.write_all(text.as_bytes())?;
+        if force { file.commit() } else { file.commit_new() }
+    });
+    written.map_err(|e| {
         if e.kind() == std::io::ErrorKind::AlreadyExists {
             Failure::Input(format!(
                 "{} already exists; pass --force to overwrite it, or choose another --out",
                 path.display()
             ))
         } else {
-            Failure::Input(format!("cannot write {}: {e}", path.display()))
+            out::file_failure(path, e)
         }
-    })?;
-    file.write_all(text.as_bytes())
-        .map_err(|e| Failure::Input(format!("cannot write {}: {e}", path.display())))
+    })
 }

@@ -4,6 +4,7 @@
 
 use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, OrbitArgs};
 use super::equilibria::parse_range;
+use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::{overrides, source};
@@ -13,6 +14,7 @@ use sleigh_analysis::periodic::{
     CurveKind, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
 };
 use sleigh_generated::Model;
+use std::f64::consts::TAU;
 
 fn failure(e: OrbitError) -> Failure {
     match e {
@@ -28,21 +30,110 @@ fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
     Ok(loaded.model)
 }
 
-fn orbit_options(model: &dyn Model, periods: usize, forcing: &str) -> Result<OrbitOptions, Failure> {
+fn orbit_options(model: &dyn Model, guess: &[f64], periods: usize, forcing: &str) -> Result<OrbitOptions, Failure> {
     if periods == 0 {
         return Err(Failure::Input("--periods: must be at least 1".into()));
     }
-    if model.info().parameter_index(forcing).is_none() {
+    let Some(k) = model.info().parameter_index(forcing) else {
         return Err(Failure::Input(format!(
             "model `{}` has no forcing-frequency parameter `{forcing}`; name it with --forcing-param ({})",
             model.info().name,
             model.info().parameter_names.join(", ")
         )));
+    };
+    check_forcing(model, forcing, guess)?;
+    let omega = model.params()[k];
+    if omega > 0.0 {
+        check_resolvable(model, guess, periods as f64 * TAU / omega, forcing)?;
     }
     Ok(OrbitOptions::default()
         .with_periods(periods)
         .with_forcing_param(forcing))
 }
+
+/// Refuses a `--forcing-param` that is not the frequency of the model's forcing: the forcing
+/// f(t, x) must depend on time (else there is no stroboscopic map to speak of: the model is
+/// autonomous) and repeat after 2 pi / Omega, checked at a few times and states around `state`.
+pub fn check_forcing(model: &dyn Model, param: &str, state: &[f64]) -> Result<(), Failure> {
+    let info = model.info();
+    let Some(k) = info.parameter_index(param) else {
+        return Ok(());
+    };
+    let omega = model.params()[k];
+    if !(omega > 0.0 && omega.is_finite()) {
+        return Err(Failure::Input(format!(
+            "--forcing-param {param}: its value {omega} must be a positive frequency"
+        )));
+    }
+    let period = TAU / omega;
+    let n = model.dim();
+    let states: Vec<Vec<f64>> = [0.0, 0.3, -0.7]
+        .iter()
+        .map(|shift| {
+            state
+                .iter()
+                .enumerate()
+                .map(|(i, x)| x + shift * (1.0 + i as f64 * 0.1))
+                .collect()
+        })
+        .collect();
+    let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+    let (mut varies, mut worst) = (false, 0.0f64);
+    for x in &states {
+        let mut first: Option<Vec<f64>> = None;
+        for c in [0.13, 0.41, 0.77] {
+            let t = c * period;
+            model.forcing(t, x, &mut f0);
+            model.forcing(t + period, x, &mut f1);
+            let scale = f0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            let gap = f0.iter().zip(&f1).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            worst = worst.max(gap / scale);
+            match &first {
+                None => first = Some(f0.clone()),
+                Some(f) => varies |= f.iter().zip(&f0).any(|(a, b)| (a - b).abs() > 1e-12 * scale),
+            }
+        }
+    }
+    if !varies {
+        return Err(Failure::Input(format!(
+            "model `{}` has no time-dependent forcing, so it has no forcing period and --forcing-param {param} \
+             means nothing; periodic orbits and basins need a periodically forced model (use `equilibria` for this one)",
+            info.name
+        )));
+    }
+    if !(worst <= 1e-8) {
+        return Err(Failure::Input(format!(
+            "--forcing-param {param}: the forcing of `{}` does not repeat after 2 pi / {param} = {period:.6e} \
+             (it changes by {worst:.1e} relative), so {param} is not its frequency; name the forcing frequency with --forcing-param",
+            info.name
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a period too short for the shooting: the Jacobian of the map's residual is
+/// Phi - I, about T J, so when T |J| is below [`MIN_PERIOD_SCALE`] the integration error
+/// (tolerances near 1e-12) swamps it and every state near the guess passes for an orbit.
+fn check_resolvable(model: &dyn Model, guess: &[f64], period: f64, forcing: &str) -> Result<(), Failure> {
+    let n = model.dim();
+    let (mut rhs, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
+    model.rhs_and_jacobian(0.0, guess, &mut rhs, &mut jac);
+    let norm = jac
+        .chunks(n.max(1))
+        .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0f64, f64::max);
+    let scale = period * norm;
+    if scale.is_finite() && scale < MIN_PERIOD_SCALE {
+        return Err(Failure::Numerical(format!(
+            "the period {period:.3e} (2 pi K / {forcing}) is too short for the integrator: T |J| = {scale:.1e} \
+             is below {MIN_PERIOD_SCALE:e}, so the map over one period cannot be told from the identity and any \
+             state would pass for an orbit; lower {forcing}"
+        )));
+    }
+    Ok(())
+}
+
+const MIN_PERIOD_SCALE: f64 = 1e-6;
 
 fn pairs(v: &[[f64; 2]]) -> Value {
     Value::Array(v.iter().map(|c| json!([c[0], c[1]])).collect())
@@ -51,11 +142,11 @@ fn pairs(v: &[[f64; 2]]) -> Value {
 pub fn run(a: OrbitArgs) -> Outcome {
     let model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
-    let options = orbit_options(&*model, a.periods, &a.forcing_param)?;
+    let options = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
     let orbit = find_orbit(&*model, &guess, &options).map_err(failure)?;
     let r = OrbitReport::compute(&*model, &orbit).map_err(failure)?;
     if !a.model.json {
-        println!(
+        outln!(
             "{}-periodic orbit of {} (period {:.12}): {} after {} Newton iterations, residual {:.1e}",
             a.periods,
             model.info().name,
@@ -63,20 +154,20 @@ pub fn run(a: OrbitArgs) -> Outcome {
             if r.stable { "stable" } else { "unstable" },
             r.newton_iterations,
             r.residual
-        );
-        println!("  state0 = {:?}", r.state0);
+        )?;
+        outln!("  state0 = {:?}", r.state0)?;
         let moduli: Vec<String> = r
             .multipliers
             .iter()
             .map(|m| format!("{:.6}", m[0].hypot(m[1])))
             .collect();
-        println!(
+        outln!(
             "  |multipliers| = {}, Liouville defect {:.1e}",
             moduli.join(", "),
             r.liouville_defect
-        );
+        )?;
         for w in &r.warnings {
-            eprintln!("warning: {w}");
+            note!("warning: {w}");
         }
         return Ok(());
     }
@@ -96,7 +187,7 @@ pub fn run(a: OrbitArgs) -> Outcome {
         "residual_history": r.residual_history,
         "turning_rate": r.turning_rate,
         "warnings": r.warnings,
-    }));
+    }))?;
     Ok(())
 }
 
@@ -130,33 +221,33 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
             range.0, range.1, a.param
         )));
     }
-    let orbit = orbit_options(&*model, a.periods, &a.forcing_param)?;
+    let orbit = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
     let options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
         .with_range(range.0, range.1);
     let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
     let r = ContinueOrbitReport::new(&branch);
     if !a.model.json {
-        println!(
+        outln!(
             "{} points of the branch in {} over [{}, {}]",
             r.points.len(),
             a.param,
             range.0,
             range.1
-        );
+        )?;
         for s in &r.special_points {
             let moduli: Vec<String> = s
                 .multipliers
                 .iter()
                 .map(|m| format!("{:.6}", m[0].hypot(m[1])))
                 .collect();
-            println!(
+            outln!(
                 "  {:<2} at {} = {:.12}, |multipliers| {}",
                 s.kind,
                 a.param,
                 s.param,
                 moduli.join(", ")
-            );
+            )?;
         }
         return Ok(());
     }
@@ -172,7 +263,7 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
         "points": {"rtol": points.rtol, "atol": points.atol},
         "special_points": {"rtol": special.rtol, "atol": special.atol},
     });
-    json::print(&v);
+    json::print(&v)?;
     Ok(())
 }
 
@@ -193,7 +284,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             a.param
         )));
     }
-    for (name, r) in [(&a.param, range), (&a.param2, range2)] {
+    for (name, r, flag) in [(&a.param, range, "--range"), (&a.param2, range2, "--range2")] {
         let Some(k) = model.info().parameter_index(name) else {
             return Err(Failure::Input(format!(
                 "`{name}` is not a parameter of `{}`",
@@ -203,12 +294,12 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         let v = model.params()[k];
         if !(r.0 <= v && v <= r.1) {
             return Err(Failure::Input(format!(
-                "the range {}:{} does not contain {name} = {v}",
+                "{flag}: the range {}:{} does not contain {name} = {v}",
                 r.0, r.1
             )));
         }
     }
-    let orbit = orbit_options(&*model, a.periods, &a.forcing_param)?;
+    let orbit = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
     let options = OrbitContinuationOptions::default()
         .with_orbit(orbit.clone())
         .with_range(range.0, range.1);
@@ -232,7 +323,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     .map_err(failure)?;
     let r = ContinueBifurcationReport::new(&curve);
     if !a.model.json {
-        println!(
+        outln!(
             "{} curve through {} = {:.12}: {} points in ({}, {})",
             a.kind,
             a.param,
@@ -240,12 +331,16 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             r.curve.len(),
             a.param,
             a.param2
-        );
+        )?;
         for s in &r.special_points {
-            println!(
+            outln!(
                 "  {} at {} = {:.9}, {} = {:.9}",
-                s.kind, a.param, s.param, a.param2, s.param2
-            );
+                s.kind,
+                a.param,
+                s.param,
+                a.param2,
+                s.param2
+            )?;
         }
         return Ok(());
     }
@@ -269,6 +364,6 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         "special_points": r.special_points.iter().map(|s| json!({
             "type": s.kind, "param": s.param, "param2": s.param2, "note": s.note,
         })).collect::<Vec<_>>(),
-    }));
+    }))?;
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `sleigh reproduce [--out DIR]`: the whole study on the shipped two-link sleigh.
 
 use super::args::ReproduceArgs;
+use super::out::note;
 use super::{Failure, Outcome};
 use sleigh::reproduce::{self, Options, ReproduceError};
 use std::io::IsTerminal;
@@ -17,7 +18,7 @@ pub fn run(a: ReproduceArgs) -> Outcome {
     match reproduce::run(&options) {
         Ok(report) => {
             if !a.quiet {
-                eprintln!("report written to {}", report.display());
+                note!("report written to {}", report.display());
             }
             Ok(())
         }

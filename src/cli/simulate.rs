@@ -2,13 +2,16 @@
 //! reconstruction in the plane, optionally sampled to CSV.
 
 use super::args::SimulateArgs;
+use super::out::{self, outln};
 use super::{Failure, Outcome, json};
 use serde_json::json;
+use sleigh::output_file::OutputFile;
 use sleigh::{overrides, source};
+use sleigh_analysis::integrate::IntegrationError;
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::reconstruct::Reconstructed;
 use sleigh_generated::{Model, Parts};
-use std::fmt::Write as _;
+use std::io::Write;
 
 pub fn run(a: SimulateArgs) -> Outcome {
     let mut loaded = source::load(&a.model.model)?;
@@ -44,12 +47,28 @@ pub fn run(a: SimulateArgs) -> Outcome {
             a.t_end
         )));
     }
+    if a.t_end > MAX_T_END {
+        return Err(Failure::Input(format!(
+            "--t-end: {:e} is too large: time is an f64, and beyond {MAX_T_END:e} steps shorter than 0.1 \
+             are lost to rounding; give at most {MAX_T_END:e} (or rescale time)",
+            a.t_end
+        )));
+    }
     if !(a.rtol > 0.0 && a.rtol < 1.0 && a.atol > 0.0) {
         return Err(Failure::Input(
             "--rtol must lie in (0, 1) and --atol be positive".into(),
         ));
     }
-    let samples = a.samples.max(1);
+    if a.samples == 0 {
+        return Err(Failure::Input(
+            "--samples: must be at least 1 (the number of intervals between CSV rows)".into(),
+        ));
+    }
+    if let Some(path) = &a.csv {
+        if let sleigh::source::Origin::Interpreted(spec) = &loaded.origin {
+            out::refuse_overwrite(path, "--csv", &[spec])?;
+        }
+    }
     let model = Reconstructed::new(loaded.model);
     let n = model.reduced_dim();
     let outputs = model.inner.info().output_names.len();
@@ -60,50 +79,56 @@ pub fn run(a: SimulateArgs) -> Outcome {
         ..Options::with_tol(a.rtol, a.atol)
     };
     let mut integrator = Integrator::for_model(&model);
-    let mut csv = String::new();
-    let mut row = vec![0.0; outputs];
-    if a.csv.is_some() {
-        let info = model.info();
-        let _ = writeln!(
-            csv,
-            "t,{},{}energy",
-            info.state_names.join(","),
-            model
-                .inner
-                .info()
-                .output_names
-                .iter()
-                .map(|o| format!("{o},"))
-                .collect::<String>()
-        );
-    }
-    let times: Vec<f64> = (0..=samples).map(|k| a.t_end * k as f64 / samples as f64).collect();
-    let record = a.csv.is_some();
-    let result = integrator.sample(&model, 0.0, &start, &times, &opts, |t, x| {
-        if record {
-            model.outputs_at(x, &mut row);
-            let values: Vec<String> = x.iter().chain(&row).map(|v| format!("{v:e}")).collect();
-            let _ = writeln!(csv, "{t:e},{},{:e}", values.join(","), model.energy(x));
+    let flow = match &a.csv {
+        None => integrator.flow(&model, 0.0, &start, a.t_end, &opts),
+        Some(path) => {
+            // Rows are written as they are computed (any --samples in constant memory), to a
+            // file that appears only once the run has succeeded.
+            let mut csv = OutputFile::create(path).map_err(|e| out::file_failure(path, e))?;
+            let info = model.info();
+            let header = writeln!(
+                csv,
+                "t,{},{}energy",
+                info.state_names.join(","),
+                model
+                    .inner
+                    .info()
+                    .output_names
+                    .iter()
+                    .map(|o| format!("{o},"))
+                    .collect::<String>()
+            );
+            let mut failed = header.err();
+            let mut row = vec![0.0; outputs];
+            let result = integrator.sample_evenly(&model, 0.0, &start, a.t_end, a.samples, &opts, |t, x| {
+                model.outputs_at(x, &mut row);
+                let written = write_row(&mut csv, t, x, &row, model.energy(x));
+                failed = written.err();
+                failed.is_none()
+            });
+            if let Some(e) = failed {
+                return Err(out::file_failure(path, e));
+            }
+            let flow = result.map_err(|e| simulate_failure(&model, e))?;
+            csv.commit().map_err(|e| out::file_failure(path, e))?;
+            Ok(flow)
         }
-    });
-    let flow = result.map_err(|e| Failure::Numerical(format!("simulate {}: {e}", model.inner.info().name)))?;
-    if let Some(path) = &a.csv {
-        std::fs::write(path, &csv).map_err(|e| Failure::Input(format!("cannot write {}: {e}", path.display())))?;
-    }
+    };
+    let flow = flow.map_err(|e| simulate_failure(&model, e))?;
     let e0 = model.energy(&start);
     let e1 = model.energy(&flow.x);
     let drift = (e1 - e0).abs() / e0.abs().max(f64::MIN_POSITIVE);
     let mut path = vec![0.0; outputs];
     model.outputs_at(&flow.x, &mut path);
     if !a.model.json {
-        println!(
+        outln!(
             "{} from t = 0 to {}: {} steps",
             model.inner.info().name,
             a.t_end,
             flow.stats.accepted_steps
-        );
-        println!("  state_end = {:?}", &flow.x[..n]);
-        println!("  energy {e0:.12e} -> {e1:.12e} (relative drift {drift:.2e})");
+        )?;
+        outln!("  state_end = {:?}", &flow.x[..n])?;
+        outln!("  energy {e0:.12e} -> {e1:.12e} (relative drift {drift:.2e})")?;
         return Ok(());
     }
     json::print(&json!({
@@ -119,6 +144,21 @@ pub fn run(a: SimulateArgs) -> Outcome {
         "rejected_steps": flow.stats.rejected_steps,
         "rhs_evaluations": flow.stats.rhs_evals,
         "parts": if a.conservative { "conservative" } else { "all" },
-    }));
+    }))?;
     Ok(())
+}
+
+/// Beyond 1e15 (about 2^50) an f64 time keeps fewer than four bits below 0.1.
+const MAX_T_END: f64 = 1e15;
+
+fn write_row(csv: &mut impl Write, t: f64, x: &[f64], outputs: &[f64], energy: f64) -> std::io::Result<()> {
+    write!(csv, "{t:e}")?;
+    for v in x.iter().chain(outputs) {
+        write!(csv, ",{v:e}")?;
+    }
+    writeln!(csv, ",{energy:e}")
+}
+
+fn simulate_failure(model: &Reconstructed<Box<dyn sleigh_generated::Model>>, e: IntegrationError) -> Failure {
+    Failure::Numerical(format!("simulate {}: {e}", model.inner.info().name))
 }

@@ -421,11 +421,11 @@ fn save_both(dir: &Path, stem: &str, png: &[u8], svg: &str) -> Result<Saved, Fig
         png: dir.join(format!("{stem}.png")),
         svg: dir.join(format!("{stem}.svg")),
     };
-    std::fs::write(&saved.png, png).map_err(|error| FigureError::Io {
+    crate::output_file::write(&saved.png, png).map_err(|error| FigureError::Io {
         path: saved.png.clone(),
         error,
     })?;
-    std::fs::write(&saved.svg, svg).map_err(|error| FigureError::Io {
+    crate::output_file::write(&saved.svg, svg.as_bytes()).map_err(|error| FigureError::Io {
         path: saved.svg.clone(),
         error,
     })?;

@@ -51,6 +51,16 @@ pub struct Context {
 
 impl Context {
     pub fn create(options: &Options) -> Result<Self, ReproduceError> {
+        // create_dir_all on a file says only "File exists".
+        if options.out.exists() && !options.out.is_dir() {
+            return Err(ReproduceError::Io {
+                path: options.out.clone(),
+                error: std::io::Error::new(
+                    std::io::ErrorKind::AlreadyExists,
+                    "--out must name a folder (created if missing), and this is a file; choose another --out",
+                ),
+            });
+        }
         for sub in ["", "data", "figures"] {
             let dir = options.out.join(sub);
             std::fs::create_dir_all(&dir).map_err(|error| ReproduceError::Io {
@@ -75,15 +85,18 @@ impl Context {
         self.step_name = title.to_string();
         let t0 = Instant::now();
         if self.options.progress {
-            eprintln!("[{:6.1} s] {title} ...", self.started.elapsed().as_secs_f64());
+            progress(format_args!(
+                "[{:6.1} s] {title} ...",
+                self.started.elapsed().as_secs_f64()
+            ));
         }
         let body = f(self)?;
         let seconds = t0.elapsed().as_secs_f64();
         if self.options.progress {
-            eprintln!(
+            progress(format_args!(
                 "[{:6.1} s] {title}: done in {seconds:.2} s",
                 self.started.elapsed().as_secs_f64()
-            );
+            ));
         }
         Ok(Section {
             title: title.to_string(),
@@ -106,7 +119,7 @@ impl Context {
 
     pub fn write(&self, relative: &str, content: &str) -> Result<(), ReproduceError> {
         let path = self.out.join(relative);
-        std::fs::write(&path, content).map_err(|error| ReproduceError::Io { path, error })
+        crate::output_file::write(&path, content.as_bytes()).map_err(|error| ReproduceError::Io { path, error })
     }
 
     /// Writes `figures/stem.{png,svg}` and returns the markdown that embeds it.
@@ -137,4 +150,11 @@ pub fn csv(header: &[&str], rows: &[Vec<f64>]) -> String {
         s.push('\n');
     }
     s
+}
+
+/// A progress line on stderr. Unlike `eprintln!` it does not panic when stderr is closed: the
+/// study goes on, only its progress is lost.
+fn progress(line: fmt::Arguments<'_>) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
 }

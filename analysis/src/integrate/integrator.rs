@@ -4,7 +4,7 @@ use super::driver::{NoObserver, Workspace};
 use super::error::IntegrationError;
 use super::events::{Direction, EventLocator};
 use super::options::{Options, Stats};
-use super::sample::Sampler;
+use super::sample::{Even, Sampler, Times};
 use sleigh_generated::Model;
 
 /// A DOP853 integrator with its workspace (stages, variational stages, dense output), created once
@@ -140,10 +140,51 @@ impl Integrator {
         opts: &Options,
         observer: impl FnMut(f64, &[f64]),
     ) -> Result<Flow, IntegrationError> {
-        if let Some(reason) = Sampler::<fn(f64, &[f64])>::invalid_reason(t0, times) {
+        if let Some(reason) = Sampler::invalid_reason(t0, times) {
             return Err(IntegrationError::InvalidInput { reason });
         }
         let t1 = times.last().copied().unwrap_or(t0);
+        let mut observer = observer;
+        self.sample_with(model, t0, x0, t1, times, opts, |t, x| {
+            observer(t, x);
+            true
+        })
+    }
+
+    /// [`Integrator::sample`] at the `intervals + 1` evenly spaced times
+    /// `t0 + (t1 - t0) k / intervals`, computed as they are reached: any number of samples in
+    /// constant memory. `observer` returns false to stop early; the flow returned is then the
+    /// state where it stopped.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_evenly<M: Model + ?Sized>(
+        &mut self,
+        model: &M,
+        t0: f64,
+        x0: &[f64],
+        t1: f64,
+        intervals: usize,
+        opts: &Options,
+        observer: impl FnMut(f64, &[f64]) -> bool,
+    ) -> Result<Flow, IntegrationError> {
+        let times = Even { t0, t1, intervals };
+        if let Some(reason) = times.invalid_reason() {
+            return Err(IntegrationError::InvalidInput { reason });
+        }
+        let last = times.get(intervals).unwrap_or(t1);
+        self.sample_with(model, t0, x0, last, times, opts, observer)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn sample_with<M: Model + ?Sized>(
+        &mut self,
+        model: &M,
+        t0: f64,
+        x0: &[f64],
+        t1: f64,
+        times: impl Times,
+        opts: &Options,
+        observer: impl FnMut(f64, &[f64]) -> bool,
+    ) -> Result<Flow, IntegrationError> {
         let dir = if t1 >= t0 { 1.0 } else { -1.0 };
         let mut sampler = Sampler::new(times, dir, observer, model.dim());
         let end = self.ws.run(model, t0, x0, t1, opts, None, &mut sampler)?;

@@ -6,18 +6,61 @@ use super::driver::{Control, Observer, Step};
 use super::error::IntegrationError;
 use sleigh_generated::Model;
 
+/// The output times, by index. A list of times is one; evenly spaced times are computed as they
+/// are reached, so that a million samples do not need a million-entry list first.
+pub(crate) trait Times {
+    fn get(&self, i: usize) -> Option<f64>;
+}
+
+impl Times for &[f64] {
+    fn get(&self, i: usize) -> Option<f64> {
+        <[f64]>::get(self, i).copied()
+    }
+}
+
+/// The `intervals + 1` times `t0 + (t1 - t0) k / intervals`, `k = 0..=intervals`.
+pub(crate) struct Even {
+    pub t0: f64,
+    pub t1: f64,
+    pub intervals: usize,
+}
+
+impl Times for Even {
+    fn get(&self, k: usize) -> Option<f64> {
+        (k <= self.intervals).then(|| self.t0 + (self.t1 - self.t0) * k as f64 / self.intervals as f64)
+    }
+}
+
+impl Even {
+    /// Why these times cannot be sampled, if they cannot.
+    pub fn invalid_reason(&self) -> Option<String> {
+        if self.intervals == 0 {
+            return Some("the number of sampling intervals must be at least 1".into());
+        }
+        // The largest product computed is (t1 - t0) * intervals; if it is finite, every time is.
+        if !(self.t0.is_finite() && ((self.t1 - self.t0) * self.intervals as f64).is_finite()) {
+            return Some(format!(
+                "the output times from {} to {} in {} intervals are not all finite",
+                self.t0, self.t1, self.intervals
+            ));
+        }
+        None
+    }
+}
+
 /// The observer that reports the state at each of `times` (sorted in the direction of
-/// integration; the last one is where the integration ends).
-pub(crate) struct Sampler<'a, F> {
-    times: &'a [f64],
+/// integration; the last one is where the integration ends). `report` returns false to stop
+/// the integration there.
+pub(crate) struct Sampler<T, F> {
+    times: T,
     dir: f64,
     next: usize,
     report: F,
     buf: Vec<f64>,
 }
 
-impl<'a, F: FnMut(f64, &[f64])> Sampler<'a, F> {
-    pub fn new(times: &'a [f64], dir: f64, report: F, n: usize) -> Self {
+impl<T: Times, F: FnMut(f64, &[f64]) -> bool> Sampler<T, F> {
+    pub fn new(times: T, dir: f64, report: F, n: usize) -> Self {
         Sampler {
             times,
             dir,
@@ -26,7 +69,9 @@ impl<'a, F: FnMut(f64, &[f64])> Sampler<'a, F> {
             buf: vec![0.0; n],
         }
     }
+}
 
+impl Sampler<(), ()> {
     /// Why `times` cannot be sampled from `t0`, if it cannot.
     pub fn invalid_reason(t0: f64, times: &[f64]) -> Option<String> {
         if let Some(bad) = times.iter().find(|t| !t.is_finite()) {
@@ -47,30 +92,35 @@ impl<'a, F: FnMut(f64, &[f64])> Sampler<'a, F> {
     }
 }
 
-impl<F: FnMut(f64, &[f64])> Observer for Sampler<'_, F> {
+impl<T: Times, F: FnMut(f64, &[f64]) -> bool> Observer for Sampler<T, F> {
     fn start(&mut self, t0: f64, x0: &[f64]) -> Result<Control, IntegrationError> {
-        while let Some(&tau) = self.times.get(self.next) {
+        while let Some(tau) = self.times.get(self.next) {
             if tau != t0 {
                 break;
             }
-            (self.report)(tau, x0);
             self.next += 1;
+            if !(self.report)(tau, x0) {
+                return Ok(Control::Stop);
+            }
         }
         Ok(Control::Continue)
     }
 
     fn step<M: Model + ?Sized>(&mut self, step: &mut Step<'_, M>) -> Result<Control, IntegrationError> {
-        while let Some(&tau) = self.times.get(self.next) {
+        while let Some(tau) = self.times.get(self.next) {
             if (tau - step.t_new) * self.dir > 0.0 {
                 break;
             }
-            if tau == step.t_new {
-                (self.report)(tau, step.x_new);
+            let go_on = if tau == step.t_new {
+                (self.report)(tau, step.x_new)
             } else {
                 step.interpolate(tau, &mut self.buf)?;
-                (self.report)(tau, &self.buf);
-            }
+                (self.report)(tau, &self.buf)
+            };
             self.next += 1;
+            if !go_on {
+                return Ok(Control::Stop);
+            }
         }
         Ok(Control::Continue)
     }
