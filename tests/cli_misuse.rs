@@ -618,3 +618,74 @@ fn failed_basin_cells_say_why() {
     assert!(o.stderr.is_empty(), "{}", o.stderr);
     assert!(!o.stdout.contains("failed"), "{}", o.stdout);
 }
+
+/// The peak resident memory of a command, in bytes, sampled from /proc while it runs (the peak,
+/// VmHWM, only grows, so the last sample is the closest to the true peak).
+#[cfg(target_os = "linux")]
+fn peak_memory(args: &[String]) -> (Outcome, u64) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sleigh"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run sleigh");
+    let status_file = format!("/proc/{}/status", child.id());
+    let mut peak = 0u64;
+    let status = loop {
+        if let Ok(text) = std::fs::read_to_string(&status_file) {
+            let kb = text
+                .lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok());
+            if let Some(kb) = kb {
+                peak = peak.max(kb * 1024);
+            }
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    };
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut stderr).unwrap();
+    (
+        Outcome {
+            code: status.code(),
+            stdout: String::new(),
+            stderr,
+        },
+        peak,
+    )
+}
+
+/// One task of a sharded sweep of 9 million points holds its share, not the grid: its peak
+/// memory is the same for a share of 9 points as for one of 900, and far below the ~400 MB the
+/// whole grid took when it was materialised.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_sharded_task_uses_memory_for_its_share_only() {
+    let run = |tasks: usize| {
+        let line = format!(
+            "basin duffing --base 0.5,0 --observe v --x v=0:1:3000 --y x=0:1:3000 --periods 1 --tasks {tasks} --task-id 7"
+        );
+        let (o, peak) = peak_memory(&split(&line));
+        assert_eq!(o.code, Some(0), "{line}: {}", o.stderr);
+        peak
+    };
+    let (small, large) = (run(1_000_000), run(10_000));
+    const MB: u64 = 1 << 20;
+    assert!(small > 0 && large > 0, "no memory samples");
+    assert!(
+        small < 64 * MB && large < 64 * MB,
+        "peaks {} and {} MB",
+        small / MB,
+        large / MB
+    );
+    assert!(
+        small.abs_diff(large) < 16 * MB,
+        "peaks {} and {} MB",
+        small / MB,
+        large / MB
+    );
+}
