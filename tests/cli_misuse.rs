@@ -226,6 +226,8 @@ const CASES: &[(&str, &str)] = &[
     ("basin chaplygin_sleigh --base 0.5,0 --x u=0:1:3 --y w=0:1:3", "forcing"),
     // Something endless where a spec belongs.
     ("check /dev/zero", "larger than 16 MiB"),
+    // A shape box too wide to seed.
+    ("equilibria two_link_sleigh --energy 1 --shape-box -1e308:1e308 --json", "too wide to search"),
     ("eval /dev/zero --state 1,2 --json", "larger than 16 MiB"),
 ];
 
@@ -688,4 +690,94 @@ fn a_sharded_task_uses_memory_for_its_share_only() {
         small / MB,
         large / MB
     );
+}
+
+fn equilibria_json(line: &str) -> (serde_json::Value, String) {
+    let o = sleigh(&split(line));
+    assert_eq!(o.code, Some(0), "{line}: {}", o.stderr);
+    (serde_json::from_str(&o.stdout).expect("JSON"), o.stderr)
+}
+
+fn states(v: &serde_json::Value) -> Vec<Vec<f64>> {
+    v["equilibria"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            e["state"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
+/// A shape box that contains the default one finds every equilibrium the default finds (it
+/// found 2 of 10 when its 13 seeds per shape variable were spread over the wider box).
+#[test]
+fn a_wider_shape_box_finds_what_the_default_box_finds() {
+    let (narrow, _) = equilibria_json("equilibria two_link_sleigh --energy 100 --json");
+    let (wide, _) = equilibria_json("equilibria two_link_sleigh --energy 100 --shape-box -30:30 --json");
+    let (narrow, wide) = (states(&narrow), states(&wide));
+    assert_eq!(narrow.len(), 10, "{narrow:?}");
+    for x in &narrow {
+        let found = wide
+            .iter()
+            .any(|y| x.iter().zip(y).all(|(a, b)| (a - b).abs() <= 1e-6 * (1.0 + a.abs())));
+        assert!(found, "{x:?} is found in the default box, not in -30:30 ({wide:?})");
+    }
+}
+
+/// No equilibrium is an answer, but not a silent one: stderr says what the search did.
+#[test]
+fn an_empty_equilibria_answer_says_why() {
+    for (line, why) in [
+        (
+            "equilibria two_link_sleigh --energy 1e20 --json",
+            "converged from none of the",
+        ),
+        (
+            "equilibria two_link_sleigh --energy -100 --json",
+            "no start lies on the level",
+        ),
+    ] {
+        let (v, stderr) = equilibria_json(line);
+        assert!(states(&v).is_empty(), "{line}: {v}");
+        assert_eq!(stderr.lines().count(), 1, "{line}: {stderr}");
+        assert!(
+            stderr.starts_with("warning: no equilibria") && stderr.contains(why),
+            "{line}: {stderr}"
+        );
+    }
+}
+
+/// An equilibrium whose eigenvalues lie on the imaginary axis within the tolerance is stated as
+/// neutral, not only as "stable": false; every class agrees with the eigenvalues listed.
+#[test]
+fn neutral_equilibria_are_stated() {
+    let (v, _) = equilibria_json("equilibria two_link_sleigh --energy 1e10 --json");
+    let mut classes = Vec::new();
+    for e in v["equilibria"].as_array().unwrap() {
+        let ev: Vec<(f64, f64)> = e["eigenvalues"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+            .collect();
+        let scale = ev.iter().map(|(r, i)| r.hypot(*i)).fold(1.0, f64::max);
+        let tol = 1e-8 * scale;
+        let expected = if ev.iter().all(|(r, _)| *r < -tol) {
+            "stable"
+        } else if ev.iter().any(|(r, _)| *r > tol) {
+            "unstable"
+        } else {
+            "neutral"
+        };
+        assert_eq!(e["stability"], expected, "{e}");
+        assert_eq!(e["stable"], expected == "stable", "{e}");
+        classes.push(expected);
+    }
+    assert!(classes.contains(&"neutral"), "{classes:?}");
 }

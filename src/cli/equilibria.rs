@@ -2,7 +2,7 @@
 //! of a model on an energy level, and their families in a parameter or in the energy.
 
 use super::args::{ContinueEquilibriaArgs, EquilibriaArgs};
-use super::out::outln;
+use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::{overrides, source};
@@ -13,7 +13,7 @@ use sleigh_analysis::equilibria::branch::{
 use sleigh_analysis::equilibria::equilibrium::polish_equilibrium;
 use sleigh_analysis::equilibria::error::EquilibriumError;
 use sleigh_analysis::equilibria::family::FamilyParameter;
-use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
+use sleigh_analysis::equilibria::search::{SearchOptions, SearchReport, find_equilibria};
 use sleigh_generated::Model;
 
 fn complex(v: &[(f64, f64)]) -> Value {
@@ -69,6 +69,9 @@ pub fn run(a: EquilibriaArgs) -> Outcome {
     let options = search_options(&**m, a.shape_box.as_deref())?;
     let report = find_equilibria(&mut **m, energy, &options).map_err(failure)?;
     let info = m.info();
+    if report.equilibria.is_empty() {
+        note!("{}", why_none(&report, energy));
+    }
     if !a.model.json {
         outln!(
             "{} equilibria of {} on E = {energy} ({} starts, {} converged):",
@@ -79,15 +82,7 @@ pub fn run(a: EquilibriaArgs) -> Outcome {
         )?;
         for e in &report.equilibria {
             let ev: Vec<String> = e.eigenvalues.iter().map(|(r, i)| format!("{r:.6}{i:+.6}i")).collect();
-            outln!(
-                "  {:?} {} [{}]",
-                e.state,
-                if e.stable { "stable" } else { "unstable" },
-                ev.join(", ")
-            )?;
-        }
-        if report.equilibria.is_empty() {
-            outln!("  none: the level may lie below the lowest equilibrium energy, or outside the shape box")?;
+            outln!("  {:?} {} [{}]", e.state, e.stability.label(), ev.join(", "))?;
         }
         return Ok(());
     }
@@ -122,6 +117,25 @@ pub fn run(a: EquilibriaArgs) -> Outcome {
         },
     }))?;
     Ok(())
+}
+
+/// Why a search found nothing, from what it did.
+fn why_none(report: &SearchReport, energy: f64) -> String {
+    let what = if report.starts == 0 {
+        "no start lies on the level: it is below the energy of every shape in the box".to_string()
+    } else if report.converged == 0 {
+        format!(
+            "Newton converged from none of the {} starts on the level (at very high or low energies the \
+             velocities are extreme and the search may fail)",
+            report.starts
+        )
+    } else {
+        format!(
+            "{} of {} starts converged, to {} equilibria outside the shape box",
+            report.converged, report.starts, report.outside
+        )
+    };
+    format!("warning: no equilibria on E = {energy}: {what}; try another --energy or a wider --shape-box")
 }
 
 fn end_text(reason: &EndReason) -> String {

@@ -2,7 +2,7 @@
 
 use super::equilibrium::{Equilibrium, polish_conservative};
 use super::error::EquilibriumError;
-use super::starts::level_starts;
+use super::starts::{DEFAULT_SHAPE_RANGE, level_starts};
 use crate::newton::NewtonOptions;
 use sleigh_generated::{Model, Parts};
 use std::cmp::Ordering;
@@ -111,13 +111,7 @@ fn search<M: Model + ?Sized>(
         (0..n).filter(|i| !declared.contains(i)).collect()
     };
     let ranges: Vec<(f64, f64)> = (0..shapes.len())
-        .map(|j| {
-            options
-                .shape_ranges
-                .get(j)
-                .copied()
-                .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI))
-        })
+        .map(|j| options.shape_ranges.get(j).copied().unwrap_or(DEFAULT_SHAPE_RANGE))
         .collect();
     let starts = level_starts(
         model,

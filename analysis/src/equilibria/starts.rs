@@ -84,6 +84,38 @@ pub(crate) fn grid(lo: f64, hi: f64, points: usize) -> Vec<f64> {
     }
 }
 
+/// The default search interval of a shape variable.
+pub const DEFAULT_SHAPE_RANGE: (f64, f64) = (-std::f64::consts::PI, std::f64::consts::PI);
+
+/// The seeds of one shape variable over `[lo, hi]`: the `points` equally spaced values, then
+/// the values of the default box's grid (spacing `2 pi / (points - 1)`, continued past `+-pi`)
+/// that lie inside and are not seeds yet. A box that contains the default box thus has every
+/// seed of the default search (and finds at least what it finds), and a wide box is seeded as
+/// densely as the default one instead of spreading `points` values thinly. At most `max` seeds.
+pub(crate) fn shape_seeds(lo: f64, hi: f64, points: usize, max: usize) -> Result<Vec<f64>, String> {
+    let mut seeds = grid(lo, hi, points);
+    if points < 2 {
+        return Ok(seeds);
+    }
+    let (d_lo, d_hi) = DEFAULT_SHAPE_RANGE;
+    let step = (d_hi - d_lo) / (points - 1) as f64;
+    // Indices i of the lattice d_lo + (d_hi - d_lo) i / (points - 1) inside [lo, hi].
+    let (first, last) = (((lo - d_lo) / step).ceil(), ((hi - d_lo) / step).floor());
+    if !(first.is_finite() && last.is_finite()) || last - first > max as f64 {
+        return Err(format!(
+            "the shape interval [{lo:?}, {hi:?}] is too wide to search: seeding it as densely as the \
+             default [-pi, pi] takes more than {max} values per shape variable; give a narrower box"
+        ));
+    }
+    for i in first as i64..=last as i64 {
+        let v = d_lo + (d_hi - d_lo) * i as f64 / (points - 1) as f64;
+        if (lo..=hi).contains(&v) && !seeds[..points].contains(&v) {
+            seeds.push(v);
+        }
+    }
+    Ok(seeds)
+}
+
 /// The starts on the level `E = energy` (see the module doc).
 pub fn level_starts<M: Model + ?Sized>(
     model: &M,
@@ -103,29 +135,29 @@ pub fn level_starts<M: Model + ?Sized>(
     let shapes: Vec<usize> = (0..n).filter(|i| !velocities.contains(i)).collect();
     let directions = cube_directions(velocities.len(), direction_levels);
     // Refuse an oversized grid before building it.
-    let shape_count = u32::try_from(shapes.len())
-        .ok()
-        .and_then(|s| shape_points.checked_pow(s));
-    let planned = shape_count.and_then(|s| s.checked_mul(directions.len()));
-    let Some(shape_count) = shape_count.filter(|_| planned.is_some_and(|p| p <= max_starts)) else {
-        return Err(format!(
-            "the search grid has more than {max_starts} starts ({} shape variables, {} directions): \
-             lower shape_points or direction_levels, or raise max_starts",
-            shapes.len(),
-            directions.len()
-        ));
-    };
     let grids: Vec<Vec<f64>> = shapes
         .iter()
         .enumerate()
         .map(|(j, _)| {
-            let (lo, hi) = shape_ranges
-                .get(j)
-                .copied()
-                .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
-            grid(lo, hi, shape_points)
+            let (lo, hi) = shape_ranges.get(j).copied().unwrap_or(DEFAULT_SHAPE_RANGE);
+            shape_seeds(lo, hi, shape_points, max_starts)
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
+    let shape_count = grids.iter().try_fold(1usize, |n, g| n.checked_mul(g.len()));
+    let planned = shape_count.and_then(|s| s.checked_mul(directions.len()));
+    let Some(shape_count) = shape_count.filter(|_| planned.is_some_and(|p| p <= max_starts)) else {
+        return Err(format!(
+            "the search grid has more than {max_starts} starts ({} shape variables seeded with {} values, \
+             {} directions): narrow the shape box, lower shape_points or direction_levels, or raise max_starts",
+            shapes.len(),
+            grids
+                .iter()
+                .map(|g| g.len().to_string())
+                .collect::<Vec<_>>()
+                .join(" x "),
+            directions.len()
+        ));
+    };
     let mut starts = Vec::new();
     for code in 0..shape_count {
         let mut base = vec![0.0; n];
