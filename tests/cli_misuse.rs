@@ -72,6 +72,15 @@ fn files() -> Files {
     }
     let spec = root.join("spec.toml");
     std::fs::copy(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/duffing.toml"), &spec).unwrap();
+    // Names the generated code cannot use: a model called `model`, a parameter called `self`.
+    let duffing = std::fs::read_to_string(&spec).unwrap();
+    std::fs::write(
+        root.join("model_named_model.toml"),
+        duffing.replace("name = \"duffing\"", "name = \"model\""),
+    )
+    .unwrap();
+    let self_param = duffing.replace("\nk     = ", "\nself  = ").replace("k*x^2", "self*x^2");
+    std::fs::write(root.join("parameter_named_self.toml"), self_param).unwrap();
     let s = |p: &Path| p.to_str().unwrap().to_string();
     Files {
         root: s(&root),
@@ -265,6 +274,14 @@ fn cases(f: &Files) -> Vec<(Vec<String>, String)> {
     let mut args = split("new chain --links 2 --out");
     args.push(f.empty.clone());
     all.push((args, f.empty.clone()));
+    all.push((
+        split(&format!("check {}/model_named_model.toml", f.root)),
+        "model_named_model.toml:4:9: model name `model` cannot be used".into(),
+    ));
+    all.push((
+        split(&format!("codegen {}/parameter_named_self.toml", f.root)),
+        "parameter_named_self.toml:9:1: `self` cannot be a parameter name".into(),
+    ));
     // A file where reproduce's output folder belongs.
     all.push((
         vec!["reproduce".into(), "--out".into(), f.empty.clone()],
@@ -780,4 +797,96 @@ fn neutral_equilibria_are_stated() {
         classes.push(expected);
     }
     assert!(classes.contains(&"neutral"), "{classes:?}");
+}
+
+/// Any name `check` accepts generates code; the names it refuses are exactly those Rust cannot
+/// use. Keywords and other awkward names are mixed into random identifiers.
+mod generated_names {
+    use proptest::prelude::*;
+
+    const AWKWARD: &[&str] = &[
+        "self",
+        "Self",
+        "crate",
+        "super",
+        "_",
+        "type",
+        "fn",
+        "match",
+        "async",
+        "dyn",
+        "gen",
+        "try",
+        "union",
+        "raw",
+        "Model",
+        "Parts",
+        "ModelInfo",
+        "ForceParts",
+        "Default",
+        "f64",
+        "p",
+        "x",
+        "t_",
+        "NAMES",
+        "DIM",
+        "assemble",
+    ];
+    const UNUSABLE: &[&str] = &["self", "Self", "crate", "super", "_"];
+
+    fn name() -> impl Strategy<Value = String> {
+        prop_oneof![
+            proptest::sample::select(AWKWARD).prop_map(str::to_string),
+            "[a-zA-Z_][a-zA-Z0-9_]{0,6}",
+        ]
+        .prop_filter("not a function, not time", |n| {
+            !["sin", "cos", "tan", "exp", "ln", "sqrt", "abs", "pi", "t"].contains(&n.as_str())
+        })
+    }
+
+    fn model_name() -> impl Strategy<Value = String> {
+        prop_oneof![
+            proptest::sample::select(
+                &[
+                    "model",
+                    "model_info",
+                    "parts",
+                    "force_parts",
+                    "default",
+                    "self",
+                    "vec",
+                    "option",
+                    "r#"
+                ][..]
+            )
+            .prop_map(str::to_string),
+            "[a-z][a-z0-9]{0,4}(_[a-z0-9]{1,4}){0,2}",
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn accepted_names_generate_and_refused_ones_are_unusable(param in name(), model in model_name()) {
+            let source = format!(
+                "[model]\nname = \"{model}\"\n[parameters]\n{param} = 2\n[coordinates]\nnames = [\"q\"]\n\
+                 [energy]\nkinetic = \"q_dot^2/2\"\npotential = \"{param}*q^2/2\"\n\
+                 [reduction]\nvelocities = [\"v\"]\nkinematics = {{ q_dot = \"v\" }}\nshape = {{ q = \"q\" }}\nstate = [\"v\", \"q\"]\n"
+            );
+            match model_spec::Spec::parse("m.toml", &source) {
+                Ok(spec) => {
+                    prop_assert!(!UNUSABLE.contains(&param.as_str()), "`{}` was accepted", param);
+                    if let Err(e) = codegen::generate(&spec) {
+                        prop_assert!(false, "model `{}`, parameter `{}`: {}", model, param, e);
+                    }
+                }
+                Err(e) => {
+                    let refused_param = UNUSABLE.contains(&param.as_str()) && e.message.contains(&format!("`{param}`"));
+                    let reserved = ["model", "model_info", "parts", "force_parts", "default", "self", "r#"];
+                    let refused_model = e.message.contains("model name") && reserved.contains(&model.as_str());
+                    prop_assert!(refused_param || refused_model, "model `{}`, parameter `{}`: {}", model, param, e);
+                }
+            }
+        }
+    }
 }

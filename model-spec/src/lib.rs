@@ -34,7 +34,7 @@ mod suggest;
 pub use ast::{BinOp, Expr, ExprKind, Func, Name, RawExpr, RawKind};
 pub use diagnostic::Diagnostic;
 pub use num_rational::BigRational;
-pub use parser::{ExprError, MAX_DEPTH, MAX_NESTING, parse_expression};
+pub use parser::{ExprError, MAX_DEPTH, MAX_NESTING, MAX_TERMS, parse_expression};
 pub use span::Span;
 pub use spec::{
     Body, Constraint, ConstraintForm, Definition, Force, Kinetic, Named, Output, Parameter, Reduction, Shape, Spec,

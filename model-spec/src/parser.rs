@@ -24,9 +24,14 @@ use crate::lexer::{Tok, Token, lex};
 use crate::span::Span;
 use crate::suggest::closest;
 
-/// The deepest expression tree the parser accepts: a sum of 256 terms is fine, a thousand is
-/// not. Later passes over expressions recurse, and this keeps them far from any stack limit.
+/// The deepest expression tree the parser accepts, a flat sum or product counting as one level
+/// (see [`MAX_TERMS`]). Later passes over expressions recurse, and this keeps them far from any
+/// stack limit.
 pub const MAX_DEPTH: usize = 256;
+
+/// The most terms of one flat sum (or factors of one flat product). Its tree is a chain as deep
+/// as it is long, so this bounds the recursion of later passes along it, like [`MAX_DEPTH`].
+pub const MAX_TERMS: usize = 1024;
 
 /// The deepest nesting of parentheses, signs, powers and call arguments the parser accepts.
 /// Each level costs the parser several stack frames, so this is lower than `MAX_DEPTH`.
@@ -172,31 +177,49 @@ impl Parser<'_> {
     }
 
     fn sum(&mut self) -> Parsed {
-        let mut lhs = self.product()?;
-        loop {
-            let op = match self.peek() {
-                Tok::Plus => BinOp::Add,
-                Tok::Minus => BinOp::Sub,
-                _ => return Ok(lhs),
-            };
-            self.bump();
-            let rhs = self.product()?;
-            lhs = self.binary(op, lhs, rhs)?;
-        }
+        self.chain(Self::product, |t| match t {
+            Tok::Plus => Some(BinOp::Add),
+            Tok::Minus => Some(BinOp::Sub),
+            _ => None,
+        })
     }
 
     fn product(&mut self) -> Parsed {
-        let mut lhs = self.unary()?;
-        loop {
-            let op = match self.peek() {
-                Tok::Star => BinOp::Mul,
-                Tok::Slash => BinOp::Div,
-                _ => return Ok(lhs),
-            };
+        self.chain(Self::unary, |t| match t {
+            Tok::Star => Some(BinOp::Mul),
+            Tok::Slash => Some(BinOp::Div),
+            _ => None,
+        })
+    }
+
+    /// `operand (op operand)*`, left associative. A flat chain counts as one level of depth,
+    /// however many terms it has (a potential that is a sum of 300 terms is not nested), and
+    /// has at most [`MAX_TERMS`] terms: its tree is still as deep as it is long, and later passes
+    /// recurse along it.
+    fn chain(&mut self, operand: fn(&mut Self) -> Parsed, operator: fn(&Tok) -> Option<BinOp>) -> Parsed {
+        let (mut lhs, mut depth) = operand(self)?;
+        let mut terms = 1;
+        while let Some(op) = operator(self.peek()) {
             self.bump();
-            let rhs = self.unary()?;
-            lhs = self.binary(op, lhs, rhs)?;
+            let (rhs, d) = operand(self)?;
+            terms += 1;
+            let span = lhs.span.to(rhs.span);
+            if terms > MAX_TERMS {
+                return Err(too_many_terms(span));
+            }
+            depth = depth.max(d);
+            lhs = Box::new(RawExpr {
+                kind: RawKind::Binary(op, lhs, rhs),
+                span,
+            });
         }
+        if terms == 1 {
+            return Ok((lhs, depth));
+        }
+        if depth + 1 > MAX_DEPTH {
+            return Err(too_deep(lhs.span));
+        }
+        Ok((lhs, depth + 1))
     }
 
     fn unary(&mut self) -> Parsed {
@@ -545,6 +568,16 @@ fn too_deep(at: Span) -> Box<ExprError> {
     error(
         at,
         format!("expression is nested too deeply (more than {MAX_DEPTH} levels)"),
+        "split it into named parts in [definitions]",
+    )
+}
+
+#[cold]
+#[inline(never)]
+fn too_many_terms(at: Span) -> Box<ExprError> {
+    error(
+        at,
+        format!("expression has too many terms in one sum or product (more than {MAX_TERMS})"),
         "split it into named parts in [definitions]",
     )
 }

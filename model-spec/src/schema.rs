@@ -372,6 +372,15 @@ fn kind_of(v: &Value<'_>) -> &'static str {
     }
 }
 
+/// Names Rust does not accept as identifiers even in raw form (`r#self` is an error): the
+/// generated code names parameters as fields, and keywords become raw identifiers, but not these.
+const UNUSABLE_NAMES: [&str; 5] = ["self", "Self", "crate", "super", "_"];
+
+/// Model names whose CamelCase type (`two_link_sleigh` -> `TwoLinkSleigh`) is a name the
+/// generated code imports or uses (sleigh_generated's Model, ModelInfo, Parts and ForceParts,
+/// the Default trait, Self). Snake case is checked too, so this list is every such name.
+const RESERVED_MODEL_NAMES: [&str; 6] = ["model", "model_info", "parts", "force_parts", "default", "self"];
+
 fn is_snake_case(s: &str) -> bool {
     s.starts_with(|c: char| c.is_ascii_lowercase())
         && s.chars()
@@ -486,6 +495,13 @@ impl Reader<'_> {
     }
 
     fn identifier(&self, name: &str, at: Span, kind: &str) -> R<()> {
+        if UNUSABLE_NAMES.contains(&name) {
+            return Err(self.error(
+                at,
+                format!("`{name}` cannot be a {kind} name: Rust reserves it, so the generated code could not use it"),
+                "rename it",
+            ));
+        }
         if is_identifier(name) {
             return Ok(());
         }
@@ -557,6 +573,14 @@ impl Reader<'_> {
                 "name" => {
                     let text = self.string(value, "[model] name")?;
                     let at = span(value.span);
+                    if RESERVED_MODEL_NAMES.contains(&text) {
+                        return Err(self.error(
+                            at,
+                            format!("model name `{text}` cannot be used: the generated code's types would clash"),
+                            "the model's type is its name in CamelCase, and Model, ModelInfo, Parts, ForceParts, \
+                             Default and Self are taken; choose another name, e.g. `my_model`",
+                        ));
+                    }
                     if !is_snake_case(text) {
                         return Err(self.error(
                             at,

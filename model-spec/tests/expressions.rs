@@ -1,7 +1,7 @@
 //! The expression language on its own: precedence as one-line facts, exact numbers, error
 //! positions, depth limits, and properties (no input panics the parser; printing round-trips).
 
-use model_spec::{BigRational, BinOp, Func, MAX_DEPTH, MAX_NESTING, RawExpr, RawKind, parse_expression};
+use model_spec::{BigRational, BinOp, Func, MAX_NESTING, MAX_TERMS, RawExpr, RawKind, parse_expression};
 use proptest::prelude::*;
 
 /// The tree as a fully parenthesized prefix form, so that precedence is visible.
@@ -134,16 +134,26 @@ fn depth_is_limited_without_overflowing_the_stack() {
     let deep_parens = format!("{}x{}", "(".repeat(100_000), ")".repeat(100_000));
     assert!(error(&deep_parens).1.contains("nested too deeply"));
     let long_sum = vec!["x"; 100_000].join(" + ");
-    assert!(error(&long_sum).1.contains("nested too deeply"));
+    assert!(error(&long_sum).1.contains("too many terms"));
+    let long_product = vec!["x"; 100_000].join(" * ");
+    assert!(error(&long_product).1.contains("too many terms"));
     let signs = format!("{}x", "-".repeat(100_000));
     assert!(error(&signs).1.contains("nested too deeply"));
     let powers = vec!["x"; 100_000].join("^");
     assert!(error(&powers).1.contains("nested too deeply"));
     let methods = format!("x{}", ".sin()".repeat(100_000));
     assert!(error(&methods).1.contains("nested too deeply"));
-    // Right at the limit is fine.
-    let at_limit = vec!["x"; MAX_DEPTH].join(" + ");
+    // Right at the limits is fine; a flat sum is one level however long (a sum of 254 products
+    // was "nested too deeply" when every term counted as a level).
+    let at_limit = vec!["x"; MAX_TERMS].join(" + ");
     assert!(parse_expression(&at_limit).is_ok());
+    let products = vec!["2*k*x^2"; 254].join(" - ");
+    assert!(parse_expression(&products).is_ok());
+    assert!(
+        error(&vec!["x"; MAX_TERMS + 1].join(" + "))
+            .1
+            .contains("more than 1024")
+    );
     let nested = format!("{}x{}", "(".repeat(MAX_NESTING), ")".repeat(MAX_NESTING));
     assert!(parse_expression(&nested).is_ok());
 }

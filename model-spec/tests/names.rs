@@ -245,3 +245,31 @@ proptest! {
         }
     }
 }
+
+/// Names the generated Rust cannot use are refused where they are written: parameters (and any
+/// other name) that Rust will not take even as raw identifiers, and model names whose type
+/// would clash with what the generated code imports.
+#[test]
+fn names_the_generated_code_cannot_use_are_refused_at_their_position() {
+    for name in ["self", "Self", "crate", "super", "_"] {
+        let e = spec(&format!("{name} = 1\n"), "\"k*x^2\"").expect_err(name);
+        assert_eq!((e.line, e.column), (6, 1), "{name}: {e}");
+        assert!(e.message.contains("cannot be a parameter name"), "{name}: {e}");
+        let coordinate = format!(
+            "[model]\nname = \"m\"\n[coordinates]\nnames = [\"{name}\"]\n[energy]\nkinetic = \"1\"\npotential = \"0\"\n"
+        );
+        let e = Spec::parse("m.toml", &coordinate).expect_err(name);
+        assert_eq!(e.line, 4, "{name}: {e}");
+        assert!(e.message.contains("cannot be a coordinate name"), "{name}: {e}");
+    }
+    for model in ["model", "model_info", "parts", "force_parts", "default", "self"] {
+        let source = format!("[model]\nname = \"{model}\"\n");
+        let e = Spec::parse("m.toml", &source).expect_err(model);
+        assert_eq!((e.line, e.column), (2, 9), "{model}: {e}");
+        assert!(e.message.contains("cannot be used"), "{model}: {e}");
+    }
+    // Keywords are fine: they become raw identifiers.
+    for name in ["type", "fn", "match", "r", "Model"] {
+        spec(&format!("{name} = 1\n"), &format!("\"{name}*x^2\"")).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
