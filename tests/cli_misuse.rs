@@ -518,6 +518,24 @@ fn every_command_survives_a_closed_or_full_stdout() {
             }
         }
     }
+    // reproduce writes only files (and takes seconds): once, with stdout on the full device.
+    #[cfg(target_os = "linux")]
+    {
+        let dir = root.join("reproduce");
+        std::fs::create_dir_all(&dir).unwrap();
+        let o = run_with_stdout(&split("reproduce --quiet --threads 2 --out out"), Sink::Full, &dir);
+        let out = dir.join("out");
+        let mut hidden = Vec::new();
+        for sub in ["", "data", "figures"] {
+            hidden.extend(listing(&out.join(sub)).into_iter().filter(|f| f.starts_with('.')));
+        }
+        if o.code != Some(0) || !o.stderr.is_empty() || !out.join("report.md").is_file() || !hidden.is_empty() {
+            failures.push(format!(
+                "reproduce > Full: exit {:?}, stderr {:?}, temporary files {hidden:?}",
+                o.code, o.stderr
+            ));
+        }
+    }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     std::fs::remove_dir_all(&root).ok();
 }

@@ -224,3 +224,44 @@ fn sampling_rejects_unordered_or_non_finite_times() {
         assert!(matches!(err, IntegrationError::InvalidInput { .. }), "{err:?}");
     }
 }
+
+/// Evenly spaced samples computed on the fly are those of the same list of times, bit for bit;
+/// the observer can stop the run, and bad spacings are refused.
+#[test]
+fn even_sampling_matches_the_list_and_can_stop() {
+    let model = Oscillator::new(1.0, 1.0);
+    let mut integ = Integrator::for_model(&model);
+    let opts = Options::with_tol(1e-10, 1e-12);
+    let (t1, n) = (7.0, 50);
+    let times: Vec<f64> = (0..=n).map(|k| 0.0 + (t1 - 0.0) * k as f64 / n as f64).collect();
+    let mut listed = Vec::new();
+    let a = integ
+        .sample(&model, 0.0, &[1.0, 0.0], &times, &opts, |t, x| {
+            listed.push((t, x.to_vec()))
+        })
+        .unwrap();
+    let mut even = Vec::new();
+    let b = integ
+        .sample_evenly(&model, 0.0, &[1.0, 0.0], t1, n, &opts, |t, x| {
+            even.push((t, x.to_vec()));
+            true
+        })
+        .unwrap();
+    assert_eq!(listed, even);
+    assert_eq!((a.t, a.x), (b.t, b.x));
+    let mut seen = 0;
+    let stopped = integ
+        .sample_evenly(&model, 0.0, &[1.0, 0.0], t1, n, &opts, |_, _| {
+            seen += 1;
+            seen < 10
+        })
+        .unwrap();
+    assert_eq!(seen, 10);
+    assert!(stopped.t < t1 / 2.0, "stopped at {}", stopped.t);
+    for (t1, n) in [(1.0, 0), (f64::MAX, usize::MAX), (f64::NAN, 3)] {
+        let err = integ
+            .sample_evenly(&model, 0.0, &[1.0, 0.0], t1, n, &opts, |_, _| true)
+            .expect_err("bad spacing");
+        assert!(matches!(err, IntegrationError::InvalidInput { .. }), "{err:?}");
+    }
+}
