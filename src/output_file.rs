@@ -130,13 +130,9 @@ mod tests {
         dir
     }
 
-    fn entries(dir: &Path) -> Vec<String> {
-        let mut v: Vec<String> = std::fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
+    /// Whether `name` is the only entry of `dir` (no temporary file beside it).
+    fn alone(dir: &Path, name: &str) -> bool {
+        dir.join(name).is_file() && std::fs::read_dir(dir).unwrap().count() == 1
     }
 
     #[test]
@@ -149,10 +145,10 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "old\n");
         drop(f);
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "old\n");
-        assert_eq!(entries(&dir), vec!["out.csv".to_string()]);
+        assert!(alone(&dir, "out.csv"));
         write(&path, b"new\n").unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "new\n");
-        assert_eq!(entries(&dir), vec!["out.csv".to_string()]);
+        assert!(alone(&dir, "out.csv"));
     }
 
     #[test]
@@ -166,7 +162,7 @@ mod tests {
         g.write_all(b"second").unwrap();
         assert_eq!(g.commit_new().unwrap_err().kind(), io::ErrorKind::AlreadyExists);
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "first");
-        assert_eq!(entries(&dir), vec!["spec.toml".to_string()]);
+        assert!(alone(&dir, "spec.toml"));
     }
 
     #[cfg(target_os = "linux")]

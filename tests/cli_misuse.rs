@@ -734,18 +734,9 @@ fn equilibria_json(line: &str) -> (serde_json::Value, String) {
 }
 
 fn states(v: &serde_json::Value) -> Vec<Vec<f64>> {
-    v["equilibria"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| {
-            e["state"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect()
-        })
+    let list = v["equilibria"].as_array().unwrap();
+    list.iter()
+        .map(|e| serde_json::from_value(e["state"].clone()).unwrap())
         .collect()
 }
 

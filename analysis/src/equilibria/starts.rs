@@ -93,6 +93,11 @@ pub const DEFAULT_SHAPE_RANGE: (f64, f64) = (-std::f64::consts::PI, std::f64::co
 /// seed of the default search (and finds at least what it finds), and a wide box is seeded as
 /// densely as the default one instead of spreading `points` values thinly. At most `max` seeds.
 pub(crate) fn shape_seeds(lo: f64, hi: f64, points: usize, max: usize) -> Result<Vec<f64>, String> {
+    if points > max {
+        return Err(format!(
+            "{points} grid values per shape variable is more than the {max} starts allowed: lower shape_points"
+        ));
+    }
     let mut seeds = grid(lo, hi, points);
     if points < 2 {
         return Ok(seeds);
