@@ -123,7 +123,8 @@ fn check_resolvable(model: &dyn Model, guess: &[f64], period: f64, forcing: &str
         .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
         .fold(0.0f64, f64::max);
     let scale = period * norm;
-    if scale.is_finite() && scale < MIN_PERIOD_SCALE {
+    // A zero Jacobian at the guess says nothing about the model's time scale.
+    if norm > 0.0 && scale.is_finite() && scale < MIN_PERIOD_SCALE {
         return Err(Failure::Numerical(format!(
             "the period {period:.3e} (2 pi K / {forcing}) is too short for the integrator: T |J| = {scale:.1e} \
              is below {MIN_PERIOD_SCALE:e}, so the map over one period cannot be told from the identity and any \
