@@ -617,6 +617,11 @@ fn a_meaningless_answer_is_a_numerical_failure() {
             "continue-orbit duffing --guess 0.5,0 --set Omega=1e12 --param A --range 0:1 --json",
             "too short",
         ),
+        // N = diag(m, m r^2) of polar coordinates is singular at r = 0: no NaN printed as null.
+        (
+            "eval library/polar_particle.toml --state 0.1,1,0 --json",
+            "rhs[v] is NaN at t = 0, v = 0.1, w = 1, r = 0",
+        ),
     ] {
         let o = sleigh(&split(line));
         assert_eq!(o.code, Some(1), "{line}: {}", o.stderr);
@@ -624,8 +629,10 @@ fn a_meaningless_answer_is_a_numerical_failure() {
         assert_eq!(o.stderr.lines().count(), 1, "{line}: {}", o.stderr);
         assert!(o.stderr.contains(names), "{line}: {}", o.stderr);
     }
-    // The same orbit at an ordinary frequency is found.
+    // The same orbit at an ordinary frequency is found, and the chart away from r = 0 is fine.
     let o = sleigh(&split("orbit duffing --guess 0.5,0 --set Omega=1.2 --json"));
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    let o = sleigh(&split("eval library/polar_particle.toml --state 0.1,1,0.5 --json"));
     assert_eq!(o.code, Some(0), "{}", o.stderr);
 }
 

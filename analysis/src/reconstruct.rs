@@ -79,15 +79,21 @@ impl<M: Model> Model for Reconstructed<M> {
 
     fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let n = self.inner.dim();
+        let d = self.dim();
         self.inner.forcing(t, &state[..n], &mut out[..n]);
-        out[n..self.dim()].fill(0.0);
+        // Reconstruction equations that move with time (a belt): their change since t = 0, so
+        // that the autonomous part and the forcing add up to the rates at t.
+        let mut at_zero = vec![0.0; d - n];
+        self.inner.group_rates_at(t, &state[..n], &state[n..], &mut out[n..d]);
+        self.inner.group_rates(&state[..n], &state[n..], &mut at_zero);
+        out[n..d].iter_mut().zip(&at_zero).for_each(|(o, z)| *o -= z);
     }
 
     fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
         let n = self.inner.dim();
         self.inner.rhs(t, &state[..n], &mut out[..n]);
         self.inner
-            .group_rates(&state[..n], &state[n..], &mut out[n..self.dim()]);
+            .group_rates_at(t, &state[..n], &state[n..], &mut out[n..self.dim()]);
     }
 
     fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
@@ -101,7 +107,7 @@ impl<M: Model> Model for Reconstructed<M> {
         let g = d - n;
         let mut block = vec![0.0; n * n];
         self.inner.rhs_and_jacobian(t, &state[..n], &mut rhs[..n], &mut block);
-        self.inner.group_rates(&state[..n], &state[n..], &mut rhs[n..d]);
+        self.inner.group_rates_at(t, &state[..n], &state[n..], &mut rhs[n..d]);
         jac[..d * d].fill(0.0);
         for i in 0..n {
             jac[i * d..i * d + n].copy_from_slice(&block[i * n..(i + 1) * n]);
@@ -112,9 +118,9 @@ impl<M: Model> Model for Reconstructed<M> {
             let h = 1e-6 * (1.0 + x[j].abs());
             let x0 = x[j];
             x[j] = x0 + h;
-            self.inner.group_rates(&x[..n], &x[n..], &mut hp);
+            self.inner.group_rates_at(t, &x[..n], &x[n..], &mut hp);
             x[j] = x0 - h;
-            self.inner.group_rates(&x[..n], &x[n..], &mut hm);
+            self.inner.group_rates_at(t, &x[..n], &x[n..], &mut hm);
             x[j] = x0;
             for i in 0..g {
                 jac[(n + i) * d + j] = (hp[i] - hm[i]) / (2.0 * h);
@@ -136,12 +142,20 @@ impl<M: Model> Model for Reconstructed<M> {
         self.inner.energy(&state[..self.inner.dim()])
     }
 
+    fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
+        self.inner.energy_at(t, &state[..self.inner.dim()])
+    }
+
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         self.inner.power(t, &state[..self.inner.dim()])
     }
 
     fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         self.inner.group_rates(&state[..self.inner.dim()], group, out)
+    }
+
+    fn group_rates_at(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.inner.group_rates_at(t, &state[..self.inner.dim()], group, out)
     }
 
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {

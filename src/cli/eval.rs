@@ -27,9 +27,30 @@ pub fn run(a: EvalArgs) -> Outcome {
     m.autonomous_force(&x, &mut g);
     m.forcing(a.t, &x, &mut f);
     m.rhs_and_jacobian(a.t, &x, &mut rhs, &mut jac);
-    let energy = m.energy(&x);
+    let energy = m.energy_at(a.t, &x);
     let power = m.power(a.t, &x);
     let info = m.info();
+    // A singular N (a chart singularity: polar radius 0, Euler angle theta = 0) or a state
+    // outside the domain of the equations has no answer: say where, instead of printing NaN.
+    let not_finite = rhs
+        .iter()
+        .zip(&info.state_names)
+        .map(|(v, name)| (*v, format!("rhs[{name}]")))
+        .chain([(energy, "the energy".to_string()), (power, "the power".to_string())])
+        .find(|(v, _)| !v.is_finite());
+    if let Some((value, what)) = not_finite {
+        let state: Vec<String> = info
+            .state_names
+            .iter()
+            .zip(&x)
+            .map(|(n, v)| format!("{n} = {v}"))
+            .collect();
+        return Err(Failure::Numerical(format!(
+            "{what} is {value} at t = {}, {}: the reduced mass matrix N is singular there or the equations are not defined (a singularity of the coordinates?)",
+            a.t,
+            state.join(", ")
+        )));
+    }
     if !a.model.json {
         outln!("model {} at t = {}", info.name, a.t)?;
         for (i, name) in info.state_names.iter().enumerate() {

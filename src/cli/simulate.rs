@@ -102,7 +102,7 @@ pub fn run(a: SimulateArgs) -> Outcome {
             let mut row = vec![0.0; outputs];
             let result = integrator.sample_evenly(&model, 0.0, &start, a.t_end, a.samples, &opts, |t, x| {
                 model.outputs_at(x, &mut row);
-                let written = write_row(&mut csv, t, x, &row, model.energy(x));
+                let written = write_row(&mut csv, t, x, &row, model.energy_at(t, x));
                 failed = written.err();
                 failed.is_none()
             });
@@ -115,8 +115,8 @@ pub fn run(a: SimulateArgs) -> Outcome {
         }
     };
     let flow = flow.map_err(|e| simulate_failure(&model, e))?;
-    let e0 = model.energy(&start);
-    let e1 = model.energy(&flow.x);
+    let e0 = model.energy_at(0.0, &start);
+    let e1 = model.energy_at(flow.t, &flow.x);
     let drift = (e1 - e0).abs() / e0.abs().max(f64::MIN_POSITIVE);
     let mut path = vec![0.0; outputs];
     model.outputs_at(&flow.x, &mut path);

@@ -53,11 +53,17 @@ impl<M: Model + ?Sized> Model for Borrowed<'_, M> {
     fn energy(&self, state: &[f64]) -> f64 {
         self.0.energy(state)
     }
+    fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
+        self.0.energy_at(t, state)
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         self.0.power(t, state)
     }
     fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         self.0.group_rates(state, group, out)
+    }
+    fn group_rates_at(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.0.group_rates_at(t, state, group, out)
     }
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         self.0.outputs(state, group, out)
