@@ -32,7 +32,7 @@ const CHECKS: &[(&str, &str, &str)] = &[
     (
         "nonlinear_constraint.toml",
         "nonlinear_constraint.toml:9:9:",
-        "not linear in the velocities",
+        "not affine in the velocities",
     ),
     (
         "kinematics_violate_constraint.toml",
@@ -63,12 +63,42 @@ const CHECKS: &[(&str, &str, &str)] = &[
     (
         "kinematics_not_linear.toml",
         "kinematics_not_linear.toml:9:25:",
-        "linear in the quasi-velocities",
+        "affine in the quasi-velocities",
     ),
     (
         "kinematics_add_a_constraint.toml",
         "kinematics_add_a_constraint.toml:13:14:",
         "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1; the velocity x_dot = 0.707107, y_dot = -0.707107",
+    ),
+    (
+        "asymmetric_mass_matrix_in_x.toml",
+        "asymmetric_mass_matrix_in_x.toml:9:37:",
+        "the mass matrix is not symmetric: entry (2, 1) differs from entry (1, 2) (the difference: it is 1.777441e0 at x = 1.864112, y = 2.835457)",
+    ),
+    (
+        "constraint_squared_velocity.toml",
+        "constraint_squared_velocity.toml:12:9:",
+        "constraint `squared` is not affine in the velocities (c - sum q_dot dc/dq_dot - c(q_dot = 0): it is -4.830123e0 at k = 2.766622, x_dot = -1.321308)",
+    ),
+    (
+        "drift_violates_constraint.toml",
+        "drift_violates_constraint.toml:17:14:",
+        "the kinematics violate constraint `belt`: W s + b is not zero",
+    ),
+    (
+        "potential_breaks_symmetry_after_reduction.toml",
+        "potential_breaks_symmetry_after_reduction.toml:11:14:",
+        "the potential still depends on group coordinate `y` after reduction (its derivative in `y`: it is",
+    ),
+    (
+        "mass_matrix_depends_on_group.toml",
+        "mass_matrix_depends_on_group.toml:14:11:",
+        "the mass matrix N still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "knife_edge_without_steering.toml",
+        "knife_edge_without_steering.toml:17:14:",
+        "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1",
     ),
     (
         "dependent_quasi_velocities.toml",
