@@ -96,6 +96,21 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "the mass matrix N still depends on group coordinate `y` after reduction",
     ),
     (
+        "conservative_force_depends_on_group.toml",
+        "conservative_force_depends_on_group.toml:14:11:",
+        "the conservative force still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "dissipative_force_depends_on_group.toml",
+        "dissipative_force_depends_on_group.toml:15:11:",
+        "the dissipative force still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "applied_force_depends_on_group.toml",
+        "applied_force_depends_on_group.toml:15:11:",
+        "the applied force still depends on group coordinate `y` after reduction",
+    ),
+    (
         "knife_edge_without_steering.toml",
         "knife_edge_without_steering.toml:17:14:",
         "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1",

@@ -16,8 +16,8 @@
 
 mod common;
 
-use common::{C, Point, Slot, c, coordinates_of_shapes, eval, kinetic, rank, rate, s_column};
-use model_spec::{ConstraintForm, Diagnostic, Kinetic, Spec};
+use common::{C, Point, Slot, c, coordinates_of_shapes, eval, kinetic, rank, rate, richardson, s_column};
+use model_spec::{ConstraintForm, Diagnostic, Kinetic, Name, Spec};
 use std::path::Path;
 
 /// Decimals of a printed coordinate (`{:.6}`): each is off by up to half a unit of the last.
@@ -186,7 +186,18 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
     let p = coordinates_of_shapes(spec, p);
     let k = spec.reduction.velocities.len();
     let potential = |p: &Point| spec.potential.as_ref().map_or(c(0.0), |v| eval(spec, v, p));
-    let rates = |p: &Point| -> Vec<C> { (0..spec.coordinates.len()).map(|i| rate(spec, i, p)).collect() };
+    let n = spec.coordinates.len();
+    let rates = |p: &Point| -> Vec<C> { (0..n).map(|i| rate(spec, i, p)).collect() };
+    // S^T x, negated for the forces that Maggi's equations move to the right-hand side.
+    let project = |x: &[C], negate: bool| -> Vec<C> {
+        (0..k)
+            .map(|a| {
+                let column = s_column(spec, a, &p);
+                let sum = column.iter().zip(x).fold(c(0.0), |acc, (s, x)| acc + *s * *x);
+                if negate { -sum } else { sum }
+            })
+            .collect()
+    };
     match what {
         "the potential" => vec![potential(&p)],
         "the energy" => vec![kinetic(spec, &p, &rates(&p)) + potential(&p)],
@@ -202,6 +213,67 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
                 }
             }
             out
+        }
+        "the conservative force" => {
+            // -S^T [d/dt dT/dq_dot - dT/dq + dV/dq] at q_dot = v(q) = S nu + s, with d/dt the
+            // derivative along v at fixed nu: that is M a + M_dot q_dot of Maggi's equations.
+            let v = rates(&p);
+            let shifted = |i: usize, h: f64| p.with(Slot::Q(i), p.q[i] + c(h));
+            let bias: Vec<C> = (0..n)
+                .map(|i| {
+                    // dT/dq_dot_i by an exact difference, T being quadratic in q_dot.
+                    let momentum = |x: &Point, qdot: &[C]| {
+                        let step = |d: f64| {
+                            let mut w = qdot.to_vec();
+                            w[i] = w[i] + c(d);
+                            kinetic(spec, x, &w)
+                        };
+                        (step(1.0) - step(-1.0)).scale(0.5)
+                    };
+                    let along = richardson(|h| {
+                        let x = Point {
+                            q: p.q.iter().zip(&v).map(|(q, v)| *q + v.scale(h)).collect(),
+                            ..p.clone()
+                        };
+                        momentum(&x, &rates(&x))
+                    });
+                    let t_q = richardson(|h| kinetic(spec, &shifted(i, h), &v));
+                    let v_q = richardson(|h| potential(&shifted(i, h)));
+                    along - t_q + v_q
+                })
+                .collect();
+            project(&bias, true)
+        }
+        "the dissipative force" => {
+            let v = rates(&p);
+            let r = spec.rayleigh.as_ref().unwrap();
+            let force: Vec<C> = (0..n)
+                .map(|i| {
+                    // dR/dq_dot_i by an exact difference, R being quadratic in q_dot.
+                    let step = |d: f64| {
+                        let mut w = v.clone();
+                        w[i] = w[i] + c(d);
+                        eval(spec, r, &Point { qdot: w, ..p.clone() })
+                    };
+                    (step(1.0) - step(-1.0)).scale(0.5)
+                })
+                .collect();
+            project(&force, true)
+        }
+        "the applied force" => {
+            // The generator sets apart the terms with explicit t; these specs have none.
+            let at = Point {
+                qdot: rates(&p),
+                ..p.clone()
+            };
+            let mut force = vec![c(0.0); n];
+            for f in &spec.forces {
+                let mut uses_time = false;
+                f.expr.for_each_name(&mut |name, _| uses_time |= name == Name::Time);
+                assert!(!uses_time, "a time-dependent force is split by the generator");
+                force[f.coordinate] = force[f.coordinate] + eval(spec, &f.expr, &at);
+            }
+            project(&force, false)
         }
         other => panic!("no independent computation of {other} after reduction"),
     }
@@ -450,7 +522,7 @@ fn every_refusal_with_a_witness_is_true() {
     assert!(failures.is_empty(), "refusals not borne out:\n{}", failures.join("\n"));
     // Every identity check of the generator is exercised by at least one spec here.
     assert!(
-        checked.len() >= 16,
+        checked.len() >= 19,
         "only {} refusals checked: {checked:?}",
         checked.len()
     );
