@@ -17,7 +17,7 @@
 mod common;
 
 use common::{C, Point, Slot, c, coordinates_of_shapes, eval, kinetic, rank, rate, richardson, s_column};
-use model_spec::{ConstraintForm, Diagnostic, Kinetic, Name, Spec};
+use model_spec::{ConstraintForm, Diagnostic, Expr, Kinetic, Name, Spec};
 use std::path::Path;
 
 /// Decimals of a printed coordinate (`{:.6}`): each is off by up to half a unit of the last.
@@ -279,6 +279,20 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
     }
 }
 
+/// The expression a message prints for the quantity before its witness, as in
+/// "(it is cos(2*theta); it is 8.18e-1 at ...)"; not "a sum of N terms".
+fn printed_text(message: &str) -> Option<&str> {
+    let start = message.find("(it is ")? + "(it is ".len();
+    let len = message[start..].find("; it is ")?;
+    Some(&message[start..start + len]).filter(|t| !t.starts_with("a sum of "))
+}
+
+/// The printed expression resolved in `spec`: `Some(Err)` when it is printed but not readable.
+fn shown_value(spec: &Spec, message: &str) -> Option<Result<Expr, String>> {
+    let text = printed_text(message)?;
+    Some(common::printed_expression(spec, text).ok_or_else(|| format!("cannot read the printed `{text}`")))
+}
+
 /// Checks one refusal against the numbers; `Err` says why it is not believed.
 fn check(spec: &Spec, d: &Diagnostic) -> Result<(), String> {
     let m = d.message.as_str();
@@ -333,6 +347,18 @@ fn check(spec: &Spec, d: &Diagnostic) -> Result<(), String> {
                 .sum();
             f(p).re - linear - f(&at_rest).re
         })
+    } else if let Some(shown) = shown_value(spec, m).transpose()? {
+        // The expression printed before the witness ("it is cos(2*theta); it is ...") is a
+        // claim too: it must have the witness's value at the witness's point.
+        let w = need()?;
+        agrees(spec, &w, &|p| eval(spec, &shown, p).re)?;
+        check(
+            spec,
+            &Diagnostic {
+                message: m.replacen(&format!("(it is {}; ", printed_text(m).unwrap()), "(", 1),
+                ..d.clone()
+            },
+        )
     } else if m.contains("W S is not zero in the column of `") {
         let name = quoted(m, "violate constraint");
         let nu = quoted(m, "in the column of");
@@ -551,6 +577,10 @@ fn altered_witnesses_are_caught() {
         if let Some((name, v)) = w.point.first() {
             let at = format!("{name} = {v:.6}");
             variants.push(d.message.replacen(&at, &format!("{name} = {:.6}", v + 0.01), 1));
+        }
+        // The printed expression, doubled.
+        if let Some(text) = printed_text(&d.message) {
+            variants.push(d.message.replacen(text, &format!("2*({text})"), 1));
         }
         for message in variants {
             assert_ne!(message, d.message, "{file}: nothing altered");

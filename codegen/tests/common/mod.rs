@@ -9,7 +9,7 @@
 
 #![allow(dead_code)]
 
-use model_spec::{BinOp, Expr, ExprKind, Func, Kinetic, Name, Spec};
+use model_spec::{BinOp, Expr, ExprKind, Func, Kinetic, Name, RawExpr, RawKind, Spec};
 use num_traits::ToPrimitive;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -372,4 +372,35 @@ pub fn rank(vectors: &[Vec<f64>]) -> usize {
         }
     }
     basis.len()
+}
+
+/// An expression printed in a message (names as the spec declares them, no definitions), as a
+/// resolved tree of `spec` to evaluate; `None` when it does not parse or names something else.
+pub fn printed_expression(spec: &Spec, text: &str) -> Option<Expr> {
+    let raw = model_spec::parse_expression(text).ok()?;
+    resolve(spec, &raw)
+}
+
+fn name_of(spec: &Spec, n: &str) -> Option<Name> {
+    let r = &spec.reduction;
+    let find = |names: Vec<&str>| names.iter().position(|x| *x == n);
+    find(spec.parameters.iter().map(|p| p.name.as_str()).collect())
+        .map(Name::Parameter)
+        .or_else(|| find(spec.coordinates.iter().map(|p| p.name.as_str()).collect()).map(Name::Coordinate))
+        .or_else(|| find(spec.coordinate_rates.iter().map(String::as_str).collect()).map(Name::CoordinateRate))
+        .or_else(|| find(r.velocities.iter().map(|p| p.name.as_str()).collect()).map(Name::Velocity))
+        .or_else(|| find(r.shape.iter().map(|p| p.name.as_str()).collect()).map(Name::Shape))
+        .or_else(|| (n == "t").then_some(Name::Time))
+        .or_else(|| (n == "pi").then_some(Name::Pi))
+}
+
+fn resolve(spec: &Spec, raw: &RawExpr) -> Option<Expr> {
+    let kind = match &raw.kind {
+        RawKind::Number(r) => ExprKind::Number(r.clone()),
+        RawKind::Name(n) => ExprKind::Name(name_of(spec, n)?),
+        RawKind::Neg(a) => ExprKind::Neg(Box::new(resolve(spec, a)?)),
+        RawKind::Binary(op, a, b) => ExprKind::Binary(*op, Box::new(resolve(spec, a)?), Box::new(resolve(spec, b)?)),
+        RawKind::Call(f, a) => ExprKind::Call(*f, Box::new(resolve(spec, a)?)),
+    };
+    Some(Expr { kind, span: raw.span })
 }
