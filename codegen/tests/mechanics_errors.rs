@@ -40,6 +40,11 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "violate constraint `knife_edge`",
     ),
     (
+        "rational_kinematics_violate_constraint.toml",
+        "rational_kinematics_violate_constraint.toml:17:14:",
+        "violate constraint `knife_edge`: W S is not zero in the column of `u` (it is -1/2*(sin(theta))^(-1)*sin(2*theta) + (sin(theta))^(-1)*cos(theta); it is -2.691129e0 at theta = -0.503527)",
+    ),
+    (
         "symmetry_broken_by_potential.toml",
         "symmetry_broken_by_potential.toml:7:14:",
         "symmetry is not one",

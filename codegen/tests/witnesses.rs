@@ -548,7 +548,7 @@ fn every_refusal_with_a_witness_is_true() {
     assert!(failures.is_empty(), "refusals not borne out:\n{}", failures.join("\n"));
     // Every identity check of the generator is exercised by at least one spec here.
     assert!(
-        checked.len() >= 19,
+        checked.len() >= 20,
         "only {} refusals checked: {checked:?}",
         checked.len()
     );
