@@ -431,6 +431,62 @@ fn check(spec: &Spec, d: &Diagnostic) -> Result<(), String> {
             }
         }
         Ok(())
+    } else if m.contains("cannot be solved for the coordinates") {
+        // [E_group; C] q = [g; s - s0] is singular: its rows, read off the affine shapes.
+        let p = point(spec, &[], 0);
+        let zero = Point {
+            q: vec![c(0.0); n],
+            ..p.clone()
+        };
+        let mut rows: Vec<Vec<f64>> = spec
+            .reduction
+            .group
+            .iter()
+            .map(|(g, _)| (0..n).map(|j| if j == *g { 1.0 } else { 0.0 }).collect())
+            .collect();
+        for shape in &spec.reduction.shape {
+            let offset = eval(spec, &shape.expr, &zero).re;
+            rows.push(
+                (0..n)
+                    .map(|j| eval(spec, &shape.expr, &zero.with(Slot::Q(j), c(1.0))).re - offset)
+                    .collect(),
+            );
+        }
+        if rank(&rows) < n {
+            Ok(())
+        } else {
+            Err(format!("the shapes and the group determine q: {rows:?}"))
+        }
+    } else if m.contains("must be an affine function of the coordinates with numeric coefficients") {
+        // Not affine somewhere, or its coefficients move with the parameters.
+        let name = quoted(m, "shape variable");
+        let shape = spec.reduction.shape.iter().find(|s| s.name == name).unwrap();
+        let at = |p: &Point| eval(spec, &shape.expr, p).re;
+        let defects: Vec<f64> = (0..2)
+            .map(|filling| {
+                let p = point(spec, &[], filling);
+                let zero = Point {
+                    q: vec![c(0.0); n],
+                    ..p.clone()
+                };
+                let linear: f64 = (0..n)
+                    .map(|j| p.q[j].re * (at(&zero.with(Slot::Q(j), c(1.0))) - at(&zero)))
+                    .sum();
+                at(&p) - at(&zero) - linear
+            })
+            .collect();
+        let p = point(spec, &[], 0);
+        let q = Point {
+            params: point(spec, &[], 1).params,
+            ..p.clone()
+        };
+        if defects.iter().any(|d| d.abs() > 1e-9) || (at(&p) - at(&q)).abs() > 1e-9 {
+            Ok(())
+        } else {
+            Err(format!(
+                "`{name}` is affine in q with numeric coefficients at the points tried"
+            ))
+        }
     } else {
         Err(format!("no numerical check for this refusal: {m}"))
     }
@@ -514,11 +570,9 @@ fn freedom(spec: &Spec, m: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Refusals that are not identities: the size budget, and the shape variables' own form.
-fn structural(message: &str) -> bool {
+/// Refusals that claim nothing about the model, only about the size of its derivation.
+fn beyond_budget(message: &str) -> bool {
     message.starts_with("expression too large")
-        || message.contains("cannot be solved for the coordinates")
-        || message.contains("must be an affine function of the coordinates with numeric coefficients")
 }
 
 fn bad_specs() -> Vec<String> {
@@ -537,7 +591,7 @@ fn every_refusal_with_a_witness_is_true() {
     let mut failures = Vec::new();
     for file in bad_specs() {
         let (spec, d) = refusal(&file);
-        if structural(&d.message) {
+        if beyond_budget(&d.message) {
             continue;
         }
         match check(&spec, &d) {
@@ -548,7 +602,7 @@ fn every_refusal_with_a_witness_is_true() {
     assert!(failures.is_empty(), "refusals not borne out:\n{}", failures.join("\n"));
     // Every identity check of the generator is exercised by at least one spec here.
     assert!(
-        checked.len() >= 20,
+        checked.len() >= 22,
         "only {} refusals checked: {checked:?}",
         checked.len()
     );
@@ -560,7 +614,7 @@ fn altered_witnesses_are_caught() {
     let mut altered = 0;
     for file in bad_specs() {
         let (spec, d) = refusal(&file);
-        let Some(w) = witness(&d.message).filter(|_| !structural(&d.message)) else {
+        let Some(w) = witness(&d.message).filter(|_| !beyond_budget(&d.message)) else {
             continue;
         };
         let printed = format!("it is {:.6e}", w.value);
@@ -623,4 +677,34 @@ fn witnesses_are_parsed() {
     let w = witness("the difference: it is -1.000000e0); make").unwrap();
     assert_eq!((w.value, w.point.len()), (-1.0, 0));
     assert!(witness("no number here: it is cos(x)").is_none());
+}
+
+/// The check can fail on the model side too: each refusal, held against its spec corrected by
+/// hand, is not borne out.
+#[test]
+fn refusals_of_corrected_specs_are_caught() {
+    #[rustfmt::skip]
+    let corrections = [
+        ("kinematics_violate_constraint.toml", "x_dot = \"u*sin(theta)\", y_dot = \"u*cos(theta)\"", "x_dot = \"u*cos(theta)\", y_dot = \"u*sin(theta)\""),
+        ("drift_violates_constraint.toml", "x_dot = \"c*sin(y)\"", "x_dot = \"c*cos(y)\""),
+        ("symmetry_broken_by_potential.toml", "potential = \"x^2/2\"", "potential = \"1/2\""),
+        ("mass_matrix_depends_on_group.toml", "(m + x^2)*y_dot^2", "(m + (x - y)^2)*y_dot^2"),
+        ("kinetic_not_quadratic.toml", "x_dot^2/2 + x_dot^3", "x_dot^2/2 + x_dot^2"),
+        ("knife_edge_without_steering.toml", "-sin(theta)*x_dot + cos(theta)*y_dot", "cos(theta)*x_dot + sin(theta)*y_dot"),
+        ("singular_n.toml", "(x_dot + y_dot)^2/2", "(x_dot^2 + y_dot^2)/2"),
+        ("dependent_quasi_velocities.toml", "a + 2*b", "0*a + 0*b"),
+        ("shape_not_invertible.toml", "s = \"2*a\"", "s = \"2*b\""),
+        ("shape_not_linear.toml", "s = \"sin(b)\"", "s = \"b\""),
+    ];
+    for (file, from, to) in corrections {
+        let (_, d) = refusal(file);
+        let source = std::fs::read_to_string(bad_dir().join(file)).unwrap();
+        assert!(source.contains(from), "{file}: `{from}` not found");
+        let corrected = source.replacen(from, to, 1);
+        let spec = Spec::parse(file, &corrected).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(
+            check(&spec, &d).is_err(),
+            "{file}: the refusal passed against the corrected spec: {d}"
+        );
+    }
 }
