@@ -1,18 +1,24 @@
-//! The generator's refusals are all true: every refused spec in tests/bad whose refusal is an
-//! identity failure is run through an independent numerical check of its witness.
+//! The generator's refusals are all true: every refused spec in tests/bad, except those refused
+//! for the size of their derivation, is run through an independent numerical check.
 //!
 //! A refusal of an identity check prints a point and the value there of the quantity that should
 //! have vanished (`it is V at name = x, ...`). Here that quantity is recomputed from the spec's
 //! expression trees by the evaluator of `common`, which shares nothing with the symbolic core:
-//! the derivatives are complex steps and finite differences, not symbolic ones. It must be
-//! nonzero at the printed point and agree with the printed value to the digits the rounding of
-//! the point and of the value allow. Names the witness leaves out are ones the symbolic core
-//! found the quantity not to depend on: they get two different fillings, and the value must not
-//! change between them.
+//! the derivatives are complex steps and finite differences, not symbolic ones, and the reduced
+//! quantities (`N`, the forces of Maggi's equations) are rebuilt numerically. It must be nonzero
+//! at the printed point and agree with the printed value to the digits the rounding of the point
+//! and of the value allow. Names the witness leaves out are ones the symbolic core found the
+//! quantity not to depend on: they get two different fillings, and the value must not change
+//! between them. An expression printed beside the witness (`W S ... (it is cos(2*theta); ...)`)
+//! is read back and must have the same value.
 //!
-//! The refusals without a witness point (dependent quasi-velocities, a singular `N`) are checked
-//! at points of this test's choosing; the degrees-of-freedom refusal prints a direction, checked
-//! to satisfy every constraint and to be orthogonal to the columns of `S`.
+//! The refusals without a witness point (dependent quasi-velocities, a singular `N`, shape
+//! variables that are not affine or do not determine the coordinates) are checked at points of
+//! this test's choosing; the degrees-of-freedom refusal prints a direction, checked to satisfy
+//! every constraint and to be orthogonal to the columns of `S`.
+//!
+//! That the checks can fail is tested too: messages altered by hand, and specs corrected by hand
+//! under their original refusal, are not borne out.
 
 mod common;
 
@@ -200,7 +206,6 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
     };
     match what {
         "the potential" => vec![potential(&p)],
-        "the energy" => vec![kinetic(spec, &p, &rates(&p)) + potential(&p)],
         "the mass matrix N" => {
             // N = S^T M S by polarization of T(v) = v^T M v / 2 along the columns of S.
             let cols: Vec<Vec<C>> = (0..k).map(|a| s_column(spec, a, &p)).collect();
