@@ -45,6 +45,16 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "violate constraint `knife_edge`: W S is not zero in the column of `u` (it is -1/2*(sin(theta))^(-1)*sin(2*theta) + (sin(theta))^(-1)*cos(theta); it is -2.691129e0 at theta = -0.503527)",
     ),
     (
+        "row_constraint_violated.toml",
+        "row_constraint_violated.toml:16:14:",
+        "violate constraint `knife_edge`: W S is not zero in the column of `w` (it is cos(theta); it is 8.859190e-1 at theta = 0.482325)",
+    ),
+    (
+        "singular_n_with_shapes.toml",
+        "singular_n_with_shapes.toml:9:12:",
+        "the reduced mass matrix N is singular at the parameter defaults for every shape tried (for example at s = 1.663939)",
+    ),
+    (
         "symmetry_broken_by_potential.toml",
         "symmetry_broken_by_potential.toml:7:14:",
         "symmetry is not one",

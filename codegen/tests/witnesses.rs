@@ -61,23 +61,25 @@ fn witness(message: &str) -> Option<Witness> {
         let Ok(value) = rest[..end].parse::<f64>() else {
             continue;
         };
-        let mut point = Vec::new();
-        if let Some(list) = rest[end..].strip_prefix(" at ") {
-            let list = &list[..list.find([')', ';']).unwrap_or(list.len())];
-            for item in list.split(", ") {
-                assert_ne!(item, "...", "a witness cut short cannot be checked: {message}");
-                let (name, v) = item
-                    .split_once(" = ")
-                    .unwrap_or_else(|| panic!("`{item}` in {message}"));
-                point.push((
-                    name.to_string(),
-                    v.parse().unwrap_or_else(|_| panic!("`{v}` in {message}")),
-                ));
-            }
-        }
+        let point = match rest[end..].strip_prefix(" at ") {
+            Some(list) => pairs(&list[..list.find([')', ';']).unwrap_or(list.len())]),
+            None => Vec::new(),
+        };
         return Some(Witness { value, point });
     }
     None
+}
+
+/// `name = value, name = value, ...` as printed in a message.
+fn pairs(list: &str) -> Vec<(String, f64)> {
+    list.split(", ")
+        .map(|item| {
+            assert_ne!(item, "...", "a point cut short cannot be checked: {list}");
+            let (name, v) = item.split_once(" = ").unwrap_or_else(|| panic!("`{item}` in {list}"));
+            let v = v.parse().unwrap_or_else(|_| panic!("`{v}` in {list}"));
+            (name.to_string(), v)
+        })
+        .collect()
 }
 
 /// The text between the first backticks after `after`.
@@ -423,9 +425,18 @@ fn check(spec: &Spec, d: &Diagnostic) -> Result<(), String> {
         }
         Ok(())
     } else if m.starts_with("the reduced mass matrix N is singular") {
-        // Singular at every shape: at shapes of our own, parameters at their defaults.
-        for filling in 0..2 {
-            let mut p = point(spec, &[], filling);
+        // Singular at every shape: at the example printed, if any, and at shapes of our own,
+        // parameters at their defaults.
+        let example = m
+            .find("(for example at ")
+            .map(|at| pairs(&m[at + 16..at + m[at..].find(')').unwrap()]));
+        let tried = [
+            (example.clone().unwrap_or_default(), 0),
+            (Vec::new(), 0),
+            (Vec::new(), 1),
+        ];
+        for (named, filling) in tried {
+            let mut p = point(spec, &named, filling);
             p.params = spec.parameters.iter().map(|q| c(q.value)).collect();
             let entries = reduced(spec, "the mass matrix N", &p);
             let rows: Vec<Vec<f64>> = (0..k)
@@ -514,14 +525,6 @@ fn freedom(spec: &Spec, m: &str) -> Result<(), String> {
         .unwrap();
     let direction_text = &m[m.find("the velocity ").unwrap() + 13..m.find(" (at ").unwrap()];
     let at_text = &m[m.find(" (at ").unwrap() + 5..m.find(") satisfies").unwrap()];
-    let pairs = |text: &str| -> Vec<(String, f64)> {
-        text.split(", ")
-            .map(|item| {
-                let (name, v) = item.split_once(" = ").unwrap();
-                (name.to_string(), v.parse().unwrap())
-            })
-            .collect()
-    };
     // Components left out are zero.
     let mut d = vec![0.0; n];
     for (name, v) in pairs(direction_text) {
@@ -607,7 +610,7 @@ fn every_refusal_with_a_witness_is_true() {
     assert!(failures.is_empty(), "refusals not borne out:\n{}", failures.join("\n"));
     // Every identity check of the generator is exercised by at least one spec here.
     assert!(
-        checked.len() >= 22,
+        checked.len() >= 24,
         "only {} refusals checked: {checked:?}",
         checked.len()
     );
@@ -698,6 +701,8 @@ fn refusals_of_corrected_specs_are_caught() {
         ("knife_edge_without_steering.toml", "-sin(theta)*x_dot + cos(theta)*y_dot", "cos(theta)*x_dot + sin(theta)*y_dot"),
         ("singular_n.toml", "(x_dot + y_dot)^2/2", "(x_dot^2 + y_dot^2)/2"),
         ("dependent_quasi_velocities.toml", "a + 2*b", "0*a + 0*b"),
+        ("singular_n_with_shapes.toml", "(x_dot + y_dot)^2", "(x_dot^2 + y_dot^2)"),
+        ("row_constraint_violated.toml", "y_dot = \"u*sin(theta) + w\"", "y_dot = \"u*sin(theta)\""),
         ("shape_not_invertible.toml", "s = \"2*a\"", "s = \"2*b\""),
         ("shape_not_linear.toml", "s = \"sin(b)\"", "s = \"b\""),
     ];
