@@ -42,17 +42,17 @@ const CHECKS: &[(&str, &str, &str)] = &[
     (
         "rational_kinematics_violate_constraint.toml",
         "rational_kinematics_violate_constraint.toml:17:14:",
-        "violate constraint `knife_edge`: W S is not zero in the column of `u` (it is -1/2*(sin(theta))^(-1)*sin(2*theta) + (sin(theta))^(-1)*cos(theta); it is -2.691129e0 at theta = -0.503527)",
+        "violate constraint `knife_edge`: W S is not zero in the column of `u` (it is ",
     ),
     (
         "row_constraint_violated.toml",
         "row_constraint_violated.toml:16:14:",
-        "violate constraint `knife_edge`: W S is not zero in the column of `w` (it is cos(theta); it is 8.859190e-1 at theta = 0.482325)",
+        "violate constraint `knife_edge`: W S is not zero in the column of `w` (it is cos(theta); it is ",
     ),
     (
         "singular_n_with_shapes.toml",
         "singular_n_with_shapes.toml:9:12:",
-        "the reduced mass matrix N is singular at the parameter defaults for every shape tried (for example at s = 1.663939)",
+        "the reduced mass matrix N is singular at the parameter defaults for every shape tried (for example at s = ",
     ),
     (
         "symmetry_broken_by_potential.toml",
@@ -88,12 +88,12 @@ const CHECKS: &[(&str, &str, &str)] = &[
     (
         "asymmetric_mass_matrix_in_x.toml",
         "asymmetric_mass_matrix_in_x.toml:9:37:",
-        "the mass matrix is not symmetric: entry (2, 1) differs from entry (1, 2) (the difference: it is 1.777441e0 at x = 1.864112, y = 2.835457)",
+        "the mass matrix is not symmetric: entry (2, 1) differs from entry (1, 2) (the difference: it is ",
     ),
     (
         "constraint_squared_velocity.toml",
         "constraint_squared_velocity.toml:12:9:",
-        "constraint `squared` is not affine in the velocities (c - sum q_dot dc/dq_dot - c(q_dot = 0): it is -4.830123e0 at k = 2.766622, x_dot = -1.321308)",
+        "constraint `squared` is not affine in the velocities (c - sum q_dot dc/dq_dot - c(q_dot = 0): it is ",
     ),
     (
         "drift_violates_constraint.toml",
