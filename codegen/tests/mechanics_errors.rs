@@ -126,6 +126,16 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "the applied force still depends on group coordinate `y` after reduction",
     ),
     (
+        "kinematics_product_of_velocities.toml",
+        "kinematics_product_of_velocities.toml:12:25:",
+        "the kinematics must be affine in the quasi-velocities",
+    ),
+    (
+        "offset_mass_depends_on_group.toml",
+        "offset_mass_depends_on_group.toml:24:11:",
+        "the mass matrix N still depends on group coordinate `theta` after reduction (its derivative in `theta`: it is ",
+    ),
+    (
         "knife_edge_without_steering.toml",
         "knife_edge_without_steering.toml:17:14:",
         "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1",

@@ -610,7 +610,7 @@ fn every_refusal_with_a_witness_is_true() {
     assert!(failures.is_empty(), "refusals not borne out:\n{}", failures.join("\n"));
     // Every identity check of the generator is exercised by at least one spec here.
     assert!(
-        checked.len() >= 24,
+        checked.len() >= 26,
         "only {} refusals checked: {checked:?}",
         checked.len()
     );
@@ -703,6 +703,8 @@ fn refusals_of_corrected_specs_are_caught() {
         ("dependent_quasi_velocities.toml", "a + 2*b", "0*a + 0*b"),
         ("singular_n_with_shapes.toml", "(x_dot + y_dot)^2", "(x_dot^2 + y_dot^2)"),
         ("row_constraint_violated.toml", "y_dot = \"u*sin(theta) + w\"", "y_dot = \"u*sin(theta)\""),
+        ("kinematics_product_of_velocities.toml", "a*v*w*cos(x)", "a*w*cos(x)"),
+        ("offset_mass_depends_on_group.toml", "[\"x + l*cos(theta)\", \"y + l*sin(theta)\"]", "[\"x + l\", \"y\"]"),
         ("shape_not_invertible.toml", "s = \"2*a\"", "s = \"2*b\""),
         ("shape_not_linear.toml", "s = \"sin(b)\"", "s = \"b\""),
     ];
