@@ -537,9 +537,10 @@ fn freedom(spec: &Spec, m: &str) -> Result<(), String> {
     }
     let mut p = point(spec, &pairs(at_text), 0);
     p.params = spec.parameters.iter().map(|q| c(q.value)).collect();
-    // Each component is rounded to 6 decimals: a product with a unit vector may be off by
-    // sqrt(n) * 5e-7 of the other's length.
-    let slack = 2.0 * (n as f64).sqrt() * POINT_ROUNDING;
+    // Each component is rounded to 6 decimals, so a product with a unit vector may be off by
+    // sqrt(n) * 5e-7 of the other's length; the rounded coordinates move W and S by about as much
+    // again.
+    let slack = 4.0 * (n as f64).sqrt() * POINT_ROUNDING;
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
     let dot = |v: &[f64]| v.iter().zip(&d).map(|(x, y)| x * y).sum::<f64>();
     if (norm(&d) - 1.0).abs() > slack {
@@ -594,7 +595,7 @@ fn bad_specs() -> Vec<String> {
 }
 
 #[test]
-fn every_refusal_with_a_witness_is_true() {
+fn every_refusal_is_true() {
     let mut checked = Vec::new();
     let mut failures = Vec::new();
     for file in bad_specs() {
