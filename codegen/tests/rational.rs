@@ -96,3 +96,16 @@ fn a_chart_singularity_does_not_block_a_correct_spec() {
     let (vr, w, r) = (0.4, -1.3, 0.8);
     assert_close(&rhs(&m, &[vr, w, r]), &[r * w * w, -2.0 * vr * w / r, vr], "rhs");
 }
+
+/// The mass matrix of this T, its second derivatives in the velocities, is constant as a function
+/// but not in form: it keeps x_dot and y_dot, which N = S^T M S never replaces by the kinematics,
+/// so N (and the right-hand side) come out NaN at every state while the spec is accepted.
+#[test]
+#[ignore = "generator bug: N keeps the coordinate velocities of a kinetic energy under a radical"]
+fn a_kinetic_energy_under_a_radical_of_a_square() {
+    let m = model("sqrt_of_square_kinetic.toml");
+    let mut n = vec![0.0; 4];
+    m.mass_matrix(&[1.0, 2.0], &mut n);
+    assert_close(&n, &[1.0, 0.0, 0.0, 1.0], "N");
+    assert_close(&rhs(&m, &[1.0, 2.0]), &[0.0, 0.0], "rhs");
+}
