@@ -443,7 +443,10 @@ fn check(spec: &Spec, d: &Diagnostic) -> Result<(), String> {
                 .map(|a| (0..k).map(|b| entries[a * k + b].re).collect())
                 .collect();
             if rank(&rows) == k {
-                return Err(format!("N is regular at {p:?}: {rows:?}"));
+                return Err(format!(
+                    "N is regular at the shapes {:?}: {rows:?}",
+                    p.shape.iter().map(|s| s.re).collect::<Vec<_>>()
+                ));
             }
         }
         Ok(())
@@ -719,5 +722,33 @@ fn refusals_of_corrected_specs_are_caught() {
             check(&spec, &d).is_err(),
             "{file}: the refusal passed against the corrected spec: {d}"
         );
+    }
+}
+
+/// A regular N whose entries differ by fourteen orders of magnitude (a heavy body and a light
+/// one, in SI units): the generator calls it singular, because its pivots are measured against the
+/// largest entry of the whole matrix, not against their own row and column.
+#[test]
+#[ignore = "generator bug: a regular but badly scaled N is refused as singular"]
+fn a_badly_scaled_regular_n_is_not_refused() {
+    let source = r#"
+[model]
+name = "heavy_and_light"
+[parameters]
+M = 1e7
+m = 1e-7
+[coordinates]
+names = ["x", "y"]
+[energy]
+kinetic = "(M*x_dot^2 + m*y_dot^2)/2"
+[reduction]
+velocities = ["vx", "vy"]
+kinematics = { x_dot = "vx", y_dot = "vy" }
+group = ["x", "y"]
+state = ["vx", "vy"]
+"#;
+    let spec = Spec::parse("heavy_and_light.toml", source).unwrap();
+    if let Err(d) = codegen::program(&spec) {
+        check(&spec, &d).unwrap_or_else(|why| panic!("a false refusal: {d}\n  {why}"));
     }
 }
