@@ -451,26 +451,8 @@ fn check(spec: &Spec, d: &Diagnostic) -> Result<(), String> {
         }
         Ok(())
     } else if m.contains("cannot be solved for the coordinates") {
-        // [E_group; C] q = [g; s - s0] is singular: its rows, read off the affine shapes.
-        let p = point(spec, &[], 0);
-        let zero = Point {
-            q: vec![c(0.0); n],
-            ..p.clone()
-        };
-        let mut rows: Vec<Vec<f64>> = spec
-            .reduction
-            .group
-            .iter()
-            .map(|(g, _)| (0..n).map(|j| if j == *g { 1.0 } else { 0.0 }).collect())
-            .collect();
-        for shape in &spec.reduction.shape {
-            let offset = eval(spec, &shape.expr, &zero).re;
-            rows.push(
-                (0..n)
-                    .map(|j| eval(spec, &shape.expr, &zero.with(Slot::Q(j), c(1.0))).re - offset)
-                    .collect(),
-            );
-        }
+        // [E_group; C] q = [g; s - s0] is singular.
+        let (rows, _) = common::shape_system(spec, &point(spec, &[], 0));
         if rank(&rows) < n {
             Ok(())
         } else {

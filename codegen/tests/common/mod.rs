@@ -7,8 +7,6 @@
 //! (the outermost); derivatives inside it are central differences with Richardson extrapolation,
 //! or exact differences where the function is known affine or quadratic in that variable.
 
-#![allow(dead_code)]
-
 use model_spec::{BinOp, Expr, ExprKind, Func, Kinetic, Name, RawExpr, RawKind, Spec};
 use num_traits::ToPrimitive;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -305,30 +303,40 @@ pub fn kinetic(spec: &Spec, p: &Point, qdot: &[C]) -> C {
     }
 }
 
-/// `q(g, s)`: the coordinates from the group coordinates (their entries of `p.q`) and the shape
-/// variables, solving the affine shape definitions numerically (the generator solves them
-/// exactly). Returns `p` with its `q` replaced.
-pub fn coordinates_of_shapes(spec: &Spec, p: &Point) -> Point {
+/// The rows of `[E_group; C]` and the offsets `[0; s0]` of the system `[E_group; C] q = [g; s - s0]`
+/// that the affine shape definitions `s = C q + s0` and the group coordinates `g` make, read off
+/// by evaluating the shapes at `q = 0` and at the unit vectors.
+pub fn shape_system(spec: &Spec, p: &Point) -> (Vec<Vec<f64>>, Vec<f64>) {
     let n = spec.coordinates.len();
     let red = &spec.reduction;
     let zero = Point {
         q: vec![c(0.0); n],
         ..p.clone()
     };
-    let mut a = vec![vec![0.0; n]; n];
-    let mut rhs = vec![c(0.0); n];
-    for (row, (g, _)) in red.group.iter().enumerate() {
-        a[row][*g] = 1.0;
-        rhs[row] = p.q[*g];
-    }
-    for (k, shape) in red.shape.iter().enumerate() {
-        let row = red.group.len() + k;
+    let mut rows: Vec<Vec<f64>> = red
+        .group
+        .iter()
+        .map(|(g, _)| (0..n).map(|j| if j == *g { 1.0 } else { 0.0 }).collect())
+        .collect();
+    let mut offsets = vec![0.0; red.group.len()];
+    for shape in &red.shape {
         let offset = eval(spec, &shape.expr, &zero).re;
-        for j in 0..n {
-            a[row][j] = eval(spec, &shape.expr, &zero.with(Slot::Q(j), c(1.0))).re - offset;
-        }
-        rhs[row] = p.shape[k] - c(offset);
+        let at_unit = |j: usize| eval(spec, &shape.expr, &zero.with(Slot::Q(j), c(1.0))).re;
+        rows.push((0..n).map(|j| at_unit(j) - offset).collect());
+        offsets.push(offset);
     }
+    (rows, offsets)
+}
+
+/// `q(g, s)`: the coordinates from the group coordinates (their entries of `p.q`) and the shape
+/// variables, solving [`shape_system`] numerically (the generator solves it exactly). Returns
+/// `p` with its `q` replaced.
+pub fn coordinates_of_shapes(spec: &Spec, p: &Point) -> Point {
+    let n = spec.coordinates.len();
+    let red = &spec.reduction;
+    let (mut a, offsets) = shape_system(spec, p);
+    let mut rhs: Vec<C> = red.group.iter().map(|(g, _)| p.q[*g]).collect();
+    rhs.extend(p.shape.iter().zip(&offsets[red.group.len()..]).map(|(s, o)| *s - c(*o)));
     // Gauss-Jordan with partial pivoting; the generator has already found the system regular.
     for col in 0..n {
         let pivot = (col..n)
@@ -336,12 +344,11 @@ pub fn coordinates_of_shapes(spec: &Spec, p: &Point) -> Point {
             .unwrap();
         a.swap(col, pivot);
         rhs.swap(col, pivot);
+        let pivot_row = a[col].clone();
         for r in 0..n {
             if r != col {
-                let f = a[r][col] / a[col][col];
-                for j in 0..n {
-                    a[r][j] -= f * a[col][j];
-                }
+                let f = a[r][col] / pivot_row[col];
+                a[r].iter_mut().zip(&pivot_row).for_each(|(x, p)| *x -= f * p);
                 rhs[r] = rhs[r] - rhs[col].scale(f);
             }
         }
