@@ -136,6 +136,11 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "the mass matrix N still depends on group coordinate `theta` after reduction (its derivative in `theta`: it is ",
     ),
     (
+        "shape_rate_depends_on_group.toml",
+        "shape_rate_depends_on_group.toml:16:11:",
+        "the rate of shape `x` still depends on group coordinate `y` after reduction",
+    ),
+    (
         "knife_edge_without_steering.toml",
         "knife_edge_without_steering.toml:17:14:",
         "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1",

@@ -282,6 +282,14 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
             }
             project(&force, false)
         }
+        shape if shape.starts_with("the rate of shape `") => {
+            // s' = C q_dot at the kinematics, C read off the affine shape definitions.
+            let name = quoted(shape, "the rate of shape");
+            let row = spec.reduction.group.len() + spec.reduction.shape.iter().position(|s| s.name == name).unwrap();
+            let (system, _) = common::shape_system(spec, &p);
+            let v = rates(&p);
+            vec![system[row].iter().zip(&v).fold(c(0.0), |acc, (c, v)| acc + v.scale(*c))]
+        }
         other => panic!("no independent computation of {other} after reduction"),
     }
 }
@@ -596,7 +604,7 @@ fn every_refusal_is_true() {
     assert!(failures.is_empty(), "refusals not borne out:\n{}", failures.join("\n"));
     // Every identity check of the generator is exercised by at least one spec here.
     assert!(
-        checked.len() >= 26,
+        checked.len() >= 27,
         "only {} refusals checked: {checked:?}",
         checked.len()
     );
@@ -691,6 +699,7 @@ fn refusals_of_corrected_specs_are_caught() {
         ("row_constraint_violated.toml", "y_dot = \"u*sin(theta) + w\"", "y_dot = \"u*sin(theta)\""),
         ("kinematics_product_of_velocities.toml", "a*v*w*cos(x)", "a*w*cos(x)"),
         ("offset_mass_depends_on_group.toml", "[\"x + l*cos(theta)\", \"y + l*sin(theta)\"]", "[\"x + l\", \"y\"]"),
+        ("shape_rate_depends_on_group.toml", "\"-sin(y)*x_dot + cos(y)*z_dot\"\n[reduction]\nvelocities = [\"v\", \"w\"]\nkinematics = { x_dot = \"v*cos(y)\", z_dot = \"v*sin(y)\"", "\"z_dot\"\n[reduction]\nvelocities = [\"v\", \"w\"]\nkinematics = { x_dot = \"v\", z_dot = \"0\""),
         ("shape_not_invertible.toml", "s = \"2*a\"", "s = \"2*b\""),
         ("shape_not_linear.toml", "s = \"sin(b)\"", "s = \"b\""),
     ];
