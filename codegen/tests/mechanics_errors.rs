@@ -141,6 +141,11 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "the rate of shape `x` still depends on group coordinate `y` after reduction",
     ),
     (
+        "energy_depends_on_group.toml",
+        "energy_depends_on_group.toml:17:11:",
+        "the energy still depends on group coordinate `x` after reduction",
+    ),
+    (
         "knife_edge_without_steering.toml",
         "knife_edge_without_steering.toml:17:14:",
         "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1",

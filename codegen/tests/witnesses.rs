@@ -5,7 +5,9 @@
 //! have vanished (`it is V at name = x, ...`). Here that quantity is recomputed from the spec's
 //! expression trees by the evaluator of `common`, which shares nothing with the symbolic core:
 //! the derivatives are complex steps and finite differences, not symbolic ones, and the reduced
-//! quantities (`N`, the forces of Maggi's equations) are rebuilt numerically. It must be nonzero
+//! quantities (the potential, `N`, the conservative, dissipative and applied forces of Maggi's
+//! equations, the energy, the rates of the shapes) are rebuilt numerically in the group and shape
+//! coordinates. It must be nonzero
 //! at the printed point and agree with the printed value to the digits the rounding of the point
 //! and of the value allow. Names the witness leaves out are ones the symbolic core found the
 //! quantity not to depend on: they get two different fillings, and the value must not change
@@ -208,6 +210,7 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
     };
     match what {
         "the potential" => vec![potential(&p)],
+        "the energy" => vec![kinetic(spec, &p, &rates(&p)) + potential(&p)],
         "the mass matrix N" => {
             // N = S^T M S by polarization of T(v) = v^T M v / 2 along the columns of S.
             let cols: Vec<Vec<C>> = (0..k).map(|a| s_column(spec, a, &p)).collect();
@@ -604,7 +607,7 @@ fn every_refusal_is_true() {
     assert!(failures.is_empty(), "refusals not borne out:\n{}", failures.join("\n"));
     // Every identity check of the generator is exercised by at least one spec here.
     assert!(
-        checked.len() >= 27,
+        checked.len() >= 28,
         "only {} refusals checked: {checked:?}",
         checked.len()
     );
@@ -700,6 +703,7 @@ fn refusals_of_corrected_specs_are_caught() {
         ("kinematics_product_of_velocities.toml", "a*v*w*cos(x)", "a*w*cos(x)"),
         ("offset_mass_depends_on_group.toml", "[\"x + l*cos(theta)\", \"y + l*sin(theta)\"]", "[\"x + l\", \"y\"]"),
         ("shape_rate_depends_on_group.toml", "\"-sin(y)*x_dot + cos(y)*z_dot\"\n[reduction]\nvelocities = [\"v\", \"w\"]\nkinematics = { x_dot = \"v*cos(y)\", z_dot = \"v*sin(y)\"", "\"z_dot\"\n[reduction]\nvelocities = [\"v\", \"w\"]\nkinematics = { x_dot = \"v\", z_dot = \"0\""),
+        ("energy_depends_on_group.toml", "\"x_dot - c*x\"\n[reduction]\nvelocities = [\"v\"]\nkinematics = { x_dot = \"c*x\"", "\"x_dot - c*y\"\n[reduction]\nvelocities = [\"v\"]\nkinematics = { x_dot = \"c*y\""),
         ("shape_not_invertible.toml", "s = \"2*a\"", "s = \"2*b\""),
         ("shape_not_linear.toml", "s = \"sin(b)\"", "s = \"b\""),
     ];
