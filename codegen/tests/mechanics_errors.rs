@@ -146,6 +146,11 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "the energy still depends on group coordinate `x` after reduction",
     ),
     (
+        "time_dependent_force_depends_on_group.toml",
+        "time_dependent_force_depends_on_group.toml:17:11:",
+        "the time-dependent force still depends on group coordinate `y` after reduction",
+    ),
+    (
         "knife_edge_without_steering.toml",
         "knife_edge_without_steering.toml:17:14:",
         "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1",

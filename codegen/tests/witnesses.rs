@@ -5,8 +5,8 @@
 //! have vanished (`it is V at name = x, ...`). Here that quantity is recomputed from the spec's
 //! expression trees by the evaluator of `common`, which shares nothing with the symbolic core:
 //! the derivatives are complex steps and finite differences, not symbolic ones, and the reduced
-//! quantities (the potential, `N`, the conservative, dissipative and applied forces of Maggi's
-//! equations, the energy, the rates of the shapes) are rebuilt numerically in the group and shape
+//! quantities (the potential, `N`, the conservative, dissipative, applied and time-dependent
+//! forces of Maggi's equations, the energy, the rates of the shapes) are rebuilt numerically in the group and shape
 //! coordinates. It must be nonzero
 //! at the printed point and agree with the printed value to the digits the rounding of the point
 //! and of the value allow. Names the witness leaves out are ones the symbolic core found the
@@ -270,8 +270,11 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
                 .collect();
             project(&force, true)
         }
-        "the applied force" => {
-            // The generator sets apart the terms with explicit t; these specs have none.
+        "the applied force" | "the time-dependent force" => {
+            // The generator sets apart the terms with explicit t. Here a force expression is
+            // taken whole: one that mentions t is taken to have t in every term (a product such
+            // as A cos(Omega t) x, as in the specs here).
+            let timed = what == "the time-dependent force";
             let at = Point {
                 qdot: rates(&p),
                 ..p.clone()
@@ -280,8 +283,9 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
             for f in &spec.forces {
                 let mut uses_time = false;
                 f.expr.for_each_name(&mut |name, _| uses_time |= name == Name::Time);
-                assert!(!uses_time, "a time-dependent force is split by the generator");
-                force[f.coordinate] = force[f.coordinate] + eval(spec, &f.expr, &at);
+                if uses_time == timed {
+                    force[f.coordinate] = force[f.coordinate] + eval(spec, &f.expr, &at);
+                }
             }
             project(&force, false)
         }
@@ -607,7 +611,7 @@ fn every_refusal_is_true() {
     assert!(failures.is_empty(), "refusals not borne out:\n{}", failures.join("\n"));
     // Every identity check of the generator is exercised by at least one spec here.
     assert!(
-        checked.len() >= 28,
+        checked.len() >= 29,
         "only {} refusals checked: {checked:?}",
         checked.len()
     );
@@ -704,6 +708,8 @@ fn refusals_of_corrected_specs_are_caught() {
         ("offset_mass_depends_on_group.toml", "[\"x + l*cos(theta)\", \"y + l*sin(theta)\"]", "[\"x + l\", \"y\"]"),
         ("shape_rate_depends_on_group.toml", "\"-sin(y)*x_dot + cos(y)*z_dot\"\n[reduction]\nvelocities = [\"v\", \"w\"]\nkinematics = { x_dot = \"v*cos(y)\", z_dot = \"v*sin(y)\"", "\"z_dot\"\n[reduction]\nvelocities = [\"v\", \"w\"]\nkinematics = { x_dot = \"v\", z_dot = \"0\""),
         ("energy_depends_on_group.toml", "\"x_dot - c*x\"\n[reduction]\nvelocities = [\"v\"]\nkinematics = { x_dot = \"c*x\"", "\"x_dot - c*y\"\n[reduction]\nvelocities = [\"v\"]\nkinematics = { x_dot = \"c*y\""),
+        ("time_dependent_force_depends_on_group.toml", "A*cos(Omega*t)*x", "A*cos(Omega*t)*(x - y)"),
+        ("applied_force_depends_on_group.toml", "-k*x*cos(x)", "-k*(x - y)*cos(x - y)"),
         ("shape_not_invertible.toml", "s = \"2*a\"", "s = \"2*b\""),
         ("shape_not_linear.toml", "s = \"sin(b)\"", "s = \"b\""),
     ];
