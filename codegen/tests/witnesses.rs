@@ -6,13 +6,13 @@
 //! expression trees by the evaluator of `common`, which shares nothing with the symbolic core:
 //! the derivatives are complex steps and finite differences, not symbolic ones, and the reduced
 //! quantities (the potential, `N`, the conservative, dissipative, applied and time-dependent
-//! forces of Maggi's equations, the energy, the rates of the shapes) are rebuilt numerically in the group and shape
-//! coordinates. It must be nonzero
-//! at the printed point and agree with the printed value to the digits the rounding of the point
-//! and of the value allow. Names the witness leaves out are ones the symbolic core found the
-//! quantity not to depend on: they get two different fillings, and the value must not change
-//! between them. An expression printed beside the witness (`W S ... (it is cos(2*theta); ...)`)
-//! is read back and must have the same value.
+//! forces of Maggi's equations, the energy, the rates of the shapes) are rebuilt numerically in
+//! the group and shape coordinates. It must be nonzero at the printed point and agree with the
+//! printed value to the digits the rounding of the point and of the value allow. Names the
+//! witness leaves out are ones the symbolic core found the quantity not to depend on: they get
+//! two different fillings, and the value must not change between them. An expression printed
+//! beside the witness (`W S ... (it is cos(2*theta); ...)`) is read back and must have the same
+//! value.
 //!
 //! The refusals without a witness point (dependent quasi-velocities, a singular `N`, shape
 //! variables that are not affine or do not determine the coordinates) are checked at points of
