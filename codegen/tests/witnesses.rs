@@ -631,10 +631,11 @@ fn altered_witnesses_are_caught() {
             d.message.contains(&printed),
             "{file}: the value is not printed as parsed"
         );
-        // The value off in its fourth significant digit.
+        // The value off in its fifth significant digit (the rounding of the point allows a few units
+        // of the seventh, or of the sixth where the quantity is steep).
         let wrong_value = d
             .message
-            .replacen(&printed, &format!("it is {:.6e}", w.value * 1.001), 1);
+            .replacen(&printed, &format!("it is {:.6e}", w.value * 1.0001), 1);
         // The first coordinate of the point moved by 0.01.
         let mut variants = vec![wrong_value];
         if let Some((name, v)) = w.point.first() {
