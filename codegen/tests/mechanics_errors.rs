@@ -40,6 +40,21 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "violate constraint `knife_edge`",
     ),
     (
+        "rational_kinematics_violate_constraint.toml",
+        "rational_kinematics_violate_constraint.toml:17:14:",
+        "violate constraint `knife_edge`: W S is not zero in the column of `u` (it is ",
+    ),
+    (
+        "row_constraint_violated.toml",
+        "row_constraint_violated.toml:16:14:",
+        "violate constraint `knife_edge`: W S is not zero in the column of `w` (it is cos(theta); it is ",
+    ),
+    (
+        "singular_n_with_shapes.toml",
+        "singular_n_with_shapes.toml:9:12:",
+        "the reduced mass matrix N is singular at the parameter defaults for every shape tried (for example at s = ",
+    ),
+    (
         "symmetry_broken_by_potential.toml",
         "symmetry_broken_by_potential.toml:7:14:",
         "symmetry is not one",
@@ -69,6 +84,76 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "kinematics_add_a_constraint.toml",
         "kinematics_add_a_constraint.toml:13:14:",
         "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1; the velocity x_dot = 0.707107, y_dot = -0.707107",
+    ),
+    (
+        "asymmetric_mass_matrix_in_x.toml",
+        "asymmetric_mass_matrix_in_x.toml:9:37:",
+        "the mass matrix is not symmetric: entry (2, 1) differs from entry (1, 2) (the difference: it is ",
+    ),
+    (
+        "constraint_squared_velocity.toml",
+        "constraint_squared_velocity.toml:12:9:",
+        "constraint `squared` is not affine in the velocities (c - sum q_dot dc/dq_dot - c(q_dot = 0): it is ",
+    ),
+    (
+        "drift_violates_constraint.toml",
+        "drift_violates_constraint.toml:17:14:",
+        "the kinematics violate constraint `belt`: W s + b is not zero",
+    ),
+    (
+        "potential_breaks_symmetry_after_reduction.toml",
+        "potential_breaks_symmetry_after_reduction.toml:11:14:",
+        "the potential still depends on group coordinate `y` after reduction (its derivative in `y`: it is",
+    ),
+    (
+        "mass_matrix_depends_on_group.toml",
+        "mass_matrix_depends_on_group.toml:14:11:",
+        "the mass matrix N still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "conservative_force_depends_on_group.toml",
+        "conservative_force_depends_on_group.toml:14:11:",
+        "the conservative force still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "dissipative_force_depends_on_group.toml",
+        "dissipative_force_depends_on_group.toml:15:11:",
+        "the dissipative force still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "applied_force_depends_on_group.toml",
+        "applied_force_depends_on_group.toml:15:11:",
+        "the applied force still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "kinematics_product_of_velocities.toml",
+        "kinematics_product_of_velocities.toml:12:25:",
+        "the kinematics must be affine in the quasi-velocities",
+    ),
+    (
+        "offset_mass_depends_on_group.toml",
+        "offset_mass_depends_on_group.toml:24:11:",
+        "the mass matrix N still depends on group coordinate `theta` after reduction (its derivative in `theta`: it is ",
+    ),
+    (
+        "shape_rate_depends_on_group.toml",
+        "shape_rate_depends_on_group.toml:16:11:",
+        "the rate of shape `x` still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "energy_depends_on_group.toml",
+        "energy_depends_on_group.toml:17:11:",
+        "the energy still depends on group coordinate `x` after reduction",
+    ),
+    (
+        "time_dependent_force_depends_on_group.toml",
+        "time_dependent_force_depends_on_group.toml:17:11:",
+        "the time-dependent force still depends on group coordinate `y` after reduction",
+    ),
+    (
+        "knife_edge_without_steering.toml",
+        "knife_edge_without_steering.toml:17:14:",
+        "the kinematics add a constraint of their own: the constraints allow 2 independent velocities, the kinematics give 1",
     ),
     (
         "dependent_quasi_velocities.toml",
