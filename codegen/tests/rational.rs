@@ -101,7 +101,6 @@ fn a_chart_singularity_does_not_block_a_correct_spec() {
 /// but not in form: it keeps x_dot and y_dot, which N = S^T M S never replaces by the kinematics,
 /// so N (and the right-hand side) come out NaN at every state while the spec is accepted.
 #[test]
-#[ignore = "generator bug: N keeps the coordinate velocities of a kinetic energy under a radical"]
 fn a_kinetic_energy_under_a_radical_of_a_square() {
     let m = model("sqrt_of_square_kinetic.toml");
     let mut n = vec![0.0; 4];

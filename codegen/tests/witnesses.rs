@@ -731,7 +731,6 @@ fn refusals_of_corrected_specs_are_caught() {
 /// one, in SI units): the generator calls it singular, because its pivots are measured against the
 /// largest entry of the whole matrix, not against their own row and column.
 #[test]
-#[ignore = "generator bug: a regular but badly scaled N is refused as singular"]
 fn a_badly_scaled_regular_n_is_not_refused() {
     let source = r#"
 [model]

@@ -25,7 +25,8 @@ use std::fmt;
 
 use super::symbols::SymbolTable;
 use crate::symbolic::budget::{self, Budget};
-use crate::symbolic::{Expr, Symbol};
+use crate::symbolic::{Expr, Rational, Symbol};
+use std::collections::BTreeMap;
 
 /// Sample points tried for a witness.
 const SAMPLES: u64 = 24;
@@ -71,6 +72,27 @@ impl fmt::Display for Witness {
     }
 }
 
+/// Why an expression could not be written without some symbols.
+pub enum Dependence {
+    /// It depends on this one: its derivative there is the witness.
+    Depends(Symbol, Witness),
+    /// It does not depend on it, but has a zero denominator at every value tried.
+    NoRegularValue(Symbol),
+}
+
+/// The values a symbol is set to when an expression is independent of it, simplest first: 0
+/// makes sines vanish and cosines one, pi/2 the other way round (the nutation angle of Euler
+/// angles, whose sine divides); the rational ones avoid the zeros of sines and cosines of every
+/// rational multiple of the symbol.
+fn regular_values() -> Vec<Expr> {
+    let q = |n: i64, d: i64| Expr::constant(Rational::new(n.into(), d.into()));
+    vec![Expr::zero(), Expr::pi().scale(&q_half()), q(1, 2), q(1, 3), q(2, 7)]
+}
+
+fn q_half() -> Rational {
+    Rational::new(1.into(), 2.into())
+}
+
 /// The identity checker of one derivation: the symbols and where to sample them.
 pub struct Identities<'a> {
     symbols: &'a SymbolTable,
@@ -99,6 +121,34 @@ impl<'a> Identities<'a> {
             Some(w) if clear || exact_nonzero => Verdict::Fails(w),
             _ => Verdict::Holds,
         }
+    }
+
+    /// `e` written without `symbols`, when it does not depend on them.
+    ///
+    /// The canonical form may keep a symbol in an expression that does not depend on it
+    /// (`sin(theta)^-1 sin(theta) u`; the mass matrix of a body on SO(3) in Euler angles with body
+    /// velocities; the second derivatives of `sqrt((x_dot^2 + y_dot^2)^2)`). Then every
+    /// derivative `de/ds` vanishes identically (decided with a witness), and `e` equals its value
+    /// at any point where it is defined: the symbols are set, one by one, to the first of a few
+    /// simple values at which no denominator becomes exactly zero.
+    pub fn without(&self, e: &Expr, symbols: &[Symbol]) -> Result<Expr, Dependence> {
+        let present: Vec<Symbol> = symbols.iter().copied().filter(|s| e.depends_on(*s)).collect();
+        for &s in &present {
+            if let Verdict::Fails(w) = self.decide(&e.diff(s)) {
+                return Err(Dependence::Depends(s, w));
+            }
+        }
+        let mut out = e.clone();
+        for &s in &present {
+            let regular = regular_values()
+                .into_iter()
+                .find_map(|value| out.try_subs(&BTreeMap::from([(s, value)])).ok());
+            match regular {
+                Some(v) => out = v,
+                None => return Err(Dependence::NoRegularValue(s)),
+            }
+        }
+        Ok(out)
     }
 
     /// A value of symbol `s` at sample `k`.

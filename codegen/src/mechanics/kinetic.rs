@@ -7,9 +7,9 @@
 //!   `d r/dt = sum_k (d r/d q_k) q_dot_k`, then as for an expression.
 
 use super::convert::Converter;
-use super::identity::Verdict;
+use super::identity::{Dependence, Verdict};
 use super::too_large::Subject;
-use crate::symbolic::{Expr, Rational};
+use crate::symbolic::{Expr, Rational, Symbol};
 use model_spec::{Diagnostic, Kinetic};
 
 pub struct KineticEnergy {
@@ -119,10 +119,31 @@ fn from_energy(conv: &Converter, t: &Expr, span: model_spec::Span) -> Result<Kin
         ));
     }
     let n = conv.spec.coordinates.len();
-    let first: Vec<Expr> = (0..n).map(|i| t.diff(conv.symbols.coord_rate(i))).collect();
-    let mass = (0..n)
-        .map(|i| (0..n).map(|j| first[i].diff(conv.symbols.coord_rate(j))).collect())
-        .collect();
+    let rates: Vec<Symbol> = (0..n).map(|i| conv.symbols.coord_rate(i)).collect();
+    let first: Vec<Expr> = rates.iter().map(|v| t.diff(*v)).collect();
+    let mut mass = Vec::with_capacity(n);
+    for f in &first {
+        let mut row = Vec::with_capacity(n);
+        for v in &rates {
+            // T is quadratic, so its second derivatives do not depend on the velocities; a
+            // canonical form may still mention them (T under a radical of a square).
+            let entry = conv.identities.without(&f.diff(*v), &rates).map_err(|d| {
+                let what = match d {
+                    Dependence::Depends(s, w) => format!("depends on `{}` ({w})", conv.symbols.name(s)),
+                    Dependence::NoRegularValue(s) => {
+                        format!("is undefined at every value of `{}` tried", conv.symbols.name(s))
+                    }
+                };
+                conv.spec.diagnostic(
+                    span,
+                    format!("the mass matrix of this kinetic energy {what}"),
+                    Some("write T as a quadratic form in the velocities".into()),
+                )
+            })?;
+            row.push(entry);
+        }
+        mass.push(row);
+    }
     conv.fits(span, Subject::Derived("the mass matrix of this kinetic energy"))?;
     Ok(KineticEnergy { mass })
 }

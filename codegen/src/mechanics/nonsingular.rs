@@ -1,6 +1,8 @@
 //! `N` must be invertible where the model is used. The check is numerical, at the parameter
 //! defaults, at pseudo-random shape values (deterministic, the samples of [`super::identity`]):
-//! relative pivots of an LU factorization below `1e-12` mean singular. `N` depends on the shape
+//! relative pivots of an LU factorization below `1e-12` mean singular, after `N` is scaled
+//! symmetrically by its diagonal (`D^-1/2 N D^-1/2`), so that units do not decide: a mass of
+//! 1e7 beside one of 1e-7 is regular. `N` depends on the shape
 //! variables only, so the velocities need no sampling.
 //!
 //! A spec is refused only when `N` is singular at every sample: then it is singular everywhere
@@ -31,6 +33,7 @@ pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
             }
         };
         let mut n: Vec<f64> = eq.n.iter().flatten().map(|e| e.eval(&value)).collect();
+        equilibrate(&mut n, dim);
         let scale = n.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut piv = vec![0; dim];
         let regular = lu_factor(&mut n, dim, &mut piv);
@@ -58,4 +61,24 @@ pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
                 .into(),
         ),
     ))
+}
+
+/// `N <- D^-1/2 N D^-1/2` with `D` the magnitudes of the diagonal (entries with a zero or
+/// non-finite diagonal are left unscaled).
+fn equilibrate(n: &mut [f64], dim: usize) {
+    let scale: Vec<f64> = (0..dim)
+        .map(|i| {
+            let d = n[i * dim + i].abs();
+            if d > 0.0 && d.is_finite() {
+                d.sqrt().recip()
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    for i in 0..dim {
+        for j in 0..dim {
+            n[i * dim + j] *= scale[i] * scale[j];
+        }
+    }
 }

@@ -8,7 +8,7 @@
 //! unit rows in `N`.
 
 use super::convert::Converter;
-use super::identity::{Verdict, Witness};
+use super::identity::Dependence;
 use super::kinematics::Kinematics;
 use super::maggi::Projected;
 use super::too_large::Subject;
@@ -71,57 +71,6 @@ fn invert(mut a: Vec<Vec<Rational>>) -> Option<Vec<Vec<Rational>>> {
         }
     }
     Some(inv)
-}
-
-/// `e` written without the group coordinates, when it does not depend on them.
-///
-/// The canonical form may keep a group coordinate in an expression that does not depend on it
-/// (`sin(theta)^-1 sin(theta) u`, the mass matrix of a body on SO(3) in Euler angles with body
-/// velocities). Then every derivative `de/dg` vanishes identically (decided with a witness), and
-/// `e` equals its value at any point of the group where it is defined: the group coordinates are
-/// set, one by one, to the first of a few simple values at which no denominator becomes exactly
-/// zero.
-/// Why a group coordinate could not be dropped.
-enum GroupDependence {
-    /// `e` depends on it: its derivative there is the witness.
-    Depends(Symbol, Witness),
-    /// `e` does not depend on it, but has a zero denominator at every value tried.
-    NoRegularValue(Symbol),
-}
-
-fn drop_group(conv: &Converter, e: &Expr, group: &[Symbol]) -> Result<Expr, GroupDependence> {
-    let present: Vec<Symbol> = group.iter().copied().filter(|g| e.depends_on(*g)).collect();
-    for &g in &present {
-        if let Verdict::Fails(w) = conv.identities.decide(&e.diff(g)) {
-            return Err(GroupDependence::Depends(g, w));
-        }
-    }
-    let mut out = e.clone();
-    for &g in &present {
-        let regular = group_values()
-            .into_iter()
-            .find_map(|value| out.try_subs(&BTreeMap::from([(g, value)])).ok());
-        match regular {
-            Some(v) => out = v,
-            None => return Err(GroupDependence::NoRegularValue(g)),
-        }
-    }
-    Ok(out)
-}
-
-/// The values a group coordinate is set to when an expression is independent of it, simplest
-/// first: 0 makes sines vanish and cosines one, pi/2 the other way round (the nutation angle of
-/// Euler angles, whose sine divides); the rational ones avoid the zeros of sines and cosines of
-/// every rational multiple of the coordinate.
-fn group_values() -> Vec<Expr> {
-    let q = |n: i64, d: i64| Expr::constant(Rational::new(n.into(), d.into()));
-    vec![
-        Expr::zero(),
-        Expr::pi().scale(&Rational::new(1.into(), 2.into())),
-        q(1, 2),
-        q(1, 3),
-        q(2, 7),
-    ]
 }
 
 pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Result<ReducedEquations, Diagnostic> {
@@ -202,10 +151,10 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         .collect();
 
     let reduce_one = |e: &Expr| e.subs(&q_of);
-    let depends_on_group = |e: &Expr| drop_group(conv, e, &group);
-    let symmetry_error = |what: &str, dependence: GroupDependence, span| {
+    let depends_on_group = |e: &Expr| conv.identities.without(e, &group);
+    let symmetry_error = |what: &str, dependence: Dependence, span| {
         match dependence {
-        GroupDependence::Depends(g, w) => spec.diagnostic(
+        Dependence::Depends(g, w) => spec.diagnostic(
             span,
             format!(
                 "the declared symmetry is not one: {what} still depends on group coordinate `{}` after reduction (its derivative in `{}`: {w})",
@@ -214,7 +163,7 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
             ),
             Some("remove it from [reduction] group, or make the model independent of it".into()),
         ),
-        GroupDependence::NoRegularValue(g) => spec.diagnostic(
+        Dependence::NoRegularValue(g) => spec.diagnostic(
             span,
             format!(
                 "{what} does not depend on group coordinate `{}`, but is undefined at every value of it tried (0, 1/2, 1/3, 2/7, pi/2)",
