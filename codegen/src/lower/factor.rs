@@ -1,10 +1,46 @@
-//! Lowering canonical expressions onto a tape, with parameter-only factors hoisted.
+//! Lowering canonical expressions onto a tape, with parameter-only factors hoisted, and sums of
+//! kernels folded back into products where the sum would lose relative accuracy.
 //!
 //! Every expression is regrouped as `sum_s C_s(p) * s(xi, t)`, where `s` is a product of state
 //! atoms times at most one trigonometric kernel with a state-dependent argument, and `C_s` is a
 //! canonical expression in the parameters alone. Each distinct `C_s` (up to sign) becomes one
 //! precomputed constant, evaluated once per parameter set, so the per-call code only multiplies
 //! and adds; rational `C_s` become literals.
+//!
+//! # Products instead of sums
+//!
+//! The canonical form is a Fourier form: `b cos(Omega t) sin(theta)` is stored as
+//! `b/2 sin(Omega t + theta) - b/2 sin(Omega t - theta)`, and `sin(theta)^2` as
+//! `1/2 - 1/2 cos(2 theta)`. Evaluated as written, such a sum is the difference of two nearly
+//! equal numbers wherever the product is small (theta near 0 here; `sin(alpha - theta) +
+//! sin(alpha + theta)` near theta = pi/2), and loses relative accuracy as `eps / |value|`
+//! (6e-7 at theta = 1e-8; all of it for `1 - cos(2e-8)`, which is 0 in f64). A product of sines
+//! and cosines of exact (or once-rounded) arguments is accurate to a few ulps relative
+//! everywhere, so within each group of terms with the same state monomial, pairs of kernels are
+//! lowered as products by the sum-to-product identities, with `a = (u + v)/2`, `b = (u - v)/2`:
+//!
+//! ```text
+//! C sin u + C sin v = 2C sin a cos b        C sin u - C sin v = 2C cos a sin b
+//! C cos u + C cos v = 2C cos a cos b        C cos u - C cos v = -2C sin a sin b
+//! ```
+//!
+//! A term without a kernel is `cos 0` (so `C - C cos 2x = 2C sin x sin x`). The pair must have
+//! coefficients equal up to sign: then the sum vanishes on a whole hypersurface (`u = v` or
+//! `u = -v` modulo 2 pi for sines, `u +- v = pi` or `u = +-v` for cosines) on which the product's
+//! factors vanish individually; with coefficients `C` and `-rC`, `r != 1`, the sum is `(1 - r) C`
+//! times a kernel there and no such cancellation exists. The rule applies again to the
+//! products, as long as two of them differ in one kernel (`sin(Omega t) sin(theta) cos(delta)`
+//! is four kernels in canonical form, two products after one round, one after two), which is how
+//! sums of more kernels fold. A factor whose argument depends on parameters only (`sin alpha`)
+//! joins the hoisted coefficient. Among several partners of a kernel the one whose product has
+//! the fewest argument terms is taken (the first in canonical order on a tie): the products
+//! the canonical form came from have simpler arguments than the sums (`Omega t` and `theta`
+//! against `Omega t +- theta`), and their kernels are usually computed anyway.
+//!
+//! Kernels without such a partner stay as they are: the `cos(theta_i - theta_j)` of a chain,
+//! whose coefficients are distinct products of masses and lengths, keep their cost. Only the
+//! pairs with a cancellation are rewritten, and everything depends on the canonical form alone,
+//! so the tape stays deterministic.
 
 use super::tape::{Input, Op, Tape, Val};
 use crate::symbolic::{Atom, Expr, Func, Monomial, Rational, Symbol, Trig};
@@ -54,6 +90,52 @@ fn factor_expr(atom: &Atom, power: i32) -> Expr {
 
 type StateKey = (Vec<(Atom, i32)>, Trig);
 
+/// One term of a kernel group: a coefficient in the parameters and a product of kernels with
+/// state-dependent arguments (empty: the constant kernel).
+struct Item {
+    coefficient: Expr,
+    kernels: Vec<Trig>,
+}
+
+/// `(common, only_x, only_y)` if the sorted kernel lists differ in at most one kernel each.
+fn differ_in_one(x: &[Trig], y: &[Trig]) -> Option<(Vec<Trig>, Option<Trig>, Option<Trig>)> {
+    let (mut i, mut j) = (0, 0);
+    let (mut common, mut only_x, mut only_y) = (Vec::new(), Vec::new(), Vec::new());
+    loop {
+        match (x.get(i), y.get(j)) {
+            (Some(a), Some(b)) if a == b => {
+                common.push(a.clone());
+                i += 1;
+                j += 1;
+            }
+            (Some(a), Some(b)) if a < b => {
+                only_x.push(a.clone());
+                i += 1;
+            }
+            (Some(_), Some(b)) => {
+                only_y.push(b.clone());
+                j += 1;
+            }
+            (Some(a), None) => {
+                only_x.push(a.clone());
+                i += 1;
+            }
+            (None, Some(b)) => {
+                only_y.push(b.clone());
+                j += 1;
+            }
+            (None, None) => break,
+        }
+        if only_x.len() > 1 || only_y.len() > 1 {
+            return None;
+        }
+    }
+    if only_x.is_empty() && only_y.is_empty() {
+        return None;
+    }
+    Some((common, only_x.pop(), only_y.pop()))
+}
+
 /// Builds kernels: a tape plus the mapping from symbols to inputs.
 pub struct Lowerer<'a> {
     pub tape: Tape,
@@ -92,33 +174,135 @@ impl<'a> Lowerer<'a> {
 
     /// Value of `e` on the tape.
     pub fn lower(&mut self, e: &Expr) -> Val {
-        let mut groups: BTreeMap<StateKey, Expr> = BTreeMap::new();
+        let mut groups: BTreeMap<Vec<(Atom, i32)>, BTreeMap<Trig, Expr>> = BTreeMap::new();
         for (c, m, k) in e.terms() {
-            let (coefficient, key) = self.split_term(c, m, k);
-            let slot = groups.entry(key).or_default();
+            let (coefficient, (factors, trig)) = self.split_term(c, m, k);
+            let slot = groups.entry(factors).or_default().entry(trig).or_default();
             *slot = slot.add(&coefficient);
         }
         let mut acc: Option<Val> = None;
-        for ((factors, trig), coefficient) in groups {
-            if coefficient.is_zero() {
-                continue;
+        for (factors, kernels) in groups {
+            let items = kernels
+                .into_iter()
+                .filter(|(_, c)| !c.is_zero())
+                .map(|(trig, coefficient)| Item {
+                    coefficient,
+                    kernels: match trig {
+                        Trig::One => Vec::new(),
+                        k => vec![k],
+                    },
+                })
+                .collect();
+            for item in self.fold_pairs(items) {
+                let state_part = self.state_part(&factors, &item.kernels);
+                let (negative, magnitude) = self.coefficient_value(&item.coefficient);
+                let term = match (state_part, magnitude) {
+                    (Some(s), Some(c)) => self.tape.push(Op::Mul(c, s)),
+                    (Some(s), None) => s,
+                    (None, Some(c)) => c,
+                    (None, None) => self.tape.literal(1.0),
+                };
+                acc = Some(match (acc, negative) {
+                    (None, false) => term,
+                    (None, true) => self.tape.push(Op::Neg(term)),
+                    (Some(a), false) => self.tape.push(Op::Add(a, term)),
+                    (Some(a), true) => self.tape.push(Op::Sub(a, term)),
+                });
             }
-            let state_part = self.state_part(&factors, &trig);
-            let (negative, magnitude) = self.coefficient_value(&coefficient);
-            let term = match (state_part, magnitude) {
-                (Some(s), Some(c)) => self.tape.push(Op::Mul(c, s)),
-                (Some(s), None) => s,
-                (None, Some(c)) => c,
-                (None, None) => self.tape.literal(1.0),
-            };
-            acc = Some(match (acc, negative) {
-                (None, false) => term,
-                (None, true) => self.tape.push(Op::Neg(term)),
-                (Some(a), false) => self.tape.push(Op::Add(a, term)),
-                (Some(a), true) => self.tape.push(Op::Sub(a, term)),
-            });
         }
         acc.unwrap_or_else(|| self.tape.literal(0.0))
+    }
+
+    /// Folds pairs of kernels back into products (see the module documentation), until no pair
+    /// is left. Each pass takes the first item, in canonical order, that has a partner, and the
+    /// partner whose product has the cheapest arguments (the first such in canonical order), so
+    /// the result depends only on the canonical form.
+    fn fold_pairs(&self, mut items: Vec<Item>) -> Vec<Item> {
+        'pass: loop {
+            for i in 0..items.len() {
+                let mut best: Option<(usize, u64, Item)> = None;
+                for j in i + 1..items.len() {
+                    let Some((cost, folded)) = self.fold(&items[i], &items[j]) else {
+                        continue;
+                    };
+                    if best.as_ref().is_none_or(|(_, c, _)| cost < *c) {
+                        best = Some((j, cost, folded));
+                    }
+                }
+                if let Some((j, _, folded)) = best {
+                    items.remove(j);
+                    if folded.coefficient.is_zero() {
+                        items.remove(i);
+                    } else {
+                        items[i] = folded;
+                    }
+                    continue 'pass;
+                }
+            }
+            return items;
+        }
+    }
+
+    /// `x + y` as one product, if the two differ in one kernel of the same kind (a missing
+    /// kernel being `cos 0`) and their coefficients are equal up to sign; with the cost of the
+    /// product's new arguments (their terms; one argument counted once).
+    fn fold(&self, x: &Item, y: &Item) -> Option<(u64, Item)> {
+        let sign = if x.coefficient == y.coefficient {
+            1
+        } else if x.coefficient == y.coefficient.neg() {
+            -1
+        } else {
+            return None;
+        };
+        let (common, kx, ky) = differ_in_one(&x.kernels, &y.kernels)?;
+        let zero = Expr::zero();
+        let (sine, u, v) = match (&kx, &ky) {
+            (Some(Trig::Sin(u)), Some(Trig::Sin(v))) => (true, u, v),
+            (Some(Trig::Cos(u)), Some(Trig::Cos(v))) => (false, u, v),
+            (Some(Trig::Cos(u)), None) => (false, u, &zero),
+            (None, Some(Trig::Cos(v))) => (false, &zero, v),
+            _ => return None,
+        };
+        let half = Rational::new(1.into(), 2.into());
+        let a = u.add(v).scale(&half);
+        let b = u.sub(v).scale(&half);
+        // sin u + sin v = 2 sin a cos b      sin u - sin v = 2 cos a sin b
+        // cos u + cos v = 2 cos a cos b      cos u - cos v = -2 sin a sin b
+        let (fa, fb, factor) = match (sine, sign) {
+            (true, 1) => (a.sin(), b.cos(), 2),
+            (true, _) => (a.cos(), b.sin(), 2),
+            (false, 1) => (a.cos(), b.cos(), 2),
+            (false, _) => (a.sin(), b.sin(), -2),
+        };
+        let cost = if a == b || a == b.neg() {
+            a.len()
+        } else {
+            a.len() + b.len()
+        } as u64;
+        let mut coefficient = x.coefficient.scale(&Rational::from_integer(factor.into()));
+        let mut kernels = common;
+        for f in [fa, fb] {
+            let Some((c, _, k)) = f.terms().next().map(|(c, m, k)| (c.clone(), m.clone(), k.clone())) else {
+                // sin 0: the pair cancels exactly (not produced by distinct canonical kernels).
+                return Some((
+                    cost,
+                    Item {
+                        coefficient: Expr::zero(),
+                        kernels,
+                    },
+                ));
+            };
+            coefficient = coefficient.scale(&c);
+            match k {
+                Trig::One => {}
+                Trig::Sin(ref arg) | Trig::Cos(ref arg) if self.is_parametric(arg) => {
+                    coefficient = coefficient.mul(&k.to_expr());
+                }
+                k => kernels.push(k),
+            }
+        }
+        kernels.sort();
+        Some((cost, Item { coefficient, kernels }))
     }
 
     fn split_term(&self, c: &Rational, m: &Monomial, k: &Trig) -> (Expr, StateKey) {
@@ -159,7 +343,7 @@ impl<'a> Lowerer<'a> {
         (negative, Some(self.tape.input(Input::Constant(slot))))
     }
 
-    fn state_part(&mut self, factors: &[(Atom, i32)], trig: &Trig) -> Option<Val> {
+    fn state_part(&mut self, factors: &[(Atom, i32)], kernels: &[Trig]) -> Option<Val> {
         let mut acc: Option<Val> = None;
         for (atom, power) in factors {
             let base = self.atom(atom);
@@ -169,17 +353,24 @@ impl<'a> Lowerer<'a> {
                 Some(a) => self.tape.push(Op::Mul(a, v)),
             });
         }
-        let trig_value = match trig {
-            Trig::One => None,
-            Trig::Sin(a) => {
-                let x = self.lower(a);
-                Some(self.tape.push(Op::Sin(x)))
-            }
-            Trig::Cos(a) => {
-                let x = self.lower(a);
-                Some(self.tape.push(Op::Cos(x)))
-            }
-        };
+        let mut trig_value: Option<Val> = None;
+        for k in kernels {
+            let v = match k {
+                Trig::One => continue,
+                Trig::Sin(a) => {
+                    let x = self.lower(a);
+                    self.tape.push(Op::Sin(x))
+                }
+                Trig::Cos(a) => {
+                    let x = self.lower(a);
+                    self.tape.push(Op::Cos(x))
+                }
+            };
+            trig_value = Some(match trig_value {
+                None => v,
+                Some(t) => self.tape.push(Op::Mul(t, v)),
+            });
+        }
         match (acc, trig_value) {
             (Some(a), Some(t)) => Some(self.tape.push(Op::Mul(a, t))),
             (a, None) => a,
@@ -294,6 +485,115 @@ mod tests {
         let mut lowerer = Lowerer::new(&mut constants, &classify);
         lowerer.lower(e);
         lowerer.tape.ops.len()
+    }
+
+    /// theta, delta: state; t: time; Omega, alpha: parameters.
+    fn symbols() -> [Expr; 5] {
+        [0, 1, 2, 3, 4].map(|i| Expr::symbol(Symbol(i)))
+    }
+
+    fn classify(s: Symbol) -> Option<Input> {
+        match s.0 {
+            0 | 1 => Some(Input::State(s.0 as u16)),
+            2 => Some(Input::Time),
+            _ => None,
+        }
+    }
+
+    /// Lowers `e` and runs its tape in f64 at `values` (indexed by symbol).
+    fn run(e: &Expr, values: &[f64; 5]) -> (f64, Vec<Op>) {
+        let mut constants = Constants::default();
+        let mut lowerer = Lowerer::new(&mut constants, &classify);
+        let out = lowerer.lower(e);
+        let ops = lowerer.tape.ops.clone();
+        let k: Vec<f64> = constants
+            .exprs
+            .iter()
+            .map(|c| c.eval(&|s| values[s.0 as usize]))
+            .collect();
+        let mut r: Vec<f64> = Vec::new();
+        for op in &ops {
+            let v = match *op {
+                Op::Input(Input::State(i)) => values[i as usize],
+                Op::Input(Input::Time) => values[2],
+                Op::Input(Input::Constant(i)) => k[i as usize],
+                Op::Literal(b) => f64::from_bits(b),
+                Op::Add(a, b) => r[a as usize] + r[b as usize],
+                Op::Sub(a, b) => r[a as usize] - r[b as usize],
+                Op::Mul(a, b) => r[a as usize] * r[b as usize],
+                Op::Neg(a) => -r[a as usize],
+                Op::Sin(a) => r[a as usize].sin(),
+                Op::Cos(a) => r[a as usize].cos(),
+                other => panic!("not used here: {other:?}"),
+            };
+            r.push(v);
+        }
+        (r[out as usize], ops)
+    }
+
+    #[test]
+    fn products_folded_into_sums_are_lowered_as_products_again() {
+        let [theta, delta, t, omega, alpha] = symbols();
+        let wt = omega.mul(&t);
+        let half_pi = Expr::pi().scale(&Rational::new(1.into(), 2.into()));
+        // Each pairs the canonical (sum) form with the product it equals, evaluated in f64 as
+        // a product: a few ulps relative at any point.
+        let cases: Vec<(&str, Expr, Box<dyn Fn(&[f64; 5]) -> f64>)> = vec![
+            (
+                "cos(Omega t) sin(theta)",
+                wt.cos().mul(&theta.sin()),
+                Box::new(|v| (v[3] * v[2]).cos() * v[0].sin()),
+            ),
+            (
+                "sin(alpha) cos(theta), theta near pi/2",
+                alpha.sin().mul(&theta.add(&half_pi).cos()),
+                Box::new(|v| -(v[4].sin() * v[0].sin())),
+            ),
+            (
+                "sin(theta)^2",
+                theta.sin().mul(&theta.sin()),
+                Box::new(|v| v[0].sin() * v[0].sin()),
+            ),
+            (
+                "sin(Omega t) sin(theta) cos(delta)",
+                Expr::product([wt.sin(), theta.sin(), delta.cos()]),
+                Box::new(|v| (v[3] * v[2]).sin() * v[0].sin() * v[1].cos()),
+            ),
+            (
+                "cos(Omega t) cos(theta) - 1",
+                wt.cos().mul(&theta.cos()).sub(&wt.cos()),
+                Box::new(|v| -2.0 * (v[3] * v[2]).cos() * (v[0] / 2.0).sin().powi(2)),
+            ),
+        ];
+        for (what, e, product) in &cases {
+            assert!(e.len() >= 2, "{what}: the canonical form is a sum");
+            for small in [1e-4, 1e-8, 1e-12] {
+                let values = [small, 0.3, 0.7, 2.1, 0.4];
+                let (lowered, _) = run(e, &values);
+                let exact = product(&values);
+                let ulps = ((lowered - exact) / exact).abs() / f64::EPSILON;
+                assert!(
+                    ulps <= 8.0,
+                    "{what} at theta = {small:e}: {lowered:e} vs {exact:e}, {ulps:.1} ulps"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn kernels_without_a_partner_keep_their_sum_form() {
+        let [theta, delta, ..] = symbols();
+        // The kernels of a chain, with distinct coefficients: three cosines of the arguments
+        // as they stand, and nothing else.
+        let e = Expr::sum([
+            theta.sub(&delta).cos().scale(&Rational::from_integer(2.into())),
+            theta.cos().scale(&Rational::from_integer(3.into())),
+            delta.cos(),
+        ]);
+        let (_, ops) = run(&e, &[0.1, 0.2, 0.0, 0.0, 0.0]);
+        let trig = ops.iter().filter(|op| matches!(op, Op::Sin(_) | Op::Cos(_))).count();
+        assert_eq!(trig, 3, "{ops:?}");
+        assert!(ops.iter().all(|op| !matches!(op, Op::Sin(_))), "{ops:?}");
     }
 
     #[test]
