@@ -5,7 +5,9 @@
 //! derivatives, energy, power, reconstruction, outputs) and a constants kernel evaluated once per
 //! parameter set. Every expression, derivatives included, comes from the mechanics
 //! ([`crate::mechanics::Jacobians`]): lowering only rewrites them, so its work is linear in their
-//! size. Output arrays (row-major, see `sleigh_generated::assemble`):
+//! size, apart from the search for pairs of kernels to fold into products (quadratic in the
+//! length of a group of terms with one state monomial; see `factor`), which keeps the relative
+//! accuracy of sums that cancel. Output arrays (row-major, see `sleigh_generated::assemble`):
 //!
 //! - `forces`: `n` (the k x k velocity block `N_vv`; the shape rows of `N` are unit rows),
 //!   `g_conservative`, `g_dissipative`, `g_applied`, `f_time` (dim);
