@@ -49,12 +49,11 @@ fn atom_value(atom: &Atom, value: &dyn Fn(Symbol) -> Dd) -> Dd {
         Atom::Pi => Dd::PI,
         Atom::Pow(b, r) => {
             let x = eval(b, value);
-            if r.is_integer() {
-                x.powi(r.to_integer().to_string().parse().expect("small exponent"))
-            } else if *r == Rational::new(1.into(), 2.into()) {
-                x.sqrt()
-            } else {
-                panic!("the reference evaluates integer powers and square roots only: ^{r}")
+            let numer: i32 = r.numer().to_string().parse().expect("small exponent");
+            match r.denom().to_string().as_str() {
+                "1" => x.powi(numer),
+                "2" => x.sqrt().powi(numer),
+                _ => panic!("the reference evaluates integer and half-integer powers only: ^{r}"),
             }
         }
         Atom::Func(Func::Abs, a) => eval(a, value).abs(),
@@ -245,6 +244,76 @@ const OFFSETS: [f64; 3] = [1e-8, 1e-6, 1e-4];
 /// hoisted constants and every operation add a rounding each.
 const RHS_ULPS: f64 = 200.0;
 
+/// Measures `model` near each of `equilibria` at the [`OFFSETS`], one line of `report` per offset;
+/// the indices of lines over [`RHS_ULPS`] go to `failures`. A state that is not an equilibrium
+/// (the reference right-hand side does not vanish there) is a failure when `required`, and is
+/// reported and passed over otherwise.
+fn measure(
+    name: &str,
+    model: &mut dyn Model,
+    derived: &Derived,
+    required: bool,
+    report: &mut Vec<String>,
+    failures: &mut Vec<usize>,
+) {
+    let params = model.params().to_vec();
+    let t = 0.37;
+    for eq in equilibria(model) {
+        model.set_parts(eq.parts);
+        let (at, _) = reference(derived, &params, eq.parts, t, &eq.state);
+        if !at.iter().all(|v| v.hi.abs() <= 1e-300) {
+            report.push(format!(
+                "{name}: {} is not an equilibrium: {:?}",
+                eq.what,
+                at.iter().map(|v| v.hi).collect::<Vec<_>>()
+            ));
+            if required {
+                failures.push(report.len() - 1);
+            }
+            continue;
+        }
+        for h in OFFSETS {
+            let (mut worst_rhs, mut worst_force, mut worst_dp) = (0.0f64, 0.0f64, 0.0f64);
+            for d in directions(model.dim(), 16) {
+                let x: Vec<f64> = eq.state.iter().zip(&d).map(|(s, d)| s + h * d).collect();
+                let (rhs_ref, force_ref) = reference(derived, &params, eq.parts, t, &x);
+                let mut rhs = vec![0.0; x.len()];
+                model.rhs(t, &x, &mut rhs);
+                let mut force = vec![0.0; x.len()];
+                model.autonomous_force(&x, &mut force);
+                worst_rhs = worst_rhs.max(normwise_ulps(&rhs, &rhs_ref));
+                worst_force = worst_force.max(componentwise_ulps(&force, &force_ref));
+                let np = params.len();
+                let dp_ref = reference_param_jacobian(derived, &params, eq.parts, t, &x);
+                let mut dp = vec![0.0; x.len() * np];
+                model.param_jacobian(t, &x, &mut dp);
+                for j in 0..np {
+                    let column = |v: &[f64]| v.iter().skip(j).step_by(np).copied().collect::<Vec<_>>();
+                    let exact: Vec<Dd> = dp_ref.iter().skip(j).step_by(np).copied().collect();
+                    worst_dp = worst_dp.max(normwise_ulps(&column(&dp), &exact));
+                }
+            }
+            report.push(format!(
+                "{name} near {} at {h:e}: rhs {worst_rhs:.1} ulps (normwise), g {worst_force:.1} ulps \
+                 (componentwise), d rhs/dp {worst_dp:.1} ulps (normwise by column)",
+                eq.what
+            ));
+            if worst_rhs > RHS_ULPS || worst_force > RHS_ULPS || worst_dp > RHS_ULPS {
+                failures.push(report.len() - 1);
+            }
+        }
+    }
+}
+
+fn assert_measured(report: &[String], failures: &[usize]) {
+    eprintln!("{}", report.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "over {RHS_ULPS} ulps: {:#?}",
+        failures.iter().map(|&i| &report[i]).collect::<Vec<_>>()
+    );
+}
+
 #[test]
 fn every_shipped_model_keeps_relative_accuracy_near_its_equilibria() {
     let (mut report, mut failures) = (Vec::new(), Vec::new());
@@ -252,56 +321,43 @@ fn every_shipped_model_keeps_relative_accuracy_near_its_equilibria() {
         let mut model = sleigh::models::by_name(name).unwrap();
         let spec = spec_at(&root().join("models").join(format!("{name}.toml")));
         let derived = codegen::mechanics::derive(&spec).unwrap();
-        let params = model.params().to_vec();
-        for eq in equilibria(&*model) {
-            model.set_parts(eq.parts);
-            let t = 0.37;
-            // The state approached must be one: the reference right-hand side vanishes there.
-            let (at, _) = reference(&derived, &params, eq.parts, t, &eq.state);
-            assert!(
-                at.iter().all(|v| v.hi.abs() <= 1e-300),
-                "{name}: {} is not an equilibrium: {:?}",
-                eq.what,
-                at.iter().map(|v| v.hi).collect::<Vec<_>>()
-            );
-            for h in OFFSETS {
-                let (mut worst_rhs, mut worst_force, mut worst_dp) = (0.0f64, 0.0f64, 0.0f64);
-                for d in directions(model.dim(), 16) {
-                    let x: Vec<f64> = eq.state.iter().zip(&d).map(|(s, d)| s + h * d).collect();
-                    let (rhs_ref, force_ref) = reference(&derived, &params, eq.parts, t, &x);
-                    let mut rhs = vec![0.0; x.len()];
-                    model.rhs(t, &x, &mut rhs);
-                    let mut force = vec![0.0; x.len()];
-                    model.autonomous_force(&x, &mut force);
-                    worst_rhs = worst_rhs.max(normwise_ulps(&rhs, &rhs_ref));
-                    worst_force = worst_force.max(componentwise_ulps(&force, &force_ref));
-                    let np = params.len();
-                    let dp_ref = reference_param_jacobian(&derived, &params, eq.parts, t, &x);
-                    let mut dp = vec![0.0; x.len() * np];
-                    model.param_jacobian(t, &x, &mut dp);
-                    for j in 0..np {
-                        let column = |v: &[f64]| v.iter().skip(j).step_by(np).copied().collect::<Vec<_>>();
-                        let exact: Vec<Dd> = dp_ref.iter().skip(j).step_by(np).copied().collect();
-                        worst_dp = worst_dp.max(normwise_ulps(&column(&dp), &exact));
-                    }
-                }
-                report.push(format!(
-                    "{name} near {} at {h:e}: rhs {worst_rhs:.1} ulps (normwise), g {worst_force:.1} ulps \
-                     (componentwise), d rhs/dp {worst_dp:.1} ulps (normwise by column)",
-                    eq.what
-                ));
-                if worst_rhs > RHS_ULPS || worst_force > RHS_ULPS || worst_dp > RHS_ULPS {
-                    failures.push(report.len() - 1);
-                }
-            }
-        }
+        measure(name, &mut *model, &derived, true, &mut report, &mut failures);
     }
-    eprintln!("{}", report.join("\n"));
-    assert!(
-        failures.is_empty(),
-        "over {RHS_ULPS} ulps: {:?}",
-        failures.iter().map(|&i| &report[i]).collect::<Vec<_>>()
-    );
+    assert_measured(&report, &failures);
+}
+
+/// The library's systems (interpreted), at rest and in straight motion where those are
+/// equilibria; the specs the generator refuses are tested elsewhere (tests/library.rs).
+///
+/// Ignored because it fails, for reasons the lowering cannot see (run it with `--ignored`):
+/// in the three-link sleigh `g[w]` holds `u w (m2 l2 cos a2 - m1 l1 cos a1)`, whose
+/// coefficients are distinct symbols but equal at the default parameters (a symmetric sleigh),
+/// so near rest the two cosines of about 1 cancel to `O(a^2)` while `g[w]` is `O(h^3)` (1e8 ulps
+/// at 1e-8, falling as 1/h), and no pair of symbolically equal coefficients exists to fold;
+/// several parameter columns of `d rhs/dp` (sleigh with a rotor,
+/// snakeboard, roller racers) are zero or nearly so at the defaults and come out as rounding
+/// noise, not yet diagnosed one by one.
+#[test]
+#[ignore = "cancellations that depend on parameter values (see the doc comment)"]
+fn every_library_system_keeps_relative_accuracy_near_its_rest_state() {
+    let (mut report, mut failures) = (Vec::new(), Vec::new());
+    let mut paths: Vec<_> = std::fs::read_dir(root().join("library"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    paths.sort();
+    for path in paths {
+        let Ok(spec) = model_spec::Spec::from_path(&path) else {
+            continue;
+        };
+        let (Ok(mut model), Ok(derived)) = (codegen::interpret(&spec), codegen::mechanics::derive(&spec)) else {
+            continue;
+        };
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        measure(&name, &mut model, &derived, false, &mut report, &mut failures);
+    }
+    assert_measured(&report, &failures);
 }
 
 /// A pendulum whose support oscillates vertically (Kapitza's): the forcing
