@@ -185,9 +185,9 @@ pub fn solve(a: &mut [Vec<Dd>], b: &mut [Dd]) {
         b.swap(col, pivot);
         for row in col + 1..n {
             let f = a[row][col] / a[col][col];
-            for k in col..n {
-                let v = a[col][k];
-                a[row][k] = a[row][k] - f * v;
+            let (upper, lower) = a.split_at_mut(row);
+            for (x, p) in lower[0][col..].iter_mut().zip(&upper[col][col..]) {
+                *x = *x - f * *p;
             }
             let v = b[col];
             b[row] = b[row] - f * v;

@@ -538,7 +538,8 @@ mod tests {
         let half_pi = Expr::pi().scale(&Rational::new(1.into(), 2.into()));
         // Each pairs the canonical (sum) form with the product it equals, evaluated in f64 as
         // a product: a few ulps relative at any point.
-        let cases: Vec<(&str, Expr, Box<dyn Fn(&[f64; 5]) -> f64>)> = vec![
+        type Product = Box<dyn Fn(&[f64; 5]) -> f64>;
+        let cases: Vec<(&str, Expr, Product)> = vec![
             (
                 "cos(Omega t) sin(theta)",
                 wt.cos().mul(&theta.sin()),
