@@ -85,20 +85,28 @@ fn write_term(t: &Term, names: &dyn Fn(Symbol) -> String, f: &mut dyn Write) -> 
             write!(f, "^{e}")?;
         }
     }
-    let (name, arg) = match &t.trig {
+    if t.trig == Trig::One {
+        return Ok(());
+    }
+    if !first {
+        f.write_str("*")?;
+    }
+    write_kernel(&t.trig, names, f)
+}
+
+/// `sin(a)` or `cos(a)`; nothing for the kernel `One`.
+pub(crate) fn write_kernel(k: &Trig, names: &dyn Fn(Symbol) -> String, f: &mut dyn Write) -> fmt::Result {
+    let (name, arg) = match k {
         Trig::One => return Ok(()),
         Trig::Sin(a) => ("sin", a),
         Trig::Cos(a) => ("cos", a),
     };
-    if !first {
-        f.write_str("*")?;
-    }
     write!(f, "{name}(")?;
     write_expr(arg, names, f)?;
     f.write_str(")")
 }
 
-fn write_rational(c: &Rational, f: &mut dyn Write) -> fmt::Result {
+pub(crate) fn write_rational(c: &Rational, f: &mut dyn Write) -> fmt::Result {
     if c.is_integer() {
         write!(f, "{}", c.numer())
     } else {
@@ -106,7 +114,7 @@ fn write_rational(c: &Rational, f: &mut dyn Write) -> fmt::Result {
     }
 }
 
-fn write_atom(a: &Atom, names: &dyn Fn(Symbol) -> String, f: &mut dyn Write) -> fmt::Result {
+pub(crate) fn write_atom(a: &Atom, names: &dyn Fn(Symbol) -> String, f: &mut dyn Write) -> fmt::Result {
     match a {
         Atom::Symbol(s) => f.write_str(&names(*s)),
         Atom::Pi => f.write_str("pi"),

@@ -53,8 +53,10 @@
 //!
 //! One concept per module: [`symbol`], [`atom`], [`monomial`], [`trig`] (kernels and
 //! product-to-sum), [`expr`] (the canonical sum and its ring operations), [`power`], [`func`],
-//! [`diff`], [`subs`], [`eval`], [`display`], [`split`], [`ops`], [`rational`] (exact helpers),
-//! [`size`] (the size and depth every expression carries), [`budget`] (their limits), [`error`].
+//! [`diff`], [`subs`], [`eval`], [`display`], [`collect`] (printing grouped by state part and
+//! factored in the parameters), [`read`] (printed text back to the canonical form), [`split`],
+//! [`ops`], [`rational`] (exact helpers), [`size`] (the size and depth every expression carries),
+//! [`budget`] (their limits), [`error`].
 //! The types are re-exported here.
 //!
 //! # Size
@@ -78,6 +80,7 @@
 
 pub mod atom;
 pub mod budget;
+pub mod collect;
 pub mod diff;
 pub mod display;
 pub mod error;
@@ -89,6 +92,7 @@ pub mod monomial;
 pub mod ops;
 pub mod power;
 pub mod rational;
+pub mod read;
 pub mod size;
 pub mod split;
 pub mod subs;
@@ -98,6 +102,7 @@ pub mod trig;
 pub use num_rational::BigRational as Rational;
 
 pub use atom::{Atom, Func};
+pub use collect::Collected;
 pub use display::ExprDisplay;
 pub use error::SymbolicError;
 pub use expr::Expr;

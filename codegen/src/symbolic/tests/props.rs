@@ -325,3 +325,35 @@ proptest! {
         prop_assert!(close(numeric, exact, 1e-5, scale), "{numeric} vs {exact} for d/ds{i} {e}");
     }
 }
+
+/// `s0`, `s1`, ... back to their symbols, as [`Expr`]'s `Display` names them.
+fn default_symbol(name: &str) -> Option<Symbol> {
+    name.strip_prefix('s')?.parse().ok().map(Symbol)
+}
+
+/// The collected form, with the symbols below `params` as parameters, reassembles and reads back
+/// to the expression itself (and so does the plain printing, the reference it is measured by).
+fn collected_is_exact(e: &Expr, params: u32) -> Result<(), TestCaseError> {
+    let c = e.collect(&|s: Symbol| s.0 < params);
+    prop_assert_eq!(&c.to_expr(), e);
+    let text = c.display(&|s: Symbol| format!("s{}", s.0));
+    let back = Expr::parse(&text, &default_symbol).map_err(TestCaseError::fail)?;
+    prop_assert_eq!(&back, e, "collected: {}", text);
+    let plain = Expr::parse(&e.to_string(), &default_symbol).map_err(TestCaseError::fail)?;
+    prop_assert_eq!(&plain, e);
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn collected_printing_is_exact(t in tree(), params in 0..=NSYM) {
+        collected_is_exact(&t.expr(), params)?;
+    }
+
+    #[test]
+    fn collected_printing_is_exact_on_algebraic_expressions(t in alg(), params in 0..=NSYM) {
+        collected_is_exact(&t.expr(), params)?;
+    }
+}
