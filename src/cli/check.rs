@@ -7,6 +7,10 @@ pub fn run(a: CheckArgs) -> Outcome {
     let spec = model_spec::Spec::from_path(&a.spec).map_err(|d| Failure::Input(d.to_string()))?;
     let derived = codegen::mechanics::derive(&spec).map_err(|d| Failure::Input(d.to_string()))?;
     let names = |s| derived.symbols.name(s).to_string();
+    // Grouped by the state-dependent part with the parameters factored out: the raw canonical
+    // sum repeats each parameter product once per kernel.
+    let is_param = |s| derived.symbols.is_param(s);
+    let show = |e: &codegen::symbolic::Expr| e.collect(&is_param).display(&names);
     let eq = &derived.equations;
     let list = |v: Vec<&str>| {
         if v.is_empty() {
@@ -49,17 +53,17 @@ pub fn run(a: CheckArgs) -> Outcome {
     for i in 0..dim {
         for j in i..dim {
             if !eq.n[i][j].is_zero() {
-                println!("  N[{},{}] = {}", state[i], state[j], eq.n[i][j].display(&names));
+                println!("  N[{},{}] = {}", state[i], state[j], show(&eq.n[i][j]));
             }
         }
     }
     for i in 0..dim {
         let g = eq.g_conservative[i].add(&eq.g_dissipative[i]).add(&eq.g_applied[i]);
-        println!("  g[{}] = {}", state[i], g.display(&names));
+        println!("  g[{}] = {}", state[i], show(&g));
         if !eq.f_time[i].is_zero() {
-            println!("  f[{}] = {}", state[i], eq.f_time[i].display(&names));
+            println!("  f[{}] = {}", state[i], show(&eq.f_time[i]));
         }
     }
-    println!("  E = {}", eq.energy.display(&names));
+    println!("  E = {}", show(&eq.energy));
     Ok(())
 }
