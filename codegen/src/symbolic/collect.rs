@@ -25,8 +25,9 @@
 //! orders monomials and kernels, so the output is a function of the expression alone.
 //!
 //! A state monomial with one kernel prints as `P*m_s*k_s` (`2*(1 - eps)^2*w1*w2*cos(delta)`), one
-//! with several as `m_s*(P_1*k_1 + P_2*k_2 + ...)` with the sign of the majority of the summands
-//! in front, and the groups of the monomial 1 (the terms without velocities, a mass matrix entry)
+//! with several as `c*g*m_s*(P_1*k_1 + P_2*k_2 + ...)`, with `c` and `g` the content and the
+//! common monomial of all the `P_i` together (as below) and the sign of the majority of the
+//! summands in front, and the groups of the monomial 1 (the terms without velocities, a mass matrix entry)
 //! are summands of the whole. An entry that does not depend on the state is the single group
 //! `(1, 1)`: a constant prints as its factored parameter expression and nothing else.
 //!
@@ -39,8 +40,9 @@
 //!   (`L1*L2*m3 + L1*L2*m4` has `g = L1*L2`);
 //! - `c`, the sign and rational content: the sign of the majority of the terms (the first term
 //!   on a tie), times `gcd(numerators) / lcm(denominators)` of the `c_i` when that leaves more
-//!   coefficients of `Q` equal to `±1` than there were among the `c_i` (so `1/2*a + 1/2*b` is
-//!   `1/2*(a + b)` but `1/4*m1 + m2 + m3` keeps its quarter inside);
+//!   coefficients of `Q` equal to `±1` than there were among the `c_i`, and at least half of them
+//!   (so `1/2*a + 1/2*b` is `1/2*(a + b)` but `1/4*m1 + m2 + m3` keeps its quarter inside, and
+//!   `1/16*a + 1/32*b + 1/8*c` stays as it is rather than become `1/32*(2*a + b + 4*c)`);
 //! - `Q = P / (c g)`, term by term. When `Q` is, up to sign, the square of a sum `R` of at most
 //!   [`MAX_ROOT_TERMS`] terms found among its own square terms (`1 - 2*eps + eps^2` is
 //!   `(1 - eps)^2`), it prints as `(R)^2`. Otherwise, at the outermost level only, `Q` is split
@@ -81,6 +83,10 @@ pub struct Collected {
 struct MonomialGroup {
     /// The state-dependent atoms.
     mono: Monomial,
+    /// A positive rational and a parameter monomial common to all the kernels' coefficients
+    /// (1 and 1 unless there are several kernels and a state monomial to put them behind).
+    content: Rational,
+    common: Monomial,
     /// By state kernel (`Trig::One` for none), in kernel order, each with its coefficient.
     kernels: Vec<(Trig, Node)>,
 }
@@ -135,9 +141,20 @@ impl Expr {
         }
         let groups = groups
             .into_iter()
-            .map(|(mono, kernels)| MonomialGroup {
-                mono,
-                kernels: kernels
+            .map(|(mono, mut kernels)| {
+                let (mut content, mut common) = (Rational::one(), Monomial::one());
+                if !mono.is_one() && kernels.len() > 1 {
+                    let all: Vec<Term> = kernels.values().flatten().cloned().collect();
+                    common = common_monomial(&all);
+                    content = shortening_content(&all);
+                    for terms in kernels.values_mut() {
+                        for t in terms.iter_mut() {
+                            *t = divide(t, &common);
+                            t.coeff /= &content;
+                        }
+                    }
+                }
+                let kernels = kernels
                     .into_iter()
                     .map(|(k, mut terms)| {
                         // The terms of one group come in canonical order of the whole terms,
@@ -145,7 +162,13 @@ impl Expr {
                         terms.sort_by(Term::key_cmp);
                         (k, factor(&terms, true))
                     })
-                    .collect(),
+                    .collect();
+                MonomialGroup {
+                    mono,
+                    content,
+                    common,
+                    kernels,
+                }
             })
             .collect();
         Collected { groups }
@@ -158,7 +181,8 @@ impl Collected {
     pub fn to_expr(&self) -> Expr {
         Expr::sum(self.groups.iter().map(|g| {
             let kernels = Expr::sum(g.kernels.iter().map(|(k, n)| n.to_expr().mul(&k.to_expr())));
-            g.mono.to_expr().mul(&kernels)
+            let factor = Expr::constant(g.content.clone()).mul(&g.common.to_expr());
+            factor.mul(&g.mono.to_expr()).mul(&kernels)
         }))
     }
 
@@ -189,7 +213,15 @@ impl Collected {
                 if negative {
                     inner.iter_mut().for_each(|(n, _)| *n = !*n);
                 }
-                let mut text = p.monomial(&g.mono).join("*");
+                let mut factors = Vec::new();
+                if !g.content.is_one() {
+                    let mut c = String::new();
+                    let _ = write_rational(&g.content, &mut c);
+                    factors.push(c);
+                }
+                factors.extend(p.monomial(&g.common));
+                factors.extend(p.monomial(&g.mono));
+                let mut text = factors.join("*");
                 text.push_str("*(");
                 text.push_str(&join(&inner));
                 text.push(')');
@@ -257,12 +289,7 @@ fn factor(terms: &[Term], outer: bool) -> Node {
             )),
         };
     }
-    let units = |ts: &[Term], c: &Rational| ts.iter().filter(|t| (&t.coeff / c).abs().is_one()).count();
-    let content = if units(&reduced, &primitive) > units(&reduced, &Rational::one()) {
-        &primitive * &sign
-    } else {
-        sign
-    };
+    let content = shortening_content(&reduced) * &sign;
     let quotient: Vec<Term> = reduced
         .into_iter()
         .map(|t| Term {
@@ -363,6 +390,19 @@ fn divide(t: &Term, m: &Monomial) -> Term {
         mono: Monomial::from_sorted(factors),
         trig: t.trig.clone(),
         coeff: t.coeff.clone(),
+    }
+}
+
+/// The content of the terms if dividing it out leaves more coefficients `±1` than there are, and
+/// at least half of them; else 1 (see the module documentation).
+fn shortening_content(terms: &[Term]) -> Rational {
+    let primitive = content(terms);
+    let units = |c: &Rational| terms.iter().filter(|t| (&t.coeff / c).abs().is_one()).count();
+    let after = units(&primitive);
+    if after > units(&Rational::one()) && 2 * after >= terms.len() {
+        primitive
+    } else {
+        Rational::one()
     }
 }
 
