@@ -71,6 +71,20 @@ fn terms_are_grouped_by_state_monomial_then_by_kernel() {
 }
 
 #[test]
+fn the_common_factor_of_a_state_monomial_with_several_kernels_comes_first() {
+    // With the sign of the majority of the summands (kernels in canonical order, sines first).
+    assert_eq!(
+        collected("1/6*L1^2*m3*u^2 - 1/6*L1^2*m3*u^2*cos(d) - 1/6*L1^2*m4*u^2*sin(d)"),
+        "-1/6*L1^2*u^2*(-m3 + m4*sin(d) + m3*cos(d))"
+    );
+    // Not a content that would leave most coefficients fractions or larger integers.
+    assert_eq!(
+        collected("1/16*m3*u + 1/32*m4*u*cos(d) + 1/8*I1*u*sin(d)"),
+        "u*(1/16*m3 + 1/8*I1*sin(d) + 1/32*m4*cos(d))"
+    );
+}
+
+#[test]
 fn parameter_kernels_stay_in_the_coefficient_and_time_is_a_state() {
     assert_eq!(collected("m3*sin(alpha)*u + m4*u"), "(m3*sin(alpha) + m4)*u");
     assert_eq!(
