@@ -157,6 +157,44 @@ fn the_documented_example_is_the_output() {
     }
 }
 
+/// Equations quoted in a page (`N[w,w] = m*a^2 + I` in backticks, or a line of an indented
+/// output block) are what `sleigh check` prints for the page's first spec.
+fn check_quoted_equations(page: &str) {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(page)).unwrap();
+    let spec = doc
+        .split("```toml\n")
+        .skip(1)
+        .filter_map(|b| b.split_once("```").map(|(b, _)| b))
+        .find(|b| b.contains("[model]"))
+        .unwrap_or_else(|| panic!("{page}: no spec"));
+    let is_equation = |t: &str| ["N[", "g[", "f[", "E = "].iter().any(|p| t.starts_with(p)) && t.contains(" = ");
+    let mut quoted: Vec<&str> = doc.split('`').skip(1).step_by(2).filter(|t| is_equation(t)).collect();
+    quoted.extend(
+        doc.lines()
+            .filter(|l| l.starts_with("    "))
+            .map(str::trim)
+            .filter(|t| is_equation(t)),
+    );
+    assert!(quoted.len() >= 3, "{page}: {quoted:?}");
+    let path = std::env::temp_dir().join(format!("sleigh_readable_{}_{}.toml", std::process::id(), quoted.len()));
+    std::fs::write(&path, spec).unwrap();
+    let (code, out, err) = sleigh(&["check", path.to_str().unwrap()]);
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(code, 0, "{page}: {err}");
+    for q in quoted {
+        assert!(
+            out.lines().any(|l| l.trim() == q),
+            "{page}: `{q}` is not printed:\n{out}"
+        );
+    }
+}
+
+#[test]
+fn the_equations_quoted_in_the_guides_are_the_output() {
+    check_quoted_equations("docs/spec-format.md");
+    check_quoted_equations("docs/adding-a-geometry.md");
+}
+
 fn chain(links: usize) -> Derived {
     let text = sleigh::chain::chain_spec(links).unwrap();
     let spec = Spec::parse("chain.toml", &text).unwrap_or_else(|d| panic!("{d}"));
