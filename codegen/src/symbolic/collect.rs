@@ -45,18 +45,20 @@
 //!   `1/16*a + 1/32*b + 1/8*c` stays as it is rather than become `1/32*(2*a + b + 4*c)`);
 //! - `Q = P / (c g)`, term by term. When `Q` is, up to sign, the square of a sum `R` of at most
 //!   [`MAX_ROOT_TERMS`] terms found among its own square terms (`1 - 2*eps + eps^2` is
-//!   `(1 - eps)^2`), it prints as `(R)^2`. Otherwise, at the outermost level only, `Q` is split
+//!   `(1 - eps)^2`), it prints as `(R)^2`; when it is the product of two sums found by peeling
+//!   monomial multiples of one sum off the other terms (`L1*m2 + L1*m3 + L2*m2 + L2*m3` is
+//!   `(L1 + L2)*(m2 + m3)`), as `(A)*(B)`. Otherwise, at the outermost level only, `Q` is split
 //!   greedily like a multivariate Horner scheme of depth one: the atom that occurs (with one
 //!   sign of exponent) in the most terms, if at least two, gathers those terms into one factored
 //!   summand (provided each of them keeps a factor of its own besides the common one), and the
-//!   rest is split again; the summands inside are printed flat. So the constant
-//!   part of a chain's mass matrix reads `L1^2*(1/4*m1 + m2 + ...) + L2^2*(...) + I1 + ...`.
+//!   rest is split again; the summands inside are printed flat. So the constant part of a
+//!   chain's mass matrix reads `L1^2*(1/4*m1 + m2 + ...) + L2^2*(...) + I1 + ...`.
 //!
 //! Every step is an exact identity of canonical expressions: dividing a term by a factor of its
-//! own monomial and multiplying back is the identity, and a root is accepted only when its
-//! canonical square equals `Q`. [`Collected::to_expr`] reassembles the expression from the
-//! structure, and the printed text parses back to the same canonical expression (tested on the
-//! shipped models).
+//! own monomial and multiplying back is the identity, and a root or a pair of factors is accepted
+//! only when its canonical square or product equals `Q`. [`Collected::to_expr`] reassembles the
+//! expression from the structure, and the printed text parses back to the same canonical
+//! expression (tested on the shipped models, the library and a chain).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -108,6 +110,8 @@ enum Inner {
     Sum(Vec<Node>),
     /// The square of a sum of at least two summands.
     Square(Vec<Node>),
+    /// The product of two sums of at least two summands each.
+    Product(Vec<Node>, Vec<Node>),
 }
 
 impl Expr {
@@ -289,6 +293,15 @@ fn factor(terms: &[Term], outer: bool) -> Node {
             )),
         };
     }
+    if let Some((a, b)) = two_sums(&reduced, &(&primitive * &sign)) {
+        let flat = |ts: &[Term]| ts.iter().map(|t| factor(std::slice::from_ref(t), false)).collect();
+        return Node {
+            content: &primitive * &sign,
+            common,
+            kernel: Trig::One,
+            inner: Some(Inner::Product(flat(&a), flat(&b))),
+        };
+    }
     let content = shortening_content(&reduced) * &sign;
     let quotient: Vec<Term> = reduced
         .into_iter()
@@ -457,6 +470,89 @@ fn square_root(terms: &[Term], c: &Rational) -> Option<Vec<Term>> {
     None
 }
 
+/// Sums `A`, `B` of at least two terms each with `A B = terms / c`, found as follows when
+/// `terms / c` has no kernels: for an atom `x` carried by some of the terms, `B` is their sum
+/// divided by the smallest power of `x` among them, and the other terms must be monomial multiples
+/// of `B`, peeled off one multiple at a time (so `L1*m2 + L1*m3 + L2*m2 + L2*m3` is
+/// `(L1 + L2)*(m2 + m3)`). Accepted only when the canonical product `A B` is `terms / c`.
+fn two_sums(terms: &[Term], c: &Rational) -> Option<(Vec<Term>, Vec<Term>)> {
+    if terms.len() < 4 || terms.iter().any(|t| t.trig != Trig::One) {
+        return None;
+    }
+    let target = Expr::from_raw(
+        terms
+            .iter()
+            .map(|t| Term {
+                coeff: &t.coeff / c,
+                ..t.clone()
+            })
+            .collect(),
+    );
+    let target_terms = target.terms_slice();
+    let mut atoms: Vec<Atom> = target_terms
+        .iter()
+        .flat_map(|t| t.mono.factors().iter().map(|(a, _)| a.clone()))
+        .collect();
+    atoms.sort();
+    atoms.dedup();
+    for x in atoms {
+        let key = (x.clone(), true);
+        let carriers: Vec<Term> = target_terms.iter().filter(|t| carries(t, &key)).cloned().collect();
+        if carriers.len() < 2 || carriers.len() == target_terms.len() {
+            continue;
+        }
+        let exponent = |t: &Term| t.mono.factors().iter().find(|(a, _)| *a == x).map_or(0, |(_, e)| *e);
+        let e = carriers.iter().map(exponent).min().unwrap_or(1);
+        let power = Monomial::from_sorted(vec![(x.clone(), e)]);
+        let b = Expr::from_raw(carriers.iter().map(|t| divide(t, &power)).collect());
+        let mut a = vec![Term {
+            mono: power,
+            trig: Trig::One,
+            coeff: Rational::one(),
+        }];
+        let mut rest = Expr::from_raw(target_terms.iter().filter(|t| !carries(t, &key)).cloned().collect());
+        while let Some(first) = rest.terms_slice().first().cloned() {
+            let multiple = b.terms_slice().iter().find_map(|q| {
+                let m = Term {
+                    mono: quotient_monomial(&first.mono, &q.mono)?,
+                    trig: Trig::One,
+                    coeff: &first.coeff / &q.coeff,
+                };
+                let shifted = Expr::from_raw(vec![m.clone()]).mul(&b);
+                let left = rest.sub(&shifted);
+                (left.len() + b.len() == rest.len()).then_some((m, left))
+            });
+            let (m, left) = multiple?;
+            a.push(m);
+            rest = left;
+        }
+        let a = Expr::from_raw(a);
+        if a.len() >= 2 && a.mul(&b) == target {
+            return Some((a.terms_slice().to_vec(), b.terms_slice().to_vec()));
+        }
+    }
+    None
+}
+
+/// `m / q` as a monomial: symbols may end with any exponent, other atoms (powers, functions,
+/// whose exponents are not free) must be absent from `q` or divide out exactly.
+fn quotient_monomial(m: &Monomial, q: &Monomial) -> Option<Monomial> {
+    let mut out: BTreeMap<Atom, i32> = m.factors().iter().cloned().collect();
+    for (a, e) in q.factors() {
+        let left = out.get(a).copied().unwrap_or(0) - e;
+        if left != 0 && !matches!(a, Atom::Symbol(_)) {
+            return None;
+        }
+        if left == 0 {
+            out.remove(a);
+        } else {
+            out.insert(a.clone(), left);
+        }
+    }
+    // The derived order of atoms is the canonical order of a monomial's factors.
+    Some(Monomial::from_sorted(out.into_iter().collect()))
+}
+
 /// `sqrt(c m)` for a term with a positive square integer coefficient and even exponents.
 fn square_term(t: &Term) -> Option<Term> {
     if !t.coeff.is_integer() || !t.coeff.is_positive() {
@@ -501,6 +597,9 @@ impl Node {
             Some(Inner::Square(s)) => {
                 let r = Expr::sum(s.iter().map(Node::to_expr));
                 r.mul(&r)
+            }
+            Some(Inner::Product(a, b)) => {
+                Expr::sum(a.iter().map(Node::to_expr)).mul(&Expr::sum(b.iter().map(Node::to_expr)))
             }
         };
         Expr::constant(self.content.clone())
@@ -555,6 +654,12 @@ impl Printer<'_> {
             Some(Inner::Square(s)) => {
                 let text = join(&s.iter().flat_map(|m| self.summands(m)).collect::<Vec<_>>());
                 factors.push(format!("({text})^2"));
+            }
+            Some(Inner::Product(a, b)) => {
+                for s in [a, b] {
+                    let text = join(&s.iter().flat_map(|m| self.summands(m)).collect::<Vec<_>>());
+                    factors.push(format!("({text})"));
+                }
             }
         }
         factors.extend(after.iter().cloned());

@@ -61,6 +61,21 @@ fn perfect_squares_are_recognised() {
 }
 
 #[test]
+fn products_of_two_sums_are_recognised() {
+    assert_eq!(collected("(L1 + L2)*(m3 + m4)*u"), "(L1 + L2)*(m3 + m4)*u");
+    assert_eq!(
+        collected("-(L1 + 2*L2)*(m3 - eps + I1)*cos(d)"),
+        "-(L1 + 2*L2)*(m3 - eps + I1)*cos(d)"
+    );
+    assert_eq!(collected("(L1^2 + L2*m3)*(eps + 1)"), "(L1^2 + L2*m3)*(1 + eps)");
+    // Not a product.
+    assert_eq!(
+        collected("L1*m3 + L1*m4 + L2*m3 + 2*L2*m4"),
+        "L1*(m3 + m4) + L2*(m3 + 2*m4)"
+    );
+}
+
+#[test]
 fn terms_are_grouped_by_state_monomial_then_by_kernel() {
     assert_eq!(
         collected("L1*u*w + L1*u*w*cos(d) + L2*u*w*cos(d) + m3*w^2"),
