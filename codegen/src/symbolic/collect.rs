@@ -430,22 +430,24 @@ fn content(terms: &[Term]) -> Rational {
     Rational::new(numer, denom)
 }
 
+/// `terms / c` as an expression, when there are at least `min_terms` and no kernels (the
+/// polynomials whose factorisations are looked for).
+fn polynomial(terms: &[Term], c: &Rational, min_terms: usize) -> Option<Expr> {
+    if terms.len() < min_terms || terms.iter().any(|t| t.trig != Trig::One) {
+        return None;
+    }
+    let scaled = terms.iter().map(|t| Term {
+        coeff: &t.coeff / c,
+        ..t.clone()
+    });
+    Some(Expr::from_raw(scaled.collect()))
+}
+
 /// A sum `R` with `R^2 = terms / c`, its terms in canonical order with a positive first
 /// coefficient, when `terms / c` has integer coefficients, no kernels, and `R` is made of its
 /// square terms (see the module documentation).
 fn square_root(terms: &[Term], c: &Rational) -> Option<Vec<Term>> {
-    if terms.len() < 3 || terms.iter().any(|t| t.trig != Trig::One) {
-        return None;
-    }
-    let target = Expr::from_raw(
-        terms
-            .iter()
-            .map(|t| Term {
-                coeff: &t.coeff / c,
-                ..t.clone()
-            })
-            .collect(),
-    );
+    let target = polynomial(terms, c, 3)?;
     let roots: Vec<Term> = target.terms_slice().iter().filter_map(square_term).collect();
     if roots.len() < 2 || roots.len() > MAX_ROOT_TERMS {
         return None;
@@ -476,18 +478,7 @@ fn square_root(terms: &[Term], c: &Rational) -> Option<Vec<Term>> {
 /// of `B`, peeled off one multiple at a time (so `L1*m2 + L1*m3 + L2*m2 + L2*m3` is
 /// `(L1 + L2)*(m2 + m3)`). Accepted only when the canonical product `A B` is `terms / c`.
 fn two_sums(terms: &[Term], c: &Rational) -> Option<(Vec<Term>, Vec<Term>)> {
-    if terms.len() < 4 || terms.iter().any(|t| t.trig != Trig::One) {
-        return None;
-    }
-    let target = Expr::from_raw(
-        terms
-            .iter()
-            .map(|t| Term {
-                coeff: &t.coeff / c,
-                ..t.clone()
-            })
-            .collect(),
-    );
+    let target = polynomial(terms, c, 4)?;
     let target_terms = target.terms_slice();
     let mut atoms: Vec<Atom> = target_terms
         .iter()
