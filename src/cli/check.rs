@@ -8,6 +8,10 @@ pub fn run(a: CheckArgs) -> Outcome {
     let spec = model_spec::Spec::from_path(&a.spec).map_err(|d| Failure::Input(d.to_string()))?;
     let derived = codegen::mechanics::derive(&spec).map_err(|d| Failure::Input(d.to_string()))?;
     let names = |s| derived.symbols.name(s).to_string();
+    // Grouped by the state-dependent part with the parameters factored out: the raw canonical
+    // sum repeats each parameter product once per kernel.
+    let is_param = |s| derived.symbols.is_param(s);
+    let show = |e: &codegen::symbolic::Expr| e.collect(&is_param).display(&names);
     let eq = &derived.equations;
     let list = |v: Vec<&str>| {
         if v.is_empty() {
@@ -50,17 +54,17 @@ pub fn run(a: CheckArgs) -> Outcome {
     for i in 0..dim {
         for j in i..dim {
             if !eq.n[i][j].is_zero() {
-                outln!("  N[{},{}] = {}", state[i], state[j], eq.n[i][j].display(&names))?;
+                outln!("  N[{},{}] = {}", state[i], state[j], show(&eq.n[i][j]))?;
             }
         }
     }
     for i in 0..dim {
         let g = eq.g_conservative[i].add(&eq.g_dissipative[i]).add(&eq.g_applied[i]);
-        outln!("  g[{}] = {}", state[i], g.display(&names))?;
+        outln!("  g[{}] = {}", state[i], show(&g))?;
         if !eq.f_time[i].is_zero() {
-            outln!("  f[{}] = {}", state[i], eq.f_time[i].display(&names))?;
+            outln!("  f[{}] = {}", state[i], show(&eq.f_time[i]))?;
         }
     }
-    outln!("  E = {}", eq.energy.display(&names))?;
+    outln!("  E = {}", show(&eq.energy))?;
     Ok(())
 }
