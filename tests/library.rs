@@ -266,9 +266,9 @@ fn values(v: &[D]) -> Vec<f64> {
 // ---------------------------------------------------------------------------------------------
 // 1. The planar particle in polar coordinates.
 
-/// `shift`: the spec's shape variable is r - shift.
+/// `shift`: the spec's shape variable is r - shift(p).
 struct Polar {
-    shift: f64,
+    shift: fn(&P) -> f64,
 }
 
 impl Unreduced for Polar {
@@ -287,11 +287,12 @@ impl Unreduced for Polar {
     fn kinematics(&self, _p: &P, _t: D, _q: &[D]) -> Vec<Vec<D>> {
         identity(2)
     }
-    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
-        vec![shape[0] + self.shift, group[0]]
+    fn configuration(&self, p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        vec![shape[0] + (self.shift)(p), group[0]]
     }
     fn shape(&self, q: &[D]) -> Vec<D> {
-        vec![q[0] - self.shift]
+        // Only its rate is used, which a constant shift does not change.
+        vec![q[0]]
     }
 }
 
@@ -305,7 +306,7 @@ fn polar_particle_oracle_is_goldsteins_equations() {
     for _ in 0..100 {
         let p = POLAR_RANGES.sample_params(&mut rng);
         let (v, w, r) = (rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(0.3, 2.0));
-        let o = oracle(&Polar { shift: 0.0 }, &p, 0.0, &[v, w, r], &[0.4]);
+        let o = oracle(&Polar { shift: |_| 0.0 }, &p, 0.0, &[v, w, r], &[0.4]);
         let hand = [
             r * w * w - (p["k"] * (r - p["L0"]) + p["c"] * v) / p["m"],
             -2.0 * v * w / r,
@@ -323,7 +324,7 @@ const POLAR_RANGES: Ranges = Ranges {
 
 #[test]
 fn polar_particle_matches_lagrange() {
-    compare("polar_particle", &Polar { shift: 0.0 }, &POLAR_RANGES);
+    compare("polar_particle", &Polar { shift: |_| 0.0 }, &POLAR_RANGES);
 }
 
 #[test]
@@ -332,15 +333,15 @@ fn polar_particle_shifted_matches_lagrange() {
         state: &[(-2.0, 2.0), (-2.0, 2.0), (-0.7, 1.0)],
         ..POLAR_RANGES
     };
-    compare("polar_particle_shifted", &Polar { shift: 1.0 }, &ranges);
+    compare("polar_particle_shifted", &Polar { shift: |p| p["L0"] }, &ranges);
 }
 
 #[test]
 fn polar_particle_keeps_its_angular_momentum_and_energy() {
     // The drag acts on r' only, so m r^2 phi' is conserved even with damping.
     let model = interpret("polar_particle_shifted");
-    let m = model.params()[0];
-    let momentum = |x: &[f64]| m * (1.0 + x[2]).powi(2) * x[1];
+    let (m, l0_rest) = (model.params()[0], model.params()[2]);
+    let momentum = |x: &[f64]| m * (l0_rest + x[2]).powi(2) * x[1];
     let mut x = vec![0.3, 0.8, 0.2];
     let l0 = momentum(&x);
     rk4(|t, y, out| model.rhs(t, y, out), 0.0, &mut x, 1e-3, 5000);
@@ -2193,7 +2194,7 @@ fn the_oracles_of_the_refused_specs_are_consistent() {
     // So that, once the generator accepts them, a failure of their ignored comparison is the
     // generator's: the oracle's own checks at the same kind of random points.
     let refused: [(&str, &dyn Unreduced, &Ranges); 10] = [
-        ("polar_particle", &Polar { shift: 0.0 }, &POLAR_RANGES),
+        ("polar_particle", &Polar { shift: |_| 0.0 }, &POLAR_RANGES),
         (
             "roller_racer_textbook",
             &RollerRacer { textbook: true },

@@ -1,6 +1,7 @@
 //! Symmetry reduction: from `(q, nu)` to the reduced state `xi = (nu, shapes)`.
 //!
-//! The shape variables `s = C q + s0` (affine in `q`, exact rational coefficients) together with
+//! The shape variables `s = C q + s0` (affine in `q`, exact rational coefficients `C`, an offset
+//! `s0` in the parameters: the extension `r - L0` of a spring) together with
 //! the group coordinates must determine `q`: the square system `[E_group; C] q = [g; s - s0]` is
 //! solved exactly over the rationals, and `q(g, s)` is substituted everywhere. The declared
 //! symmetry is one exactly when no group coordinate survives in `N`, `g`, `f` and `E`: a
@@ -110,7 +111,7 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
             spec.diagnostic(
                 shape.expr.span,
                 format!(
-                    "shape variable `{}` must be an affine function of the coordinates with numeric coefficients",
+                    "shape variable `{}` must be an affine function of the coordinates with numeric coefficients (and an offset in the parameters)",
                     shape.name
                 ),
                 Some("write it as a combination like theta2 - theta1".into()),
@@ -129,7 +130,9 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
                 None => return Err(not_linear()),
             }
         }
-        if offset.as_constant().is_none() && !offset.is_zero() {
+        // The offset may be a parameter (the extension `r - L0` of a spring of rest length L0):
+        // the solve for q is over the numeric coefficients only.
+        if !offset.free_symbols().into_iter().all(|s| sym.is_param(s)) {
             return Err(not_linear());
         }
         right.push(Expr::symbol(sym.shape(k)).sub(&offset));
