@@ -8,11 +8,11 @@
 //! kinematics that span exactly the velocities the constraints allow, solvable shape variables,
 //! group coordinates that drop out, and `N` nonsingular at the parameter defaults. Each identity
 //! is decided exactly where the algebra allows and otherwise numerically, and refused only with
-//! a witness ([`identity`]).
+//! a witness (the module `identity`).
 //!
 //! The whole derivation runs under a size [`Budget`] (see [`crate::symbolic::budget`]): a spec
 //! whose expressions, equations or Jacobians would grow beyond it gets a located "expression too
-//! large" diagnostic instead of unbounded time and memory ([`too_large`] says where each excess
+//! large" diagnostic instead of unbounded time and memory (the module `too_large` says where each excess
 //! is blamed).
 
 mod convert;

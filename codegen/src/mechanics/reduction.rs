@@ -37,7 +37,7 @@ pub struct ReducedEquations {
     pub timed_conservative: Vec<Expr>,
     pub timed_dissipative: Vec<Expr>,
     /// The power of the constraint forces along the drift of affine kinematics,
-    /// `c_0 + sum_i c_i xi'_i` as `(c_0, c)` with `c` in state order (see [`super::maggi`]).
+    /// `c_0 + sum_i c_i xi'_i` as `(c_0, c)` with `c` in state order (see the module `maggi`).
     pub drift_power: Option<(Expr, Vec<Expr>)>,
 }
 

@@ -11,7 +11,7 @@
 //! products, never a repeated insertion. Terms live behind an `Arc`, so clones are cheap and an
 //! expression can be shared by many kernels and atoms.
 //!
-//! Every expression is built by [`Expr::from_canonical`], which records its size and depth and
+//! Every expression is built by `Expr::from_canonical`, which records its size and depth and
 //! checks them against the [`super::budget`]; a product checks its work before it starts.
 
 use std::cmp::Ordering;

@@ -8,7 +8,7 @@
 //!
 //! `abs` is canonical with a base of leading coefficient 1 (`|-2 x| = 2 |x|`), is the identity on
 //! squares (`|x^2| = x^2`), and carries exponent 1 or -1 in a monomial: `|a|^2 = a^2`, so
-//! `|a|^e` is `a^e` for even `e` and `|a| a^(e-1)` for odd `e` (see [`abs_power`]).
+//! `|a|^e` is `a^e` for even `e` and `|a| a^(e-1)` for odd `e` (see `abs_power`).
 
 use num_traits::{One, Signed};
 
