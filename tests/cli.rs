@@ -85,6 +85,39 @@ fn check_reports_the_symmetry_verdict() {
     assert!(out.contains("reduced state:   u, w1, w2, delta"), "{out}");
 }
 
+/// A kinetic energy that is negative (a negative mass at the defaults) is a valid spec, but
+/// `check` says so on stderr; a positive one gets no word.
+#[test]
+fn check_warns_of_a_kinetic_energy_that_is_not_positive() {
+    let dir =
+        std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("negative_mass_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = |m: &str| {
+        format!(
+            "[model]\nname = \"point\"\n[parameters]\nm = {m}\n[coordinates]\nnames = [\"x\", \"y\"]\n\
+             [energy]\nkinetic = \"m*x_dot^2/2 + y_dot^2/2\"\n[reduction]\nvelocities = [\"vx\", \"vy\"]\n\
+             kinematics = {{ x_dot = \"vx\", y_dot = \"vy\" }}\ngroup = [\"x\", \"y\"]\nstate = [\"vx\", \"vy\"]\n"
+        )
+    };
+    for (m, warned) in [("-1.0", true), ("1.0", false)] {
+        let path = dir.join(format!("point_{m}.toml"));
+        std::fs::write(&path, spec(m)).unwrap();
+        let (code, out, err) = sleigh(&["check", path.to_str().unwrap()]);
+        assert_eq!(code, 0, "m = {m}: {err}");
+        assert!(out.contains("is valid"), "m = {m}: {out}");
+        if warned {
+            assert_eq!(err.lines().count(), 1, "{err}");
+            assert!(
+                err.contains("warning: the kinetic energy is not positive definite"),
+                "{err}"
+            );
+            assert!(err.contains("pivot -1.0000e0"), "{err}");
+        } else {
+            assert!(err.is_empty(), "m = {m}: {err}");
+        }
+    }
+}
+
 #[test]
 fn codegen_is_byte_identical_run_to_run() {
     let (c1, a, _) = sleigh(&["codegen", "models/two_link_sleigh.toml"]);
