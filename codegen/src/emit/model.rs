@@ -92,6 +92,38 @@ fn kernel_call(name: &str, kernel: &Kernel, outs: &[TokenStream]) -> TokenStream
     quote!(#fname(#(#args),*))
 }
 
+/// A model method `names.0(&self, params) ret { body }`, or, when its kernel reads time
+/// (constraints that move with time make the energy and the reconstruction depend on it), the
+/// method `names.1(&self, t, params)` with the body and `names.0` its value at t = 0 (see
+/// sleigh_generated::Model).
+fn maybe_timed(
+    kernel: &Kernel,
+    names: (&str, &str),
+    params: TokenStream,
+    args: TokenStream,
+    ret: TokenStream,
+    body: TokenStream,
+) -> TokenStream {
+    let (plain, at) = (format_ident!("{}", names.0), format_ident!("{}", names.1));
+    if kernel.reads(|i| matches!(i, Input::Time)) {
+        quote! {
+            fn #plain(&self, #params) #ret {
+                self.#at(0.0, #args)
+            }
+
+            fn #at(&self, t: f64, #params) #ret {
+                #body
+            }
+        }
+    } else {
+        quote! {
+            fn #plain(&self, #params) #ret {
+                #body
+            }
+        }
+    }
+}
+
 fn tokens(program: &Program) -> TokenStream {
     let info = &program.info;
     let model = type_name(&info.name);
@@ -244,56 +276,33 @@ fn tokens(program: &Program) -> TokenStream {
         }
     };
     let call_group = kernel_call("kernel_group_rates", &program.group_rates, &[quote!(&mut r)]);
-    // Constraints that move with time make the energy and the reconstruction depend on it: the
-    // methods without time are then their values at t = 0 (see sleigh_generated::Model).
-    let timed = |k: &Kernel| k.reads(|i| matches!(i, Input::Time));
-    let energy_body = quote! {
-        let x = sleigh_generated::fixed::<#d>(state);
-        let mut e = [0.0; 1];
-        #call_energy;
-        e[0]
-    };
-    let energy_fns = if timed(&program.energy) {
+    let energy_fns = maybe_timed(
+        &program.energy,
+        ("energy", "energy_at"),
+        quote!(state: &[f64]),
+        quote!(state),
+        quote!(-> f64),
         quote! {
-            fn energy(&self, state: &[f64]) -> f64 {
-                self.energy_at(0.0, state)
-            }
-
-            fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
-                #energy_body
-            }
-        }
-    } else {
+            let x = sleigh_generated::fixed::<#d>(state);
+            let mut e = [0.0; 1];
+            #call_energy;
+            e[0]
+        },
+    );
+    let group_fns = maybe_timed(
+        &program.group_rates,
+        ("group_rates", "group_rates_at"),
+        quote!(state: &[f64], group: &[f64], out: &mut [f64]),
+        quote!(state, group, out),
+        quote!(),
         quote! {
-            fn energy(&self, state: &[f64]) -> f64 {
-                #energy_body
-            }
-        }
-    };
-    let group_body = quote! {
-        let x = sleigh_generated::fixed::<#d>(state);
-        let grp = sleigh_generated::fixed::<#g>(group);
-        let mut r = [0.0; #g];
-        #call_group;
-        out[..#g].copy_from_slice(&r);
-    };
-    let group_fns = if timed(&program.group_rates) {
-        quote! {
-            fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
-                self.group_rates_at(0.0, state, group, out)
-            }
-
-            fn group_rates_at(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
-                #group_body
-            }
-        }
-    } else {
-        quote! {
-            fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
-                #group_body
-            }
-        }
-    };
+            let x = sleigh_generated::fixed::<#d>(state);
+            let grp = sleigh_generated::fixed::<#g>(group);
+            let mut r = [0.0; #g];
+            #call_group;
+            out[..#g].copy_from_slice(&r);
+        },
+    );
     let call_outputs = kernel_call("kernel_outputs", &program.outputs, &[quote!(&mut r)]);
 
     quote! {

@@ -81,13 +81,7 @@ pub fn check(conv: &Converter, kin: &Kinematics, w: &[Vec<Expr>]) -> Result<(), 
     let sym = conv.symbols;
     let mut best: Option<(Ranks, u64)> = None;
     for sample in 0..SAMPLES {
-        let value = |s: Symbol| {
-            if sym.is_param(s) {
-                spec.parameters[s.0 as usize].value
-            } else {
-                conv.identities.sample(s, sample)
-            }
-        };
+        let value = |s: Symbol| conv.identities.at_defaults(s, sample);
         let w_rows: Vec<Vec<f64>> = w
             .iter()
             .map(|row| row.iter().map(|e| e.eval(&value)).collect())

@@ -86,11 +86,13 @@ pub enum Dependence {
 /// rational multiple of the symbol.
 fn regular_values() -> Vec<Expr> {
     let q = |n: i64, d: i64| Expr::constant(Rational::new(n.into(), d.into()));
-    vec![Expr::zero(), Expr::pi().scale(&q_half()), q(1, 2), q(1, 3), q(2, 7)]
-}
-
-fn q_half() -> Rational {
-    Rational::new(1.into(), 2.into())
+    vec![
+        Expr::zero(),
+        Expr::pi().scale(&Rational::new(1.into(), 2.into())),
+        q(1, 2),
+        q(1, 3),
+        q(2, 7),
+    ]
 }
 
 /// The identity checker of one derivation: the symbols and where to sample them.
@@ -149,6 +151,16 @@ impl<'a> Identities<'a> {
             }
         }
         Ok(out)
+    }
+
+    /// A value of symbol `s` at sample `k`, the parameters at their defaults: the points where
+    /// the numerical checks of a model as specified (its ranks, its mass matrix) look.
+    pub fn at_defaults(&self, s: Symbol, k: u64) -> f64 {
+        if self.symbols.is_param(s) {
+            self.defaults.get(s.0 as usize).copied().unwrap_or(1.0)
+        } else {
+            self.sample(s, k)
+        }
     }
 
     /// A value of symbol `s` at sample `k`.

@@ -28,6 +28,7 @@ mod symbols;
 mod too_large;
 
 pub use jacobian::Jacobians;
+pub use nonsingular::not_positive_definite;
 pub use reduction::ReducedEquations;
 pub use symbols::SymbolTable;
 
@@ -90,15 +91,12 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Di
     // The work of the forces as the spec gives them: the dissipative terms that moving
     // constraints sent to f count as dissipation, and the conservative ones are no work at all
     // (the constraint forces' work is the drift power).
-    let plus = |a: &[Expr], b: &[Expr]| -> Vec<Expr> { a.iter().zip(b).map(|(x, y)| x.add(y)).collect() };
-    let minus = |a: &[Expr], b: &[Expr]| -> Vec<Expr> { a.iter().zip(b).map(|(x, y)| x.sub(y)).collect() };
-    let power_dissipative = power(&plus(&equations.g_dissipative, &equations.timed_dissipative));
+    let timed_dissipation = power(&equations.timed_dissipative);
+    let power_dissipative = power(&equations.g_dissipative).add(&timed_dissipation);
     let power_applied = power(&equations.g_applied);
-    let applied_in_f = minus(
-        &minus(&equations.f_time, &equations.timed_conservative),
-        &equations.timed_dissipative,
-    );
-    let power_time = power(&applied_in_f);
+    let power_time = power(&equations.f_time)
+        .sub(&power(&equations.timed_conservative))
+        .sub(&timed_dissipation);
     conv.fits(
         kinetic_span(spec),
         Subject::Derived("the power of the forces derived from this kinetic energy"),

@@ -7,7 +7,10 @@
 //!
 //! A spec is refused only when `N` is singular at every sample: then it is singular everywhere
 //! (the determinant is analytic in the shapes, and a nonzero one vanishes only on a thin set), and
-//! the kinematics or the masses are wrong. Singular at some samples only is a singularity of the
+//! the kinematics or the masses are wrong.
+//!
+//! The same samples tell whether the kinetic energy is positive ([`not_positive_definite`], a
+//! Cholesky of the velocity block): `sleigh check` warns when it is not at any of them. Singular at some samples only is a singularity of the
 //! chart (polar radius 0, Euler angle theta = 0), which a correct spec may have; the generated
 //! model reports it at run time where a state meets it.
 
@@ -19,20 +22,29 @@ use sleigh_generated::linalg::lu_factor;
 /// Shape samples tried.
 const SAMPLES: u64 = 8;
 
-pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
-    let identities = Identities::new(&d.symbols, d.parameter_defaults.clone());
+/// `N` (dim x dim, row-major) at shape sample `k` and the parameter defaults, with the shapes
+/// of that sample as text (`delta = 0.3`) for messages.
+fn n_at(d: &Derived, identities: &Identities, k: u64) -> (Vec<f64>, String) {
     let eq = &d.equations;
-    let dim = eq.state.len();
+    let value = |s: crate::symbolic::Symbol| identities.at_defaults(s, k);
+    let n = eq.n.iter().flatten().map(|e| e.eval(&value)).collect();
+    let shapes: Vec<String> = (0..eq.state.len())
+        .filter(|i| !eq.velocity_indices.contains(i))
+        .map(|i| format!("{} = {:.6}", d.symbols.name(eq.state[i]), value(eq.state[i])))
+        .collect();
+    (n, shapes.join(", "))
+}
+
+fn identities(d: &Derived) -> Identities<'_> {
+    Identities::new(&d.symbols, d.parameter_defaults.clone())
+}
+
+pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
+    let identities = identities(d);
+    let dim = d.equations.state.len();
     let mut example = None;
     for sample in 0..SAMPLES {
-        let value = |s: crate::symbolic::Symbol| {
-            if d.symbols.is_param(s) {
-                d.parameter_defaults[s.0 as usize]
-            } else {
-                identities.sample(s, sample)
-            }
-        };
-        let mut n: Vec<f64> = eq.n.iter().flatten().map(|e| e.eval(&value)).collect();
+        let (mut n, shapes) = n_at(d, &identities, sample);
         equilibrate(&mut n, dim);
         let scale = n.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut piv = vec![0; dim];
@@ -41,13 +53,7 @@ pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
         if regular && smallest.is_finite() && smallest > 1e-12 * scale {
             return Ok(());
         }
-        if example.is_none() {
-            let shapes: Vec<String> = (0..dim)
-                .filter(|i| !eq.velocity_indices.contains(i))
-                .map(|i| format!("{} = {:.6}", d.symbols.name(eq.state[i]), value(eq.state[i])))
-                .collect();
-            example = Some(shapes.join(", "));
-        }
+        example.get_or_insert(shapes);
     }
     let at = match example.as_deref() {
         Some("") | None => String::new(),
@@ -61,6 +67,50 @@ pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
                 .into(),
         ),
     ))
+}
+
+/// Whether the kinetic energy is positive at the parameter defaults: `None` when the velocity
+/// block of `N` passes Cholesky at one of the shape samples at least (`N` may be singular
+/// elsewhere, at a chart singularity), else the first failing pivot and where. A kinetic energy
+/// that is negative somewhere is allowed (a spec may mean it), but it is worth a word.
+pub fn not_positive_definite(d: &Derived) -> Option<String> {
+    let identities = identities(d);
+    let (dim, vel) = (d.equations.state.len(), &d.equations.velocity_indices);
+    let k = vel.len();
+    let mut example = None;
+    for sample in 0..SAMPLES {
+        let (n, shapes) = n_at(d, &identities, sample);
+        let n = &n;
+        let a: Vec<f64> = vel
+            .iter()
+            .flat_map(|&i| vel.iter().map(move |&j| n[i * dim + j]))
+            .collect();
+        let scale = (0..k).map(|i| a[i * k + i].abs()).fold(0.0f64, f64::max);
+        // Cholesky, L L^T = N_vv: a pivot that is not positive means N_vv is not positive definite.
+        let mut l = vec![0.0; k * k];
+        let mut failed = None;
+        for j in 0..k {
+            let pivot = a[j * k + j] - (0..j).map(|p| l[j * k + p] * l[j * k + p]).sum::<f64>();
+            if !(pivot > 1e-14 * scale) {
+                failed = Some(pivot);
+                break;
+            }
+            l[j * k + j] = pivot.sqrt();
+            for i in j + 1..k {
+                let dot: f64 = (0..j).map(|p| l[i * k + p] * l[j * k + p]).sum();
+                l[i * k + j] = (a[i * k + j] - dot) / l[j * k + j];
+            }
+        }
+        // Positive definite at this shape: the kinetic energy is positive there.
+        let pivot = failed?;
+        let at = if shapes.is_empty() {
+            String::new()
+        } else {
+            format!(" at {shapes}")
+        };
+        example.get_or_insert(format!("{pivot:.4e}{at}"));
+    }
+    example
 }
 
 /// `N <- D^-1/2 N D^-1/2` with `D` the magnitudes of the diagonal (entries with a zero or
