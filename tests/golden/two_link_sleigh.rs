@@ -139,6 +139,7 @@ impl TwoLinkSleigh {
         (2, 1, 3),
     ];
     #[inline(always)]
+    #[allow(clippy::type_complexity)]
     fn forces(
         &self,
         t: f64,
@@ -524,7 +525,7 @@ impl Model for TwoLinkSleigh {
         }
         for (a, &i) in Self::VELOCITY.iter().enumerate() {
             for (b, &j) in Self::VELOCITY.iter().enumerate() {
-                out[i * 4 + j] = n[a * 3 + b];
+                out[i * 4 + j] = n[a * Self::VELOCITY.len() + b];
             }
         }
     }

@@ -393,6 +393,7 @@ fn tokens(program: &Program) -> TokenStream {
             const DN_INDEX: [(usize, usize, usize); #m_dn] = [#(#dn_index),*];
 
             #[inline(always)]
+            #[allow(clippy::type_complexity)]
             fn forces(&self, t: f64, x: &[f64; #d]) -> ([f64; #kk], [f64; #d], [f64; #d], [f64; #d], [f64; #d]) {
                 let (mut n, mut gc, mut gd, mut ga, mut ft) = ([0.0; #kk], [0.0; #d], [0.0; #d], [0.0; #d], [0.0; #d]);
                 #call_forces;
@@ -499,7 +500,7 @@ fn tokens(program: &Program) -> TokenStream {
                 }
                 for (a, &i) in Self::VELOCITY.iter().enumerate() {
                     for (b, &j) in Self::VELOCITY.iter().enumerate() {
-                        out[i * #d + j] = n[a * #kv + b];
+                        out[i * #d + j] = n[a * Self::VELOCITY.len() + b];
                     }
                 }
             }
