@@ -1,7 +1,5 @@
-//! The `sleigh` command line (documented in docs/cli.md).
-
-mod cli;
+//! The `sleigh` command line (documented in docs/cli.md); the commands are `sleigh::cli`.
 
 fn main() {
-    std::process::exit(cli::main());
+    std::process::exit(sleigh::cli::main());
 }

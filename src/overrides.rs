@@ -1,5 +1,6 @@
-//! Command-line values: `--set name=value,...` parameter overrides and comma-separated states.
-//! Every malformed value is an error that says which item is wrong and what is expected.
+//! Command-line values: `--set name=value,...` parameter overrides, comma-separated states,
+//! ranges `LO:HI` and grid axes `NAME=LO:HI:N`. Every malformed value is an error that says
+//! which flag and item are wrong and what is expected; every accepted number is finite.
 
 use sleigh_generated::ModelInfo;
 
@@ -69,4 +70,69 @@ pub fn parse_state(info: &ModelInfo, text: &str, flag: &str) -> Result<Vec<f64>,
 /// A finite number.
 pub fn parse_number(text: &str, flag: &str) -> Result<f64, String> {
     number(text, flag)
+}
+
+/// `LO:HI` with `LO < HI`, both finite.
+pub fn parse_range(text: &str, flag: &str) -> Result<(f64, f64), String> {
+    let Some((lo, hi)) = text.split_once(':') else {
+        return Err(format!("{flag}: `{text}` is not of the form LO:HI"));
+    };
+    let lo = number(lo, flag)?;
+    let hi = number(hi, flag)?;
+    if !(lo < hi) {
+        return Err(format!(
+            "{flag}: the range {lo}:{hi} is empty or inverted; give LO < HI"
+        ));
+    }
+    Ok((lo, hi))
+}
+
+/// Points along one grid axis at most: the axis values are kept in memory (8 bytes each), and
+/// a million by a million cells is already beyond any cluster's time.
+pub const MAX_AXIS_POINTS: usize = 1_000_000;
+
+/// One axis of a grid, `NAME=LO:HI:N`: `N >= 2` points from `LO` to `HI`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisSpec {
+    /// The state component the axis varies.
+    pub name: String,
+    /// The first grid value.
+    pub lo: f64,
+    /// The last grid value.
+    pub hi: f64,
+    /// The number of grid values, ends included.
+    pub points: usize,
+}
+
+/// `NAME=LO:HI:N` with `LO < HI`, a finite width `HI - LO` (so that no grid value is NaN) and
+/// `2 <= N <= MAX_AXIS_POINTS`.
+pub fn parse_axis(text: &str, flag: &str) -> Result<AxisSpec, String> {
+    let bad = || format!("{flag}: `{text}` is not of the form NAME=LO:HI:N");
+    let (name, rest) = text.split_once('=').ok_or_else(bad)?;
+    let parts: Vec<&str> = rest.split(':').collect();
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let lo = number(parts[0], flag)?;
+    let hi = number(parts[1], flag)?;
+    let points: usize = parts[2].trim().parse().map_err(|_| bad())?;
+    if !(lo < hi) || points < 2 {
+        return Err(format!("{flag}: need LO < HI and at least 2 points, got `{text}`"));
+    }
+    if !(hi - lo).is_finite() {
+        return Err(format!(
+            "{flag}: the width HI - LO of `{text}` overflows a float, so the grid points would be NaN; give a narrower range"
+        ));
+    }
+    if points > MAX_AXIS_POINTS {
+        return Err(format!(
+            "{flag}: {points} points along one axis is more than the {MAX_AXIS_POINTS} allowed; use fewer points"
+        ));
+    }
+    Ok(AxisSpec {
+        name: name.trim().to_string(),
+        lo,
+        hi,
+        points,
+    })
 }

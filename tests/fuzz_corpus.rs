@@ -1,20 +1,15 @@
-//! The fuzzer's saved corpus, replayed on stable: every input in fuzz/corpus/spec_to_code/ and
+//! The fuzzers' saved corpora, replayed on stable: every input in fuzz/corpus/spec_to_code/ and
 //! fuzz/regressions/, and the seeds it grew from (the shipped models and the bad-spec suites),
-//! goes through the same check as the cargo-fuzz target (`sleigh::fuzzing::check_spec_bytes`),
-//! so CI keeps what fuzzing found without nightly.
+//! goes through the same check as the cargo-fuzz target (`sleigh::fuzzing::check_spec_bytes`);
+//! every command line in fuzz/corpus/cli_args/ through `sleigh::fuzzing::check_cli_bytes`; so CI
+//! keeps what fuzzing found without nightly.
 
 use std::path::{Path, PathBuf};
 
-fn inputs() -> Vec<PathBuf> {
+fn inputs(dirs: &[&str]) -> Vec<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
-    for dir in [
-        "fuzz/corpus/spec_to_code",
-        "fuzz/regressions",
-        "models",
-        "model-spec/tests/bad",
-        "codegen/tests/bad",
-    ] {
+    for dir in dirs {
         let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
             continue;
         };
@@ -31,8 +26,26 @@ fn inputs() -> Vec<PathBuf> {
 }
 
 #[test]
-fn corpus_never_panics() {
-    let files = inputs();
+fn spec_corpus_never_panics() {
+    replay(
+        &[
+            "fuzz/corpus/spec_to_code",
+            "fuzz/regressions",
+            "models",
+            "model-spec/tests/bad",
+            "codegen/tests/bad",
+        ],
+        sleigh::fuzzing::check_spec_bytes,
+    );
+}
+
+#[test]
+fn cli_corpus_never_panics() {
+    replay(&["fuzz/corpus/cli_args"], sleigh::fuzzing::check_cli_bytes);
+}
+
+fn replay(dirs: &[&str], check: fn(&[u8])) {
+    let files = inputs(dirs);
     let corpus = files
         .iter()
         .filter(|p| p.starts_with(Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz")))
@@ -46,7 +59,7 @@ fn corpus_never_panics() {
             let mut failures = Vec::new();
             for path in &files {
                 let bytes = std::fs::read(path).unwrap();
-                if let Err(cause) = std::panic::catch_unwind(|| sleigh::fuzzing::check_spec_bytes(&bytes)) {
+                if let Err(cause) = std::panic::catch_unwind(|| check(&bytes)) {
                     let cause = cause
                         .downcast_ref::<String>()
                         .cloned()
@@ -75,4 +88,24 @@ fn check_accepts_good_and_located_bad_specs() {
     sleigh::fuzzing::check_spec_bytes(b"\xff\xfe not utf-8 [model");
     let spec = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/duffing.toml")).unwrap();
     sleigh::fuzzing::check_spec_bytes(&spec);
+}
+
+/// The command-line check passes good and refused command lines alike (a refusal is fine when
+/// it is one line naming its flag), a NUL byte and a 20,000-character name included.
+#[test]
+fn cli_check_accepts_good_and_refused_command_lines() {
+    for line in [
+        "",
+        "--help",
+        "eval\nduffing\n--state\n1,2",
+        "eval\nduffing\n--state\n1,nan",
+        "eval\nduffing\n--state\n1,2\n--set\nk=1,,c=2",
+        "continue-orbit\ntwo_link_sleigh\n--guess\n1,2,3,4\n--param\nOmega\n--range\n27:17",
+        "basin\nduffing\n--base\n0,0\n--x\nx=-1e308:1e308:3\n--y\nv=0:1:2",
+        "eval\n\u{0}\u{7}\n--state",
+    ] {
+        sleigh::fuzzing::check_cli_bytes(line.as_bytes());
+    }
+    let long = format!("eval\n{}\n--state\n1", "x".repeat(20_000));
+    sleigh::fuzzing::check_cli_bytes(long.as_bytes());
 }

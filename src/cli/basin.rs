@@ -14,39 +14,6 @@ use sleigh_analysis::periodic::settled_mean;
 use sleigh_generated::Model;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Points along one axis at most: the axis values are kept in memory (8 bytes each), and a
-/// million by a million cells is already beyond any cluster's time.
-const MAX_AXIS_POINTS: usize = 1_000_000;
-
-/// `NAME=LO:HI:N`.
-fn axis(text: &str, flag: &str) -> Result<(String, f64, f64, usize), Failure> {
-    let bad = || Failure::Input(format!("{flag}: `{text}` is not of the form NAME=LO:HI:N"));
-    let (name, rest) = text.split_once('=').ok_or_else(bad)?;
-    let parts: Vec<&str> = rest.split(':').collect();
-    if parts.len() != 3 {
-        return Err(bad());
-    }
-    let lo = overrides::parse_number(parts[0], flag).map_err(Failure::Input)?;
-    let hi = overrides::parse_number(parts[1], flag).map_err(Failure::Input)?;
-    let n: usize = parts[2].trim().parse().map_err(|_| bad())?;
-    if !(lo < hi) || n < 2 {
-        return Err(Failure::Input(format!(
-            "{flag}: need LO < HI and at least 2 points, got `{text}`"
-        )));
-    }
-    if !(hi - lo).is_finite() {
-        return Err(Failure::Input(format!(
-            "{flag}: the width HI - LO of `{text}` overflows a float, so the grid points would be NaN; give a narrower range"
-        )));
-    }
-    if n > MAX_AXIS_POINTS {
-        return Err(Failure::Input(format!(
-            "{flag}: {n} points along one axis is more than the {MAX_AXIS_POINTS} allowed; use fewer points"
-        )));
-    }
-    Ok((name.trim().to_string(), lo, hi, n))
-}
-
 pub fn run(a: BasinArgs) -> Outcome {
     let mut loaded = source::load(&a.model.model)?;
     let params =
@@ -64,8 +31,18 @@ pub fn run(a: BasinArgs) -> Outcome {
             ))
         })
     };
-    let (xn, xlo, xhi, xcount) = axis(&a.x, "--x")?;
-    let (yn, ylo, yhi, ycount) = axis(&a.y, "--y")?;
+    let overrides::AxisSpec {
+        name: xn,
+        lo: xlo,
+        hi: xhi,
+        points: xcount,
+    } = overrides::parse_axis(&a.x, "--x").map_err(Failure::Input)?;
+    let overrides::AxisSpec {
+        name: yn,
+        lo: ylo,
+        hi: yhi,
+        points: ycount,
+    } = overrides::parse_axis(&a.y, "--y").map_err(Failure::Input)?;
     let (ix, iy) = (index(&xn, "--x")?, index(&yn, "--y")?);
     // The forcing first: without one, no other setting of a basin means anything.
     let Some(omega) = info.parameter_index(&a.forcing_param).map(|k| model.params()[k]) else {

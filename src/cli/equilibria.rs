@@ -35,25 +35,10 @@ fn energy_level(e: f64) -> Result<f64, Failure> {
     }
 }
 
-/// `LO:HI` with `LO < HI`, both finite.
-pub fn parse_range(text: &str, flag: &str) -> Result<(f64, f64), Failure> {
-    let Some((lo, hi)) = text.split_once(':') else {
-        return Err(Failure::Input(format!("{flag}: `{text}` is not of the form LO:HI")));
-    };
-    let lo = overrides::parse_number(lo, flag).map_err(Failure::Input)?;
-    let hi = overrides::parse_number(hi, flag).map_err(Failure::Input)?;
-    if !(lo < hi) {
-        return Err(Failure::Input(format!(
-            "{flag}: the range {lo}:{hi} is empty or inverted; give LO < HI"
-        )));
-    }
-    Ok((lo, hi))
-}
-
 fn search_options(model: &dyn Model, box_: Option<&str>) -> Result<SearchOptions, Failure> {
     let mut options = SearchOptions::default();
     if let Some(text) = box_ {
-        let (lo, hi) = parse_range(text, "--shape-box")?;
+        let (lo, hi) = overrides::parse_range(text, "--shape-box").map_err(Failure::Input)?;
         let shapes = model.dim() - model.info().velocity_indices.len();
         options.shape_ranges = vec![(lo, hi); shapes];
     }
@@ -190,7 +175,7 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
     let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
     m.set_params(&params);
     let energy = energy_level(a.energy)?;
-    let range = parse_range(&a.range, "--range")?;
+    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
     let parameter = match m.info().parameter_index(&a.param) {
         Some(k) => FamilyParameter::Model(k),
         None if a.param == "E" || a.param == "energy" => FamilyParameter::Energy,

@@ -1,7 +1,7 @@
 //! Command dispatch, error reporting and exit codes: 0 success, 1 numerical failure,
 //! 2 bad input (including usage errors, which clap reports with code 2).
 
-mod args;
+pub(crate) mod args;
 mod basin;
 mod check;
 mod codegen_cmd;
@@ -12,7 +12,7 @@ mod merge;
 mod models;
 mod new;
 mod orbit;
-mod out;
+pub(crate) mod out;
 mod reproduce;
 mod simulate;
 
@@ -39,8 +39,19 @@ impl From<sleigh::source::LoadError> for Failure {
 
 pub type Outcome = Result<(), Failure>;
 
+/// Runs the command line on the process's arguments and returns the exit code.
 pub fn main() -> i32 {
-    let cli = match args::Cli::try_parse() {
+    run(std::env::args_os())
+}
+
+/// Runs the command line on `args` (the program name first) and returns the exit code: 0
+/// success, 1 numerical failure, 2 bad input; output goes to stdout and stderr as from the binary.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match args::Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {
             let code = e.exit_code();
@@ -54,25 +65,7 @@ pub fn main() -> i32 {
                     })),
                 };
             }
-            // clap's usage block is several lines; the contract is one line that says what
-            // is wrong and what to do.
-            // The first paragraph (the error and, for missing arguments, their names).
-            let text = e.to_string();
-            let paragraph: Vec<&str> = text
-                .lines()
-                .skip_while(|l| l.trim().is_empty())
-                .take_while(|l| !l.trim().is_empty())
-                .map(str::trim)
-                .collect();
-            let message = if paragraph.is_empty() {
-                "error: invalid arguments".to_string()
-            } else {
-                paragraph.join(" ")
-            };
-            note!(
-                "{}; run `sleigh --help` or `sleigh <command> --help` for the usage",
-                out::printable(&message)
-            );
+            note!("{}", usage_error_line(&e));
             return code;
         }
     };
@@ -93,6 +86,28 @@ pub fn main() -> i32 {
         args::Command::Merge(a) => merge::run(a),
     };
     exit_code(result.and_then(|()| out::flush_stdout()))
+}
+
+/// clap's usage block is several lines; the contract is one line that says what is wrong and
+/// what to do: the first paragraph of clap's message (the error and, for missing arguments,
+/// their names), made printable.
+pub(crate) fn usage_error_line(e: &clap::Error) -> String {
+    let text = e.to_string();
+    let paragraph: Vec<&str> = text
+        .lines()
+        .skip_while(|l| l.trim().is_empty())
+        .take_while(|l| !l.trim().is_empty())
+        .map(str::trim)
+        .collect();
+    let message = if paragraph.is_empty() {
+        "error: invalid arguments".to_string()
+    } else {
+        paragraph.join(" ")
+    };
+    format!(
+        "{}; run `sleigh --help` or `sleigh <command> --help` for the usage",
+        out::printable(&message)
+    )
 }
 
 /// Reports a failure on stderr (one line) and returns the exit code.

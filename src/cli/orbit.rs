@@ -3,7 +3,6 @@
 //! parameter, and curves of folds and flips in two parameters.
 
 use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, OrbitArgs};
-use super::equilibria::parse_range;
 use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
@@ -206,7 +205,7 @@ fn continue_report(r: &ContinueOrbitReport) -> Value {
 pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     let mut model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
-    let range = parse_range(&a.range, "--range")?;
+    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
     let Some(k) = model.info().parameter_index(&a.param) else {
         return Err(Failure::Input(format!(
             "--param: `{}` is not a parameter of `{}` ({})",
@@ -271,8 +270,8 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
 pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     let mut model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
-    let range = parse_range(&a.range, "--range")?;
-    let range2 = parse_range(&a.range2, "--range2")?;
+    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
+    let range2 = overrides::parse_range(&a.range2, "--range2").map_err(Failure::Input)?;
     let (kind, wanted) = match a.kind.as_str() {
         "LP" => (CurveKind::Fold, OrbitSpecialKind::LP),
         "PD" => (CurveKind::Flip, OrbitSpecialKind::PD),
