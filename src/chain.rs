@@ -55,10 +55,17 @@ impl ChainDefaults {
     }
 }
 
-/// The spec text of an N-link chain (`links >= 1`).
+/// The longest chain the generator derives: it writes every entry of `N`, `g` and the Jacobian
+/// fully expanded, so code size grows about as `N^4.6`; 16 links take about 30 s and 2 GB, and
+/// 17 exceed its expression-size limit. Offering more would hand out specs that `check` refuses.
+pub const MAX_LINKS: usize = 16;
+
+/// The spec text of an N-link chain (`1 <= links <= MAX_LINKS`).
 pub fn chain_spec(links: usize) -> Result<String, String> {
-    if !(1..=64).contains(&links) {
-        return Err(format!("--links {links}: a chain needs between 1 and 64 links"));
+    if !(1..=MAX_LINKS).contains(&links) {
+        return Err(format!(
+            "--links {links}: a chain needs between 1 and {MAX_LINKS} links (longer chains exceed what the generator can expand)"
+        ));
     }
     let d = ChainDefaults::study(links);
     let joints = links - 1;
