@@ -856,8 +856,11 @@ mod generated_names {
             proptest::sample::select(AWKWARD).prop_map(str::to_string),
             "[a-zA-Z_][a-zA-Z0-9_]{0,6}",
         ]
-        .prop_filter("not a function, not time", |n| {
-            !["sin", "cos", "tan", "exp", "ln", "sqrt", "abs", "pi", "t"].contains(&n.as_str())
+        // Functions, time, and the names the test spec defines itself (its coordinate, velocity
+        // and the coordinate's rate): a parameter with one of those names is a spec error of its
+        // own ("defined twice"), not the naming question asked here.
+        .prop_filter("not a function, not time, not a name of the spec", |n| {
+            !["sin", "cos", "tan", "exp", "ln", "sqrt", "abs", "pi", "t", "q", "v", "q_dot"].contains(&n.as_str())
         })
     }
 
