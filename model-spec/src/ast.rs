@@ -8,31 +8,47 @@ use crate::span::Span;
 /// A resolved expression. Spans point into `Spec::source`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Expr {
+    /// The node: a number, a name or an operation on subexpressions.
     pub kind: ExprKind,
+    /// The source text of the whole subexpression (for a binary node, from its left operand to
+    /// its right one).
     pub span: Span,
 }
 
+/// The nodes of a resolved expression.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExprKind {
     /// Exact: "0.15" is 3/20, "1e-3" is 1/1000. Literals are never negative: a minus sign is
     /// a `Neg` node.
     Number(BigRational),
+    /// A declared name, or `t`, or `pi`.
     Name(Name),
+    /// Unary minus, `-a` (a unary `+` leaves no node).
     Neg(Box<Expr>),
+    /// `a op b`, left operand first.
     Binary(BinOp, Box<Expr>, Box<Expr>),
+    /// `f(a)`, written either as a call or in method form (`a.f()`).
     Call(Func, Box<Expr>),
 }
 
+/// The binary operators of the expression language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BinOp {
+    /// `a + b`.
     Add,
+    /// `a - b`.
     Sub,
+    /// `a * b`.
     Mul,
+    /// `a / b`.
     Div,
+    /// `a ^ b`, right associative; also `a.powi(b)` and `a.powf(b)`. The exponent must be a
+    /// constant rational number, which the mechanics checks.
     Pow,
 }
 
 impl BinOp {
+    /// The operator as written in the spec language (`^` for [`BinOp::Pow`]).
     pub fn symbol(self) -> &'static str {
         match self {
             BinOp::Add => "+",
@@ -44,18 +60,27 @@ impl BinOp {
     }
 }
 
+/// The functions of the expression language, of one real argument; angles are in radians.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Func {
+    /// `sin(x)`.
     Sin,
+    /// `cos(x)`.
     Cos,
+    /// `tan(x)`, `sin(x)/cos(x)`.
     Tan,
+    /// `exp(x)`, `e^x`.
     Exp,
+    /// `ln(x)`, the natural logarithm, defined for `x > 0`.
     Ln,
+    /// `sqrt(x)`, the non-negative square root, defined for `x >= 0`.
     Sqrt,
+    /// `abs(x)`, `|x|`: differentiable except at 0, where `d|x|/dx = x/|x|` is undefined.
     Abs,
 }
 
 impl Func {
+    /// Every function, in the order the error messages list them.
     pub const ALL: [Func; 7] = [
         Func::Sin,
         Func::Cos,
@@ -66,6 +91,8 @@ impl Func {
         Func::Abs,
     ];
 
+    /// The name in the spec language, the same in call form (`sin(x)`) and method form
+    /// (`x.sin()`).
     pub fn name(self) -> &'static str {
         match self {
             Func::Sin => "sin",
@@ -78,6 +105,8 @@ impl Func {
         }
     }
 
+    /// The function called `name` in the spec language (the inverse of [`Func::name`]); `None`
+    /// for any other identifier.
     pub fn from_name(name: &str) -> Option<Func> {
         Func::ALL.into_iter().find(|f| f.name() == name)
     }
@@ -86,14 +115,21 @@ impl Func {
 /// Resolved names: indices into the corresponding `Spec` vectors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Name {
+    /// `Spec::parameters[i]`.
     Parameter(usize),
+    /// `Spec::definitions[i]`, indexed in dependency order, not file order.
     Definition(usize),
+    /// The generalized coordinate `Spec::coordinates[i]`.
     Coordinate(usize),
     /// q_dot of coordinate i.
     CoordinateRate(usize),
     /// Quasi-velocity nu_i of `[reduction] velocities`.
     Velocity(usize),
+    /// The shape variable `Spec::reduction.shape[i]`. Never in the expressions of a spec, where
+    /// shape variables cannot be named (one named like its coordinate resolves to the
+    /// coordinate); the reduced expressions of later stages use it.
     Shape(usize),
+    /// The time `t`.
     Time,
     /// The number pi.
     Pi,
@@ -120,16 +156,24 @@ impl Expr {
 /// into the spec file once it is part of a spec.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RawExpr {
+    /// The node: a number, a name or an operation on subexpressions.
     pub kind: RawKind,
+    /// The source text of the whole subexpression.
     pub span: Span,
 }
 
+/// The nodes of a parsed expression: those of [`ExprKind`], with names as written.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RawKind {
+    /// An exact, non-negative literal, as in [`ExprKind::Number`].
     Number(BigRational),
+    /// An identifier, not yet checked against the declarations (`t` and `pi` included).
     Name(String),
+    /// Unary minus, `-a`.
     Neg(Box<RawExpr>),
+    /// `a op b`, left operand first.
     Binary(BinOp, Box<RawExpr>, Box<RawExpr>),
+    /// `f(a)`, from either the call or the method form.
     Call(Func, Box<RawExpr>),
 }
 

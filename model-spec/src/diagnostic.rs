@@ -8,10 +8,16 @@ use crate::span::{Span, line_column};
 /// One error, located at a 1-based line and character column of a file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
+    /// The file as the caller named it ([`Spec::file`](crate::Spec::file)).
     pub file: String,
+    /// 1-based line of the error's position.
     pub line: usize,
+    /// 1-based column of the error's position, in characters (not bytes).
     pub column: usize,
+    /// What is wrong and where in the spec, for a user: "unknown name `thetaa` in `[energy]
+    /// potential`".
     pub message: String,
+    /// What to do about it, "did you mean `theta`?", when there is something to suggest.
     pub help: Option<String>,
 }
 

@@ -40,8 +40,11 @@ pub const MAX_NESTING: usize = 64;
 /// A syntax error in one expression. The span is relative to the parsed string.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ExprError {
+    /// Where the error is, in bytes of the parsed string.
     pub span: Span,
+    /// What is wrong ("`**` is not an operator").
     pub message: String,
+    /// What to write instead ("write powers with `^`, e.g. `x^2`").
     pub help: String,
 }
 

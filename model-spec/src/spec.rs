@@ -11,107 +11,162 @@ use crate::{print, resolve, schema};
 /// A declared name and where it is declared.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Named {
+    /// The identifier as written (`theta`, `u`).
     pub name: String,
+    /// The string value that declares it in the spec source: an entry of a list of names, or
+    /// the `[model] name` value.
     pub span: Span,
 }
 
+/// A runtime parameter of `[parameters]`: a symbol in the derived equations, given its value at
+/// run time (`--set`, `Model::set_params`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameter {
+    /// The key in `[parameters]`.
     pub name: String,
-    /// The default value; always finite.
+    /// The default value; always finite (a TOML integer is converted to `f64`).
     pub value: f64,
+    /// What the parameter is, from `NAME = { value = ..., doc = "..." }`; empty when the
+    /// parameter is written as a bare number.
     pub doc: String,
+    /// The key in the spec source.
     pub span: Span,
 }
 
+/// A `[definitions]` entry `NAME = "expr"`, substituted wherever `NAME` is used.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Definition {
+    /// The key in `[definitions]`.
     pub name: String,
+    /// The definition's expression; it names only definitions earlier in
+    /// [`Spec::definitions`].
     pub expr: Expr,
+    /// The key in the spec source.
     pub span: Span,
 }
 
 /// The kinetic energy, in exactly one of the three accepted forms.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Kinetic {
-    /// n x n, in coordinate order; symmetry is checked later, by the mechanics.
+    /// `[energy] mass_matrix`: `T = 1/2 q_dot^T M(q) q_dot`. The matrix is n x n (n coordinates,
+    /// in coordinate order, checked here); its symmetry is checked later, by the mechanics.
     MassMatrix {
+        /// `rows[i][j]` is `M_ij`, an expression in the parameters, definitions and coordinates.
         rows: Vec<Vec<Expr>>,
+        /// The whole array value in the spec source.
         span: Span,
     },
-    /// T itself, to be quadratic in the coordinate rates.
+    /// `[energy] kinetic`: T itself, to be quadratic in the coordinate rates (checked by the
+    /// mechanics).
     Expression(Expr),
+    /// `[[bodies]]` tables, in file order: T is the sum of the bodies' kinetic energies.
     Bodies(Vec<Body>),
 }
 
 /// A planar rigid body: T = 1/2 mass |d position/dt|^2 + 1/2 inertia (d angle/dt)^2.
+///
+/// Every expression is in the parameters, definitions and coordinates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body {
+    /// The body's `name`, distinct among the bodies.
     pub name: String,
+    /// The mass, the factor of the translational kinetic energy.
     pub mass: Expr,
+    /// The moment of inertia about the centre of mass, about the axis normal to the plane.
     pub inertia: Expr,
+    /// The centre of mass in the plane, `[x, y]`.
     pub position: [Expr; 2],
+    /// The body's orientation angle in the plane, whose rate is its angular velocity.
     pub angle: Expr,
+    /// The `[[bodies]]` table in the spec source.
     pub span: Span,
 }
 
-/// One row of W(q) q_dot = 0.
+/// One velocity constraint of `[[constraints]]`: a row of `W(q) q_dot + b(q, t) = 0`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Constraint {
+    /// The constraint's `name`, distinct among the constraints.
     pub name: String,
+    /// How the row is written.
     pub form: ConstraintForm,
+    /// The `[[constraints]]` table in the spec source.
     pub span: Span,
 }
 
+/// The two ways to write a constraint.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ConstraintForm {
-    /// The W row, one entry per coordinate, in coordinate order.
+    /// `W = [...]`: the W row, one entry per coordinate, in coordinate order (the length is
+    /// checked here), each in the parameters, definitions and coordinates; `b = 0`.
     Row(Vec<Expr>),
-    /// An expression to be linear in the coordinate rates.
+    /// `expr = "..."`: `W(q) q_dot + b(q, t)` as one expression, to be affine in the coordinate
+    /// rates (checked by the mechanics); it may use `t`.
     Expression(Expr),
 }
 
-/// The generalized force on one coordinate.
+/// The generalized force on one coordinate, from `[forces]`: `COORD = "expr"`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Force {
+    /// The index of the coordinate in [`Spec::coordinates`] on which the force acts.
     pub coordinate: usize,
+    /// The force, in the parameters, definitions, coordinates, coordinate rates and `t`.
     pub expr: Expr,
+    /// The key in the spec source.
     pub span: Span,
 }
 
 /// A shape variable of the reduced state, as an expression in the coordinates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shape {
+    /// The key in `[reduction] shape`; it may be the name of the coordinate it equals.
     pub name: String,
+    /// The shape variable in the coordinates (affine, checked by the mechanics).
     pub expr: Expr,
+    /// The key in the spec source.
     pub span: Span,
 }
 
+/// One entry of the reduced state `xi`, as listed in `[reduction] state`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum StateEntry {
+    /// The quasi-velocity at this index of [`Reduction::velocities`].
     Velocity(usize),
+    /// The shape variable at this index of [`Reduction::shape`].
     Shape(usize),
 }
 
+/// The `[reduction]` section: the quasi-velocities `nu`, the kinematics `q_dot = S(q) nu +
+/// s(q, t)`, the symmetry group and the shape variables, which together define the reduced
+/// state `xi`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reduction {
+    /// The independent quasi-velocities `nu` of `velocities`, in the declared order.
     pub velocities: Vec<Named>,
     /// One per coordinate, in coordinate order: `q_dot_i = kinematics[i]`.
     pub kinematics: Vec<Expr>,
+    /// The `kinematics` inline table in the spec source.
     pub kinematics_span: Span,
-    /// Coordinate indices of the symmetry group.
+    /// Coordinate indices of the symmetry group, in the order of `group`, each with the span of
+    /// its entry; empty when there is no symmetry.
     pub group: Vec<(usize, Span)>,
+    /// The shape variables kept in the state, in file order.
     pub shape: Vec<Shape>,
-    /// A permutation of the velocities and the shape variables.
+    /// The order of the reduced state: a permutation of the velocities and the shape variables,
+    /// each with the span of its entry.
     pub state: Vec<(StateEntry, Span)>,
     /// The `[reduction]` table.
     pub span: Span,
 }
 
+/// An observable of `[outputs]`: `NAME = "expr"` in the coordinates, reconstructed along a
+/// solution (the path of a point).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Output {
+    /// The key in `[outputs]`.
     pub name: String,
+    /// The observable, in the parameters, definitions and coordinates.
     pub expr: Expr,
+    /// The key in the spec source.
     pub span: Span,
 }
 
@@ -121,24 +176,36 @@ pub struct Output {
 pub struct Spec {
     /// As given by the caller; used in diagnostics.
     pub file: String,
+    /// The whole spec text; every [`Span`] of the spec is a byte range into it.
     pub source: String,
+    /// `[model] name`, snake_case.
     pub name: String,
+    /// The `[model] name` value in the spec source.
     pub name_span: Span,
+    /// `[model] description`; empty when not given.
     pub description: String,
     /// In file order.
     pub parameters: Vec<Parameter>,
     /// In dependency order: each uses only earlier ones. Among independent definitions, file
     /// order is kept.
     pub definitions: Vec<Definition>,
+    /// The generalized coordinates `q` of `[coordinates] names`, in order; at least one.
     pub coordinates: Vec<Named>,
     /// `NAME_dot` for each coordinate, in coordinate order: the text of `Name::CoordinateRate`.
     pub coordinate_rates: Vec<String>,
+    /// The kinetic energy, in the form the spec gives it.
     pub kinetic: Kinetic,
+    /// `[energy] potential`, `V(q)`; `None` means 0.
     pub potential: Option<Expr>,
+    /// The `[[constraints]]`, in file order; empty for an unconstrained system.
     pub constraints: Vec<Constraint>,
+    /// `[dissipation] rayleigh`, `R(q, q_dot)`, whose dissipative force is `-dR/dq_dot`; `None`
+    /// means 0.
     pub rayleigh: Option<Expr>,
-    /// Sorted by coordinate index.
+    /// Sorted by coordinate index; at most one per coordinate, a coordinate without one has
+    /// no applied force.
     pub forces: Vec<Force>,
+    /// The symmetry reduction and the reduced state.
     pub reduction: Reduction,
     /// In file order.
     pub outputs: Vec<Output>,
