@@ -18,12 +18,18 @@
 use crate::Parts;
 use crate::linalg::{lu_factor, lu_solve_mapped};
 
-/// The four force parts of a model, each of length `dim` (or `dim x cols` for derivatives).
+/// The four force parts of a model, each of length `dim` (or `dim x cols` for derivatives),
+/// evaluated at one state; [`Parts`] chooses which of them count.
 #[derive(Clone, Copy)]
 pub struct ForceParts<'a> {
+    /// `g_con`, from the kinetic and potential energies through the kinematics: always included.
     pub conservative: &'a [f64],
+    /// `g_dis`, from the Rayleigh function: included with [`Parts::dissipation`].
     pub dissipative: &'a [f64],
+    /// `g_app`, the autonomous part of the applied forces: included with [`Parts::forcing`].
     pub applied: &'a [f64],
+    /// `f(t, xi)`, every term with an explicit `t` (time-dependent forces, and the terms that
+    /// moving constraints bring): included with [`Parts::forcing`].
     pub time: &'a [f64],
 }
 

@@ -63,8 +63,7 @@ pub fn lu_solve_columns(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], m: u
 pub fn lu_solve_mapped(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], cols: usize, row: impl Fn(usize) -> usize) {
     for c in 0..cols {
         let at = |a: usize| row(a) * cols + c;
-        for a in 0..n {
-            let p = piv[a];
+        for (a, &p) in piv[..n].iter().enumerate() {
             if p != a {
                 b.swap(at(a), at(p));
             }

@@ -8,15 +8,21 @@
 /// computed with both off.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Parts {
+    /// Whether the Rayleigh (dissipative) force `-S^T dR/dq_dot` is included.
     pub dissipation: bool,
+    /// Whether the applied generalized forces of `[forces]` are included, and with them the
+    /// whole explicitly time-dependent part `f(t, xi)`.
     pub forcing: bool,
 }
 
 impl Parts {
+    /// Every part: the model as the spec states it, and the [`Default`].
     pub const ALL: Parts = Parts {
         dissipation: true,
         forcing: true,
     };
+    /// The conservative part alone: no dissipation, no applied force, `f = 0`; the energy is
+    /// then conserved along the flow of a model whose constraints do not move.
     pub const CONSERVATIVE: Parts = Parts {
         dissipation: false,
         forcing: false,
@@ -34,14 +40,21 @@ impl Default for Parts {
 pub struct ModelInfo {
     /// snake_case model name from the spec.
     pub name: String,
+    /// One line from `[model] description`; empty when the spec has none.
     pub description: String,
     /// Reduced state names, in state order.
     pub state_names: Vec<String>,
     /// Indices (into the state) of the quasi-velocities; the other states are shape variables,
     /// whose rows of `N` are unit rows.
     pub velocity_indices: Vec<usize>,
+    /// Parameter names in spec order: the order of [`Model::params`] and of the columns of
+    /// [`Model::param_jacobian`].
     pub parameter_names: Vec<String>,
+    /// The default value of each parameter, from the spec, in the same order: the values a
+    /// model starts with.
     pub parameter_defaults: Vec<f64>,
+    /// What each parameter is (its `doc` in the spec), in the same order; empty strings for
+    /// parameters without one.
     pub parameter_docs: Vec<String>,
     /// Group (symmetry) coordinates reconstructed by [`Model::group_rates`].
     pub group_names: Vec<String>,
@@ -52,14 +65,18 @@ pub struct ModelInfo {
 }
 
 impl ModelInfo {
+    /// The dimension of the reduced state `xi`: quasi-velocities plus shape variables.
     pub fn dim(&self) -> usize {
         self.state_names.len()
     }
 
+    /// The index of the parameter called `name` (into [`Model::params`]), `None` when the model
+    /// has no such parameter.
     pub fn parameter_index(&self, name: &str) -> Option<usize> {
         self.parameter_names.iter().position(|p| p == name)
     }
 
+    /// The index of the state component called `name`, `None` when the state has none.
     pub fn state_index(&self, name: &str) -> Option<usize> {
         self.state_names.iter().position(|s| s == name)
     }
@@ -71,8 +88,10 @@ impl ModelInfo {
 /// allocate. A singular `N` makes `rhs` and its derivatives NaN rather than panicking, so that
 /// integrators can report where it happened.
 pub trait Model: Send + Sync {
+    /// The static description: names, parameter defaults, the spec hash.
     fn info(&self) -> &ModelInfo;
 
+    /// The dimension of the reduced state, [`ModelInfo::dim`].
     fn dim(&self) -> usize {
         self.info().dim()
     }
@@ -83,15 +102,20 @@ pub trait Model: Send + Sync {
     /// Replace all parameter values (recomputes every parameter-only subexpression).
     fn set_params(&mut self, values: &[f64]);
 
-    /// Set one parameter by index.
+    /// Set one parameter by index (into [`ModelInfo::parameter_names`]).
+    ///
+    /// # Panics
+    /// When `index` is not below the parameter count.
     fn set_param(&mut self, index: usize, value: f64) {
         let mut values = self.params().to_vec();
         values[index] = value;
         self.set_params(&values);
     }
 
+    /// The force contributions currently included ([`Parts::ALL`] for a new model).
     fn parts(&self) -> Parts;
 
+    /// Include or drop the dissipative and applied forces in every later evaluation.
     fn set_parts(&mut self, parts: Parts);
 
     /// `N(xi)`, dim x dim.
