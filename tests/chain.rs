@@ -282,13 +282,9 @@ fn two_link_chain_equals_the_two_link_sleigh_symbolically() {
     }
     for i in 0..chain_spec.reduction.velocities.len() {
         map.insert(cs.velocity(i), Expr::symbol(ts.velocity(i)));
-        map.insert(cs.velocity_rate(i), Expr::symbol(ts.velocity_rate(i)));
     }
     map.insert(cs.shape(0), Expr::symbol(ts.shape(0)));
     map.insert(cs.time(), Expr::symbol(ts.time()));
-    for i in 0..cs.dim() {
-        map.insert(cs.rhs_component(i), Expr::symbol(ts.rhs_component(i)));
-    }
 
     let names = |s: Symbol| ts.name(s).to_string();
     let (a, b) = (expressions(&ch), expressions(&two));

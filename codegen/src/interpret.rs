@@ -12,6 +12,8 @@ use sleigh_generated::{Model, ModelInfo, Parts};
 use std::cell::RefCell;
 use std::sync::Arc;
 
+/// A model evaluated from its [`Program`] at run time, with the numbers of the compiled model of
+/// the same spec; clones share the program.
 #[derive(Clone)]
 pub struct Interpreted {
     program: Arc<Program>,
@@ -73,6 +75,7 @@ fn run(kernel: &Kernel, inputs: &Inputs, outs: &mut [&mut [f64]]) {
 }
 
 impl Interpreted {
+    /// The model of `program` at its parameter defaults, with every force part included.
     pub fn new(program: Arc<Program>) -> Self {
         let params = program.info.parameter_defaults.clone();
         let mut m = Interpreted {
@@ -83,10 +86,6 @@ impl Interpreted {
         };
         m.refresh_constants();
         m
-    }
-
-    pub fn program(&self) -> &Program {
-        &self.program
     }
 
     fn refresh_constants(&mut self) {
@@ -112,8 +111,7 @@ impl Interpreted {
         }
     }
 
-    /// Runs a kernel whose first five outputs are the force arrays, plus `extra` more of
-    /// `extra_len` each and one tensor of `tensor_len`.
+    /// Runs the forces kernel: `N_vv` and the four force parts.
     fn forces(&self, t: f64, x: &[f64]) -> [Vec<f64>; 5] {
         let dim = self.program.dim;
         let k = self.program.velocity_indices.len();

@@ -13,6 +13,9 @@
 //! codegen::Config::new().compile_specs(&["models/two_link_sleigh.toml"]).unwrap();
 //! ```
 
+// Being rewritten with its tests on another branch, which documents it; until then its items
+// are the crate's only undocumented ones.
+#[allow(missing_docs)]
 pub mod config;
 pub mod emit;
 pub mod interpret;
@@ -28,8 +31,11 @@ use model_spec::{Diagnostic, Spec};
 use sleigh_generated::ModelInfo;
 use std::sync::Arc;
 
+/// Why [`generate`] produced no Rust source.
 #[derive(Debug)]
 pub enum GenerateError {
+    /// The spec breaks the contract of the mechanics (a mass matrix that is not symmetric,
+    /// kinematics that violate a constraint, an expression too large, ...), located in the spec.
     Spec(Diagnostic),
     /// The emitted tokens did not form a Rust file: a bug in the emitter.
     Emit(String),

@@ -38,6 +38,8 @@ use sleigh_generated::ModelInfo;
 
 /// The kernel of the derivative of the right-hand side with respect to one parameter.
 pub struct ParamColumn {
+    /// Outputs `dg_conservative_dp`, `dg_dissipative_dp`, `dg_applied_dp`, `df_time_dp` (dim
+    /// each) and `dn_dp`.
     pub kernel: Kernel,
     /// `(a, b, 0)` of each output of `dn_dp`: `d N_vv[a][b] / d p_j`.
     pub dn_index: Vec<(usize, usize, usize)>,
@@ -45,22 +47,40 @@ pub struct ParamColumn {
 
 /// Everything needed to emit or interpret one model.
 pub struct Program {
+    /// The model's names, parameter defaults and spec hash.
     pub info: ModelInfo,
+    /// The dimension of the reduced state.
     pub dim: usize,
     /// State positions of the quasi-velocities: the rows of `N_vv`.
     pub velocity_indices: Vec<usize>,
     /// `(a, b, j)` of each output of `dn`: `d N_vv[a][b] / d xi_j`.
     pub dn_index: Vec<(usize, usize, usize)>,
+    /// The number of parameters: every [`Input::Param`]`(i)` has `i < param_count`.
     pub param_count: usize,
+    /// The number of hoisted parameter-only subexpressions, the length of the output of
+    /// `constants`: every [`Input::Constant`]`(i)` has `i < constant_count` (but for the NaN
+    /// marker `u32::MAX`).
     pub constant_count: usize,
+    /// From the raw parameters to the hoisted constants `k`; run once per parameter set.
     pub constants: Kernel,
+    /// `N_vv` and the four force parts at `(t, xi)`: what the right-hand side needs.
     pub forces: Kernel,
+    /// The outputs of `forces` and their derivatives in the state, with `dn` listed in
+    /// [`Program::dn_index`]: what the Jacobian needs.
     pub jacobian: Kernel,
+    /// `N_vv` alone.
     pub mass: Kernel,
+    /// One per parameter, in parameter order: the derivatives of the forces and of `N_vv`
+    /// in that parameter.
     pub param_columns: Vec<ParamColumn>,
+    /// The total energy `T + V` at `(t, xi)`.
     pub energy: Kernel,
+    /// The power of the dissipative, applied and time-dependent forces, and of the drift for
+    /// affine kinematics.
     pub power: Kernel,
+    /// The reconstruction equations, at `(t, xi, group)`.
     pub group_rates: Kernel,
+    /// The observables of `[outputs]`, at `(xi, group)`.
     pub outputs: Kernel,
 }
 
@@ -120,7 +140,9 @@ impl Builder<'_> {
     }
 }
 
-pub fn lower(derived: &Derived, info: ModelInfo) -> Program {
+/// The kernels of `derived`, with `info` describing the model: see the module docs for what
+/// each computes.
+pub(crate) fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let eq = &derived.equations;
     let dim = eq.state.len();
     let params: Vec<Symbol> = (0..derived.symbols.param_count())

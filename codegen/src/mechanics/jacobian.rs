@@ -21,19 +21,29 @@ use model_spec::{Diagnostic, Span};
 /// Row-major arrays; `dn_index[i] = (a, b, j)` names `dn[i] = d N_vv[a][b] / d xi_j`, and
 /// `dn_dp_index` likewise with `p_j`.
 pub struct Jacobians {
-    /// `dim x dim` each.
+    /// `d g_con / d xi`, dim x dim.
     pub dg_conservative: Vec<Expr>,
+    /// `d g_dis / d xi`, dim x dim.
     pub dg_dissipative: Vec<Expr>,
+    /// `d g_app / d xi`, dim x dim.
     pub dg_applied: Vec<Expr>,
+    /// `d f / d xi`, dim x dim.
     pub df_time: Vec<Expr>,
+    /// `(a, b, j)` of each entry of `dn`: velocity-block row and column, state index.
     pub dn_index: Vec<(usize, usize, usize)>,
+    /// The nonzero derivatives `d N_vv[a][b] / d xi_j`, in the order of `dn_index`.
     pub dn: Vec<Expr>,
-    /// `dim x P` each.
+    /// `d g_con / d p`, dim x P (P parameters).
     pub dg_conservative_dp: Vec<Expr>,
+    /// `d g_dis / d p`, dim x P.
     pub dg_dissipative_dp: Vec<Expr>,
+    /// `d g_app / d p`, dim x P.
     pub dg_applied_dp: Vec<Expr>,
+    /// `d f / d p`, dim x P.
     pub df_time_dp: Vec<Expr>,
+    /// `(a, b, j)` of each entry of `dn_dp`: velocity-block row and column, parameter index.
     pub dn_dp_index: Vec<(usize, usize, usize)>,
+    /// The nonzero derivatives `d N_vv[a][b] / d p_j`, in the order of `dn_dp_index`.
     pub dn_dp: Vec<Expr>,
 }
 

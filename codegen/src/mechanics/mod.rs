@@ -39,15 +39,23 @@ use too_large::{Reporter, Subject};
 
 /// The derived model: reduced equations plus everything needed to emit or interpret them.
 pub struct Derived {
+    /// The symbols every expression below is written in, with their names.
     pub symbols: SymbolTable,
+    /// `N`, the force parts, the energy, the reconstruction and the outputs in the reduced state.
     pub equations: ReducedEquations,
-    /// Power of the dissipative, autonomous applied and time-dependent forces:
-    /// `P_part = sum over velocity states of xi_a * part_a`.
+    /// The power of the dissipative forces, `sum over velocity states a of xi_a g_dis_a`,
+    /// including the dissipative terms that moving constraints send to `f`.
     pub power_dissipative: Expr,
+    /// The power of the autonomous applied forces, `sum_a xi_a g_app_a`.
     pub power_applied: Expr,
+    /// The power of the time-dependent applied forces: `sum_a xi_a f_a` without the terms of
+    /// `f` that moving constraints bring, which are no work of an applied force (their work is
+    /// the drift power of [`ReducedEquations::drift_power`]).
     pub power_time: Expr,
     /// The Jacobians of the forces and of `N_vv`, in the state and in the parameters.
     pub jacobians: Jacobians,
+    /// The spec's parameter values, in parameter order: where the numerical checks (such as
+    /// `N` nonsingular) are made.
     pub parameter_defaults: Vec<f64>,
 }
 

@@ -18,23 +18,40 @@ use model_spec::{Diagnostic, StateEntry};
 use num_traits::{One, Zero};
 use std::collections::BTreeMap;
 
+/// The reduced equations `N(xi) xi' = g(xi) + f(t, xi)`, every expression in the parameters,
+/// the reduced state and `t` (and the group coordinates, for the reconstruction and the
+/// outputs). Vectors have one entry per state component, in state order; on a shape row, `N` is
+/// a unit row and `g_conservative` holds the shape rate `s' = C S nu` (its terms in `t`, when
+/// the kinematics move, in `f_time`).
 pub struct ReducedEquations {
     /// Reduced state symbols, in state order.
     pub state: Vec<Symbol>,
+    /// The state positions of the quasi-velocities, increasing: the rows of the block `N_vv`.
     pub velocity_indices: Vec<usize>,
+    /// `N`, dim x dim, symmetric: `S^T M S` on the velocity rows, unit rows for the shapes.
     pub n: Vec<Vec<Expr>>,
+    /// `g_con = -S^T [M a + M_dot q_dot - dT/dq + dV/dq]` without its terms in `t`.
     pub g_conservative: Vec<Expr>,
+    /// `g_dis = -S^T dR/dq_dot` without its terms in `t`.
     pub g_dissipative: Vec<Expr>,
+    /// `g_app`: the applied forces projected, `S^T Q`, without their terms in `t`.
     pub g_applied: Vec<Expr>,
+    /// `f(t, xi)`: every term in `t` explicitly, of the applied forces and (moving
+    /// constraints) of the other parts.
     pub f_time: Vec<Expr>,
+    /// The total energy `T + V`, which depends on `t` only when the constraints move.
     pub energy: Expr,
+    /// The symbols of the group coordinates, in `[reduction] group` order.
     pub group: Vec<Symbol>,
+    /// The reconstruction equations: the rate of each group coordinate, in the order of `group`.
     pub group_rates: Vec<Expr>,
+    /// The observables of `[outputs]`, in file order.
     pub outputs: Vec<Expr>,
     /// The terms of the conservative and dissipative parts that depend on time explicitly
     /// (constraints that move), moved into `f_time` so that `g` is autonomous; kept apart for
     /// the power, where they are not work of the applied forces.
     pub timed_conservative: Vec<Expr>,
+    /// The same for the dissipative part.
     pub timed_dissipative: Vec<Expr>,
     /// The power of the constraint forces along the drift of affine kinematics,
     /// `c_0 + sum_i c_i xi'_i` as `(c_0, c)` with `c` in state order (see the module `maggi`).

@@ -1,12 +1,13 @@
-//! The symbol table of a derivation: one [`Symbol`] per spec name, plus the internal symbols the
-//! mechanics needs (accelerations of the quasi-velocities, components of a solved right-hand side).
+//! The symbol table of a derivation: one [`Symbol`] per spec name.
 //!
 //! Layout, with P parameters, n coordinates, k quasi-velocities and s shape variables:
-//! `[params | q | q_dot | nu | shapes | t | nu' | r]`, `r` having one entry per reduced state.
+//! `[params | q | q_dot | nu | shapes | t]`.
 
 use crate::symbolic::Symbol;
-use model_spec::{Name, Spec, StateEntry};
+use model_spec::{Name, Spec};
 
+/// The symbols of one spec's derivation, numbered in the layout of the module docs, with their
+/// names for display.
 #[derive(Clone, Debug)]
 pub struct SymbolTable {
     params: usize,
@@ -18,6 +19,7 @@ pub struct SymbolTable {
 }
 
 impl SymbolTable {
+    /// The table of `spec`'s names, the rate of coordinate `NAME` being `NAME_dot`.
     pub fn new(spec: &Spec) -> Self {
         let params = spec.parameters.len();
         let coords = spec.coordinates.len();
@@ -31,17 +33,6 @@ impl SymbolTable {
         names.extend(spec.reduction.velocities.iter().map(|v| v.name.clone()));
         names.extend(spec.reduction.shape.iter().map(|s| s.name.clone()));
         names.push("t".to_string());
-        names.extend(spec.reduction.velocities.iter().map(|v| format!("{}_rate", v.name)));
-        names.extend(
-            spec.reduction
-                .state
-                .iter()
-                .map(|(entry, _)| match entry {
-                    StateEntry::Velocity(i) => &spec.reduction.velocities[*i].name,
-                    StateEntry::Shape(i) => &spec.reduction.shape[*i].name,
-                })
-                .map(|n| format!("{n}_rhs")),
-        );
         SymbolTable {
             params,
             coords,
@@ -56,43 +47,46 @@ impl SymbolTable {
         Symbol(offset as u32)
     }
 
+    /// Parameter `i`, in spec order.
     pub fn param(&self, i: usize) -> Symbol {
         Self::at(i)
     }
+    /// Coordinate `q_i`.
     pub fn coord(&self, i: usize) -> Symbol {
         Self::at(self.params + i)
     }
+    /// The coordinate rate `q_dot_i`.
     pub fn coord_rate(&self, i: usize) -> Symbol {
         Self::at(self.params + self.coords + i)
     }
+    /// Quasi-velocity `nu_i`, in `[reduction] velocities` order.
     pub fn velocity(&self, i: usize) -> Symbol {
         Self::at(self.params + 2 * self.coords + i)
     }
+    /// Shape variable `i`, in `[reduction] shape` order.
     pub fn shape(&self, i: usize) -> Symbol {
         Self::at(self.params + 2 * self.coords + self.velocities + i)
     }
+    /// The time `t`.
     pub fn time(&self) -> Symbol {
         Self::at(self.params + 2 * self.coords + self.velocities + self.shapes)
     }
-    pub fn velocity_rate(&self, i: usize) -> Symbol {
-        Self::at(self.params + 2 * self.coords + self.velocities + self.shapes + 1 + i)
-    }
-    /// Component `i` (state order) of a solved right-hand side, used to build contractions.
-    pub fn rhs_component(&self, i: usize) -> Symbol {
-        Self::at(self.params + 2 * self.coords + 2 * self.velocities + self.shapes + 1 + i)
-    }
 
+    /// The number of parameters.
     pub fn param_count(&self) -> usize {
         self.params
     }
+    /// The dimension of the reduced state: quasi-velocities plus shape variables.
     pub fn dim(&self) -> usize {
         self.dim
     }
 
+    /// Whether `s` is a parameter (a symbol that stays constant along a solution).
     pub fn is_param(&self, s: Symbol) -> bool {
         (s.0 as usize) < self.params
     }
 
+    /// The name `s` is displayed by; "?" for a symbol of another table.
     pub fn name(&self, s: Symbol) -> &str {
         self.names.get(s.0 as usize).map(String::as_str).unwrap_or("?")
     }

@@ -88,14 +88,9 @@ impl Expr {
 
 /// A kernel argument linear in the symbols: every term a constant or `c * x` for one symbol `x`.
 fn is_linear(a: &Expr) -> bool {
-    a.terms_slice().iter().all(|t| {
-        t.trig == Trig::One
-            && match t.mono.factors() {
-                [] => true,
-                [(Atom::Symbol(_), 1)] => true,
-                _ => false,
-            }
-    })
+    a.terms_slice()
+        .iter()
+        .all(|t| t.trig == Trig::One && matches!(t.mono.factors(), [] | [(Atom::Symbol(_), 1)]))
 }
 
 /// The negative integer exponent of a denominator atom, as a positive count.
