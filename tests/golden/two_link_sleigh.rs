@@ -47,9 +47,11 @@ impl TwoLinkSleighParams {
         "A",
         "Omega",
     ];
+    /// The values as an array, in the order of `NAMES`.
     pub fn to_array(&self) -> [f64; 7] {
         [self.eps, self.gamma, self.r, self.alpha, self.c, self.A, self.Omega]
     }
+    /// The parameters from their values in the order of `NAMES`.
     pub fn from_array(v: &[f64; 7]) -> Self {
         TwoLinkSleighParams {
             eps: v[0],
@@ -80,6 +82,8 @@ impl TwoLinkSleigh {
     pub const DIM: usize = 4;
     /// Hash of the spec text these equations were generated from.
     pub const SPEC_HASH: &'static str = "c617a11ede20982f";
+    /// The model at `params`, every force part included; the parameter-only
+    /// subexpressions are computed here, once.
     pub fn new(params: TwoLinkSleighParams) -> Self {
         let params = params.to_array();
         TwoLinkSleigh {
@@ -88,6 +92,7 @@ impl TwoLinkSleigh {
             parts: Parts::ALL,
         }
     }
+    /// The current parameter values.
     pub fn parameters(&self) -> TwoLinkSleighParams {
         TwoLinkSleighParams::from_array(&self.params)
     }

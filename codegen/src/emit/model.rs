@@ -326,10 +326,12 @@ fn tokens(program: &Program) -> TokenStream {
             /// Parameter names, in the spec's order.
             pub const NAMES: [&'static str; #p] = [#(#names),*];
 
+            /// The values as an array, in the order of `NAMES`.
             pub fn to_array(&self) -> [f64; #p] {
                 [#(self.#fields),*]
             }
 
+            /// The parameters from their values in the order of `NAMES`.
             pub fn from_array(v: &[f64; #p]) -> Self {
                 #params_ty { #( #fields: v[#idx], )* }
             }
@@ -356,11 +358,14 @@ fn tokens(program: &Program) -> TokenStream {
             /// Hash of the spec text these equations were generated from.
             pub const SPEC_HASH: &'static str = #hash;
 
+            /// The model at `params`, every force part included; the parameter-only
+            /// subexpressions are computed here, once.
             pub fn new(params: #params_ty) -> Self {
                 let params = params.to_array();
                 #model { k: Self::constants(&params), params, parts: Parts::ALL }
             }
 
+            /// The current parameter values.
             pub fn parameters(&self) -> #params_ty {
                 #params_ty::from_array(&self.params)
             }
