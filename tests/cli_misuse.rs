@@ -860,7 +860,10 @@ mod generated_names {
         // and the coordinate's rate): a parameter with one of those names is a spec error of its
         // own ("defined twice"), not the naming question asked here.
         .prop_filter("not a function, not time, not a name of the spec", |n| {
-            !["sin", "cos", "tan", "exp", "ln", "sqrt", "abs", "pi", "t", "q", "v", "q_dot"].contains(&n.as_str())
+            ![
+                "sin", "cos", "tan", "exp", "ln", "sqrt", "abs", "pi", "t", "q", "v", "q_dot",
+            ]
+            .contains(&n.as_str())
         })
     }
 
