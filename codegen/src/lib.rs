@@ -8,6 +8,8 @@
 //! - [`lower`], [`emit`] and [`interpret`](mod@interpret): straight-line kernels, their Rust
 //!   source, and their direct evaluation.
 //!
+//! A build script generates compiled models with [`Config`]:
+//!
 //! ```no_run
 //! // In a build.rs:
 //! codegen::Config::new().compile_specs(&["models/two_link_sleigh.toml"]).unwrap();
@@ -28,8 +30,10 @@ use model_spec::{Diagnostic, Spec};
 use sleigh_generated::ModelInfo;
 use std::sync::Arc;
 
+/// Why [`generate`] failed.
 #[derive(Debug)]
 pub enum GenerateError {
+    /// The spec is invalid: a located diagnostic of its parse or of the derivation.
     Spec(Diagnostic),
     /// The emitted tokens did not form a Rust file: a bug in the emitter.
     Emit(String),

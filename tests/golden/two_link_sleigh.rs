@@ -8,19 +8,19 @@ use sleigh_generated::{Model, ModelInfo, Parts};
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
 pub struct TwoLinkSleighParams {
-    ///tail share of the body
+    /// tail share of the body
     pub eps: f64,
-    ///inertia coefficient
+    /// inertia coefficient
     pub gamma: f64,
-    ///width term of the link inertias
+    /// width term of the link inertias
     pub r: f64,
-    ///scaled stiffness, alpha^2 = K/(m l^2)
+    /// scaled stiffness, alpha^2 = K/(m l^2)
     pub alpha: f64,
-    ///viscous damping
+    /// viscous damping
     pub c: f64,
-    ///joint torque amplitude
+    /// joint torque amplitude
     pub A: f64,
-    ///forcing frequency
+    /// forcing frequency
     pub Omega: f64,
 }
 impl Default for TwoLinkSleighParams {

@@ -155,7 +155,17 @@ fn tokens(program: &Program) -> TokenStream {
     let velocity: Vec<_> = program.velocity_indices.iter().map(|i| usize_lit(*i)).collect();
 
     let fields: Vec<_> = info.parameter_names.iter().map(|n| field(n)).collect();
-    let docs = &info.parameter_docs;
+    // A doc attribute's text follows `///` verbatim: the leading space is ours to add. A
+    // parameter without a doc is still documented, so `missing_docs` holds in generated code.
+    let docs: Vec<String> = info
+        .parameter_names
+        .iter()
+        .zip(&info.parameter_docs)
+        .map(|(n, d)| match d.trim() {
+            "" => format!(" The parameter `{n}`."),
+            d => format!(" {d}"),
+        })
+        .collect();
     let defaults: Vec<_> = info.parameter_defaults.iter().map(|v| float(*v)).collect();
     let names = &info.parameter_names;
     let idx: Vec<_> = (0..np).map(usize_lit).collect();
