@@ -5,7 +5,8 @@
 //! - [`source`]: a model by compiled name or by spec path (interpreted), behind one trait;
 //! - [`overrides`]: parsing of `--set` and state arguments;
 //! - [`figures`]: declarative plots rendered to PNG and SVG with a bundled font;
-//! - [`sweep`]: parallel grids split into shards for job arrays, and their merge.
+//! - [`sweep`]: parallel grids split into shards for job arrays, and their merge;
+//! - [`progress`]: progress of long work on stderr, drawn only on a terminal.
 //!
 //! The analysis is the crate `sleigh-analysis`, the spec format `model-spec` and the code
 //! generator (and interpreter) `codegen`; every model implements [`Model`]. The user
@@ -37,6 +38,7 @@ pub mod figures;
 pub mod fuzzing;
 pub mod output_file;
 pub mod overrides;
+pub mod progress;
 pub mod reproduce;
 pub mod source;
 pub mod sweep;

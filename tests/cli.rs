@@ -309,22 +309,43 @@ fn continue_equilibria_reports_the_folds() {
     assert!(err.contains("empty or inverted"), "{err}");
 }
 
+/// A basin of 20 cells that reaches both gaits in well under a second.
+const SMALL_BASIN: [&str; 10] = [
+    "basin",
+    "two_link_sleigh",
+    "--base",
+    "20,0,0,0",
+    "--x",
+    "w1=-25:25:5",
+    "--y",
+    "delta=-2:2:4",
+    "--periods",
+    "40",
+];
+
+/// Progress is drawn only on a terminal: with stderr piped (as here) a basin prints nothing on
+/// stderr, with or without `--quiet`, and `--quiet` changes nothing on stdout.
+#[test]
+fn a_piped_basin_prints_no_progress_and_quiet_changes_nothing_else() {
+    let args = SMALL_BASIN;
+    let (code, plain, err) = sleigh(&args);
+    assert_eq!((code, err.as_str()), (0, ""), "a piped run prints nothing on stderr");
+    assert!(
+        plain.starts_with("# sleigh sweep shard v1\n") && !plain.contains('\r'),
+        "{plain}"
+    );
+    for quiet in ["--quiet", "-q"] {
+        let (code, out, err) = sleigh(&[&args[..], &[quiet]].concat());
+        assert_eq!((code, err.as_str()), (0, ""), "{quiet}");
+        assert_eq!(out, plain, "{quiet} changes the output");
+    }
+}
+
 #[test]
 fn a_sharded_basin_sweep_merges_to_the_unsharded_one_byte_for_byte() {
     let dir = std::env::temp_dir().join(format!("sleigh-basin-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let args = [
-        "basin",
-        "two_link_sleigh",
-        "--base",
-        "20,0,0,0",
-        "--x",
-        "w1=-25:25:5",
-        "--y",
-        "delta=-2:2:4",
-        "--periods",
-        "40",
-    ];
+    let args = SMALL_BASIN;
     let whole = dir.join("whole.csv");
     let (code, _, err) = sleigh(&[&args[..], &["-o", whole.to_str().unwrap()]].concat());
     assert_eq!(code, 0, "{err}");

@@ -197,10 +197,10 @@ pub struct ReproduceArgs {
     /// Output directory (created if missing).
     #[arg(long, default_value = "reproduction")]
     pub out: PathBuf,
-    /// No progress messages.
+    /// No progress, and no final line naming the report.
     #[arg(long, short = 'q')]
     pub quiet: bool,
-    /// Progress messages even when stderr is not a terminal.
+    /// The line per step of the study even when stderr is not a terminal.
     #[arg(long)]
     pub progress: bool,
     /// Threads for the parallel sweeps (default: all cores).
@@ -325,6 +325,9 @@ pub struct BasinArgs {
     /// Write the shard file here instead of stdout.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 /// A count of at least 1. Given to clap as the parser (with negative numbers allowed as values)

@@ -7,7 +7,8 @@ use super::args::BasinArgs;
 use super::orbit;
 use super::out::{self, note, out};
 use super::{Failure, Outcome};
-use sleigh::sweep::{Axis, Cell, Grid, Sweep, Task};
+use sleigh::progress::Progress;
+use sleigh::sweep::{Axis, Cell, Grid, Sweep, Task, shard};
 use sleigh::{overrides, source};
 use sleigh_analysis::integrate::{IntegrationError, Options};
 use sleigh_analysis::periodic::settled_mean;
@@ -114,6 +115,8 @@ pub fn run(a: BasinArgs) -> Outcome {
         ..Options::with_tol(1e-9, 1e-11)
     };
     let failures: [AtomicUsize; FAILURES.len()] = Default::default();
+    let share = shard(sweep.grid.len(), task.id, task.count).map_err(|e| Failure::Input(e.to_string()))?;
+    let progress = Progress::stderr("basin", Some(share.len()), a.quiet);
     let classify = |p: &[f64]| -> Vec<Cell> {
         let mut x0 = base.clone();
         x0[ix] = p[0];
@@ -125,11 +128,13 @@ pub fn run(a: BasinArgs) -> Outcome {
                 } else {
                     "straight"
                 };
+                progress.tick();
                 vec![Cell::Float(mean), Cell::Text(gait.into()), Cell::Text(String::new())]
             }
             Err(e) => {
                 let k = failure_kind(&e);
                 failures[k].fetch_add(1, Ordering::Relaxed);
+                progress.tick_failed();
                 vec![
                     Cell::Float(f64::NAN),
                     Cell::Text("failed".into()),
@@ -141,6 +146,8 @@ pub fn run(a: BasinArgs) -> Outcome {
     let text = sweep
         .run(task, a.shard.threads, classify)
         .map_err(|e| Failure::Numerical(e.to_string()))?;
+    // The line is cleared before the warnings below.
+    drop(progress);
     let counts: Vec<usize> = failures.iter().map(|c| c.load(Ordering::Relaxed)).collect();
     let failed: usize = counts.iter().sum();
     if failed > 0 {

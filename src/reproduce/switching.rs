@@ -8,6 +8,7 @@ use super::context::{Context, ReproduceError, csv};
 use super::orbits::Gaits;
 use crate::figures::{Figure, RefLine, Series};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
+use crate::progress::Progress;
 use crate::sweep::{Axis, Cell, Grid, Sweep, Task};
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::periodic::{OrbitSpecialKind, settled_mean};
@@ -271,10 +272,12 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
     .map_err(|e| cx.fail(e))?;
     let period = 2.0 * std::f64::consts::PI / 21.0;
     let opts = Options::with_tol(1e-9, 1e-11);
+    let progress = Progress::stderr("basins of the gaits", Some(grid.len()), !cx.options.progress);
     let text = sweep
         .run(Task::whole(), cx.options.threads, |p| {
             match settled_mean(&m, &[20.0, p[0], 0.0, p[1]], period, periods, 1, 32, &opts) {
                 Ok(mean) => {
+                    progress.tick();
                     let gait = if mean > TURNING {
                         "left"
                     } else if mean < -TURNING {
@@ -284,10 +287,14 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
                     };
                     vec![Cell::Float(mean), Cell::Text(gait.into())]
                 }
-                Err(_) => vec![Cell::Float(f64::NAN), Cell::Text("failed".into())],
+                Err(_) => {
+                    progress.tick_failed();
+                    vec![Cell::Float(f64::NAN), Cell::Text("failed".into())]
+                }
             }
         })
         .map_err(|e| cx.fail(e))?;
+    drop(progress);
     cx.write("data/basin_w1_delta.csv", &text)?;
     let mut classes: [Vec<(f64, f64)>; 4] = Default::default();
     for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
