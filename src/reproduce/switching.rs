@@ -272,7 +272,7 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
     .map_err(|e| cx.fail(e))?;
     let period = 2.0 * std::f64::consts::PI / 21.0;
     let opts = Options::with_tol(1e-9, 1e-11);
-    let progress = Progress::stderr("basins of the gaits", Some(grid.len()), !cx.options.progress);
+    let progress = Progress::stderr("basins", Some(grid.len()), !cx.options.progress);
     let text = sweep
         .run(Task::whole(), cx.options.threads, |p| {
             match settled_mean(&m, &[20.0, p[0], 0.0, p[1]], period, periods, 1, 32, &opts) {
