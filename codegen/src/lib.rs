@@ -8,14 +8,13 @@
 //! - [`lower`], [`emit`] and [`interpret`](mod@interpret): straight-line kernels, their Rust
 //!   source, and their direct evaluation.
 //!
+//! A build script generates compiled models with [`Config`]:
+//!
 //! ```no_run
 //! // In a build.rs:
 //! codegen::Config::new().compile_specs(&["models/two_link_sleigh.toml"]).unwrap();
 //! ```
 
-// Being rewritten with its tests on another branch, which documents it; until then its items
-// are the crate's only undocumented ones.
-#[allow(missing_docs)]
 pub mod config;
 pub mod emit;
 pub mod interpret;
