@@ -19,19 +19,37 @@ const INDEX: &str = "models.rs";
 pub enum Error {
     /// A spec failed to parse, derive or emit. A parse or derivation diagnostic names its file
     /// and line itself; `spec` is the path as given, for an emitter failure.
-    Generate { spec: PathBuf, error: GenerateError },
+    Generate {
+        /// The spec's path, as given to [`Config::compile_specs`].
+        spec: PathBuf,
+        /// What went wrong.
+        error: GenerateError,
+    },
     /// A spec could not be read, or a generated file not written.
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file read or written.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
     /// `OUT_DIR` unset and no output directory configured.
     NoOutputDirectory,
     /// Two specs declare the same `[model] name`, which names the generated file and module.
     DuplicateModel {
+        /// The model name both declare.
         name: String,
+        /// The spec that declared it first.
         first: PathBuf,
+        /// The spec that declared it again.
         second: PathBuf,
     },
     /// A model name that would overwrite the index module.
-    ReservedName { name: String, spec: PathBuf },
+    ReservedName {
+        /// The reserved name (`models`).
+        name: String,
+        /// The spec that declares it.
+        spec: PathBuf,
+    },
 }
 
 impl fmt::Display for Error {
