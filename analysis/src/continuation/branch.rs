@@ -20,6 +20,9 @@ pub struct BranchPoint {
     pub stability: Option<Stability>,
     /// Corrector iterations.
     pub iterations: usize,
+    /// The problem's test functions at the point (see
+    /// [`ContinuationProblem::test_functions`](super::ContinuationProblem::test_functions)).
+    pub test_values: Vec<f64>,
 }
 
 /// The type of a special point, labelled as AUTO-07p does.
@@ -64,7 +67,8 @@ pub struct SpecialPoint {
     /// `|H(y)|_inf` at the located point.
     pub residual: f64,
     /// The located test function's value there (for a refined fold, the minimally augmented
-    /// `g`; for an end point, 0).
+    /// `g`; for an end point, 0; NaN for a point located by the problem or on a level, where
+    /// it is not evaluated).
     pub test_value: f64,
     pub stability: Option<Stability>,
     /// True when the location met its tolerance (end points: always).
@@ -79,14 +83,21 @@ pub struct SpecialPoint {
 /// Why one side of a branch ended.
 #[derive(Clone, Debug, PartialEq)]
 pub enum EndReason {
-    /// The parameter reached the end of its range; the last point is on the bound.
-    RangeEnd { bound: f64 },
+    /// The parameter (or the bounded component `name`, see
+    /// [`Bound`](super::options::Bound)) reached the end of its range; the last point is on the
+    /// bound.
+    RangeEnd { bound: f64, name: String },
     /// The point limit of the run was reached.
     MaxPoints { points: usize },
     /// Steps kept failing until the step size fell below its minimum.
     StepUnderflow { step: f64, last_failure: String },
     /// The branch came back to its start point.
     ClosedLoop,
+    /// The problem ended the branch: the point reached is not of the kind it follows (see
+    /// [`ContinuationProblem::ends_before`](super::ContinuationProblem::ends_before)), or its
+    /// state could not follow it (see
+    /// [`ContinuationProblem::accept`](super::ContinuationProblem::accept)).
+    ProblemEnd { message: String },
     /// An unrecoverable failure (a problem evaluation error at an accepted point, a failed
     /// landing on the range bound).
     Failure { message: String },
@@ -95,11 +106,12 @@ pub enum EndReason {
 impl fmt::Display for EndReason {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            EndReason::RangeEnd { bound } => write!(f, "range end: parameter reached {bound}"),
+            EndReason::RangeEnd { bound, name } => write!(f, "range end: {name} reached {bound}"),
             EndReason::MaxPoints { points } => write!(f, "maximum number of points ({points}) reached"),
             EndReason::StepUnderflow { step, last_failure } => {
                 write!(f, "step size underflow (step {step:.2e}); last failure: {last_failure}")
             }
+            EndReason::ProblemEnd { message } => f.write_str(message),
             EndReason::ClosedLoop => write!(f, "closed loop: the branch returned to its start point"),
             EndReason::Failure { message } => write!(f, "failure: {message}"),
         }

@@ -1,18 +1,25 @@
-//! The continuation driver: start, step control, range limits, events, both directions.
+//! The continuation driver: start, step control, range limits, events, both directions; the
+//! one stepping loop of the crate (equilibria, orbits and bifurcation curves are problems it
+//! runs, with the hooks of [`super::hooks`]).
+//!
+//! The arclength of a step is `t . (y_next - y)` along the tangent `t` of the earlier point:
+//! the parametrization in which [`super::locate`] searches the step (it differs from the
+//! requested `ds` by the predictor's curvature term, and at a landing on a bound).
 
 use super::branch::{Branch, BranchEnd, BranchPoint, EndReason, SpecialKind, SpecialPoint};
 use super::corrector::correct;
 use super::error::ContinuationError;
 use super::events::{TestKind, crossings};
 use super::fold::refine_fold;
+use super::hooks::ProblemLocation;
 use super::locate::locate;
-use super::options::{ContinuationOptions, Direction};
+use super::options::{Bound, ContinuationOptions, Direction};
 use super::point::{PointState, evaluate_point};
 use super::predictor::curvature;
 use super::problem::ContinuationProblem;
 use super::step::step;
 use super::tangent::initial_tangent;
-use crate::newton::NewtonOptions;
+use crate::newton::{NewtonError, NewtonOptions, NewtonSolution};
 
 /// Follow the branch of `H(y) = 0` through (a point near) `y0`.
 ///
@@ -44,10 +51,18 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
     if !y0.iter().all(|v| v.is_finite()) {
         return Err(invalid("start point is not finite".into()));
     }
-    if y0[p] < options.param_min || y0[p] > options.param_max {
+    let bounds = bounds(options, p);
+    if let Some(b) = bounds.iter().find(|b| b.index >= m1) {
         return Err(invalid(format!(
-            "start parameter {} outside the range [{}, {}]",
-            y0[p], options.param_min, options.param_max
+            "the bound of {} is on component {}, the problem has {m1}",
+            b.name, b.index
+        )));
+    }
+    if let Some(b) = bounds.iter().find(|b| y0[b.index] < b.min || y0[b.index] > b.max) {
+        let what = if b.index == p { "parameter" } else { b.name.as_str() };
+        return Err(invalid(format!(
+            "start {what} {} outside the range [{}, {}]",
+            y0[b.index], b.min, b.max
         )));
     }
     let m = m1 - 1;
@@ -66,7 +81,7 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
         } else {
             start.reversed()
         };
-        let result = run_side(problem, init, options, p);
+        let result = run_side(problem, init, options, &bounds, p);
         let closed = result.reason == EndReason::ClosedLoop;
         if side == Direction::Forward {
             forward = Some(result);
@@ -116,6 +131,7 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
         residual: start.residual,
         stability: start_stability.clone(),
         iterations: start.iterations,
+        test_values: start.tests.user.clone(),
     });
     if let Some(side) = forward {
         points.extend(side.points.iter().cloned());
@@ -139,7 +155,10 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
             None,
             &start,
             start_stability,
-            &EndReason::RangeEnd { bound: start.y[p] },
+            &EndReason::RangeEnd {
+                bound: start.y[p],
+                name: PARAMETER.into(),
+            },
             p,
         );
         ep.note = Some("start of a one-sided run".into());
@@ -153,6 +172,22 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
         param_index: p,
         start_index,
     })
+}
+
+/// How a range end of the continuation parameter names it.
+const PARAMETER: &str = "parameter";
+
+/// The parameter's range and the further bounds of `options`.
+fn bounds(options: &ContinuationOptions, p: usize) -> Vec<Bound> {
+    let parameter = Bound {
+        index: p,
+        min: options.param_min,
+        max: options.param_max,
+        name: PARAMETER.into(),
+    };
+    std::iter::once(parameter)
+        .chain(options.bounds.iter().cloned())
+        .collect()
 }
 
 /// The end point (EP) record of a side: its last point, or the start if it has none.
@@ -226,6 +261,9 @@ fn start_point<P: ContinuationProblem + ?Sized>(
             correct(problem, y0, &t, level, &start_options).map_err(|_| ContinuationError::Start { error: first })?
         }
     };
+    problem
+        .accept(&sol.x)
+        .map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
     let mut h = vec![0.0; m];
     let mut jac = vec![0.0; m * m1];
     problem
@@ -256,6 +294,7 @@ fn to_branch_point<P: ContinuationProblem + ?Sized>(
         residual: s.residual,
         stability: problem.stability(&s.y).ok().flatten(),
         iterations: s.iterations,
+        test_values: s.tests.user.clone(),
     }
 }
 
@@ -264,19 +303,23 @@ fn run_side<P: ContinuationProblem + ?Sized>(
     problem: &mut P,
     init: PointState,
     options: &ContinuationOptions,
+    bounds: &[Bound],
     p: usize,
 ) -> SideResult {
-    let m1 = init.y.len();
-    let mut e_p = vec![0.0; m1];
-    e_p[p] = 1.0;
     let start_y = init.y.clone();
     let start_t = init.tangent.clone();
+    let mut points = Vec::new();
+    let mut specials = Vec::new();
+    if let Err(e) = problem.accept(&init.y) {
+        return SideResult {
+            points,
+            specials,
+            reason: EndReason::ProblemEnd { message: e.to_string() },
+        };
+    }
     let mut cur = init;
     let mut ds = options.initial_step;
     let mut arclength = 0.0;
-    let mut points = Vec::new();
-    let mut specials = Vec::new();
-    let (lo, hi) = (options.param_min, options.param_max);
     let reason = loop {
         if points.len() >= options.max_points {
             break EndReason::MaxPoints { points: points.len() };
@@ -295,51 +338,40 @@ fn run_side<P: ContinuationProblem + ?Sized>(
             }
         };
         let mut end = None;
-        let mut s_next = ds;
-        let pn = next.y[p];
-        let next = if pn > hi || pn < lo {
-            let bound = if pn > hi { hi } else { lo };
-            let pc = cur.y[p];
-            if (pc - bound).abs() <= 1e-14 * (1.0 + bound.abs()) {
-                break EndReason::RangeEnd { bound };
-            }
-            let theta = (bound - pc) / (pn - pc);
-            let guess: Vec<f64> = cur.y.iter().zip(&next.y).map(|(a, b)| a + theta * (b - a)).collect();
-            let landed = correct(problem, &guess, &e_p, bound, &options.corrector)
-                .map_err(|e| e.to_string())
-                .and_then(|sol| {
-                    // Newton leaves the parameter within rounding of the bound; a range end is
-                    // reported at the bound itself (tables of several runs then join exactly).
-                    let mut y = sol.x;
-                    y[p] = bound;
-                    evaluate_point(problem, y, &cur.tangent, sol.iterations).map_err(|e| e.to_string())
-                });
-            match landed {
-                Ok(bp) => {
-                    s_next =
-                        bp.y.iter()
-                            .zip(&cur.y)
-                            .zip(&cur.tangent)
-                            .map(|((a, b), t)| (a - b) * t)
-                            .sum();
-                    end = Some(EndReason::RangeEnd { bound });
-                    bp
+        let next = match first_crossing(bounds, &cur.y, &next.y) {
+            Some((theta, bound, level)) => {
+                if (cur.y[bound.index] - level).abs() <= 1e-14 * (1.0 + level.abs()) {
+                    break EndReason::RangeEnd {
+                        bound: level,
+                        name: bound.name.clone(),
+                    };
                 }
-                Err(why) => {
-                    // Landing on the bound failed from this far: approach it with shorter steps.
-                    ds *= 0.5;
-                    if ds < options.min_step {
-                        break EndReason::StepUnderflow {
-                            step: ds,
-                            last_failure: format!("landing on the range bound: {why}"),
-                        };
+                match land(problem, &cur, &next.y, theta, bound.index, level, &options.corrector) {
+                    Ok(landed) => {
+                        end = Some(EndReason::RangeEnd {
+                            bound: level,
+                            name: bound.name.clone(),
+                        });
+                        landed
                     }
-                    continue;
+                    Err(why) => {
+                        // Landing on the bound failed from this far: approach it with shorter steps.
+                        ds *= 0.5;
+                        if ds < options.min_step {
+                            break EndReason::StepUnderflow {
+                                step: ds,
+                                last_failure: format!("landing on the range bound: {why}"),
+                            };
+                        }
+                        continue;
+                    }
                 }
             }
-        } else {
-            next
+            None => next,
         };
+        // The arclength of the step in the parametrization of `locate` (the predictor's
+        // curvature term and a landing make it differ from `ds`).
+        let s_next = along(&cur, &next.y);
         for kind in crossings(
             &cur.tests,
             &next.tests,
@@ -348,6 +380,9 @@ fn run_side<P: ContinuationProblem + ?Sized>(
         ) {
             specials.push(special_point(problem, &cur, &next, s_next, kind, arclength, options, p));
         }
+        if let Some(message) = problem.ends_before(&next.y) {
+            break EndReason::ProblemEnd { message };
+        }
         arclength += s_next;
         points.push(to_branch_point(problem, &next, arclength, p));
         let closed =
@@ -355,6 +390,9 @@ fn run_side<P: ContinuationProblem + ?Sized>(
                 let c: f64 = next.tangent.iter().zip(&start_t).map(|(a, b)| a * b).sum();
                 c > 0.0
             };
+        if let Err(e) = problem.accept(&next.y) {
+            break EndReason::ProblemEnd { message: e.to_string() };
+        }
         let fast = next.iterations <= options.fast_iterations;
         let mut next = next;
         next.curvature = curvature(&cur.tangent, &next.tangent, s_next);
@@ -374,6 +412,74 @@ fn run_side<P: ContinuationProblem + ?Sized>(
         specials,
         reason,
     }
+}
+
+/// `t . (y - y_cur)`: how far along the tangent of `cur` the point `y` lies.
+fn along(cur: &PointState, y: &[f64]) -> f64 {
+    y.iter()
+        .zip(&cur.y)
+        .zip(&cur.tangent)
+        .map(|((a, b), t)| (a - b) * t)
+        .sum()
+}
+
+/// The first bound the step from `a` to `b` crosses: the fraction of the step where it does,
+/// the bound, and the bound's value crossed.
+fn first_crossing<'a>(bounds: &'a [Bound], a: &[f64], b: &[f64]) -> Option<(f64, &'a Bound, f64)> {
+    let mut first: Option<(f64, &Bound, f64)> = None;
+    for bound in bounds {
+        let (u, v) = (a[bound.index], b[bound.index]);
+        let level = if v > bound.max {
+            bound.max
+        } else if v < bound.min {
+            bound.min
+        } else {
+            continue;
+        };
+        let theta = if v != u {
+            ((level - u) / (v - u)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        if first.is_none_or(|f| theta < f.0) {
+            first = Some((theta, bound, level));
+        }
+    }
+    first
+}
+
+/// The solution with `y[index] = level` corrected from the fraction `theta` of the step from
+/// `cur` to `next`, evaluated (Newton leaves `y[index]` within rounding of the level; it is
+/// set to the level itself, so that tables of several runs join exactly at a range end).
+fn land<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    cur: &PointState,
+    next: &[f64],
+    theta: f64,
+    index: usize,
+    level: f64,
+    corrector: &NewtonOptions,
+) -> Result<PointState, String> {
+    let sol = correct_on_level(problem, &cur.y, next, theta, index, level, corrector).map_err(|e| e.to_string())?;
+    let mut y = sol.x;
+    y[index] = level;
+    evaluate_point(problem, y, &cur.tangent, sol.iterations).map_err(|e| e.to_string())
+}
+
+/// `[H(y); y[index] - level] = 0` solved from the fraction `theta` of the segment from `a` to `b`.
+fn correct_on_level<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    a: &[f64],
+    b: &[f64],
+    theta: f64,
+    index: usize,
+    level: f64,
+    corrector: &NewtonOptions,
+) -> Result<NewtonSolution, NewtonError> {
+    let guess: Vec<f64> = a.iter().zip(b).map(|(u, v)| u + theta * (v - u)).collect();
+    let mut e = vec![0.0; guess.len()];
+    e[index] = 1.0;
+    correct(problem, &guess, &e, level, corrector)
 }
 
 /// Does the segment from `a` to `b` pass within a tenth of its length of `target`?
@@ -402,7 +508,8 @@ fn passes(a: &[f64], b: &[f64], target: &[f64]) -> bool {
     dist2 <= 0.01 * dd
 }
 
-/// Locate a crossing and build its special point (refining folds).
+/// Locate a crossing and build its special point (refining folds; test functions by the
+/// problem's hooks first, see [`super::hooks`]).
 #[allow(clippy::too_many_arguments)]
 fn special_point<P: ContinuationProblem + ?Sized>(
     problem: &mut P,
@@ -414,7 +521,6 @@ fn special_point<P: ContinuationProblem + ?Sized>(
     options: &ContinuationOptions,
     p: usize,
 ) -> SpecialPoint {
-    let located = locate(problem, cur, next, s_next, kind, options);
     let label = match kind {
         TestKind::Fold => SpecialKind::Fold,
         TestKind::BranchPoint => SpecialKind::BranchPoint,
@@ -426,6 +532,26 @@ fn special_point<P: ContinuationProblem + ?Sized>(
                 .unwrap_or_else(|| format!("user{i}")),
         ),
     };
+    if let TestKind::User(i) = kind
+        && let Some(found) =
+            on_level(problem, cur, next, i, options).or_else(|| problem.locate_test(cur, next, s_next, i, options))
+    {
+        let stability = problem.stability(&found.y).ok().flatten();
+        return SpecialPoint {
+            kind: label,
+            param: found.y[p],
+            tangent: interpolated_tangent(cur, next, found.s / s_next),
+            y: found.y,
+            arclength: arclength + found.s,
+            residual: found.residual,
+            test_value: f64::NAN,
+            stability,
+            converged: found.converged,
+            evaluations: found.evaluations,
+            note: Some(found.note),
+        };
+    }
+    let located = locate(problem, cur, next, s_next, kind, options);
     let (point, value, converged, evaluations, note) = if kind == TestKind::Fold && options.refine_folds {
         match refine_fold(problem, &located.point) {
             Ok(r) => (
@@ -468,5 +594,58 @@ fn special_point<P: ContinuationProblem + ?Sized>(
         note,
         tangent: point.tangent,
         y: point.y,
+    }
+}
+
+/// The zero of test `i` on its level (see [`ContinuationProblem::test_level`]), corrected from
+/// the point of the step where the test interpolates linearly to zero; `None` where there is
+/// no level or the corrector fails.
+fn on_level<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    cur: &PointState,
+    next: &PointState,
+    i: usize,
+    options: &ContinuationOptions,
+) -> Option<ProblemLocation> {
+    let level = problem.test_level(i)?;
+    let (a, b) = (cur.tests.user.get(i)?, next.tests.user.get(i)?);
+    let theta = a / (a - b);
+    let sol = correct_on_level(
+        problem,
+        &cur.y,
+        &next.y,
+        theta,
+        level.index,
+        level.level,
+        &options.corrector,
+    )
+    .ok()?;
+    Some(ProblemLocation {
+        s: along(cur, &sol.x),
+        y: sol.x,
+        converged: true,
+        residual: sol.residual_norm,
+        evaluations: sol.iterations,
+        note: format!(
+            "landed on {} = {} in {} Newton iterations",
+            level.name, level.level, sol.iterations
+        ),
+    })
+}
+
+/// The unit tangent interpolated linearly at the fraction `theta` of the step from `cur` to
+/// `next` (for points located without an evaluation of their own).
+fn interpolated_tangent(cur: &PointState, next: &PointState, theta: f64) -> Vec<f64> {
+    let t: Vec<f64> = cur
+        .tangent
+        .iter()
+        .zip(&next.tangent)
+        .map(|(a, b)| a + theta * (b - a))
+        .collect();
+    let norm = t.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if norm > 0.0 && norm.is_finite() {
+        t.iter().map(|x| x / norm).collect()
+    } else {
+        cur.tangent.clone()
     }
 }

@@ -19,10 +19,12 @@
 //! - step control ([`step`], [`driver`]): the step grows by `step_growth` after a fast
 //!   corrector, halves after a rejected step (corrector failure, excessive correction or tangent
 //!   turn), and the side ends with "step size underflow" below `min_step`; a step crossing a
-//!   parameter bound is replaced by a corrected point exactly on the bound.
+//!   parameter bound (or a bound of another component, [`Bound`]) is replaced by a corrected
+//!   point exactly on the bound.
 //! - events ([`events`]): between consecutive points, sign changes of the fold test `t_p` (the
 //!   parameter component of the tangent), of the branch-point test `det [dH/dy; t^T]`, and of
-//!   the problem's test functions.
+//!   the problem's test functions, with the problem's optional ways of locating them
+//!   ([`hooks`]).
 //! - location ([`locate`]): the zero of the test function on the arclength of the step, by the
 //!   Illinois method, every trial point re-corrected onto the branch; folds are then polished
 //!   by Newton on the minimally augmented system `[H; g] = 0` ([`fold`]), where `g` is the
@@ -69,6 +71,7 @@ pub mod driver;
 pub mod error;
 pub mod events;
 pub mod fold;
+pub mod hooks;
 pub mod locate;
 pub mod options;
 pub mod point;
@@ -81,5 +84,6 @@ pub use branch::{Branch, BranchEnd, BranchPoint, EndReason, SpecialKind, Special
 pub use driver::continue_branch;
 pub use error::ContinuationError;
 pub use fold::{FoldBorders, FoldTest, fold_borders, fold_test};
-pub use options::{ContinuationOptions, Direction};
+pub use hooks::{ProblemLocation, TestLevel};
+pub use options::{Bound, ContinuationOptions, Direction};
 pub use problem::{ContinuationProblem, ProblemError, Stability};

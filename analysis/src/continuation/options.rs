@@ -14,6 +14,18 @@ pub enum Direction {
     Both,
 }
 
+/// A component of `y` kept within a range like the continuation parameter: a curve in two
+/// parameters ends where either leaves its range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bound {
+    /// The component of `y`.
+    pub index: usize,
+    pub min: f64,
+    pub max: f64,
+    /// How the range end names it (`"parameter 2"`).
+    pub name: String,
+}
+
 /// Step control, limits and location settings of [`super::continue_branch`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContinuationOptions {
@@ -34,6 +46,8 @@ pub struct ContinuationOptions {
     /// limit it crosses.
     pub param_min: f64,
     pub param_max: f64,
+    /// Further bounded components, with the same landing on the bound they cross.
+    pub bounds: Vec<Bound>,
     pub direction: Direction,
     /// The pseudo-arclength corrector (undamped Newton that fails fast by default).
     pub corrector: NewtonOptions,
@@ -67,6 +81,7 @@ impl Default for ContinuationOptions {
             max_points: 1000,
             param_min: f64::NEG_INFINITY,
             param_max: f64::INFINITY,
+            bounds: Vec::new(),
             direction: Direction::Both,
             corrector: NewtonOptions::corrector(),
             max_tangent_angle: 0.5,
@@ -125,6 +140,13 @@ impl ContinuationOptions {
                 "empty parameter range [{}, {}]",
                 self.param_min, self.param_max
             ));
+        }
+        if let Some(b) = self
+            .bounds
+            .iter()
+            .find(|b| b.min.is_nan() || b.max.is_nan() || b.min > b.max)
+        {
+            return Err(format!("empty range [{}, {}] of {}", b.min, b.max, b.name));
         }
         if !(self.max_tangent_angle > 0.0 && self.max_correction > 0.0 && self.location_tol >= 0.0) {
             return Err("angle, correction and location tolerances must be positive".into());

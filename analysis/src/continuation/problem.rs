@@ -1,6 +1,9 @@
 //! What a continuation problem provides: `H: R^(m+1) -> R^m`, its Jacobian, the index of the
 //! continuation parameter, optional test functions and stability information.
 
+use super::hooks::{ProblemLocation, TestLevel};
+use super::options::ContinuationOptions;
+use super::point::PointState;
 use std::fmt;
 
 /// An evaluation of the problem failed (outside the domain, a failed inner solve, ...).
@@ -85,6 +88,40 @@ pub trait ContinuationProblem {
     fn stability(&mut self, _y: &[f64]) -> Result<Option<Stability>, ProblemError> {
         Ok(None)
     }
+
+    /// The level of an unknown on which test function `i` vanishes, if there is one (see
+    /// [`super::hooks`]).
+    fn test_level(&self, _i: usize) -> Option<TestLevel> {
+        None
+    }
+
+    /// The problem's own location of the zero of test function `i` between the consecutive
+    /// points `prev` and `next` (`s_next` apart), tried after the landing on a level and
+    /// before the search on the arclength; `None` leaves it to the search.
+    fn locate_test(
+        &mut self,
+        _prev: &PointState,
+        _next: &PointState,
+        _s_next: f64,
+        _i: usize,
+        _options: &ContinuationOptions,
+    ) -> Option<ProblemLocation> {
+        None
+    }
+
+    /// Why the branch ends before the corrected point `y`, if it does: `y` solves `H = 0` but
+    /// is not of the kind the problem follows. The special points located in the step that
+    /// led there are kept; `y` is not.
+    fn ends_before(&mut self, _y: &[f64]) -> Option<String> {
+        None
+    }
+
+    /// The run goes on from the solution `y` (the start of a side, or an accepted point):
+    /// update what depends on the current point (bordering vectors). An error ends the side
+    /// after `y`, with the message as the end reason.
+    fn accept(&mut self, _y: &[f64]) -> Result<(), ProblemError> {
+        Ok(())
+    }
 }
 
 impl<P: ContinuationProblem + ?Sized> ContinuationProblem for &mut P {
@@ -108,5 +145,24 @@ impl<P: ContinuationProblem + ?Sized> ContinuationProblem for &mut P {
     }
     fn stability(&mut self, y: &[f64]) -> Result<Option<Stability>, ProblemError> {
         (**self).stability(y)
+    }
+    fn test_level(&self, i: usize) -> Option<TestLevel> {
+        (**self).test_level(i)
+    }
+    fn locate_test(
+        &mut self,
+        prev: &PointState,
+        next: &PointState,
+        s_next: f64,
+        i: usize,
+        options: &ContinuationOptions,
+    ) -> Option<ProblemLocation> {
+        (**self).locate_test(prev, next, s_next, i, options)
+    }
+    fn ends_before(&mut self, y: &[f64]) -> Option<String> {
+        (**self).ends_before(y)
+    }
+    fn accept(&mut self, y: &[f64]) -> Result<(), ProblemError> {
+        (**self).accept(y)
     }
 }

@@ -1,0 +1,114 @@
+//! The settings of a bifurcation curve and the computed curve.
+
+use super::kind::{CurveKind, CurveSpecialKind};
+use crate::continuation::ContinuationOptions;
+use crate::newton::NewtonOptions;
+use crate::periodic::options::OrbitOptions;
+
+/// Settings of [`continue_bifurcation`](super::continue_bifurcation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveOptions {
+    pub orbit: OrbitOptions,
+    /// Range of the first parameter.
+    pub range: (f64, f64),
+    /// Range of the second parameter.
+    pub range2: (f64, f64),
+    /// Step control, corrector and location settings (its own parameter range and bounds are
+    /// replaced by `range` and `range2`; folds, branch points and loops of the curve itself are
+    /// not detected, nor are its fold and branch-point tests used).
+    pub continuation: ContinuationOptions,
+}
+
+impl Default for CurveOptions {
+    fn default() -> Self {
+        CurveOptions {
+            orbit: OrbitOptions::default(),
+            range: (f64::NEG_INFINITY, f64::INFINITY),
+            range2: (f64::NEG_INFINITY, f64::INFINITY),
+            continuation: ContinuationOptions {
+                initial_step: 0.05,
+                min_step: 1e-6,
+                max_step: 1.0,
+                max_points: 300,
+                corrector: NewtonOptions {
+                    max_iterations: 6,
+                    residual_tol: 1e-10,
+                    step_tol: 1e-12,
+                    damped: true,
+                    max_backtracks: 1,
+                },
+                max_tangent_angle: 0.5,
+                // Codimension-two points need no more: the cusp test comes from a difference
+                // quotient, whose noise would only cost trials below this.
+                location_tol: 1e-8,
+                max_location_evaluations: 25,
+                ..ContinuationOptions::default()
+            },
+        }
+    }
+}
+
+impl CurveOptions {
+    pub fn with_ranges(mut self, range: (f64, f64), range2: (f64, f64)) -> Self {
+        self.range = range;
+        self.range2 = range2;
+        self
+    }
+
+    pub fn with_orbit(mut self, orbit: OrbitOptions) -> Self {
+        self.orbit = orbit;
+        self
+    }
+}
+
+/// A point of the curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurvePoint {
+    pub param: f64,
+    pub param2: f64,
+    pub state0: Vec<f64>,
+    pub multipliers: Vec<(f64, f64)>,
+    pub liouville_defect: f64,
+    /// Signed arclength from the start (in `(x, p, q)`).
+    pub arclength: f64,
+    /// The cusp test numerator `w^T (D_v Phi) v` (fold curves).
+    pub quadratic: f64,
+    /// `cos theta` of the critical pair `e^(+-i theta)` (NS curves).
+    pub kappa: Option<f64>,
+    /// The first Lyapunov coefficient `d` of the NS point (NS curves; see
+    /// [`super::lyapunov`]): negative where the torus born there attracts.
+    pub first_lyapunov: Option<f64>,
+}
+
+/// A special point of the curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveSpecialPoint {
+    pub kind: CurveSpecialKind,
+    pub param: f64,
+    pub param2: f64,
+    pub state0: Vec<f64>,
+    pub multipliers: Vec<(f64, f64)>,
+    pub arclength: f64,
+    pub located: bool,
+    pub note: Option<String>,
+}
+
+/// A curve of folds or flips in two parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BifurcationCurve {
+    pub kind: CurveKind,
+    pub param_name: String,
+    pub param2_name: String,
+    /// Ordered along the curve.
+    pub points: Vec<CurvePoint>,
+    /// By arclength; end points included.
+    pub special_points: Vec<CurveSpecialPoint>,
+    /// Variational runs of the map.
+    pub map_evaluations: usize,
+}
+
+impl BifurcationCurve {
+    pub fn special(&self, kind: CurveSpecialKind) -> impl Iterator<Item = &CurveSpecialPoint> {
+        self.special_points.iter().filter(move |s| s.kind == kind)
+    }
+}

@@ -1,0 +1,214 @@
+//! The run of a bifurcation curve: the start (borders from the critical eigenvectors, the NS
+//! system's defining pair and `kappa`), the continuation driver with both parameters bounded,
+//! and the curve read off its branch.
+
+use super::curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint};
+use super::kind::{CurveKind, CurveSpecialKind};
+use super::problem::CurveProblem;
+use crate::continuation::{Bound, Branch, ContinuationOptions, SpecialKind, Stability, continue_branch};
+use crate::periodic::error::OrbitError;
+use crate::periodic::extended::{Borders, ShootingJacobian, initial_borders, monodromy};
+use crate::periodic::neimark_sacker::NsBorders;
+use crate::periodic::stroboscopic::{Stroboscopic, parameter_index};
+use sleigh_generated::Model;
+
+/// Follow the fold (`Fold`), flip (`Flip`) or Neimark-Sacker point (`NeimarkSacker`) through
+/// the special point `(state0, p*)` of a branch in `param`, as a curve in (`param`, `param2`)
+/// from the model's current `param2`.
+///
+/// `model` is left with its parameters as they were on entry.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_bifurcation<M: Model + ?Sized>(
+    model: &mut M,
+    state0: &[f64],
+    param_value: f64,
+    kind: impl Into<CurveKind>,
+    param: &str,
+    param2: &str,
+    options: &CurveOptions,
+) -> Result<BifurcationCurve, OrbitError> {
+    let kind = kind.into();
+    let p = parameter_index(&*model, param)?;
+    let q = parameter_index(&*model, param2)?;
+    if p == q {
+        return Err(OrbitError::invalid("the two parameters of a curve must differ"));
+    }
+    let saved = model.params().to_vec();
+    let result = run_curve(model, state0, param_value, kind, p, q, options);
+    model.set_params(&saved);
+    result.map(|mut c| {
+        c.param_name = param.into();
+        c.param2_name = param2.into();
+        c
+    })
+}
+
+fn window(range: (f64, f64), margin: f64) -> (f64, f64) {
+    let w = range.1 - range.0;
+    let m = margin + if w.is_finite() { 0.1 * w } else { 0.0 };
+    (range.0 - m, range.1 + m)
+}
+
+fn run_curve<M: Model + ?Sized>(
+    model: &mut M,
+    state0: &[f64],
+    p0: f64,
+    kind: CurveKind,
+    p: usize,
+    q: usize,
+    options: &CurveOptions,
+) -> Result<BifurcationCurve, OrbitError> {
+    let n = model.dim();
+    if state0.len() != n {
+        return Err(OrbitError::invalid(format!(
+            "the start state has {} components, the model {n}",
+            state0.len()
+        )));
+    }
+    let (lo, hi) = options.range;
+    let (lo2, hi2) = options.range2;
+    if lo.is_nan() || hi.is_nan() || lo > hi || lo2.is_nan() || hi2.is_nan() || lo2 > hi2 {
+        return Err(OrbitError::invalid("empty parameter range"));
+    }
+    let q0 = model.params()[q];
+    if !(p0 >= lo && p0 <= hi && q0 >= lo2 && q0 <= hi2) {
+        return Err(OrbitError::invalid(format!(
+            "the start ({p0}, {q0}) lies outside the ranges [{lo}, {hi}] x [{lo2}, {hi2}]"
+        )));
+    }
+    let copts = &options.continuation;
+    model.set_param(p, p0);
+    let strobe = Stroboscopic::new(&*model, &options.orbit)?;
+    let mut y0 = state0.to_vec();
+    y0.push(p0);
+    y0.push(q0);
+    let mut problem = CurveProblem {
+        model,
+        strobe,
+        kind,
+        p,
+        q,
+        n,
+        borders: Borders {
+            b: vec![0.0; n],
+            c: vec![0.0; n],
+        },
+        ns: None,
+        window: [
+            window(options.range, copts.max_step),
+            window(options.range2, copts.max_step),
+        ],
+        cache: Vec::new(),
+        tests_at: None,
+        spread_limit: options.orbit.spread_limit,
+        liouville_limit: options.orbit.liouville_limit,
+        defects: Vec::new(),
+        evaluations: 0,
+    };
+    // Borders from the eigenvectors of the critical multiplier at the start.
+    match kind.extended() {
+        Some(extended) => {
+            let (_, jac) = ShootingJacobian::shooting(&mut problem, &y0, false)?;
+            problem.borders = initial_borders(&monodromy(&jac, n, n + 2), n, extended)?;
+        }
+        None => {
+            // The defining pair is chosen for the system without the column of q, the
+            // parameter the start is corrected at.
+            let start = NsBorders::at(&mut problem, &y0, Some(n + 1))?;
+            problem.ns = Some(start.borders);
+            y0.push(start.kappa);
+        }
+    }
+    // Both parameters are bounds of the driver (the engine's own parameter, q, has none, so
+    // that a range end names which parameter it reached); folds, branch points and loops of
+    // the curve are no special points of it.
+    let bound = |index: usize, range: (f64, f64), name: &str| Bound {
+        index,
+        min: range.0,
+        max: range.1,
+        name: name.into(),
+    };
+    let copts = ContinuationOptions {
+        param_min: f64::NEG_INFINITY,
+        param_max: f64::INFINITY,
+        bounds: vec![
+            bound(n, options.range, "parameter 1"),
+            bound(n + 1, options.range2, "parameter 2"),
+        ],
+        detect_folds: false,
+        refine_folds: false,
+        detect_branch_points: false,
+        detect_loops: false,
+        ..copts.clone()
+    };
+    let branch = continue_branch(&mut problem, &y0, &copts)?;
+    Ok(curve_of(&mut problem, branch))
+}
+
+/// The curve from the driver's branch: the multipliers and defects the problem recorded, the
+/// cusp test and the Lyapunov coefficient among the test values.
+fn curve_of<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, branch: Branch) -> BifurcationCurve {
+    let (n, kind) = (problem.n, problem.kind);
+    let defect = |y: &[f64]| {
+        problem
+            .defects
+            .iter()
+            .rev()
+            .find(|(r, _)| r.as_slice() == y)
+            .map_or(f64::NAN, |d| d.1)
+    };
+    let multipliers = |s: &Option<Stability>| s.as_ref().map(|s| s.eigenvalues.clone()).unwrap_or_default();
+    let points = branch
+        .points
+        .iter()
+        .map(|bp| CurvePoint {
+            param: bp.y[n],
+            param2: bp.y[n + 1],
+            state0: bp.y[..n].to_vec(),
+            multipliers: multipliers(&bp.stability),
+            liouville_defect: defect(&bp.y),
+            arclength: bp.arclength,
+            quadratic: kind
+                .test_value(&bp.test_values, CurveSpecialKind::CP)
+                .unwrap_or(f64::NAN),
+            kappa: bp.y.get(n + 2).copied(),
+            first_lyapunov: kind.test_value(&bp.test_values, CurveSpecialKind::CH),
+        })
+        .collect();
+    let special_points = branch
+        .special_points
+        .into_iter()
+        .filter_map(|sp| {
+            let kind = match &sp.kind {
+                SpecialKind::EndPoint => CurveSpecialKind::EP,
+                SpecialKind::User(label) => *kind.tests().iter().find(|k| k.label() == label)?,
+                SpecialKind::Fold | SpecialKind::BranchPoint => return None,
+            };
+            let note = match (&sp.kind, sp.note) {
+                (SpecialKind::User(_), None) => Some(format!(
+                    "located on the arclength in {} re-corrected trials",
+                    sp.evaluations
+                )),
+                (_, note) => note,
+            };
+            Some(CurveSpecialPoint {
+                kind,
+                param: sp.y[n],
+                param2: sp.y[n + 1],
+                state0: sp.y[..n].to_vec(),
+                multipliers: multipliers(&sp.stability),
+                arclength: sp.arclength,
+                located: sp.converged,
+                note,
+            })
+        })
+        .collect();
+    BifurcationCurve {
+        kind,
+        param_name: String::new(),
+        param2_name: String::new(),
+        points,
+        special_points,
+        map_evaluations: problem.evaluations,
+    }
+}
