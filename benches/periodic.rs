@@ -19,7 +19,7 @@
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::periodic::{
-    BifurcationCurve, CurveKind, CurveOptions, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
+    BifurcationCurve, CurveKind, CurveOptions, CurveStart, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
     OrbitSpecialPoint, Stroboscopic, continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit,
 };
 use std::hint::black_box;
@@ -94,7 +94,7 @@ fn periodic(c: &mut Criterion) {
         .cloned()
         .expect("a fold on the Omega branch");
     let curve_options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
-    let curve = in_omega_and_a(&mut m, &lp, CurveKind::Fold, &curve_options);
+    let curve = in_omega_and_a(&mut m, &lp, CurveKind::LP, &curve_options);
     eprintln!(
         "periodic/fold_curve: in (Omega, A) from Omega = {:.6} across [17, 27], {} points, {} map runs",
         lp.param,
@@ -102,11 +102,7 @@ fn periodic(c: &mut Criterion) {
         curve.map_evaluations
     );
     group.bench_function("fold_curve", |b| {
-        b.iter(|| {
-            in_omega_and_a(&mut m, &lp, CurveKind::Fold, &curve_options)
-                .points
-                .len()
-        })
+        b.iter(|| in_omega_and_a(&mut m, &lp, CurveKind::LP, &curve_options).points.len())
     });
 
     // The period-2 gait born at the flip, and the curve of its NS point near Omega = 26.5057.
@@ -124,7 +120,7 @@ fn periodic(c: &mut Criterion) {
     let ns_options = CurveOptions::default()
         .with_orbit(OrbitOptions::default().with_periods(2))
         .with_ranges((17.0, 27.0), (0.5, 1.5));
-    let curve = in_omega_and_a(&mut m, &ns, CurveKind::NeimarkSacker, &ns_options);
+    let curve = in_omega_and_a(&mut m, &ns, CurveKind::NS, &ns_options);
     eprintln!(
         "periodic/ns_curve: the period-2 gait's NS point at Omega = {:.6} in (Omega, A), A in [0.5, 1.5], {} points, {} map runs",
         ns.param,
@@ -134,11 +130,7 @@ fn periodic(c: &mut Criterion) {
     // About 0.2 s a curve: 10 samples.
     group.sample_size(10);
     group.bench_function("ns_curve", |b| {
-        b.iter(|| {
-            in_omega_and_a(&mut m, &ns, CurveKind::NeimarkSacker, &ns_options)
-                .points
-                .len()
-        })
+        b.iter(|| in_omega_and_a(&mut m, &ns, CurveKind::NS, &ns_options).points.len())
     });
     group.finish();
 }
@@ -150,7 +142,13 @@ fn in_omega_and_a(
     kind: CurveKind,
     options: &CurveOptions,
 ) -> BifurcationCurve {
-    continue_bifurcation(m, &start.state0, start.param, kind, "Omega", "A", options).expect("a curve in (Omega, A)")
+    let start = CurveStart {
+        kind,
+        param: "Omega".into(),
+        value: start.param,
+        state0: start.state0.clone(),
+    };
+    continue_bifurcation(m, &start, "A", options).expect("a curve in (Omega, A)")
 }
 
 criterion_group! {

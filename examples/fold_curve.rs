@@ -10,7 +10,7 @@
 
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::periodic::{
-    CurveKind, CurveOptions, OrbitContinuationOptions, OrbitSpecialKind, continue_bifurcation, continue_orbit,
+    CurveOptions, OrbitContinuationOptions, OrbitSpecialKind, continue_bifurcation_from, continue_orbit,
 };
 
 fn main() {
@@ -36,15 +36,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 
     // The curve through it in (Omega, A), both ways, until it leaves [17, 27] x [0.5, 1.5].
     let curve_options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
-    let curve = continue_bifurcation(
-        &mut model,
-        &fold.state0,
-        fold.param,
-        CurveKind::Fold,
-        "Omega",
-        "A",
-        &curve_options,
-    )?;
+    let curve = continue_bifurcation_from(&mut model, &branch, fold, "A", &curve_options)?;
     println!("fold curve: {} points", curve.points.len());
     for p in curve.points.iter().step_by(5) {
         println!("  Omega = {:.6}, A = {:.6}", p.param, p.param2);

@@ -10,10 +10,9 @@ use sleigh::models::duffing::Duffing;
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::periodic::{
-    CurveKind, CurveOptions, CurveSpecialKind, DoubledStart, ExtendedKind, Gait, Orbit, OrbitBranch,
-    OrbitContinuationOptions, OrbitOptions, OrbitProblem, OrbitSpecialKind, OrbitSpecialPoint, Stroboscopic,
-    SummaryOptions, continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit, ns_lyapunov_coefficient,
-    orbit_path, summarize,
+    CurveOptions, CurveSpecialKind, DoubledStart, Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions,
+    OrbitProblem, OrbitSpecialKind, OrbitSpecialPoint, Stroboscopic, SummaryOptions, continue_bifurcation_from,
+    continue_orbit, continue_period_doubled, find_orbit, ns_lyapunov_coefficient, orbit_path, summarize,
 };
 use sleigh_generated::Model;
 use std::f64::consts::PI;
@@ -212,8 +211,7 @@ fn fold_curve_in_omega_and_amplitude() {
     assert_eq!(lps.len(), 3);
     let options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
     for lp in [&lps[0], &lps[2]] {
-        let curve = continue_bifurcation(&mut m, &lp.state0, lp.param, ExtendedKind::Fold, "Omega", "A", &options)
-            .unwrap_or_else(|e| panic!("{e}"));
+        let curve = continue_bifurcation_from(&mut m, &b, lp, "A", &options).unwrap_or_else(|e| panic!("{e}"));
         println!(
             "fold curve from Omega = {:.6}: {} points, {} map runs",
             lp.param,
@@ -249,16 +247,7 @@ fn fold_curve_in_omega_and_amplitude() {
         );
     }
     // The two close folds (24.5445 and 24.6056 at A = 1) are one curve with a cusp above A = 1.
-    let curve = continue_bifurcation(
-        &mut m,
-        &lps[2].state0,
-        lps[2].param,
-        ExtendedKind::Fold,
-        "Omega",
-        "A",
-        &options,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let curve = continue_bifurcation_from(&mut m, &b, &lps[2], "A", &options).unwrap_or_else(|e| panic!("{e}"));
     let cusps: Vec<_> = curve.special(CurveSpecialKind::CP).collect();
     assert_eq!(cusps.len(), 1, "{:?}", curve.special_points);
     assert!(cusps[0].param2 > 1.0 && cusps[0].param > 24.0 && cusps[0].param < 24.6);
@@ -370,16 +359,7 @@ fn neimark_sacker_curve_of_the_period_doubled_gait() {
     let curve_options = CurveOptions::default()
         .with_orbit(twice.clone())
         .with_ranges((17.0, 27.0), (0.5, 1.5));
-    let curve = continue_bifurcation(
-        &mut m,
-        &ns.state0,
-        ns.param,
-        CurveKind::NeimarkSacker,
-        "Omega",
-        "A",
-        &curve_options,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let curve = continue_bifurcation_from(&mut m, &doubled, &ns, "A", &curve_options).unwrap_or_else(|e| panic!("{e}"));
     for s in &curve.special_points {
         println!(
             "{} at (Omega, A) = ({:.10}, {:.10}): {:?}",

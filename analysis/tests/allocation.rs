@@ -5,7 +5,7 @@
 mod common;
 
 use common::{Kepler, Linear};
-use sleigh_analysis::integrate::{Direction, Integrator, Options};
+use sleigh_analysis::integrate::{Crossing, Integrator, Options};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -79,7 +79,7 @@ fn runs_allocate_only_their_results() {
         });
         n[4] = allocations(|| {
             integ
-                .flow_until_event(&kepler, 0.0, &x0, t1, &opts, Direction::Rising, |t, _| t - 0.9 * t1)
+                .flow_until_event(&kepler, 0.0, &x0, t1, &opts, Crossing::Rising, |t, _| t - 0.9 * t1)
                 .expect("kepler");
         });
         n

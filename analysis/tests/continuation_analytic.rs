@@ -42,7 +42,7 @@ fn run<P: ContinuationProblem>(p: &mut P, y0: &[f64], o: &ContinuationOptions) -
 }
 
 fn folds(b: &Branch) -> Vec<(f64, f64)> {
-    b.special(&SpecialKind::Fold).map(|s| (s.y[0], s.param)).collect()
+    b.special(&SpecialKind::LP).map(|s| (s.y[0], s.param)).collect()
 }
 
 #[test]
@@ -65,7 +65,7 @@ fn cubic_has_two_folds_located_to_1e12() {
         assert!((l - want.1).abs() < 1e-12, "fold parameter {l} vs {}", want.1);
         assert!((x - want.0).abs() < 1e-7, "fold state {x} vs {}", want.0);
     }
-    for s in branch.special(&SpecialKind::Fold) {
+    for s in branch.special(&SpecialKind::LP) {
         assert!(s.converged);
         assert!(s.residual < 1e-13, "{}", s.residual);
         assert!(s.test_value.abs() < 1e-12, "{}", s.test_value);
@@ -81,7 +81,7 @@ fn cubic_has_two_folds_located_to_1e12() {
     assert!((first.param.abs() - 2.0).abs() < 1e-15 && (last.param.abs() - 2.0).abs() < 1e-15);
     assert!(first.residual < 1e-12 && last.residual < 1e-12);
     // Parameter strictly inside the range elsewhere, EP at both ends.
-    assert_eq!(branch.special(&SpecialKind::EndPoint).count(), 2);
+    assert_eq!(branch.special(&SpecialKind::EP).count(), 2);
     assert!(branch.points.iter().all(|p| p.param.abs() <= 2.0));
     // Arclength increases monotonically along the output.
     assert!(branch.points.windows(2).all(|w| w[1].arclength > w[0].arclength));
@@ -170,7 +170,7 @@ fn circle_followed_all_the_way_around() {
         assert!((pt.y[0].hypot(pt.y[1]) - 1.0).abs() < 1e-12, "{pt:?}");
     }
     // No spurious branch points on a regular curve.
-    assert_eq!(branch.special(&SpecialKind::BranchPoint).count(), 0);
+    assert_eq!(branch.special(&SpecialKind::BP).count(), 0);
 }
 
 #[test]
@@ -185,11 +185,11 @@ fn pitchfork_branch_point_at_zero() {
         &[0.0, -1.0],
         &ContinuationOptions::default().with_range(-1.0, 1.0),
     );
-    let bps: Vec<_> = branch.special(&SpecialKind::BranchPoint).collect();
+    let bps: Vec<_> = branch.special(&SpecialKind::BP).collect();
     assert_eq!(bps.len(), 1);
     assert!(bps[0].param.abs() < 1e-10, "{}", bps[0].param);
     assert!(bps[0].y[0].abs() < 1e-12);
-    assert_eq!(branch.special(&SpecialKind::Fold).count(), 0);
+    assert_eq!(branch.special(&SpecialKind::LP).count(), 0);
     // A perturbed trivial branch (x (lambda - x^2) + 1e-3 lambda-independent imperfection is not
     // a branch point); the plain one in two unknowns: x^2 - lambda^2 = 0 (two crossing lines).
     let mut p = Scalar {
@@ -201,7 +201,7 @@ fn pitchfork_branch_point_at_zero() {
         &[-0.5, -0.5],
         &ContinuationOptions::default().with_range(-1.0, 1.0),
     );
-    let bps: Vec<_> = branch.special(&SpecialKind::BranchPoint).collect();
+    let bps: Vec<_> = branch.special(&SpecialKind::BP).collect();
     assert_eq!(bps.len(), 1, "{:?}", branch.special_points);
     assert!(bps[0].param.abs() < 1e-10 && bps[0].y[0].abs() < 1e-10);
 }
@@ -241,7 +241,7 @@ fn user_test_function_and_fold_test_function() {
         assert!((s.y[0] - 0.5).abs() < 1e-12);
         assert!((s.param.abs() - 0.75f64.sqrt()).abs() < 1e-12);
     }
-    let lps: Vec<_> = branch.special(&SpecialKind::Fold).collect();
+    let lps: Vec<_> = branch.special(&SpecialKind::LP).collect();
     assert_eq!(lps.len(), 2);
     for s in &lps {
         assert!((s.param.abs() - 1.0).abs() < 1e-14);
@@ -300,7 +300,7 @@ fn end_reasons_are_reported() {
     }
     let last = &b.points[b.points.len() - 1];
     assert!(last.param <= 0.5 && last.param > 0.5 - 1e-6, "{}", last.param);
-    let ep: Vec<_> = b.special(&SpecialKind::EndPoint).collect();
+    let ep: Vec<_> = b.special(&SpecialKind::EP).collect();
     assert!(
         ep.iter()
             .any(|e| e.note.as_deref().is_some_and(|n| n.contains("step size underflow")))

@@ -333,7 +333,7 @@ fn folds_of_the_buckled_family() {
         let folds: Vec<_> = branch
             .special_points
             .iter()
-            .filter(|s| s.kind == SpecialKind::Fold)
+            .filter(|s| s.kind == SpecialKind::LP)
             .collect();
         assert_eq!(
             folds.len(),
@@ -434,7 +434,7 @@ fn energy_continuation_meets_the_same_fold() {
     let folds: Vec<_> = branch
         .special_points
         .iter()
-        .filter(|s| s.kind == SpecialKind::Fold)
+        .filter(|s| s.kind == SpecialKind::LP)
         .collect();
     assert_eq!(folds.len(), 1);
     let e_l = folds[0].param;
@@ -461,7 +461,7 @@ fn energy_continuation_meets_the_same_fold() {
     let folds: Vec<_> = branch
         .special_points
         .iter()
-        .filter(|s| s.kind == SpecialKind::Fold)
+        .filter(|s| s.kind == SpecialKind::LP)
         .collect();
     assert_eq!(folds.len(), 1);
     assert!((folds[0].param - 0.15).abs() < 1e-9, "{}", folds[0].param);
@@ -514,7 +514,7 @@ fn every_family_at_e300_continued_in_eps() {
     assert_eq!(branches.len(), 6);
     let folded = branches
         .iter()
-        .filter(|b| b.special_points.iter().any(|s| s.kind == SpecialKind::Fold))
+        .filter(|b| b.special_points.iter().any(|s| s.kind == SpecialKind::LP))
         .count();
     assert_eq!(folded, 4);
 }
@@ -547,7 +547,7 @@ fn straight_family_in_the_energy_is_u_equals_sqrt_2e() {
         branch
             .special_points
             .iter()
-            .filter(|s| s.kind == SpecialKind::Fold)
+            .filter(|s| s.kind == SpecialKind::LP)
             .count(),
         0
     );

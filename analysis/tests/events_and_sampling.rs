@@ -3,7 +3,7 @@
 mod common;
 
 use common::{Kepler, Oscillator, max_abs_diff};
-use sleigh_analysis::integrate::{Direction, IntegrationError, Integrator, NonFiniteQuantity, Options};
+use sleigh_analysis::integrate::{Crossing, IntegrationError, Integrator, NonFiniteQuantity, Options};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 #[test]
@@ -12,7 +12,7 @@ fn first_zero_of_the_harmonic_oscillator_is_at_half_pi() {
     let mut integ = Integrator::for_model(&model);
     for (opts, tol) in [(Options::with_tol(1e-12, 1e-14), 1e-12), (Options::default(), 1e-10)] {
         let hit = integ
-            .flow_until_event(&model, 0.0, &[1.0, 0.0], 10.0, &opts, Direction::Either, |_, x| x[0])
+            .flow_until_event(&model, 0.0, &[1.0, 0.0], 10.0, &opts, Crossing::Either, |_, x| x[0])
             .expect("oscillator");
         assert!(hit.event);
         eprintln!(
@@ -37,11 +37,11 @@ fn directions_select_the_crossing() {
     let mut integ = Integrator::for_model(&model);
     let opts = Options::with_tol(1e-12, 1e-14);
     let rising = integ
-        .flow_until_event(&model, 0.0, &[1.0, 0.0], 10.0, &opts, Direction::Rising, |_, x| x[0])
+        .flow_until_event(&model, 0.0, &[1.0, 0.0], 10.0, &opts, Crossing::Rising, |_, x| x[0])
         .expect("oscillator");
     assert!(rising.event && (rising.t - 1.5 * PI).abs() < 1e-12, "{}", rising.t);
     let falling = integ
-        .flow_until_event(&model, 0.0, &[1.0, 0.0], 10.0, &opts, Direction::Falling, |_, x| x[0])
+        .flow_until_event(&model, 0.0, &[1.0, 0.0], 10.0, &opts, Crossing::Falling, |_, x| x[0])
         .expect("oscillator");
     assert!(falling.event && (falling.t - FRAC_PI_2).abs() < 1e-12);
 }
@@ -57,7 +57,7 @@ fn events_backward_in_time() {
             &[1.0, 0.0],
             -10.0,
             &Options::with_tol(1e-12, 1e-14),
-            Direction::Either,
+            Crossing::Either,
             |_, x| x[0],
         )
         .expect("oscillator");
@@ -76,7 +76,7 @@ fn a_start_on_the_event_surface_is_not_an_event() {
             &[1.0, 0.0],
             10.0,
             &Options::with_tol(1e-12, 1e-14),
-            Direction::Either,
+            Crossing::Either,
             |_, x| x[1],
         )
         .expect("oscillator");
@@ -89,7 +89,7 @@ fn no_event_runs_to_the_end() {
     let mut integ = Integrator::for_model(&model);
     let opts = Options::default();
     let hit = integ
-        .flow_until_event(&model, 0.0, &[1.0, 0.0], 1.0, &opts, Direction::Either, |_, x| {
+        .flow_until_event(&model, 0.0, &[1.0, 0.0], 1.0, &opts, Crossing::Either, |_, x| {
             x[0] + 2.0
         })
         .expect("oscillator");
@@ -112,7 +112,7 @@ fn time_events_and_events_at_step_ends_are_exact() {
             &[1.0, 0.0],
             10.0,
             &Options::default(),
-            Direction::Rising,
+            Crossing::Rising,
             |t, _| t - 1.2345,
         )
         .expect("oscillator");
@@ -125,7 +125,7 @@ fn time_events_and_events_at_step_ends_are_exact() {
             &[1.0, 0.0],
             2.0,
             &Options::fixed(4),
-            Direction::Rising,
+            Crossing::Rising,
             |t, _| t - 1.0,
         )
         .expect("oscillator");
@@ -145,7 +145,7 @@ fn kepler_returns_to_its_pericentre_after_one_period() {
             &x0,
             10.0,
             &Options::with_tol(1e-12, 1e-14),
-            Direction::Rising,
+            Crossing::Rising,
             |_, x| x[1],
         )
         .expect("kepler");
@@ -164,7 +164,7 @@ fn a_non_finite_event_function_is_an_error() {
             &[1.0, 0.0],
             10.0,
             &Options::default(),
-            Direction::Either,
+            Crossing::Either,
             |_, x| x[0].ln(),
         )
         .expect_err("ln of a negative number");

@@ -5,7 +5,7 @@ mod common;
 
 use common::{Cliff, Kepler, Oscillator, Riccati};
 use proptest::prelude::*;
-use sleigh_analysis::integrate::{Direction, IntegrationError, Integrator, NonFiniteQuantity, Options};
+use sleigh_analysis::integrate::{Crossing, IntegrationError, Integrator, NonFiniteQuantity, Options};
 use std::time::Instant;
 
 #[test]
@@ -94,15 +94,9 @@ fn a_zero_dimensional_model_is_fine() {
     assert!(run.x.is_empty() && run.phi.is_empty() && run.dxdp == Some(vec![]));
     assert_eq!(run.det_phi(), 1.0);
     let hit = integ
-        .flow_until_event(
-            &model,
-            0.0,
-            &[],
-            10.0,
-            &Options::default(),
-            Direction::Either,
-            |t, _| t - 5.0,
-        )
+        .flow_until_event(&model, 0.0, &[], 10.0, &Options::default(), Crossing::Either, |t, _| {
+            t - 5.0
+        })
         .expect("empty");
     assert!(hit.event && (hit.t - 5.0).abs() < 1e-12);
 }
@@ -224,7 +218,7 @@ proptest! {
             1 => integ.flow_with_variations(&riccati, t0, x1, t1, &opts, Some(0)).map(|r| r.phi),
             2 => integ.flow(&oscillator, t0, &x, t1, &opts).map(|r| r.x),
             _ => integ
-                .flow_until_event(&oscillator, t0, &x, t1, &opts, Direction::Either, |_, x| x[0])
+                .flow_until_event(&oscillator, t0, &x, t1, &opts, Crossing::Either, |_, x| x[0])
                 .map(|r| r.x),
         };
         if let Err(e) = outcome {

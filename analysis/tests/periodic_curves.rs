@@ -7,8 +7,8 @@ mod common_periodic;
 
 use common_periodic::{Duffing, MathieuPair, NormalFormNs, Oscillator, Simple};
 use sleigh_analysis::periodic::{
-    BifurcationCurve, CurveKind, CurveOptions, CurveSpecialKind, ExtendedKind, OrbitContinuationOptions, OrbitOptions,
-    OrbitSpecialKind, OrbitSpecialPoint, continue_bifurcation, continue_orbit, find_orbit,
+    BifurcationCurve, CurveOptions, CurveSpecialKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
+    OrbitSpecialPoint, continue_bifurcation_from, continue_orbit, find_orbit,
 };
 use sleigh_generated::Model;
 
@@ -40,16 +40,7 @@ fn duffing_fold_curve_has_a_cusp_joining_both_folds() {
     assert_eq!(lp.len(), 2);
     let upper = &lp[1];
     let options = CurveOptions::default().with_ranges((0.6, 2.5), (0.01, 0.5));
-    let curve = continue_bifurcation(
-        &mut m,
-        &upper.state0,
-        upper.param,
-        ExtendedKind::Fold,
-        "Omega",
-        "A",
-        &options,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let curve = continue_bifurcation_from(&mut m, &branch, upper, "A", &options).unwrap_or_else(|e| panic!("{e}"));
     for s in &curve.special_points {
         println!("{} at (Omega, A) = ({:.8}, {:.8})", s.kind.label(), s.param, s.param2);
     }
@@ -98,16 +89,7 @@ fn flip_curve_is_the_instability_tongue() {
     pd.sort_by(|a, b| a.param.total_cmp(&b.param));
     assert_eq!(pd.len(), 2);
     let options = CurveOptions::default().with_ranges((0.3, 1.8), (0.02, 0.8));
-    let curve = continue_bifurcation(
-        &mut m,
-        &pd[0].state0,
-        pd[0].param,
-        ExtendedKind::Flip,
-        "delta",
-        "eps",
-        &options,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let curve = continue_bifurcation_from(&mut m, &branch, &pd[0], "eps", &options).unwrap_or_else(|e| panic!("{e}"));
     for p in &curve.points {
         let closest = p
             .multipliers
@@ -296,15 +278,6 @@ fn ns_curve_from_rest<F: common_periodic::Field>(
         .unwrap_or_else(|| panic!("no NS point: {:?}", branch.special_points))
         .clone();
     let options = CurveOptions::default().with_ranges((-0.05, 0.05), range2);
-    let curve = continue_bifurcation(
-        m,
-        &ns.state0,
-        ns.param,
-        CurveKind::NeimarkSacker,
-        param,
-        param2,
-        &options,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let curve = continue_bifurcation_from(m, &branch, &ns, param2, &options).unwrap_or_else(|e| panic!("{e}"));
     (ns, curve)
 }

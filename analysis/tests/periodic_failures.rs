@@ -6,7 +6,7 @@ mod common_periodic;
 use common_periodic::{Blowup, Bounded, Duffing, Oscillator, Simple};
 use sleigh_analysis::newton::NewtonOptions;
 use sleigh_analysis::periodic::{
-    CurveOptions, ExtendedKind, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind,
+    CurveKind, CurveOptions, CurveStart, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind,
     continue_bifurcation, continue_orbit, find_orbit, find_orbit_multiple, switch_at_flip,
 };
 use sleigh_generated::Model;
@@ -43,16 +43,13 @@ fn bad_inputs_are_reported() {
     assert!(e.is_some_and(|e| e.to_string().contains("outside the range")));
     let e = switch_at_flip(&mut mm, &[0.0, 0.0], 1.3, "Omega", &OrbitOptions::default(), 1e-3).err();
     assert!(matches!(e, Some(OrbitError::Switching { .. })), "not a flip: {e:?}");
-    let e = continue_bifurcation(
-        &mut mm,
-        &[0.0, 0.0],
-        1.3,
-        ExtendedKind::Fold,
-        "Omega",
-        "Omega",
-        &CurveOptions::default(),
-    )
-    .err();
+    let start = CurveStart {
+        kind: CurveKind::LP,
+        param: "Omega".into(),
+        value: 1.3,
+        state0: vec![0.0, 0.0],
+    };
+    let e = continue_bifurcation(&mut mm, &start, "Omega", &CurveOptions::default()).err();
     assert!(e.is_some());
 }
 

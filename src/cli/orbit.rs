@@ -8,10 +8,10 @@ use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::{overrides, source};
-use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation};
+use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh_analysis::periodic::{
-    CurveKind, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
+    OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
 };
 use sleigh_generated::Model;
 use std::f64::consts::TAU;
@@ -273,10 +273,10 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
     let range = parse_range(&a.range, "--range")?;
     let range2 = parse_range(&a.range2, "--range2")?;
-    let (kind, wanted) = match a.kind.as_str() {
-        "LP" => (CurveKind::Fold, OrbitSpecialKind::LP),
-        "PD" => (CurveKind::Flip, OrbitSpecialKind::PD),
-        "NS" => (CurveKind::NeimarkSacker, OrbitSpecialKind::NS),
+    let wanted = match a.kind.as_str() {
+        "LP" => OrbitSpecialKind::LP,
+        "PD" => OrbitSpecialKind::PD,
+        "NS" => OrbitSpecialKind::NS,
         other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, PD, NS"))),
     };
     if a.param == a.param2 {
@@ -312,16 +312,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         )));
     };
     let curve_options = CurveOptions::default().with_orbit(orbit).with_ranges(range, range2);
-    let curve = continue_bifurcation(
-        &mut *model,
-        &start.state0,
-        start.param,
-        kind,
-        &a.param,
-        &a.param2,
-        &curve_options,
-    )
-    .map_err(failure)?;
+    let curve = continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options).map_err(failure)?;
     let r = ContinueBifurcationReport::new(&curve);
     if !a.model.json {
         outln!(

@@ -8,9 +8,9 @@ use crate::figures::{Figure, Legend, Marker, RefLine, Series, branch as stabilit
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
-use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation};
+use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
-    ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, SummaryOptions,
+    Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, SummaryOptions,
     continue_orbit_from, find_orbit, orbit_path, summarize,
 };
 use sleigh_generated::{Model, Parts};
@@ -407,11 +407,6 @@ pub fn fold_curve(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceEr
         .filter(|s| matches!(s.kind, OrbitSpecialKind::LP | OrbitSpecialKind::PD));
     for start in starts {
         let label = start.kind;
-        let kind = if label == OrbitSpecialKind::LP {
-            ExtendedKind::Fold
-        } else {
-            ExtendedKind::Flip
-        };
         if drawn
             .iter()
             // Linear interpolation between curve points some 0.1 apart is good to ~1e-3 here;
@@ -427,7 +422,7 @@ pub fn fold_curve(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceEr
             continue;
         }
         let options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
-        let curve = match continue_bifurcation(&mut m, &start.state0, start.param, kind, "Omega", "A", &options) {
+        let curve = match continue_bifurcation_from(&mut m, &gaits.branch, start, "A", &options) {
             Ok(c) => c,
             Err(e) => {
                 let _ = writeln!(

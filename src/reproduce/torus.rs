@@ -7,8 +7,8 @@ use super::orbits::{Gaits, stable_runs};
 use crate::figures::{Figure, Legend, Marker, RefLine, Series};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::periodic::{
-    CurveKind, CurveOptions, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, continue_bifurcation,
-    continue_period_doubled,
+    CurveKind, CurveOptions, CurveStart, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
+    continue_bifurcation, continue_period_doubled,
 };
 use std::fmt::Write;
 
@@ -75,15 +75,13 @@ pub fn torus_curves(cx: &mut Context, gaits: &Gaits) -> Result<String, Reproduce
     // The flip curve of the turning gait, where the period-2 gait is born (also in the fold
     // and flip figure): the period-2 gait lives on one side of it.
     let flip_options = CurveOptions::default().with_ranges((17.0, 27.0), (0.5, 1.5));
-    match continue_bifurcation(
-        &mut m,
-        &pd.state0,
-        pd.param,
-        CurveKind::Flip,
-        "Omega",
-        "A",
-        &flip_options,
-    ) {
+    let flip_start = CurveStart {
+        kind: CurveKind::PD,
+        param: "Omega".into(),
+        value: pd.param,
+        state0: pd.state0.clone(),
+    };
+    match continue_bifurcation(&mut m, &flip_start, "A", &flip_options) {
         Ok(flip) => {
             let points: Vec<(f64, f64)> = flip.points.iter().map(|p| (p.param, p.param2)).collect();
             fig = fig.with(Series::line("PD curve (period-2 gait born)", points, 2));
@@ -100,15 +98,13 @@ pub fn torus_curves(cx: &mut Context, gaits: &Gaits) -> Result<String, Reproduce
         let curve_options = CurveOptions::default()
             .with_orbit(OrbitOptions::default().with_periods(2))
             .with_ranges((17.0, 27.0), (0.5, 1.5));
-        let curve = match continue_bifurcation(
-            &mut m,
-            state0,
-            *param,
-            CurveKind::NeimarkSacker,
-            "Omega",
-            "A",
-            &curve_options,
-        ) {
+        let start = CurveStart {
+            kind: CurveKind::NS,
+            param: "Omega".into(),
+            value: *param,
+            state0: state0.clone(),
+        };
+        let curve = match continue_bifurcation(&mut m, &start, "A", &curve_options) {
             Ok(c) => c,
             Err(e) => {
                 let _ = writeln!(body, "- the NS curve through Ω = {param:.6} could not be followed: {e}");

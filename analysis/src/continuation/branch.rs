@@ -28,12 +28,12 @@ pub struct BranchPoint {
 /// The type of a special point, labelled as AUTO-07p does.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum SpecialKind {
-    /// LP: limit point (fold) in the parameter.
-    Fold,
-    /// BP: branch point (two branches cross).
-    BranchPoint,
-    /// EP: end point of the computed branch.
-    EndPoint,
+    /// Limit point (fold) in the parameter.
+    LP,
+    /// Branch point (two branches cross).
+    BP,
+    /// End point of the computed branch.
+    EP,
     /// A zero of one of the problem's test functions, with its label.
     User(String),
 }
@@ -42,9 +42,9 @@ impl SpecialKind {
     /// `"LP"`, `"BP"`, `"EP"`, or the problem's label.
     pub fn label(&self) -> &str {
         match self {
-            SpecialKind::Fold => "LP",
-            SpecialKind::BranchPoint => "BP",
-            SpecialKind::EndPoint => "EP",
+            SpecialKind::LP => "LP",
+            SpecialKind::BP => "BP",
+            SpecialKind::EP => "EP",
             SpecialKind::User(s) => s,
         }
     }

@@ -215,7 +215,7 @@ fn end_point(
         ),
     };
     SpecialPoint {
-        kind: SpecialKind::EndPoint,
+        kind: SpecialKind::EP,
         param: y[p],
         y,
         tangent,
@@ -522,8 +522,8 @@ fn special_point<P: ContinuationProblem + ?Sized>(
     p: usize,
 ) -> SpecialPoint {
     let label = match kind {
-        TestKind::Fold => SpecialKind::Fold,
-        TestKind::BranchPoint => SpecialKind::BranchPoint,
+        TestKind::Fold => SpecialKind::LP,
+        TestKind::BranchPoint => SpecialKind::BP,
         TestKind::User(i) => SpecialKind::User(
             problem
                 .test_function_names()

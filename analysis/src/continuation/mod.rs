@@ -56,7 +56,7 @@
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let options = ContinuationOptions::default().with_range(-1.0, 1.0);
 //! let branch = continue_branch(&mut Cubic, &[0.0, 0.0], &options)?;
-//! let folds: Vec<f64> = branch.special(&SpecialKind::Fold).map(|s| s.param).collect();
+//! let folds: Vec<f64> = branch.special(&SpecialKind::LP).map(|s| s.param).collect();
 //! let lp = 2.0 / (3.0 * 3f64.sqrt());
 //! assert_eq!(folds.len(), 2);
 //! assert!(folds.iter().any(|p| (p - lp).abs() < 1e-12));

@@ -213,7 +213,7 @@ fn convert(branch: &Branch, parameter: FamilyParameter, energy: f64, n: usize, t
         let (a, b) = (&points[i - 1], &points[i]);
         if a.stability != b.stability {
             let explained = special_points.iter().find(|s| {
-                (s.kind == SpecialKind::Fold || s.kind == SpecialKind::User("H".into()))
+                (s.kind == SpecialKind::LP || s.kind == SpecialKind::User("H".into()))
                     && s.arclength >= a.arclength
                     && s.arclength <= b.arclength
             });

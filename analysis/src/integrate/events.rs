@@ -15,9 +15,10 @@ use super::driver::{Control, Observer, Step};
 use super::error::{IntegrationError, NonFiniteQuantity};
 use sleigh_generated::Model;
 
-/// Which sign changes of the event function count.
+/// Which sign changes of the event function count (the continuation's
+/// [`Direction`](crate::continuation::Direction) is the way along a branch).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Direction {
+pub enum Crossing {
     /// From negative to non-negative.
     Rising,
     /// From positive to non-positive.
@@ -27,15 +28,15 @@ pub enum Direction {
     Either,
 }
 
-impl Direction {
+impl Crossing {
     /// Whether `g` going from `g0` to `g1` is a crossing in this direction.
     pub fn crosses(self, g0: f64, g1: f64) -> bool {
         let rising = g0 < 0.0 && g1 >= 0.0;
         let falling = g0 > 0.0 && g1 <= 0.0;
         match self {
-            Direction::Rising => rising,
-            Direction::Falling => falling,
-            Direction::Either => rising || falling,
+            Crossing::Rising => rising,
+            Crossing::Falling => falling,
+            Crossing::Either => rising || falling,
         }
     }
 }
@@ -118,7 +119,7 @@ pub(crate) fn brent<E>(
 /// The observer that stops the integration at the first event.
 pub(crate) struct EventLocator<F> {
     event: F,
-    direction: Direction,
+    direction: Crossing,
     g_prev: f64,
     /// The event time, once found.
     pub found: Option<f64>,
@@ -127,7 +128,7 @@ pub(crate) struct EventLocator<F> {
 }
 
 impl<F: FnMut(f64, &[f64]) -> f64> EventLocator<F> {
-    pub fn new(event: F, direction: Direction, n: usize) -> Self {
+    pub fn new(event: F, direction: Crossing, n: usize) -> Self {
         EventLocator {
             event,
             direction,
@@ -216,10 +217,10 @@ mod tests {
 
     #[test]
     fn directions() {
-        assert!(Direction::Rising.crosses(-1.0, 0.0));
-        assert!(!Direction::Rising.crosses(1.0, -1.0));
-        assert!(Direction::Falling.crosses(1.0, -1.0));
-        assert!(!Direction::Either.crosses(0.0, 1.0));
-        assert!(Direction::Either.crosses(1.0, -1.0) && Direction::Either.crosses(-1.0, 1.0));
+        assert!(Crossing::Rising.crosses(-1.0, 0.0));
+        assert!(!Crossing::Rising.crosses(1.0, -1.0));
+        assert!(Crossing::Falling.crosses(1.0, -1.0));
+        assert!(!Crossing::Either.crosses(0.0, 1.0));
+        assert!(Crossing::Either.crosses(1.0, -1.0) && Crossing::Either.crosses(-1.0, 1.0));
     }
 }

@@ -2,7 +2,7 @@
 
 use super::driver::{NoObserver, Workspace};
 use super::error::IntegrationError;
-use super::events::{Direction, EventLocator};
+use super::events::{Crossing, EventLocator};
 use super::options::{Options, Stats};
 use super::sample::{Even, Sampler, Times};
 use sleigh_generated::Model;
@@ -209,7 +209,7 @@ impl Integrator {
         x0: &[f64],
         t1: f64,
         opts: &Options,
-        direction: Direction,
+        direction: Crossing,
         event: impl FnMut(f64, &[f64]) -> f64,
     ) -> Result<EventFlow, IntegrationError> {
         let mut locator = EventLocator::new(event, direction, model.dim());

@@ -101,6 +101,6 @@ pub mod tableau;
 mod variational;
 
 pub use error::{IntegrationError, NonFiniteQuantity};
-pub use events::Direction;
+pub use events::Crossing;
 pub use integrator::{EventFlow, Flow, Integrator, VariationalFlow};
 pub use options::{Options, Stats, StepControl, Tolerances};

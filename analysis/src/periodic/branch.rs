@@ -324,8 +324,8 @@ fn follow<M: Model + ?Sized>(
     // End points and the engine's branch points.
     for sp in &branch.special_points {
         let kind = match &sp.kind {
-            SpecialKind::EndPoint => OrbitSpecialKind::EP,
-            SpecialKind::BranchPoint => OrbitSpecialKind::BP,
+            SpecialKind::EP => OrbitSpecialKind::EP,
+            SpecialKind::BP => OrbitSpecialKind::BP,
             _ => continue,
         };
         let fl = recorded(&mut problem, &sp.y);

@@ -115,7 +115,8 @@ pub use branch::{
     OrbitBranch, OrbitBranchPoint, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit, continue_orbit_from,
 };
 pub use codim2::{
-    BifurcationCurve, CurveKind, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, continue_bifurcation,
+    BifurcationCurve, CurveKind, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, CurveStart,
+    continue_bifurcation, continue_bifurcation_from,
 };
 pub use error::OrbitError;
 pub use extended::{ExtendedKind, refine_special};

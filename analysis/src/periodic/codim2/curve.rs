@@ -1,11 +1,43 @@
-//! The settings of a bifurcation curve and the computed curve.
+//! The start and the settings of a bifurcation curve, and the computed curve.
+//!
+//! [`continue_bifurcation`]: super::continue_bifurcation
 
 use super::kind::{CurveKind, CurveSpecialKind};
 use crate::continuation::ContinuationOptions;
 use crate::newton::NewtonOptions;
+use crate::periodic::branch::{OrbitBranch, OrbitSpecialPoint};
+use crate::periodic::error::OrbitError;
 use crate::periodic::options::OrbitOptions;
 
-/// Settings of [`continue_bifurcation`](super::continue_bifurcation).
+/// Where a bifurcation curve starts: the point `state0` of kind `kind` at `value` of the
+/// parameter `param` (the model's other parameters as they are).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveStart {
+    pub kind: CurveKind,
+    pub param: String,
+    pub value: f64,
+    pub state0: Vec<f64>,
+}
+
+impl CurveStart {
+    /// The start at the special point `special` (LP, PD or NS) of the orbit branch `branch`.
+    pub fn at(branch: &OrbitBranch, special: &OrbitSpecialPoint) -> Result<CurveStart, OrbitError> {
+        let kind = CurveKind::of(special.kind).ok_or_else(|| {
+            OrbitError::invalid(format!(
+                "a bifurcation curve starts at an LP, PD or NS point, not at an {} point",
+                special.kind.label()
+            ))
+        })?;
+        Ok(CurveStart {
+            kind,
+            param: branch.param_name.clone(),
+            value: special.param,
+            state0: special.state0.clone(),
+        })
+    }
+}
+
+/// Settings of [`continue_bifurcation`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveOptions {
     pub orbit: OrbitOptions,

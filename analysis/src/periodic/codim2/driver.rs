@@ -2,42 +2,52 @@
 //! system's defining pair and `kappa`), the continuation driver with both parameters bounded,
 //! and the curve read off its branch.
 
-use super::curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint};
+use super::curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint, CurveStart};
 use super::kind::{CurveKind, CurveSpecialKind};
 use super::problem::CurveProblem;
 use crate::continuation::{Bound, Branch, ContinuationOptions, SpecialKind, Stability, continue_branch};
+use crate::periodic::branch::{OrbitBranch, OrbitSpecialPoint};
 use crate::periodic::error::OrbitError;
 use crate::periodic::extended::{Borders, ShootingJacobian, initial_borders, monodromy};
 use crate::periodic::neimark_sacker::NsBorders;
 use crate::periodic::stroboscopic::{Stroboscopic, parameter_index};
 use sleigh_generated::Model;
 
-/// Follow the fold (`Fold`), flip (`Flip`) or Neimark-Sacker point (`NeimarkSacker`) through
-/// the special point `(state0, p*)` of a branch in `param`, as a curve in (`param`, `param2`)
-/// from the model's current `param2`.
+/// Follow the fold, flip or Neimark-Sacker point `special` of the orbit branch `branch` as a
+/// curve in (the branch's parameter, `param2`), from the model's current `param2`: the curve
+/// of [`continue_bifurcation`] from [`CurveStart::at`].
 ///
 /// `model` is left with its parameters as they were on entry.
-#[allow(clippy::too_many_arguments)]
-pub fn continue_bifurcation<M: Model + ?Sized>(
+pub fn continue_bifurcation_from<M: Model + ?Sized>(
     model: &mut M,
-    state0: &[f64],
-    param_value: f64,
-    kind: impl Into<CurveKind>,
-    param: &str,
+    branch: &OrbitBranch,
+    special: &OrbitSpecialPoint,
     param2: &str,
     options: &CurveOptions,
 ) -> Result<BifurcationCurve, OrbitError> {
-    let kind = kind.into();
-    let p = parameter_index(&*model, param)?;
+    continue_bifurcation(model, &CurveStart::at(branch, special)?, param2, options)
+}
+
+/// Follow the codimension-one point `start` as a curve in (`start.param`, `param2`), from the
+/// model's current `param2`.
+///
+/// `model` is left with its parameters as they were on entry.
+pub fn continue_bifurcation<M: Model + ?Sized>(
+    model: &mut M,
+    start: &CurveStart,
+    param2: &str,
+    options: &CurveOptions,
+) -> Result<BifurcationCurve, OrbitError> {
+    let p = parameter_index(&*model, &start.param)?;
     let q = parameter_index(&*model, param2)?;
     if p == q {
         return Err(OrbitError::invalid("the two parameters of a curve must differ"));
     }
     let saved = model.params().to_vec();
-    let result = run_curve(model, state0, param_value, kind, p, q, options);
+    let result = run_curve(model, &start.state0, start.value, start.kind, p, q, options);
     model.set_params(&saved);
     result.map(|mut c| {
-        c.param_name = param.into();
+        c.param_name = start.param.clone();
         c.param2_name = param2.into();
         c
     })
@@ -180,9 +190,9 @@ fn curve_of<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, branch: Branch
         .into_iter()
         .filter_map(|sp| {
             let kind = match &sp.kind {
-                SpecialKind::EndPoint => CurveSpecialKind::EP,
+                SpecialKind::EP => CurveSpecialKind::EP,
                 SpecialKind::User(label) => *kind.tests().iter().find(|k| k.label() == label)?,
-                SpecialKind::Fold | SpecialKind::BranchPoint => return None,
+                SpecialKind::LP | SpecialKind::BP => return None,
             };
             let note = match (&sp.kind, sp.note) {
                 (SpecialKind::User(_), None) => Some(format!(

@@ -1,6 +1,7 @@
 //! The kinds of bifurcation curves and of the special points found on them, with the test
 //! functions each kind of curve has.
 
+use crate::periodic::bifurcation::OrbitSpecialKind;
 use crate::periodic::extended::ExtendedKind;
 
 /// The label of a point of a bifurcation curve.
@@ -62,29 +63,29 @@ const NS_CURVE_TESTS: [CurveSpecialKind; 7] = [
 /// Which codimension-one points a curve follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CurveKind {
-    /// Folds (LP).
-    Fold,
-    /// Flips (PD).
-    Flip,
-    /// Neimark-Sacker points (NS).
-    NeimarkSacker,
+    /// Folds.
+    LP,
+    /// Flips (period doublings).
+    PD,
+    /// Neimark-Sacker points.
+    NS,
 }
 
 impl CurveKind {
     pub fn label(&self) -> &'static str {
         match self {
-            CurveKind::Fold => "LP",
-            CurveKind::Flip => "PD",
-            CurveKind::NeimarkSacker => "NS",
+            CurveKind::LP => "LP",
+            CurveKind::PD => "PD",
+            CurveKind::NS => "NS",
         }
     }
 
     /// The codimension-two points detected on the curve, in the order of its test functions.
     pub(crate) fn tests(self) -> &'static [CurveSpecialKind] {
         match self {
-            CurveKind::Fold => &FOLD_CURVE_TESTS,
-            CurveKind::Flip => &FLIP_CURVE_TESTS,
-            CurveKind::NeimarkSacker => &NS_CURVE_TESTS,
+            CurveKind::LP => &FOLD_CURVE_TESTS,
+            CurveKind::PD => &FLIP_CURVE_TESTS,
+            CurveKind::NS => &NS_CURVE_TESTS,
         }
     }
 
@@ -98,18 +99,21 @@ impl CurveKind {
     /// The minimally augmented system of a fold or flip.
     pub(crate) fn extended(self) -> Option<ExtendedKind> {
         match self {
-            CurveKind::Fold => Some(ExtendedKind::Fold),
-            CurveKind::Flip => Some(ExtendedKind::Flip),
-            CurveKind::NeimarkSacker => None,
+            CurveKind::LP => Some(ExtendedKind::Fold),
+            CurveKind::PD => Some(ExtendedKind::Flip),
+            CurveKind::NS => None,
         }
     }
 }
 
-impl From<ExtendedKind> for CurveKind {
-    fn from(kind: ExtendedKind) -> Self {
+impl CurveKind {
+    /// The curve a special point of an orbit branch lies on (LP, PD, NS; none for BP, EP).
+    pub fn of(kind: OrbitSpecialKind) -> Option<CurveKind> {
         match kind {
-            ExtendedKind::Fold => CurveKind::Fold,
-            ExtendedKind::Flip => CurveKind::Flip,
+            OrbitSpecialKind::LP => Some(CurveKind::LP),
+            OrbitSpecialKind::PD => Some(CurveKind::PD),
+            OrbitSpecialKind::NS => Some(CurveKind::NS),
+            OrbitSpecialKind::BP | OrbitSpecialKind::EP => None,
         }
     }
 }

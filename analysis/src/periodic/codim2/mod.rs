@@ -67,6 +67,6 @@ mod kind;
 mod ns;
 mod problem;
 
-pub use curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint};
-pub use driver::continue_bifurcation;
+pub use curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint, CurveStart};
+pub use driver::{continue_bifurcation, continue_bifurcation_from};
 pub use kind::{CurveKind, CurveSpecialKind};

@@ -94,7 +94,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
     /// The level of `cos theta` on which test `i` vanishes (the strong resonances of NS
     /// curves): the driver lands on it directly, as on a range bound.
     pub(super) fn resonance_level(&self, i: usize) -> Option<TestLevel> {
-        if self.kind != CurveKind::NeimarkSacker {
+        if self.kind != CurveKind::NS {
             return None;
         }
         let level = self.kind.tests().get(i)?.resonance()?;
@@ -126,7 +126,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
             CurveSpecialKind::R2 => ExtendedKind::Flip,
             _ => return None,
         };
-        if self.kind != CurveKind::NeimarkSacker {
+        if self.kind != CurveKind::NS {
             return None;
         }
         let level = kind.resonance()?;

@@ -173,7 +173,7 @@ pub(super) fn problem_error(e: OrbitError) -> ProblemError {
 
 impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
     fn dim(&self) -> usize {
-        self.n + 2 + usize::from(self.kind == CurveKind::NeimarkSacker)
+        self.n + 2 + usize::from(self.kind == CurveKind::NS)
     }
 
     fn param_index(&self) -> usize {
@@ -261,7 +261,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
         let mults = self.multipliers_at(y).map_err(problem_error)?.0.multipliers;
         let [lp, pd, _] = test_values(&mults);
         match self.kind {
-            CurveKind::NeimarkSacker => {
+            CurveKind::NS => {
                 let kappa = y[self.n + 2];
                 // Past R1 or R2 (|cos theta| > 1, the step that ends the curve) there is no
                 // complex pair and no Lyapunov coefficient: NaN, which no sign change matches.
@@ -280,7 +280,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                     lyapunov,
                 ])
             }
-            CurveKind::Fold | CurveKind::Flip => {
+            CurveKind::LP | CurveKind::PD => {
                 let (quadratic, wv) = match &self.tests_at {
                     Some((ty, a, wv)) if ty.as_slice() == y => (*a, *wv),
                     _ => {
@@ -292,7 +292,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                         (e.quadratic.unwrap_or(f64::NAN), e.wv)
                     }
                 };
-                Ok(if self.kind == CurveKind::Fold {
+                Ok(if self.kind == CurveKind::LP {
                     vec![quadratic, pd, wv]
                 } else {
                     vec![lp, wv]
