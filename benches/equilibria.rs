@@ -13,7 +13,6 @@
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::branch::{FamilyOptions, continue_equilibrium};
-use sleigh_analysis::equilibria::family::FamilyParameter;
 use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
 use std::hint::black_box;
@@ -43,15 +42,8 @@ fn equilibria(c: &mut Criterion) {
             .iter()
             .zip(&starts)
             .flat_map(|(e, s)| {
-                let b = continue_equilibrium(
-                    m,
-                    s,
-                    *e,
-                    FamilyParameter::Model(0),
-                    (0.005, 0.28),
-                    &FamilyOptions::default(),
-                )
-                .expect("branch");
+                let b = continue_equilibrium(m, s, *e, "eps", &FamilyOptions::default().with_range(0.005, 0.28))
+                    .expect("branch");
                 b.special_points
                     .iter()
                     .filter(|p| p.kind.label() == "LP")

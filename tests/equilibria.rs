@@ -5,7 +5,6 @@
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::branch::{FamilyOptions, continue_equilibrium};
 use sleigh_analysis::equilibria::energy::energy_gradient;
-use sleigh_analysis::equilibria::family::FamilyParameter;
 use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_analysis::equilibria::stability::restricted_eigenvalues;
 use sleigh_generated::{Model, Parts};
@@ -57,9 +56,8 @@ fn folds_of_the_buckled_families_in_eps() {
             &mut m,
             &stable.state,
             energy,
-            FamilyParameter::Model(0),
-            (0.005, 0.28),
-            &FamilyOptions::default(),
+            "eps",
+            &FamilyOptions::default().with_range(0.005, 0.28),
         )
         .unwrap();
         let folds: Vec<_> = branch

@@ -17,6 +17,8 @@
 //! - [`periodic`]: periodic orbits of the forced system as fixed points of the stroboscopic map
 //!   (single and multiple shooting), Floquet multipliers, continuation with LP, PD, NS and BP
 //!   points, switching at a flip, curves of LP, PD and NS points in two parameters, summaries.
+//! - [`parameter`]: model parameters by name, the one lookup behind every function that takes
+//!   a parameter name.
 //! - [`reconstruct`]: the reduced state together with the group coordinates, as a model of its
 //!   own, for the path in the plane.
 //!
@@ -29,5 +31,6 @@ pub mod continuation;
 pub mod equilibria;
 pub mod linalg;
 pub mod newton;
+pub mod parameter;
 pub mod periodic;
 pub mod reconstruct;

@@ -323,9 +323,8 @@ fn folds_of_the_buckled_family() {
             &mut m,
             &start.state,
             e0,
-            FamilyParameter::Model(EPS),
-            (0.005, 0.28),
-            &FamilyOptions::default(),
+            "eps",
+            &FamilyOptions::default().with_range(0.005, 0.28),
         )
         .unwrap_or_else(|e| panic!("{e}"));
         let t_cont = t1.elapsed().as_secs_f64();
@@ -426,9 +425,8 @@ fn energy_continuation_meets_the_same_fold() {
         &mut m,
         &start.state,
         300.0,
-        FamilyParameter::Energy,
-        (20.0, 600.0),
-        &FamilyOptions::default(),
+        "energy",
+        &FamilyOptions::default().with_range(20.0, 600.0),
     )
     .unwrap_or_else(|e| panic!("{e}"));
     let folds: Vec<_> = branch
@@ -453,9 +451,8 @@ fn energy_continuation_meets_the_same_fold() {
         &mut m,
         &start.state,
         e_l,
-        FamilyParameter::Model(EPS),
-        (0.005, 0.28),
-        &FamilyOptions::default(),
+        "eps",
+        &FamilyOptions::default().with_range(0.005, 0.28),
     )
     .unwrap_or_else(|e| panic!("{e}"));
     let folds: Vec<_> = branch
@@ -481,10 +478,9 @@ fn every_family_at_e300_continued_in_eps() {
     let branches = continue_equilibria(
         &mut m,
         300.0,
-        FamilyParameter::Model(EPS),
-        (0.005, 0.28),
+        "eps",
         &SearchOptions::default(),
-        &FamilyOptions::default(),
+        &FamilyOptions::default().with_range(0.005, 0.28),
     )
     .unwrap_or_else(|e| panic!("{e}"));
     eprintln!(
@@ -527,9 +523,8 @@ fn straight_family_in_the_energy_is_u_equals_sqrt_2e() {
         &mut m,
         &[u0, 0.0, 0.0, 0.0],
         300.0,
-        FamilyParameter::Energy,
-        (10.0, 1000.0),
-        &FamilyOptions::default(),
+        "energy",
+        &FamilyOptions::default().with_range(10.0, 1000.0),
     )
     .unwrap_or_else(|e| panic!("{e}"));
     assert!(branch.points.len() > 10);
@@ -567,15 +562,14 @@ fn bad_inputs_are_errors_not_panics() {
     let r = find_equilibria(&mut m, -1.0, &SearchOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     assert!(r.equilibria.is_empty());
     let o = FamilyOptions::default();
-    assert!(continue_equilibrium(&mut m, &[1.0, 0.0], 300.0, FamilyParameter::Model(EPS), (0.0, 1.0), &o).is_err());
+    assert!(continue_equilibrium(&mut m, &[1.0, 0.0], 300.0, "eps", &o.clone().with_range(0.0, 1.0)).is_err());
     assert!(
         continue_equilibrium(
             &mut m,
             &[24.0, 0.0, 0.0, 0.0],
             300.0,
-            FamilyParameter::Model(99),
-            (0.0, 1.0),
-            &o
+            "no_such_parameter",
+            &o.clone().with_range(0.0, 1.0)
         )
         .is_err()
     );
@@ -584,9 +578,8 @@ fn bad_inputs_are_errors_not_panics() {
             &mut m,
             &[f64::NAN; 4],
             300.0,
-            FamilyParameter::Energy,
-            (0.0, 1000.0),
-            &o
+            "energy",
+            &o.clone().with_range(0.0, 1000.0)
         )
         .is_err()
     );
@@ -596,9 +589,8 @@ fn bad_inputs_are_errors_not_panics() {
             &mut m,
             &[24.0, 0.0, 0.0, 0.0],
             300.0,
-            FamilyParameter::Model(EPS),
-            (0.2, 0.3),
-            &o
+            "eps",
+            &o.clone().with_range(0.2, 0.3)
         )
         .is_err()
     );
@@ -607,9 +599,8 @@ fn bad_inputs_are_errors_not_panics() {
         &mut m,
         &[1.0, 1.0, 1.0, 1.0],
         300.0,
-        FamilyParameter::Model(EPS),
-        (0.0, 1.0),
-        &o,
+        "eps",
+        &o.clone().with_range(0.0, 1.0),
     );
     if let Err(e) = &e {
         assert!(!e.to_string().is_empty());

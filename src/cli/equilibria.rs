@@ -191,18 +191,7 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
     m.set_params(&params);
     let energy = energy_level(a.energy)?;
     let range = parse_range(&a.range, "--range")?;
-    let parameter = match m.info().parameter_index(&a.param) {
-        Some(k) => FamilyParameter::Model(k),
-        None if a.param == "E" || a.param == "energy" => FamilyParameter::Energy,
-        None => {
-            return Err(Failure::Input(format!(
-                "--param: `{}` is not a parameter of `{}` ({}) nor `energy`",
-                a.param,
-                m.info().name,
-                m.info().parameter_names.join(", ")
-            )));
-        }
-    };
+    let parameter = FamilyParameter::named(&**m, &a.param).map_err(|e| Failure::Input(format!("--param: {e}")))?;
     let p0 = match parameter {
         FamilyParameter::Model(k) => m.params()[k],
         FamilyParameter::Energy => energy,
@@ -213,17 +202,17 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
             range.0, range.1, a.param
         )));
     }
-    let options = FamilyOptions::default();
+    let options = FamilyOptions::default().with_range(range.0, range.1);
     let branches = match &a.start {
         Some(text) => {
             let guess = overrides::parse_state(m.info(), text, "--start").map_err(Failure::Input)?;
             let eq = polish_equilibrium(&mut **m, &guess, energy, &Default::default(), options.stability_tol)
                 .map_err(failure)?;
-            vec![continue_equilibrium(&mut **m, &eq.state, energy, parameter, range, &options).map_err(failure)?]
+            vec![continue_equilibrium(&mut **m, &eq.state, energy, &a.param, &options).map_err(failure)?]
         }
         None => {
             let search = search_options(&**m, a.shape_box.as_deref())?;
-            continue_equilibria(&mut **m, energy, parameter, range, &search, &options).map_err(failure)?
+            continue_equilibria(&mut **m, energy, &a.param, &search, &options).map_err(failure)?
         }
     };
     let info = m.info();

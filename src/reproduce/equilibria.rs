@@ -6,7 +6,6 @@ use crate::figures::{Figure, Marker, RefLine, Series, branch};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::branch::{EquilibriumBranch, FamilyOptions, continue_equilibrium};
 use sleigh_analysis::equilibria::equilibrium::polish_equilibrium;
-use sleigh_analysis::equilibria::family::FamilyParameter;
 use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_generated::Model;
 use std::fmt::Write;
@@ -149,9 +148,8 @@ pub fn buckled(cx: &mut Context) -> Result<String, ReproduceError> {
             &mut m,
             &start.state,
             energy,
-            FamilyParameter::Model(0),
-            (0.005, 0.28),
-            &FamilyOptions::default(),
+            "eps",
+            &FamilyOptions::default().with_range(0.005, 0.28),
         )
         .map_err(|e| cx.fail(e))?;
         families.push(Family { energy, branch });

@@ -13,12 +13,20 @@ use sleigh_generated::{Model, Parts};
 /// Settings of [`continue_equilibrium`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct FamilyOptions {
-    /// The engine's settings; its parameter range is replaced by the `range` argument.
+    /// The engine's settings, with the range of the continued parameter.
     pub continuation: ContinuationOptions,
     /// Relative tolerance of the stability classification.
     pub stability_tol: f64,
     /// Detect and locate Hopf points (test function `"H"`).
     pub hopf: bool,
+}
+
+impl FamilyOptions {
+    /// The range of the continued parameter.
+    pub fn with_range(mut self, min: f64, max: f64) -> Self {
+        self.continuation = self.continuation.with_range(min, max);
+        self
+    }
 }
 
 impl Default for FamilyOptions {
@@ -110,29 +118,18 @@ impl<M: Model + ?Sized> Drop for Restore<'_, M> {
     }
 }
 
-fn check_parameter<M: Model + ?Sized>(model: &M, parameter: FamilyParameter) -> Result<(), EquilibriumError> {
-    if let FamilyParameter::Model(k) = parameter
-        && k >= model.params().len()
-    {
-        return Err(EquilibriumError::InvalidInput {
-            message: format!("parameter index {k} out of range ({} parameters)", model.params().len()),
-        });
-    }
-    Ok(())
-}
-
 /// Continue the family of equilibria through `state` (an equilibrium on the level `energy` at
-/// the model's current parameters) in `parameter` over `range`, in both directions (or as the
+/// the model's current parameters) in the parameter named `parameter` (or the energy, see
+/// [`FamilyParameter::named`]) over the range of the options, in both directions (or as the
 /// options say). The model's parameters and parts are restored afterwards.
 pub fn continue_equilibrium<M: Model + ?Sized>(
     model: &mut M,
     state: &[f64],
     energy: f64,
-    parameter: FamilyParameter,
-    range: (f64, f64),
+    parameter: &str,
     options: &FamilyOptions,
 ) -> Result<EquilibriumBranch, EquilibriumError> {
-    check_parameter(model, parameter)?;
+    let parameter = FamilyParameter::named(&*model, parameter)?;
     let n = model.dim();
     if state.len() != n || !state.iter().all(|v| v.is_finite()) || !energy.is_finite() {
         return Err(EquilibriumError::InvalidInput {
@@ -159,8 +156,7 @@ pub fn continue_equilibrium<M: Model + ?Sized>(
     let mut y0 = state.to_vec();
     y0.push(0.0);
     y0.push(p0);
-    let cont = options.continuation.clone().with_range(range.0, range.1);
-    let branch = continue_branch(&mut family, &y0, &cont)?;
+    let branch = continue_branch(&mut family, &y0, &options.continuation)?;
     Ok(convert(&branch, parameter, energy, n, options.stability_tol))
 }
 
@@ -294,12 +290,12 @@ fn passes_through<M: Model + ?Sized>(
 pub fn continue_equilibria<M: Model + ?Sized>(
     model: &mut M,
     energy: f64,
-    parameter: FamilyParameter,
-    range: (f64, f64),
+    parameter: &str,
     search: &SearchOptions,
     options: &FamilyOptions,
 ) -> Result<Vec<EquilibriumBranch>, EquilibriumError> {
-    check_parameter(model, parameter)?;
+    let name = parameter;
+    let parameter = FamilyParameter::named(&*model, name)?;
     let report = find_equilibria(model, energy, search)?;
     let p0 = match parameter {
         FamilyParameter::Model(k) => model.params()[k],
@@ -321,9 +317,7 @@ pub fn continue_equilibria<M: Model + ?Sized>(
         if covered {
             continue;
         }
-        branches.push(continue_equilibrium(
-            model, &eq.state, energy, parameter, range, options,
-        )?);
+        branches.push(continue_equilibrium(model, &eq.state, energy, name, options)?);
     }
     Ok(branches)
 }

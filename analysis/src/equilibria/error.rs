@@ -3,12 +3,15 @@
 use crate::continuation::ContinuationError;
 use crate::linalg::LinalgError;
 use crate::newton::NewtonError;
+use crate::parameter::UnknownParameter;
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum EquilibriumError {
     /// Unusable input (sizes, non-finite values, an unknown parameter, empty ranges).
     InvalidInput { message: String },
+    /// The continued parameter is neither a parameter of the model nor the energy.
+    UnknownParameter { error: UnknownParameter },
     /// Newton on the unfolded level system did not converge.
     Newton { error: NewtonError },
     /// The point found is not an equilibrium of the conservative part (`|rhs|` not small: the
@@ -24,6 +27,9 @@ impl fmt::Display for EquilibriumError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             EquilibriumError::InvalidInput { message } => write!(f, "equilibria: {message}"),
+            EquilibriumError::UnknownParameter { error } => {
+                write!(f, "equilibria: {error}, nor is it `energy` (the level itself)")
+            }
             EquilibriumError::Newton { error } => write!(f, "equilibria: {error}"),
             EquilibriumError::NotAnEquilibrium { residual } => write!(
                 f,

@@ -17,18 +17,34 @@
 //! the imaginary axis (or at a neutral saddle; those are filtered out afterwards).
 
 use super::energy::{gradient_into, hessian_into, param_derivatives_into};
+use super::error::EquilibriumError;
 use super::stability::{StabilityKind, classify, hopf_test, restricted_eigenvalues};
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
+use crate::parameter::parameter_index;
 use sleigh_generated::Model;
 
 /// What is continued.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum FamilyParameter {
-    /// A model parameter (by index) at fixed energy.
+    /// A model parameter (its index) at fixed energy.
     Model(usize),
     /// The energy level at fixed parameters.
     Energy,
 }
+
+impl FamilyParameter {
+    /// The parameter named `name` of `model`, or the energy for [`ENERGY`] (or `"E"`).
+    pub fn named<M: Model + ?Sized>(model: &M, name: &str) -> Result<FamilyParameter, EquilibriumError> {
+        match parameter_index(model, name) {
+            Ok(k) => Ok(FamilyParameter::Model(k)),
+            Err(_) if name == ENERGY || name == "E" => Ok(FamilyParameter::Energy),
+            Err(error) => Err(EquilibriumError::UnknownParameter { error }),
+        }
+    }
+}
+
+/// The name of the energy level as a continuation parameter.
+pub const ENERGY: &str = "energy";
 
 /// The continuation problem of equilibria on an energy level (model in its conservative parts).
 pub struct EquilibriumFamily<'a, M: Model + ?Sized> {

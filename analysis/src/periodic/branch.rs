@@ -41,10 +41,10 @@ use super::locate::{locate_extended, locate_neimark_sacker, locate_on_arclength}
 use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
 use super::shooting::find_orbit;
-use super::stroboscopic::parameter_index;
 use crate::continuation::{BranchEnd, ContinuationOptions, SpecialKind, continue_branch};
 use crate::integrate::Tolerances;
 use crate::newton::NewtonOptions;
+use crate::parameter::parameter_index;
 use sleigh_generated::Model;
 
 /// Settings of [`continue_orbit`].

@@ -4,6 +4,7 @@ use crate::continuation::ContinuationError;
 use crate::integrate::IntegrationError;
 use crate::linalg::LinalgError;
 use crate::newton::NewtonError;
+use crate::parameter::UnknownParameter;
 use std::fmt;
 
 /// A failed orbit computation. Every variant's `Display` is one sentence a user can act on.
@@ -62,6 +63,15 @@ impl fmt::Display for OrbitError {
 }
 
 impl std::error::Error for OrbitError {}
+
+impl From<UnknownParameter> for OrbitError {
+    fn from(e: UnknownParameter) -> Self {
+        OrbitError::UnknownParameter {
+            name: e.name,
+            available: e.available,
+        }
+    }
+}
 
 impl From<ContinuationError> for OrbitError {
     fn from(error: ContinuationError) -> Self {

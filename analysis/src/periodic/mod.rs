@@ -133,6 +133,6 @@ pub use report::{
     SpecialReport,
 };
 pub use shooting::{Orbit, find_orbit, find_orbit_with};
-pub use stroboscopic::{MapEval, Stroboscopic, parameter_index};
+pub use stroboscopic::{MapEval, Stroboscopic};
 pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize};
 pub use switching::{DoubledStart, continue_period_doubled, switch_at_flip};

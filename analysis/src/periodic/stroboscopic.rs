@@ -63,6 +63,7 @@ use super::multiple::matmul;
 use super::options::OrbitOptions;
 use crate::integrate::{Integrator, Options, Tolerances, VariationalFlow};
 use crate::linalg::eigenvalues;
+use crate::parameter::parameter_index;
 use sleigh_generated::Model;
 use std::f64::consts::PI;
 
@@ -125,17 +126,6 @@ pub struct Stroboscopic {
     max_norm: f64,
     segments: usize,
     liouville_limit: f64,
-}
-
-/// Index of the parameter `name` of `model`, or a clear error.
-pub fn parameter_index<M: Model + ?Sized>(model: &M, name: &str) -> Result<usize, OrbitError> {
-    model
-        .info()
-        .parameter_index(name)
-        .ok_or_else(|| OrbitError::UnknownParameter {
-            name: name.into(),
-            available: model.info().parameter_names.clone(),
-        })
 }
 
 fn max_norm(v: &[f64]) -> f64 {

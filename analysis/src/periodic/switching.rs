@@ -20,10 +20,11 @@ use super::branch::{OrbitBranch, OrbitContinuationOptions, OrbitSpecialPoint, co
 use super::error::OrbitError;
 use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
-use super::stroboscopic::{Stroboscopic, parameter_index};
+use super::stroboscopic::Stroboscopic;
 use crate::continuation::corrector::correct;
 use crate::linalg::eigen;
 use crate::newton::NewtonOptions;
+use crate::parameter::parameter_index;
 use sleigh_generated::Model;
 
 /// A start on the period-doubled branch.

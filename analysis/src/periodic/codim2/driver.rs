@@ -6,11 +6,12 @@ use super::curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint
 use super::kind::{CurveKind, CurveSpecialKind};
 use super::problem::CurveProblem;
 use crate::continuation::{Bound, Branch, ContinuationOptions, SpecialKind, Stability, continue_branch};
+use crate::parameter::parameter_index;
 use crate::periodic::branch::{OrbitBranch, OrbitSpecialPoint};
 use crate::periodic::error::OrbitError;
 use crate::periodic::extended::{Borders, ShootingJacobian, initial_borders, monodromy};
 use crate::periodic::neimark_sacker::NsBorders;
-use crate::periodic::stroboscopic::{Stroboscopic, parameter_index};
+use crate::periodic::stroboscopic::Stroboscopic;
 use sleigh_generated::Model;
 
 /// Follow the fold, flip or Neimark-Sacker point `special` of the orbit branch `branch` as a
