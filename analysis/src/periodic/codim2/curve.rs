@@ -1,6 +1,4 @@
 //! The start and the settings of a bifurcation curve, and the computed curve.
-//!
-//! [`continue_bifurcation`]: super::continue_bifurcation
 
 use super::kind::{CurveKind, CurveSpecialKind};
 use crate::continuation::ContinuationOptions;
@@ -37,7 +35,7 @@ impl CurveStart {
     }
 }
 
-/// Settings of [`continue_bifurcation`].
+/// Settings of [`continue_bifurcation`](super::continue_bifurcation).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveOptions {
     pub orbit: OrbitOptions,
@@ -108,7 +106,7 @@ pub struct CurvePoint {
     /// `cos theta` of the critical pair `e^(+-i theta)` (NS curves).
     pub kappa: Option<f64>,
     /// The first Lyapunov coefficient `d` of the NS point (NS curves; see
-    /// [`super::lyapunov`]): negative where the torus born there attracts.
+    /// [`crate::periodic::lyapunov`]): negative where the torus born there attracts.
     pub first_lyapunov: Option<f64>,
 }
 
