@@ -41,10 +41,10 @@ use super::locate::{locate_extended, locate_neimark_sacker, locate_on_arclength}
 use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
 use super::shooting::find_orbit;
-use super::stroboscopic::parameter_index;
 use crate::continuation::{BranchEnd, ContinuationOptions, SpecialKind, continue_branch};
 use crate::integrate::Tolerances;
 use crate::newton::NewtonOptions;
+use crate::parameter::parameter_index;
 use sleigh_generated::Model;
 
 /// Settings of [`continue_orbit`].
@@ -324,8 +324,8 @@ fn follow<M: Model + ?Sized>(
     // End points and the engine's branch points.
     for sp in &branch.special_points {
         let kind = match &sp.kind {
-            SpecialKind::EndPoint => OrbitSpecialKind::EP,
-            SpecialKind::BranchPoint => OrbitSpecialKind::BP,
+            SpecialKind::EP => OrbitSpecialKind::EP,
+            SpecialKind::BP => OrbitSpecialKind::BP,
             _ => continue,
         };
         let fl = recorded(&mut problem, &sp.y);

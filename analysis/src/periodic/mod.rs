@@ -115,7 +115,8 @@ pub use branch::{
     OrbitBranch, OrbitBranchPoint, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit, continue_orbit_from,
 };
 pub use codim2::{
-    BifurcationCurve, CurveKind, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, continue_bifurcation,
+    BifurcationCurve, CurveKind, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, CurveStart,
+    continue_bifurcation, continue_bifurcation_from,
 };
 pub use error::OrbitError;
 pub use extended::{ExtendedKind, refine_special};
@@ -132,6 +133,6 @@ pub use report::{
     SpecialReport,
 };
 pub use shooting::{Orbit, find_orbit, find_orbit_with};
-pub use stroboscopic::{MapEval, Stroboscopic, parameter_index};
+pub use stroboscopic::{MapEval, Stroboscopic};
 pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize};
 pub use switching::{DoubledStart, continue_period_doubled, switch_at_flip};
