@@ -14,6 +14,11 @@
 //! - [`equilibria`]: equilibria of the conservative part of a model on an energy level (a
 //!   systematic search), their stability restricted to the level, their families in a parameter
 //!   or in the energy.
+//! - [`steady`]: equilibria of the full right-hand side of any model: Newton from a guess,
+//!   stability from the whole spectrum, continuation in a parameter with LP, BP and Hopf points
+//!   (told apart from neutral saddles) and the first Lyapunov coefficient at each Hopf point.
+//! - [`normal_form`]: the cubic normal-form coefficient at a critical complex pair, shared by
+//!   Hopf points of equilibria and Neimark-Sacker points of orbits.
 //! - [`periodic`]: periodic orbits of the forced system as fixed points of the stroboscopic map
 //!   (single and multiple shooting), Floquet multipliers, continuation with LP, PD, NS and BP
 //!   points, switching at a flip, curves of LP, PD and NS points in two parameters, summaries.
@@ -29,5 +34,7 @@ pub mod continuation;
 pub mod equilibria;
 pub mod linalg;
 pub mod newton;
+pub mod normal_form;
 pub mod periodic;
 pub mod reconstruct;
+pub mod steady;

@@ -97,10 +97,10 @@ pub struct EquilibriumBranch {
 }
 
 /// Restores parameters and parts of the model when the continuation is done, whatever happens.
-struct Restore<'a, M: Model + ?Sized> {
-    model: &'a mut M,
-    params: Vec<f64>,
-    parts: Parts,
+pub(crate) struct Restore<'a, M: Model + ?Sized> {
+    pub(crate) model: &'a mut M,
+    pub(crate) params: Vec<f64>,
+    pub(crate) parts: Parts,
 }
 
 impl<M: Model + ?Sized> Drop for Restore<'_, M> {

@@ -1,0 +1,146 @@
+//! The bialternate product `2A (.) I` and the Hopf test function `det(2J (.) I)`.
+//!
+//! On the second exterior power of `R^n` (basis `e_p ^ e_q`, `p > q`, `m = n (n - 1) / 2` of
+//! them) the derivation `u ^ v -> A u ^ v + u ^ A v` has the matrix (Govaerts, *Numerical Methods
+//! for Bifurcations of Dynamical Equilibria*, 2000, sec. 4.4.4; Kuznetsov, *Elements of Applied
+//! Bifurcation Theory*, sec. 10.2)
+//!
+//! ```text
+//!     (2A (.) I)_{(p,q),(r,s)} =  -a_ps          if r = q
+//!                                  a_pr          if r != p, s = q
+//!                                  a_pp + a_qq   if r = p, s = q
+//!                                  a_qs          if r = p, s != q
+//!                                 -a_qr          if s = p
+//!                                  0             otherwise,
+//! ```
+//!
+//! whose eigenvalues are the sums `lambda_i + lambda_j`, `i < j`, of those of `A`, with
+//! eigenvectors `v_i ^ v_j`. Its determinant `prod_(i<j) (lambda_i + lambda_j)` is a polynomial
+//! in the entries of `A`, smooth along a branch, and vanishes exactly where two eigenvalues sum
+//! to zero: a pair `+- i omega` (a Hopf point) or a real pair `+- a` (a neutral saddle, no
+//! bifurcation). Complex factors come in conjugate pairs with a positive product, so the sign
+//! changes only where such a sum crosses zero, whichever eigenvalue is nearest the axis.
+//!
+//! The determinant's magnitude spans `m` factors; [`hopf_test`] returns it divided by
+//! `(2 |A|_F)^m`, which bounds every factor by 1 (`|lambda| <= |A|_F`), so it cannot overflow;
+//! the divisor is positive and continuous, so the sign and the zeros are those of the
+//! determinant.
+
+use crate::linalg::{LinalgError, Lu};
+
+/// The index of `e_p ^ e_q` (`p > q`) in the basis: pairs ordered by `p`, then `q`.
+fn pair_index(p: usize, q: usize) -> usize {
+    p * (p - 1) / 2 + q
+}
+
+/// `2A (.) I` for the row-major `n x n` matrix `a` (row-major `m x m`, `m = n (n - 1) / 2`).
+pub fn bialternate(a: &[f64], n: usize) -> Vec<f64> {
+    let m = n * n.saturating_sub(1) / 2;
+    let mut out = vec![0.0; m * m];
+    let at = |i: usize, j: usize| a[i * n + j];
+    for p in 1..n {
+        for q in 0..p {
+            let row = pair_index(p, q) * m;
+            for r in 1..n {
+                for s in 0..r {
+                    let value = if r == q {
+                        -at(p, s)
+                    } else if r != p && s == q {
+                        at(p, r)
+                    } else if r == p && s == q {
+                        at(p, p) + at(q, q)
+                    } else if r == p {
+                        at(q, s)
+                    } else if s == p {
+                        -at(q, r)
+                    } else {
+                        0.0
+                    };
+                    out[row + pair_index(r, s)] = value;
+                }
+            }
+        }
+    }
+    out
+}
+
+/// `u ^ v` in the basis of [`bialternate`]: components `u_p v_q - u_q v_p`, `p > q`.
+pub fn wedge(u: &[f64], v: &[f64]) -> Vec<f64> {
+    let n = u.len();
+    let mut out = Vec::with_capacity(n * n.saturating_sub(1) / 2);
+    for p in 1..n {
+        for q in 0..p {
+            out.push(u[p] * v[q] - u[q] * v[p]);
+        }
+    }
+    out
+}
+
+/// `det(2J (.) I) / (2 |J|_F)^m` (see the module doc); 1 for `n < 2`, where no pair exists.
+pub fn hopf_test(jac: &[f64], n: usize) -> Result<f64, LinalgError> {
+    if n < 2 {
+        return Ok(1.0);
+    }
+    let m = n * (n - 1) / 2;
+    let lu = Lu::factor(&bialternate(jac, n), m)?;
+    if lu.det_sign() == 0.0 {
+        return Ok(0.0);
+    }
+    let norm = jac.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let log_scale = if norm > 0.0 { m as f64 * (2.0 * norm).ln() } else { 0.0 };
+    // Only a determinant below 1e-308 of its bound underflows; it stays signed and non-zero, so
+    // no zero is reported where the determinant has none.
+    Ok(lu.det_sign() * (lu.log_abs_det() - log_scale).exp().max(f64::MIN_POSITIVE))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::eigenvalues;
+
+    #[test]
+    fn eigenvalues_are_the_pairwise_sums() {
+        // Eigenvalues 1 +- 2i, 3, -0.5 in a non-normal basis.
+        let a = [
+            1.0, -2.0, 0.3, 0.1, 2.0, 1.0, -0.2, 0.4, 0.0, 0.0, 3.0, 0.7, 0.0, 0.0, 0.0, -0.5,
+        ];
+        let lambda = eigenvalues(&a, 4).unwrap();
+        let mut sums = Vec::new();
+        for i in 0..4 {
+            for j in i + 1..4 {
+                sums.push((lambda[i].0 + lambda[j].0, lambda[i].1 + lambda[j].1));
+            }
+        }
+        let mut got = eigenvalues(&bialternate(&a, 4), 6).unwrap();
+        let order = |x: &(f64, f64), y: &(f64, f64)| y.0.total_cmp(&x.0).then(y.1.total_cmp(&x.1));
+        sums.sort_by(order);
+        got.sort_by(order);
+        for (s, g) in sums.iter().zip(&got) {
+            assert!(
+                (s.0 - g.0).abs() < 1e-12 && (s.1 - g.1).abs() < 1e-12,
+                "{sums:?} vs {got:?}"
+            );
+        }
+        // The product of the sums, as the determinant.
+        let det = hopf_test(&a, 4).unwrap();
+        let norm: f64 = a.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let prod = sums.iter().fold((1.0, 0.0), |acc, s| {
+            (acc.0 * s.0 - acc.1 * s.1, acc.0 * s.1 + acc.1 * s.0)
+        });
+        assert!((det - prod.0 / (2.0 * norm).powi(6)).abs() < 1e-12 * det.abs());
+    }
+
+    #[test]
+    fn the_wedge_of_eigenvectors_is_an_eigenvector() {
+        let a = [2.0, 1.0, 0.0, 0.0, -1.0, 0.5, 0.0, 0.0, 4.0];
+        // Upper triangular: eigenvectors for 2 and -1.
+        let u = [1.0, 0.0, 0.0];
+        let v = [1.0, -3.0, 0.0];
+        let w = wedge(&u, &v);
+        let b = bialternate(&a, 3);
+        for i in 0..3 {
+            let bw: f64 = (0..3).map(|j| b[i * 3 + j] * w[j]).sum();
+            assert!((bw - 1.0 * w[i]).abs() < 1e-14);
+        }
+    }
+}
