@@ -108,10 +108,21 @@ const CASES: &[(&str, &str)] = &[
     ("simulate duffing --state 1 --t-end 1 --json", "--state"),
     ("simulate duffing --state 1,2 --t-end 1 --group 1 --json", "--group"),
     ("continue-equilibria two_link_sleigh --energy 1 --param eps --range 0.1:0.2 --start 1,2 --json", "--start"),
+    ("equilibrium duffing --set A=0 --guess 1 --json", "--guess"),
+    ("continue-equilibria duffing --set A=0 --start 1 --param k --range 0:2 --json", "--start"),
+    // Equilibria of the full system: a time-dependent right-hand side, no --start, the
+    // energy-level options without --energy, a range without the start value.
+    ("equilibrium duffing --guess 0,0 --json", "forcing amplitude"),
+    ("continue-equilibria duffing --start 0,0 --param k --range 0:2 --json", "forcing amplitude"),
+    ("continue-equilibria duffing --set A=0 --param k --range 0:2 --json", "--start"),
+    ("continue-equilibria duffing --set A=0 --start 0,0 --param k --range 0:2 --shape-box 0:1 --json", "--shape-box"),
+    ("continue-equilibria duffing --set A=0 --start 0,0 --param k --range 2:3 --json", "--range"),
+    ("continue-equilibria duffing --set A=0 --start 0,0 --param energy --range 0:2 --json", "energy"),
     // Unknown model.
     ("eval no_such_model --state 1,2 --json", "no_such_model"),
     ("simulate no_such_model --state 1,2 --t-end 1 --json", "no_such_model"),
     ("equilibria no_such_model --energy 1 --json", "no_such_model"),
+    ("equilibrium no_such_model --guess 1,2 --json", "no_such_model"),
     ("continue-equilibria no_such_model --energy 1 --param eps --range 0:1 --json", "no_such_model"),
     // Unknown parameter, malformed --set.
     ("eval duffing --state 1,2 --set zz=1 --json", "zz"),
@@ -120,6 +131,8 @@ const CASES: &[(&str, &str)] = &[
     ("equilibria two_link_sleigh --energy 1 --set zz=1 --json", "zz"),
     ("continue-equilibria two_link_sleigh --energy 1 --param eps --range 0:1 --set zz=1 --json", "zz"),
     ("continue-equilibria two_link_sleigh --energy 1 --param zz --range 0:1 --json", "zz"),
+    ("equilibrium duffing --guess 1,2 --set zz=1 --json", "zz"),
+    ("continue-equilibria duffing --set A=0 --start 0,0 --param zz --range 0:1 --json", "zz"),
     // Values that are not numbers, or not finite.
     ("eval duffing --state a,2 --json", "--state"),
     ("eval duffing --state nan,2 --json", "--state"),
@@ -248,6 +261,7 @@ const SPEC_COMMANDS: &[(&str, &str)] = &[
     ("eval", "--state 1,2 --json"),
     ("simulate", "--state 1,2 --t-end 1 --json"),
     ("equilibria", "--energy 1 --json"),
+    ("equilibrium", "--guess 1,0 --json"),
     ("continue-equilibria", "--energy 1 --param eps --range 0:1 --json"),
     ("orbit", "--guess 1,0 --json"),
     ("continue-orbit", "--guess 1,0 --param eps --range 0:1 --json"),
@@ -472,6 +486,9 @@ fn every_command_survives_a_closed_or_full_stdout() {
         ("equilibria two_link_sleigh --energy 1".into(), true, vec![]),
         ("equilibria two_link_sleigh --energy 1 --json".into(), true, vec![]),
         ("continue-equilibria two_link_sleigh --energy 1 --param eps --range 0.1:0.2 --json".into(), true, vec![]),
+        ("equilibrium duffing --set A=0 --guess 0.1,0.1".into(), true, vec![]),
+        ("equilibrium duffing --set A=0 --guess 0.1,0.1 --json".into(), true, vec![]),
+        ("continue-equilibria duffing --set A=0,c=-0.2 --start 0,0 --param c --range=-0.5:0.5 --json".into(), true, vec![]),
         ("orbit duffing --guess 0.5,0".into(), true, vec![]),
         ("orbit duffing --guess 0.5,0 --json".into(), true, vec![]),
         ("continue-orbit duffing --guess 0.5,0 --param A --range 0.2:0.4".into(), true, vec![]),

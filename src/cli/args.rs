@@ -47,7 +47,10 @@ pub enum Command {
     Reproduce(ReproduceArgs),
     /// Every equilibrium of the conservative part (no dissipation, no forcing) on an energy level.
     Equilibria(EquilibriaArgs),
-    /// Continue the equilibrium families of an energy level in a parameter (or in `energy`).
+    /// One equilibrium of the full system by Newton from a guess, with its spectrum and class.
+    Equilibrium(EquilibriumArgs),
+    /// Continue equilibria in a parameter: of the full system from --start (LP, BP, H with its
+    /// first Lyapunov coefficient), or the families of an energy level with --energy.
     #[command(name = "continue-equilibria")]
     ContinueEquilibria(ContinueEquilibriaArgs),
     /// Merge the shard files of a sweep (one per task of a job array) into the whole sweep.
@@ -172,19 +175,30 @@ pub struct EquilibriaArgs {
 }
 
 #[derive(Args, Debug)]
+pub struct EquilibriumArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Initial guess of the equilibrium, comma-separated in state order.
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: String,
+}
+
+#[derive(Args, Debug)]
 pub struct ContinueEquilibriaArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// The energy level E (fixed, unless the parameter is `energy`).
+    /// The energy level E (fixed, unless the parameter is `energy`); without it, the equilibria
+    /// of the full system through --start are continued.
     #[arg(long, allow_hyphen_values = true)]
-    pub energy: f64,
+    pub energy: Option<f64>,
     /// The parameter to continue in: a model parameter, or `energy`.
     #[arg(long)]
     pub param: String,
     /// The parameter interval LO:HI; it must contain the current value.
     #[arg(long, allow_hyphen_values = true)]
     pub range: String,
-    /// Continue only the family through this state (polished onto the level first).
+    /// Continue only the branch through this state (polished first: onto the level with
+    /// --energy, by Newton on the full system without).
     #[arg(long, allow_hyphen_values = true)]
     pub start: Option<String>,
     /// Search interval LO:HI of every shape variable (default -pi:pi).

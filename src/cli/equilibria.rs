@@ -16,7 +16,7 @@ use sleigh_analysis::equilibria::family::FamilyParameter;
 use sleigh_analysis::equilibria::search::{SearchOptions, SearchReport, find_equilibria};
 use sleigh_generated::Model;
 
-fn complex(v: &[(f64, f64)]) -> Value {
+pub(super) fn complex(v: &[(f64, f64)]) -> Value {
     Value::Array(v.iter().map(|(re, im)| json!([re, im])).collect())
 }
 
@@ -185,11 +185,14 @@ fn branch_json(b: &EquilibriumBranch) -> Value {
 }
 
 pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
+    let Some(energy) = a.energy else {
+        return super::steady::run_continue(a);
+    };
     let mut loaded = source::load(&a.model.model)?;
     let m = &mut loaded.model;
     let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
     m.set_params(&params);
-    let energy = energy_level(a.energy)?;
+    let energy = energy_level(energy)?;
     let range = parse_range(&a.range, "--range")?;
     let parameter = match m.info().parameter_index(&a.param) {
         Some(k) => FamilyParameter::Model(k),

@@ -15,6 +15,7 @@ mod orbit;
 mod out;
 mod reproduce;
 mod simulate;
+mod steady;
 
 use clap::Parser;
 use out::note;
@@ -89,6 +90,7 @@ pub fn main() -> i32 {
         args::Command::Basin(a) => basin::run(a),
         args::Command::Reproduce(a) => reproduce::run(a),
         args::Command::Equilibria(a) => equilibria::run(a),
+        args::Command::Equilibrium(a) => steady::run(a),
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
         args::Command::Merge(a) => merge::run(a),
     };

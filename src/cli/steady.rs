@@ -1,0 +1,187 @@
+//! `sleigh equilibrium` and `sleigh continue-equilibria` without `--energy`: equilibria of the
+//! full system (every part of the model on), their spectrum, and their branches in a parameter
+//! with LP, BP and H points (and neutral saddles, NSA), the first Lyapunov coefficient at each H.
+
+use super::args::{ContinueEquilibriaArgs, EquilibriumArgs};
+use super::equilibria::{complex, parse_range};
+use super::out::outln;
+use super::{Failure, Outcome, json};
+use serde_json::{Value, json};
+use sleigh::{overrides, source};
+use sleigh_analysis::steady::lyapunov::criticality;
+use sleigh_analysis::steady::{
+    BranchOptions, Spectrum, SteadyBranch, SteadyError, SteadyOptions, SteadySpecialPoint, continue_steady,
+    find_equilibrium,
+};
+
+fn failure(e: SteadyError) -> Failure {
+    match e {
+        SteadyError::InvalidInput { .. } | SteadyError::TimeDependent { .. } => Failure::Input(e.to_string()),
+        other => Failure::Numerical(other.to_string()),
+    }
+}
+
+fn half_planes(s: &Spectrum) -> Value {
+    json!({"left": s.left, "axis": s.axis, "right": s.right})
+}
+
+pub fn run(a: EquilibriumArgs) -> Outcome {
+    let mut loaded = source::load(&a.model.model)?;
+    let m = &mut loaded.model;
+    let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
+    m.set_params(&params);
+    let guess = overrides::parse_state(m.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let eq = find_equilibrium(&**m, &guess, &SteadyOptions::default()).map_err(failure)?;
+    let info = m.info();
+    let s = &eq.spectrum;
+    if !a.model.json {
+        let ev: Vec<String> = s.eigenvalues.iter().map(|(r, i)| format!("{r:.6}{i:+.6}i")).collect();
+        outln!("equilibrium of {}: {:?}", info.name, eq.state)?;
+        outln!(
+            "  {} ({} eigenvalues left, {} on the axis, {} right): [{}]",
+            s.kind.label(),
+            s.left,
+            s.axis,
+            s.right,
+            ev.join(", ")
+        )?;
+        return Ok(());
+    }
+    json::print(&json!({
+        "model": info.name,
+        "state_names": info.state_names,
+        "params": json::params(info, m.params()),
+        "state": eq.state,
+        "residual": eq.residual,
+        "newton_iterations": eq.newton_iterations,
+        "eigenvalues": complex(&s.eigenvalues),
+        "stable": s.kind.is_stable(),
+        "stability": s.kind.label(),
+        "half_planes": half_planes(s),
+    }))?;
+    Ok(())
+}
+
+fn special_json(s: &SteadySpecialPoint) -> Value {
+    let mut v = json!({
+        "type": s.kind.label(),
+        "param": s.param,
+        "state": s.state,
+        "eigenvalues": complex(&s.spectrum.eigenvalues),
+        "stability": s.spectrum.kind.label(),
+        "residual": s.residual,
+        "test_value": s.test_value,
+        "converged": s.converged,
+        "note": s.note,
+    });
+    if let Some(h) = &s.hopf {
+        v["frequency"] = json!(h.frequency);
+        match &h.lyapunov {
+            Ok(l1) => {
+                v["first_lyapunov_coefficient"] = json!(l1);
+                v["criticality"] = json!(criticality(*l1));
+            }
+            Err(why) => {
+                v["first_lyapunov_coefficient"] = Value::Null;
+                v["criticality"] = json!(format!("unknown: {why}"));
+            }
+        }
+    }
+    v
+}
+
+fn branch_json(b: &SteadyBranch) -> Value {
+    let points: Vec<Value> = b
+        .points
+        .iter()
+        .map(|p| {
+            json!({
+                "param": p.param,
+                "state": p.state,
+                "stable": p.spectrum.kind.is_stable(),
+                "stability": p.spectrum.kind.label(),
+                "eigenvalues": complex(&p.spectrum.eigenvalues),
+            })
+        })
+        .collect();
+    json!({
+        "points": points,
+        "special_points": b.special_points.iter().map(special_json).collect::<Vec<_>>(),
+    })
+}
+
+/// The general form of `continue-equilibria` (no `--energy`).
+pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
+    let Some(start) = &a.start else {
+        return Err(Failure::Input(
+            "continue-equilibria: give --start S to continue the equilibria of the full system through S, \
+             or --energy E for the families of the conservative part on an energy level"
+                .into(),
+        ));
+    };
+    if a.shape_box.is_some() {
+        return Err(Failure::Input(
+            "continue-equilibria: --shape-box bounds the search on an energy level and needs --energy".into(),
+        ));
+    }
+    let mut loaded = source::load(&a.model.model)?;
+    let m = &mut loaded.model;
+    let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
+    m.set_params(&params);
+    let range = parse_range(&a.range, "--range")?;
+    let Some(k) = m.info().parameter_index(&a.param) else {
+        return Err(Failure::Input(format!(
+            "--param: `{}` is not a parameter of `{}` ({}); `energy` needs --energy",
+            a.param,
+            m.info().name,
+            m.info().parameter_names.join(", ")
+        )));
+    };
+    let p0 = m.params()[k];
+    if !(range.0 <= p0 && p0 <= range.1) {
+        return Err(Failure::Input(format!(
+            "--range {}:{} does not contain the starting value {} = {p0}; set it with --set {}=VALUE",
+            range.0, range.1, a.param, a.param
+        )));
+    }
+    let guess = overrides::parse_state(m.info(), start, "--start").map_err(Failure::Input)?;
+    let eq = find_equilibrium(&**m, &guess, &SteadyOptions::default()).map_err(failure)?;
+    let branch = continue_steady(&mut **m, &eq.state, k, range, &BranchOptions::default()).map_err(failure)?;
+    let info = m.info();
+    if !a.model.json {
+        outln!(
+            "equilibria of {} through {:?}, {} in [{}, {}]: {} points",
+            info.name,
+            eq.state,
+            a.param,
+            range.0,
+            range.1,
+            branch.points.len()
+        )?;
+        for s in &branch.special_points {
+            let l1 = match s.hopf.as_ref().map(|h| &h.lyapunov) {
+                Some(Ok(l1)) => format!(" l1 = {l1:.6e} ({})", criticality(*l1)),
+                Some(Err(why)) => format!(" l1 unknown: {why}"),
+                None => String::new(),
+            };
+            outln!(
+                "  {} at {} = {:.12} state {:?} ({}){l1}",
+                s.kind.label(),
+                a.param,
+                s.param,
+                s.state,
+                s.spectrum.kind.label()
+            )?;
+        }
+        return Ok(());
+    }
+    json::print(&json!({
+        "model": info.name,
+        "state_names": info.state_names,
+        "params": json::params(info, m.params()),
+        "param": a.param,
+        "range": [range.0, range.1],
+        "branches": [branch_json(&branch)],
+    }))?;
+    Ok(())
+}
