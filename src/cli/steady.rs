@@ -2,7 +2,7 @@
 //! full system (every part of the model on), their spectrum, and their branches in a parameter
 //! with LP, BP and H points (and neutral saddles, NSA), the first Lyapunov coefficient at each H.
 
-use super::args::{ContinueEquilibriaArgs, EquilibriumArgs};
+use super::args::{ContinueEquilibriaArgs, EquilibriumArgs, ModelArgs};
 use super::equilibria::{complex, parse_range};
 use super::out::outln;
 use super::{Failure, Outcome, json};
@@ -21,15 +21,21 @@ fn failure(e: SteadyError) -> Failure {
     }
 }
 
+/// The model with the `--set` overrides applied.
+fn load(a: &ModelArgs) -> Result<source::LoadedModel, Failure> {
+    let mut loaded = source::load(&a.model)?;
+    let params = overrides::apply_set(loaded.model.info(), loaded.model.params(), &a.set).map_err(Failure::Input)?;
+    loaded.model.set_params(&params);
+    Ok(loaded)
+}
+
 fn half_planes(s: &Spectrum) -> Value {
     json!({"left": s.left, "axis": s.axis, "right": s.right})
 }
 
 pub fn run(a: EquilibriumArgs) -> Outcome {
-    let mut loaded = source::load(&a.model.model)?;
+    let mut loaded = load(&a.model)?;
     let m = &mut loaded.model;
-    let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
-    m.set_params(&params);
     let guess = overrides::parse_state(m.info(), &a.guess, "--guess").map_err(Failure::Input)?;
     let eq = find_equilibrium(&**m, &guess, &SteadyOptions::default()).map_err(failure)?;
     let info = m.info();
@@ -124,10 +130,8 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
             "continue-equilibria: --shape-box bounds the search on an energy level and needs --energy".into(),
         ));
     }
-    let mut loaded = source::load(&a.model.model)?;
+    let mut loaded = load(&a.model)?;
     let m = &mut loaded.model;
-    let params = overrides::apply_set(m.info(), m.params(), &a.model.set).map_err(Failure::Input)?;
-    m.set_params(&params);
     let range = parse_range(&a.range, "--range")?;
     let Some(k) = m.info().parameter_index(&a.param) else {
         return Err(Failure::Input(format!(

@@ -29,7 +29,7 @@ use super::problem::{ContinuationProblem, ProblemError};
 use super::tangent::bordered;
 use crate::linalg::error::check_len;
 use crate::linalg::{LinalgError, Lu};
-use crate::newton::{NewtonOptions, solve};
+use crate::newton::{NewtonOptions, NewtonSolution, solve};
 
 /// The minimally augmented fold test at one point.
 #[derive(Clone, Debug, PartialEq)]
@@ -203,25 +203,7 @@ pub fn refine_fold<P: ContinuationProblem + ?Sized>(
         }
         Ok(())
     };
-    let options = NewtonOptions {
-        max_iterations: 25,
-        residual_tol: 0.0,
-        step_tol: 1e-13,
-        damped: false,
-        max_backtracks: 0,
-    };
-    let sol = solve(eval, &start.y, &options).map_err(|e| e.to_string())?;
-    let scale = 1.0 + start.y.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
-    let moved = sol
-        .x
-        .iter()
-        .zip(&start.y)
-        .fold(0.0, |a: f64, (x, y)| a.max((x - y).abs()));
-    if moved > 1e-4 * scale {
-        return Err(format!(
-            "the extended system converged {moved:.2e} away from the located fold"
-        ));
-    }
+    let sol = solve_extended(eval, &start.y, "fold")?;
     let g = sol.residual[m];
     let point = evaluate_point(problem, sol.x, &start.tangent, sol.iterations).map_err(|e| e.to_string())?;
     Ok(FoldRefinement {
@@ -229,4 +211,29 @@ pub fn refine_fold<P: ContinuationProblem + ?Sized>(
         g,
         iterations: sol.iterations,
     })
+}
+
+/// Undamped Newton on an extended (minimally augmented) system from a located special point
+/// `start`, to the step tolerance (the residual of `g` has no natural scale). Fails when Newton
+/// fails or lands farther than `1e-4 (1 + |y|)` from `start`: on another special point.
+pub(crate) fn solve_extended<F>(eval: F, start: &[f64], what: &str) -> Result<NewtonSolution, String>
+where
+    F: FnMut(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), String>,
+{
+    let options = NewtonOptions {
+        max_iterations: 25,
+        residual_tol: 0.0,
+        step_tol: 1e-13,
+        damped: false,
+        max_backtracks: 0,
+    };
+    let sol = solve(eval, start, &options).map_err(|e| e.to_string())?;
+    let scale = 1.0 + start.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
+    let moved = sol.x.iter().zip(start).fold(0.0, |a: f64, (x, y)| a.max((x - y).abs()));
+    if moved > 1e-4 * scale {
+        return Err(format!(
+            "the extended system converged {moved:.2e} away from the located {what}"
+        ));
+    }
+    Ok(sol)
 }

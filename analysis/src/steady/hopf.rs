@@ -20,8 +20,8 @@
 use super::bialternate::{bialternate, wedge};
 use super::problem::SteadyProblem;
 use crate::continuation::ContinuationProblem;
+use crate::continuation::fold::solve_extended;
 use crate::linalg::{Lu, eigen, eigenvalues};
-use crate::newton::{NewtonOptions, solve};
 use sleigh_generated::Model;
 
 /// What a zero of the Hopf test is.
@@ -123,8 +123,8 @@ pub struct HopfRefinement {
     pub iterations: usize,
 }
 
-/// Newton on `[H; g] = 0` from `start` (see the module doc), for the critical pair there. Fails
-/// when Newton fails or lands farther than `1e-4 (1 + |y|)` from `start`.
+/// Newton on `[H; g] = 0` from `start` (see the module doc), for the critical pair there, by
+/// the engine's extended-system solve (which fails on landing far from `start`).
 pub fn refine_hopf<M: Model + ?Sized>(problem: &mut SteadyProblem<M>, start: &[f64]) -> Result<HopfRefinement, String> {
     let n1 = start.len();
     let n = n1 - 1;
@@ -176,21 +176,7 @@ pub fn refine_hopf<M: Model + ?Sized>(problem: &mut SteadyProblem<M>, start: &[f
         }
         Ok(())
     };
-    let options = NewtonOptions {
-        max_iterations: 25,
-        residual_tol: 0.0,
-        step_tol: 1e-13,
-        damped: false,
-        max_backtracks: 0,
-    };
-    let sol = solve(eval, start, &options).map_err(|e| e.to_string())?;
-    let scale = 1.0 + start.iter().fold(0.0, |a: f64, t| a.max(t.abs()));
-    let moved = sol.x.iter().zip(start).fold(0.0, |a: f64, (x, y)| a.max((x - y).abs()));
-    if moved > 1e-4 * scale {
-        return Err(format!(
-            "the extended system converged {moved:.2e} away from the located point"
-        ));
-    }
+    let sol = solve_extended(eval, start, "zero of the Hopf test")?;
     let values = eigenvalues(&problem.jacobian(&sol.x).map_err(|e| e.to_string())?, n).map_err(|e| e.to_string())?;
     let (_, _, kind) = critical_pair_kind(&values).ok_or("fewer than two eigenvalues")?;
     Ok(HopfRefinement {
