@@ -84,6 +84,7 @@ fn check_values(command: &Command) {
             axis("--x", &a.x);
             axis("--y", &a.y);
         }
+        Command::Equilibrium(a) => model_values(&a.model, &[("--guess", &a.guess)]),
         Command::Equilibria(a) => {
             model_values(&a.model, &[]);
             if let Some(b) = &a.shape_box {
