@@ -7,6 +7,7 @@ use super::equilibria::parse_range;
 use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
+use sleigh::forcing::{self, ForcingError};
 use sleigh::{overrides, source};
 use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation};
 use sleigh_analysis::periodic::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
@@ -14,7 +15,6 @@ use sleigh_analysis::periodic::{
     CurveKind, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
 };
 use sleigh_generated::Model;
-use std::f64::consts::TAU;
 
 fn failure(e: OrbitError) -> Failure {
     match e {
@@ -31,110 +31,15 @@ fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
 }
 
 fn orbit_options(model: &dyn Model, guess: &[f64], periods: usize, forcing: &str) -> Result<OrbitOptions, Failure> {
-    if periods == 0 {
-        return Err(Failure::Input("--periods: must be at least 1".into()));
-    }
-    let Some(k) = model.info().parameter_index(forcing) else {
-        return Err(Failure::Input(format!(
-            "model `{}` has no forcing-frequency parameter `{forcing}`; name it with --forcing-param ({})",
-            model.info().name,
-            model.info().parameter_names.join(", ")
-        )));
-    };
-    check_forcing(model, forcing, guess)?;
-    let omega = model.params()[k];
-    if omega > 0.0 {
-        check_resolvable(model, guess, periods as f64 * TAU / omega, forcing)?;
-    }
-    Ok(OrbitOptions::default()
-        .with_periods(periods)
-        .with_forcing_param(forcing))
+    forcing::orbit_options(model, guess, periods, forcing, "--forcing-param").map_err(forcing_failure)
 }
 
-/// Refuses a `--forcing-param` that is not the frequency of the model's forcing: the forcing
-/// f(t, x) must depend on time (else there is no stroboscopic map to speak of: the model is
-/// autonomous) and repeat after 2 pi / Omega, checked at a few times and states around `state`.
-pub fn check_forcing(model: &dyn Model, param: &str, state: &[f64]) -> Result<(), Failure> {
-    let info = model.info();
-    let Some(k) = info.parameter_index(param) else {
-        return Ok(());
-    };
-    let omega = model.params()[k];
-    if !(omega > 0.0 && omega.is_finite()) {
-        return Err(Failure::Input(format!(
-            "--forcing-param {param}: its value {omega} must be a positive frequency"
-        )));
+pub fn forcing_failure(e: ForcingError) -> Failure {
+    match e {
+        ForcingError::Input(m) => Failure::Input(m),
+        ForcingError::Numerical(m) => Failure::Numerical(m),
     }
-    let period = TAU / omega;
-    let n = model.dim();
-    let states: Vec<Vec<f64>> = [0.0, 0.3, -0.7]
-        .iter()
-        .map(|shift| {
-            state
-                .iter()
-                .enumerate()
-                .map(|(i, x)| x + shift * (1.0 + i as f64 * 0.1))
-                .collect()
-        })
-        .collect();
-    let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
-    let (mut varies, mut worst) = (false, 0.0f64);
-    for x in &states {
-        let mut first: Option<Vec<f64>> = None;
-        for c in [0.13, 0.41, 0.77] {
-            let t = c * period;
-            model.forcing(t, x, &mut f0);
-            model.forcing(t + period, x, &mut f1);
-            let scale = f0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-            let gap = f0.iter().zip(&f1).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-            worst = worst.max(gap / scale);
-            match &first {
-                None => first = Some(f0.clone()),
-                Some(f) => varies |= f.iter().zip(&f0).any(|(a, b)| (a - b).abs() > 1e-12 * scale),
-            }
-        }
-    }
-    if !varies {
-        return Err(Failure::Input(format!(
-            "model `{}` has no time-dependent forcing, so it has no forcing period and --forcing-param {param} \
-             means nothing; periodic orbits and basins need a periodically forced model (use `equilibria` for this one)",
-            info.name
-        )));
-    }
-    if !(worst <= 1e-8) {
-        return Err(Failure::Input(format!(
-            "--forcing-param {param}: the forcing of `{}` does not repeat after 2 pi / {param} = {period:.6e} \
-             (it changes by {worst:.1e} relative), so {param} is not its frequency; name the forcing frequency with --forcing-param",
-            info.name
-        )));
-    }
-    Ok(())
 }
-
-/// Refuses a period too short for the shooting: the Jacobian of the map's residual is
-/// Phi - I, about T J, so when T |J| is below [`MIN_PERIOD_SCALE`] the integration error
-/// (tolerances near 1e-12) swamps it and every state near the guess passes for an orbit.
-fn check_resolvable(model: &dyn Model, guess: &[f64], period: f64, forcing: &str) -> Result<(), Failure> {
-    let n = model.dim();
-    let (mut rhs, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
-    model.rhs_and_jacobian(0.0, guess, &mut rhs, &mut jac);
-    let norm = jac
-        .chunks(n.max(1))
-        .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0f64, f64::max);
-    let scale = period * norm;
-    // A zero Jacobian at the guess says nothing about the model's time scale.
-    if norm > 0.0 && scale.is_finite() && scale < MIN_PERIOD_SCALE {
-        return Err(Failure::Numerical(format!(
-            "the period {period:.3e} (2 pi K / {forcing}) is too short for the integrator: T |J| = {scale:.1e} \
-             is below {MIN_PERIOD_SCALE:e}, so the map over one period cannot be told from the identity and any \
-             state would pass for an orbit; lower {forcing}"
-        )));
-    }
-    Ok(())
-}
-
-const MIN_PERIOD_SCALE: f64 = 1e-6;
 
 fn pairs(v: &[[f64; 2]]) -> Value {
     Value::Array(v.iter().map(|c| json!([c[0], c[1]])).collect())
