@@ -1,0 +1,404 @@
+//! Every call into `sleigh-analysis` (and the library's model loading and basin maps) that the
+//! Python front makes, in plain Rust: no Python types here. Each function does what the
+//! command of the same name does (src/cli/), with the same defaults and the same checks, so its
+//! numbers are the command's bit for bit. When the analysis API changes, this file is the one
+//! to adapt; the Python names (functions.rs, python/sleigh/) are the contract and stay.
+
+use model_spec::Diagnostic;
+use sleigh::basin::{Basin, BasinAxis, BasinError, BasinSettings};
+use sleigh::forcing::{self, ForcingError};
+use sleigh::sweep::{self, Task};
+use sleigh_analysis::equilibria::{
+    EquilibriumBranch, EquilibriumError, FamilyOptions, FamilyParameter, SearchOptions, SearchReport,
+    continue_equilibria as analysis_continue_equilibria, continue_equilibrium, find_equilibria, polish_equilibrium,
+};
+use sleigh_analysis::integrate::{IntegrationError, Integrator, Options};
+use sleigh_analysis::periodic::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
+use sleigh_analysis::periodic::{
+    CurveKind, CurveOptions, OrbitContinuationOptions, OrbitError, continue_bifurcation as analysis_bifurcation,
+    continue_orbit as analysis_continue_orbit, find_orbit as analysis_find_orbit,
+};
+use sleigh_analysis::reconstruct::Reconstructed;
+use sleigh_generated::{Model, Parts};
+use std::path::Path;
+
+/// Why a computation failed: bad input (a `ValueError`), a bad spec (`SpecError`), or numbers
+/// that failed (`NumericalError`).
+#[derive(Debug)]
+pub enum Failure {
+    Input(String),
+    Spec(Diagnostic),
+    Numerical(String),
+}
+
+impl From<OrbitError> for Failure {
+    fn from(e: OrbitError) -> Self {
+        match e {
+            OrbitError::InvalidInput { .. } | OrbitError::UnknownParameter { .. } => Failure::Input(e.to_string()),
+            other => Failure::Numerical(other.to_string()),
+        }
+    }
+}
+
+impl From<EquilibriumError> for Failure {
+    fn from(e: EquilibriumError) -> Self {
+        match e {
+            EquilibriumError::InvalidInput { message } => Failure::Input(format!("equilibria: {message}")),
+            other => Failure::Numerical(other.to_string()),
+        }
+    }
+}
+
+impl From<ForcingError> for Failure {
+    fn from(e: ForcingError) -> Self {
+        match e {
+            ForcingError::Input(m) => Failure::Input(m),
+            ForcingError::Numerical(m) => Failure::Numerical(m),
+        }
+    }
+}
+
+impl From<BasinError> for Failure {
+    fn from(e: BasinError) -> Self {
+        match e {
+            BasinError::Input(m) => Failure::Input(m),
+            BasinError::Numerical(m) => Failure::Numerical(m),
+        }
+    }
+}
+
+/// A setting as spelt in Python: the keyword argument.
+pub fn keyword(setting: &str) -> String {
+    format!("{setting}=")
+}
+
+/// How to make a fresh copy of a loaded model (compiled models by name, specs from the
+/// program interpreted once).
+#[derive(Clone)]
+pub enum Source {
+    Compiled(String),
+    Interpreted(codegen::Interpreted),
+}
+
+impl Source {
+    pub fn instance(&self) -> Box<dyn Model> {
+        match self {
+            // The name was resolved when the source was made.
+            Source::Compiled(name) => {
+                sleigh::models::by_name(name).unwrap_or_else(|| unreachable!("compiled model {name}"))
+            }
+            Source::Interpreted(model) => Box::new(model.clone()),
+        }
+    }
+}
+
+/// A compiled model by name, else a spec file by path; a spec's error keeps its location.
+pub fn load(name_or_path: &str) -> Result<Source, Failure> {
+    if sleigh::models::by_name(name_or_path).is_some() {
+        return Ok(Source::Compiled(name_or_path.to_string()));
+    }
+    let path = Path::new(name_or_path);
+    if !path.exists() {
+        // The library's message: it lists the compiled models.
+        return Err(Failure::Input(
+            sleigh::source::load(name_or_path)
+                .err()
+                .map_or_else(String::new, |e| e.0),
+        ));
+    }
+    let spec = model_spec::Spec::from_path(path).map_err(Failure::Spec)?;
+    interpret(&spec)
+}
+
+/// A spec given as text (`file` names it in error messages).
+pub fn loads(text: &str, file: &str) -> Result<Source, Failure> {
+    let spec = model_spec::Spec::parse(file, text).map_err(Failure::Spec)?;
+    interpret(&spec)
+}
+
+fn interpret(spec: &model_spec::Spec) -> Result<Source, Failure> {
+    Ok(Source::Interpreted(codegen::interpret(spec).map_err(Failure::Spec)?))
+}
+
+/// Samples of a trajectory: `samples + 1` rows of the state, group coordinates and energy.
+#[derive(Default)]
+pub struct Trajectory {
+    pub t: Vec<f64>,
+    /// Row-major, `dim` columns.
+    pub states: Vec<f64>,
+    /// Row-major, one column per group coordinate.
+    pub group: Vec<f64>,
+    pub energy: Vec<f64>,
+    pub steps: usize,
+}
+
+/// `sleigh simulate --csv`: the reduced state and its reconstruction sampled at `samples + 1`
+/// evenly spaced times from 0 to `t_end`. On failure, the samples up to it.
+pub struct Simulation {
+    pub x0: Vec<f64>,
+    pub group0: Vec<f64>,
+    pub t_end: f64,
+    pub samples: usize,
+    pub rtol: f64,
+    pub atol: f64,
+    pub max_steps: usize,
+    pub conservative: bool,
+}
+
+pub fn simulate<M: Model>(mut model: M, s: &Simulation) -> Result<Trajectory, (Failure, Trajectory)> {
+    let bad = |m: String| (Failure::Input(m), Trajectory::default());
+    if !(s.t_end.is_finite() && s.t_end > 0.0) {
+        return Err(bad(format!("t_end: {} must be a positive number", s.t_end)));
+    }
+    if s.samples == 0 {
+        return Err(bad("samples: must be at least 1 (the number of intervals)".into()));
+    }
+    if s.group0.len() != model.info().group_names.len() {
+        return Err(bad(format!(
+            "group0: {} values given, but the model has {} group coordinates ({})",
+            s.group0.len(),
+            model.info().group_names.len(),
+            model.info().group_names.join(", ")
+        )));
+    }
+    if s.conservative {
+        model.set_parts(Parts::CONSERVATIVE);
+    }
+    let model = Reconstructed::new(model);
+    let n = model.reduced_dim();
+    let mut start = s.x0.clone();
+    start.extend(&s.group0);
+    let opts = Options {
+        max_steps: s.max_steps,
+        ..Options::with_tol(s.rtol, s.atol)
+    };
+    let mut out = Trajectory::default();
+    let mut integrator = Integrator::for_model(&model);
+    let result = integrator.sample_evenly(&model, 0.0, &start, s.t_end, s.samples, &opts, |t, x| {
+        out.t.push(t);
+        out.states.extend(&x[..n]);
+        out.group.extend(&x[n..]);
+        out.energy.push(model.energy_at(t, x));
+        true
+    });
+    match result {
+        Ok(flow) => {
+            out.steps = flow.stats.accepted_steps;
+            Ok(out)
+        }
+        Err(e) => {
+            let failure = match e {
+                IntegrationError::InvalidInput { .. } => Failure::Input(format!("simulate: {e}")),
+                _ => Failure::Numerical(format!("simulate {}: {e}", model.inner.info().name)),
+            };
+            Err((failure, out))
+        }
+    }
+}
+
+/// `sleigh orbit`.
+pub fn find_orbit(
+    model: &dyn Model,
+    guess: &[f64],
+    periods: usize,
+    forcing_param: &str,
+) -> Result<OrbitReport, Failure> {
+    let options = forcing::orbit_options(model, guess, periods, forcing_param, "forcing_param=")?;
+    let orbit = analysis_find_orbit(model, guess, &options)?;
+    Ok(OrbitReport::compute(model, &orbit)?)
+}
+
+/// A range `(lo, hi)` with `lo < hi` that contains the current value of `param`.
+fn check_range(model: &dyn Model, param: &str, range: (f64, f64), what: &str) -> Result<(), Failure> {
+    let info = model.info();
+    let Some(k) = info.parameter_index(param) else {
+        return Err(Failure::Input(format!(
+            "`{param}` is not a parameter of `{}` ({})",
+            info.name,
+            info.parameter_names.join(", ")
+        )));
+    };
+    let v = model.params()[k];
+    if !(range.0 < range.1 && range.0 <= v && v <= range.1) {
+        return Err(Failure::Input(format!(
+            "{what}: ({}, {}) must be an interval lo < hi that contains the current {param} = {v}",
+            range.0, range.1
+        )));
+    }
+    Ok(())
+}
+
+/// `sleigh continue-orbit`, with the largest Liouville defects of the branch (relative,
+/// absolute).
+pub struct OrbitBranchResult {
+    pub report: ContinueOrbitReport,
+    pub max_liouville_defect: f64,
+    pub max_liouville_defect_absolute: f64,
+}
+
+pub fn continue_orbit(
+    model: &mut dyn Model,
+    guess: &[f64],
+    param: &str,
+    range: (f64, f64),
+    periods: usize,
+    forcing_param: &str,
+) -> Result<OrbitBranchResult, Failure> {
+    check_range(model, param, range, "range")?;
+    let orbit = forcing::orbit_options(model, guess, periods, forcing_param, "forcing_param=")?;
+    let options = OrbitContinuationOptions::default()
+        .with_orbit(orbit)
+        .with_range(range.0, range.1);
+    let branch = analysis_continue_orbit(model, guess, param, &options)?;
+    Ok(OrbitBranchResult {
+        report: ContinueOrbitReport::new(&branch),
+        max_liouville_defect: branch.max_liouville_defect(),
+        max_liouville_defect_absolute: branch.max_liouville_defect_absolute(),
+    })
+}
+
+/// The start of a curve: a special point of a branch in `param`.
+pub struct CurveStart<'a> {
+    pub kind: &'a str,
+    pub param: &'a str,
+    pub value: f64,
+    pub state0: &'a [f64],
+}
+
+/// `sleigh continue-bifurcation` from a special point of a branch; the label of the curve
+/// and its report.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_bifurcation(
+    model: &mut dyn Model,
+    start: &CurveStart<'_>,
+    param2: &str,
+    range: (f64, f64),
+    range2: (f64, f64),
+    periods: usize,
+    forcing_param: &str,
+) -> Result<(String, ContinueBifurcationReport), Failure> {
+    let kind = match start.kind {
+        "LP" => CurveKind::Fold,
+        "PD" => CurveKind::Flip,
+        "NS" => CurveKind::NeimarkSacker,
+        other => {
+            return Err(Failure::Input(format!(
+                "a curve starts at an LP, PD or NS point, not at a `{other}` point"
+            )));
+        }
+    };
+    if start.param == param2 {
+        return Err(Failure::Input(format!(
+            "param2: `{param2}` is the branch's parameter; a curve needs two different parameters"
+        )));
+    }
+    check_range(model, start.param, range, "range")?;
+    check_range(model, param2, range2, "range2")?;
+    let orbit = forcing::orbit_options(model, start.state0, periods, forcing_param, "forcing_param=")?;
+    let options = CurveOptions::default().with_orbit(orbit).with_ranges(range, range2);
+    let curve = analysis_bifurcation(model, start.state0, start.value, kind, start.param, param2, &options)?;
+    Ok((curve.kind.label().to_string(), ContinueBifurcationReport::new(&curve)))
+}
+
+fn search_options(model: &dyn Model, shape_box: Option<(f64, f64)>) -> Result<SearchOptions, Failure> {
+    let mut options = SearchOptions::default();
+    if let Some((lo, hi)) = shape_box {
+        if !(lo < hi && lo.is_finite() && hi.is_finite()) {
+            return Err(Failure::Input(format!(
+                "shape_box: ({lo}, {hi}) must be a finite interval lo < hi"
+            )));
+        }
+        let shapes = model.dim() - model.info().velocity_indices.len();
+        options.shape_ranges = vec![(lo, hi); shapes];
+    }
+    Ok(options)
+}
+
+/// `sleigh equilibria`, with the search box used (`None`: the default `[-pi, pi]`).
+pub fn equilibria(model: &mut dyn Model, energy: f64, shape_box: Option<(f64, f64)>) -> Result<SearchReport, Failure> {
+    let options = search_options(model, shape_box)?;
+    Ok(find_equilibria(model, energy, &options)?)
+}
+
+/// `sleigh continue-equilibria`: every family of the level, or the one through `start`.
+pub fn continue_equilibria(
+    model: &mut dyn Model,
+    energy: f64,
+    param: &str,
+    range: (f64, f64),
+    start: Option<&[f64]>,
+    shape_box: Option<(f64, f64)>,
+) -> Result<Vec<EquilibriumBranch>, Failure> {
+    let parameter = match model.info().parameter_index(param) {
+        Some(k) => FamilyParameter::Model(k),
+        None if param == "E" || param == "energy" => FamilyParameter::Energy,
+        None => {
+            return Err(Failure::Input(format!(
+                "param: `{param}` is not a parameter of `{}` ({}) nor `energy`",
+                model.info().name,
+                model.info().parameter_names.join(", ")
+            )));
+        }
+    };
+    let p0 = match parameter {
+        FamilyParameter::Model(k) => model.params()[k],
+        FamilyParameter::Energy => energy,
+    };
+    if !(range.0 < range.1 && range.0 <= p0 && p0 <= range.1) {
+        return Err(Failure::Input(format!(
+            "range: ({}, {}) must be an interval lo < hi that contains the starting value {param} = {p0}",
+            range.0, range.1
+        )));
+    }
+    let options = FamilyOptions::default();
+    Ok(match start {
+        Some(guess) => {
+            let eq = polish_equilibrium(model, guess, energy, &Default::default(), options.stability_tol)?;
+            vec![continue_equilibrium(
+                model, &eq.state, energy, parameter, range, &options,
+            )?]
+        }
+        None => {
+            let search = search_options(model, shape_box)?;
+            analysis_continue_equilibria(model, energy, parameter, range, &search, &options)?
+        }
+    })
+}
+
+/// `sleigh basin --task-id I --tasks N`: the shard file's text and the warning about failed
+/// cells, if any.
+#[allow(clippy::too_many_arguments)]
+pub fn basin_shard(
+    model: &dyn Model,
+    base: Vec<f64>,
+    x: BasinAxis,
+    y: BasinAxis,
+    periods: usize,
+    observe: &str,
+    threshold: f64,
+    forcing_param: &str,
+    max_steps: usize,
+    task: (usize, usize),
+    threads: usize,
+) -> Result<(String, Option<String>), Failure> {
+    let settings = BasinSettings {
+        base,
+        x,
+        y,
+        periods,
+        observe: observe.to_string(),
+        threshold,
+        forcing_param: forcing_param.to_string(),
+        max_steps,
+    };
+    let basin = Basin::new(model, settings, keyword)?;
+    let task = Task::new(task.0, task.1).map_err(|e| Failure::Input(e.to_string()))?;
+    let shard = basin.shard(model, task, threads)?;
+    let warning = shard.warning(keyword, max_steps);
+    Ok((shard.text, warning))
+}
+
+/// `sleigh merge`, on the shards' texts (named for the messages).
+pub fn merge(shards: &[(String, String)]) -> Result<String, Failure> {
+    sweep::merge_texts(shards).map_err(|e| Failure::Input(e.to_string()))
+}
