@@ -116,7 +116,8 @@ impl From<ForcingError> for BasinError {
 }
 
 fn check_axis(a: &BasinAxis, flag: &str) -> Result<(), BasinError> {
-    if !(a.lo < a.hi) || a.n < 2 {
+    // NaN bounds fail too.
+    if a.lo.is_nan() || a.hi.is_nan() || a.lo >= a.hi || a.n < 2 {
         return Err(BasinError::Input(format!(
             "{flag}: need LO < HI and at least 2 points, got {}={}:{}:{}",
             a.state, a.lo, a.hi, a.n
@@ -173,7 +174,7 @@ impl Basin {
                 naming("forcing_param")
             )));
         };
-        if !(omega > 0.0) || settings.periods == 0 {
+        if omega.is_nan() || omega <= 0.0 || settings.periods == 0 {
             return Err(BasinError::Input(format!(
                 "the forcing frequency must be positive and {} at least 1",
                 naming("periods")

@@ -115,7 +115,7 @@ pub fn check_forcing(model: &dyn Model, param: &str, state: &[f64], flag: &str) 
             info.name
         )));
     }
-    if !(worst <= 1e-8) {
+    if worst.is_nan() || worst > 1e-8 {
         return Err(ForcingError::Input(format!(
             "{flag} {param}: the forcing of `{}` does not repeat after 2 pi / {param} = {period:.6e} \
              (it changes by {worst:.1e} relative), so {param} is not its frequency; name the forcing frequency with {flag}",

@@ -133,7 +133,8 @@ pub struct Trajectory {
 }
 
 /// `sleigh simulate --csv`: the reduced state and its reconstruction sampled at `samples + 1`
-/// evenly spaced times from 0 to `t_end`. On failure, the samples up to it.
+/// evenly spaced times from 0 to `t_end`: the samples, and the failure if the run stopped
+/// before the end (the samples are then those up to it).
 pub struct Simulation {
     pub x0: Vec<f64>,
     pub group0: Vec<f64>,
@@ -145,21 +146,21 @@ pub struct Simulation {
     pub conservative: bool,
 }
 
-pub fn simulate<M: Model>(mut model: M, s: &Simulation) -> Result<Trajectory, (Failure, Trajectory)> {
-    let bad = |m: String| (Failure::Input(m), Trajectory::default());
+pub fn simulate<M: Model>(mut model: M, s: &Simulation) -> (Trajectory, Option<Failure>) {
+    let bad = |m: String| (Trajectory::default(), Some(Failure::Input(m)));
     if !(s.t_end.is_finite() && s.t_end > 0.0) {
-        return Err(bad(format!("t_end: {} must be a positive number", s.t_end)));
+        return bad(format!("t_end: {} must be a positive number", s.t_end));
     }
     if s.samples == 0 {
-        return Err(bad("samples: must be at least 1 (the number of intervals)".into()));
+        return bad("samples: must be at least 1 (the number of intervals)".into());
     }
     if s.group0.len() != model.info().group_names.len() {
-        return Err(bad(format!(
+        return bad(format!(
             "group0: {} values given, but the model has {} group coordinates ({})",
             s.group0.len(),
             model.info().group_names.len(),
             model.info().group_names.join(", ")
-        )));
+        ));
     }
     if s.conservative {
         model.set_parts(Parts::CONSERVATIVE);
@@ -184,14 +185,14 @@ pub fn simulate<M: Model>(mut model: M, s: &Simulation) -> Result<Trajectory, (F
     match result {
         Ok(flow) => {
             out.steps = flow.stats.accepted_steps;
-            Ok(out)
+            (out, None)
         }
         Err(e) => {
             let failure = match e {
                 IntegrationError::InvalidInput { .. } => Failure::Input(format!("simulate: {e}")),
                 _ => Failure::Numerical(format!("simulate {}: {e}", model.inner.info().name)),
             };
-            Err((failure, out))
+            (out, Some(failure))
         }
     }
 }

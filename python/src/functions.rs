@@ -63,7 +63,7 @@ pub fn simulate<'py>(
         max_steps,
         conservative,
     };
-    let result = interrupt::run(py, |stop| core::simulate(Interruptible { inner, stop }, &s))?;
+    let (trajectory, failure) = interrupt::run(py, |stop| core::simulate(Interruptible { inner, stop }, &s))?;
     let dict = |tr: core::Trajectory| -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("t", arrays::vector(py, tr.t))?;
@@ -75,12 +75,10 @@ pub fn simulate<'py>(
         d.set_item("group_names", info.group_names.clone())?;
         Ok(d)
     };
-    match result {
-        Ok(tr) => dict(tr),
-        Err((core::Failure::Numerical(m), partial)) => {
-            Err(errors::numerical_error(py, &m, Some(dict(partial)?.into_any())))
-        }
-        Err((f, _)) => Err(errors::to_py(py, f)),
+    match failure {
+        None => dict(trajectory),
+        Some(core::Failure::Numerical(m)) => Err(errors::numerical_error(py, &m, Some(dict(trajectory)?.into_any()))),
+        Some(f) => Err(errors::to_py(py, f)),
     }
 }
 
