@@ -35,7 +35,11 @@ def main() -> None:
         "rhs_one_state_ns": median_seconds(lambda: m.rhs(x), 20_000, a.repeats) * 1e9,
         "rhs_one_state_list_ns": median_seconds(lambda: m.rhs(xl), 20_000, a.repeats) * 1e9,
         "rhs_batch_10000_us": median_seconds(lambda: m.rhs(X), 50, a.repeats) * 1e6,
+        # Calibration, measured in the same minutes: a Python call that does nothing, and a numpy
+        # ufunc on the same state (allocating its result as m.rhs does).
         "empty_python_call_ns": median_seconds(lambda: None, 20_000, a.repeats) * 1e9,
+        "numpy_add_one_state_ns": median_seconds(lambda: np.add(x, x), 20_000, a.repeats) * 1e9,
+        "numpy_add_batch_10000_us": median_seconds(lambda: np.add(X, X), 50, a.repeats) * 1e6,
     }
     figures["rhs_batch_per_state_ns"] = figures["rhs_batch_10000_us"] * 1e3 / 10_000
     for k, v in figures.items():

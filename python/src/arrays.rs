@@ -17,10 +17,7 @@ pub struct Input {
 /// `obj` as float64 values, refusing dtypes that do not convert exactly to float.
 pub fn input(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Input> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-        return Ok(Input {
-            shape: a.shape().to_vec(),
-            values: a.readonly().as_array().iter().copied().collect(),
-        });
+        return Ok(read(a));
     }
     let np = obj.py().import("numpy")?;
     let array = np.call_method1("asarray", (obj,)).map_err(|e| {
@@ -38,11 +35,20 @@ pub fn input(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Input> {
         )));
     }
     let array = array.call_method1("astype", ("float64",))?;
-    let a = array.cast::<PyArrayDyn<f64>>()?;
-    Ok(Input {
+    Ok(read(array.cast::<PyArrayDyn<f64>>()?))
+}
+
+fn read(a: &Bound<'_, PyArrayDyn<f64>>) -> Input {
+    let view = a.readonly();
+    // A contiguous array is one copy; a strided view is read element by element.
+    let values = match view.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => view.as_array().iter().copied().collect(),
+    };
+    Input {
         shape: a.shape().to_vec(),
-        values: a.readonly().as_array().iter().copied().collect(),
-    })
+        values,
+    }
 }
 
 fn check_finite(values: &[f64], what: &str, info: &ModelInfo) -> PyResult<()> {
