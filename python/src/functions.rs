@@ -1,5 +1,5 @@
 //! The analysis as Python functions of `sleigh._sleigh`: arguments checked and converted, the
-//! computation run without the GIL ([`interrupt::run`], Ctrl-C honoured) through [`core`], the
+//! computation run without the GIL (`interrupt::run`, Ctrl-C honoured) through `core`, the
 //! result returned as a dict of numpy arrays and plain values that `python/sleigh/` turns into
 //! its result classes. The field names are those of the command line's JSON (docs/cli.md).
 

@@ -1,9 +1,9 @@
 //! Long computations without the GIL, stopped by Ctrl-C.
 //!
 //! The computation runs on a scoped worker thread while the calling thread, the GIL released,
-//! waits for it and every [`TICK`] takes the GIL back to run Python's signal handlers. When one
+//! waits for it and every `TICK` takes the GIL back to run Python's signal handlers. When one
 //! raises (`KeyboardInterrupt` for Ctrl-C), a stop flag is set; the model the computation uses
-//! is wrapped in [`Interruptible`], whose right-hand side is then NaN, so the integrator fails at
+//! is wrapped in `Interruptible`, whose right-hand side is then NaN, so the integrator fails at
 //! its next stage and the computation ends within a step. The analysis needs no hook of its own.
 
 use pyo3::exceptions::PyRuntimeError;
@@ -119,7 +119,7 @@ impl<M: Model + ?Sized> Model for Interruptible<'_, M> {
 }
 
 /// Runs `job` without the GIL on a worker thread, handing it the stop flag its
-/// [`Interruptible`] model watches; returns its result, or the exception a signal handler
+/// `Interruptible` model watches; returns its result, or the exception a signal handler
 /// raised (after the job has stopped).
 pub fn run<T, F>(py: Python<'_>, job: F) -> PyResult<T>
 where

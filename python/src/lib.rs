@@ -1,14 +1,14 @@
 //! `sleigh._sleigh`: the extension module of the Python package `sleigh` (python/sleigh/),
 //! built by maturin from the repository's pyproject.toml.
 //!
-//! - [`model`]: `sleigh.Model` (states, parameters, rhs, Jacobian, energy, mass matrix; batched
+//! - `model`: `sleigh.Model` (states, parameters, rhs, Jacobian, energy, mass matrix; batched
 //!   rhs) and `load` / `loads`;
-//! - [`functions`]: the analysis (`simulate`, `find_orbit`, `continue_orbit`,
+//! - `functions`: the analysis (`simulate`, `find_orbit`, `continue_orbit`,
 //!   `continue_bifurcation`, `equilibria`, `continue_equilibria`, `basin_shard`,
 //!   `merge_shards`), each the command of the same name;
-//! - [`core`]: the one place that calls into `sleigh-analysis`, in plain Rust;
-//! - [`interrupt`]: computations without the GIL, stopped by Ctrl-C;
-//! - [`arrays`], [`errors`]: numpy arrays and Python exceptions.
+//! - `core`: the one place that calls into `sleigh-analysis`, in plain Rust;
+//! - `interrupt`: computations without the GIL, stopped by Ctrl-C;
+//! - `arrays`, `errors`: numpy arrays and Python exceptions.
 
 mod arrays;
 mod core;
