@@ -128,6 +128,11 @@ def test_continue_bifurcation_is_continue_bifurcation_bit_for_bit(sleigh2):
     assert c.states.tolist() == [p["state0"] for p in e["curve"]]
     assert [s.kind for s in c.special_points] == [s["type"] for s in e["special_points"]]
     assert c.cos_theta is None
+    ep = next(s for s in b.special_points if s.kind == "EP")
+    with pytest.raises(ValueError, match="not at a `EP` point"):
+        sleigh.continue_bifurcation(sleigh2, ep, param2="A", range=(17, 27), range2=(0.8, 1.2))
+    with pytest.raises(ValueError, match="two different parameters"):
+        sleigh.continue_bifurcation(sleigh2, lp, param2="Omega", range=(17, 27), range2=(17, 27))
 
 
 def test_equilibria_is_equilibria_bit_for_bit(sleigh2):

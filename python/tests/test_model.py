@@ -50,14 +50,15 @@ def test_the_rhs_solves_the_mass_matrix_equation():
         assert np.max(np.abs(residual)) < 1e-12 * (1 + np.max(np.abs(g + f)))
 
 
-def test_with_params_sets_by_name_and_leaves_the_model_unchanged():
-    m = sleigh.load("two_link_sleigh")
+@pytest.mark.parametrize("source", ["two_link_sleigh", "models/two_link_sleigh.toml"])
+def test_with_params_sets_by_name_and_leaves_the_model_unchanged(source):
+    m = sleigh.load(str(ROOT / source) if source.endswith(".toml") else source)
     before = m.params
     m2 = m.with_params(A=1.2, Omega=20.0)
     assert m.params == before
     assert m2.params == {**before, "A": 1.2, "Omega": 20.0}
     x = STATES[1]
-    e = cli_json("eval", "two_link_sleigh", "--set", "A=1.2,Omega=20.0", "--state", csv_state(x), "--t", "0.3")
+    e = cli_json("eval", source, "--set", "A=1.2,Omega=20.0", "--state", csv_state(x), "--t", "0.3")
     assert m2.rhs(x, t=0.3).tolist() == e["rhs"]
     assert m.rhs(x, t=0.3).tolist() != e["rhs"]
     # The params dict is a copy: changing it changes nothing.
