@@ -2,6 +2,7 @@
 //! ranges `LO:HI` and grid axes `NAME=LO:HI:N`. Every malformed value is an error that says
 //! which flag and item are wrong and what is expected; every accepted number is finite.
 
+use crate::basin::{BasinAxis, check_axis};
 use sleigh_generated::ModelInfo;
 
 fn number(text: &str, what: &str) -> Result<f64, String> {
@@ -87,52 +88,22 @@ pub fn parse_range(text: &str, flag: &str) -> Result<(f64, f64), String> {
     Ok((lo, hi))
 }
 
-/// Points along one grid axis at most: the axis values are kept in memory (8 bytes each), and
-/// a million by a million cells is already beyond any cluster's time.
-pub const MAX_AXIS_POINTS: usize = 1_000_000;
-
-/// One axis of a grid, `NAME=LO:HI:N`: `N >= 2` points from `LO` to `HI`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AxisSpec {
-    /// The state component the axis varies.
-    pub name: String,
-    /// The first grid value.
-    pub lo: f64,
-    /// The last grid value.
-    pub hi: f64,
-    /// The number of grid values, ends included.
-    pub points: usize,
-}
-
-/// `NAME=LO:HI:N` with `LO < HI`, a finite width `HI - LO` (so that no grid value is NaN) and
+/// One axis of a grid, `NAME=LO:HI:N`, checked as [`crate::basin::check_axis`] checks the axes
+/// of a basin map: `LO < HI`, a finite width (so that no grid value is NaN) and
 /// `2 <= N <= MAX_AXIS_POINTS`.
-pub fn parse_axis(text: &str, flag: &str) -> Result<AxisSpec, String> {
+pub fn parse_axis(text: &str, flag: &str) -> Result<BasinAxis, String> {
     let bad = || format!("{flag}: `{text}` is not of the form NAME=LO:HI:N");
     let (name, rest) = text.split_once('=').ok_or_else(bad)?;
     let parts: Vec<&str> = rest.split(':').collect();
     if parts.len() != 3 {
         return Err(bad());
     }
-    let lo = number(parts[0], flag)?;
-    let hi = number(parts[1], flag)?;
-    let points: usize = parts[2].trim().parse().map_err(|_| bad())?;
-    if !(lo < hi) || points < 2 {
-        return Err(format!("{flag}: need LO < HI and at least 2 points, got `{text}`"));
-    }
-    if !(hi - lo).is_finite() {
-        return Err(format!(
-            "{flag}: the width HI - LO of `{text}` overflows a float, so the grid points would be NaN; give a narrower range"
-        ));
-    }
-    if points > MAX_AXIS_POINTS {
-        return Err(format!(
-            "{flag}: {points} points along one axis is more than the {MAX_AXIS_POINTS} allowed; use fewer points"
-        ));
-    }
-    Ok(AxisSpec {
-        name: name.trim().to_string(),
-        lo,
-        hi,
-        points,
-    })
+    let axis = BasinAxis {
+        state: name.trim().to_string(),
+        lo: number(parts[0], flag)?,
+        hi: number(parts[1], flag)?,
+        n: parts[2].trim().parse().map_err(|_| bad())?,
+    };
+    check_axis(&axis, flag).map_err(|e| e.to_string())?;
+    Ok(axis)
 }

@@ -10,9 +10,10 @@
 //! refused with one printable line that names its flag. No computation runs, so every input
 //! takes microseconds.
 
+use crate::basin::MAX_AXIS_POINTS;
 use crate::cli::args::{Cli, Command, ModelArgs};
 use crate::cli::{out::printable, usage_error_line};
-use crate::overrides::{self, MAX_AXIS_POINTS};
+use crate::overrides;
 use clap::Parser;
 
 /// Arguments beyond this many are dropped: no command takes more than a few dozen, and clap's
@@ -154,7 +155,7 @@ fn range(flag: &str, text: &str) {
 fn axis(flag: &str, text: &str) {
     match overrides::parse_axis(text, flag) {
         Ok(a) => assert!(
-            a.lo < a.hi && (a.hi - a.lo).is_finite() && (2..=MAX_AXIS_POINTS).contains(&a.points),
+            a.lo < a.hi && (a.hi - a.lo).is_finite() && (2..=MAX_AXIS_POINTS).contains(&a.n),
             "{flag} {text:?} gave {a:?}"
         ),
         Err(e) => check_refusal(flag, &e),
