@@ -13,6 +13,7 @@ mod models;
 mod new;
 mod orbit;
 mod out;
+mod report;
 mod reproduce;
 mod simulate;
 

@@ -5,11 +5,11 @@
 use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, OrbitArgs};
 use super::equilibria::parse_range;
 use super::out::{note, outln};
+use super::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::{overrides, source};
 use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation};
-use sleigh_analysis::periodic::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh_analysis::periodic::{
     CurveKind, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
 };

@@ -28,7 +28,6 @@
 //!   resonances, fold-NS and flip-NS points on NS curves ([`codim2`]).
 //! - Summaries ([`summary`], [`path`]): energy range, time averages, turning rate, gait class,
 //!   and the path in the plane from the reconstruction equations.
-//! - The results in the shape of the command line's JSON ([`report`]).
 //!
 //! # Example: the forced, damped linear oscillator
 //!
@@ -103,7 +102,6 @@ pub mod neimark_sacker;
 pub mod options;
 pub mod path;
 pub mod problem;
-pub mod report;
 pub mod shooting;
 pub mod stroboscopic;
 pub mod summary;
@@ -127,10 +125,6 @@ pub use neimark_sacker::{NeimarkSacker, refine_neimark_sacker};
 pub use options::OrbitOptions;
 pub use path::{Path, reconstruct_path};
 pub use problem::OrbitProblem;
-pub use report::{
-    ContinueBifurcationReport, ContinueOrbitReport, CurvePointReport, CurveSpecialReport, OrbitReport, PointReport,
-    SpecialReport,
-};
 pub use shooting::{Orbit, find_orbit, find_orbit_with};
 pub use stroboscopic::{MapEval, Stroboscopic, parameter_index};
 pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize};

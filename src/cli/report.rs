@@ -3,11 +3,9 @@
 //! are `[re, im]`); the `type` field of a special point is [`SpecialReport::kind`] (a Rust
 //! keyword otherwise), its label the string to print. Serialization is the command line's.
 
-use super::branch::{OrbitBranch, OrbitSpecialPoint};
-use super::codim2::BifurcationCurve;
-use super::error::OrbitError;
-use super::shooting::Orbit;
-use super::summary::{OrbitSummary, SummaryOptions, summarize};
+use sleigh_analysis::periodic::{
+    BifurcationCurve, Orbit, OrbitBranch, OrbitError, OrbitSpecialPoint, OrbitSummary, SummaryOptions, summarize,
+};
 use sleigh_generated::Model;
 
 fn pairs(m: &[(f64, f64)]) -> Vec<[f64; 2]> {
