@@ -283,10 +283,14 @@ fn cases(f: &Files) -> Vec<(Vec<String>, String)> {
         "parameter_named_self.toml:9:1: `self` cannot be a parameter name".into(),
     ));
     // A file where reproduce's output folder belongs.
+    #[cfg(feature = "figures")]
     all.push((
         vec!["reproduce".into(), "--out".into(), f.empty.clone()],
         "--out".into(),
     ));
+    // Without the figures, reproduce says which feature it needs.
+    #[cfg(not(feature = "figures"))]
+    all.push((split("reproduce --quiet"), "feature `figures`".into()));
     // An output that is one of the inputs, also through another spelling of its path.
     let spec = &f.spec;
     let dotted = format!(
@@ -519,7 +523,7 @@ fn every_command_survives_a_closed_or_full_stdout() {
         }
     }
     // reproduce writes only files (and takes seconds): once, with stdout on the full device.
-    #[cfg(target_os = "linux")]
+    #[cfg(all(target_os = "linux", feature = "figures"))]
     {
         let dir = root.join("reproduce");
         std::fs::create_dir_all(&dir).unwrap();

@@ -1,12 +1,16 @@
-//! `sleigh reproduce [--out DIR]`: the whole study on the shipped two-link sleigh.
+//! `sleigh reproduce [--out DIR]`: the whole study on the shipped two-link sleigh. It draws
+//! figures, so it needs the feature `figures` (on by default); a build without it keeps the
+//! command, which then says how to get it.
 
 use super::args::ReproduceArgs;
-use super::out::note;
 use super::{Failure, Outcome};
-use sleigh::reproduce::{self, Options, ReproduceError};
-use std::io::IsTerminal;
 
+#[cfg(feature = "figures")]
 pub fn run(a: ReproduceArgs) -> Outcome {
+    use super::out::note;
+    use sleigh::reproduce::{self, Options, ReproduceError};
+    use std::io::IsTerminal;
+
     let threads = a
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
@@ -25,4 +29,14 @@ pub fn run(a: ReproduceArgs) -> Outcome {
         Err(e @ ReproduceError::Numerical { .. }) => Err(Failure::Numerical(e.to_string())),
         Err(e) => Err(Failure::Input(e.to_string())),
     }
+}
+
+#[cfg(not(feature = "figures"))]
+pub fn run(_: ReproduceArgs) -> Outcome {
+    Err(Failure::Input(
+        "reproduce: this sleigh was built without the feature `figures`, which draws the study's figures; \
+         rebuild with it (it is a default feature: `cargo build --release`, or `--features figures` next to \
+         --no-default-features)"
+            .into(),
+    ))
 }
