@@ -79,8 +79,9 @@ pub fn chain_spec(links: usize) -> Result<String, String> {
     let _ = writeln!(s, "[model]\nname = \"sleigh_chain_{links}\"");
     let _ = writeln!(
         s,
-        "description = \"{links}-link sleigh chain with torsional springs, knife edge at the tail end\"\n"
+        "description = \"{links}-link sleigh chain with torsional springs, knife edge at the tail end\""
     );
+    let _ = writeln!(s, "forcing_frequency = \"Omega\"\n");
     let _ = writeln!(s, "[parameters]");
     for i in 0..links {
         let n = i + 1;
@@ -183,6 +184,10 @@ pub fn chain_spec(links: usize) -> Result<String, String> {
     let _ = writeln!(s, "group = [\"x\", \"y\", \"theta\"]");
     let _ = writeln!(s, "shape = {{ {} }}", shape.join(", "));
     let _ = writeln!(s, "state = [{}]\n", state.join(", "));
-    let _ = writeln!(s, "[outputs]\npx = \"x\"\npy = \"y\"");
+    let _ = writeln!(s, "[outputs]\npx = \"x\"\npy = \"y\"\n");
+    let _ = writeln!(
+        s,
+        "[locomotion]\nheading_rate = \"w1\"\nheading = \"theta\"\nposition = [\"px\", \"py\"]"
+    );
     Ok(s)
 }

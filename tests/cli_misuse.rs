@@ -280,7 +280,8 @@ fn cases(f: &Files) -> Vec<(Vec<String>, String)> {
     ));
     all.push((
         split(&format!("codegen {}/parameter_named_self.toml", f.root)),
-        "parameter_named_self.toml:9:1: `self` cannot be a parameter name".into(),
+        // Line 10 of models/duffing.toml: its parameter `k`.
+        "parameter_named_self.toml:10:1: `self` cannot be a parameter name".into(),
     ));
     // A file where reproduce's output folder belongs.
     #[cfg(feature = "figures")]

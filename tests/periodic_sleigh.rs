@@ -15,7 +15,7 @@ use sleigh_analysis::periodic::{
     SummaryOptions, continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit, ns_lyapunov_coefficient,
     orbit_path, summarize,
 };
-use sleigh_generated::Model;
+use sleigh_generated::{Locomotion, Model};
 use std::f64::consts::PI;
 
 const OMEGA: usize = 6;
@@ -77,9 +77,9 @@ fn buckled_and_straight_gaits_coexist_and_are_stable() {
     println!("buckled summary {sb:?}\nstraight summary {ss:?}");
     // Buckled: fast turning on a tight circle (radius below the body length 2).
     assert!(sb.mean[1] > 10.0, "mean w1 {}", sb.mean[1]);
-    assert_eq!(sb.turning_source, "w1");
+    assert_eq!(sb.turning_source.as_deref(), Some("w1"));
     match sb.gait {
-        Gait::Turning { radius: Some(r) } => assert!(r > 0.1 && r < 2.0, "radius {r}"),
+        Some(Gait::Turning { radius: Some(r) }) => assert!(r > 0.1 && r < 2.0, "radius {r}"),
         ref g => panic!("buckled gait {g:?}"),
     }
     assert!(
@@ -89,7 +89,7 @@ fn buckled_and_straight_gaits_coexist_and_are_stable() {
     );
     // Straight: mean delta = mean w1 = 0, u oscillating at twice the forcing frequency.
     assert!(ss.mean[1].abs() < 1e-9 && ss.mean[3].abs() < 1e-9, "{:?}", ss.mean);
-    assert_eq!(ss.gait, Gait::Straight);
+    assert_eq!(ss.gait, Some(Gait::Straight));
     assert!(ss.energy_range[0] < ss.energy_range[1]);
     let path = orbit_path(&m, &s, 1, 256, &opts.integration).unwrap_or_else(|e| panic!("{e}"));
     let u: Vec<f64> = path.state[..256].iter().map(|x| x[0]).collect();
@@ -100,12 +100,66 @@ fn buckled_and_straight_gaits_coexist_and_are_stable() {
     // keeps circling near its start.
     let far = |o: &Orbit| {
         let p = orbit_path(&m, o, 20, 16, &opts.integration).unwrap_or_else(|e| panic!("{e}"));
-        let c = p.contact_point().unwrap_or_default();
+        let c = p.position(&m.info().locomotion).unwrap_or_default();
         c.iter().map(|q| q[0].hypot(q[1])).fold(0.0, f64::max)
     };
     let (fb, fs) = (far(&b), far(&s));
     println!("largest distance from the start over 20 periods: buckled {fb:.3}, straight {fs:.3}");
     assert!(fb < 10.0 && fs > 50.0);
+}
+
+/// The turning rate, the gait and the speed come from the roles the spec declares, and from
+/// nothing else: the mean of the heading rate w1 and the heading's change per period agree (the
+/// kinematics say theta_dot = w1), a model without roles gets none of them, and a role the model
+/// does not have is an error.
+#[test]
+fn the_turning_rate_comes_from_the_declared_roles_only() {
+    let m = TwoLinkSleigh::default();
+    let b = buckled(&m);
+    let declared = summarize(&m, &b, &SummaryOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(declared.turning_source.as_deref(), Some("w1"));
+    let roles = |locomotion: Locomotion| SummaryOptions {
+        locomotion: Some(locomotion),
+        ..SummaryOptions::default()
+    };
+    let heading_only = Locomotion {
+        heading_rate: None,
+        ..m.info().locomotion.clone()
+    };
+    let h = summarize(&m, &b, &roles(heading_only)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(h.turning_source.as_deref(), Some("theta"));
+    let (mean_rate, per_period) = (declared.turning_rate.unwrap(), h.turning_rate.unwrap());
+    println!("turning rate: mean of w1 {mean_rate:.12}, heading change per period {per_period:.12}");
+    assert!((mean_rate - per_period).abs() < 1e-8 * mean_rate.abs());
+    match (&h.gait, &declared.gait) {
+        (Some(Gait::Turning { radius: Some(a) }), Some(Gait::Turning { radius: Some(b) })) => {
+            assert!((a - b).abs() < 1e-8 * b, "radius {a} against {b}")
+        }
+        gaits => panic!("both turning, with a radius: {gaits:?}"),
+    }
+
+    let none = summarize(&m, &b, &roles(Locomotion::default())).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        (none.turning_rate, none.heading_change, none.mean_speed, none.gait),
+        (None, None, None, None)
+    );
+    assert_eq!((none.energy_range, none.mean), (declared.energy_range, declared.mean));
+
+    let unknown = Locomotion {
+        heading_rate: Some("w9".into()),
+        ..Locomotion::default()
+    };
+    let e = summarize(&m, &b, &roles(unknown)).err().map(|e| e.to_string());
+    assert!(e.as_ref().is_some_and(|e| e.contains("`w9`")), "{e:?}");
+
+    // The shipped oscillator declares its forcing frequency and no locomotion.
+    let mut duffing = Duffing::default();
+    assert_eq!(duffing.info().forcing_frequency.as_deref(), Some("Omega"));
+    let a = duffing.info().parameter_index("A").unwrap();
+    duffing.set_param(a, 0.05);
+    let o = find_orbit(&duffing, &[0.0, 0.0], &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let s = summarize(&duffing, &o, &SummaryOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((s.turning_rate, s.gait, s.mean_speed), (None, None, None));
 }
 
 fn branch(m: &mut TwoLinkSleigh, start: &[f64], options: &OrbitContinuationOptions) -> OrbitBranch {

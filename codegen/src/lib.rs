@@ -25,7 +25,7 @@ pub use interpret::Interpreted;
 pub use lower::Program;
 
 use model_spec::{Diagnostic, Spec};
-use sleigh_generated::ModelInfo;
+use sleigh_generated::{Locomotion, ModelInfo};
 use std::sync::Arc;
 
 #[derive(Debug)]
@@ -62,6 +62,7 @@ pub(crate) fn emit_type_name(name: &str) -> String {
 pub fn program(spec: &Spec) -> Result<Program, Diagnostic> {
     let derived = mechanics::derive(spec)?;
     let red = &spec.reduction;
+    let roles = &spec.locomotion;
     let state_names = red
         .state
         .iter()
@@ -84,6 +85,12 @@ pub fn program(spec: &Spec) -> Result<Program, Diagnostic> {
             .map(|(i, _)| spec.coordinates[*i].name.clone())
             .collect(),
         output_names: spec.outputs.iter().map(|o| o.name.clone()).collect(),
+        forcing_frequency: spec.forcing_frequency.as_ref().map(|p| p.name.clone()),
+        locomotion: Locomotion {
+            heading_rate: roles.heading_rate.as_ref().map(|n| n.name.clone()),
+            heading: roles.heading.as_ref().map(|n| n.name.clone()),
+            position: roles.position.as_ref().map(|p| p.clone().map(|n| n.name)),
+        },
         spec_hash: hash(&spec.source),
     };
     Ok(lower::lower(&derived, info))

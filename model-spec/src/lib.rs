@@ -37,6 +37,6 @@ pub use num_rational::BigRational;
 pub use parser::{ExprError, MAX_DEPTH, MAX_NESTING, MAX_TERMS, parse_expression};
 pub use span::Span;
 pub use spec::{
-    Body, Constraint, ConstraintForm, Definition, Force, Kinetic, Named, Output, Parameter, Reduction, Shape, Spec,
-    StateEntry,
+    Body, Constraint, ConstraintForm, Definition, Force, Kinetic, Locomotion, Named, Output, Parameter, Reduction,
+    Shape, Spec, StateEntry,
 };

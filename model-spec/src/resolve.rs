@@ -403,6 +403,7 @@ fn check_references(src: &Source<'_>, doc: &Document) -> R<References> {
             ),
         );
     }
+    check_roles(src, doc, &mut errors);
     errors.finish()?;
     Ok(References {
         forces,
@@ -410,6 +411,68 @@ fn check_references(src: &Source<'_>, doc: &Document) -> R<References> {
         kinematics: kinematics.into_iter().flatten().collect(),
         state,
     })
+}
+
+/// `[model] forcing_frequency` names a parameter; `[locomotion]` names a state component, a
+/// group coordinate and two distinct outputs.
+fn check_roles(src: &Source<'_>, doc: &Document, errors: &mut FirstError) {
+    let mut expect = |named: &Named, candidates: &[&str], place: &str, what: &str, plural: &str| {
+        if !candidates.contains(&named.name.as_str()) {
+            let help = if candidates.is_empty() {
+                format!("the spec has no {plural}: remove {place}")
+            } else {
+                not_found_help(&named.name, candidates, plural)
+            };
+            errors.push(
+                named.span,
+                src.error(
+                    named.span,
+                    format!("`{}` in {place} is not {} {what}", named.name, article(what)),
+                    Some(help),
+                ),
+            );
+        }
+    };
+    let parameters: Vec<&str> = doc.parameters.iter().map(|p| p.name.as_str()).collect();
+    if let Some(p) = &doc.forcing_frequency {
+        expect(p, &parameters, "[model] forcing_frequency", "parameter", "parameters");
+    }
+    let roles = &doc.locomotion;
+    if let Some(rate) = &roles.heading_rate {
+        let state: Vec<&str> = doc.reduction.state.iter().map(|s| s.name.as_str()).collect();
+        expect(
+            rate,
+            &state,
+            "[locomotion] heading_rate",
+            "state component",
+            "state components",
+        );
+    }
+    if let Some(heading) = &roles.heading {
+        let group: Vec<&str> = doc.reduction.group.iter().map(|g| g.name.as_str()).collect();
+        expect(
+            heading,
+            &group,
+            "[locomotion] heading",
+            "group coordinate",
+            "group coordinates",
+        );
+    }
+    if let Some([x, y]) = &roles.position {
+        let outputs: Vec<&str> = doc.outputs.iter().map(|o| o.name.as_str()).collect();
+        expect(x, &outputs, "[locomotion] position", "output", "outputs");
+        expect(y, &outputs, "[locomotion] position", "output", "outputs");
+        if x.name == y.name {
+            errors.push(
+                y.span,
+                src.error(
+                    y.span,
+                    format!("[locomotion] position names `{}` twice", y.name),
+                    Some("name the output of x, then the output of y: position = [\"px\", \"py\"]".into()),
+                ),
+            );
+        }
+    }
 }
 
 fn symbols(doc: &Document) -> BTreeMap<String, Sym> {
@@ -813,6 +876,7 @@ fn build(
         name: doc.name.name.clone(),
         name_span: doc.name.span,
         description: doc.description.clone(),
+        forcing_frequency: doc.forcing_frequency.clone(),
         parameters: doc.parameters.clone(),
         definitions,
         coordinates: doc.coordinates.clone(),
@@ -832,5 +896,6 @@ fn build(
             span: doc.reduction.span,
         },
         outputs,
+        locomotion: doc.locomotion.clone(),
     }
 }

@@ -15,7 +15,7 @@ use crate::diagnostic::{Diagnostic, Source};
 use crate::lexer::is_identifier;
 use crate::parser::parse_expression;
 use crate::span::Span;
-use crate::spec::{Named, Parameter};
+use crate::spec::{Locomotion, Named, Parameter};
 use crate::suggest::{closest, quoted_list};
 
 type R<T> = Result<T, Diagnostic>;
@@ -84,6 +84,7 @@ pub(crate) struct RawReduction {
 pub(crate) struct Document {
     pub name: Named,
     pub description: String,
+    pub forcing_frequency: Option<Named>,
     pub parameters: Vec<Parameter>,
     pub definitions: Vec<Item>,
     pub coordinates: Vec<Named>,
@@ -95,9 +96,18 @@ pub(crate) struct Document {
     pub forces: Vec<Item>,
     pub reduction: RawReduction,
     pub outputs: Vec<Item>,
+    /// Names unchecked; resolve checks them.
+    pub locomotion: Locomotion,
 }
 
-const SECTIONS: [&str; 11] = [
+/// The `[model]` section: the name, the description and the forcing frequency's parameter.
+struct ModelSection {
+    name: Named,
+    description: String,
+    forcing_frequency: Option<Named>,
+}
+
+const SECTIONS: [&str; 12] = [
     "model",
     "parameters",
     "definitions",
@@ -109,6 +119,7 @@ const SECTIONS: [&str; 11] = [
     "forces",
     "reduction",
     "outputs",
+    "locomotion",
 ];
 
 fn header(section: &str) -> String {
@@ -143,6 +154,7 @@ pub(crate) fn read(src: &Source<'_>) -> R<Document> {
             "forces" => sections.forces = reader.items(value, "[forces]", None)?,
             "reduction" => sections.reduction = Some(reader.reduction(value)?),
             "outputs" => sections.outputs = reader.items(value, "[outputs]", Some("output"))?,
+            "locomotion" => sections.locomotion = reader.locomotion(value)?,
             other => return Err(reader.unknown_section(key, other, value)),
         }
     }
@@ -151,7 +163,7 @@ pub(crate) fn read(src: &Source<'_>) -> R<Document> {
 
 #[derive(Default)]
 struct Sections {
-    model: Option<(Named, String)>,
+    model: Option<ModelSection>,
     parameters: Vec<Parameter>,
     definitions: Vec<Item>,
     coordinates: Option<Vec<Named>>,
@@ -162,6 +174,7 @@ struct Sections {
     forces: Vec<Item>,
     reduction: Option<RawReduction>,
     outputs: Vec<Item>,
+    locomotion: Locomotion,
 }
 
 struct Energy {
@@ -180,7 +193,12 @@ struct MassMatrix {
 /// sizes against the number of coordinates.
 fn assemble(src: &Source<'_>, s: Sections) -> R<Document> {
     let start = Span::default();
-    let Some((name, description)) = s.model else {
+    let Some(ModelSection {
+        name,
+        description,
+        forcing_frequency,
+    }) = s.model
+    else {
         return Err(src.error(
             start,
             "the spec has no [model] section",
@@ -276,6 +294,7 @@ fn assemble(src: &Source<'_>, s: Sections) -> R<Document> {
     Ok(Document {
         name,
         description,
+        forcing_frequency,
         parameters: s.parameters,
         definitions: s.definitions,
         coordinates,
@@ -286,6 +305,7 @@ fn assemble(src: &Source<'_>, s: Sections) -> R<Document> {
         forces: s.forces,
         reduction,
         outputs: s.outputs,
+        locomotion: s.locomotion,
     })
 }
 
@@ -564,10 +584,12 @@ impl Reader<'_> {
         }
     }
 
-    fn model(&self, v: &Value<'_>) -> R<(Named, String)> {
+    fn model(&self, v: &Value<'_>) -> R<ModelSection> {
+        const KEYS: [&str; 3] = ["name", "description", "forcing_frequency"];
         let table = self.table(v, "[model]")?;
         let mut name = None;
         let mut description = String::new();
+        let mut forcing_frequency = None;
         for (key, value) in ordered(table) {
             match key.name.as_ref() {
                 "name" => {
@@ -597,11 +619,51 @@ impl Reader<'_> {
                 "description" => {
                     description = self.string(value, "[model] description")?.to_string();
                 }
-                _ => return Err(self.unknown_key(key, "[model]", &["name", "description"])),
+                "forcing_frequency" => {
+                    forcing_frequency = Some(self.name(value, "[model] forcing_frequency")?);
+                }
+                _ => return Err(self.unknown_key(key, "[model]", &KEYS)),
             }
         }
         let name = name.ok_or_else(|| self.missing(v, "[model]", "name", "add name = \"my_model\" (snake_case)"))?;
-        Ok((name, description))
+        Ok(ModelSection {
+            name,
+            description,
+            forcing_frequency,
+        })
+    }
+
+    /// One name given as a string, where it is written.
+    fn name(&self, v: &Value<'_>, what: &str) -> R<Named> {
+        Ok(Named {
+            name: self.string(v, what)?.to_string(),
+            span: span(v.span),
+        })
+    }
+
+    fn locomotion(&self, v: &Value<'_>) -> R<Locomotion> {
+        const KEYS: [&str; 3] = ["heading_rate", "heading", "position"];
+        let table = self.table(v, "[locomotion]")?;
+        let mut roles = Locomotion::default();
+        for (key, value) in ordered(table) {
+            match key.name.as_ref() {
+                "heading_rate" => roles.heading_rate = Some(self.name(value, "[locomotion] heading_rate")?),
+                "heading" => roles.heading = Some(self.name(value, "[locomotion] heading")?),
+                "position" => {
+                    let names = self.names(value, "[locomotion] position", None)?;
+                    let Ok(pair) = <[Named; 2]>::try_from(names) else {
+                        return Err(self.error(
+                            span(value.span),
+                            "[locomotion] position must name two outputs",
+                            "write position = [\"px\", \"py\"]: the outputs that are the x and y of a point in the plane",
+                        ));
+                    };
+                    roles.position = Some(pair);
+                }
+                _ => return Err(self.unknown_key(key, "[locomotion]", &KEYS)),
+            }
+        }
+        Ok(roles)
     }
 
     fn parameters(&self, v: &Value<'_>) -> R<Vec<Parameter>> {

@@ -115,6 +115,20 @@ pub struct Output {
     pub span: Span,
 }
 
+/// The roles of a locomotion model's quantities (`[locomotion]`), each optional: which state
+/// component is the heading rate, which group coordinate the heading, which two outputs the
+/// position of a point in the plane. Summaries of orbits take the turning rate and the path
+/// from these, so that no name means anything by itself.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Locomotion {
+    /// A state component (a velocity or a shape variable).
+    pub heading_rate: Option<Named>,
+    /// A group coordinate.
+    pub heading: Option<Named>,
+    /// Two outputs, `(x, y)`.
+    pub position: Option<[Named; 2]>,
+}
+
 /// A parsed, name-checked spec. Mechanics-level checks (symmetry of M, quadratic T, W S = 0,
 /// ...) are not done here; later stages report them through [`Spec::diagnostic`].
 #[derive(Clone, Debug, PartialEq)]
@@ -125,6 +139,9 @@ pub struct Spec {
     pub name: String,
     pub name_span: Span,
     pub description: String,
+    /// The parameter that is the frequency `Omega` of the periodic forcing (`[model]
+    /// forcing_frequency`): the forcing period is `2 pi / Omega`.
+    pub forcing_frequency: Option<Named>,
     /// In file order.
     pub parameters: Vec<Parameter>,
     /// In dependency order: each uses only earlier ones. Among independent definitions, file
@@ -142,6 +159,7 @@ pub struct Spec {
     pub reduction: Reduction,
     /// In file order.
     pub outputs: Vec<Output>,
+    pub locomotion: Locomotion,
 }
 
 /// The largest spec file read: far above any real spec (the 64-link chain template is about

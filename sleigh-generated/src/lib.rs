@@ -23,7 +23,7 @@ pub mod assemble;
 pub mod linalg;
 mod model;
 
-pub use model::{Model, ModelInfo, Parts};
+pub use model::{Locomotion, Model, ModelInfo, Parts};
 
 /// A state slice as a fixed-size array, for generated code.
 ///

@@ -29,8 +29,23 @@ impl Default for Parts {
     }
 }
 
+/// The roles of a locomotion model's quantities, by name (the spec's `[locomotion]`): the
+/// analysis reads the turning rate and the path in the plane from these, never from a name
+/// such as `theta` itself. Each role is optional, and a summary reports only what its roles
+/// allow.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Locomotion {
+    /// A state component whose time average is the mean turning rate (the sleigh's `w1`).
+    pub heading_rate: Option<String>,
+    /// A group coordinate, the heading angle: its change over a period, per period, is the
+    /// mean turning rate when there is no `heading_rate`.
+    pub heading: Option<String>,
+    /// Two outputs, the `(x, y)` of a point of the body in the plane (the contact point).
+    pub position: Option<[String; 2]>,
+}
+
 /// What a model is: names, parameter defaults, the provenance of its equations.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct ModelInfo {
     /// snake_case model name from the spec.
     pub name: String,
@@ -47,6 +62,11 @@ pub struct ModelInfo {
     pub group_names: Vec<String>,
     /// Observables computed by [`Model::outputs`].
     pub output_names: Vec<String>,
+    /// The parameter that is the frequency `Omega` of the periodic forcing (period
+    /// `2 pi / Omega`), when the spec declares one (`[model] forcing_frequency`).
+    pub forcing_frequency: Option<String>,
+    /// Which quantities are the heading and the position in the plane.
+    pub locomotion: Locomotion,
     /// Hex hash of the spec text the equations were derived from.
     pub spec_hash: String,
 }
@@ -62,6 +82,14 @@ impl ModelInfo {
 
     pub fn state_index(&self, name: &str) -> Option<usize> {
         self.state_names.iter().position(|s| s == name)
+    }
+
+    pub fn group_index(&self, name: &str) -> Option<usize> {
+        self.group_names.iter().position(|s| s == name)
+    }
+
+    pub fn output_index(&self, name: &str) -> Option<usize> {
+        self.output_names.iter().position(|s| s == name)
     }
 }
 

@@ -244,9 +244,10 @@ pub struct OrbitArgs {
     /// Period in forcing periods K (period K 2 pi / Omega).
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
-    /// The forcing-frequency parameter.
-    #[arg(long = "forcing-param", default_value = "Omega")]
-    pub forcing_param: String,
+    /// The forcing-frequency parameter (default: the one the spec declares, `[model]
+    /// forcing_frequency`).
+    #[arg(long = "forcing-param")]
+    pub forcing_param: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -263,8 +264,8 @@ pub struct ContinueOrbitArgs {
     pub range: String,
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
-    #[arg(long = "forcing-param", default_value = "Omega")]
-    pub forcing_param: String,
+    #[arg(long = "forcing-param")]
+    pub forcing_param: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -288,8 +289,8 @@ pub struct ContinueBifurcationArgs {
     pub range2: String,
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
-    #[arg(long = "forcing-param", default_value = "Omega")]
-    pub forcing_param: String,
+    #[arg(long = "forcing-param")]
+    pub forcing_param: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -308,14 +309,15 @@ pub struct BasinArgs {
     /// Forcing periods to integrate before classifying.
     #[arg(long, default_value_t = 200, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
-    /// The state component whose mean over one period classifies the gait.
-    #[arg(long, default_value = "w1")]
-    pub observe: String,
+    /// The state component whose mean over one period classifies the gait (default: the heading
+    /// rate the spec declares, `[locomotion] heading_rate`).
+    #[arg(long)]
+    pub observe: Option<String>,
     /// |mean| above this is "turning".
     #[arg(long, default_value_t = 1.0)]
     pub threshold: f64,
-    #[arg(long = "forcing-param", default_value = "Omega")]
-    pub forcing_param: String,
+    #[arg(long = "forcing-param")]
+    pub forcing_param: Option<String>,
     /// Largest number of integration steps per cell; a cell that needs more is `failed` with
     /// the reason `step_limit`.
     #[arg(long = "max-steps", default_value_t = 100_000, value_parser = at_least_one, allow_negative_numbers = true)]

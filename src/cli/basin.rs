@@ -68,10 +68,11 @@ pub fn run(a: BasinArgs) -> Outcome {
     let (yn, ylo, yhi, ycount) = axis(&a.y, "--y")?;
     let (ix, iy) = (index(&xn, "--x")?, index(&yn, "--y")?);
     // The forcing first: without one, no other setting of a basin means anything.
-    let Some(omega) = info.parameter_index(&a.forcing_param).map(|k| model.params()[k]) else {
+    let forcing = orbit::forcing_param(&*model, a.forcing_param.as_deref())?;
+    let Some(omega) = info.parameter_index(&forcing).map(|k| model.params()[k]) else {
         return Err(Failure::Input(format!(
-            "model `{}` has no forcing-frequency parameter `{}`; a basin of gaits needs a periodically forced model (name its frequency with --forcing-param)",
-            info.name, a.forcing_param
+            "model `{}` has no forcing-frequency parameter `{forcing}`; a basin of gaits needs a periodically forced model (name its frequency with --forcing-param)",
+            info.name
         )));
     };
     if !(omega > 0.0) || a.periods == 0 {
@@ -79,8 +80,16 @@ pub fn run(a: BasinArgs) -> Outcome {
             "the forcing frequency must be positive and --periods at least 1".into(),
         ));
     }
-    orbit::check_forcing(&*model, &a.forcing_param, &base)?;
-    let observe = index(&a.observe, "--observe")?;
+    orbit::check_forcing(&*model, &forcing, &base)?;
+    let Some(observed) = a.observe.as_deref().or(info.locomotion.heading_rate.as_deref()) else {
+        return Err(Failure::Input(format!(
+            "--observe: model `{}` declares no heading rate ([locomotion] heading_rate in its spec); name the \
+             state component whose mean classifies the gait ({})",
+            info.name,
+            info.state_names.join(", ")
+        )));
+    };
+    let observe = index(observed, "--observe")?;
     if !(a.threshold.is_finite() && a.threshold >= 0.0) {
         return Err(Failure::Input(format!(
             "--threshold: {} must be a finite non-negative number",
@@ -102,11 +111,11 @@ pub fn run(a: BasinArgs) -> Outcome {
         model.params(),
         base,
         a.periods,
-        a.observe,
+        observed,
         a.threshold,
         a.max_steps
     );
-    let columns = vec![format!("mean_{}", a.observe), "gait".to_string(), "failure".to_string()];
+    let columns = vec![format!("mean_{observed}"), "gait".to_string(), "failure".to_string()];
     let sweep = Sweep::new(identity, grid, columns).map_err(|e| Failure::Input(e.to_string()))?;
     let period = 2.0 * std::f64::consts::PI / omega;
     let opts = Options {

@@ -30,10 +30,32 @@ fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
     Ok(loaded.model)
 }
 
-fn orbit_options(model: &dyn Model, guess: &[f64], periods: usize, forcing: &str) -> Result<OrbitOptions, Failure> {
+/// The forcing-frequency parameter: `--forcing-param`, else the one the model declares.
+pub fn forcing_param(model: &dyn Model, given: Option<&str>) -> Result<String, Failure> {
+    let info = model.info();
+    given
+        .or(info.forcing_frequency.as_deref())
+        .map(str::to_string)
+        .ok_or_else(|| {
+            Failure::Input(format!(
+                "model `{}` declares no forcing frequency ([model] forcing_frequency in its spec); name the \
+                 parameter that is one with --forcing-param ({})",
+                info.name,
+                info.parameter_names.join(", ")
+            ))
+        })
+}
+
+fn orbit_options(
+    model: &dyn Model,
+    guess: &[f64],
+    periods: usize,
+    forcing: Option<&str>,
+) -> Result<OrbitOptions, Failure> {
     if periods == 0 {
         return Err(Failure::Input("--periods: must be at least 1".into()));
     }
+    let forcing = &forcing_param(model, forcing)?;
     let Some(k) = model.info().parameter_index(forcing) else {
         return Err(Failure::Input(format!(
             "model `{}` has no forcing-frequency parameter `{forcing}`; name it with --forcing-param ({})",
@@ -143,7 +165,7 @@ fn pairs(v: &[[f64; 2]]) -> Value {
 pub fn run(a: OrbitArgs) -> Outcome {
     let model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
-    let options = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
+    let options = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let orbit = find_orbit(&*model, &guess, &options).map_err(failure)?;
     let r = OrbitReport::compute(&*model, &orbit).map_err(failure)?;
     if !a.model.json {
@@ -222,7 +244,7 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
             range.0, range.1, a.param
         )));
     }
-    let orbit = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
+    let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
         .with_range(range.0, range.1);
@@ -300,7 +322,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             )));
         }
     }
-    let orbit = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
+    let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let options = OrbitContinuationOptions::default()
         .with_orbit(orbit.clone())
         .with_range(range.0, range.1);

@@ -26,10 +26,10 @@ pub struct OrbitReport {
     pub newton_iterations: usize,
     pub residual: f64,
     /// Extra fields (allowed by the contract): the residual history, the accuracy warnings,
-    /// the turning rate.
+    /// the turning rate (null for a model whose spec declares no heading).
     pub residual_history: Vec<f64>,
     pub warnings: Vec<String>,
-    pub turning_rate: f64,
+    pub turning_rate: Option<f64>,
 }
 
 impl OrbitReport {

@@ -274,7 +274,10 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
         for (i, (a, o)) in found.iter().enumerate() {
             m.set_param(A_INDEX, *a);
             let s = summarize(&m, o, &SummaryOptions::default()).map_err(|e| cx.fail(e))?;
-            let gait = match s.gait {
+            let (Some(turning_rate), Some(gait)) = (s.turning_rate, &s.gait) else {
+                return Err(cx.fail("the sleigh's spec declares no heading ([locomotion])"));
+            };
+            let gait = match gait {
                 Gait::Straight => "straight on average".to_string(),
                 Gait::Turning { radius } => match radius {
                     Some(r) => format!("turning, radius {r:.3}"),
@@ -284,7 +287,7 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
             let _ = writeln!(
                 table,
                 "| {family} | {a:.1} | {} | [{:.3}, {:.3}] | {:.4} | {:.4} | {gait} |",
-                o.floquet.stable, s.energy_range[0], s.energy_range[1], s.mean[0], s.turning_rate
+                o.floquet.stable, s.energy_range[0], s.energy_range[1], s.mean[0], turning_rate
             );
             rows.push(vec![
                 if family == "straight" { 0.0 } else { 1.0 },
@@ -295,11 +298,11 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
                 s.mean[0],
                 s.mean[1],
                 s.mean[3],
-                s.turning_rate,
+                turning_rate,
             ]);
             let periods = if family == "straight" { 40 } else { 60 };
             let path = orbit_path(&m, o, periods, 40, &Options::with_tol(1e-10, 1e-12)).map_err(|e| cx.fail(e))?;
-            if let Some(xy) = path.contact_point() {
+            if let Some(xy) = path.position(&m.info().locomotion) {
                 let pts: Vec<(f64, f64)> = xy.iter().map(|p| (p[0], p[1])).collect();
                 let name = format!("A = {a:.1}");
                 if family == "straight" {

@@ -74,7 +74,7 @@
 //! #     name: "decay".into(), description: String::new(), state_names: vec!["x".into()],
 //! #     velocity_indices: vec![], parameter_names: vec!["k".into()], parameter_defaults: vec![1.0],
 //! #     parameter_docs: vec![String::new()], group_names: vec![], output_names: vec![],
-//! #     spec_hash: String::new(),
+//! #     spec_hash: String::new(), ..Default::default()
 //! # };
 //! // x' = -k x with k = 1: x(1) = e^-1, dx(1)/dx0 = e^-1, dx(1)/dk = -e^-1.
 //! let model = Decay(info, vec![1.0]);

@@ -72,6 +72,7 @@
 //! #     velocity_indices: vec![1], parameter_names: ["c", "k", "A", "Omega"].map(String::from).to_vec(),
 //! #     parameter_defaults: vec![0.3, 1.0, 0.7, 1.3], parameter_docs: vec![String::new(); 4],
 //! #     group_names: vec![], output_names: vec![], spec_hash: String::new(),
+//! #     forcing_frequency: Some("Omega".into()), ..Default::default()
 //! # };
 //! let (c, k, amp, w) = (0.3, 1.0, 0.7, 1.3);
 //! let model = Osc(info, vec![c, k, amp, w]);

@@ -11,8 +11,10 @@ pub struct OrbitOptions {
     /// `K >= 1`: the orbit is a fixed point of the map over `K` forcing periods (`K > 1`:
     /// subharmonics).
     pub periods: usize,
-    /// Name of the forcing-frequency parameter `Omega` (the forcing period is `2 pi / Omega`).
-    pub forcing_param: String,
+    /// Name of the forcing-frequency parameter `Omega` (the forcing period is `2 pi / Omega`);
+    /// `None` (the default) takes the one the model declares
+    /// ([`ModelInfo::forcing_frequency`](sleigh_generated::ModelInfo::forcing_frequency)).
+    pub forcing_param: Option<String>,
     /// Section time `t0`: the map is `xi(t0) -> xi(t0 + K T)`. The forcing phase at the section
     /// is `Omega t0`; `t0 = 0` keeps it fixed when `Omega` changes.
     pub t0: f64,
@@ -38,7 +40,7 @@ impl Default for OrbitOptions {
     fn default() -> Self {
         OrbitOptions {
             periods: 1,
-            forcing_param: "Omega".into(),
+            forcing_param: None,
             t0: 0.0,
             integration: Options::with_tol(1e-12, 1e-12),
             newton: NewtonOptions {
@@ -63,7 +65,7 @@ impl OrbitOptions {
     }
 
     pub fn with_forcing_param(mut self, name: impl Into<String>) -> Self {
-        self.forcing_param = name.into();
+        self.forcing_param = Some(name.into());
         self
     }
 

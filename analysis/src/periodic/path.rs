@@ -5,12 +5,12 @@
 //! for the sleigh); they follow from `q_G' = h(xi, q_G)` (`Model::group_rates`). The skew
 //! product `(xi, q_G)` is integrated as one system ([`crate::reconstruct::Reconstructed`]) with
 //! the same DOP853 and its dense output at the sample times, and `Model::outputs` (e.g. the
-//! contact point `px`, `py`) is evaluated at each sample.
+//! contact point in the plane) is evaluated at each sample.
 
 use super::error::OrbitError;
 use crate::integrate::{Integrator, Options};
 use crate::reconstruct::Reconstructed;
-use sleigh_generated::{Model, ModelInfo, Parts};
+use sleigh_generated::{Locomotion, Model, ModelInfo, Parts};
 
 /// A read-only view of a model, so that a borrowed model can be reconstructed without being
 /// moved. The reconstruction only evaluates it; it never changes its parameters or parts, so
@@ -85,11 +85,13 @@ pub struct Path {
 }
 
 impl Path {
-    /// The planar contact point `(px, py)` at each sample, when the model has outputs of these
-    /// names.
-    pub fn contact_point(&self) -> Option<Vec<[f64; 2]>> {
-        let ix = self.output_names.iter().position(|s| s == "px")?;
-        let iy = self.output_names.iter().position(|s| s == "py")?;
+    /// The point in the plane that `roles` names as the position (the model's own roles are
+    /// [`ModelInfo::locomotion`]) at each sample; `None` when they name none, or outputs this
+    /// path does not have.
+    pub fn position(&self, roles: &Locomotion) -> Option<Vec<[f64; 2]>> {
+        let [x, y] = roles.position.as_ref()?;
+        let ix = self.output_names.iter().position(|s| s == x)?;
+        let iy = self.output_names.iter().position(|s| s == y)?;
         Some(self.outputs.iter().map(|o| [o[ix], o[iy]]).collect())
     }
 }

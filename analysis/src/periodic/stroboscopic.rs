@@ -138,6 +138,24 @@ pub fn parameter_index<M: Model + ?Sized>(model: &M, name: &str) -> Result<usize
         })
 }
 
+/// The forcing-frequency parameter: the one the options name, else the one the model declares.
+fn forcing_param<'a, M: Model + ?Sized>(model: &'a M, options: &'a OrbitOptions) -> Result<&'a str, OrbitError> {
+    let info = model.info();
+    options
+        .forcing_param
+        .as_deref()
+        .or(info.forcing_frequency.as_deref())
+        .ok_or_else(|| {
+            OrbitError::invalid(format!(
+                "model `{}` declares no forcing frequency: name the parameter that is one ({}) with \
+                 OrbitOptions::with_forcing_param (--forcing-param on the command line), or declare it in the \
+                 spec as [model] forcing_frequency",
+                info.name,
+                info.parameter_names.join(", ")
+            ))
+        })
+}
+
 fn max_norm(v: &[f64]) -> f64 {
     v.iter()
         .fold(0.0, |m: f64, x| if x.is_nan() { f64::NAN } else { m.max(x.abs()) })
@@ -148,7 +166,7 @@ impl Stroboscopic {
     /// here, once).
     pub fn new<M: Model + ?Sized>(model: &M, options: &OrbitOptions) -> Result<Self, OrbitError> {
         options.validate().map_err(OrbitError::invalid)?;
-        let forcing = parameter_index(model, &options.forcing_param)?;
+        let forcing = parameter_index(model, forcing_param(model, options)?)?;
         Ok(Stroboscopic {
             integrator: Integrator::for_model(model),
             integration: options.integration,

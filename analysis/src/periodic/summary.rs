@@ -8,22 +8,25 @@
 //!   converges faster than any power of `1/N` (spectrally) for a smooth orbit;
 //! - energy range: the extreme samples of `E(xi(t_k))`, each refined by the vertex of the
 //!   parabola through it and its two neighbours (error `O(h^3)` instead of `O(h^2)`);
-//! - turning rate: the time average of the state component named `w1` when the model has one
-//!   (the sleigh's heading rate), otherwise of the rate of the group coordinate named `theta`,
-//!   otherwise of the first group coordinate's rate (its change over the period over the
-//!   period);
+//! - turning rate, from the model's locomotion roles ([`Locomotion`], the spec's
+//!   `[locomotion]`): the time average of the heading-rate state component when there is one,
+//!   otherwise the change of the heading (a group coordinate) over the return time, per return
+//!   time; none for a model with neither role (an oscillator does not turn);
 //! - heading change per return time `dtheta = turning rate x K T`, and the gait class: straight
 //!   on average when `|dtheta| <= straight_tol` (default `1e-6` rad: the heading returns to itself
 //!   after every period, so the averaged path is a straight line), turning otherwise; a turning
-//!   gait's mean radius is `mean speed / |turning rate|`, with the mean speed of the contact
-//!   point `(px, py)` (path length over the period, from the samples);
-//! - the path of the contact point over any number of periods ([`orbit_path`]).
+//!   gait's mean radius is `mean speed / |turning rate|`, with the mean speed of the point whose
+//!   position in the plane the roles name (path length over the period, from the samples);
+//! - the path of that point over any number of periods ([`orbit_path`]).
+//!
+//! No name means anything by itself: a state called `w1` is the heading rate only if the roles
+//! say so (in a three-link sleigh `w1` is a joint rate).
 
 use super::error::OrbitError;
 use super::path::{Path, reconstruct_path};
 use super::shooting::Orbit;
 use crate::integrate::Options;
-use sleigh_generated::Model;
+use sleigh_generated::{Locomotion, Model, ModelInfo};
 
 /// Settings of [`summarize`].
 #[derive(Clone, Debug, PartialEq)]
@@ -33,6 +36,9 @@ pub struct SummaryOptions {
     /// Heading change per return time below which the gait is straight (rad).
     pub straight_tol: f64,
     pub integration: Options,
+    /// The roles to read the heading and the position from; `None` (the default) takes the
+    /// model's ([`ModelInfo::locomotion`]).
+    pub locomotion: Option<Locomotion>,
 }
 
 impl Default for SummaryOptions {
@@ -41,6 +47,7 @@ impl Default for SummaryOptions {
             samples: 256,
             straight_tol: 1e-6,
             integration: Options::with_tol(1e-12, 1e-12),
+            locomotion: None,
         }
     }
 }
@@ -50,7 +57,7 @@ impl Default for SummaryOptions {
 pub enum Gait {
     Straight,
     Turning {
-        /// `mean speed / |turning rate|`, when the model has outputs `px`, `py`.
+        /// `mean speed / |turning rate|`, when the roles name a position.
         radius: Option<f64>,
     },
 }
@@ -62,17 +69,56 @@ pub struct OrbitSummary {
     pub energy_range: [f64; 2],
     /// Time average of each state component.
     pub mean: Vec<f64>,
-    /// Mean turning rate (see the module doc for its source).
-    pub turning_rate: f64,
-    /// What the turning rate is the mean of: `"w1"`, or a group coordinate's name, or empty
-    /// when the model has neither.
-    pub turning_source: String,
+    /// Mean turning rate (see the module doc for its source), when the roles name a heading
+    /// rate or a heading.
+    pub turning_rate: Option<f64>,
+    /// What the turning rate is the mean of: the heading-rate state component, or the heading.
+    pub turning_source: Option<String>,
     /// Heading change per return time.
-    pub heading_change: f64,
-    /// Mean speed of the contact point `(px, py)`, if the model has these outputs.
+    pub heading_change: Option<f64>,
+    /// Mean speed of the point the roles name as the position, if they name one.
     pub mean_speed: Option<f64>,
-    pub gait: Gait,
+    /// The gait class, when there is a turning rate.
+    pub gait: Option<Gait>,
     pub samples: usize,
+}
+
+/// The roles as indices: the heading-rate state component, the heading group coordinate.
+struct Roles {
+    heading_rate: Option<usize>,
+    heading: Option<usize>,
+}
+
+/// Looks up every role of `roles` in `info`; a name the model does not have is an error, not
+/// a missing number.
+fn resolve_roles(info: &ModelInfo, roles: &Locomotion) -> Result<Roles, OrbitError> {
+    let find = |name: Option<&str>, index: fn(&ModelInfo, &str) -> Option<usize>, role: &str, what: &str| {
+        name.map(|n| {
+            index(info, n).ok_or_else(|| {
+                OrbitError::invalid(format!(
+                    "the locomotion role {role} `{n}` is not {what} of model `{}`",
+                    info.name
+                ))
+            })
+        })
+        .transpose()
+    };
+    let heading_rate = find(
+        roles.heading_rate.as_deref(),
+        ModelInfo::state_index,
+        "heading_rate",
+        "a state component",
+    )?;
+    let heading = find(
+        roles.heading.as_deref(),
+        ModelInfo::group_index,
+        "heading",
+        "a group coordinate",
+    )?;
+    for name in roles.position.iter().flatten() {
+        find(Some(name), ModelInfo::output_index, "position", "an output")?;
+    }
+    Ok(Roles { heading_rate, heading })
 }
 
 /// Samples over one return time (`samples + 1` points, both ends).
@@ -117,6 +163,9 @@ pub fn summarize<M: Model + ?Sized>(
     if options.samples < 3 {
         return Err(OrbitError::invalid("an orbit summary needs at least 3 samples"));
     }
+    let info = model.info();
+    let locomotion = options.locomotion.as_ref().unwrap_or(&info.locomotion);
+    let roles = resolve_roles(info, locomotion)?;
     let path = sample_orbit(model, orbit, options)?;
     let n = model.dim();
     let count = options.samples;
@@ -139,36 +188,30 @@ pub fn summarize<M: Model + ?Sized>(
     let energy: Vec<f64> = states.iter().map(|s| model.energy(s)).collect();
     let energy_range = [refined_extreme(&energy, false), refined_extreme(&energy, true)];
 
-    let info = model.info();
-    let (turning_rate, turning_source) = if let Some(i) = info.state_index("w1") {
-        (mean[i], "w1".to_string())
-    } else {
-        let g = info
-            .group_names
-            .iter()
-            .position(|s| s == "theta")
-            .or(if info.group_names.is_empty() { None } else { Some(0) });
-        match g {
-            Some(g) => {
-                let first = path.group.first().map_or(0.0, |v| v[g]);
-                let last = path.group.last().map_or(0.0, |v| v[g]);
-                ((last - first) / orbit.period, info.group_names[g].clone())
-            }
-            None => (0.0, String::new()),
+    let turning = match (roles.heading_rate, roles.heading) {
+        (Some(i), _) => Some((mean[i], info.state_names[i].clone())),
+        (None, Some(g)) => {
+            let first = path.group.first().map_or(0.0, |v| v[g]);
+            let last = path.group.last().map_or(0.0, |v| v[g]);
+            Some(((last - first) / orbit.period, info.group_names[g].clone()))
         }
+        (None, None) => None,
     };
-    let heading_change = turning_rate * orbit.period;
-    let mean_speed = path.contact_point().map(|p| {
+    let (turning_rate, turning_source) = turning.unzip();
+    let heading_change = turning_rate.map(|w| w * orbit.period);
+    let mean_speed = path.position(locomotion).map(|p| {
         let length: f64 = p.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
         length / orbit.period
     });
-    let gait = if heading_change.abs() <= options.straight_tol {
-        Gait::Straight
-    } else {
-        Gait::Turning {
-            radius: mean_speed.map(|v| v / turning_rate.abs()),
+    let gait = turning_rate.zip(heading_change).map(|(rate, change)| {
+        if change.abs() <= options.straight_tol {
+            Gait::Straight
+        } else {
+            Gait::Turning {
+                radius: mean_speed.map(|v| v / rate.abs()),
+            }
         }
-    };
+    });
     Ok(OrbitSummary {
         energy_range,
         mean,

@@ -15,7 +15,10 @@ pub fn info(name: &str, states: &[&str], params: &[(&str, f64)], outputs: &[&str
         parameter_docs: params.iter().map(|p| format!("parameter {}", p.0)).collect(),
         group_names: vec![],
         output_names: outputs.iter().map(|s| s.to_string()).collect(),
+        // The test models that are forced call their forcing frequency Omega.
+        forcing_frequency: params.iter().any(|p| p.0 == "Omega").then(|| "Omega".into()),
         spec_hash: "test".into(),
+        ..ModelInfo::default()
     }
 }
 

@@ -9,7 +9,7 @@
 //! Jacobian is by central differences of `rhs` (this test model only).
 #![allow(dead_code)]
 
-use sleigh_generated::{Model, ModelInfo, Parts};
+use sleigh_generated::{Locomotion, Model, ModelInfo, Parts};
 
 pub const EPS: usize = 0;
 pub const GAMMA: usize = 1;
@@ -63,6 +63,12 @@ impl Sleigh {
             parameter_docs: names.iter().map(|s| format!("parameter {s}")).collect(),
             group_names: ["x", "y", "theta"].iter().map(|s| s.to_string()).collect(),
             output_names: vec![],
+            forcing_frequency: Some("Omega".into()),
+            locomotion: Locomotion {
+                heading_rate: Some("w1".into()),
+                heading: Some("theta".into()),
+                position: None,
+            },
             spec_hash: "test".into(),
         };
         Sleigh {

@@ -40,7 +40,10 @@ impl<F: Field> Simple<F> {
             parameter_docs: field.params().iter().map(|s| format!("parameter {s}")).collect(),
             group_names: vec![],
             output_names: vec![],
+            // The test fields that are forced call their forcing frequency Omega.
+            forcing_frequency: field.params().contains(&"Omega").then(|| "Omega".into()),
             spec_hash: "test".into(),
+            ..ModelInfo::default()
         };
         Simple {
             info,

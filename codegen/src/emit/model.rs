@@ -32,6 +32,33 @@ fn strings(v: &[String]) -> TokenStream {
     quote!(vec![#(#v.to_string()),*])
 }
 
+fn optional<T>(v: &Option<T>, some: impl Fn(&T) -> TokenStream) -> TokenStream {
+    match v {
+        Some(x) => {
+            let x = some(x);
+            quote!(Some(#x))
+        }
+        None => quote!(None),
+    }
+}
+
+/// `forcing_frequency` and `locomotion` of the `ModelInfo` literal.
+fn roles(info: &sleigh_generated::ModelInfo) -> (TokenStream, TokenStream) {
+    let name = |s: &String| quote!(#s.to_string());
+    let forcing = optional(&info.forcing_frequency, name);
+    let roles = &info.locomotion;
+    let heading_rate = optional(&roles.heading_rate, name);
+    let heading = optional(&roles.heading, name);
+    let position = optional(&roles.position, |[x, y]| quote!([#x.to_string(), #y.to_string()]));
+    // By its full path: a model may be named `locomotion`, and the module imports its type.
+    let locomotion = quote!(sleigh_generated::Locomotion {
+        heading_rate: #heading_rate,
+        heading: #heading,
+        position: #position,
+    });
+    (forcing, locomotion)
+}
+
 /// A kernel function: inputs it reads, then one `&mut [f64; len]` per output array.
 fn kernel_fn(name: &str, kernel: &Kernel, dim: usize, params: usize, constants: usize, groups: usize) -> TokenStream {
     let fname = format_ident!("{}", name);
@@ -171,6 +198,7 @@ fn tokens(program: &Program) -> TokenStream {
     let param_docs = strings(&info.parameter_docs);
     let group_names = strings(&info.group_names);
     let output_names = strings(&info.output_names);
+    let (forcing_frequency, locomotion) = roles(info);
 
     let constants_fn = kernel_fn("kernel_constants", &program.constants, dim, np, nk, ng);
     let forces_fn = kernel_fn("kernel_forces", &program.forces, dim, np, nk, ng);
@@ -383,6 +411,8 @@ fn tokens(program: &Program) -> TokenStream {
                     parameter_docs: #param_docs,
                     group_names: #group_names,
                     output_names: #output_names,
+                    forcing_frequency: #forcing_frequency,
+                    locomotion: #locomotion,
                     spec_hash: #hash.to_string(),
                 })
             }
