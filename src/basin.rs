@@ -48,14 +48,20 @@ pub struct BasinAxis {
 pub struct BasinSettings {
     /// The state every start is made from.
     pub base: Vec<f64>,
+    /// The first axis of the grid (the columns of a map).
     pub x: BasinAxis,
+    /// The second axis of the grid.
     pub y: BasinAxis,
     /// Forcing periods integrated before the average.
     pub periods: usize,
-    /// The state component averaged.
-    pub observe: String,
+    /// The state component averaged; `None`: the model's declared heading rate
+    /// (`[locomotion] heading_rate`).
+    pub observe: Option<String>,
+    /// A mean of magnitude above this is a turning gait, else a straight one.
     pub threshold: f64,
-    pub forcing_param: String,
+    /// The forcing-frequency parameter; `None`: the model's declared one
+    /// (`[model] forcing_frequency`).
+    pub forcing_param: Option<String>,
     /// Integration steps per cell at most.
     pub max_steps: usize,
 }
@@ -170,11 +176,11 @@ impl Basin {
         check_axis(&settings.y, &naming("y"))?;
         let axes = [index(&settings.x.state, "x")?, index(&settings.y.state, "y")?];
         // The forcing first: without one, no other setting of a basin means anything.
-        let Some(omega) = info.parameter_index(&settings.forcing_param).map(|k| model.params()[k]) else {
+        let forcing = forcing::forcing_param(model, settings.forcing_param.as_deref(), &naming("forcing_param"))?;
+        let Some(omega) = info.parameter_index(&forcing).map(|k| model.params()[k]) else {
             return Err(BasinError::Input(format!(
-                "model `{}` has no forcing-frequency parameter `{}`; a basin of gaits needs a periodically forced model (name its frequency with {})",
+                "model `{}` has no forcing-frequency parameter `{forcing}`; a basin of gaits needs a periodically forced model (name its frequency with {})",
                 info.name,
-                settings.forcing_param,
                 naming("forcing_param")
             )));
         };
@@ -184,8 +190,17 @@ impl Basin {
                 naming("periods")
             )));
         }
-        forcing::check_forcing(model, &settings.forcing_param, &settings.base, &naming("forcing_param"))?;
-        let observe = index(&settings.observe, "observe")?;
+        forcing::check_forcing(model, &forcing, &settings.base, &naming("forcing_param"))?;
+        let Some(observed) = settings.observe.clone().or(info.locomotion.heading_rate.clone()) else {
+            return Err(BasinError::Input(format!(
+                "{}: model `{}` declares no heading rate ([locomotion] heading_rate in its spec); name the \
+                 state component whose mean classifies the gait ({})",
+                naming("observe"),
+                info.name,
+                info.state_names.join(", ")
+            )));
+        };
+        let observe = index(&observed, "observe")?;
         if !(settings.threshold.is_finite() && settings.threshold >= 0.0) {
             return Err(BasinError::Input(format!(
                 "{}: {} must be a finite non-negative number",
@@ -211,15 +226,11 @@ impl Basin {
             model.params(),
             settings.base,
             settings.periods,
-            settings.observe,
+            observed,
             settings.threshold,
             settings.max_steps
         );
-        let columns = vec![
-            format!("mean_{}", settings.observe),
-            "gait".to_string(),
-            "failure".to_string(),
-        ];
+        let columns = vec![format!("mean_{observed}"), "gait".to_string(), "failure".to_string()];
         let sweep = Sweep::new(identity, grid, columns).map_err(invalid)?;
         Ok(Basin {
             settings,

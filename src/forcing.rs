@@ -34,13 +34,31 @@ impl fmt::Display for ForcingError {
 
 impl std::error::Error for ForcingError {}
 
-/// The orbit options of a `periods`-periodic orbit forced through the parameter `forcing`,
-/// after [`check_forcing`] at `guess` and the check that the period is resolvable.
+/// The forcing-frequency parameter: the one `given` by the caller, else the one the model
+/// declares (`[model] forcing_frequency` in its spec).
+pub fn forcing_param(model: &dyn Model, given: Option<&str>, flag: &str) -> Result<String, ForcingError> {
+    let info = model.info();
+    given
+        .or(info.forcing_frequency.as_deref())
+        .map(str::to_string)
+        .ok_or_else(|| {
+            ForcingError::Input(format!(
+                "model `{}` declares no forcing frequency ([model] forcing_frequency in its spec); name the \
+                 parameter that is one with {flag} ({})",
+                info.name,
+                info.parameter_names.join(", ")
+            ))
+        })
+}
+
+/// The orbit options of a `periods`-periodic orbit forced through the parameter `forcing`
+/// (or the model's declared one, [`forcing_param`]), after [`check_forcing`] at `guess` and the
+/// check that the period is resolvable.
 pub fn orbit_options(
     model: &dyn Model,
     guess: &[f64],
     periods: usize,
-    forcing: &str,
+    forcing: Option<&str>,
     flag: &str,
 ) -> Result<OrbitOptions, ForcingError> {
     if periods == 0 {
@@ -48,6 +66,7 @@ pub fn orbit_options(
             "the number of forcing periods K must be at least 1".into(),
         ));
     }
+    let forcing = &forcing_param(model, forcing, flag)?;
     let Some(k) = model.info().parameter_index(forcing) else {
         return Err(ForcingError::Input(format!(
             "model `{}` has no forcing-frequency parameter `{forcing}`; name it with {flag} ({})",

@@ -7,9 +7,11 @@
 //! - [`forcing`]: the checks of a forcing-frequency parameter before a stroboscopic computation;
 //! - [`overrides`]: parsing of `--set` and state arguments;
 //! - [`basin`]: basins of gaits on a grid of starts, the cells of `sleigh basin`;
-//! - [`figures`]: declarative plots rendered to PNG and SVG with a bundled font;
+//! - [`figures`]: declarative plots rendered to PNG and SVG with a bundled font (feature
+//!   `figures`, on by default, as is [`reproduce`], the study that draws them);
 //! - [`sweep`]: parallel grids split into shards for job arrays, and their merge;
-//! - [`progress`]: progress of long work on stderr, drawn only on a terminal.
+//! - [`progress`]: progress of long work on stderr, drawn only on a terminal;
+//! - [`report`]: results in the shape of the command line's JSON, shared with the Python front.
 //!
 //! The analysis is the crate `sleigh-analysis`, the spec format `model-spec` and the code
 //! generator (and interpreter) `codegen`; every model implements [`Model`]. The user
@@ -44,12 +46,15 @@ extern crate self as sleigh;
 pub mod basin;
 pub mod chain;
 pub mod cli;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod forcing;
 pub mod fuzzing;
 pub mod output_file;
 pub mod overrides;
 pub mod progress;
+pub mod report;
+#[cfg(feature = "figures")]
 pub mod reproduce;
 pub mod source;
 pub mod sweep;

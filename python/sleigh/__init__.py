@@ -103,7 +103,7 @@ class SpecialPoint:
     note: Optional[str]
     branch_param: str
     periods: int
-    forcing_param: str
+    forcing_param: Optional[str]
 
 
 @dataclass(frozen=True)
@@ -215,7 +215,7 @@ def simulate(
 
 
 def find_orbit(
-    model: Model, guess: Sequence[float], periods: int = 1, forcing_param: str = "Omega"
+    model: Model, guess: Sequence[float], periods: int = 1, forcing_param: Optional[str] = None
 ) -> Orbit:
     """The ``periods``-periodic orbit of the forced system near ``guess``: a fixed point of
     the stroboscopic map over ``periods`` forcing periods ``2 pi / forcing_param``, by Newton
@@ -229,7 +229,7 @@ def continue_orbit(
     param: str,
     range: Range,
     periods: int = 1,
-    forcing_param: str = "Omega",
+    forcing_param: Optional[str] = None,
 ) -> OrbitBranch:
     """The branch of the orbit near ``guess`` continued in ``param`` over ``range`` (which
     must contain the current value) by pseudo-arclength continuation, with its special points
@@ -303,9 +303,9 @@ def basin_shard(
     tasks: int = 1,
     threads: int = 1,
     periods: int = 200,
-    observe: str = "w1",
+    observe: Optional[str] = None,
     threshold: float = 1.0,
-    forcing_param: str = "Omega",
+    forcing_param: Optional[str] = None,
     max_steps: int = 100_000,
 ) -> str:
     """Task ``task_id`` of ``tasks`` of a basin map, as the text of its shard file

@@ -45,14 +45,14 @@ def simulate(
     atol: float = 1e-12,
     max_steps: int = 10_000_000,
 ) -> Dict[str, Any]: ...
-def find_orbit(model: Model, guess: ArrayLike, periods: int = 1, forcing_param: str = "Omega") -> Dict[str, Any]: ...
+def find_orbit(model: Model, guess: ArrayLike, periods: int = 1, forcing_param: Optional[str] = None) -> Dict[str, Any]: ...
 def continue_orbit(
     model: Model,
     guess: ArrayLike,
     param: str,
     range: Tuple[float, float],
     periods: int = 1,
-    forcing_param: str = "Omega",
+    forcing_param: Optional[str] = None,
 ) -> Dict[str, Any]: ...
 def continue_bifurcation(
     model: Model,
@@ -64,7 +64,7 @@ def continue_bifurcation(
     range: Tuple[float, float],
     range2: Tuple[float, float],
     periods: int = 1,
-    forcing_param: str = "Omega",
+    forcing_param: Optional[str] = None,
 ) -> Dict[str, Any]: ...
 def equilibria(model: Model, energy: float, shape_box: Optional[Tuple[float, float]] = None) -> List[Dict[str, Any]]: ...
 def continue_equilibria(
@@ -84,9 +84,9 @@ def basin_shard(
     tasks: int = 1,
     threads: int = 1,
     periods: int = 200,
-    observe: str = "w1",
+    observe: Optional[str] = None,
     threshold: float = 1.0,
-    forcing_param: str = "Omega",
+    forcing_param: Optional[str] = None,
     max_steps: int = 100_000,
 ) -> Tuple[str, Optional[str]]: ...
 def merge_shards(shards: List[str]) -> str: ...

@@ -7,13 +7,13 @@
 use model_spec::Diagnostic;
 use sleigh::basin::{Basin, BasinAxis, BasinError, BasinSettings};
 use sleigh::forcing::{self, ForcingError};
+use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh::sweep::{self, Task};
 use sleigh_analysis::equilibria::{
     EquilibriumBranch, EquilibriumError, FamilyOptions, FamilyParameter, SearchOptions, SearchReport,
     continue_equilibria as analysis_continue_equilibria, continue_equilibrium, find_equilibria, polish_equilibrium,
 };
 use sleigh_analysis::integrate::{IntegrationError, Integrator, Options};
-use sleigh_analysis::periodic::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh_analysis::periodic::{
     CurveKind, CurveOptions, OrbitContinuationOptions, OrbitError, continue_bifurcation as analysis_bifurcation,
     continue_orbit as analysis_continue_orbit, find_orbit as analysis_find_orbit,
@@ -202,7 +202,7 @@ pub fn find_orbit(
     model: &dyn Model,
     guess: &[f64],
     periods: usize,
-    forcing_param: &str,
+    forcing_param: Option<&str>,
 ) -> Result<OrbitReport, Failure> {
     let options = forcing::orbit_options(model, guess, periods, forcing_param, "forcing_param=")?;
     let orbit = analysis_find_orbit(model, guess, &options)?;
@@ -243,7 +243,7 @@ pub fn continue_orbit(
     param: &str,
     range: (f64, f64),
     periods: usize,
-    forcing_param: &str,
+    forcing_param: Option<&str>,
 ) -> Result<OrbitBranchResult, Failure> {
     check_range(model, param, range, "range")?;
     let orbit = forcing::orbit_options(model, guess, periods, forcing_param, "forcing_param=")?;
@@ -276,12 +276,12 @@ pub fn continue_bifurcation(
     range: (f64, f64),
     range2: (f64, f64),
     periods: usize,
-    forcing_param: &str,
+    forcing_param: Option<&str>,
 ) -> Result<(String, ContinueBifurcationReport), Failure> {
     let kind = match start.kind {
-        "LP" => CurveKind::Fold,
-        "PD" => CurveKind::Flip,
-        "NS" => CurveKind::NeimarkSacker,
+        "LP" => CurveKind::LP,
+        "PD" => CurveKind::PD,
+        "NS" => CurveKind::NS,
         other => {
             return Err(Failure::Input(format!(
                 "a curve starts at an LP, PD or NS point, not at a `{other}` point"
@@ -297,7 +297,13 @@ pub fn continue_bifurcation(
     check_range(model, param2, range2, "range2")?;
     let orbit = forcing::orbit_options(model, start.state0, periods, forcing_param, "forcing_param=")?;
     let options = CurveOptions::default().with_orbit(orbit).with_ranges(range, range2);
-    let curve = analysis_bifurcation(model, start.state0, start.value, kind, start.param, param2, &options)?;
+    let from = sleigh_analysis::periodic::CurveStart {
+        kind,
+        param: start.param.to_string(),
+        value: start.value,
+        state0: start.state0.to_vec(),
+    };
+    let curve = analysis_bifurcation(model, &from, param2, &options)?;
     Ok((curve.kind.label().to_string(), ContinueBifurcationReport::new(&curve)))
 }
 
@@ -330,17 +336,7 @@ pub fn continue_equilibria(
     start: Option<&[f64]>,
     shape_box: Option<(f64, f64)>,
 ) -> Result<Vec<EquilibriumBranch>, Failure> {
-    let parameter = match model.info().parameter_index(param) {
-        Some(k) => FamilyParameter::Model(k),
-        None if param == "E" || param == "energy" => FamilyParameter::Energy,
-        None => {
-            return Err(Failure::Input(format!(
-                "param: `{param}` is not a parameter of `{}` ({}) nor `energy`",
-                model.info().name,
-                model.info().parameter_names.join(", ")
-            )));
-        }
-    };
+    let parameter = FamilyParameter::named(&*model, param).map_err(|e| Failure::Input(format!("param: {e}")))?;
     let p0 = match parameter {
         FamilyParameter::Model(k) => model.params()[k],
         FamilyParameter::Energy => energy,
@@ -351,17 +347,15 @@ pub fn continue_equilibria(
             range.0, range.1
         )));
     }
-    let options = FamilyOptions::default();
+    let options = FamilyOptions::default().with_range(range.0, range.1);
     Ok(match start {
         Some(guess) => {
             let eq = polish_equilibrium(model, guess, energy, &Default::default(), options.stability_tol)?;
-            vec![continue_equilibrium(
-                model, &eq.state, energy, parameter, range, &options,
-            )?]
+            vec![continue_equilibrium(model, &eq.state, energy, param, &options)?]
         }
         None => {
             let search = search_options(model, shape_box)?;
-            analysis_continue_equilibria(model, energy, parameter, range, &search, &options)?
+            analysis_continue_equilibria(model, energy, param, &search, &options)?
         }
     })
 }
@@ -375,9 +369,9 @@ pub fn basin_shard(
     x: BasinAxis,
     y: BasinAxis,
     periods: usize,
-    observe: &str,
+    observe: Option<&str>,
     threshold: f64,
-    forcing_param: &str,
+    forcing_param: Option<&str>,
     max_steps: usize,
     task: (usize, usize),
     threads: usize,
@@ -387,9 +381,9 @@ pub fn basin_shard(
         x,
         y,
         periods,
-        observe: observe.to_string(),
+        observe: observe.map(str::to_string),
         threshold,
-        forcing_param: forcing_param.to_string(),
+        forcing_param: forcing_param.map(str::to_string),
         max_steps,
     };
     let basin = Basin::new(model, settings, keyword)?;

@@ -12,8 +12,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use sleigh::basin::BasinAxis;
+use sleigh::report::PointReport;
 use sleigh_analysis::equilibria::EquilibriumBranch;
-use sleigh_analysis::periodic::report::PointReport;
 
 fn range(r: (f64, f64), what: &str) -> PyResult<(f64, f64)> {
     if !(r.0.is_finite() && r.1.is_finite() && r.0 < r.1) {
@@ -84,13 +84,13 @@ pub fn simulate<'py>(
 
 /// `sleigh orbit`: the `periods`-periodic orbit near `guess` by Newton shooting.
 #[pyfunction]
-#[pyo3(signature = (model, guess, periods = 1, forcing_param = "Omega"))]
+#[pyo3(signature = (model, guess, periods = 1, forcing_param = None))]
 pub fn find_orbit<'py>(
     py: Python<'py>,
     model: &Model,
     guess: &Bound<'py, PyAny>,
     periods: usize,
-    forcing_param: &str,
+    forcing_param: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let inner = model.instance();
     let guess = arrays::state(guess, "guess", inner.info())?;
@@ -132,7 +132,7 @@ fn points_dict<'py>(py: Python<'py>, points: &[PointReport], dim: usize) -> PyRe
 /// `sleigh continue-orbit`: the branch through the orbit near `guess`, continued in `param`
 /// over `range`, with its special points.
 #[pyfunction]
-#[pyo3(signature = (model, guess, param, range, periods = 1, forcing_param = "Omega"))]
+#[pyo3(signature = (model, guess, param, range, periods = 1, forcing_param = None))]
 pub fn continue_orbit<'py>(
     py: Python<'py>,
     model: &Model,
@@ -140,7 +140,7 @@ pub fn continue_orbit<'py>(
     param: &str,
     range: (f64, f64),
     periods: usize,
-    forcing_param: &str,
+    forcing_param: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let inner = model.instance();
     let dim = inner.dim();
@@ -172,7 +172,7 @@ pub fn continue_orbit<'py>(
 /// `sleigh continue-bifurcation` from the special point (`kind` LP, PD or NS at
 /// `param = value`, orbit `state0`) of a branch: its curve in `(param, param2)`.
 #[pyfunction]
-#[pyo3(signature = (model, kind, param, value, state0, param2, range, range2, periods = 1, forcing_param = "Omega"))]
+#[pyo3(signature = (model, kind, param, value, state0, param2, range, range2, periods = 1, forcing_param = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn continue_bifurcation<'py>(
     py: Python<'py>,
@@ -185,7 +185,7 @@ pub fn continue_bifurcation<'py>(
     range: (f64, f64),
     range2: (f64, f64),
     periods: usize,
-    forcing_param: &str,
+    forcing_param: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let inner = model.instance();
     let dim = inner.dim();
@@ -216,7 +216,7 @@ pub fn continue_bifurcation<'py>(
     )?;
     let rows: Vec<&[[f64; 2]]> = c.iter().map(|p| p.multipliers.as_slice()).collect();
     d.set_item("multipliers", arrays::complex_rows(py, &rows, m)?)?;
-    let optional = |f: fn(&sleigh_analysis::periodic::report::CurvePointReport) -> Option<f64>| {
+    let optional = |f: fn(&sleigh::report::CurvePointReport) -> Option<f64>| {
         c.iter()
             .all(|p| f(p).is_some())
             .then(|| c.iter().map(|p| f(p).unwrap_or(f64::NAN)).collect::<Vec<_>>())
@@ -335,7 +335,7 @@ pub fn continue_equilibria<'py>(
 /// `sleigh basin --task-id I --tasks N`: one shard of a basin map, as the text of its shard
 /// file, and the warning about failed cells (or `None`).
 #[pyfunction]
-#[pyo3(signature = (model, base, x, y, task_id = 0, tasks = 1, threads = 1, periods = 200, observe = "w1", threshold = 1.0, forcing_param = "Omega", max_steps = 100_000))]
+#[pyo3(signature = (model, base, x, y, task_id = 0, tasks = 1, threads = 1, periods = 200, observe = None, threshold = 1.0, forcing_param = None, max_steps = 100_000))]
 #[allow(clippy::too_many_arguments)]
 pub fn basin_shard<'py>(
     py: Python<'py>,
@@ -347,9 +347,9 @@ pub fn basin_shard<'py>(
     tasks: usize,
     threads: usize,
     periods: usize,
-    observe: &str,
+    observe: Option<&str>,
     threshold: f64,
-    forcing_param: &str,
+    forcing_param: Option<&str>,
     max_steps: usize,
 ) -> PyResult<(String, Option<String>)> {
     let inner = model.instance();

@@ -7,9 +7,9 @@ use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::forcing::{self, ForcingError};
+use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh::{overrides, source};
 use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation_from};
-use sleigh_analysis::periodic::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh_analysis::periodic::{
     OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
 };
@@ -29,7 +29,12 @@ fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
     Ok(loaded.model)
 }
 
-fn orbit_options(model: &dyn Model, guess: &[f64], periods: usize, forcing: &str) -> Result<OrbitOptions, Failure> {
+fn orbit_options(
+    model: &dyn Model,
+    guess: &[f64],
+    periods: usize,
+    forcing: Option<&str>,
+) -> Result<OrbitOptions, Failure> {
     forcing::orbit_options(model, guess, periods, forcing, "--forcing-param").map_err(forcing_failure)
 }
 
@@ -47,7 +52,7 @@ fn pairs(v: &[[f64; 2]]) -> Value {
 pub fn run(a: OrbitArgs) -> Outcome {
     let model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
-    let options = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
+    let options = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let orbit = find_orbit(&*model, &guess, &options).map_err(failure)?;
     let r = OrbitReport::compute(&*model, &orbit).map_err(failure)?;
     if !a.model.json {
@@ -126,7 +131,7 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
             range.0, range.1, a.param
         )));
     }
-    let orbit = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
+    let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
         .with_range(range.0, range.1);
@@ -204,7 +209,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             )));
         }
     }
-    let orbit = orbit_options(&*model, &guess, a.periods, &a.forcing_param)?;
+    let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let options = OrbitContinuationOptions::default()
         .with_orbit(orbit.clone())
         .with_range(range.0, range.1);

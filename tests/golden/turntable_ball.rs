@@ -30,9 +30,11 @@ impl Default for TurntableBallParams {
 impl TurntableBallParams {
     /// Parameter names, in the spec's order.
     pub const NAMES: [&'static str; 4] = ["m", "r", "I", "Omega"];
+    /// The values as an array, in the order of `NAMES`.
     pub fn to_array(&self) -> [f64; 4] {
         [self.m, self.r, self.I, self.Omega]
     }
+    /// The parameters from their values in the order of `NAMES`.
     pub fn from_array(v: &[f64; 4]) -> Self {
         TurntableBallParams {
             m: v[0],
@@ -60,6 +62,8 @@ impl TurntableBall {
     pub const DIM: usize = 5;
     /// Hash of the spec text these equations were generated from.
     pub const SPEC_HASH: &'static str = "b32f593428440af5";
+    /// The model at `params`, every force part included; the parameter-only
+    /// subexpressions are computed here, once.
     pub fn new(params: TurntableBallParams) -> Self {
         let params = params.to_array();
         TurntableBall {
@@ -68,6 +72,7 @@ impl TurntableBall {
             parts: Parts::ALL,
         }
     }
+    /// The current parameter values.
     pub fn parameters(&self) -> TurntableBallParams {
         TurntableBallParams::from_array(&self.params)
     }
@@ -98,6 +103,12 @@ impl TurntableBall {
             ],
             group_names: vec!["phi".to_string(), "theta".to_string(), "psi".to_string()],
             output_names: vec![],
+            forcing_frequency: None,
+            locomotion: sleigh_generated::Locomotion {
+                heading_rate: None,
+                heading: None,
+                position: None,
+            },
             spec_hash: "b32f593428440af5".to_string(),
         })
     }
@@ -106,6 +117,7 @@ impl TurntableBall {
     /// `(a, b, j)` of the nonzero entries of `d N_vv[a][b] / d xi_j`.
     const DN_INDEX: [(usize, usize, usize); 0] = [];
     #[inline(always)]
+    #[allow(clippy::type_complexity)]
     fn forces(
         &self,
         t: f64,
@@ -386,7 +398,7 @@ impl Model for TurntableBall {
         }
         for (a, &i) in Self::VELOCITY.iter().enumerate() {
             for (b, &j) in Self::VELOCITY.iter().enumerate() {
-                out[i * 5 + j] = n[a * 3 + b];
+                out[i * 5 + j] = n[a * Self::VELOCITY.len() + b];
             }
         }
     }

@@ -28,7 +28,6 @@
 //!   resonances, fold-NS and flip-NS points on NS curves ([`codim2`]).
 //! - Summaries ([`summary`], [`path`]): energy range, time averages, turning rate, gait class,
 //!   and the path in the plane from the reconstruction equations.
-//! - The results in the shape of the command line's JSON ([`report`]).
 //!
 //! # Example: the forced, damped linear oscillator
 //!
@@ -73,6 +72,7 @@
 //! #     velocity_indices: vec![1], parameter_names: ["c", "k", "A", "Omega"].map(String::from).to_vec(),
 //! #     parameter_defaults: vec![0.3, 1.0, 0.7, 1.3], parameter_docs: vec![String::new(); 4],
 //! #     group_names: vec![], output_names: vec![], spec_hash: String::new(),
+//! #     forcing_frequency: Some("Omega".into()), ..Default::default()
 //! # };
 //! let (c, k, amp, w) = (0.3, 1.0, 0.7, 1.3);
 //! let model = Osc(info, vec![c, k, amp, w]);
@@ -103,7 +103,6 @@ pub mod neimark_sacker;
 pub mod options;
 pub mod path;
 pub mod problem;
-pub mod report;
 pub mod shooting;
 pub mod stroboscopic;
 pub mod summary;
@@ -128,10 +127,6 @@ pub use neimark_sacker::{NeimarkSacker, refine_neimark_sacker};
 pub use options::OrbitOptions;
 pub use path::{Path, reconstruct_path};
 pub use problem::OrbitProblem;
-pub use report::{
-    ContinueBifurcationReport, ContinueOrbitReport, CurvePointReport, CurveSpecialReport, OrbitReport, PointReport,
-    SpecialReport,
-};
 pub use shooting::{Orbit, find_orbit, find_orbit_with};
 pub use stroboscopic::{MapEval, Stroboscopic};
 pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize};

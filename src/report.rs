@@ -1,13 +1,12 @@
 //! The results in the shape of the command line's JSON (docs/cli.md): `orbit`,
 //! `continue-orbit` and `continue-bifurcation`. Field names are the contract (complex numbers
 //! are `[re, im]`); the `type` field of a special point is [`SpecialReport::kind`] (a Rust
-//! keyword otherwise), its label the string to print. Serialization is the command line's.
+//! keyword otherwise), its label the string to print. Serialization is the command line's; the
+//! Python front builds its results from the same reports, so both give the same numbers.
 
-use super::branch::{OrbitBranch, OrbitSpecialPoint};
-use super::codim2::BifurcationCurve;
-use super::error::OrbitError;
-use super::shooting::Orbit;
-use super::summary::{OrbitSummary, SummaryOptions, summarize};
+use sleigh_analysis::periodic::{
+    BifurcationCurve, Orbit, OrbitBranch, OrbitError, OrbitSpecialPoint, OrbitSummary, SummaryOptions, summarize,
+};
 use sleigh_generated::Model;
 
 fn pairs(m: &[(f64, f64)]) -> Vec<[f64; 2]> {
@@ -28,10 +27,10 @@ pub struct OrbitReport {
     pub newton_iterations: usize,
     pub residual: f64,
     /// Extra fields (allowed by the contract): the residual history, the accuracy warnings,
-    /// the turning rate.
+    /// the turning rate (null for a model whose spec declares no heading).
     pub residual_history: Vec<f64>,
     pub warnings: Vec<String>,
-    pub turning_rate: f64,
+    pub turning_rate: Option<f64>,
 }
 
 impl OrbitReport {
