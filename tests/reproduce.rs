@@ -172,5 +172,224 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
         back.len() > 100 && back.iter().all(|r| r[2].abs() < 1.0),
         "straight after the switch"
     );
+
+    // Every figure of the study the report describes has its counterpart, named in a caption.
+    let described: Vec<&str> = report
+        .lines()
+        .filter(|l| l.starts_with("| Fig. ") && !l.contains("the sources do not say"))
+        .map(|l| l.split('|').nth(1).unwrap().trim())
+        .collect();
+    assert!(described.len() >= 4, "{described:?}");
+    for fig in described {
+        let name = format!("{fig} of the study");
+        assert!(
+            report.lines().any(|l| l.starts_with("![") && l.contains(&name)),
+            "no counterpart of {fig}"
+        );
+    }
+    study_table_agrees_with_the_commands(&dir, &report, eqs, &v);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Decimals of a printed number.
+fn decimals(printed: &str) -> usize {
+    printed.split_once('.').map_or(0, |(_, f)| f.len())
+}
+
+/// The table "the study and this reproduction" (data/study_comparison.json, the rows of the
+/// report): its numbers are those the commands print for the same computations, and each
+/// verdict says "agrees" exactly when ours rounds to the printed value.
+fn study_table_agrees_with_the_commands(dir: &Path, report: &str, equilibria: &[Value], omega_branch: &Value) {
+    let table: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("data/study_comparison.json")).unwrap()).unwrap();
+    let entries = table.as_array().unwrap();
+    let find = |part: &str| -> Vec<&Value> {
+        entries
+            .iter()
+            .filter(|r| r["quantity"].as_str().unwrap().contains(part))
+            .collect()
+    };
+    for r in entries {
+        let (printed, verdict) = (r["printed"].as_str().unwrap(), r["verdict"].as_str().unwrap());
+        assert!(report.contains(verdict), "the report shows the verdict {verdict}");
+        let rounds = |x: f64| format!("{x:.*}", decimals(printed)) == printed;
+        let agrees = match &r["ours"] {
+            Value::Number(x) => rounds(x.as_f64().unwrap()),
+            Value::Array(ends) => ends.iter().all(|x| rounds(x.as_f64().unwrap())),
+            _ => false,
+        };
+        assert_eq!(verdict == "agrees to the printed digits", agrees, "{r}");
+        if let Value::Object(claim) = &r["ours"] {
+            assert_eq!(verdict == "holds", claim["holds"] == true, "{r}");
+        }
+    }
+    let number = |r: &Value| r["ours"].as_f64().unwrap();
+    let state = |e: &Value| -> Vec<f64> {
+        e["state"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+
+    // Im mu_1 at E = 300: the stable buckled equilibrium of `sleigh equilibria`.
+    let buckled = equilibria
+        .iter()
+        .find(|e| e["stable"] == true && state(e)[1] > 1.0 && state(e)[3] > 0.0)
+        .unwrap();
+    let im = buckled["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c[1].as_f64().unwrap().abs())
+        .fold(0.0, f64::max);
+    assert!(close(number(find("Im μ1")[0]), im));
+
+    // The folds eps_l(E): `sleigh continue-equilibria` in eps from the same stable buckled
+    // equilibrium of each level.
+    let folds = find("fold ε_l(E)");
+    assert_eq!(folds.len(), 4);
+    for (row, energy) in folds.iter().zip(["100", "200", "300", "400"]) {
+        let (_, out, _) = sleigh(&["equilibria", "two_link_sleigh", "--energy", energy, "--json"]);
+        let v: Value = serde_json::from_str(&out).unwrap();
+        let start = v["equilibria"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["stable"] == true && state(e)[1] > 1.0 && state(e)[3] > 0.0)
+            .map(state)
+            .unwrap();
+        let start: Vec<String> = start.iter().map(|x| format!("{x:?}")).collect();
+        let start = format!("--start={}", start.join(","));
+        let args = [
+            "continue-equilibria",
+            "two_link_sleigh",
+            "--energy",
+            energy,
+            "--param",
+            "eps",
+            "--range",
+            "0.005:0.28",
+            &start,
+            "--json",
+        ];
+        let (code, out, err) = sleigh(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        let lp = v["branches"][0]["special_points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["type"] == "LP")
+            .unwrap();
+        assert!(
+            close(number(row), lp["param"].as_f64().unwrap()),
+            "eps_l at E = {energy}"
+        );
+    }
+
+    // The stability window: recomputed from the JSON branch of `continue-orbit`: the stretch of
+    // stable points through Omega = 21, each end bounded by the special point nearest (in the
+    // state) to the step from its last stable point to the first unstable one.
+    let points = omega_branch["points"].as_array().unwrap();
+    let special = omega_branch["special_points"].as_array().unwrap();
+    let vector = |v: &Value| -> Vec<f64> { v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+    let start = points
+        .iter()
+        .position(|p| p["param"].as_f64().unwrap() == 21.0)
+        .unwrap();
+    let stable = |i: usize| points[i]["stable"] == true;
+    let (mut lo, mut hi) = (start, start);
+    while lo > 0 && stable(lo - 1) {
+        lo -= 1;
+    }
+    while hi + 1 < points.len() && stable(hi + 1) {
+        hi += 1;
+    }
+    let between = |i: usize, j: usize| -> f64 {
+        let (a, b) = (vector(&points[i]["state0"]), vector(&points[j]["state0"]));
+        let distance = |s: &Value| -> f64 {
+            let x = vector(&s["state0"]);
+            (0..x.len()).map(|k| (x[k] - a[k]).abs() + (x[k] - b[k]).abs()).sum()
+        };
+        let s = special
+            .iter()
+            .filter(|s| s["type"] != "EP")
+            .min_by(|x, y| distance(x).total_cmp(&distance(y)))
+            .unwrap();
+        s["param"].as_f64().unwrap()
+    };
+    let window = [between(lo, lo - 1), between(hi, hi + 1)];
+    let (lower, upper) = (
+        find("lower end of the stability window"),
+        find("upper end of the stability window"),
+    );
+    assert!(close(number(lower[0]), window[0].min(window[1])));
+    assert!(close(number(upper[0]), window[0].max(window[1])));
+
+    // The end of the buckled family in A: the fold `continue-orbit --param A` finds from the
+    // same orbit, and the energy of the A = 1.4 cycle as `sleigh orbit` prints it.
+    let guess: Vec<String> = points[start]["state0"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| format!("{:?}", x.as_f64().unwrap()))
+        .collect();
+    let guess = format!("--guess={}", guess.join(","));
+    let (code, out, err) = sleigh(&[
+        "continue-orbit",
+        "two_link_sleigh",
+        &guess,
+        "--param",
+        "A",
+        "--range",
+        "0.5:1.5",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let fold = v["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["type"] == "LP")
+        .unwrap();
+    let ours = rows(&dir.join("data/buckled_a_special_points.csv"));
+    let end = ours.iter().find(|r| r[2] == 1.0).unwrap();
+    assert!(close(end[0], fold["param"].as_f64().unwrap()));
+    assert!(report.contains(&format!("ends at a fold in A at A = {:.6}", end[0])));
+    let near = v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["stable"] == true)
+        .min_by(|a, b| {
+            (a["param"].as_f64().unwrap() - 1.4)
+                .abs()
+                .total_cmp(&(b["param"].as_f64().unwrap() - 1.4).abs())
+        })
+        .unwrap();
+    let guess: Vec<String> = near["state0"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| format!("{:?}", x.as_f64().unwrap()))
+        .collect();
+    let guess = format!("--guess={}", guess.join(","));
+    let (code, out, err) = sleigh(&["orbit", "two_link_sleigh", &guess, "--set", "A=1.4", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let energy = find("A = 1.4")[0]["ours"].as_array().unwrap();
+    for (a, b) in energy.iter().zip(v["energy_range"].as_array().unwrap()) {
+        assert!(
+            (a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-9 * 317.0,
+            "energy at A = 1.4: {a} vs {b}"
+        );
+    }
+
+    // The Fig. 8 run: the claim's verdict is what its data show at the end.
+    let run = rows(&dir.join("data/fig8_run.csv"));
+    let fell = run.iter().rev().take(20).all(|r| r[2].abs() < 1.0);
+    assert_eq!(find("Fig. 8")[0]["ours"]["holds"] == true, fell);
 }

@@ -1,7 +1,8 @@
 //! The output directory, progress reporting and error type shared by the steps.
 
 use super::Options;
-use crate::figures::{Figure, FigureError};
+use super::study::Printed;
+use crate::figures::{Figure, FigureError, Panels, Saved};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -45,6 +46,8 @@ pub struct Section {
 pub struct Context {
     pub out: PathBuf,
     pub options: Options,
+    /// The study's printed numbers met so far, with ours beside them (see study.rs).
+    pub study: Vec<Printed>,
     started: Instant,
     step_name: String,
 }
@@ -71,6 +74,7 @@ impl Context {
         Ok(Context {
             out: options.out.clone(),
             options: options.clone(),
+            study: Vec::new(),
             started: Instant::now(),
             step_name: String::new(),
         })
@@ -124,12 +128,24 @@ impl Context {
 
     /// Writes `figures/stem.{png,svg}` and returns the markdown that embeds it.
     pub fn figure(&self, stem: &str, figure: &Figure, caption: &str) -> Result<String, ReproduceError> {
-        figure
-            .save(&self.out.join("figures"), stem)
-            .map_err(|error| ReproduceError::Figure {
-                name: stem.to_string(),
-                error,
-            })?;
+        self.embed(stem, caption, |dir| figure.save(dir, stem))
+    }
+
+    /// [`Context::figure`] for a grid of panels.
+    pub fn panels(&self, stem: &str, panels: &Panels, caption: &str) -> Result<String, ReproduceError> {
+        self.embed(stem, caption, |dir| panels.save(dir, stem))
+    }
+
+    fn embed(
+        &self,
+        stem: &str,
+        caption: &str,
+        save: impl FnOnce(&Path) -> Result<Saved, FigureError>,
+    ) -> Result<String, ReproduceError> {
+        save(&self.out.join("figures")).map_err(|error| ReproduceError::Figure {
+            name: stem.to_string(),
+            error,
+        })?;
         Ok(format!(
             "![{caption}](figures/{stem}.png)\n\n*{caption}* ([SVG](figures/{stem}.svg))\n\n"
         ))

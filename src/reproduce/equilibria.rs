@@ -2,6 +2,7 @@
 //! their stability on the level, and the buckled families against eps with their folds.
 
 use super::context::{Context, ReproduceError, csv};
+use super::study::{Ours, Printed, Reason};
 use crate::figures::{Figure, Marker, RefLine, Series, branch};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::branch::{EquilibriumBranch, FamilyOptions, continue_equilibrium};
@@ -10,6 +11,28 @@ use sleigh_analysis::equilibria::family::FamilyParameter;
 use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_generated::Model;
 use std::fmt::Write;
+
+/// The buckled angle delta* > 0 of the study's scaling: cos(delta*) = -(m1 b + m2 a)/(m2 d),
+/// with m1 = b = eps, m2 = d = 1 - eps, a = 2 eps.
+fn buckled_angle(eps: f64) -> f64 {
+    (-(eps * eps + (1.0 - eps) * 2.0 * eps) / ((1.0 - eps) * (1.0 - eps))).acos()
+}
+
+/// The locus of the buckled fixed points of the conservative system turning left, as points
+/// (u, w1, delta) at the given w1 > 0: delta = delta*, w2 = 0, and g3 = 0 gives
+/// u = -(m2 a d sin(delta) w1^2 + K delta) / (m2 d cos(delta) w1) (g1 and g2 vanish for every
+/// (u, w1) at delta*). `params` are the model's (eps first, alpha fourth).
+pub(super) fn buckled_locus(params: &[f64], w1: impl IntoIterator<Item = f64>) -> Vec<[f64; 3]> {
+    let (eps, alpha) = (params[0], params[3]);
+    let (m2, a, d, k) = (1.0 - eps, 2.0 * eps, 1.0 - eps, alpha * alpha);
+    let delta = buckled_angle(eps);
+    w1.into_iter()
+        .map(|w| {
+            let u = -(m2 * a * d * delta.sin() * w * w + k * delta) / (m2 * d * delta.cos() * w);
+            [u, w, delta]
+        })
+        .collect()
+}
 
 /// Largest real part of a spectrum.
 fn leading(ev: &[(f64, f64)]) -> f64 {
@@ -129,8 +152,7 @@ pub fn buckled(cx: &mut Context) -> Result<String, ReproduceError> {
     let mut counts = String::new();
     for &energy in &energies {
         let report = find_equilibria(&mut m, energy, &SearchOptions::default()).map_err(|e| cx.fail(e))?;
-        let eps = m.params()[0];
-        let delta_star = (-(eps * eps + (1.0 - eps) * 2.0 * eps) / ((1.0 - eps) * (1.0 - eps))).acos();
+        let delta_star = buckled_angle(m.params()[0]);
         for e in &report.equilibria {
             if e.state[1] != 0.0 {
                 closed_form_error = closed_form_error.max((e.state[3].abs() - delta_star).abs());
@@ -145,6 +167,23 @@ pub fn buckled(cx: &mut Context) -> Result<String, ReproduceError> {
             .iter()
             .find(|e| e.stable && e.state[0] > 0.0 && e.state[3] > 0.0)
             .ok_or_else(|| cx.fail(format!("no stable buckled equilibrium at E = {energy}")))?;
+        if energy == 300.0 {
+            let frequency = |e: &[(f64, f64)]| e.iter().map(|e| e.1.abs()).fold(0.0, f64::max);
+            let straight = report
+                .equilibria
+                .iter()
+                .find(|e| e.stable && e.state[1] == 0.0)
+                .map_or(f64::NAN, |e| frequency(&e.eigenvalues));
+            cx.study.push(Printed {
+                quantity: "natural frequency Im μ1 at E = 300 (buckled equilibria: the complex pair of the stable buckled equilibrium)".into(),
+                printed: "20.8".into(),
+                ours: Ours::Number(frequency(&start.eigenvalues)),
+                reason: Reason::Definition,
+                note: format!(
+                    "the source does not say of which equilibrium; the forward straight motion's pair has Im λ = {straight:.4}"
+                ),
+            });
+        }
         let branch = continue_equilibrium(
             &mut m,
             &start.state,
@@ -164,6 +203,20 @@ pub fn buckled(cx: &mut Context) -> Result<String, ReproduceError> {
     );
     let mut folds = String::new();
     let mut hopf = String::new();
+    for (f, printed) in families.iter().zip(["0.134", "0.053", "0.034", "0.025"]) {
+        if let Some(lp) = f.branch.special_points.iter().find(|s| s.kind.label() == "LP") {
+            cx.study.push(Printed {
+                quantity: format!(
+                    "fold ε_l(E) of the buckled equilibria at E = {} (buckled equilibria)",
+                    f.energy
+                ),
+                printed: printed.into(),
+                ours: Ours::Number(lp.param),
+                reason: Reason::Erratum,
+                note: String::new(),
+            });
+        }
+    }
     for (i, f) in families.iter().enumerate() {
         let name = format!("E = {}", f.energy);
         let pts = &f.branch.points;

@@ -4,10 +4,12 @@
 //! Each step is one file: it computes, writes its data (CSV/JSON under `data/`) and figures
 //! (PNG and SVG under `figures/`), and returns a section of `report.md`.
 
+mod coexistence;
 mod context;
 mod equilibria;
 pub mod orbits;
 mod report;
+mod study;
 mod switching;
 mod torus;
 
@@ -45,7 +47,14 @@ pub fn run(options: &Options) -> Result<PathBuf, ReproduceError> {
         sections.push(cx.step("stepping the forcing frequency over time", |cx| {
             switching::in_time(cx, g)
         })?);
+        sections.push(
+            cx.step("the gaits above the window: Fig. 8 of the study at Omega = 25", |cx| {
+                coexistence::above_window(cx, g)
+            })?,
+        );
     }
     sections.push(cx.step("basins of the gaits", switching::basin)?);
+    // First in the report: what a reader holding the study looks for.
+    sections.insert(0, cx.step("the study and this reproduction", study::table)?);
     report::write(&cx, &sections)
 }

@@ -4,7 +4,9 @@
 //! the plane, and the fold curve in (Omega, A).
 
 use super::context::{Context, ReproduceError, csv};
-use crate::figures::{Figure, Legend, Marker, RefLine, Series, branch as stability_branch};
+use super::equilibria::buckled_locus;
+use super::study::{Ours, Printed, Reason};
+use crate::figures::{Figure, Legend, Marker, Panels, RefLine, Series, Style, branch as stability_branch};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
@@ -25,6 +27,9 @@ pub struct Gaits {
     pub straight: Orbit,
     pub buckled: Orbit,
     pub branch: OrbitBranch,
+    /// The stable buckled equilibrium of the conservative system at E = 300 turning left, from
+    /// which the buckled gait was reached.
+    pub buckled_start: Vec<f64>,
 }
 
 /// Settles onto an attracting orbit: integrate `periods` forcing periods from `x0`, then Newton.
@@ -49,24 +54,75 @@ fn fmt_moduli(m: &[(f64, f64)]) -> String {
         .join(", ")
 }
 
-/// The parameter intervals of the maximal runs of stable points along the branch.
-pub(super) fn stable_runs(branch: &OrbitBranch) -> String {
-    let mut runs: Vec<(f64, f64)> = Vec::new();
-    let mut open: Option<(f64, f64)> = None;
-    for p in &branch.points {
-        match (&mut open, p.stable) {
-            (Some(r), true) => r.1 = p.param,
-            (None, true) => open = Some((p.param, p.param)),
-            (Some(r), false) => {
-                runs.push(*r);
-                open = None;
-            }
-            (None, false) => {}
+/// A maximal stable stretch of a branch, in the branch's order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct StableStretch {
+    /// The parameter at either end: the special point at which the stability changes, or the
+    /// last stable point when none was located there (or the branch ends).
+    pub from: f64,
+    pub to: f64,
+    /// Both ends are located special points.
+    pub located: bool,
+    /// The stretch holds the branch's start orbit.
+    pub has_start: bool,
+}
+
+/// The parameter of the special point between points `i` and `j` of the branch (adjacent, of
+/// different stability) nearest to point `i` in arclength.
+fn change_between(branch: &OrbitBranch, i: usize, j: usize) -> Option<f64> {
+    let (a, b) = (branch.points[i].arclength, branch.points[j].arclength);
+    branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind != OrbitSpecialKind::EP && s.arclength >= a.min(b) && s.arclength <= a.max(b))
+        .min_by(|x, y| (x.arclength - a).abs().total_cmp(&(y.arclength - a).abs()))
+        .map(|s| s.param)
+}
+
+/// The stable stretches of a branch, each bounded by the special points where its stability
+/// changes (not by its nearest continuation points, which may lie a step away).
+pub(super) fn stable_stretches(branch: &OrbitBranch) -> Vec<StableStretch> {
+    let n = branch.points.len();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if !branch.points[i].stable {
+            i += 1;
+            continue;
         }
+        let mut j = i;
+        while j + 1 < n && branch.points[j + 1].stable {
+            j += 1;
+        }
+        let from = if i > 0 { change_between(branch, i, i - 1) } else { None };
+        let to = if j + 1 < n {
+            change_between(branch, j, j + 1)
+        } else {
+            None
+        };
+        out.push(StableStretch {
+            from: from.unwrap_or(branch.points[i].param),
+            to: to.unwrap_or(branch.points[j].param),
+            located: from.is_some() && to.is_some(),
+            has_start: (i..=j).contains(&branch.start_index),
+        });
+        i = j + 1;
     }
-    runs.extend(open);
-    runs.iter()
-        .map(|(a, b)| format!("Ω from {a:.4} to {b:.4}"))
+    out
+}
+
+/// The stable stretches of the branch as text.
+pub(super) fn stable_runs(branch: &OrbitBranch) -> String {
+    stable_stretches(branch)
+        .iter()
+        .map(|r| {
+            let end = if r.located {
+                ""
+            } else {
+                " (an end at the last stable point: no special point located there)"
+            };
+            format!("Ω from {:.4} to {:.4}{end}", r.from, r.to)
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -123,7 +179,6 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
     }
     plane = plane.with(Series::dots("μ", cloud, 0));
     let mut table = String::new();
-    let mut window = (f64::NEG_INFINITY, f64::INFINITY);
     for s in &branch.special_points {
         if s.kind == OrbitSpecialKind::EP {
             continue;
@@ -134,11 +189,6 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
             if (c.0.hypot(c.1) - 1.0).abs() < 1e-6 {
                 plane = plane.with_marker(Marker::new(c.0, c.1, s.kind.label()));
             }
-        }
-        if s.param < 21.0 {
-            window.0 = window.0.max(s.param);
-        } else {
-            window.1 = window.1.min(s.param);
         }
         let _ = writeln!(
             table,
@@ -167,6 +217,38 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     cx.write("data/buckled_omega_branch.csv", &csv(&header, &rows))?;
 
+    let stretches = stable_stretches(&branch);
+    let Some(window) = stretches.iter().find(|r| r.has_start).copied() else {
+        return Err(cx.fail("the turning gait at Ω = 21 is unstable: no stability window"));
+    };
+    // The next stable stretch in the branch's order, past the upper end of the window.
+    let beyond = stretches
+        .iter()
+        .skip_while(|r| !r.has_start)
+        .nth(1)
+        .filter(|r| r.to > window.to);
+    let window_note = |end: &str| {
+        let mut note = format!(
+            "ours: the {end} end of the stable stretch through Ω = 21, the special point where a multiplier leaves the unit circle; the source does not say how the study located it"
+        );
+        if let (Some(b), "upper") = (beyond, end) {
+            let _ = write!(
+                note,
+                "; past it the branch folds back and is stable again from Ω = {:.4} to {:.4}, so a stable turning gait exists there too",
+                b.from, b.to
+            );
+        }
+        note
+    };
+    for (printed, ours, end) in [("18.71", window.from, "lower"), ("24.65", window.to, "upper")] {
+        cx.study.push(Printed {
+            quantity: format!("the {end} end of the stability window of the turning gait at A = 1 (the Omega branch)"),
+            printed: printed.into(),
+            ours: Ours::Number(ours),
+            reason: Reason::Definition,
+            note: window_note(end),
+        });
+    }
     let mut body = String::new();
     let describe = |o: &Orbit| {
         format!(
@@ -202,17 +284,18 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
          to the unit circle, and located by their extended systems; {} points (integrated at rtol {:.0e}, the special \
          points at {:.0e}), largest Liouville defect on the branch {:.1e} absolute (|det M - exp ∫tr J|), {:.1e} \
          relative (the relative error of the smallest multiplier, about 5e-8, which does not bear on stability).\n\n| type | Ω | |μ| | stable | how located |\n|---|---|---|---|---|\n{table}\n\
-         Stable stretches of the branch (in the order of the branch): {}. The special points nearest to Ω = 21 \
-         are at **{:.6}** and **{:.6}**; below the lower fold no T-periodic turning orbit exists (see the run \
-         with a stepped Ω below).\n",
+         Stable stretches of the branch (in the order of the branch, each bounded by the special points where \
+         the stability changes): {}. The stability window, the stable stretch through Ω = 21, runs from \
+         **{:.6}** to **{:.6}**; below the lower fold no T-periodic turning orbit exists (see the run with a \
+         stepped Ω below).\n",
         branch.points.len(),
         options.point_tolerances().rtol,
         options.orbit.integration.tol.rtol,
         branch.max_liouville_defect_absolute(),
         branch.max_liouville_defect(),
         stable_runs(&branch),
-        window.0,
-        window.1
+        window.from,
+        window.to
     );
     body += &cx.figure(
         "floquet_moduli_omega",
@@ -230,22 +313,96 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
             straight,
             buckled,
             branch,
+            buckled_start: b0,
         },
     ))
 }
 
-/// Both gait families for A = 0.8 ... 1.4 at Omega = 21: summaries, (u, w1) projections, paths.
+/// The state's names, and the pairs of its components (u, w1, delta) drawn as projections.
+const STATE: [&str; 4] = ["u", "w1", "w2", "δ"];
+const PROJECTIONS: [(usize, usize); 3] = [(0, 1), (0, 3), (1, 3)];
+
+/// Both gait families for A = 0.8 ... 1.4 at Omega = 21: summaries, (u, w1, delta) projections,
+/// paths.
 pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError> {
     let mut m = TwoLinkSleigh::default();
+    // The buckled family continued in A at Omega = 21 from A = 1, down to where it ends.
+    let a_options = OrbitContinuationOptions::default().with_range(0.5, 1.5);
+    let a_branch = continue_orbit_from(&mut m, &gaits.buckled.state0, "A", &a_options).map_err(|e| cx.fail(e))?;
+    let a_end = a_branch
+        .special_points
+        .iter()
+        .min_by(|x, y| x.param.total_cmp(&y.param))
+        .cloned()
+        .ok_or_else(|| cx.fail("the A branch of the buckled gait has no end point"))?;
+    let mut a_table = String::new();
+    for s in &a_branch.special_points {
+        let _ = writeln!(
+            a_table,
+            "| {} | {:.10} | {} | {} | {} |",
+            s.kind.label(),
+            s.param,
+            fmt_moduli(&s.multipliers),
+            s.stable,
+            s.note.clone().unwrap_or_default()
+        );
+    }
+    let a_rows: Vec<Vec<f64>> = a_branch
+        .points
+        .iter()
+        .map(|p| {
+            let mut row = vec![p.param, p.stable as u8 as f64];
+            row.extend(&p.state0);
+            row.extend(moduli(&p.multipliers));
+            row
+        })
+        .collect();
+    cx.write(
+        "data/buckled_a_branch.csv",
+        &csv(
+            &[
+                "A", "stable", "u0", "w1_0", "w2_0", "delta0", "mu1_abs", "mu2_abs", "mu3_abs", "mu4_abs",
+            ],
+            &a_rows,
+        ),
+    )?;
+    let a_special: Vec<Vec<f64>> = a_branch
+        .special_points
+        .iter()
+        .map(|s| {
+            vec![
+                s.param,
+                s.stable as u8 as f64,
+                (s.kind == OrbitSpecialKind::LP) as u8 as f64,
+            ]
+        })
+        .collect();
+    cx.write(
+        "data/buckled_a_special_points.csv",
+        &csv(&["A", "stable", "fold"], &a_special),
+    )?;
+    let a_fold = (a_end.kind == OrbitSpecialKind::LP).then_some(a_end.param);
+    m.set_param(A_INDEX, 1.0);
     let amplitudes: Vec<f64> = (0..=6).map(|k| 0.8 + 0.1 * k as f64).collect();
     let mut table = String::new();
     let mut rows = Vec::new();
-    let mut projection = Figure::new("Straight gait: (u, w1) projection (figure-8)", "u", "w1 (rad/s)");
+    let names = ["u", "w1 (rad/s)", "w2 (rad/s)", "δ (rad)"];
+    let mut projections = ["Straight", "Buckled"].map(|family| {
+        PROJECTIONS.map(|(x, y)| {
+            Figure::new(
+                format!("{family} gait: ({}, {})", STATE[x], STATE[y]),
+                names[x],
+                names[y],
+            )
+        })
+    });
+    let mut tails = ["Straight", "Buckled"]
+        .map(|family| Figure::new(format!("{family} gait: joint oscillation"), "t / T", "δ (rad)"));
     let mut paths_straight = Figure::new("Straight gait: path of the knife edge", "x", "y");
     let mut paths_buckled = Figure::new("Buckled gait: path of the knife edge", "x", "y");
-    let mut tail = Figure::new("Straight gait: tail oscillation", "t / T", "δ (rad)");
     paths_straight.aspect_equal = true;
     paths_buckled.aspect_equal = true;
+    let mut energy_high = None;
     for (family, start) in [("straight", &gaits.straight), ("buckled", &gaits.buckled)] {
         // Natural-parameter stepping from A = 1 outwards in both directions.
         let mut found: Vec<(f64, Orbit)> = Vec::new();
@@ -271,6 +428,15 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
             }
         }
         found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for a in amplitudes.iter().filter(|a| !found.iter().any(|(f, _)| f == *a)) {
+            let why = match a_fold {
+                Some(fold) if *a < fold => {
+                    format!("no T-periodic orbit of this family at Ω = 21: below its fold in A at A = {fold:.6}")
+                }
+                _ => "Newton shooting from the neighbouring orbit failed".to_string(),
+            };
+            let _ = writeln!(table, "| {family} | {a:.1} | | | | | {why} |");
+        }
         for (i, (a, o)) in found.iter().enumerate() {
             m.set_param(A_INDEX, *a);
             let s = summarize(&m, o, &SummaryOptions::default()).map_err(|e| cx.fail(e))?;
@@ -297,6 +463,9 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
                 s.mean[3],
                 s.turning_rate,
             ]);
+            if family == "buckled" && (*a - 1.4).abs() < 1e-9 {
+                energy_high = Some(s.energy_range);
+            }
             let periods = if family == "straight" { 40 } else { 60 };
             let path = orbit_path(&m, o, periods, 40, &Options::with_tol(1e-10, 1e-12)).map_err(|e| cx.fail(e))?;
             if let Some(xy) = path.contact_point() {
@@ -308,24 +477,25 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
                     paths_buckled = paths_buckled.with(Series::line(name, pts, i));
                 }
             }
-            if family == "straight" {
-                let one = orbit_path(&m, o, 1, 200, &Options::with_tol(1e-10, 1e-12)).map_err(|e| cx.fail(e))?;
-                projection = projection.with(Series::line(
+            let one = orbit_path(&m, o, 1, 200, &Options::with_tol(1e-10, 1e-12)).map_err(|e| cx.fail(e))?;
+            let f = (family == "buckled") as usize;
+            for (panel, (x, y)) in projections[f].iter_mut().zip(PROJECTIONS) {
+                panel.series.push(Series::line(
                     format!("A = {a:.1}"),
-                    one.state.iter().map(|x| (x[0], x[1])).collect(),
-                    i,
-                ));
-                let t0 = one.t.first().copied().unwrap_or(0.0);
-                tail = tail.with(Series::line(
-                    format!("A = {a:.1}"),
-                    one.t
-                        .iter()
-                        .zip(&one.state)
-                        .map(|(t, x)| ((t - t0) / o.period, x[3]))
-                        .collect(),
+                    one.state.iter().map(|s| (s[x], s[y])).collect(),
                     i,
                 ));
             }
+            let t0 = one.t.first().copied().unwrap_or(0.0);
+            tails[f].series.push(Series::line(
+                format!("A = {a:.1}"),
+                one.t
+                    .iter()
+                    .zip(&one.state)
+                    .map(|(t, x)| ((t - t0) / o.period, x[3]))
+                    .collect(),
+                i,
+            ));
         }
     }
     cx.write(
@@ -345,7 +515,45 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
             &rows,
         ),
     )?;
+    let end_text = match a_fold {
+        Some(fold) => format!("ends at a fold in A at A = {fold:.6}"),
+        None => format!("ends at A = {:.6} ({})", a_end.param, a_end.kind.label()),
+    };
+    cx.study.push(Printed {
+        quantity: "energy of the buckled cycle at A = 0.8 (the gait families against the amplitude)".into(),
+        printed: "297".into(),
+        ours: match a_fold {
+            Some(fold) if fold > 0.8 => Ours::Absent(format!("no buckled cycle at A = 0.8, Ω = 21: the family {end_text}")),
+            _ => Ours::Absent("the buckled family at Ω = 21 was not reached at A = 0.8 by stepping in A".into()),
+        },
+        reason: Reason::Definition,
+        note: "the sources do not say at which Ω the study computed its A = 0.8 and 0.9 cycles; the fold curves in (Ω, A) show where a turning gait exists at those A".into(),
+    });
+    if let Some([lo, hi]) = energy_high {
+        cx.study.push(Printed {
+            quantity: "energy of the buckled cycle at A = 1.4, Ω = 21 (min and max over the cycle; the gait families against the amplitude)".into(),
+            printed: "317".into(),
+            ours: Ours::Range(lo, hi),
+            reason: Reason::Definition,
+            note: String::new(),
+        });
+    }
     let mut body = String::new();
+    let _ = writeln!(
+        body,
+        "The buckled family, continued in A at Ω = 21 from A = 1 over [0.5, 1.5] ({} points), {end_text}: \
+         below it no T-periodic turning orbit of the family exists at Ω = 21. Of the study's buckled cycles at \
+         A = 0.8 and 0.9, those below the end have no counterpart at this Ω: A = {} (data/buckled_a_branch.csv). \
+         Its special points:\n\n\
+         | type | A | |μ| | stable | how located |\n|---|---|---|---|---|\n{a_table}",
+        a_branch.points.len(),
+        [0.8, 0.9]
+            .iter()
+            .filter(|a| **a < a_end.param)
+            .map(|a| format!("{a}"))
+            .collect::<Vec<_>>()
+            .join(" and ")
+    );
     let _ = writeln!(
         body,
         "Both families were followed in A from A = 1 (Ω = 21) by Newton shooting from the previous orbit. Energy \
@@ -353,15 +561,60 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
          of one period); the gait is \"straight\" when the heading returns after a period.\n\n\
          | family | A | stable | energy range | mean u | turning rate | gait |\n|---|---|---|---|---|---|---|\n{table}"
     );
-    body += &cx.figure(
-        "straight_projection",
-        &projection,
-        "Straight gait: one period in the (u, w1) plane: the figure-8 (u oscillates at 2Ω)",
+    // The locus of the conservative fixed points through the cycles, dashed: the straight ones
+    // (u, 0, 0, 0) along the u axis, the buckled ones in closed form.
+    let locus_style = Style::dashed(6).with_width(1);
+    let u_range = |f: &[Figure; 3]| {
+        f[0].series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), u| (a.min(u), b.max(u)))
+    };
+    let (lo, hi) = u_range(&projections[0]);
+    let straight_locus = [[lo - 1.0, 0.0, 0.0, 0.0], [hi + 1.0, 0.0, 0.0, 0.0]];
+    let (lo, hi) = u_range(&projections[1]);
+    let buckled_locus: Vec<[f64; 4]> = buckled_locus(m.params(), (1..=300).map(|k| 0.1 * k as f64))
+        .into_iter()
+        .filter(|p| p[0] >= lo - 1.0 && p[0] <= hi + 1.0)
+        .map(|p| [p[0], p[1], 0.0, p[2]])
+        .collect();
+    for (f, locus) in [(0, &straight_locus[..]), (1, &buckled_locus[..])] {
+        for (panel, (x, y)) in projections[f].iter_mut().zip(PROJECTIONS) {
+            panel.series.push(Series::new(
+                "conservative fixed points",
+                locus.iter().map(|p| (p[x], p[y])).collect(),
+                locus_style,
+            ));
+        }
+    }
+    tails[1]
+        .ref_lines
+        .push(RefLine::Horizontal(buckled_locus.first().map_or(f64::NAN, |p| p[3])));
+    // One legend per image: the panels share their series.
+    for panel in projections.iter_mut().flat_map(|f| f[1..].iter_mut()) {
+        panel.legend = Legend::Hidden;
+    }
+    let [straight_panels, buckled_panels] = projections;
+    let [straight_tail, buckled_tail] = tails;
+    body += &cx.panels(
+        "straight_cycles",
+        &Panels::new("Fig. 5(a) of the study: the straight cycles in (u, w1, δ), A = 0.8 ... 1.4", 3, straight_panels.to_vec()),
+        "Counterpart of Fig. 5(a) of the study: one period of each straight cycle (A = 0.8 ... 1.4, Ω = 21) projected on the (u, w1), (u, δ) and (w1, δ) planes, with the locus of the conservative straight fixed points (u, 0, 0, 0) dashed; the (u, w1) panel shows the figure-8 (u oscillates at 2Ω)",
+    )?;
+    body += &cx.panels(
+        "buckled_cycles",
+        &Panels::new("Fig. 6(a) of the study: the buckled cycles in (u, w1, δ), A = 1.0 ... 1.4", 3, buckled_panels.to_vec()),
+        "Counterpart of Fig. 6(a) of the study: one period of each buckled cycle at Ω = 21 (A = 1.0 ... 1.4: below the fold in A there is none) projected on the (u, w1), (u, δ) and (w1, δ) planes, with the locus of the conservative buckled fixed points (δ = δ*, w2 = 0, g3 = 0) dashed",
     )?;
     body += &cx.figure(
         "straight_tail",
-        &tail,
-        "Straight gait: the joint angle δ over one forcing period",
+        &straight_tail,
+        "Straight gait: the joint angle δ over one forcing period (beyond the study: the sources do not say what its Fig. 5 shows besides 5(a))",
+    )?;
+    body += &cx.figure(
+        "buckled_tail",
+        &buckled_tail,
+        "Counterpart of Fig. 6(c) of the study: the joint oscillation about the buckled shape, δ over one forcing period of each buckled cycle at Ω = 21; the grey line is δ*",
     )?;
     body += &cx.figure(
         "straight_paths",

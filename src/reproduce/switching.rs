@@ -22,21 +22,23 @@ const SAMPLES: usize = 16;
 const SETTLED: usize = 20;
 /// `|mean w1|` above which a period counts as turning (the turning gait has `mean w1 ~ 20`,
 /// the straight one `~ 1e-13`).
-const TURNING: f64 = 1.0;
+pub(super) const TURNING: f64 = 1.0;
 
 /// A stretch of a run at one forcing frequency.
-struct Stretch {
+pub(super) struct Stretch {
     /// `(t at the end of the period, mean w1 over it)`, one per forcing period.
-    means: Vec<(f64, f64)>,
-    t: f64,
-    x: Vec<f64>,
+    pub means: Vec<(f64, f64)>,
+    /// The state at the end of every period (the stroboscopic points).
+    pub strobe: Vec<Vec<f64>>,
+    pub t: f64,
+    pub x: Vec<f64>,
     /// Periods before the first of [`SETTLED`] straight periods in a row, if that happened.
-    fell_after: Option<usize>,
+    pub fell_after: Option<usize>,
 }
 
 /// Integrates up to `max_periods` forcing periods at `omega` from `(t0, x0)`; with
 /// `stop_on_fall`, stops [`SETTLED`] periods after the run has fallen onto the straight gait.
-fn stretch(
+pub(super) fn stretch(
     m: &mut TwoLinkSleigh,
     omega: f64,
     t0: f64,
@@ -50,6 +52,7 @@ fn stretch(
     let options = Options::with_tol(1e-10, 1e-12);
     let mut out = Stretch {
         means: Vec::with_capacity(max_periods),
+        strobe: Vec::with_capacity(max_periods),
         t: t0,
         x: x0.to_vec(),
         fell_after: None,
@@ -65,12 +68,14 @@ fn stretch(
         let mut sum = 0.0;
         let mut count = 0;
         let mut means = Vec::with_capacity(periods);
+        let strobe = &mut out.strobe;
         let flow = integrator
             .sample(&*m, base, &out.x, &times, &options, |t, x| {
                 sum += x[1];
                 count += 1;
                 if count == SAMPLES {
                     means.push((t, sum / SAMPLES as f64));
+                    strobe.push(x.to_vec());
                     (sum, count) = (0.0, 0);
                 }
             })
@@ -100,12 +105,12 @@ fn least_squares_line(xs: &[f64], ys: &[f64]) -> (f64, f64) {
     (my - b * mx, b)
 }
 
-fn gait(mean: f64) -> &'static str {
+pub(super) fn gait(mean: f64) -> &'static str {
     if mean.abs() > TURNING { "turning" } else { "straight" }
 }
 
 /// Mean of w1 over the last `k` periods of a stretch.
-fn last_mean(s: &Stretch, k: usize) -> f64 {
+pub(super) fn last_mean(s: &Stretch, k: usize) -> f64 {
     let tail = &s.means[s.means.len().saturating_sub(k)..];
     tail.iter().map(|p| p.1).sum::<f64>() / tail.len().max(1) as f64
 }
@@ -256,20 +261,38 @@ pub fn in_time(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceError
 
 /// Which gait each initial condition (w1, delta) reaches at Omega = 21, with u = 20, w2 = 0.
 pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
-    let m = TwoLinkSleigh::default();
-    let (nw, nd, periods) = (24, 24, 150);
+    Ok(basin_map(cx, 21.0, 24, "basin_w1_delta", "basin")?.0)
+}
+
+/// The turning cells of a basin map, each as `(w1(0), delta(0), mean w1)`.
+pub(super) type TurningCells = Vec<[f64; 3]>;
+
+/// Which gait each initial condition (w1, delta) of an `n x n` grid seems to reach after 150
+/// periods at `omega`, A = 1, with u = 20, w2 = 0: the section's text (data in
+/// `data/{data}.csv`, figure `stem`) and the cells.
+pub(super) fn basin_map(
+    cx: &mut Context,
+    omega: f64,
+    n: usize,
+    data: &str,
+    stem: &str,
+) -> Result<(String, TurningCells), ReproduceError> {
+    let mut m = TwoLinkSleigh::default();
+    m.set_param(OMEGA_INDEX, omega);
+    let m = m;
+    let (nw, nd, periods) = (n, n, 150);
     let grid = Grid::product(vec![
         Axis::linspace("w1", -30.0, 30.0, nw),
         Axis::linspace("delta", -2.5, 2.5, nd),
     ])
     .map_err(|e| cx.fail(e))?;
     let sweep = Sweep::new(
-        format!("reproduce basin u=20 w2=0 Omega=21 periods={periods}"),
+        format!("reproduce basin u=20 w2=0 Omega={omega} periods={periods}"),
         grid.clone(),
         vec!["mean_w1".into(), "gait".into()],
     )
     .map_err(|e| cx.fail(e))?;
-    let period = 2.0 * std::f64::consts::PI / 21.0;
+    let period = 2.0 * std::f64::consts::PI / omega;
     let opts = Options::with_tol(1e-9, 1e-11);
     let text = sweep
         .run(Task::whole(), cx.options.threads, |p| {
@@ -288,8 +311,9 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
             }
         })
         .map_err(|e| cx.fail(e))?;
-    cx.write("data/basin_w1_delta.csv", &text)?;
+    cx.write(&format!("data/{data}.csv"), &text)?;
     let mut classes: [Vec<(f64, f64)>; 4] = Default::default();
+    let mut turning = Vec::new();
     for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
         let cells: Vec<&str> = line.split(',').collect();
         if cells.len() < 5 {
@@ -305,11 +329,14 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
             "right" => 2,
             _ => 3,
         };
+        if k == 1 || k == 2 {
+            turning.push([w1, delta, cells[3].parse().unwrap_or(f64::NAN)]);
+        }
         classes[k].push((w1, delta));
     }
     let names = ["straight gait", "turning left", "turning right", "failed"];
     let mut fig = Figure::new(
-        "Basins of the gaits at Ω = 21, A = 1 (u = 20, w2 = 0 at t = 0)",
+        format!("Basins of the gaits at Ω = {omega}, A = 1 (u = 20, w2 = 0 at t = 0)"),
         "w1(0) (rad/s)",
         "δ(0) (rad)",
     );
@@ -327,14 +354,16 @@ pub fn basin(cx: &mut Context) -> Result<String, ReproduceError> {
     let _ = writeln!(
         body,
         "A {nw} x {nd} grid of initial conditions (w1, δ) with u = 20, w2 = 0 was integrated for {periods} forcing \
-         periods at Ω = 21 and classified by the mean of w1 over one more period (|mean| > {TURNING}: turning). Counts: \
-         {counts}. The grid runs as a sweep (all cores; `sleigh basin ... --task-id I --tasks N` splits the same kind \
-         of grid across machines, `sleigh merge` joins the shards byte for byte); data in data/basin_w1_delta.csv.\n"
+         periods at Ω = {omega} and classified by the mean of w1 over one more period (|mean| > {TURNING}: turning). \
+         Counts: {counts}. The grid runs as a sweep (all cores; `sleigh basin ... --task-id I --tasks N` splits the \
+         same kind of grid across machines, `sleigh merge` joins the shards byte for byte); data in data/{data}.csv.\n"
     );
     body += &cx.figure(
-        "basin",
+        stem,
         &fig,
-        "Which gait each initial condition reaches (one cell per grid point, coloured by gait)",
+        &format!(
+            "Which gait each initial condition reaches at Ω = {omega} (one cell per grid point, coloured by gait)"
+        ),
     )?;
-    Ok(body)
+    Ok((body, turning))
 }
