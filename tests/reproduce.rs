@@ -16,6 +16,21 @@ fn rows(path: &Path) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// A JSON array of numbers.
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+/// `--guess=x1,x2,...` from a JSON state, in shortest round-trip form.
+fn guess_option(v: &Value) -> String {
+    let x: Vec<String> = numbers(v).iter().map(|x| format!("{x:?}")).collect();
+    format!("--guess={}", x.join(","))
+}
+
+fn state(e: &Value) -> Vec<f64> {
+    numbers(&e["state"])
+}
+
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
 }
@@ -56,14 +71,6 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
     let v: Value =
         serde_json::from_str(&sleigh(&["equilibria", "two_link_sleigh", "--energy", "300", "--json"]).1).unwrap();
     let eqs = v["equilibria"].as_array().unwrap();
-    let state = |e: &Value| -> Vec<f64> {
-        e["state"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect()
-    };
 
     // Straight motions at E = 300: the forward one's restricted eigenvalues.
     let straight = rows(&dir.join("data/straight_equilibria.csv"));
@@ -224,14 +231,6 @@ fn study_table_agrees_with_the_commands(dir: &Path, report: &str, equilibria: &[
         }
     }
     let number = |r: &Value| r["ours"].as_f64().unwrap();
-    let state = |e: &Value| -> Vec<f64> {
-        e["state"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect()
-    };
 
     // Im mu_1 at E = 300: the stable buckled equilibrium of `sleigh equilibria`.
     let buckled = equilibria
@@ -294,7 +293,6 @@ fn study_table_agrees_with_the_commands(dir: &Path, report: &str, equilibria: &[
     // state) to the step from its last stable point to the first unstable one.
     let points = omega_branch["points"].as_array().unwrap();
     let special = omega_branch["special_points"].as_array().unwrap();
-    let vector = |v: &Value| -> Vec<f64> { v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
     let start = points
         .iter()
         .position(|p| p["param"].as_f64().unwrap() == 21.0)
@@ -308,9 +306,9 @@ fn study_table_agrees_with_the_commands(dir: &Path, report: &str, equilibria: &[
         hi += 1;
     }
     let between = |i: usize, j: usize| -> f64 {
-        let (a, b) = (vector(&points[i]["state0"]), vector(&points[j]["state0"]));
+        let (a, b) = (numbers(&points[i]["state0"]), numbers(&points[j]["state0"]));
         let distance = |s: &Value| -> f64 {
-            let x = vector(&s["state0"]);
+            let x = numbers(&s["state0"]);
             (0..x.len()).map(|k| (x[k] - a[k]).abs() + (x[k] - b[k]).abs()).sum()
         };
         let s = special
@@ -330,13 +328,7 @@ fn study_table_agrees_with_the_commands(dir: &Path, report: &str, equilibria: &[
 
     // The end of the buckled family in A: the fold `continue-orbit --param A` finds from the
     // same orbit, and the energy of the A = 1.4 cycle as `sleigh orbit` prints it.
-    let guess: Vec<String> = points[start]["state0"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| format!("{:?}", x.as_f64().unwrap()))
-        .collect();
-    let guess = format!("--guess={}", guess.join(","));
+    let guess = guess_option(&points[start]["state0"]);
     let (code, out, err) = sleigh(&[
         "continue-orbit",
         "two_link_sleigh",
@@ -370,13 +362,7 @@ fn study_table_agrees_with_the_commands(dir: &Path, report: &str, equilibria: &[
                 .total_cmp(&(b["param"].as_f64().unwrap() - 1.4).abs())
         })
         .unwrap();
-    let guess: Vec<String> = near["state0"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| format!("{:?}", x.as_f64().unwrap()))
-        .collect();
-    let guess = format!("--guess={}", guess.join(","));
+    let guess = guess_option(&near["state0"]);
     let (code, out, err) = sleigh(&["orbit", "two_link_sleigh", &guess, "--set", "A=1.4", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: Value = serde_json::from_str(&out).unwrap();

@@ -291,18 +291,29 @@ fn draw_panel<DB: DrawingBackend>(cell: &DrawingArea<DB, Shift>, fig: &Figure) -
     }
 
     let label_font = font(15.0 * s);
+    // Where the labels drawn so far are, in pixels: the label of a point near an earlier one
+    // goes one line higher, and again, until it overlaps none (two close folds read "LP" twice
+    // instead of "LPLP").
+    let mut placed: Vec<(i32, i32, i32)> = Vec::new();
+    let line = px(16.0) as i32;
     for m in &fig.markers {
         if !(m.x.is_finite() && m.y.is_finite() && bounds.contains((m.x, m.y))) {
             continue;
         }
         let r = px(4.5).max(2);
+        let (x, y) = chart.backend_coord(&(m.x, m.y));
+        let (left, width) = (x + r as i32 + 2, m.label.chars().count() as i32 * px(10.0) as i32);
+        let mut dy = -(r as i32) - line;
+        while placed
+            .iter()
+            .any(|&(l, top, w)| left < l + w && l < left + width && (y + dy - top).abs() < line)
+        {
+            dy -= line;
+        }
+        placed.push((left, y + dy, width));
         let dot = EmptyElement::at((m.x, m.y))
             + Circle::new((0, 0), r, BLACK.filled())
-            + Text::new(
-                m.label.clone(),
-                (r as i32 + 2, -(r as i32) - px(16.0) as i32),
-                label_font.clone(),
-            );
+            + Text::new(m.label.clone(), (r as i32 + 2, dy), label_font.clone());
         chart.draw_series(std::iter::once(dot)).map_err(draw_err)?;
     }
 

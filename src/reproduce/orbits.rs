@@ -12,8 +12,8 @@ use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation};
 use sleigh_analysis::periodic::{
-    ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, SummaryOptions,
-    continue_orbit_from, find_orbit, orbit_path, summarize,
+    ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
+    OrbitSpecialPoint, SummaryOptions, continue_orbit_from, find_orbit, orbit_path, summarize,
 };
 use sleigh_generated::{Model, Parts};
 use std::fmt::Write;
@@ -52,6 +52,18 @@ fn fmt_moduli(m: &[(f64, f64)]) -> String {
         .map(|v| format!("{v:.6}"))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// A row of the table of special points: type, parameter, |mu|, stable, how located.
+fn special_row(s: &OrbitSpecialPoint) -> String {
+    format!(
+        "| {} | {:.10} | {} | {} | {} |\n",
+        s.kind.label(),
+        s.param,
+        fmt_moduli(&s.multipliers),
+        s.stable,
+        s.note.clone().unwrap_or_default()
+    )
 }
 
 /// A maximal stable stretch of a branch, in the branch's order.
@@ -127,6 +139,26 @@ pub(super) fn stable_runs(branch: &OrbitBranch) -> String {
         .join(", ")
 }
 
+/// The branch's points with its special points (not its end points) put in their places along
+/// it, as `(parameter, moduli of the multipliers, stable)`: drawn, a stretch then ends where the stability
+/// changes. A special point takes the stability of the point after it, so that the segment
+/// before it is drawn as the stretch it ends and the one after as the stretch it starts.
+fn drawn_points(branch: &OrbitBranch) -> Vec<(f64, Vec<f64>, bool)> {
+    let mut out = Vec::new();
+    let mut specials = branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind != OrbitSpecialKind::EP)
+        .peekable();
+    for p in &branch.points {
+        while let Some(s) = specials.next_if(|s| s.arclength < p.arclength) {
+            out.push((s.param, moduli(&s.multipliers), p.stable));
+        }
+        out.push((p.param, moduli(&p.multipliers), p.stable));
+    }
+    out
+}
+
 /// Finds both gaits at A = 1, Omega = 21 and continues the turning one in Omega over [17, 27].
 pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
     let mut m = TwoLinkSleigh::default();
@@ -158,11 +190,9 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
         "|μ|",
     );
     let nmult = branch.points.first().map(|p| p.multipliers.len()).unwrap_or(0);
+    let drawn = drawn_points(&branch);
     for j in 0..nmult.min(3) {
-        let pts = branch
-            .points
-            .iter()
-            .map(|p| (p.param, moduli(&p.multipliers)[j], p.stable));
+        let pts = drawn.iter().map(|(param, mult, stable)| (*param, mult[j], *stable));
         fig = fig.with_all(stability_branch(&format!("|μ{}|", j + 1), j, pts));
     }
     fig.ref_lines.push(RefLine::Horizontal(1.0));
@@ -190,15 +220,7 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
                 plane = plane.with_marker(Marker::new(c.0, c.1, s.kind.label()));
             }
         }
-        let _ = writeln!(
-            table,
-            "| {} | {:.10} | {} | {} | {} |",
-            s.kind.label(),
-            s.param,
-            fmt_moduli(&s.multipliers),
-            s.stable,
-            s.note.clone().unwrap_or_default()
-        );
+        table += &special_row(s);
     }
     fig = fig.stability_key();
     let mut header = vec![
@@ -337,15 +359,7 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
         .ok_or_else(|| cx.fail("the A branch of the buckled gait has no end point"))?;
     let mut a_table = String::new();
     for s in &a_branch.special_points {
-        let _ = writeln!(
-            a_table,
-            "| {} | {:.10} | {} | {} | {} |",
-            s.kind.label(),
-            s.param,
-            fmt_moduli(&s.multipliers),
-            s.stable,
-            s.note.clone().unwrap_or_default()
-        );
+        a_table += &special_row(s);
     }
     let a_rows: Vec<Vec<f64>> = a_branch
         .points
