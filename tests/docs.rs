@@ -742,11 +742,14 @@ fn the_readme_and_the_docs_point_only_inside_the_repository() {
     }
 }
 
+/// A place of a name: the example it is tried in and the replacements `(from, to)` there.
+type Place = (&'static str, Vec<(&'static str, &'static str)>);
+
 /// How to put a name into each place of the table "Where each kind of name may appear": which
 /// example of docs/spec-format.md (by model name) and which text to replace there, `NAME`
 /// standing for the name. Every row of the table must be here and the reverse, so a place
 /// added to the docs gets tested.
-fn places() -> BTreeMap<&'static str, (&'static str, Vec<(&'static str, &'static str)>)> {
+fn places() -> BTreeMap<&'static str, Place> {
     let one = |example, from, to| (example, vec![(from, to)]);
     BTreeMap::from([
         (

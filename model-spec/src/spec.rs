@@ -226,6 +226,8 @@ pub struct Spec {
     pub reduction: Reduction,
     /// In file order.
     pub outputs: Vec<Output>,
+    /// The `[locomotion]` roles: which state is the heading rate, which group coordinate the
+    /// heading, which outputs the position in the plane (each optional).
     pub locomotion: Locomotion,
 }
 

@@ -101,10 +101,12 @@ impl ModelInfo {
         self.state_names.iter().position(|s| s == name)
     }
 
+    /// Index of the group coordinate `name` (in [`ModelInfo::group_names`]).
     pub fn group_index(&self, name: &str) -> Option<usize> {
         self.group_names.iter().position(|s| s == name)
     }
 
+    /// Index of the output `name` (in [`ModelInfo::output_names`]).
     pub fn output_index(&self, name: &str) -> Option<usize> {
         self.output_names.iter().position(|s| s == name)
     }

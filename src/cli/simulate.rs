@@ -64,10 +64,8 @@ pub fn run(a: SimulateArgs) -> Outcome {
             "--samples: must be at least 1 (the number of intervals between CSV rows)".into(),
         ));
     }
-    if let Some(path) = &a.csv {
-        if let sleigh::source::Origin::Interpreted(spec) = &loaded.origin {
-            out::refuse_overwrite(path, "--csv", &[spec])?;
-        }
+    if let (Some(path), sleigh::source::Origin::Interpreted(spec)) = (&a.csv, &loaded.origin) {
+        out::refuse_overwrite(path, "--csv", &[spec])?;
     }
     let model = Reconstructed::new(loaded.model);
     let n = model.reduced_dim();

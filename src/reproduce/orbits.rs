@@ -12,8 +12,8 @@ use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
-    ExtendedKind, Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
-    OrbitSpecialPoint, SummaryOptions, continue_orbit_from, find_orbit, orbit_path, summarize,
+    Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, OrbitSpecialPoint,
+    SummaryOptions, continue_orbit_from, find_orbit, orbit_path, summarize,
 };
 use sleigh_generated::{Model, Parts};
 use std::fmt::Write;

@@ -132,6 +132,10 @@ fn all_finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// Where [`eval`] writes the Jacobian `J` (row-major) and, optionally, the column `d f/d p` of
+/// one parameter.
+type JacobianOut<'a> = (&'a mut [f64], Option<(usize, &'a mut [f64])>);
+
 /// Evaluates `k = f(t, y)`, and with `jac` also the Jacobian there (and with `dp = (p, out)`
 /// the column `d f/d p` into `out`); returns the Jacobian's trace (0 without).
 #[inline]
@@ -140,7 +144,7 @@ fn eval<M: Model + ?Sized>(
     t: f64,
     y: &[f64],
     k: &mut [f64],
-    jac: Option<(&mut [f64], Option<(usize, &mut [f64])>)>,
+    jac: Option<JacobianOut<'_>>,
     stats: &mut Stats,
 ) -> Result<f64, NonFiniteQuantity> {
     let n = y.len();

@@ -107,6 +107,9 @@ pub(crate) fn transpose(a: &[f64], n: usize) -> Vec<f64> {
     t
 }
 
+/// An eigenvalue `(re, im)` with the real and imaginary parts of its eigenvector.
+pub(crate) type Eigenpair = ((f64, f64), Vec<f64>, Vec<f64>);
+
 /// The eigenvalue of `a` with the smallest `distance` (eigenvalues where it is `None` are
 /// passed over) and the real and imaginary parts of its eigenvector; `None` when no eigenvalue
 /// qualifies. `what` names the purpose in an error.
@@ -115,7 +118,7 @@ pub(crate) fn eigenpair_nearest(
     n: usize,
     what: &str,
     distance: impl Fn((f64, f64)) -> Option<f64>,
-) -> Result<Option<((f64, f64), Vec<f64>, Vec<f64>)>, OrbitError> {
+) -> Result<Option<Eigenpair>, OrbitError> {
     let evd = eigen(a, n).map_err(|error| OrbitError::Linalg {
         context: format!("eigenvectors for {what}"),
         error,
