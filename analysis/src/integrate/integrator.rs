@@ -57,20 +57,41 @@ pub struct EventFlow {
 impl VariationalFlow {
     /// `det phi`, by LU factorization with partial pivoting.
     pub fn det_phi(&self) -> f64 {
+        let (sign, log_abs) = self.log_det_phi();
+        sign * log_abs.exp()
+    }
+
+    /// `(sign, ln |det phi|)` from the LU factors: the sum of the logarithms of the pivots does
+    /// not underflow where their product does (a strongly contracting run over a long span has
+    /// `det phi` below 1e-308 while every pivot is representable). A zero pivot gives sign 0 and
+    /// `-inf`.
+    pub fn log_det_phi(&self) -> (f64, f64) {
         let n = self.x.len();
         let mut lu = self.phi.clone();
         let mut piv = vec![0usize; n];
-        // A zero pivot leaves a zero on the diagonal, so the product below is then 0.
         sleigh_generated::linalg::lu_factor(&mut lu, n, &mut piv);
         let swaps = piv.iter().enumerate().filter(|(k, p)| *k != **p).count();
-        let det: f64 = (0..n).map(|i| lu[i * n + i]).product();
-        if swaps % 2 == 1 { -det } else { det }
+        let mut sign = if swaps % 2 == 1 { -1.0 } else { 1.0 };
+        let mut log_abs = 0.0;
+        for i in 0..n {
+            let u = lu[i * n + i];
+            if u == 0.0 {
+                return (0.0, f64::NEG_INFINITY);
+            }
+            sign *= u.signum();
+            log_abs += u.abs().ln();
+        }
+        (sign, log_abs)
     }
 
     /// Liouville check `det phi / exp(trace_integral) - 1`: of the order of the integration
-    /// error for a healthy run.
+    /// error for a healthy run. Formed as `exp(ln det phi - trace_integral) - 1` (with `expm1`),
+    /// so that neither factor over- or underflows: the ratio is near 1 whenever the run is
+    /// accurate, however small `det phi` and `exp(trace_integral)` are.
     pub fn liouville_defect(&self) -> f64 {
-        self.det_phi() * (-self.trace_integral).exp() - 1.0
+        let (sign, log_abs) = self.log_det_phi();
+        let s = log_abs - self.trace_integral;
+        if sign > 0.0 { s.exp_m1() } else { sign * s.exp() - 1.0 }
     }
 }
 
@@ -228,5 +249,47 @@ impl Integrator {
                 stats: end.stats,
             },
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flow(phi: Vec<f64>, trace_integral: f64) -> VariationalFlow {
+        let n = (phi.len() as f64).sqrt() as usize;
+        VariationalFlow {
+            t: 1.0,
+            x: vec![0.0; n],
+            phi,
+            dxdp: None,
+            trace_integral,
+            stats: Stats::default(),
+        }
+    }
+
+    /// A contraction by 1e-200 per direction over the run: det phi = 1e-600 underflows and
+    /// exp(-int tr J) = 1e600 overflows, yet the Liouville ratio is exactly representable.
+    #[test]
+    fn liouville_defect_of_a_strong_contraction_is_finite() {
+        let c = 1e-200_f64;
+        let exact = 3.0 * c.ln();
+        let f = flow(vec![c, 0.0, 0.0, 0.0, c, 0.0, 0.0, 0.0, c], exact);
+        assert_eq!(f.det_phi(), 0.0);
+        assert!(f.liouville_defect().abs() < 1e-13, "{}", f.liouville_defect());
+        // A defect that is really there (det phi 1 % above exp(int tr J)) is kept.
+        let g = flow(vec![c, 0.0, 0.0, 0.0, c, 0.0, 0.0, 0.0, 1.01 * c], exact);
+        assert!((g.liouville_defect() - 0.01).abs() < 1e-12, "{}", g.liouville_defect());
+    }
+
+    /// Signs: a reflection has det phi = -1, so the ratio to exp(int tr J) = 1 is -1, defect -2;
+    /// a singular phi has defect -1.
+    #[test]
+    fn liouville_defect_keeps_the_sign_and_singularity() {
+        let reflection = flow(vec![0.0, 1.0, 1.0, 0.0], 0.0);
+        assert_eq!(reflection.det_phi(), -1.0);
+        assert!((reflection.liouville_defect() + 2.0).abs() < 1e-15);
+        let singular = flow(vec![1.0, 2.0, 2.0, 4.0], 0.0);
+        assert_eq!(singular.liouville_defect(), -1.0);
     }
 }
