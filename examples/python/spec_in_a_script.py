@@ -14,6 +14,7 @@ SPEC = """
 [model]
 name = "forced_pendulum"
 description = "A damped pendulum driven by a periodic torque"
+forcing_frequency = "Omega"
 
 [parameters]
 c     = { value = 0.2, doc = "damping" }
