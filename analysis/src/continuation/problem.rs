@@ -18,6 +18,19 @@ impl ProblemError {
             message: message.into(),
         }
     }
+
+    /// `Ok` when every value of `values` is finite; otherwise the error of a model that is not
+    /// finite at the point (`what` names the quantity: "model", "Jacobian"), which a singular
+    /// mass matrix is the usual cause of. The continuation then shortens its step.
+    pub fn unless_finite<'a>(what: &str, values: impl IntoIterator<Item = &'a f64>) -> Result<(), ProblemError> {
+        if values.into_iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(ProblemError::new(format!(
+                "the {what} is not finite here (singular mass matrix?)"
+            )))
+        }
+    }
 }
 
 impl fmt::Display for ProblemError {

@@ -170,13 +170,7 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
         h[n] = self.model.energy(xi) - e0;
         jac[n * n2 + n] = 0.0;
         jac[n * n2 + n1] = de;
-        if h.iter().chain(jac.iter()).all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(ProblemError::new(
-                "the model is not finite here (singular mass matrix?)",
-            ))
-        }
+        ProblemError::unless_finite("model", h.iter().chain(jac.iter()))
     }
 
     fn residual(&mut self, y: &[f64], h: &mut [f64]) -> Result<(), ProblemError> {
@@ -192,13 +186,7 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
             h[r] += mu * grad[r];
         }
         h[n] = self.model.energy(xi) - e0;
-        if h.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(ProblemError::new(
-                "the model is not finite here (singular mass matrix?)",
-            ))
-        }
+        ProblemError::unless_finite("model", h.iter())
     }
 
     fn test_function_names(&self) -> Vec<String> {

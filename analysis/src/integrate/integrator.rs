@@ -61,27 +61,15 @@ impl VariationalFlow {
         sign * log_abs.exp()
     }
 
-    /// `(sign, ln |det phi|)` from the LU factors: the sum of the logarithms of the pivots does
-    /// not underflow where their product does (a strongly contracting run over a long span has
-    /// `det phi` below 1e-308 while every pivot is representable). A zero pivot gives sign 0 and
-    /// `-inf`.
-    pub fn log_det_phi(&self) -> (f64, f64) {
-        let n = self.x.len();
-        let mut lu = self.phi.clone();
-        let mut piv = vec![0usize; n];
-        sleigh_generated::linalg::lu_factor(&mut lu, n, &mut piv);
-        let swaps = piv.iter().enumerate().filter(|(k, p)| *k != **p).count();
-        let mut sign = if swaps % 2 == 1 { -1.0 } else { 1.0 };
-        let mut log_abs = 0.0;
-        for i in 0..n {
-            let u = lu[i * n + i];
-            if u == 0.0 {
-                return (0.0, f64::NEG_INFINITY);
-            }
-            sign *= u.signum();
-            log_abs += u.abs().ln();
+    /// `(sign, ln |det phi|)` from the LU factors ([`crate::linalg::Lu`]): the sum of the
+    /// logarithms of the pivots does not underflow where their product does (a strongly
+    /// contracting run over a long span has `det phi` below 1e-308 while every pivot is
+    /// representable). A zero pivot gives sign 0 and `-inf`; a non-finite `phi`, NaN.
+    fn log_det_phi(&self) -> (f64, f64) {
+        match crate::linalg::Lu::factor(&self.phi, self.x.len()) {
+            Ok(lu) => (lu.det_sign(), lu.log_abs_det()),
+            Err(_) => (f64::NAN, f64::NAN),
         }
-        (sign, log_abs)
     }
 
     /// Liouville check `det phi / exp(trace_integral) - 1`: of the order of the integration

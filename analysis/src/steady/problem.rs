@@ -56,13 +56,8 @@ impl<'a, M: Model + ?Sized> SteadyProblem<'a, M> {
         let mut rhs = vec![0.0; n];
         let mut jac = vec![0.0; n * n];
         model.rhs_and_jacobian(0.0, &y[..n], &mut rhs, &mut jac);
-        if jac.iter().all(|v| v.is_finite()) {
-            Ok(jac)
-        } else {
-            Err(ProblemError::new(
-                "the Jacobian is not finite here (singular mass matrix?)",
-            ))
-        }
+        ProblemError::unless_finite("Jacobian", jac.iter())?;
+        Ok(jac)
     }
 
     /// The spectrum of `J` at `y`.
@@ -101,13 +96,7 @@ impl<M: Model + ?Sized> ContinuationProblem for SteadyProblem<'_, M> {
             jac[r * n1..r * n1 + n].copy_from_slice(&j[r * n..(r + 1) * n]);
             jac[r * n1 + n] = dp[r];
         }
-        if h.iter().chain(jac.iter()).all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(ProblemError::new(
-                "the model is not finite here (singular mass matrix?)",
-            ))
-        }
+        ProblemError::unless_finite("model", h.iter().chain(jac.iter()))
     }
 
     fn residual(&mut self, y: &[f64], h: &mut [f64]) -> Result<(), ProblemError> {
@@ -116,13 +105,7 @@ impl<M: Model + ?Sized> ContinuationProblem for SteadyProblem<'_, M> {
             return Err(ProblemError::new(format!("equilibria: expected {} unknowns", n + 1)));
         }
         self.model_at(y).rhs(0.0, &y[..n], h);
-        if h.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(ProblemError::new(
-                "the model is not finite here (singular mass matrix?)",
-            ))
-        }
+        ProblemError::unless_finite("model", h.iter())
     }
 
     fn test_function_names(&self) -> Vec<String> {
