@@ -909,15 +909,20 @@ mod generated_names {
         ]
     }
 
+    /// A one-coordinate spec whose model and only parameter carry the given names.
+    fn spec_source(model: &str, param: &str) -> String {
+        format!(
+            "[model]\nname = \"{model}\"\n[parameters]\n{param} = 2\n[coordinates]\nnames = [\"q\"]\n\
+             [energy]\nkinetic = \"q_dot^2/2\"\npotential = \"{param}*q^2/2\"\n\
+             [reduction]\nvelocities = [\"v\"]\nkinematics = {{ q_dot = \"v\" }}\nshape = {{ q = \"q\" }}\nstate = [\"v\", \"q\"]\n"
+        )
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
         #[test]
         fn accepted_names_generate_and_refused_ones_are_unusable(param in name(), model in model_name()) {
-            let source = format!(
-                "[model]\nname = \"{model}\"\n[parameters]\n{param} = 2\n[coordinates]\nnames = [\"q\"]\n\
-                 [energy]\nkinetic = \"q_dot^2/2\"\npotential = \"{param}*q^2/2\"\n\
-                 [reduction]\nvelocities = [\"v\"]\nkinematics = {{ q_dot = \"v\" }}\nshape = {{ q = \"q\" }}\nstate = [\"v\", \"q\"]\n"
-            );
+            let source = spec_source(&model, &param);
             match model_spec::Spec::parse("m.toml", &source) {
                 Ok(spec) => {
                     prop_assert!(!UNUSABLE.contains(&param.as_str()), "`{}` was accepted", param);
@@ -933,5 +938,100 @@ mod generated_names {
                 }
             }
         }
+    }
+
+    /// rustc on generated code, the crate `sleigh_generated` built from its source into `dir`
+    /// (it has no dependencies) and linked in, type-checked only (`--emit=metadata`): the
+    /// question is whether the code compiles, not what it computes.
+    fn rustc(dir: &std::path::Path, args: &[&std::ffi::OsStr]) -> std::process::Output {
+        let rustc = std::env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
+        std::process::Command::new(rustc)
+            .args(["--edition", "2024", "--out-dir"])
+            .arg(dir)
+            .args(args)
+            .output()
+            .expect("run rustc")
+    }
+
+    /// The names `check` accepts, drawn at random with the awkward ones mixed in as above, give
+    /// generated code that rustc compiles: all drawn models in one crate, one module each (as the
+    /// generated index places them), so one rustc run checks them all; on a failure each model is
+    /// compiled alone to name the one that breaks.
+    #[test]
+    fn generated_code_of_random_accepted_names_compiles() {
+        use proptest::strategy::ValueTree;
+        use proptest::test_runner::TestRunner;
+
+        let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("generated_names_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let runtime = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sleigh-generated/src/lib.rs");
+        let built = rustc(
+            &dir,
+            &[
+                "--crate-type".as_ref(),
+                "rlib".as_ref(),
+                "--crate-name".as_ref(),
+                "sleigh_generated".as_ref(),
+                runtime.as_os_str(),
+            ],
+        );
+        assert!(
+            built.status.success(),
+            "sleigh_generated: {}",
+            String::from_utf8_lossy(&built.stderr)
+        );
+        let extern_arg = format!("sleigh_generated={}", dir.join("libsleigh_generated.rlib").display());
+
+        let mut runner = TestRunner::default();
+        let strategy = (model_name(), name());
+        let mut cases = Vec::new();
+        while cases.len() < 40 {
+            let (model, param) = strategy.new_tree(&mut runner).unwrap().current();
+            if let Ok(spec) = model_spec::Spec::parse("m.toml", &spec_source(&model, &param)) {
+                let code =
+                    codegen::generate(&spec).unwrap_or_else(|e| panic!("model `{model}`, parameter `{param}`: {e}"));
+                let file = format!("case_{}.rs", cases.len());
+                std::fs::write(dir.join(&file), code).unwrap();
+                cases.push((model, param, file));
+            }
+        }
+        let compile = |lib: &str| {
+            let path = dir.join("cases.rs");
+            std::fs::write(&path, lib).unwrap();
+            rustc(
+                &dir,
+                &[
+                    "--crate-type".as_ref(),
+                    "lib".as_ref(),
+                    "--emit=metadata".as_ref(),
+                    "--cap-lints".as_ref(),
+                    "allow".as_ref(),
+                    "--extern".as_ref(),
+                    extern_arg.as_ref(),
+                    path.as_os_str(),
+                ],
+            )
+        };
+        let module = |k: usize, file: &str| format!("pub mod case_{k} {{ include!(\"{file}\"); }}\n");
+        let all: String = cases
+            .iter()
+            .enumerate()
+            .map(|(k, (_, _, file))| module(k, file))
+            .collect();
+        if compile(&all).status.success() {
+            let _ = std::fs::remove_dir_all(&dir);
+            return;
+        }
+        for (k, (model, param, file)) in cases.iter().enumerate() {
+            let alone = compile(&module(k, file));
+            assert!(
+                alone.status.success(),
+                "model `{model}`, parameter `{param}`: the generated code does not compile:\n{}",
+                String::from_utf8_lossy(&alone.stderr)
+            );
+        }
+        panic!("the generated models compile one by one but not side by side in one crate");
     }
 }
