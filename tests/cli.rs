@@ -118,6 +118,50 @@ fn check_warns_of_a_kinetic_energy_that_is_not_positive() {
     }
 }
 
+/// The kinetic energy of the study's printed mass matrix, whose N22 lacks the `gamma r^2` that
+/// N23 and N33 carry (here: the tail's inertia lowered by `gamma r^2`, which changes N22 alone),
+/// is positive only for the joint angle near a right angle: `check` names a shape where it is
+/// not, although most of the shapes it samples are regular.
+#[test]
+fn check_warns_of_a_kinetic_energy_that_is_indefinite_at_some_shapes() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("printed_n22_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = std::fs::read_to_string("models/two_link_sleigh_study.toml").unwrap();
+    let correct = "I1 = \"gamma*m1*(16*eps^2 + r^2)\"";
+    assert!(
+        study.contains(correct),
+        "the study spec no longer defines I1 as {correct}"
+    );
+    let printed = study.replace(correct, "I1 = \"gamma*m1*(16*eps^2 + r^2) - gamma*r^2\"");
+    let path = dir.join("printed.toml");
+    std::fs::write(&path, printed).unwrap();
+    let (code, out, err) = sleigh(&["check", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("is valid"), "{out}");
+    assert!(
+        err.contains("warning: the kinetic energy is not positive definite"),
+        "{err}"
+    );
+    // The witness: a joint angle where the printed N is indefinite (|delta| below about 0.93 or
+    // above about 2.2 rad, mod 2 pi, at the defaults).
+    let delta: f64 = err
+        .split("delta = ")
+        .nth(1)
+        .and_then(|s| s.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-')).next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no witness shape in {err:?}"));
+    let folded = delta.rem_euclid(std::f64::consts::TAU);
+    let folded = folded.min(std::f64::consts::TAU - folded);
+    assert!(
+        !(0.94..=2.2).contains(&folded),
+        "delta = {delta} is where the printed N is positive definite"
+    );
+    // The consistent model gets no word.
+    let (code, _, err) = sleigh(&["check", "models/two_link_sleigh_study.toml"]);
+    assert_eq!(code, 0);
+    assert!(err.is_empty(), "{err}");
+}
+
 #[test]
 fn codegen_is_byte_identical_run_to_run() {
     let (c1, a, _) = sleigh(&["codegen", "models/two_link_sleigh.toml"]);

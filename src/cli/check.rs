@@ -51,7 +51,7 @@ pub fn run(a: CheckArgs) -> Outcome {
     outln!("  N nonsingular at the parameter defaults")?;
     if let Some(example) = codegen::mechanics::not_positive_definite(&derived) {
         note!(
-            "warning: the kinetic energy is not positive definite at the parameter defaults (N has a pivot {example}): a negative mass or inertia?"
+            "warning: the kinetic energy is not positive definite at the parameter defaults (N has a pivot {example}): a negative mass or inertia, or a mass-matrix entry missing a term?"
         );
     }
     outln!("reduced equations N(xi) xi' = g(xi) + f(t, xi):")?;

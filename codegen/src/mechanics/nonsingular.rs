@@ -9,10 +9,16 @@
 //! (the determinant is analytic in the shapes, and a nonzero one vanishes only on a thin set), and
 //! the kinematics or the masses are wrong.
 //!
+//! Singular at some samples only is a singularity of the chart (polar radius 0, Euler angle
+//! theta = 0), which a correct spec may have; the generated model reports it at run time where a
+//! state meets it.
+//!
 //! The same samples tell whether the kinetic energy is positive ([`not_positive_definite`], a
-//! Cholesky of the velocity block): `sleigh check` warns when it is not at any of them. Singular at some samples only is a singularity of the
-//! chart (polar radius 0, Euler angle theta = 0), which a correct spec may have; the generated
-//! model reports it at run time where a state meets it.
+//! Cholesky of the velocity block). A chart singularity makes the block semidefinite (a zero
+//! pivot), never indefinite: a clearly negative pivot at any one sample is a kinetic energy that
+//! is negative for some velocities there (a negative mass or inertia, or a mistyped entry that
+//! only bites at some shapes, such as a mass-matrix entry missing a term), and `sleigh check`
+//! warns with that shape as the witness.
 
 use super::Derived;
 use super::identity::Identities;
@@ -69,16 +75,16 @@ pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
     ))
 }
 
-/// Whether the kinetic energy is positive at the parameter defaults: `None` when the velocity
-/// block of `N` passes Cholesky at one of the shape samples at least (`N` may be singular
-/// elsewhere, at a chart singularity), else the first failing pivot and where. A kinetic energy
-/// that is negative somewhere is allowed (a spec may mean it), but it is worth a word.
+/// Where the kinetic energy is indefinite at the parameter defaults: `None` when the velocity
+/// block of `N` has no clearly negative Cholesky pivot (below `-1e-12` of its largest diagonal
+/// entry) at any shape sample, else the first such pivot and its shapes. A zero pivot is left
+/// alone (a chart singularity, see the module doc). A kinetic energy that is negative somewhere is
+/// allowed (a spec may mean it), but it is worth a word.
 pub fn not_positive_definite(d: &Derived) -> Option<String> {
     let identities = identities(d);
     let (dim, vel) = (d.equations.state.len(), &d.equations.velocity_indices);
     let k = vel.len();
-    let mut example = None;
-    for sample in 0..SAMPLES {
+    (0..SAMPLES).find_map(|sample| {
         let (n, shapes) = n_at(d, &identities, sample);
         let n = &n;
         let a: Vec<f64> = vel
@@ -86,31 +92,36 @@ pub fn not_positive_definite(d: &Derived) -> Option<String> {
             .flat_map(|&i| vel.iter().map(move |&j| n[i * dim + j]))
             .collect();
         let scale = (0..k).map(|i| a[i * k + i].abs()).fold(0.0f64, f64::max);
-        // Cholesky, L L^T = N_vv: a pivot that is not positive means N_vv is not positive definite.
-        let mut l = vec![0.0; k * k];
-        let mut failed = None;
-        for j in 0..k {
-            let pivot = a[j * k + j] - (0..j).map(|p| l[j * k + p] * l[j * k + p]).sum::<f64>();
-            if !(pivot > 1e-14 * scale) {
-                failed = Some(pivot);
-                break;
-            }
-            l[j * k + j] = pivot.sqrt();
-            for i in j + 1..k {
-                let dot: f64 = (0..j).map(|p| l[i * k + p] * l[j * k + p]).sum();
-                l[i * k + j] = (a[i * k + j] - dot) / l[j * k + j];
-            }
+        let pivot = first_nonpositive_pivot(&a, k, 1e-14 * scale)?;
+        if !(pivot < -1e-12 * scale) && !pivot.is_nan() {
+            return None;
         }
-        // Positive definite at this shape: the kinetic energy is positive there.
-        let pivot = failed?;
         let at = if shapes.is_empty() {
             String::new()
         } else {
             format!(" at {shapes}")
         };
-        example.get_or_insert(format!("{pivot:.4e}{at}"));
+        Some(format!("{pivot:.4e}{at}"))
+    })
+}
+
+/// Cholesky `L L^T = a` (`k x k`, row-major) up to the first pivot not above `floor`: that
+/// pivot (the Schur complement of the leading block, negative exactly when `a` is indefinite
+/// there), or `None` when every pivot is.
+fn first_nonpositive_pivot(a: &[f64], k: usize, floor: f64) -> Option<f64> {
+    let mut l = vec![0.0; k * k];
+    for j in 0..k {
+        let pivot = a[j * k + j] - (0..j).map(|p| l[j * k + p] * l[j * k + p]).sum::<f64>();
+        if !(pivot > floor) {
+            return Some(pivot);
+        }
+        l[j * k + j] = pivot.sqrt();
+        for i in j + 1..k {
+            let dot: f64 = (0..j).map(|p| l[i * k + p] * l[j * k + p]).sum();
+            l[i * k + j] = (a[i * k + j] - dot) / l[j * k + j];
+        }
     }
-    example
+    None
 }
 
 /// `N <- D^-1/2 N D^-1/2` with `D` the magnitudes of the diagonal (entries with a zero or
