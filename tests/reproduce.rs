@@ -195,7 +195,78 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
         );
     }
     study_table_agrees_with_the_commands(&dir, &report, eqs, &v);
+    printed_n22_agrees_with_eval(&dir, &report);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `det` of the leading 3 x 3 block (the velocities) of a JSON matrix.
+fn velocity_det(n: &Value) -> f64 {
+    let a: Vec<Vec<f64>> = n.as_array().unwrap().iter().take(3).map(numbers).collect();
+    a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+        + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+}
+
+/// The section on the printed N22: the shapes where the report says its kinetic energy changes
+/// sign are zeros of det N_vv as `sleigh eval` computes it for the printed spec (written here
+/// from the shipped study spec on its own), and the determinant at delta = 0 is the one reported.
+fn printed_n22_agrees_with_eval(dir: &Path, report: &str) {
+    let study = std::fs::read_to_string("models/two_link_sleigh_study.toml").unwrap();
+    let printed = study.replace(
+        "I1 = \"gamma*m1*(16*eps^2 + r^2)\"",
+        "I1 = \"gamma*m1*(16*eps^2 + r^2) - gamma*r^2\"",
+    );
+    assert_ne!(printed, study);
+    let path = dir.join("printed_n22.toml");
+    std::fs::write(&path, printed).unwrap();
+    let det_at = |delta: f64| {
+        let state = format!("--state=0,0,0,{delta:?}");
+        let (code, out, err) = sleigh(&["eval", path.to_str().unwrap(), &state, "--json"]);
+        assert_eq!(code, 0, "{err}");
+        velocity_det(&serde_json::from_str::<Value>(&out).unwrap()["N"])
+    };
+    let section = report
+        .split("the study's printed N22, run\n")
+        .nth(1)
+        .expect("no section on the printed N22");
+    let number_after = |key: &str| -> Vec<f64> {
+        section
+            .split(key)
+            .skip(1)
+            .map(|s| {
+                s.split(|c: char| !(c.is_ascii_digit() || ".-e".contains(c)))
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap()
+            })
+            .collect()
+    };
+    let at_zero = number_after("det N_vv is ")[0];
+    assert!(
+        (det_at(0.0) - at_zero).abs() <= 1e-4 * at_zero.abs(),
+        "{} vs {at_zero}",
+        det_at(0.0)
+    );
+    assert!(at_zero < 0.0);
+    let vanishes = section.split("it vanishes at δ = ").nth(1).unwrap();
+    let roots: Vec<f64> = vanishes
+        .split(" (mod")
+        .next()
+        .unwrap()
+        .split(" and ")
+        .map(|r| r.parse().unwrap())
+        .collect();
+    assert_eq!(roots.len(), 2, "{vanishes}");
+    let scale = det_at(std::f64::consts::FRAC_PI_2);
+    for r in roots {
+        // Printed to 6 decimals: the determinant changes sign within 1e-6 of it.
+        let (below, above) = (det_at(r - 1e-6), det_at(r + 1e-6));
+        assert!(
+            below * above < 0.0,
+            "det N_vv does not change sign at delta = {r}: {below:e}, {above:e}"
+        );
+        assert!(det_at(r).abs() < 1e-4 * scale, "det N_vv({r}) = {:e}", det_at(r));
+    }
 }
 
 /// Decimals of a printed number.

@@ -8,6 +8,7 @@ mod coexistence;
 mod context;
 mod equilibria;
 pub mod orbits;
+mod printed;
 mod report;
 mod study;
 mod switching;
@@ -52,6 +53,7 @@ pub fn run(options: &Options) -> Result<PathBuf, ReproduceError> {
                 coexistence::above_window(cx, g)
             })?,
         );
+        sections.push(cx.step("the study's printed N22, run", |cx| printed::printed_n22(cx, g))?);
     }
     sections.push(cx.step("basins of the gaits", switching::basin)?);
     // First in the report: what a reader holding the study looks for.
