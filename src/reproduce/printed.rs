@@ -28,33 +28,18 @@ const SCAN: usize = 720;
 /// Forcing periods the run of the printed equations is followed for at most.
 const MAX_PERIODS: usize = 2000;
 
-/// `det` of the leading `k x k` block of `n` (row-major, `dim` columns), by elimination with
-/// partial pivoting.
+/// `det` of the leading `k x k` block of `n` (row-major, `dim` columns), from its LU factors.
 fn leading_det(n: &[f64], dim: usize, k: usize) -> f64 {
     let mut a: Vec<f64> = (0..k).flat_map(|i| n[i * dim..i * dim + k].to_vec()).collect();
-    let mut det = 1.0;
-    for j in 0..k {
-        let p = (j..k)
-            .max_by(|&x, &y| a[x * k + j].abs().total_cmp(&a[y * k + j].abs()))
-            .unwrap_or(j);
-        if a[p * k + j] == 0.0 {
-            return 0.0;
+    let mut piv = vec![0; k];
+    sleigh_generated::linalg::lu_factor(&mut a, k, &mut piv);
+    (0..k).fold(1.0, |det, j| {
+        if piv[j] == j {
+            det * a[j * k + j]
+        } else {
+            -det * a[j * k + j]
         }
-        if p != j {
-            for c in 0..k {
-                a.swap(p * k + c, j * k + c);
-            }
-            det = -det;
-        }
-        det *= a[j * k + j];
-        for i in j + 1..k {
-            let f = a[i * k + j] / a[j * k + j];
-            for c in j..k {
-                a[i * k + c] -= f * a[j * k + c];
-            }
-        }
-    }
-    det
+    })
 }
 
 /// `det N_vv` of `model` at the joint angle `delta` (the other state entries do not enter `N`).
