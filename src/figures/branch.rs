@@ -40,7 +40,8 @@ pub fn stability_runs(points: impl IntoIterator<Item = (f64, f64, bool)>) -> Vec
 }
 
 /// The series of one branch in palette colour `color`: its stable runs solid, unstable runs
-/// dashed, all named `name` (so the legend shows the branch once).
+/// dashed, all named `name` (so the legend shows the branch once, by its colour: see
+/// [`Series::legend_by_colour`]).
 pub fn branch(name: &str, color: usize, points: impl IntoIterator<Item = (f64, f64, bool)>) -> Vec<Series> {
     stability_runs(points)
         .into_iter()
@@ -50,7 +51,10 @@ pub fn branch(name: &str, color: usize, points: impl IntoIterator<Item = (f64, f
             } else {
                 Style::dashed(color)
             };
-            Series::new(name, run.points, style)
+            Series {
+                legend_by_colour: true,
+                ..Series::new(name, run.points, style)
+            }
         })
         .collect()
 }
@@ -115,6 +119,9 @@ mod tests {
         );
         assert_eq!(s.len(), 2);
         assert!(!s[0].style.dashed && s[1].style.dashed);
-        assert!(s.iter().all(|x| x.name == "periodic orbit" && x.style.color == 2));
+        assert!(
+            s.iter()
+                .all(|x| x.name == "periodic orbit" && x.style.color == 2 && x.legend_by_colour)
+        );
     }
 }

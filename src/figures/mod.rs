@@ -110,6 +110,10 @@ pub struct Series {
     pub style: Style,
     /// Width and height, in data coordinates, of the rectangles of a `cells` style.
     pub cell: (f64, f64),
+    /// The legend names the series by its colour alone (a solid sample, whatever the dash): set
+    /// by [`branch`], whose dashes mean stability, which [`Figure::stability_key`] explains in
+    /// black, so that no legend entry mixes the two encodings.
+    pub legend_by_colour: bool,
 }
 
 impl Series {
@@ -119,6 +123,7 @@ impl Series {
             points,
             style,
             cell: (0.0, 0.0),
+            legend_by_colour: false,
         }
     }
 

@@ -354,8 +354,22 @@ fn draw_line<DB: DrawingBackend>(
     Ok(())
 }
 
-/// One legend entry per distinct series name, in order of first appearance, in the style of the
-/// first series of that name (dashed only if all of them are).
+/// The legend's entries: one per distinct series name, in order of first appearance, in the
+/// style of the first series of that name, dashed only if all of them are and never for a
+/// series named by its colour.
+fn legend_entries(fig: &Figure) -> Vec<(&str, Style)> {
+    let mut names: Vec<(&str, Style)> = Vec::new();
+    for series in fig.series.iter().filter(|x| !x.name.is_empty()) {
+        let dashed = series.style.dashed && !series.legend_by_colour;
+        match names.iter_mut().find(|(n, _)| *n == series.name) {
+            Some((_, st)) => st.dashed &= dashed,
+            None => names.push((&series.name, Style { dashed, ..series.style })),
+        }
+    }
+    names
+}
+
+/// Draws the legend of [`legend_entries`].
 fn draw_legend<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     fig: &Figure,
@@ -369,13 +383,7 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
         Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
         Legend::LowerRight => SeriesLabelPosition::LowerRight,
     };
-    let mut names: Vec<(&str, Style)> = Vec::new();
-    for series in fig.series.iter().filter(|x| !x.name.is_empty()) {
-        match names.iter_mut().find(|(n, _)| *n == series.name) {
-            Some((_, st)) => st.dashed &= series.style.dashed,
-            None => names.push((&series.name, series.style)),
-        }
-    }
+    let names = legend_entries(fig);
     if names.is_empty() {
         return Ok(());
     }
@@ -415,4 +423,38 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
         .margin((10.0 * s).round() as u32)
         .draw()
         .map_err(draw_err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::figures::{Series, branch};
+
+    /// A branch that is unstable throughout is named in the legend by its colour, solid, like
+    /// a partly stable one: its dashes are explained by the black stability key alone. A dashed
+    /// series that is not a branch (a locus) keeps its dash.
+    #[test]
+    fn branches_are_named_by_colour_and_only_the_key_by_dash() {
+        let unstable = branch("unstable branch", 1, [(0.0, 0.0, false), (1.0, 1.0, false)]);
+        let mixed = branch("mixed branch", 2, [(0.0, 1.0, true), (1.0, 0.0, false)]);
+        let fig = Figure::new("t", "x", "y")
+            .with_all(unstable)
+            .with_all(mixed)
+            .with(Series::new("locus", vec![(0.0, 0.5), (1.0, 0.5)], Style::dashed(3)))
+            .stability_key();
+        let entries: Vec<(&str, bool, usize)> = legend_entries(&fig)
+            .into_iter()
+            .map(|(n, st)| (n, st.dashed, st.color))
+            .collect();
+        assert_eq!(
+            entries,
+            vec![
+                ("unstable branch", false, 1),
+                ("mixed branch", false, 2),
+                ("locus", true, 3),
+                ("stable", false, 6),
+                ("unstable", true, 6)
+            ]
+        );
+    }
 }
