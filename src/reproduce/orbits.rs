@@ -159,6 +159,10 @@ fn drawn_points(branch: &OrbitBranch) -> Vec<(f64, Vec<f64>, bool)> {
     out
 }
 
+/// How much shorter the largest step of the continuation drawn in a figure is than that of the
+/// continuation whose points are the data.
+const DRAWING_REFINEMENT: f64 = 10.0;
+
 /// Finds both gaits at A = 1, Omega = 21 and continues the turning one in Omega over [17, 27].
 pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
     let mut m = TwoLinkSleigh::default();
@@ -190,7 +194,30 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
         "|μ|",
     );
     let nmult = branch.points.first().map(|p| p.multipliers.len()).unwrap_or(0);
-    let drawn = drawn_points(&branch);
+    // The figure is drawn from a second run of the same continuation with steps a tenth as long
+    // (the first run's points are the data, equal to `sleigh continue-orbit`'s): its special
+    // points are the same, and straight lines between its points follow the branch.
+    let fine = options.clone().with_steps(
+        options.continuation.initial_step,
+        options.continuation.min_step,
+        options.continuation.max_step / DRAWING_REFINEMENT,
+    );
+    let drawing = continue_orbit_from(&mut m, &buckled.state0, "Omega", &fine).map_err(|e| cx.fail(e))?;
+    let drawn = drawn_points(&drawing);
+    cx.write(
+        "data/buckled_omega_branch_drawn.csv",
+        &csv(
+            &["Omega", "stable", "abs_mu1", "abs_mu2", "abs_mu3", "abs_mu4"][..2 + nmult.min(4)],
+            &drawn
+                .iter()
+                .map(|(param, moduli, stable)| {
+                    let mut row = vec![*param, *stable as u8 as f64];
+                    row.extend(moduli.iter().take(4));
+                    row
+                })
+                .collect::<Vec<_>>(),
+        ),
+    )?;
     for j in 0..nmult.min(3) {
         let pts = drawn.iter().map(|(param, mult, stable)| (*param, mult[j], *stable));
         fig = fig.with_all(stability_branch(&format!("|μ{}|", j + 1), j, pts));
@@ -322,7 +349,7 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
     body += &cx.figure(
         "floquet_moduli_omega",
         &fig,
-        "Moduli of the Floquet multipliers along the Ω branch of the buckled gait (solid: stable, dashed: unstable)",
+        "Moduli of the Floquet multipliers along the Ω branch of the buckled gait (solid: stable, dashed: unstable), drawn from a run of the same continuation with steps a tenth as long (data/buckled_omega_branch_drawn.csv; the branch's data, as `sleigh continue-orbit` gives it, are in data/buckled_omega_branch.csv)",
     )?;
     body += &cx.figure(
         "floquet_complex_plane",
