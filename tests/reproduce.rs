@@ -194,6 +194,13 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
             "no counterpart of {fig}"
         );
     }
+    // Every figure is either the counterpart of one of the study's or marked as going beyond it.
+    for line in report.lines().filter(|l| l.starts_with("![")) {
+        assert!(
+            line.contains(" of the study") || line.starts_with("![Beyond the study: "),
+            "a figure neither of the study nor marked as beyond it: {line}"
+        );
+    }
     study_table_agrees_with_the_commands(&dir, &report, eqs, &v);
     printed_n22_agrees_with_eval(&dir, &report);
     std::fs::remove_dir_all(&dir).ok();

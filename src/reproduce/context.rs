@@ -43,6 +43,12 @@ pub struct Section {
     pub seconds: f64,
 }
 
+/// What the caption of a counterpart of one of the study's figures says ("Fig. 7(a) of the
+/// study").
+pub const STUDY_FIGURE: &str = " of the study";
+/// How the caption of every other figure begins.
+pub const BEYOND_THE_STUDY: &str = "Beyond the study: ";
+
 pub struct Context {
     pub out: PathBuf,
     pub options: Options,
@@ -126,7 +132,8 @@ impl Context {
         crate::output_file::write(&path, content.as_bytes()).map_err(|error| ReproduceError::Io { path, error })
     }
 
-    /// Writes `figures/stem.{png,svg}` and returns the markdown that embeds it.
+    /// Writes `figures/stem.{png,svg}` and returns the markdown that embeds it; a caption that
+    /// does not name a figure of the study is marked as going beyond it.
     pub fn figure(&self, stem: &str, figure: &Figure, caption: &str) -> Result<String, ReproduceError> {
         self.embed(stem, caption, |dir| figure.save(dir, stem))
     }
@@ -146,6 +153,13 @@ impl Context {
             name: stem.to_string(),
             error,
         })?;
+        // A referee looks for the study's figures: every other one says, in its caption, that
+        // it is ours alone.
+        let caption = if caption.contains(STUDY_FIGURE) {
+            caption.to_string()
+        } else {
+            format!("{BEYOND_THE_STUDY}{caption}")
+        };
         Ok(format!(
             "![{caption}](figures/{stem}.png)\n\n*{caption}* ([SVG](figures/{stem}.svg))\n\n"
         ))

@@ -653,7 +653,7 @@ pub fn amplitude(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErr
     body += &cx.figure(
         "straight_tail",
         &straight_tail,
-        "Straight gait: the joint angle δ over one forcing period (beyond the study: the sources do not say what its Fig. 5 shows besides 5(a))",
+        "Straight gait: the joint angle δ over one forcing period (the sources do not say what the study's Fig. 5 shows besides 5(a))",
     )?;
     body += &cx.figure(
         "buckled_tail",

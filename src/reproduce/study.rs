@@ -160,8 +160,8 @@ const FIGURES: [(&str, Option<&str>); 8] = [
 /// The list of the study's figures with their counterparts here.
 fn figures() -> String {
     let mut s = String::from(
-        "\nThe study's figures. Each counterpart below is named in its caption (\"Fig. N of the study\"); every other \
-         figure of this report goes beyond the study. The sources at hand do not say which gait family Fig. 5(a) and \
+        "\nThe study's figures. Each counterpart below is named in its caption (\"Fig. N of the study\"); the caption of every other \
+         figure of this report begins \"Beyond the study\". The sources at hand do not say which gait family Fig. 5(a) and \
          Fig. 6(a) each show; here Fig. 5(a) is taken for the straight family and Fig. 6(a) for the buckled one, \
          because Fig. 6(c) is about the buckled shape.\n\n| figure | what the sources say it shows |\n|---|---|\n",
     );
