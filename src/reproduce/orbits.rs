@@ -189,7 +189,7 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
 
     let mut rows = Vec::new();
     let mut fig = Figure::new(
-        "Buckled gait: Floquet multipliers along the Ω branch",
+        "Fig. 7(a) of the study: Floquet moduli of the buckled gait along the Ω branch",
         "Ω (rad/s)",
         "|μ|",
     );
@@ -349,7 +349,7 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
     body += &cx.figure(
         "floquet_moduli_omega",
         &fig,
-        "Moduli of the Floquet multipliers along the Ω branch of the buckled gait (solid: stable, dashed: unstable), drawn from a run of the same continuation with steps a tenth as long (data/buckled_omega_branch_drawn.csv; the branch's data, as `sleigh continue-orbit` gives it, are in data/buckled_omega_branch.csv)",
+        "Counterpart of Fig. 7(a) of the study: the moduli of the Floquet multipliers along the Ω branch of the buckled (turning) gait at A = 1 (solid: stable, dashed: unstable), drawn from a run of the same continuation with steps a tenth as long (data/buckled_omega_branch_drawn.csv; the branch's data, as `sleigh continue-orbit` gives it, are in data/buckled_omega_branch.csv)",
     )?;
     body += &cx.figure(
         "floquet_complex_plane",

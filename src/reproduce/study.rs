@@ -133,8 +133,8 @@ impl Printed {
     }
 }
 
-/// The study's figures, and what the sources at hand (docs/model.md and the issue that asked for
-/// this table) say each shows; `None` where they do not say.
+/// The study's figures, and what the sources at hand (docs/model.md and the issues that asked for
+/// this table and for the Python example of Fig. 7) say each shows; `None` where they do not say.
 const FIGURES: [(&str, Option<&str>); 8] = [
     ("Fig. 2", None),
     ("Fig. 3", None),
@@ -148,7 +148,10 @@ const FIGURES: [(&str, Option<&str>); 8] = [
         Some("limit cycles in (u, w1, δ) for A = 0.8 ... 1.4 with the dashed locus of the conservative fixed points"),
     ),
     ("Fig. 6(c)", Some("the joint oscillation about the buckled shape")),
-    ("Fig. 7", None),
+    (
+        "Fig. 7(a)",
+        Some("the moduli of the Floquet multipliers of the turning gait along the Ω branch at A = 1"),
+    ),
     (
         "Fig. 8",
         Some(
