@@ -37,9 +37,13 @@ const MEAN_SAMPLES: usize = 64;
 /// One axis of the grid: a state component from `lo` to `hi` in `n` points.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BasinAxis {
+    /// The name of the state component the axis replaces.
     pub state: String,
+    /// The first value of the axis.
     pub lo: f64,
+    /// The last value of the axis.
     pub hi: f64,
+    /// The number of points, ends included (at least 2).
     pub n: usize,
 }
 
@@ -79,8 +83,11 @@ pub struct Basin {
 /// One cell: the period mean of the observed component and the gait, or why it failed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BasinCell {
+    /// The integration ran all its periods: the gait from the mean.
     Settled {
+        /// The time average of the observed component over the last period.
         mean: f64,
+        /// `|mean| > threshold`: a turning gait, else a straight one.
         turning: bool,
     },
     /// An index into [`FAILURES`].
@@ -90,7 +97,10 @@ pub enum BasinCell {
 /// A task's share of the map: the shard file's text and the count of failed cells by reason.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BasinShard {
+    /// The shard file: `#` lines identifying the sweep, the grid and the task, then a CSV row per
+    /// cell of the task (see `sleigh basin` in docs/cli.md).
     pub text: String,
+    /// The number of failed cells of each reason, in the order of [`FAILURES`].
     pub failures: [usize; FAILURES.len()],
 }
 

@@ -25,12 +25,18 @@ use std::fmt::Write;
 /// Default parameters: the study's two-link body (eps = 0.15) with the head split into
 /// `links - 1` equal links, so every chain has total mass 1 and total length 2.
 pub struct ChainDefaults {
+    /// Link lengths `L_i`, the tail first (their sum is 2).
     pub lengths: Vec<f64>,
+    /// Link masses `m_i`, the tail first (their sum is 1).
     pub masses: Vec<f64>,
+    /// Moments of inertia `I_i = gamma m_i (4 L_i^2 + r^2)` of the links about their centres of
+    /// mass, with the study's `gamma = 1/12`, `r = 1`.
     pub inertias: Vec<f64>,
 }
 
 impl ChainDefaults {
+    /// The defaults of a chain of `links` links: the tail of the two-link body (`L_1 = 2 eps`,
+    /// `m_1 = eps`) and its head split equally among the other links.
     pub fn study(links: usize) -> Self {
         let eps = 0.15;
         let gamma = 1.0 / 12.0;

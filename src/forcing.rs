@@ -167,4 +167,7 @@ fn check_resolvable(model: &dyn Model, guess: &[f64], period: f64, forcing: &str
     Ok(())
 }
 
+/// The smallest `T |J|_inf` (the forcing period times the infinity norm of the Jacobian at the
+/// guess) for which the stroboscopic map over one period is resolved by the integrator: below it,
+/// `P(x) - x` is swamped by the integration error.
 pub const MIN_PERIOD_SCALE: f64 = 1e-6;

@@ -6,12 +6,17 @@
 //! - [`source`]: a model by compiled name or by spec path (interpreted), behind one trait;
 //! - [`forcing`]: the checks of a forcing-frequency parameter before a stroboscopic computation;
 //! - [`overrides`]: parsing of `--set` and state arguments;
+//! - [`chain`]: the spec template of N-link sleigh chains (a knife edge at the tail, revolute
+//!   joints with springs, dampers and torques `A_j sin(Omega t)`), the 2-link one being the study's;
 //! - [`basin`]: basins of gaits on a grid of starts, the cells of `sleigh basin`;
 //! - [`figures`]: declarative plots rendered to PNG and SVG with a bundled font (feature
 //!   `figures`, on by default, as is [`reproduce`], the study that draws them);
 //! - [`sweep`]: parallel grids split into shards for job arrays, and their merge;
 //! - [`progress`]: progress of long work on stderr, drawn only on a terminal;
-//! - [`report`]: results in the shape of the command line's JSON, shared with the Python front.
+//! - [`report`]: results in the shape of the command line's JSON, shared with the Python front;
+//! - [`output_file`]: output files written all or nothing (a temporary file renamed into place);
+//! - [`fuzzing`]: the robustness properties of the spec reader and the argument parser, shared by
+//!   the fuzz targets and the corpus replay of the tests.
 //!
 //! The analysis is the crate `sleigh-analysis`, the spec format `model-spec` and the code
 //! generator (and interpreter) `codegen`; every model implements [`Model`]. The user
@@ -37,6 +42,8 @@
 //! assert!((orbit.state0[1] - 20.3774).abs() < 1e-3);
 //! # Ok::<(), sleigh_analysis::periodic::OrbitError>(())
 //! ```
+
+#![warn(missing_docs)]
 
 // The command line lives in the library (the binary only calls `cli::main`) so that the fuzz
 // target and the tests reach its argument parsing; its modules name this crate `sleigh::` as the

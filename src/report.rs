@@ -16,24 +16,37 @@ fn pairs(m: &[(f64, f64)]) -> Vec<[f64; 2]> {
 /// `sleigh orbit`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OrbitReport {
+    /// The orbit's state at `t = 0`: the fixed point of the stroboscopic map.
     pub state0: Vec<f64>,
+    /// The return time `T = 2 pi K / Omega` of `K` forcing periods.
     pub period: f64,
+    /// The Floquet multipliers (eigenvalues of the monodromy matrix), each `[re, im]`.
     pub multipliers: Vec<[f64; 2]>,
+    /// Every multiplier strictly inside the unit circle.
     pub stable: bool,
+    /// `[min, max]` of the energy along the orbit.
     pub energy_range: [f64; 2],
+    /// The time average of each state component over the return time.
     pub mean: Vec<f64>,
+    /// `|det Phi exp(-int tr J) - 1|`: the relative Liouville check of the variational equations.
     pub liouville_defect: f64,
+    /// `|det Phi - exp(int tr J)|`: the same check in absolute terms.
     pub liouville_defect_absolute: f64,
+    /// Newton iterations of the shooting.
     pub newton_iterations: usize,
+    /// `|P(x) - x|_inf` at the orbit, `P` the stroboscopic map.
     pub residual: f64,
     /// Extra fields (allowed by the contract): the residual history, the accuracy warnings,
     /// the turning rate (null for a model whose spec declares no heading).
     pub residual_history: Vec<f64>,
+    /// Accuracy warnings of the Floquet analysis (empty when the result is trustworthy).
     pub warnings: Vec<String>,
+    /// The mean turning rate (`None`, the JSON's null, for a model whose spec declares no heading).
     pub turning_rate: Option<f64>,
 }
 
 impl OrbitReport {
+    /// The report of `orbit` with its `summary` (made with the options the caller chose).
     pub fn new(orbit: &Orbit, summary: &OrbitSummary) -> Self {
         OrbitReport {
             state0: orbit.state0.clone(),
@@ -62,9 +75,13 @@ impl OrbitReport {
 /// One point of `continue-orbit`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointReport {
+    /// The continued parameter.
     pub param: f64,
+    /// The orbit's state at `t = 0`.
     pub state0: Vec<f64>,
+    /// The Floquet multipliers, each `[re, im]`.
     pub multipliers: Vec<[f64; 2]>,
+    /// Every multiplier strictly inside the unit circle.
     pub stable: bool,
 }
 
@@ -73,8 +90,11 @@ pub struct PointReport {
 pub struct SpecialReport {
     /// The JSON field `type`.
     pub kind: String,
+    /// The continued parameter there.
     pub param: f64,
+    /// The orbit's state at `t = 0` there.
     pub state0: Vec<f64>,
+    /// The Floquet multipliers there, each `[re, im]`.
     pub multipliers: Vec<[f64; 2]>,
     /// Extra: how it was located or why the branch ended.
     pub note: Option<String>,
@@ -95,11 +115,14 @@ impl SpecialReport {
 /// `sleigh continue-orbit`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContinueOrbitReport {
+    /// The points, ordered along the branch.
     pub points: Vec<PointReport>,
+    /// The special points, by arclength, end points included.
     pub special_points: Vec<SpecialReport>,
 }
 
 impl ContinueOrbitReport {
+    /// The report of a continued branch of orbits.
     pub fn new(branch: &OrbitBranch) -> Self {
         ContinueOrbitReport {
             points: branch
@@ -120,9 +143,13 @@ impl ContinueOrbitReport {
 /// One point of `continue-bifurcation`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurvePointReport {
+    /// The first parameter (`--param`) at the point.
     pub param: f64,
+    /// The second parameter (`--param2`) at the point.
     pub param2: f64,
+    /// The critical orbit's state at `t = 0`.
     pub state0: Vec<f64>,
+    /// Its Floquet multipliers, each `[re, im]`.
     pub multipliers: Vec<[f64; 2]>,
     /// `cos theta` of the critical pair (NS curves; the JSON field `cos_theta`).
     pub cos_theta: Option<f64>,
@@ -135,19 +162,25 @@ pub struct CurvePointReport {
 pub struct CurveSpecialReport {
     /// The JSON field `type`.
     pub kind: String,
+    /// The first parameter there.
     pub param: f64,
+    /// The second parameter there.
     pub param2: f64,
+    /// How it was located or why the curve ended.
     pub note: Option<String>,
 }
 
 /// `sleigh continue-bifurcation`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContinueBifurcationReport {
+    /// The points of the curve, ordered along it.
     pub curve: Vec<CurvePointReport>,
+    /// The codimension-two points and the ends of the curve, by arclength.
     pub special_points: Vec<CurveSpecialReport>,
 }
 
 impl ContinueBifurcationReport {
+    /// The report of a continued curve of LP, PD or NS points.
     pub fn new(curve: &BifurcationCurve) -> Self {
         ContinueBifurcationReport {
             curve: curve

@@ -7,13 +7,19 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 #[derive(Clone, Debug, PartialEq)]
+/// Which of the two ways a model was obtained.
 pub enum Origin {
+    /// Generated from a spec of `models/` at build time and compiled in.
     Compiled,
+    /// Read from the spec file at this path and evaluated by the interpreter of `codegen`.
     Interpreted(PathBuf),
 }
 
+/// A model ready for the analysis, with where it came from.
 pub struct LoadedModel {
+    /// The model, compiled or interpreted behind the same trait.
     pub model: Box<dyn Model>,
+    /// Whether it is compiled or interpreted (and from which file).
     pub origin: Origin,
 }
 

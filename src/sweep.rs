@@ -43,11 +43,21 @@ pub enum SweepError {
     /// A grid, task or column specification is wrong.
     Invalid(String),
     /// A shard file is not one, or is truncated.
-    Format { file: String, message: String },
+    Format {
+        /// The file, as the caller named it.
+        file: String,
+        /// What is wrong, and where in the file.
+        message: String,
+    },
     /// The shards given to a merge do not make up one sweep.
     Mismatch(String),
     /// A file could not be read or written.
-    Io { path: PathBuf, message: String },
+    Io {
+        /// The file that could not be read or written.
+        path: PathBuf,
+        /// The system's error.
+        message: String,
+    },
     /// The point function panicked in a worker thread.
     Worker(String),
 }
@@ -68,11 +78,14 @@ impl std::error::Error for SweepError {}
 /// One named axis of a product grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Axis {
+    /// The axis name, which becomes a CSV column.
     pub name: String,
+    /// The axis values, in order (finite, checked by [`Grid::product`]).
     pub values: Vec<f64>,
 }
 
 impl Axis {
+    /// An axis named `name` with the given values.
     pub fn new(name: impl Into<String>, values: Vec<f64>) -> Self {
         Axis {
             name: name.into(),
@@ -176,6 +189,7 @@ impl Grid {
         })
     }
 
+    /// The axis names, one coordinate per name in every point.
     pub fn axes(&self) -> &[String] {
         &self.axes
     }
@@ -201,6 +215,7 @@ impl Grid {
         (0..self.len()).map(|i| self.point(i))
     }
 
+    /// The number of points (the product of the axis lengths for a product grid).
     pub fn len(&self) -> usize {
         match &self.points {
             Points::Listed(points) => points.len(),
@@ -208,6 +223,7 @@ impl Grid {
         }
     }
 
+    /// Whether the grid has no points.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -240,11 +256,14 @@ impl Grid {
 /// Task `id` of `count` (numbered from 0).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Task {
+    /// This task's number, `0..count`.
     pub id: usize,
+    /// The number of tasks the sweep is split into (at least 1).
     pub count: usize,
 }
 
 impl Task {
+    /// Task `id` of `count`; an error unless `count >= 1` and `id < count`.
     pub fn new(id: usize, count: usize) -> Result<Self, SweepError> {
         if count == 0 {
             return Err(SweepError::Invalid("the number of tasks must be at least 1".into()));
@@ -352,6 +371,7 @@ fn panic_message(e: &(dyn std::any::Any + Send)) -> String {
 pub enum Cell {
     /// Written with `{:?}`: shortest round-trip text ("0.1", "1e-7", "NaN", "inf").
     Float(f64),
+    /// An integer, written in decimal.
     Int(i64),
     /// A plain word: no comma, quote or line break (checked when written).
     Text(String),
@@ -437,7 +457,9 @@ pub struct Header {
     pub sweep: String,
     /// [`Grid::hash`].
     pub grid_hash: String,
+    /// The number of points of the whole grid.
     pub n_points: usize,
+    /// Which task of how many wrote the shard.
     pub task: Task,
     /// The rows of this task: [`shard`]`(n_points, task.id, task.count)`.
     pub rows: Range<usize>,
@@ -460,8 +482,12 @@ impl Header {
 /// A sweep: what is computed (`identity`), on which points, and the names of the results.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sweep {
+    /// One line that differs between sweeps whose shards must not be merged (the analysis, the
+    /// model, its parameters, tolerances).
     pub identity: String,
+    /// The points computed.
     pub grid: Grid,
+    /// The names of the result columns, after `index` and the axes.
     pub columns: Vec<String>,
 }
 
@@ -580,7 +606,9 @@ fn write_file(path: &Path, text: &str) -> Result<(), SweepError> {
 /// A shard read back: its header and its data lines (without the trailing newline).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParsedShard {
+    /// The header, checked.
     pub header: Header,
+    /// The data lines, one per row of the header's range, in order.
     pub lines: Vec<String>,
 }
 

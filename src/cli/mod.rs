@@ -29,7 +29,12 @@ pub enum Failure {
     Numerical(String),
     /// Writing the output failed: stdout or a file. A closed pipe ends the program quietly
     /// with exit code 0 (the reader has all it wanted); anything else is exit code 2.
-    Output { target: String, error: std::io::Error },
+    Output {
+        /// Where the output went: `stdout` or the file's path.
+        target: String,
+        /// The error of the write.
+        error: std::io::Error,
+    },
 }
 
 impl From<sleigh::source::LoadError> for Failure {
@@ -38,6 +43,8 @@ impl From<sleigh::source::LoadError> for Failure {
     }
 }
 
+/// What a command returns: nothing on success (it has printed its result), else the
+/// [`Failure`] that sets the exit code.
 pub type Outcome = Result<(), Failure>;
 
 /// Runs the command line on the process's arguments and returns the exit code.

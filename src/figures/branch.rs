@@ -10,7 +10,9 @@ use super::{Series, Style};
 /// A maximal stretch of a branch with one stability.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run {
+    /// Whether every point of the run is stable (drawn solid) or not (dashed).
     pub stable: bool,
+    /// The points of the run in data coordinates, its boundary points shared with the neighbours.
     pub points: Vec<(f64, f64)>,
 }
 

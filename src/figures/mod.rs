@@ -107,12 +107,14 @@ pub struct Series {
     pub name: String,
     /// The points in data coordinates; a non-finite coordinate splits the curve there.
     pub points: Vec<(f64, f64)>,
+    /// How the series is drawn: colour, line or dots or cells, dashing, width.
     pub style: Style,
     /// Width and height, in data coordinates, of the rectangles of a `cells` style.
     pub cell: (f64, f64),
 }
 
 impl Series {
+    /// A series with the given name, points and style (no cells).
     pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
         Series {
             name: name.into(),
@@ -152,12 +154,16 @@ impl Series {
 /// A labelled special point: a dot and a short text ("LP", "PD", "NS", "BP", "EP", ...).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Marker {
+    /// The abscissa of the point, in data coordinates.
     pub x: f64,
+    /// The ordinate of the point, in data coordinates.
     pub y: f64,
+    /// The text written next to the dot.
     pub label: String,
 }
 
 impl Marker {
+    /// A marker at `(x, y)` with the text `label`.
     pub fn new(x: f64, y: f64, label: impl Into<String>) -> Self {
         Marker {
             x,
@@ -180,9 +186,13 @@ pub enum RefLine {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Legend {
     #[default]
+    /// In the upper right corner (the default).
     UpperRight,
+    /// In the upper left corner.
     UpperLeft,
+    /// In the lower left corner.
     LowerLeft,
+    /// In the lower right corner.
     LowerRight,
     /// No legend even if series have names.
     Hidden,
@@ -195,18 +205,24 @@ pub struct Figure {
     pub title: String,
     /// Axis labels with symbol and unit, e.g. "Ω (rad/s)", "|μ|".
     pub x_label: String,
+    /// The vertical axis label, with symbol and unit.
     pub y_label: String,
+    /// The curves and point sets, drawn in order (later ones on top).
     pub series: Vec<Series>,
+    /// The labelled special points, drawn above the series.
     pub markers: Vec<Marker>,
+    /// Grey reference lines across the plot (a zero level, a critical value).
     pub ref_lines: Vec<RefLine>,
     /// Axis ranges; `None` fits the data (series, markers, unit circle) with a small margin.
     pub x_range: Option<(f64, f64)>,
+    /// The vertical axis range; `None` fits the data.
     pub y_range: Option<(f64, f64)>,
     /// One unit in x is as long as one unit in y (paths in the plane, the complex plane). The
     /// ranges are widened, never narrowed, to achieve it.
     pub aspect_equal: bool,
     /// Draw the unit circle (complex-plane plots of Floquet multipliers).
     pub unit_circle: bool,
+    /// Where the legend goes, or [`Legend::Hidden`].
     pub legend: Legend,
     /// Image size in pixels, width by height (for a single figure; see [`Panels`]).
     pub size: (u32, u32),
@@ -293,14 +309,18 @@ impl Figure {
 /// favour of `panel_size`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Panels {
+    /// Drawn above the grid of panels; may be empty.
     pub title: String,
+    /// The number of panels in a row (at least 1).
     pub columns: usize,
+    /// The figures, filled row by row.
     pub panels: Vec<Figure>,
     /// Size of one panel in pixels.
     pub panel_size: (u32, u32),
 }
 
 impl Panels {
+    /// Panels of 600 x 450 pixels each, in `columns` columns.
     pub fn new(title: impl Into<String>, columns: usize, panels: Vec<Figure>) -> Self {
         Panels {
             title: title.into(),
@@ -315,14 +335,17 @@ impl Panels {
         save_both(dir, stem, &self.render_png()?, &self.render_svg()?)
     }
 
+    /// The SVG document of the whole grid.
     pub fn render_svg(&self) -> Result<String, FigureError> {
         render::svg(&Layout::grid(self)?)
     }
 
+    /// The PNG file contents of the whole grid.
     pub fn render_png(&self) -> Result<Vec<u8>, FigureError> {
         render::png(&Layout::grid(self)?)
     }
 
+    /// The raw RGB pixels of the whole grid (row-major, 3 bytes a pixel) with width and height.
     pub fn render_rgb(&self) -> Result<(u32, u32, Vec<u8>), FigureError> {
         render::rgb(&Layout::grid(self)?)
     }
@@ -331,7 +354,9 @@ impl Panels {
 /// What was written.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Saved {
+    /// The path of the PNG file.
     pub png: PathBuf,
+    /// The path of the SVG file.
     pub svg: PathBuf,
 }
 
@@ -343,7 +368,12 @@ pub enum FigureError {
     /// The drawing library failed (text layout, a backend error).
     Draw(String),
     /// A file could not be written.
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file that could not be written.
+        path: PathBuf,
+        /// The system's error.
+        error: std::io::Error,
+    },
 }
 
 impl fmt::Display for FigureError {

@@ -8,18 +8,27 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Debug)]
+/// Why `sleigh reproduce` stopped: a file, a figure or a computation of one step.
 pub enum ReproduceError {
+    /// A data file, the report or a folder could not be written.
     Io {
+        /// The file or folder.
         path: PathBuf,
+        /// The system's error.
         error: std::io::Error,
     },
+    /// A figure could not be drawn or saved.
     Figure {
+        /// The figure's file stem under `figures/`.
         name: String,
+        /// Why drawing or saving it failed.
         error: FigureError,
     },
     /// A computation failed: which step, and why.
     Numerical {
+        /// The title of the step.
         step: String,
+        /// The failure, as the analysis reported it.
         message: String,
     },
 }
@@ -43,8 +52,12 @@ pub struct Section {
     pub seconds: f64,
 }
 
+/// The state shared by the steps: the output folder, the options, the study's numbers met so
+/// far, the clock of the run.
 pub struct Context {
+    /// The output folder (`--out`), with `data/` and `figures/` inside.
     pub out: PathBuf,
+    /// The options of the run.
     pub options: Options,
     /// The study's printed numbers met so far, with ours beside them (see study.rs).
     pub study: Vec<Printed>,
@@ -53,6 +66,7 @@ pub struct Context {
 }
 
 impl Context {
+    /// Creates the output folder with its `data/` and `figures/` (a file in the way is an error).
     pub fn create(options: &Options) -> Result<Self, ReproduceError> {
         // create_dir_all on a file says only "File exists".
         if options.out.exists() && !options.out.is_dir() {
@@ -109,6 +123,7 @@ impl Context {
         })
     }
 
+    /// Seconds since the run started.
     pub fn elapsed(&self) -> f64 {
         self.started.elapsed().as_secs_f64()
     }
@@ -121,6 +136,7 @@ impl Context {
         }
     }
 
+    /// Writes `content` to the file `relative` under the output folder.
     pub fn write(&self, relative: &str, content: &str) -> Result<(), ReproduceError> {
         let path = self.out.join(relative);
         crate::output_file::write(&path, content.as_bytes()).map_err(|error| ReproduceError::Io { path, error })
@@ -151,6 +167,7 @@ impl Context {
         ))
     }
 
+    /// The path of `relative` under the output folder.
     pub fn path(&self, relative: &str) -> PathBuf {
         Path::new(&self.out).join(relative)
     }

@@ -18,7 +18,9 @@ pub use context::{Context, ReproduceError};
 use std::path::PathBuf;
 
 #[derive(Clone, Debug)]
+/// The settings of `sleigh reproduce`.
 pub struct Options {
+    /// The output folder: `report.md`, `data/` and `figures/` are written under it.
     pub out: PathBuf,
     /// Progress lines on stderr.
     pub progress: bool,

@@ -24,8 +24,12 @@ const OMEGA_INDEX: usize = 6;
 /// The two gaits at the study's forcing, and the Omega branch of the turning one; shared by the
 /// later steps.
 pub struct Gaits {
+    /// The straight gait (a figure-8 path, no mean turning) at `A = 1`, `Omega = 21`, settled
+    /// onto from near rest.
     pub straight: Orbit,
+    /// The buckled (turning) gait at `A = 1`, `Omega = 21`.
     pub buckled: Orbit,
+    /// The branch of the buckled gait continued in `Omega` over `[17, 27]`.
     pub branch: OrbitBranch,
     /// The stable buckled equilibrium of the conservative system at E = 300 turning left, from
     /// which the buckled gait was reached.
