@@ -37,17 +37,37 @@ impl fmt::Display for NonFiniteQuantity {
 #[derive(Clone, Debug, PartialEq)]
 pub enum IntegrationError {
     /// The call itself is unusable (wrong dimension, non-finite times, bad options, ...).
-    InvalidInput { reason: String },
+    InvalidInput {
+        /// What is wrong with the call, in words (the dimension or option and its value).
+        reason: String,
+    },
     /// The step size fell below what the floating-point resolution of `t` allows.
-    StepSizeUnderflow { t: f64, h: f64, x: Vec<f64> },
+    StepSizeUnderflow {
+        /// The last accepted time.
+        t: f64,
+        /// The step size (signed by the direction of integration) that no longer advances `t`.
+        h: f64,
+        /// The state at `t`.
+        x: Vec<f64>,
+    },
     /// A quantity became NaN or infinite, and smaller steps did not help.
     NonFinite {
+        /// The last accepted time.
         t: f64,
+        /// The state at `t`.
         x: Vec<f64>,
+        /// Which quantity became NaN or infinite on the attempted step.
         what: NonFiniteQuantity,
     },
     /// `max_steps` steps were attempted before reaching the end.
-    MaxStepsExceeded { t: f64, x: Vec<f64>, max_steps: usize },
+    MaxStepsExceeded {
+        /// The last accepted time.
+        t: f64,
+        /// The state at `t`.
+        x: Vec<f64>,
+        /// The limit that was reached ([`Options::max_steps`](super::Options::max_steps)).
+        max_steps: usize,
+    },
 }
 
 impl IntegrationError {

@@ -24,13 +24,16 @@ pub struct Flow {
     pub t: f64,
     /// Final state.
     pub x: Vec<f64>,
+    /// Work done by the run (steps taken and rejected, evaluations).
     pub stats: Stats,
 }
 
 /// The end of a run with variational equations.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VariationalFlow {
+    /// Final time (the requested end).
     pub t: f64,
+    /// Final state.
     pub x: Vec<f64>,
     /// `dx(t)/dx0`, row-major `dim x dim`: the exact Jacobian of the numerical flow map for the
     /// steps taken (the monodromy matrix when `t - t0` is a period).
@@ -39,6 +42,7 @@ pub struct VariationalFlow {
     pub dxdp: Option<Vec<f64>>,
     /// `int_{t0}^{t} tr J dt`, by the same quadrature: `det phi ~ exp(trace_integral)`.
     pub trace_integral: f64,
+    /// Work done by the run, the variational equations included.
     pub stats: Stats,
 }
 
@@ -51,6 +55,7 @@ pub struct EventFlow {
     pub x: Vec<f64>,
     /// Whether the run stopped at an event.
     pub event: bool,
+    /// Work done by the run, the event location included.
     pub stats: Stats,
 }
 

@@ -5,7 +5,9 @@
 /// measured against `atol + rtol * max(|x_i|, |x_new_i|)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerances {
+    /// Relative tolerance: the allowed local error per unit of `|x_i|`.
     pub rtol: f64,
+    /// Absolute tolerance, in the units of the state: what matters for components near zero.
     pub atol: f64,
 }
 
@@ -25,11 +27,15 @@ impl Default for Tolerances {
 /// `dop853.f` uses by default, `beta` about `0.04` the stabilised (PI) variant of Lund.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepControl {
+    /// Factor (at most 1) on the step ratio the error estimate predicts, so that the next step is
+    /// likely accepted.
     pub safety: f64,
     /// Smallest ratio `h_new / h` (`fac1` of `dop853.f`).
     pub min_factor: f64,
     /// Largest ratio `h_new / h` (`fac2` of `dop853.f`).
     pub max_factor: f64,
+    /// Exponent on the previous error norm `err_prev`: 0 for the elementary controller, about
+    /// 0.04 for the PI controller (smoother step sequences).
     pub beta: f64,
 }
 
@@ -47,6 +53,7 @@ impl Default for StepControl {
 /// Options of an integration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
+    /// Tolerances on the local error estimate of each step (unused with `fixed_steps`).
     pub tol: Tolerances,
     /// Largest number of attempted (accepted + rejected) steps.
     pub max_steps: usize,
@@ -54,6 +61,7 @@ pub struct Options {
     pub h0: Option<f64>,
     /// Largest step size (absolute value).
     pub h_max: f64,
+    /// The step-size controller (unused with `fixed_steps`).
     pub control: StepControl,
     /// `Some(n)`: take `n` equal steps with no error control (for convergence studies and for
     /// checking that a result does not depend on the mesh; `n` may not exceed `max_steps`);
@@ -138,6 +146,7 @@ impl Options {
 /// Work done by an integration.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
+    /// Steps whose error estimate met the tolerances (every step, with `fixed_steps`).
     pub accepted_steps: usize,
     /// Steps rejected for a too large error estimate or for non-finite values.
     pub rejected_steps: usize,
