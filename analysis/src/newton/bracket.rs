@@ -14,11 +14,13 @@
 pub struct BracketRoot<T> {
     /// The best abscissa found (smallest `|phi|` among the evaluated points).
     pub s: f64,
+    /// `phi(s)`, the residual at the returned abscissa.
     pub value: f64,
     /// What `phi` returned with its value at `s` (the caller's payload, e.g. a corrected point).
     pub payload: Option<T>,
     /// The final bracket.
     pub bracket: (f64, f64),
+    /// Calls of `phi` made (at most `max_evaluations`).
     pub evaluations: usize,
     /// True when the tolerance was met (or an exact zero hit); false when the iteration limit
     /// was reached or an evaluation failed.

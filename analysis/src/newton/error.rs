@@ -6,22 +6,51 @@ use std::fmt;
 #[derive(Clone, Debug, PartialEq)]
 pub enum NewtonFailure {
     /// Sizes or values of the input are unusable (empty, mismatched, non-finite guess).
-    InvalidInput { message: String },
+    InvalidInput {
+        /// What is unusable, with the sizes or values found.
+        message: String,
+    },
     /// The function reported an error while being evaluated.
-    Evaluation { iteration: usize, message: String },
+    Evaluation {
+        /// The Newton step being attempted (0: the evaluation at the initial guess).
+        iteration: usize,
+        /// The error the function returned, as text.
+        message: String,
+    },
     /// The residual or the Jacobian contains NaN or infinities.
-    NonFinite { iteration: usize, what: &'static str },
+    NonFinite {
+        /// The Newton step being attempted (0: the evaluation at the initial guess).
+        iteration: usize,
+        /// `"residual"` or `"Jacobian"`.
+        what: &'static str,
+    },
     /// The Jacobian is singular to working precision.
-    SingularJacobian { iteration: usize, rcond: f64 },
+    SingularJacobian {
+        /// The Newton step being attempted (0: the evaluation at the initial guess).
+        iteration: usize,
+        /// The estimated reciprocal condition number (1-norm) of the Jacobian at that iterate.
+        rcond: f64,
+    },
     /// No damping factor down to `2^-max_backtracks` decreased `|F|`.
-    NoDecrease { iteration: usize, residual_norm: f64 },
+    NoDecrease {
+        /// The Newton step being attempted (0: the evaluation at the initial guess).
+        iteration: usize,
+        /// `|F|_inf` at the iterate the line search started from.
+        residual_norm: f64,
+    },
     /// The iteration limit was reached before the tolerances were met.
-    MaxIterations { iterations: usize, residual_norm: f64 },
+    MaxIterations {
+        /// The steps taken (`max_iterations`).
+        iterations: usize,
+        /// `|F|_inf` at the last iterate.
+        residual_norm: f64,
+    },
 }
 
 /// A failed Newton iteration: the cause, the last accepted iterate and the residual history.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NewtonError {
+    /// Why the iteration stopped, with the iteration and the values involved.
     pub failure: NewtonFailure,
     /// The last accepted iterate (the initial guess if no step was accepted).
     pub x: Vec<f64>,

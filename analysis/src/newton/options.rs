@@ -46,21 +46,26 @@ impl NewtonOptions {
         }
     }
 
+    /// These options with at most `n` Newton steps.
     pub fn with_max_iterations(mut self, n: usize) -> Self {
         self.max_iterations = n;
         self
     }
 
+    /// These options with the absolute residual tolerance `tol` on `|F|_inf`.
     pub fn with_residual_tol(mut self, tol: f64) -> Self {
         self.residual_tol = tol;
         self
     }
 
+    /// These options with the relative step tolerance `tol` (see [`NewtonOptions::step_tol`]).
     pub fn with_step_tol(mut self, tol: f64) -> Self {
         self.step_tol = tol;
         self
     }
 
+    /// These options with the backtracking line search on (`true`) or off (see
+    /// [`NewtonOptions::damped`]).
     pub fn with_damping(mut self, damped: bool) -> Self {
         self.damped = damped;
         self

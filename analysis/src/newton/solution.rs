@@ -3,6 +3,7 @@
 /// A root of `F` with the history of the iteration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NewtonSolution {
+    /// The root: the last iterate, where a tolerance was met.
     pub x: Vec<f64>,
     /// `F(x)` at the solution.
     pub residual: Vec<f64>,
