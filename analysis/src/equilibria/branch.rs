@@ -50,13 +50,18 @@ impl Default for FamilyOptions {
 pub struct EquilibriumPoint {
     /// The continued parameter (a model parameter, or the energy).
     pub param: f64,
+    /// The equilibrium state `xi`, in the model's state order.
     pub state: Vec<f64>,
+    /// Whether every restricted eigenvalue has real part below the tolerance band (`stability ==
+    /// Stable`).
     pub stable: bool,
+    /// The stability class on the energy level, from the restricted eigenvalues.
     pub stability: StabilityKind,
     /// Restricted eigenvalues.
     pub eigenvalues: Vec<(f64, f64)>,
     /// The unfolding multiplier `mu` (zero up to rounding).
     pub multiplier: f64,
+    /// Signed pseudo-arclength from the start point (negative on the backward side).
     pub arclength: f64,
 }
 
@@ -64,17 +69,26 @@ pub struct EquilibriumPoint {
 /// or H (a complex pair of restricted eigenvalues on the imaginary axis).
 #[derive(Clone, Debug, PartialEq)]
 pub struct EquilibriumSpecialPoint {
+    /// LP, BP, EP, or `User("H")` for a Hopf point (neutral saddles are not reported).
     pub kind: SpecialKind,
+    /// The continued parameter at the located point.
     pub param: f64,
+    /// The equilibrium state `xi` there.
     pub state: Vec<f64>,
+    /// The restricted eigenvalues there, as `(re, im)` sorted by decreasing real part.
     pub eigenvalues: Vec<(f64, f64)>,
+    /// Whether every restricted eigenvalue has real part below the tolerance band there.
     pub stable: bool,
     /// `|H|_inf` of the unfolded system at the located point.
     pub residual: f64,
     /// The located test function's value (the minimally augmented `g` for a refined fold).
     pub test_value: f64,
+    /// Whether the location met its tolerance (end points: always).
     pub converged: bool,
+    /// How the point was located, or why its location is less accurate than asked, or (for an end
+    /// point) why the branch ended.
     pub note: Option<String>,
+    /// Signed pseudo-arclength from the start point, which orders it among the points.
     pub arclength: f64,
 }
 
@@ -83,24 +97,34 @@ pub struct EquilibriumSpecialPoint {
 pub struct StabilityChange {
     /// Between `points[index - 1]` and `points[index]`.
     pub index: usize,
+    /// The class before the change (at `points[index - 1]`).
     pub from: StabilityKind,
+    /// The class after the change (at `points[index]`).
     pub to: StabilityKind,
     /// The parameter of the special point that explains it (LP or H), else the midpoint.
     pub param: f64,
+    /// The kind of the special point that explains it (LP or H), or `None` when none was located
+    /// between the two points (`param` is then their midpoint).
     pub at: Option<SpecialKind>,
 }
 
 /// A continued family of equilibria.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EquilibriumBranch {
+    /// The continued quantity: a model parameter (by index) or the energy level.
     pub parameter: FamilyParameter,
     /// The fixed energy level (the starting level when continuing in the energy).
     pub energy: f64,
+    /// The points, ordered along the branch: the backward side from its end, the start, the
+    /// forward side.
     pub points: Vec<EquilibriumPoint>,
+    /// Located LP, BP, EP and H points, sorted by arclength.
     pub special_points: Vec<EquilibriumSpecialPoint>,
+    /// Every change of the stability class between consecutive points.
     pub stability_changes: Vec<StabilityChange>,
     /// Why each side ended.
     pub ends: Vec<BranchEnd>,
+    /// Index of the start point in `points`.
     pub start_index: usize,
 }
 

@@ -11,6 +11,7 @@ use sleigh_generated::{Model, Parts};
 /// `equilibria` JSON, plus diagnostics).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Equilibrium {
+    /// The equilibrium state `xi`, in the model's state order.
     pub state: Vec<f64>,
     /// `E(state)`.
     pub energy: f64,
@@ -19,6 +20,8 @@ pub struct Equilibrium {
     pub eigenvalues: Vec<(f64, f64)>,
     /// `stability == Stable`.
     pub stable: bool,
+    /// The stability class on the level, from the restricted eigenvalues (see
+    /// [`classify`]).
     pub stability: StabilityKind,
     /// `|rhs(state)|_inf`.
     pub residual: f64,
@@ -26,6 +29,7 @@ pub struct Equilibrium {
     pub energy_residual: f64,
     /// The unfolding multiplier `mu` at the solution (zero up to rounding).
     pub multiplier: f64,
+    /// Newton steps taken by the polish on the unfolded system.
     pub newton_iterations: usize,
 }
 

@@ -6,21 +6,40 @@ use crate::newton::NewtonError;
 use crate::parameter::UnknownParameter;
 use std::fmt;
 
+/// Why an equilibrium search, polish or continuation failed; its message says what to try.
 #[derive(Clone, Debug, PartialEq)]
 pub enum EquilibriumError {
     /// Unusable input (sizes, non-finite values, an unknown parameter, empty ranges).
-    InvalidInput { message: String },
+    InvalidInput {
+        /// What is unusable, with the values found.
+        message: String,
+    },
     /// The continued parameter is neither a parameter of the model nor the energy.
-    UnknownParameter { error: UnknownParameter },
+    UnknownParameter {
+        /// The name asked for and the model's parameter names.
+        error: UnknownParameter,
+    },
     /// Newton on the unfolded level system did not converge.
-    Newton { error: NewtonError },
+    Newton {
+        /// The Newton failure, with the last iterate and the residual history.
+        error: NewtonError,
+    },
     /// The point found is not an equilibrium of the conservative part (`|rhs|` not small: the
     /// model does not conserve its energy in its conservative parts?).
-    NotAnEquilibrium { residual: f64 },
+    NotAnEquilibrium {
+        /// `|rhs|_inf` at the converged point.
+        residual: f64,
+    },
     /// The restricted eigenvalues could not be computed.
-    Linalg { error: LinalgError },
+    Linalg {
+        /// The failure of the kernel basis or of the eigenvalue computation.
+        error: LinalgError,
+    },
     /// The continuation could not start.
-    Continuation { error: ContinuationError },
+    Continuation {
+        /// Why the engine could not start.
+        error: ContinuationError,
+    },
 }
 
 impl fmt::Display for EquilibriumError {

@@ -119,6 +119,8 @@ impl<'a, M: Model + ?Sized> EquilibriumFamily<'a, M> {
         restricted_eigenvalues(&jac, &grad).map_err(|e| ProblemError::new(e.to_string()))
     }
 
+    /// The stability class of restricted eigenvalues with the family's tolerance (see
+    /// [`classify`]).
     pub fn classify(&self, eigenvalues: &[(f64, f64)]) -> StabilityKind {
         classify(eigenvalues, self.stability_tol)
     }

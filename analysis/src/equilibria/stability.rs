@@ -19,12 +19,19 @@ use crate::linalg::{LinalgError, eigenvalues, null_space_of_row};
 /// Stability class of an equilibrium on its energy level.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum StabilityKind {
+    /// Every restricted real part below `-tol max(1, max |lambda|)`: asymptotically stable on the
+    /// level.
     Stable,
+    /// Neither stable nor unstable: the largest real part lies within the tolerance band around
+    /// zero (a centre, or a point at a fold or a Hopf point).
     Neutral,
+    /// Some restricted real part above `+tol max(1, max |lambda|)`.
     Unstable,
 }
 
 impl StabilityKind {
+    /// The word the command line prints and its JSON holds: `"stable"`, `"neutral"` or
+    /// `"unstable"`.
     pub fn label(&self) -> &'static str {
         match self {
             StabilityKind::Stable => "stable",
