@@ -71,9 +71,13 @@ impl SteadySpecialKind {
 /// A point of an equilibrium branch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SteadyPoint {
+    /// The continued model parameter.
     pub param: f64,
+    /// The equilibrium state, in the model's state order.
     pub state: Vec<f64>,
+    /// The eigenvalues of the Jacobian there and the class of the equilibrium.
     pub spectrum: Spectrum,
+    /// Signed pseudo-arclength from the start point (negative on the backward side).
     pub arclength: f64,
 }
 
@@ -90,16 +94,24 @@ pub struct HopfData {
 /// A located special point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SteadySpecialPoint {
+    /// LP, BP, H, NSA or EP.
     pub kind: SteadySpecialKind,
+    /// The continued parameter at the located point.
     pub param: f64,
+    /// The equilibrium state there.
     pub state: Vec<f64>,
+    /// The eigenvalues of the Jacobian there and the class of the equilibrium.
     pub spectrum: Spectrum,
     /// `|rhs|_inf` at the located point.
     pub residual: f64,
     /// The test function there (the minimally augmented `g` for a refined LP or H).
     pub test_value: f64,
+    /// Whether the location met its tolerance (end points: always).
     pub converged: bool,
+    /// How the point was located, or why its location is less accurate than asked, or (for an end
+    /// point) why the branch ended.
     pub note: Option<String>,
+    /// Signed pseudo-arclength from the start point, which orders it among the points.
     pub arclength: f64,
     /// At H points.
     pub hopf: Option<HopfData>,
@@ -110,10 +122,14 @@ pub struct SteadySpecialPoint {
 pub struct SteadyBranch {
     /// The index of the continued model parameter.
     pub param: usize,
+    /// The points, ordered along the branch: the backward side from its end, the start, the
+    /// forward side.
     pub points: Vec<SteadyPoint>,
     /// Sorted by arclength, ends included.
     pub special_points: Vec<SteadySpecialPoint>,
+    /// Why each side ended, one entry per side computed.
     pub ends: Vec<BranchEnd>,
+    /// Index of the start point in `points`.
     pub start_index: usize,
 }
 

@@ -27,10 +27,13 @@ impl Default for SteadyOptions {
 /// An equilibrium `rhs(x) = 0` of the model with its current parameters and parts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SteadyState {
+    /// The equilibrium state, in the model's state order.
     pub state: Vec<f64>,
     /// `|rhs(0, state)|_inf`.
     pub residual: f64,
+    /// The eigenvalues of the Jacobian at the equilibrium and its class.
     pub spectrum: Spectrum,
+    /// Newton steps taken from the guess.
     pub newton_iterations: usize,
 }
 

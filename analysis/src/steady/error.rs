@@ -5,24 +5,39 @@ use crate::linalg::LinalgError;
 use crate::newton::NewtonError;
 use std::fmt;
 
+/// Why an equilibrium of the full system could not be found or continued; its message says
+/// what to try.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SteadyError {
     /// Unusable input (sizes, non-finite values, a parameter index out of range, empty ranges).
-    InvalidInput { message: String },
+    InvalidInput {
+        /// What is unusable, with the values found.
+        message: String,
+    },
     /// The right-hand side depends on time: a forced model whose forcing is on.
     TimeDependent {
         /// A time at which `rhs(t, x)` differs from `rhs(0, x)`.
         time: f64,
         /// `|rhs(t, x) - rhs(0, x)|_inf` there.
         difference: f64,
+        /// The state at which the difference was found (the guess or the equilibrium).
         state: Vec<f64>,
     },
     /// Newton from the guess did not converge.
-    Newton { error: NewtonError },
+    Newton {
+        /// The Newton failure, with the last iterate and the residual history.
+        error: NewtonError,
+    },
     /// The spectrum could not be computed.
-    Linalg { error: LinalgError },
+    Linalg {
+        /// The failure of the eigenvalue computation.
+        error: LinalgError,
+    },
     /// The continuation could not start.
-    Continuation { error: ContinuationError },
+    Continuation {
+        /// Why the engine could not start.
+        error: ContinuationError,
+    },
 }
 
 impl fmt::Display for SteadyError {

@@ -28,7 +28,10 @@ use sleigh_generated::Model;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PairKind {
     /// `+- i omega`, `omega > 0`.
-    Hopf { omega: f64 },
+    Hopf {
+        /// The angular frequency of the pair (radians per unit time).
+        omega: f64,
+    },
     /// Two eigenvalues summing to zero that are not a conjugate pair.
     NeutralSaddle,
 }
@@ -115,11 +118,13 @@ fn bordered(jac: &[f64], n: usize, b: &[f64], c: &[f64]) -> Result<(f64, Vec<f64
 /// A zero of the Hopf test polished by the minimally augmented system.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HopfRefinement {
+    /// The refined point: the state followed by the parameter.
     pub y: Vec<f64>,
     /// The critical pair at the refined point.
     pub kind: PairKind,
     /// `g` at the refined point.
     pub g: f64,
+    /// Newton steps on the minimally augmented system.
     pub iterations: usize,
 }
 

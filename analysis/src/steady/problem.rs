@@ -66,6 +66,8 @@ impl<'a, M: Model + ?Sized> SteadyProblem<'a, M> {
         Spectrum::of_jacobian(&jac, self.n, self.stability_tol).map_err(|e| ProblemError::new(e.to_string()))
     }
 
+    /// Whether the Hopf test function is evaluated: asked for at construction, and at most
+    /// [`MAX_HOPF_DIM`] states.
     pub fn hopf_detection(&self) -> bool {
         self.hopf
     }

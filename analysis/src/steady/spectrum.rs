@@ -13,10 +13,15 @@ use crate::linalg::{LinalgError, eigenvalues};
 /// The class of an equilibrium from its spectrum (see the module doc).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SteadyKind {
+    /// Every eigenvalue in the left half plane, all real.
     StableNode,
+    /// Every eigenvalue in the left half plane, a complex pair among them.
     StableFocus,
+    /// Eigenvalues in both half planes, none on the axis.
     Saddle,
+    /// Every eigenvalue in the right half plane, all real.
     UnstableNode,
+    /// Every eigenvalue in the right half plane, a complex pair among them.
     UnstableFocus,
     /// Eigenvalues on the axis and on the right.
     Unstable,
@@ -25,6 +30,7 @@ pub enum SteadyKind {
 }
 
 impl SteadyKind {
+    /// The words of the command line and its JSON: `"stable node"`, `"saddle"`, `"non-hyperbolic"`, ...
     pub fn label(&self) -> &'static str {
         match self {
             SteadyKind::StableNode => "stable node",
@@ -54,6 +60,7 @@ pub struct Spectrum {
     pub axis: usize,
     /// Eigenvalues in the right half plane.
     pub right: usize,
+    /// The class of the equilibrium from the counts (see the module doc).
     pub kind: SteadyKind,
 }
 
