@@ -8,6 +8,7 @@ use std::fmt;
 /// A computed point of the branch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BranchPoint {
+    /// The point: the unknowns of `H(y) = 0`, the continuation parameter at `param_index`.
     pub y: Vec<f64>,
     /// Unit tangent, oriented along the forward direction of the whole branch.
     pub tangent: Vec<f64>,
@@ -17,6 +18,7 @@ pub struct BranchPoint {
     pub arclength: f64,
     /// `|H(y)|_inf`.
     pub residual: f64,
+    /// The problem's stability verdict and eigenvalues at the point, if it judges stability.
     pub stability: Option<Stability>,
     /// Corrector iterations.
     pub iterations: usize,
@@ -59,10 +61,15 @@ impl fmt::Display for SpecialKind {
 /// A located special point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpecialPoint {
+    /// LP, BP, EP, or the label of one of the problem's test functions.
     pub kind: SpecialKind,
+    /// The located point: the unknowns of `H(y) = 0`.
     pub y: Vec<f64>,
+    /// The unit tangent there, oriented along the forward direction of the branch.
     pub tangent: Vec<f64>,
+    /// `y[param_index]` at the located point.
     pub param: f64,
+    /// Signed pseudo-arclength from the start point, which orders it among the points.
     pub arclength: f64,
     /// `|H(y)|_inf` at the located point.
     pub residual: f64,
@@ -70,6 +77,7 @@ pub struct SpecialPoint {
     /// `g`; for an end point, 0; NaN for a point located by the problem or on a level, where
     /// it is not evaluated).
     pub test_value: f64,
+    /// The problem's stability verdict at the located point, if it judges stability.
     pub stability: Option<Stability>,
     /// True when the location met its tolerance (end points: always).
     pub converged: bool,
@@ -86,21 +94,41 @@ pub enum EndReason {
     /// The parameter (or the bounded component `name`, see
     /// [`Bound`](super::options::Bound)) reached the end of its range; the last point is on the
     /// bound.
-    RangeEnd { bound: f64, name: String },
+    RangeEnd {
+        /// The limit reached (`param_min`, `param_max` or a [`Bound`](super::options::Bound)'s).
+        bound: f64,
+        /// Which component reached it: `"parameter"` (the continuation parameter) or the bound's
+        /// name.
+        name: String,
+    },
     /// The point limit of the run was reached.
-    MaxPoints { points: usize },
+    MaxPoints {
+        /// The limit, [`ContinuationOptions::max_points`](super::ContinuationOptions::max_points).
+        points: usize,
+    },
     /// Steps kept failing until the step size fell below its minimum.
-    StepUnderflow { step: f64, last_failure: String },
+    StepUnderflow {
+        /// The halved step that fell below `min_step`.
+        step: f64,
+        /// Why the last attempted step failed (a corrector failure, a turn too sharp, ...).
+        last_failure: String,
+    },
     /// The branch came back to its start point.
     ClosedLoop,
     /// The problem ended the branch: the point reached is not of the kind it follows (see
     /// [`ContinuationProblem::ends_before`](super::ContinuationProblem::ends_before)), or its
     /// state could not follow it (see
     /// [`ContinuationProblem::accept`](super::ContinuationProblem::accept)).
-    ProblemEnd { message: String },
+    ProblemEnd {
+        /// The problem's reason.
+        message: String,
+    },
     /// An unrecoverable failure (a problem evaluation error at an accepted point, a failed
     /// landing on the range bound).
-    Failure { message: String },
+    Failure {
+        /// What failed, and where.
+        message: String,
+    },
 }
 
 impl fmt::Display for EndReason {
@@ -123,6 +151,7 @@ impl fmt::Display for EndReason {
 pub struct BranchEnd {
     /// [`Direction::Forward`] or [`Direction::Backward`].
     pub direction: Direction,
+    /// Why it ended.
     pub reason: EndReason,
     /// Points computed on this side (the start excluded).
     pub points: usize,
@@ -137,6 +166,7 @@ pub struct Branch {
     pub special_points: Vec<SpecialPoint>,
     /// One entry per side computed.
     pub ends: Vec<BranchEnd>,
+    /// The index of the continuation parameter in `y`.
     pub param_index: usize,
     /// Index of the start point in `points`.
     pub start_index: usize,

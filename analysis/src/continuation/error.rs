@@ -8,11 +8,20 @@ use std::fmt;
 #[derive(Clone, Debug, PartialEq)]
 pub enum ContinuationError {
     /// Sizes, options or the start point are unusable.
-    InvalidInput { message: String },
+    InvalidInput {
+        /// The first unusable size or setting, with its value.
+        message: String,
+    },
     /// The start point could not be corrected onto the branch.
-    Start { error: NewtonError },
+    Start {
+        /// The corrector's failure at the start (give a solution or a closer guess).
+        error: NewtonError,
+    },
     /// The Jacobian, tangent or tests at the start point could not be evaluated.
-    StartPoint { message: String },
+    StartPoint {
+        /// The problem's or the linear algebra's error there.
+        message: String,
+    },
 }
 
 impl fmt::Display for ContinuationError {

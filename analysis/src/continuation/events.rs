@@ -15,17 +15,26 @@
 /// The values of every test function at one point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TestValues {
+    /// `t_p`, the parameter component of the unit tangent: changes sign at a fold.
     pub fold: f64,
+    /// The sign of `det [dH/dy; t^T]` (-1, 0 or 1): changes at a branch point.
     pub det_sign: f64,
+    /// `ln |det [dH/dy; t^T]|`, kept apart from the sign so that it neither over- nor underflows.
     pub log_abs_det: f64,
+    /// The problem's test functions, in the order of
+    /// [`test_function_names`](super::ContinuationProblem::test_function_names) (a non-finite
+    /// value never counts as a sign change).
     pub user: Vec<f64>,
 }
 
 /// Which test function changed sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TestKind {
+    /// The fold test `t_p`.
     Fold,
+    /// The branch-point test, the sign of the bordered determinant.
     BranchPoint,
+    /// The problem's test function of this index.
     User(usize),
 }
 

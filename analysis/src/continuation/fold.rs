@@ -45,7 +45,10 @@ pub struct FoldTest {
 /// Bordering vectors for the fold test near a point with Jacobian `jac` and tangent `t`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FoldBorders {
+    /// The border column of `B`: approximately a left null vector of `G_x` (unit length `m`).
     pub b: Vec<f64>,
+    /// The border row of `B`: approximately a right null vector of `G_x`, the state part of the
+    /// tangent (unit length `m`).
     pub c: Vec<f64>,
 }
 
@@ -136,9 +139,11 @@ pub fn fold_test(jac: &[f64], m1: usize, param: usize, borders: &FoldBorders) ->
 /// A fold polished by Newton on the minimally augmented system.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FoldRefinement {
+    /// The refined fold with its Jacobian, tangent and tests.
     pub point: PointState,
     /// `g` at the refined point.
     pub g: f64,
+    /// Newton steps on `[H; g] = 0`.
     pub iterations: usize,
 }
 

@@ -16,7 +16,9 @@
 /// Test `i` vanishes where `y[index] = level`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TestLevel {
+    /// The component `k` of `y` whose value marks the zero.
     pub index: usize,
+    /// The value of `y_k` at which the test vanishes.
     pub level: f64,
     /// The unknown's name in the note of the located point (`"cos theta"`).
     pub name: String,
@@ -25,6 +27,7 @@ pub struct TestLevel {
 /// A zero of a test located by the problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProblemLocation {
+    /// The located point: the unknowns of `H(y) = 0`.
     pub y: Vec<f64>,
     /// The arclength from the earlier point of the step, `t . (y - y_prev)`.
     pub s: f64,

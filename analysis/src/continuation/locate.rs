@@ -22,11 +22,13 @@ use crate::newton::illinois;
 /// A located zero of a test function.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Located {
+    /// The corrected point where the test vanishes.
     pub point: PointState,
     /// Arclength from the earlier point.
     pub s: f64,
     /// The test function at the located point.
     pub value: f64,
+    /// Trial corrections made by the search.
     pub evaluations: usize,
     /// Tolerance met.
     pub converged: bool,

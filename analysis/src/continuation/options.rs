@@ -20,7 +20,9 @@ pub enum Direction {
 pub struct Bound {
     /// The component of `y`.
     pub index: usize,
+    /// The lower end of the range.
     pub min: f64,
+    /// The upper end of the range.
     pub max: f64,
     /// How the range end names it (`"parameter 2"`).
     pub name: String,
@@ -34,10 +36,12 @@ pub struct ContinuationOptions {
     /// The run ends (end point "step size underflow") when a failing step must be halved below
     /// this.
     pub min_step: f64,
+    /// Largest arclength step.
     pub max_step: f64,
     /// Factor applied to the step after a corrector that converged in at most
     /// `fast_iterations` iterations.
     pub step_growth: f64,
+    /// The corrector iterations at or below which the next step grows by `step_growth`.
     pub fast_iterations: usize,
     /// Accepted points per direction (the start point not counted); with the step underflow
     /// and the location limits, this bounds the work of a run.
@@ -45,9 +49,11 @@ pub struct ContinuationOptions {
     /// Limits of the continuation parameter; the run ends with a corrected point exactly on the
     /// limit it crosses.
     pub param_min: f64,
+    /// Upper limit of the continuation parameter.
     pub param_max: f64,
     /// Further bounded components, with the same landing on the bound they cross.
     pub bounds: Vec<Bound>,
+    /// Which way to go from the start.
     pub direction: Direction,
     /// The pseudo-arclength corrector (undamped Newton that fails fast by default).
     pub corrector: NewtonOptions,
@@ -59,6 +65,7 @@ pub struct ContinuationOptions {
     /// Absolute tolerance on the arclength of a located special point (the parameter error is
     /// at most this times `|dp/ds| <= 1`, and for folds of order its square).
     pub location_tol: f64,
+    /// Most trial corrections of the search for one special point.
     pub max_location_evaluations: usize,
     /// Detect folds (sign changes of the parameter component of the tangent).
     pub detect_folds: bool,
@@ -97,12 +104,14 @@ impl Default for ContinuationOptions {
 }
 
 impl ContinuationOptions {
+    /// These options with the continuation parameter in `[min, max]`.
     pub fn with_range(mut self, min: f64, max: f64) -> Self {
         self.param_min = min;
         self.param_max = max;
         self
     }
 
+    /// These options with the initial, minimal and maximal arclength steps.
     pub fn with_steps(mut self, initial: f64, min: f64, max: f64) -> Self {
         self.initial_step = initial;
         self.min_step = min;
@@ -110,11 +119,13 @@ impl ContinuationOptions {
         self
     }
 
+    /// These options going the given way from the start.
     pub fn with_direction(mut self, direction: Direction) -> Self {
         self.direction = direction;
         self
     }
 
+    /// These options with at most `n` accepted points per direction.
     pub fn with_max_points(mut self, n: usize) -> Self {
         self.max_points = n;
         self

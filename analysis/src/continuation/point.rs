@@ -8,12 +8,16 @@ use super::tangent::tangent;
 /// A solution `H(y) = 0` evaluated for continuation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointState {
+    /// The solution: the unknowns of `H(y) = 0`, the parameter among them.
     pub y: Vec<f64>,
+    /// The unit tangent spanning `ker dH/dy`, oriented along the previous one (or forward at a
+    /// start).
     pub tangent: Vec<f64>,
     /// `dH/dy` at `y`, `m x (m + 1)` row-major.
     pub jac: Vec<f64>,
     /// `|H(y)|_inf`.
     pub residual: f64,
+    /// Every test function's value at the point.
     pub tests: TestValues,
     /// Corrector iterations that produced the point.
     pub iterations: usize,

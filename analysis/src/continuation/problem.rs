@@ -9,10 +9,12 @@ use std::fmt;
 /// An evaluation of the problem failed (outside the domain, a failed inner solve, ...).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ProblemError {
+    /// What failed, in words.
     pub message: String,
 }
 
 impl ProblemError {
+    /// An error with this message.
     pub fn new(message: impl Into<String>) -> Self {
         ProblemError {
             message: message.into(),
@@ -61,6 +63,8 @@ impl From<&str> for ProblemError {
 pub struct Stability {
     /// `(re, im)`, in the problem's order.
     pub eigenvalues: Vec<(f64, f64)>,
+    /// Whether the problem judges the solution stable (every eigenvalue in the left half plane,
+    /// every multiplier inside the unit circle, ...).
     pub stable: bool,
 }
 

@@ -30,6 +30,7 @@ use crate::linalg::{LinalgError, Lu, kernel_of_wide};
 /// A unit tangent with the determinant of the bordered Jacobian `[J; t^T]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tangent {
+    /// The unit vector spanning `ker J` (`J` the `m x (m + 1)` Jacobian `dH/dy`).
     pub t: Vec<f64>,
     /// Sign of `det [J; t^T]`.
     pub det_sign: f64,
