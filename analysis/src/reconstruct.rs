@@ -11,12 +11,16 @@
 
 use sleigh_generated::{Model, ModelInfo, Parts};
 
+/// A model together with its group coordinates: the state `(xi, q_G)`, the reduced state first,
+/// the group coordinates (in the order of `ModelInfo::group_names`) after it.
 pub struct Reconstructed<M: Model> {
+    /// The reduced model.
     pub inner: M,
     info: ModelInfo,
 }
 
 impl<M: Model> Reconstructed<M> {
+    /// The skew product of `inner`: its state names extended by the group names.
     pub fn new(inner: M) -> Self {
         let mut info = inner.info().clone();
         info.state_names.extend(info.group_names.iter().cloned());
