@@ -7,6 +7,7 @@ use std::fmt;
 /// A name that is none of the model's parameters.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct UnknownParameter {
+    /// The name asked for.
     pub name: String,
     /// The model's parameter names.
     pub available: Vec<String>,
