@@ -67,8 +67,11 @@ fn transpose(a: &[f64], n: usize) -> Vec<f64> {
 /// `A^T p = conj(lambda) p` with `<p, q> = 1`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CriticalPair {
+    /// The critical eigenvalue of `A`, with `Im lambda >= 0`.
     pub lambda: Complex,
+    /// The right eigenvector, `A q = lambda q`, of unit 2-norm.
     pub q: Vec<Complex>,
+    /// The left eigenvector, `A^T p = conj(lambda) p`, normalised by `<p, q> = conj(p)^T q = 1`.
     pub p: Vec<Complex>,
 }
 
@@ -106,11 +109,17 @@ pub fn critical_pair(a: &[f64], n: usize, target: Complex) -> Result<CriticalPai
 
 /// The linearization at `x` and at `x +- h a`, `x +- h b` for `q = a + i b` (see the module doc).
 pub struct Shifted<'a> {
+    /// `A(x)`, row-major `n x n`.
     pub zero: &'a [f64],
+    /// `A(x + h a)`, `a = Re q`.
     pub plus_a: &'a [f64],
+    /// `A(x - h a)`.
     pub minus_a: &'a [f64],
+    /// `A(x + h b)`, `b = Im q`.
     pub plus_b: &'a [f64],
+    /// `A(x - h b)`.
     pub minus_b: &'a [f64],
+    /// The difference step `h` along `a` and `b`, in the units of `x`.
     pub h: f64,
 }
 
