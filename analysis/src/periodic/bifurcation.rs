@@ -43,6 +43,7 @@ pub enum OrbitSpecialKind {
 }
 
 impl OrbitSpecialKind {
+    /// The AUTO-07p label: `"LP"`, `"PD"`, `"NS"`, `"BP"` or `"EP"`.
     pub fn label(&self) -> &'static str {
         match self {
             OrbitSpecialKind::LP => "LP",

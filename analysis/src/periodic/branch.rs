@@ -114,12 +114,14 @@ impl Default for OrbitContinuationOptions {
 }
 
 impl OrbitContinuationOptions {
+    /// These options with the continued parameter in `[lo, hi]`.
     pub fn with_range(mut self, lo: f64, hi: f64) -> Self {
         self.continuation.param_min = lo;
         self.continuation.param_max = hi;
         self
     }
 
+    /// These options with the map, shooting and Floquet settings `orbit`.
     pub fn with_orbit(mut self, orbit: OrbitOptions) -> Self {
         self.orbit = orbit;
         self
@@ -141,6 +143,7 @@ impl OrbitContinuationOptions {
         })
     }
 
+    /// These options with the initial, minimal and maximal arclength steps.
     pub fn with_steps(mut self, initial: f64, min: f64, max: f64) -> Self {
         self.continuation = self.continuation.with_steps(initial, min, max);
         self
@@ -150,13 +153,18 @@ impl OrbitContinuationOptions {
 /// A computed orbit of the branch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OrbitBranchPoint {
+    /// The continued parameter.
     pub param: f64,
+    /// The orbit's state at the section time `t0`: a fixed point of the stroboscopic map.
     pub state0: Vec<f64>,
     /// `(re, im)`, by decreasing modulus.
     pub multipliers: Vec<(f64, f64)>,
+    /// Every multiplier strictly inside the unit circle.
     pub stable: bool,
-    /// Relative and absolute Liouville defects (see [`super::floquet`](mod@super::floquet)).
+    /// The relative Liouville defect `|det Phi exp(-int tr J) - 1|`, a check of the monodromy (see
+    /// [`super::floquet`](mod@super::floquet)).
     pub liouville_defect: f64,
+    /// The absolute Liouville defect `|det Phi - exp(int tr J)|`.
     pub liouville_defect_absolute: f64,
     /// Signed pseudo-arclength from the start orbit.
     pub arclength: f64,
@@ -167,11 +175,17 @@ pub struct OrbitBranchPoint {
 /// A special point of the branch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OrbitSpecialPoint {
+    /// LP, PD, NS, BP or EP.
     pub kind: OrbitSpecialKind,
+    /// The continued parameter at the located point.
     pub param: f64,
+    /// The orbit's state at the section time there.
     pub state0: Vec<f64>,
+    /// Its Floquet multipliers, `(re, im)` by decreasing modulus.
     pub multipliers: Vec<(f64, f64)>,
+    /// Every multiplier strictly inside the unit circle.
     pub stable: bool,
+    /// Signed pseudo-arclength from the start orbit, which orders it among the points.
     pub arclength: f64,
     /// The located test function's value (0 for end points).
     pub test_value: f64,
@@ -187,7 +201,9 @@ pub struct OrbitSpecialPoint {
 /// A branch of orbits in one parameter.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OrbitBranch {
+    /// The name of the continued parameter.
     pub param_name: String,
+    /// Its index among the model's parameters.
     pub param_index: usize,
     /// `K`.
     pub periods: usize,
@@ -195,7 +211,9 @@ pub struct OrbitBranch {
     pub points: Vec<OrbitBranchPoint>,
     /// By arclength; end points included.
     pub special_points: Vec<OrbitSpecialPoint>,
+    /// Why each side ended, one entry per side computed.
     pub ends: Vec<BranchEnd>,
+    /// Index of the start orbit in `points`.
     pub start_index: usize,
     /// Variational runs of the map (the cost of the run).
     pub map_evaluations: usize,

@@ -11,22 +11,61 @@ use std::fmt;
 #[derive(Clone, Debug, PartialEq)]
 pub enum OrbitError {
     /// Unusable input: sizes, non-finite values, empty ranges, a non-positive period.
-    InvalidInput { message: String },
+    InvalidInput {
+        /// What is unusable, with the values found.
+        message: String,
+    },
     /// A parameter name the model does not have.
-    UnknownParameter { name: String, available: Vec<String> },
+    UnknownParameter {
+        /// The name asked for.
+        name: String,
+        /// The model's parameter names.
+        available: Vec<String>,
+    },
     /// The integration of the model along the orbit stopped early.
-    Integration { context: String, error: IntegrationError },
+    Integration {
+        /// Which integration it was (the stroboscopic map from a state, a flow between two times,
+        /// the path in the plane).
+        context: String,
+        /// Why it stopped, with the last good time and state.
+        error: IntegrationError,
+    },
     /// The trajectory left the region `|x|_inf <= bound` (the orbit escapes, or the guess is
     /// outside the basin of any bounded motion).
-    Escaped { t: f64, norm: f64, bound: f64 },
+    Escaped {
+        /// The time at which the state left the region.
+        t: f64,
+        /// `|x|_inf` there.
+        norm: f64,
+        /// The bound of the region ([`OrbitOptions::max_state_norm`](super::OrbitOptions::max_state_norm)).
+        bound: f64,
+    },
     /// Newton's method on the shooting equations did not converge.
-    Newton { context: String, error: NewtonError },
+    Newton {
+        /// Which computation it was part of ("Floquet multipliers", "Newton on the minimally
+        /// augmented system", ...).
+        context: String,
+        /// The Newton failure, with the last iterate and the residual history.
+        error: NewtonError,
+    },
     /// An eigenvalue or linear solve failed.
-    Linalg { context: String, error: LinalgError },
+    Linalg {
+        /// Which computation it was part of ("Floquet multipliers", "Newton on the minimally
+        /// augmented system", ...).
+        context: String,
+        /// The failure of the linear algebra.
+        error: LinalgError,
+    },
     /// A continuation could not start.
-    Continuation { error: ContinuationError },
+    Continuation {
+        /// Why the engine could not start.
+        error: ContinuationError,
+    },
     /// Branch switching found no new branch (e.g. it fell back onto the primary orbit).
-    Switching { message: String },
+    Switching {
+        /// What the switching found instead.
+        message: String,
+    },
 }
 
 impl OrbitError {

@@ -68,13 +68,16 @@ impl ExtendedKind {
 /// Bordering vectors (unit).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Borders {
+    /// The border column of `B`: approximately a left null vector of `G`.
     pub b: Vec<f64>,
+    /// The border row of `B`: approximately a right null vector of `G`.
     pub c: Vec<f64>,
 }
 
 /// The bordered test at one point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BorderedTest {
+    /// `g`: zero exactly where `G` is singular (`g = det G / det B`).
     pub g: f64,
     /// Right null vector estimate (`c . v = 1`).
     pub v: Vec<f64>,
@@ -199,6 +202,7 @@ pub fn bordered_test(gm: &[f64], n: usize, borders: &Borders) -> Result<Bordered
 pub struct ExtendedEval {
     /// `H(y)`.
     pub h: Vec<f64>,
+    /// `g` and the right null vector estimate `v` at the point.
     pub test: BorderedTest,
     /// `[dH/dy; dg/dy]`, `(n + 1) x m1`, when asked for.
     pub jac: Option<Vec<f64>>,
@@ -210,6 +214,7 @@ pub struct ExtendedEval {
 
 /// `H` and the shooting Jacobian `[Phi - I | dP/dparams]` (`n x m1`) at a point.
 pub trait ShootingJacobian {
+    /// The state dimension `n` (the unknowns `y` have `n` states and then the parameters).
     fn state_dim(&self) -> usize;
     /// `(H(y), [Phi - I | dP/dparams])`; without `with_params` the parameter columns may be
     /// left zero (only `Phi` is needed), which saves the sensitivity integrations.
@@ -315,10 +320,13 @@ impl<M: Model + ?Sized> ShootingJacobian for OrbitProblem<'_, M> {
 /// A point polished by Newton on the square extended system.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Refined {
+    /// The polished point `(x, p)`.
     pub y: Vec<f64>,
+    /// Newton steps taken.
     pub iterations: usize,
     /// `|dp|` of the last Newton step.
     pub last_param_step: f64,
+    /// `g` at the polished point (zero up to the tolerance).
     pub g: f64,
 }
 

@@ -37,16 +37,19 @@ use sleigh_generated::Model;
 /// A located special point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Located {
+    /// The located point `(x, p)` on the branch.
     pub y: Vec<f64>,
     /// Position along the segment: `(y - y_a) . (y_b - y_a) / |y_b - y_a|^2`.
     pub fraction: f64,
     /// The test function (or `g` of the extended system) at the point.
     pub test_value: f64,
+    /// The location met its tolerance.
     pub converged: bool,
     /// Map evaluations (variational runs) spent.
     pub evaluations: usize,
     /// For the extended system: `|dp|` of its last Newton step.
     pub last_param_step: Option<f64>,
+    /// How it was located, or why the location is less accurate than asked.
     pub note: String,
 }
 

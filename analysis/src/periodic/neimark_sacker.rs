@@ -44,6 +44,7 @@ pub struct NeimarkSacker {
     pub y: Vec<f64>,
     /// `cos theta` of the critical pair `e^(+-i theta)`.
     pub kappa: f64,
+    /// Newton steps on the NS system.
     pub iterations: usize,
     /// `|dp|` of the last Newton step.
     pub last_param_step: f64,
@@ -248,6 +249,7 @@ impl NsParts {
 /// The NS system `[H; G_i; G_j]` at one point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NsSystem {
+    /// `[H; G_i; G_j]` at the point.
     pub residual: Vec<f64>,
     /// Row-major `(n + 2) x len(z)`, when asked for.
     pub jacobian: Option<Vec<f64>>,
@@ -257,6 +259,7 @@ pub struct NsSystem {
 
 /// What [`NsBorders::at`] finds near an NS point.
 pub struct NsStart {
+    /// The bordering vectors of the NS system there.
     pub borders: NsBorders,
     /// `cos theta` of the critical pair there.
     pub kappa: f64,

@@ -59,16 +59,20 @@ impl Default for OrbitOptions {
 }
 
 impl OrbitOptions {
+    /// These options with the map over `k` forcing periods.
     pub fn with_periods(mut self, k: usize) -> Self {
         self.periods = k;
         self
     }
 
+    /// These options with the forcing-frequency parameter named `name` (instead of the model's
+    /// declared one).
     pub fn with_forcing_param(mut self, name: impl Into<String>) -> Self {
         self.forcing_param = Some(name.into());
         self
     }
 
+    /// These options with the section time `t0`.
     pub fn with_t0(mut self, t0: f64) -> Self {
         self.t0 = t0;
         self
@@ -81,11 +85,13 @@ impl OrbitOptions {
         self
     }
 
+    /// These options with the integration settings `options` of every map evaluation.
     pub fn with_integration(mut self, options: Options) -> Self {
         self.integration = options;
         self
     }
 
+    /// These options with the Newton settings `options` of the shooting.
     pub fn with_newton(mut self, options: NewtonOptions) -> Self {
         self.newton = options;
         self

@@ -73,6 +73,7 @@ impl<M: Model + ?Sized> Model for Borrowed<'_, M> {
 /// A sampled motion with its group coordinates and outputs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Path {
+    /// The sample times.
     pub t: Vec<f64>,
     /// The reduced state at each time.
     pub state: Vec<Vec<f64>>,
@@ -80,7 +81,9 @@ pub struct Path {
     pub group: Vec<Vec<f64>>,
     /// The model's outputs at each time (names: [`Path::output_names`]).
     pub outputs: Vec<Vec<f64>>,
+    /// The names of the group coordinates (the model's `group_names`).
     pub group_names: Vec<String>,
+    /// The names of the outputs (the model's `output_names`).
     pub output_names: Vec<String>,
 }
 

@@ -50,6 +50,8 @@ pub struct OrbitProblem<'a, M: Model + ?Sized> {
 }
 
 impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
+    /// The orbit problem of `model` continued in the parameter of index `param`, with the map,
+    /// shooting and Floquet settings of `options`.
     pub fn new(model: &'a mut M, param: usize, options: &OrbitOptions) -> Result<Self, OrbitError> {
         let strobe = Stroboscopic::new(&*model, options)?;
         if param >= model.params().len() {
@@ -91,14 +93,17 @@ impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
         self.param
     }
 
+    /// The model, at the parameters of the last evaluation.
     pub fn model(&self) -> &M {
         self.model
     }
 
+    /// The model, mutably (to set its parameters).
     pub fn model_mut(&mut self) -> &mut M {
         self.model
     }
 
+    /// The stroboscopic map the problem evaluates.
     pub fn strobe(&self) -> &Stroboscopic {
         &self.strobe
     }

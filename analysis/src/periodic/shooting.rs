@@ -36,7 +36,9 @@ pub struct Orbit {
     pub params: Vec<f64>,
     /// `dP/dx` at `state0`, row-major.
     pub monodromy: Vec<f64>,
+    /// The Floquet multipliers of the monodromy, the stability verdict and the accuracy checks.
     pub floquet: Floquet,
+    /// Newton iterations of the shooting.
     pub newton_iterations: usize,
     /// `|P(state0) - state0|_inf`.
     pub residual: f64,
@@ -47,6 +49,7 @@ pub struct Orbit {
 }
 
 impl Orbit {
+    /// Every Floquet multiplier strictly inside the unit circle.
     pub fn stable(&self) -> bool {
         self.floquet.stable
     }

@@ -105,6 +105,7 @@ struct Composed {
 const MAX_REFINEMENTS: usize = 3;
 
 impl MapEval {
+    /// The state dimension `n`.
     pub fn dim(&self) -> usize {
         self.x0.len()
     }
@@ -177,10 +178,12 @@ impl Stroboscopic {
         }
     }
 
+    /// `K`, the forcing periods of one map step.
     pub fn periods(&self) -> usize {
         self.periods
     }
 
+    /// The section time `t0`: the map is `xi(t0) -> xi(t0 + K T)`.
     pub fn t0(&self) -> f64 {
         self.t0
     }
@@ -190,6 +193,7 @@ impl Stroboscopic {
         self.forcing
     }
 
+    /// The integration settings of every map evaluation.
     pub fn integration(&self) -> &Options {
         &self.integration
     }

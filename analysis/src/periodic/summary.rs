@@ -35,6 +35,7 @@ pub struct SummaryOptions {
     pub samples: usize,
     /// Heading change per return time below which the gait is straight (rad).
     pub straight_tol: f64,
+    /// Integration settings of the sampled run over the return time.
     pub integration: Options,
     /// The roles to read the heading and the position from; `None` (the default) takes the
     /// model's ([`ModelInfo::locomotion`]).
@@ -55,7 +56,9 @@ impl Default for SummaryOptions {
 /// Straight on average, or turning.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Gait {
+    /// `|heading change| <= straight_tol` per return time: no net turning.
     Straight,
+    /// `|heading change| > straight_tol` per return time.
     Turning {
         /// `mean speed / |turning rate|`, when the roles name a position.
         radius: Option<f64>,
@@ -80,6 +83,7 @@ pub struct OrbitSummary {
     pub mean_speed: Option<f64>,
     /// The gait class, when there is a turning rate.
     pub gait: Option<Gait>,
+    /// Samples per return time used.
     pub samples: usize,
 }
 

@@ -40,6 +40,7 @@ pub struct DoubledStart {
     pub epsilon: f64,
     /// `|P(x) - x|_inf` over the original `K` periods (large: not a primary orbit).
     pub distance_from_primary: f64,
+    /// Newton iterations of the shooting on the doubled map.
     pub newton_iterations: usize,
 }
 

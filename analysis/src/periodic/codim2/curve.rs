@@ -11,9 +11,13 @@ use crate::periodic::options::OrbitOptions;
 /// parameter `param` (the model's other parameters as they are).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveStart {
+    /// Which curve: of LP, PD or NS points.
     pub kind: CurveKind,
+    /// The name of the first parameter, in which the start is a special point of a branch.
     pub param: String,
+    /// The first parameter's value at the start.
     pub value: f64,
+    /// The critical orbit's state at the section time.
     pub state0: Vec<f64>,
 }
 
@@ -38,6 +42,7 @@ impl CurveStart {
 /// Settings of [`continue_bifurcation`](super::continue_bifurcation).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveOptions {
+    /// The map, shooting and Floquet settings of the critical orbits.
     pub orbit: OrbitOptions,
     /// Range of the first parameter.
     pub range: (f64, f64),
@@ -79,12 +84,14 @@ impl Default for CurveOptions {
 }
 
 impl CurveOptions {
+    /// These options with the ranges of the first and the second parameter.
     pub fn with_ranges(mut self, range: (f64, f64), range2: (f64, f64)) -> Self {
         self.range = range;
         self.range2 = range2;
         self
     }
 
+    /// These options with the map, shooting and Floquet settings `orbit`.
     pub fn with_orbit(mut self, orbit: OrbitOptions) -> Self {
         self.orbit = orbit;
         self
@@ -94,10 +101,15 @@ impl CurveOptions {
 /// A point of the curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurvePoint {
+    /// The first parameter.
     pub param: f64,
+    /// The second parameter.
     pub param2: f64,
+    /// The critical orbit's state at the section time.
     pub state0: Vec<f64>,
+    /// Its Floquet multipliers, `(re, im)`.
     pub multipliers: Vec<(f64, f64)>,
+    /// The relative Liouville defect `|det Phi exp(-int tr J) - 1|` of its monodromy.
     pub liouville_defect: f64,
     /// Signed arclength from the start (in `(x, p, q)`).
     pub arclength: f64,
@@ -113,21 +125,32 @@ pub struct CurvePoint {
 /// A special point of the curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveSpecialPoint {
+    /// CP, LPPD, R1 to R4, LPNS, PDNS, CH or EP.
     pub kind: CurveSpecialKind,
+    /// The first parameter at the located point.
     pub param: f64,
+    /// The second parameter there.
     pub param2: f64,
+    /// The critical orbit's state at the section time there.
     pub state0: Vec<f64>,
+    /// Its Floquet multipliers, `(re, im)`.
     pub multipliers: Vec<(f64, f64)>,
+    /// Signed arclength from the start, which orders it among the points.
     pub arclength: f64,
+    /// The location met its tolerance (end points: true).
     pub located: bool,
+    /// How it was located, or why the curve ended there (EP).
     pub note: Option<String>,
 }
 
 /// A curve of folds or flips in two parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BifurcationCurve {
+    /// Which codimension-one points the curve follows.
     pub kind: CurveKind,
+    /// The name of the first parameter.
     pub param_name: String,
+    /// The name of the second parameter.
     pub param2_name: String,
     /// Ordered along the curve.
     pub points: Vec<CurvePoint>,
@@ -138,6 +161,7 @@ pub struct BifurcationCurve {
 }
 
 impl BifurcationCurve {
+    /// The special points of one kind.
     pub fn special(&self, kind: CurveSpecialKind) -> impl Iterator<Item = &CurveSpecialPoint> {
         self.special_points.iter().filter(move |s| s.kind == kind)
     }

@@ -30,6 +30,7 @@ pub enum CurveSpecialKind {
 }
 
 impl CurveSpecialKind {
+    /// The label of the command line and its JSON (`"CP"`, `"LPPD"`, `"R1"`, ...).
     pub fn label(&self) -> &'static str {
         match self {
             CurveSpecialKind::CP => "CP",
@@ -72,6 +73,7 @@ pub enum CurveKind {
 }
 
 impl CurveKind {
+    /// `"LP"`, `"PD"` or `"NS"`.
     pub fn label(&self) -> &'static str {
         match self {
             CurveKind::LP => "LP",
