@@ -10,19 +10,34 @@ use std::fmt;
 pub enum LinalgError {
     /// A slice does not have the length the stated dimensions require.
     Dimension {
+        /// What was checked: a matrix, a vector, an index.
         what: &'static str,
+        /// The length (or bound) the dimensions require.
         expected: usize,
+        /// The length (or index) given.
         found: usize,
     },
     /// An input contains NaN or an infinity (faer would propagate or loop on it).
-    NonFinite { what: &'static str },
+    NonFinite {
+        /// The input that does.
+        what: &'static str,
+    },
     /// The matrix is singular to working precision: its estimated reciprocal 1-norm condition
     /// number is below machine epsilon (exactly 0 when a pivot vanished).
-    Singular { rcond: f64 },
+    Singular {
+        /// The estimated reciprocal condition number.
+        rcond: f64,
+    },
     /// A vector that must span a direction is zero.
-    ZeroVector { what: &'static str },
+    ZeroVector {
+        /// The vector that is zero.
+        what: &'static str,
+    },
     /// The iterative eigenvalue solver (QR algorithm) did not converge.
-    NoConvergence { what: &'static str },
+    NoConvergence {
+        /// The computation: eigenvalues alone, or with eigenvectors.
+        what: &'static str,
+    },
 }
 
 impl fmt::Display for LinalgError {

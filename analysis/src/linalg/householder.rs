@@ -13,6 +13,7 @@ use super::error::{LinalgError, check_finite, check_len};
 /// The splitting `R^n = span(v) + ker(v^T)` into orthonormal bases.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RowComplement {
+    /// The dimension `n` of the space.
     pub n: usize,
     /// `v / |v|`, the unit normal of the hyperplane.
     pub normal: Vec<f64>,

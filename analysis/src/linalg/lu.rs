@@ -101,18 +101,23 @@ impl Lu {
         Ok(lu)
     }
 
+    /// The order `n` of the factored matrix.
     pub fn dim(&self) -> usize {
         self.n
     }
 
+    /// The condition estimate, singularity verdict and determinant of the factored matrix.
     pub fn report(&self) -> LuReport {
         self.report
     }
 
+    /// The estimated reciprocal 1-norm condition number `1 / (||A||_1 ||A^-1||_1)` (0 when a pivot
+    /// vanished).
     pub fn rcond(&self) -> f64 {
         self.report.rcond
     }
 
+    /// `rcond < SINGULAR_RCOND`: the solves refuse this matrix.
     pub fn is_singular(&self) -> bool {
         self.report.singular
     }
