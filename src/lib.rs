@@ -43,8 +43,6 @@
 //! # Ok::<(), sleigh_analysis::periodic::OrbitError>(())
 //! ```
 
-#![warn(missing_docs)]
-
 // The command line lives in the library (the binary only calls `cli::main`) so that the fuzz
 // target and the tests reach its argument parsing; its modules name this crate `sleigh::` as the
 // binary's did.

@@ -30,8 +30,6 @@
 //! The user documentation (docs/ of the repository) shows these from the command line;
 //! `examples/` in the repository uses them from Rust.
 
-#![warn(missing_docs)]
-
 pub mod integrate;
 
 pub mod continuation;

@@ -15,9 +15,6 @@
 //! codegen::Config::new().compile_specs(&["models/two_link_sleigh.toml"]).unwrap();
 //! ```
 
-// Every public item is documented; the other crates of the workspace are not there yet.
-#![warn(missing_docs)]
-
 pub mod config;
 pub mod emit;
 pub mod interpret;

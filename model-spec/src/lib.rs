@@ -19,9 +19,6 @@
 //! assert!(err.to_string().starts_with("m.toml:2:9: model name `Bad Name` is not snake_case"));
 //! ```
 
-// Every public item is documented; the other crates of the workspace are not there yet.
-#![warn(missing_docs)]
-
 mod ast;
 mod diagnostic;
 mod lexer;

@@ -19,9 +19,6 @@
 //! - `group` is the vector of group (symmetry) coordinates, in the order of
 //!   [`ModelInfo::group_names`].
 
-// Every public item is documented; the other crates of the workspace are not there yet.
-#![warn(missing_docs)]
-
 pub mod assemble;
 pub mod linalg;
 mod model;
