@@ -22,6 +22,8 @@
 //! - [`periodic`]: periodic orbits of the forced system as fixed points of the stroboscopic map
 //!   (single and multiple shooting), Floquet multipliers, continuation with LP, PD, NS and BP
 //!   points, switching at a flip, curves of LP, PD and NS points in two parameters, summaries.
+//! - [`lyapunov`]: the Lyapunov spectrum of any trajectory by QR re-orthonormalisation of the
+//!   variational equations, with its running convergence and the Liouville check of its sum.
 //! - [`parameter`]: model parameters by name, the one lookup behind every function that takes
 //!   a parameter name.
 //! - [`reconstruct`]: the reduced state together with the group coordinates, as a model of its
@@ -35,6 +37,7 @@ pub mod integrate;
 pub mod continuation;
 pub mod equilibria;
 pub mod linalg;
+pub mod lyapunov;
 pub mod newton;
 pub mod normal_form;
 pub mod parameter;

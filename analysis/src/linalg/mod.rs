@@ -12,6 +12,8 @@
 //!   routine at these sizes.
 //! - [`householder`]: orthonormal bases of `ker v^T` and `span v` for one row `v^T` (one
 //!   reflector), used to restrict Jacobians to an energy level.
+//! - [`qr`]: `Q` and the diagonal of `R` of a square matrix by Householder QR, used to
+//!   re-orthonormalise tangent vectors for Lyapunov exponents.
 //! - [`kernel`]: an orthonormal kernel basis of a wide matrix from the QR decomposition of its
 //!   transpose, used for the first tangent of a continuation.
 //!
@@ -24,9 +26,11 @@ pub mod francis;
 pub mod householder;
 pub mod kernel;
 pub mod lu;
+pub mod qr;
 
 pub use eigen::{EigenDecomposition, eigen, eigen_order, eigenvalues};
 pub use error::LinalgError;
 pub use householder::{RowComplement, null_space_of_row};
 pub use kernel::kernel_of_wide;
 pub use lu::{Lu, LuReport, SINGULAR_RCOND, solve};
+pub use qr::qr_square;
