@@ -109,6 +109,11 @@ const CASES: &[(&str, &str)] = &[
     ("simulate duffing --state 1,2 --t-end 1 --group 1 --json", "--group"),
     ("continue-equilibria two_link_sleigh --energy 1 --param eps --range 0.1:0.2 --start 1,2 --json", "--start"),
     ("equilibrium duffing --set A=0 --guess 1 --json", "--guess"),
+    ("lyapunov duffing --state 1 --t-end 10 --json", "--state"),
+    ("lyapunov duffing --state 1,0 --t-end 10 --transient 10 --json", "later than the transient"),
+    ("lyapunov duffing --state 1,0 --t-end 10 --interval 0 --json", "interval"),
+    ("lyapunov no_such_model --state 1,0 --t-end 10 --json", "no_such_model"),
+    ("lyapunov duffing --state 1,0 --t-end 10 --set zz=1 --json", "zz"),
     ("continue-equilibria duffing --set A=0 --start 1 --param k --range 0:2 --json", "--start"),
     // Equilibria of the full system: a time-dependent right-hand side, no --start, the
     // energy-level options without --energy, a range without the start value.
@@ -268,6 +273,7 @@ const SPEC_COMMANDS: &[(&str, &str)] = &[
     ("continue-orbit", "--guess 1,0 --param eps --range 0:1 --json"),
     ("continue-bifurcation", "--guess 1,0 --param eps --param2 c --type LP --range 0:1 --range2 0:1 --json"),
     ("basin", "--base 1,0 --x v=0:1:3 --y x=0:1:3 --json"),
+    ("lyapunov", "--state 1,0 --t-end 1 --json"),
 ];
 
 fn cases(f: &Files) -> Vec<(Vec<String>, String)> {

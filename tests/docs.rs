@@ -460,6 +460,16 @@ fn json_runs() -> BTreeMap<&'static str, Vec<Vec<&'static str>>> {
             ],
         ),
         (
+            "lyapunov",
+            vec![
+                vec!["lyapunov", "duffing", "--state", "0.1,0", "--t-end", "20", "--json"],
+                // Unforced and undamped: autonomous, a zero exponent.
+                vec![
+                    "lyapunov", "duffing", "--set", "A=0,c=0", "--state", "0.5,0", "--t-end", "20", "--json",
+                ],
+            ],
+        ),
+        (
             "orbit",
             vec![vec!["orbit", "duffing", "--set", "A=0.05", "--guess", "0,0", "--json"]],
         ),

@@ -55,6 +55,9 @@ pub enum Command {
     ContinueEquilibria(ContinueEquilibriaArgs),
     /// Merge the shard files of a sweep (one per task of a job array) into the whole sweep.
     Merge(MergeArgs),
+    /// The Lyapunov spectrum of a trajectory (QR on the variational equations), with its running
+    /// estimate and the Liouville check of its sum.
+    Lyapunov(LyapunovArgs),
 }
 
 #[derive(Args, Debug)]
@@ -172,6 +175,37 @@ pub struct EquilibriaArgs {
     /// Search interval LO:HI of every shape variable (default -pi:pi).
     #[arg(long = "shape-box", allow_hyphen_values = true)]
     pub shape_box: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct LyapunovArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Initial state at t = 0, comma-separated in state order.
+    #[arg(long, allow_hyphen_values = true)]
+    pub state: String,
+    /// End time: the exponents are averages over [TRANSIENT, T_END].
+    #[arg(long = "t-end", allow_hyphen_values = true)]
+    pub t_end: f64,
+    /// Time integrated first and discarded.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub transient: f64,
+    /// Re-orthonormalisation interval.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub interval: f64,
+    /// Points of the running estimate in the JSON (evenly spread over the intervals, the last
+    /// one included).
+    #[arg(long, default_value_t = 100, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub running: usize,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-12, allow_hyphen_values = true)]
+    pub atol: f64,
+    /// Largest number of integration steps per interval.
+    #[arg(long = "max-steps", default_value_t = 1_000_000, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub max_steps: usize,
 }
 
 #[derive(Args, Debug)]

@@ -8,6 +8,7 @@ mod codegen_cmd;
 mod equilibria;
 mod eval;
 mod json;
+mod lyapunov;
 mod merge;
 mod models;
 mod new;
@@ -86,6 +87,7 @@ where
         args::Command::Equilibrium(a) => steady::run(a),
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
         args::Command::Merge(a) => merge::run(a),
+        args::Command::Lyapunov(a) => lyapunov::run(a),
     };
     exit_code(result.and_then(|()| out::flush_stdout()))
 }

@@ -86,6 +86,7 @@ fn check_values(command: &Command) {
             axis("--y", &a.y);
         }
         Command::Equilibrium(a) => model_values(&a.model, &[("--guess", &a.guess)]),
+        Command::Lyapunov(a) => model_values(&a.model, &[("--state", &a.state)]),
         Command::Equilibria(a) => {
             model_values(&a.model, &[]);
             if let Some(b) = &a.shape_box {
