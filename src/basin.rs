@@ -34,7 +34,8 @@ pub const FAILURES: [(&str, &str); 4] = [
 /// Trapezoids of the period average.
 const MEAN_SAMPLES: usize = 64;
 
-/// One axis of the grid: a state component from `lo` to `hi` in `n` points.
+/// One axis of a grid from `lo` to `hi` in `n` points: a state component of a basin map, a
+/// parameter of a regime map ([`crate::regime`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BasinAxis {
     pub state: String,
@@ -331,7 +332,8 @@ impl BasinShard {
     }
 }
 
-fn failure_kind(e: &IntegrationError) -> usize {
+/// The index into [`FAILURES`] of an integration failure.
+pub(crate) fn failure_kind(e: &IntegrationError) -> usize {
     match e {
         IntegrationError::MaxStepsExceeded { .. } => 0,
         IntegrationError::StepSizeUnderflow { .. } => 1,

@@ -7,6 +7,8 @@
 //! - [`forcing`]: the checks of a forcing-frequency parameter before a stroboscopic computation;
 //! - [`overrides`]: parsing of `--set` and state arguments;
 //! - [`basin`]: basins of gaits on a grid of starts, the cells of `sleigh basin`;
+//! - [`regime`]: regime maps in two parameters (largest Lyapunov exponent, period of the
+//!   stroboscopic map), the cells of `sleigh regime`;
 //! - [`figures`]: declarative plots rendered to PNG and SVG with a bundled font (feature
 //!   `figures`, on by default, as is [`reproduce`], the study that draws them);
 //! - [`sweep`]: parallel grids split into shards for job arrays, and their merge;
@@ -53,6 +55,7 @@ pub mod fuzzing;
 pub mod output_file;
 pub mod overrides;
 pub mod progress;
+pub mod regime;
 pub mod report;
 #[cfg(feature = "figures")]
 pub mod reproduce;

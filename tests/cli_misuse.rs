@@ -114,6 +114,10 @@ const CASES: &[(&str, &str)] = &[
     ("lyapunov duffing --state 1,0 --t-end 10 --interval 0 --json", "interval"),
     ("lyapunov no_such_model --state 1,0 --t-end 10 --json", "no_such_model"),
     ("lyapunov duffing --state 1,0 --t-end 10 --set zz=1 --json", "zz"),
+    ("regime duffing --state 1,0 --x zz=0:1:3 --y A=0:1:3", "zz"),
+    ("regime duffing --state 1,0 --x A=0:1:3 --y A=0:2:3", "same parameter"),
+    ("regime duffing --state 1,0 --x A=0:1:3 --y c=0:1:3 --periods 4", "--periods"),
+    ("regime duffing --state 1 --x A=0:1:3 --y c=0:1:3", "--state"),
     ("continue-equilibria duffing --set A=0 --start 1 --param k --range 0:2 --json", "--start"),
     // Equilibria of the full system: a time-dependent right-hand side, no --start, the
     // energy-level options without --energy, a range without the start value.
@@ -274,6 +278,7 @@ const SPEC_COMMANDS: &[(&str, &str)] = &[
     ("continue-bifurcation", "--guess 1,0 --param eps --param2 c --type LP --range 0:1 --range2 0:1 --json"),
     ("basin", "--base 1,0 --x v=0:1:3 --y x=0:1:3 --json"),
     ("lyapunov", "--state 1,0 --t-end 1 --json"),
+    ("regime", "--state 1,0 --x A=0:1:3 --y c=0:1:3"),
 ];
 
 fn cases(f: &Files) -> Vec<(Vec<String>, String)> {

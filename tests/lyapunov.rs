@@ -120,3 +120,62 @@ fn blow_up_is_a_numerical_failure_with_the_partial_spectrum() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("the estimate up to t ="), "{err}");
 }
+
+/// `sleigh regime` on Duffing's oscillator: the regimes against the spectra of single runs and
+/// the periods against the orbit the cells settle on, and the shards merging into the whole.
+#[test]
+fn regime_map_classifies_and_merges_like_a_basin() {
+    let dir = std::env::temp_dir().join(format!("sleigh-regime-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let args = |extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = "regime duffing --set k=0,Omega=1 --state 0,0 --x A=0.5:7.5:2 --y c=0.05:0.25:2 --transient 60 --periods 120"
+            .split(' ')
+            .map(String::from)
+            .collect();
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let run = |a: Vec<String>| {
+        let out = Command::new(BIN).args(&a).output().expect("run sleigh");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let whole = run(args(&[]));
+    let mut shards = Vec::new();
+    for i in 0..2 {
+        let path = dir.join(format!("s{i}.csv"));
+        let p = path.to_string_lossy().into_owned();
+        run(args(&["--task-id", &i.to_string(), "--tasks", "2", "-o", &p]));
+        shards.push(p);
+    }
+    let mut merge = vec!["merge".to_string()];
+    merge.extend(shards);
+    assert_eq!(run(merge), whole);
+    let rows: Vec<Vec<&str>> = whole
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let regime = |a: &str, c: &str| {
+        rows.iter()
+            .find(|r| r[1] == a && r[2] == c)
+            .map(|r| {
+                (
+                    r[3].parse::<f64>().unwrap_or(f64::NAN),
+                    r[4].to_string(),
+                    r[5].to_string(),
+                )
+            })
+            .unwrap_or_else(|| panic!("no cell A={a} c={c} in {whole}"))
+    };
+    // Small forcing: the period-1 response, contracting at -c/2 (a complex pair of multipliers).
+    let (largest, period, word) = regime("0.5", "0.25");
+    assert_eq!((period.as_str(), word.as_str()), ("1", "periodic"));
+    assert!((largest + 0.125).abs() < 0.01, "{largest}");
+    // Ueda's attractor: chaotic, as `sleigh lyapunov` finds it.
+    let (largest, period, word) = regime("7.5", "0.05");
+    assert_eq!((period.as_str(), word.as_str()), ("", "chaotic"), "{whole}");
+    assert!(largest > 0.05, "{largest}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

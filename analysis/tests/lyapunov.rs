@@ -94,6 +94,8 @@ fn stable_forced_orbit_exponents_are_log_multipliers_over_the_period() {
     let periods = 400.0;
     let s = run(&m, &x0, 40.0 * period, period, (40.0 + periods) * period);
     check_liouville(&s);
+    // One estimate per period, however the end time rounds.
+    assert_eq!(s.running.len(), periods as usize);
     println!("ln |mu| / T {expected:?}");
     for (l, e) in s.exponents.iter().zip(&expected) {
         assert!(
@@ -194,6 +196,15 @@ fn bad_settings_are_refused_and_a_blow_up_keeps_the_partial_spectrum() {
         ..LyapunovOptions::new(10.0)
     };
     assert!(refused(o, &[1.0, 0.0]).contains("later than the transient"));
+    // (60 + 120) T - 60 T is 120 T plus a rounding error: 120 intervals, no sliver of 1e-13.
+    let period = std::f64::consts::TAU;
+    let o = LyapunovOptions {
+        transient: 60.0 * period,
+        interval: period,
+        ..LyapunovOptions::new(180.0 * period)
+    };
+    let s = lyapunov_spectrum(&m, &[1.0, 0.0], &o).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.running.len(), 120);
     let o = LyapunovOptions {
         interval: 0.0,
         ..LyapunovOptions::new(10.0)

@@ -58,6 +58,9 @@ pub enum Command {
     /// The Lyapunov spectrum of a trajectory (QR on the variational equations), with its running
     /// estimate and the Liouville check of its sum.
     Lyapunov(LyapunovArgs),
+    /// A map in two parameters of what a forced model settles to: largest Lyapunov exponent,
+    /// period of the stroboscopic map or chaos (a sharded, parallel sweep).
+    Regime(RegimeArgs),
 }
 
 #[derive(Args, Debug)]
@@ -368,6 +371,51 @@ pub struct BasinArgs {
     pub forcing_param: Option<String>,
     /// Largest number of integration steps per cell; a cell that needs more is `failed` with
     /// the reason `step_limit`.
+    #[arg(long = "max-steps", default_value_t = 100_000, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub max_steps: usize,
+    #[command(flatten)]
+    pub shard: ShardArgs,
+    /// Write the shard file here instead of stdout.
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct RegimeArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The state every cell starts from at t = 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub state: String,
+    /// First grid axis: PARAMETER=LO:HI:N.
+    #[arg(long, allow_hyphen_values = true)]
+    pub x: String,
+    /// Second grid axis: PARAMETER=LO:HI:N.
+    #[arg(long, allow_hyphen_values = true)]
+    pub y: String,
+    /// Forcing periods integrated and discarded.
+    #[arg(long, default_value_t = 200, value_parser = whole_number, allow_negative_numbers = true)]
+    pub transient: usize,
+    /// Forcing periods averaged over and sampled.
+    #[arg(long, default_value_t = 200, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub periods: usize,
+    /// The longest period of the stroboscopic map looked for.
+    #[arg(long = "max-period", default_value_t = 8, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub max_period: usize,
+    /// Re-orthonormalisations per forcing period.
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub subdivisions: usize,
+    /// With no period found: a largest exponent above this is chaos, within +-this of zero
+    /// quasi-periodic.
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub threshold: f64,
+    #[arg(long = "forcing-param")]
+    pub forcing_param: Option<String>,
+    /// Largest number of integration steps per interval; a cell that needs more is `failed`
+    /// with the reason `step_limit`.
     #[arg(long = "max-steps", default_value_t = 100_000, value_parser = at_least_one, allow_negative_numbers = true)]
     pub max_steps: usize,
     #[command(flatten)]

@@ -14,6 +14,7 @@ mod models;
 mod new;
 mod orbit;
 pub(crate) mod out;
+mod regime;
 mod reproduce;
 mod simulate;
 mod steady;
@@ -88,6 +89,7 @@ where
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
         args::Command::Merge(a) => merge::run(a),
         args::Command::Lyapunov(a) => lyapunov::run(a),
+        args::Command::Regime(a) => regime::run(a),
     };
     exit_code(result.and_then(|()| out::flush_stdout()))
 }

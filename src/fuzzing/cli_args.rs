@@ -87,6 +87,11 @@ fn check_values(command: &Command) {
         }
         Command::Equilibrium(a) => model_values(&a.model, &[("--guess", &a.guess)]),
         Command::Lyapunov(a) => model_values(&a.model, &[("--state", &a.state)]),
+        Command::Regime(a) => {
+            model_values(&a.model, &[("--state", &a.state)]);
+            axis("--x", &a.x);
+            axis("--y", &a.y);
+        }
         Command::Equilibria(a) => {
             model_values(&a.model, &[]);
             if let Some(b) = &a.shape_box {

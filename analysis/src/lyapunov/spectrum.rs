@@ -164,7 +164,15 @@ pub fn lyapunov_spectrum<M: Model + ?Sized>(
     let mut running: Vec<Estimate> = Vec::new();
     let mut t = t0;
     let total = options.t_end - t0;
-    let count = (total / options.interval).ceil().max(1.0) as usize;
+    // A whole number of intervals up to rounding (t_end = K T from the caller) is that many,
+    // not one more of length 1e-13, which no step could integrate.
+    let ratio = total / options.interval;
+    let count = if (ratio - ratio.round()).abs() <= 1e-9 * ratio {
+        ratio.round()
+    } else {
+        ratio.ceil()
+    }
+    .max(1.0) as usize;
     let partial = |running: &[Estimate], sums: &[f64], trace: f64, steps: usize| {
         running.last().map(|last| {
             Box::new(finish(
