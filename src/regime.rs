@@ -316,7 +316,7 @@ impl RegimeShard {
     }
 }
 
-/// The smallest `k <= max_period` with `x_{j+k} = x_j` (to [`PERIOD_TOLERANCE`]) over the last
+/// The smallest `k <= max_period` with `x_{j+k} = x_j` (to a relative `1e-6`) over the last
 /// half of the samples.
 pub fn stroboscopic_period(samples: &[&[f64]], max_period: usize) -> Option<usize> {
     let tail = &samples[samples.len() / 2..];
