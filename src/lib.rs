@@ -9,6 +9,8 @@
 //! - [`chain`]: the spec template of N-link sleigh chains (a knife edge at the tail, revolute
 //!   joints with springs, dampers and torques `A_j sin(Omega t)`), the 2-link one being the study's;
 //! - [`basin`]: basins of gaits on a grid of starts, the cells of `sleigh basin`;
+//! - [`regime`]: regime maps in two parameters (largest Lyapunov exponent, period of the
+//!   stroboscopic map), the cells of `sleigh regime`;
 //! - [`figures`]: declarative plots rendered to PNG and SVG with a bundled font (feature
 //!   `figures`, on by default, as is [`reproduce`], the study that draws them);
 //! - [`sweep`]: parallel grids split into shards for job arrays, and their merge;
@@ -58,6 +60,7 @@ pub mod fuzzing;
 pub mod output_file;
 pub mod overrides;
 pub mod progress;
+pub mod regime;
 pub mod report;
 #[cfg(feature = "figures")]
 pub mod reproduce;

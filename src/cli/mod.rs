@@ -8,11 +8,13 @@ mod codegen_cmd;
 mod equilibria;
 mod eval;
 mod json;
+mod lyapunov;
 mod merge;
 mod models;
 mod new;
 mod orbit;
 pub(crate) mod out;
+mod regime;
 mod reproduce;
 mod simulate;
 mod steady;
@@ -93,6 +95,8 @@ where
         args::Command::Equilibrium(a) => steady::run(a),
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
         args::Command::Merge(a) => merge::run(a),
+        args::Command::Lyapunov(a) => lyapunov::run(a),
+        args::Command::Regime(a) => regime::run(a),
     };
     exit_code(result.and_then(|()| out::flush_stdout()))
 }

@@ -86,6 +86,12 @@ fn check_values(command: &Command) {
             axis("--y", &a.y);
         }
         Command::Equilibrium(a) => model_values(&a.model, &[("--guess", &a.guess)]),
+        Command::Lyapunov(a) => model_values(&a.model, &[("--state", &a.state)]),
+        Command::Regime(a) => {
+            model_values(&a.model, &[("--state", &a.state)]);
+            axis("--x", &a.x);
+            axis("--y", &a.y);
+        }
         Command::Equilibria(a) => {
             model_values(&a.model, &[]);
             if let Some(b) = &a.shape_box {
