@@ -78,11 +78,13 @@ pub struct Regime {
 /// What one cell settled to.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RegimeCell {
-    /// The largest exponent, the period of the stroboscopic map if one was found, and the
-    /// regime's word (see the module doc).
+    /// The cell's attractor, classified (see the module doc).
     Settled {
+        /// The largest Lyapunov exponent.
         largest: f64,
+        /// The period `k` of the stroboscopic map (in forcing periods), if one was found.
         period: Option<usize>,
+        /// The regime's word: `periodic`, `chaotic`, `quasi_periodic` or `unresolved`.
         regime: &'static str,
     },
     /// An index into [`FAILURES`], or `FAILURES.len()` for [`TANGENT_FAILURE`].
@@ -92,7 +94,9 @@ pub enum RegimeCell {
 /// A task's share of the map: the shard file's text and the failed cells by reason.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RegimeShard {
+    /// The shard file's contents (header and one row per cell of the task).
     pub text: String,
+    /// The number of failed cells, per reason (indexed like [`RegimeCell::Failed`]).
     pub failures: Vec<usize>,
 }
 

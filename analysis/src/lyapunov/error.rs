@@ -9,20 +9,28 @@ use std::fmt;
 #[derive(Clone, Debug, PartialEq)]
 pub enum LyapunovError {
     /// Unusable settings or state (sizes, non-finite values, `t_end` not after the transient).
-    InvalidInput { message: String },
+    InvalidInput {
+        /// What is wrong, and what to give instead.
+        message: String,
+    },
     /// The integration stopped early. `partial` is the spectrum averaged over the intervals
     /// completed before (`None` if the failure came in the transient or the first interval).
     Integration {
         /// "the transient" or "the averaging".
         phase: &'static str,
+        /// The integrator's failure, with its last good time and state.
         error: IntegrationError,
+        /// The spectrum over the intervals completed before the failure.
         partial: Option<Box<Spectrum>>,
     },
     /// The re-orthonormalisation at time `t` failed (a tangent matrix that over- or underflowed
     /// within one interval).
     Orthonormalisation {
+        /// The end of the interval whose tangent matrix could not be factored.
         t: f64,
+        /// Why the QR factorization failed.
         error: LinalgError,
+        /// The spectrum over the intervals completed before it.
         partial: Option<Box<Spectrum>>,
     },
 }

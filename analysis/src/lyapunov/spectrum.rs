@@ -36,6 +36,7 @@ impl LyapunovOptions {
 /// The running estimate at the end of one interval.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Estimate {
+    /// The end of the interval.
     pub t: f64,
     /// The exponents averaged over `[transient, t]`, in descending order.
     pub exponents: Vec<f64>,
@@ -63,8 +64,9 @@ pub struct Spectrum {
     pub mean_trace: f64,
     /// `sum - mean_trace`: zero up to the integration error (Liouville).
     pub liouville_difference: f64,
-    /// The end of the averaging and its length `t - transient`.
+    /// The end of the averaging.
     pub t: f64,
+    /// The length of the averaging, `t - transient`.
     pub averaged_time: f64,
     /// The state at `t`.
     pub state: Vec<f64>,
