@@ -3,6 +3,7 @@
 //! which flag and item are wrong and what is expected; every accepted number is finite.
 
 use crate::basin::{BasinAxis, check_axis};
+use crate::continued::{Front, interval};
 use sleigh_generated::ModelInfo;
 
 fn number(text: &str, what: &str) -> Result<f64, String> {
@@ -73,19 +74,12 @@ pub fn parse_number(text: &str, flag: &str) -> Result<f64, String> {
     number(text, flag)
 }
 
-/// `LO:HI` with `LO < HI`, both finite.
+/// `LO:HI` with `LO < HI`, both finite ([`crate::continued::interval`]).
 pub fn parse_range(text: &str, flag: &str) -> Result<(f64, f64), String> {
     let Some((lo, hi)) = text.split_once(':') else {
         return Err(format!("{flag}: `{text}` is not of the form LO:HI"));
     };
-    let lo = number(lo, flag)?;
-    let hi = number(hi, flag)?;
-    if !(lo < hi) {
-        return Err(format!(
-            "{flag}: the range {lo}:{hi} is empty or inverted; give LO < HI"
-        ));
-    }
-    Ok((lo, hi))
+    interval((number(lo, flag)?, number(hi, flag)?), Front::Cli, flag)
 }
 
 /// One axis of a grid, `NAME=LO:HI:N`, checked as [`crate::basin::check_axis`] checks the axes

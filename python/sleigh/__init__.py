@@ -19,7 +19,7 @@ fail.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -37,6 +37,7 @@ __all__ = [
     "continue_orbit",
     "continue_bifurcation",
     "equilibria",
+    "equilibrium",
     "continue_equilibria",
     "basin_shard",
     "merge_shards",
@@ -49,6 +50,10 @@ __all__ = [
     "Equilibrium",
     "EquilibriumBranch",
     "EquilibriumSpecialPoint",
+    "HalfPlanes",
+    "SteadyState",
+    "SteadyBranch",
+    "SteadySpecialPoint",
     "SpecError",
     "NumericalError",
 ]
@@ -189,6 +194,70 @@ class EquilibriumBranch:
     energy: float
 
 
+@dataclass(frozen=True)
+class HalfPlanes:
+    """How many eigenvalues lie left of the imaginary axis, on it (real part within
+    ``1e-8 max(1, max |lambda|)`` of zero) and right of it."""
+
+    left: int
+    axis: int
+    right: int
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """An equilibrium of the full system (every part of the model on): ``state`` (dim,), the
+    largest ``|rhs|`` there, the Newton steps taken, the eigenvalues of the Jacobian (dim,
+    complex, by decreasing real part), ``stable`` (all in the left half plane) and the class
+    ``stability`` ("stable node", "stable focus", "saddle", "unstable node", "unstable focus",
+    "non-hyperbolic" or "unstable")."""
+
+    state: np.ndarray
+    residual: float
+    newton_iterations: int
+    eigenvalues: np.ndarray
+    stable: bool
+    stability: str
+    half_planes: HalfPlanes
+
+
+@dataclass(frozen=True)
+class SteadySpecialPoint:
+    """A special point of a branch of equilibria of the full system: ``kind`` LP (fold), BP
+    (branch point), H (Hopf), NSA (neutral saddle) or EP (end point). At an H point,
+    ``frequency`` is ``omega`` of the pair ``+- i omega`` and ``first_lyapunov_coefficient`` is
+    ``l1`` (``None`` where the formula breaks down), ``criticality`` its verdict
+    ("supercritical" ``l1 < 0``, "subcritical", "degenerate" or "unknown: ..."); elsewhere the
+    three are ``None``."""
+
+    kind: str
+    param: float
+    state: np.ndarray
+    eigenvalues: np.ndarray
+    stability: str
+    residual: float
+    test_value: float
+    converged: bool
+    note: Optional[str]
+    frequency: Optional[float]
+    first_lyapunov_coefficient: Optional[float]
+    criticality: Optional[str]
+
+
+@dataclass(frozen=True)
+class SteadyBranch:
+    """A branch of equilibria of the full system in a parameter: ``params`` (n,), ``states``
+    (n, dim), ``stable`` (n,) bool, ``stability`` (n classes), ``eigenvalues`` (n, dim) complex
+    (of the Jacobian), and its special points in the order of the branch (the ends as EP)."""
+
+    params: np.ndarray
+    states: np.ndarray
+    stable: np.ndarray
+    stability: List[str]
+    eigenvalues: np.ndarray
+    special_points: List[SteadySpecialPoint]
+
+
 def simulate(
     model: Model,
     x0: Sequence[float],
@@ -273,25 +342,65 @@ def equilibria(
     return [Equilibrium(**e) for e in _sleigh.equilibria(model, energy, shape_box)]
 
 
+def _steady_state(d: dict) -> SteadyState:
+    d["half_planes"] = HalfPlanes(**d["half_planes"])
+    return SteadyState(**d)
+
+
+def equilibrium(model: Model, guess: Sequence[float]) -> SteadyState:
+    """The equilibrium of the full system (dissipation and forces on) near ``guess``: damped
+    Newton on ``rhs(x) = 0`` with the analytic Jacobian, and the spectrum of that Jacobian
+    (``sleigh equilibrium``). A forcing that depends on time is refused (``ValueError``: set
+    its amplitude to zero with :meth:`Model.with_params`); a guess from which Newton does not
+    converge raises :class:`NumericalError`."""
+    return _steady_state(_sleigh.equilibrium(model, guess))
+
+
 def _branch(d: dict) -> EquilibriumBranch:
     d["special_points"] = [EquilibriumSpecialPoint(**s) for s in d["special_points"]]
     d["stable"] = np.array(d["stable"], dtype=bool)
     return EquilibriumBranch(**d)
 
 
+def _steady_branch(d: dict) -> SteadyBranch:
+    d["special_points"] = [SteadySpecialPoint(**s) for s in d["special_points"]]
+    d["stable"] = np.array(d["stable"], dtype=bool)
+    return SteadyBranch(**d)
+
+
 def continue_equilibria(
     model: Model,
-    energy: float,
-    param: str,
-    range: Range,
+    energy: Optional[float] = None,
+    param: Optional[str] = None,
+    range: Optional[Range] = None,
     start: Optional[Sequence[float]] = None,
     shape_box: Optional[Range] = None,
-) -> List[EquilibriumBranch]:
-    """The families of equilibria of the level ``E = energy`` continued in ``param`` (a model
-    parameter, or ``"energy"``) over ``range``; only the family through ``start`` if given
-    (``sleigh continue-equilibria``)."""
-    branches = _sleigh.continue_equilibria(model, energy, param, tuple(range), start, shape_box)
-    return [_branch(b) for b in branches]
+) -> Union[List[EquilibriumBranch], List[SteadyBranch]]:
+    """Branches of equilibria continued in ``param`` over ``range`` (which must contain the
+    starting value) by pseudo-arclength continuation (``sleigh continue-equilibria``).
+
+    With ``energy``: the families of equilibria of the conservative part on the level
+    ``E = energy``, ``param`` a model parameter or ``"energy"``; only the family through
+    ``start`` if given; the search box ``shape_box`` as in :func:`equilibria`. A list of
+    :class:`EquilibriumBranch`.
+
+    Without ``energy``: the branch of equilibria of the full system through the one near
+    ``start`` (required; polished by Newton as :func:`equilibrium` does), in the model
+    parameter ``param``, with its LP, BP, H and NSA points and the first Lyapunov coefficient
+    at each H: a list of one :class:`SteadyBranch`. When the continuation fails,
+    :class:`NumericalError` carries the starting :class:`SteadyState` as ``partial``."""
+    if param is None or range is None:
+        raise TypeError("continue_equilibria() needs param= and range=")
+    if energy is not None:
+        branches = _sleigh.continue_equilibria(model, energy, param, tuple(range), start, shape_box)
+        return [_branch(b) for b in branches]
+    try:
+        branches = _sleigh.continue_equilibria(model, None, param, tuple(range), start, shape_box)
+    except NumericalError as e:
+        if isinstance(e.partial, dict):
+            e.partial = _steady_state(e.partial)
+        raise
+    return [_steady_branch(b) for b in branches]
 
 
 def basin_shard(

@@ -67,9 +67,10 @@ def continue_bifurcation(
     forcing_param: Optional[str] = None,
 ) -> Dict[str, Any]: ...
 def equilibria(model: Model, energy: float, shape_box: Optional[Tuple[float, float]] = None) -> List[Dict[str, Any]]: ...
+def equilibrium(model: Model, guess: ArrayLike) -> Dict[str, Any]: ...
 def continue_equilibria(
     model: Model,
-    energy: float,
+    energy: Optional[float],
     param: str,
     range: Tuple[float, float],
     start: Optional[ArrayLike] = None,

@@ -6,11 +6,12 @@
 
 use model_spec::Diagnostic;
 use sleigh::basin::{Basin, BasinAxis, BasinError, BasinSettings};
+use sleigh::continued::{self, Front};
 use sleigh::forcing::{self, ForcingError};
 use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh::sweep::{self, Task};
 use sleigh_analysis::equilibria::{
-    EquilibriumBranch, EquilibriumError, FamilyOptions, FamilyParameter, SearchOptions, SearchReport,
+    EquilibriumBranch, EquilibriumError, FamilyOptions, SearchOptions, SearchReport,
     continue_equilibria as analysis_continue_equilibria, continue_equilibrium, find_equilibria, polish_equilibrium,
 };
 use sleigh_analysis::integrate::{IntegrationError, Integrator, Options};
@@ -19,6 +20,10 @@ use sleigh_analysis::periodic::{
     continue_orbit as analysis_continue_orbit, find_orbit as analysis_find_orbit,
 };
 use sleigh_analysis::reconstruct::Reconstructed;
+use sleigh_analysis::steady::{
+    BranchOptions, SteadyBranch, SteadyError, SteadyOptions, SteadyState, continue_steady as analysis_continue_steady,
+    find_equilibrium,
+};
 use sleigh_generated::{Model, Parts};
 use std::path::Path;
 
@@ -44,6 +49,15 @@ impl From<EquilibriumError> for Failure {
     fn from(e: EquilibriumError) -> Self {
         match e {
             EquilibriumError::InvalidInput { message } => Failure::Input(format!("equilibria: {message}")),
+            other => Failure::Numerical(other.to_string()),
+        }
+    }
+}
+
+impl From<SteadyError> for Failure {
+    fn from(e: SteadyError) -> Self {
+        match e {
+            SteadyError::InvalidInput { .. } | SteadyError::TimeDependent { .. } => Failure::Input(e.to_string()),
             other => Failure::Numerical(other.to_string()),
         }
     }
@@ -209,24 +223,25 @@ pub fn find_orbit(
     Ok(OrbitReport::compute(model, &orbit)?)
 }
 
-/// A range `(lo, hi)` with `lo < hi` that contains the current value of `param`.
-fn check_range(model: &dyn Model, param: &str, range: (f64, f64), what: &str) -> Result<(), Failure> {
-    let info = model.info();
-    let Some(k) = info.parameter_index(param) else {
-        return Err(Failure::Input(format!(
-            "`{param}` is not a parameter of `{}` ({})",
-            info.name,
-            info.parameter_names.join(", ")
-        )));
-    };
-    let v = model.params()[k];
-    if !(range.0 < range.1 && range.0 <= v && v <= range.1) {
-        return Err(Failure::Input(format!(
-            "{what}: ({}, {}) must be an interval lo < hi that contains the current {param} = {v}",
-            range.0, range.1
-        )));
-    }
-    Ok(())
+/// The index of the model parameter `param` (the keyword `param_keyword`), whose current
+/// value `range` (the keyword `range_keyword`) must contain.
+fn parameter_in_range(
+    model: &dyn Model,
+    param: &str,
+    range: (f64, f64),
+    keywords: (&str, &str),
+    hints: (&str, &str),
+) -> Result<usize, Failure> {
+    continued::parameter_in_range(
+        model.info(),
+        model.params(),
+        param,
+        range,
+        Front::Python,
+        keywords,
+        hints,
+    )
+    .map_err(Failure::Input)
 }
 
 /// `sleigh continue-orbit`, with the largest Liouville defects of the branch (relative,
@@ -245,7 +260,7 @@ pub fn continue_orbit(
     periods: usize,
     forcing_param: Option<&str>,
 ) -> Result<OrbitBranchResult, Failure> {
-    check_range(model, param, range, "range")?;
+    parameter_in_range(model, param, range, ("param", "range"), ("", ""))?;
     let orbit = forcing::orbit_options(model, guess, periods, forcing_param, "forcing_param=")?;
     let options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
@@ -293,8 +308,8 @@ pub fn continue_bifurcation(
             "param2: `{param2}` is the branch's parameter; a curve needs two different parameters"
         )));
     }
-    check_range(model, start.param, range, "range")?;
-    check_range(model, param2, range2, "range2")?;
+    parameter_in_range(model, start.param, range, ("param", "range"), ("", ""))?;
+    parameter_in_range(model, param2, range2, ("param2", "range2"), ("", ""))?;
     let orbit = forcing::orbit_options(model, start.state0, periods, forcing_param, "forcing_param=")?;
     let options = CurveOptions::default().with_orbit(orbit).with_ranges(range, range2);
     let from = sleigh_analysis::periodic::CurveStart {
@@ -307,23 +322,20 @@ pub fn continue_bifurcation(
     Ok((curve.kind.label().to_string(), ContinueBifurcationReport::new(&curve)))
 }
 
-fn search_options(model: &dyn Model, shape_box: Option<(f64, f64)>) -> Result<SearchOptions, Failure> {
+/// The search options with every shape variable in `shape_box` (an interval checked by the
+/// caller).
+fn search_options(model: &dyn Model, shape_box: Option<(f64, f64)>) -> SearchOptions {
     let mut options = SearchOptions::default();
     if let Some((lo, hi)) = shape_box {
-        if !(lo < hi && lo.is_finite() && hi.is_finite()) {
-            return Err(Failure::Input(format!(
-                "shape_box: ({lo}, {hi}) must be a finite interval lo < hi"
-            )));
-        }
         let shapes = model.dim() - model.info().velocity_indices.len();
         options.shape_ranges = vec![(lo, hi); shapes];
     }
-    Ok(options)
+    options
 }
 
 /// `sleigh equilibria`, with the search box used (`None`: the default `[-pi, pi]`).
 pub fn equilibria(model: &mut dyn Model, energy: f64, shape_box: Option<(f64, f64)>) -> Result<SearchReport, Failure> {
-    let options = search_options(model, shape_box)?;
+    let options = search_options(model, shape_box);
     Ok(find_equilibria(model, energy, &options)?)
 }
 
@@ -336,17 +348,8 @@ pub fn continue_equilibria(
     start: Option<&[f64]>,
     shape_box: Option<(f64, f64)>,
 ) -> Result<Vec<EquilibriumBranch>, Failure> {
-    let parameter = FamilyParameter::named(&*model, param).map_err(|e| Failure::Input(format!("param: {e}")))?;
-    let p0 = match parameter {
-        FamilyParameter::Model(k) => model.params()[k],
-        FamilyParameter::Energy => energy,
-    };
-    if !(range.0 < range.1 && range.0 <= p0 && p0 <= range.1) {
-        return Err(Failure::Input(format!(
-            "range: ({}, {}) must be an interval lo < hi that contains the starting value {param} = {p0}",
-            range.0, range.1
-        )));
-    }
+    continued::family_parameter(&*model, energy, param, range, Front::Python, ("param", "range"))
+        .map_err(Failure::Input)?;
     let options = FamilyOptions::default().with_range(range.0, range.1);
     Ok(match start {
         Some(guess) => {
@@ -354,10 +357,40 @@ pub fn continue_equilibria(
             vec![continue_equilibrium(model, &eq.state, energy, param, &options)?]
         }
         None => {
-            let search = search_options(model, shape_box)?;
+            let search = search_options(model, shape_box);
             analysis_continue_equilibria(model, energy, param, &search, &options)?
         }
     })
+}
+
+/// `sleigh equilibrium`: the equilibrium of the full system near `guess`.
+pub fn equilibrium(model: &dyn Model, guess: &[f64]) -> Result<SteadyState, Failure> {
+    Ok(find_equilibrium(model, guess, &SteadyOptions::default())?)
+}
+
+/// `sleigh continue-equilibria` without `--energy`: the equilibrium near `start` and its branch
+/// in `param` over `range`. When the continuation fails, the equilibrium it started from is
+/// the partial result.
+pub fn continue_steady(
+    model: &mut dyn Model,
+    start: &[f64],
+    param: &str,
+    range: (f64, f64),
+) -> Result<(SteadyState, SteadyBranch), (Failure, Option<SteadyState>)> {
+    let set_it = format!("; set it with model.with_params({param}=...)");
+    let k = parameter_in_range(
+        model,
+        param,
+        range,
+        ("param", "range"),
+        ("; `energy` needs energy=", &set_it),
+    )
+    .map_err(|f| (f, None))?;
+    let eq = equilibrium(model, start).map_err(|f| (f, None))?;
+    match analysis_continue_steady(model, &eq.state, k, range, &BranchOptions::default()) {
+        Ok(branch) => Ok((eq, branch)),
+        Err(e) => Err((e.into(), Some(eq))),
+    }
 }
 
 /// `sleigh basin --task-id I --tasks N`: the shard file's text and the warning about failed

@@ -12,17 +12,13 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use sleigh::basin::BasinAxis;
+use sleigh::continued::{self, Front};
 use sleigh::report::PointReport;
 use sleigh_analysis::equilibria::EquilibriumBranch;
+use sleigh_analysis::steady::{Spectrum, SteadyBranch, SteadySpecialPoint, SteadyState};
 
 fn range(r: (f64, f64), what: &str) -> PyResult<(f64, f64)> {
-    if !(r.0.is_finite() && r.1.is_finite() && r.0 < r.1) {
-        return Err(PyValueError::new_err(format!(
-            "{what}: ({}, {}) is not an interval lo < hi of finite numbers",
-            r.0, r.1
-        )));
-    }
-    Ok(r)
+    continued::interval(r, Front::Python, what).map_err(PyValueError::new_err)
 }
 
 fn pairs(v: &[(f64, f64)]) -> Vec<[f64; 2]> {
@@ -274,18 +270,36 @@ pub fn equilibria<'py>(
     Ok(list)
 }
 
-fn branch_dict<'py>(py: Python<'py>, b: &EquilibriumBranch, dim: usize) -> PyResult<Bound<'py, PyDict>> {
+/// One point of a branch of equilibria: the parameter, the state, stable or not, the eigenvalues.
+type PointRow<'a> = (f64, &'a [f64], bool, &'a [(f64, f64)]);
+
+/// A branch of equilibria as columns, one row per point: `params` (n,), `states` (n, dim),
+/// `stable` (n,) and `eigenvalues` (n, `eigenvalues` per point).
+fn branch_columns<'py, P>(
+    py: Python<'py>,
+    points: &[P],
+    dim: usize,
+    eigenvalues: usize,
+    row: fn(&P) -> PointRow<'_>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let p = &b.points;
-    d.set_item("params", arrays::vector(py, p.iter().map(|p| p.param).collect()))?;
+    let rows: Vec<PointRow<'_>> = points.iter().map(row).collect();
+    d.set_item("params", arrays::vector(py, rows.iter().map(|r| r.0).collect()))?;
     d.set_item(
         "states",
-        arrays::matrix(py, p.iter().flat_map(|p| p.state.iter().copied()).collect(), dim)?,
+        arrays::matrix(py, rows.iter().flat_map(|r| r.1.iter().copied()).collect(), dim)?,
     )?;
-    d.set_item("stable", p.iter().map(|p| p.stable).collect::<Vec<_>>())?;
-    let eig: Vec<Vec<[f64; 2]>> = p.iter().map(|p| pairs(&p.eigenvalues)).collect();
-    let rows: Vec<&[[f64; 2]]> = eig.iter().map(Vec::as_slice).collect();
-    d.set_item("eigenvalues", arrays::complex_rows(py, &rows, dim.saturating_sub(1))?)?;
+    d.set_item("stable", rows.iter().map(|r| r.2).collect::<Vec<_>>())?;
+    let eig: Vec<Vec<[f64; 2]>> = rows.iter().map(|r| pairs(r.3)).collect();
+    let eig: Vec<&[[f64; 2]]> = eig.iter().map(Vec::as_slice).collect();
+    d.set_item("eigenvalues", arrays::complex_rows(py, &eig, eigenvalues)?)?;
+    Ok(d)
+}
+
+fn branch_dict<'py>(py: Python<'py>, b: &EquilibriumBranch, dim: usize) -> PyResult<Bound<'py, PyDict>> {
+    let d = branch_columns(py, &b.points, dim, dim.saturating_sub(1), |p| {
+        (p.param, &p.state, p.stable, &p.eigenvalues)
+    })?;
     let special = PyList::empty(py);
     for s in &b.special_points {
         let e = PyDict::new(py);
@@ -303,14 +317,84 @@ fn branch_dict<'py>(py: Python<'py>, b: &EquilibriumBranch, dim: usize) -> PyRes
     Ok(d)
 }
 
-/// `sleigh continue-equilibria`: the families of equilibria on the level `E = energy` (or the
-/// one through `start`), continued in `param` (a model parameter, or `energy`) over `range`.
+/// The eigenvalues of a spectrum, its verdict and its count per half plane.
+fn spectrum_items(d: &Bound<'_, PyDict>, s: &Spectrum) -> PyResult<()> {
+    let py = d.py();
+    d.set_item("eigenvalues", arrays::complex(py, &pairs(&s.eigenvalues)))?;
+    d.set_item("stable", s.kind.is_stable())?;
+    d.set_item("stability", s.kind.label())?;
+    let half = PyDict::new(py);
+    half.set_item("left", s.left)?;
+    half.set_item("axis", s.axis)?;
+    half.set_item("right", s.right)?;
+    d.set_item("half_planes", half)
+}
+
+fn steady_dict<'py>(py: Python<'py>, eq: SteadyState) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("state", arrays::vector(py, eq.state))?;
+    d.set_item("residual", eq.residual)?;
+    d.set_item("newton_iterations", eq.newton_iterations)?;
+    spectrum_items(&d, &eq.spectrum)?;
+    Ok(d)
+}
+
+/// `sleigh equilibrium`: the equilibrium of the full system (every part of the model on) near
+/// `guess`, by damped Newton on `rhs(x) = 0`, and the spectrum of its Jacobian.
+#[pyfunction]
+pub fn equilibrium<'py>(py: Python<'py>, model: &Model, guess: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let inner = model.instance();
+    let guess = arrays::state(guess, "guess", inner.info())?;
+    let eq = interrupt::run(py, |stop| core::equilibrium(&Interruptible { inner, stop }, &guess))?
+        .map_err(|f| errors::to_py(py, f))?;
+    steady_dict(py, eq)
+}
+
+fn steady_special_dict<'py>(py: Python<'py>, s: &SteadySpecialPoint) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("kind", s.kind.label())?;
+    d.set_item("param", s.param)?;
+    d.set_item("state", arrays::vector(py, s.state.clone()))?;
+    d.set_item("eigenvalues", arrays::complex(py, &pairs(&s.spectrum.eigenvalues)))?;
+    d.set_item("stability", s.spectrum.kind.label())?;
+    d.set_item("residual", s.residual)?;
+    d.set_item("test_value", s.test_value)?;
+    d.set_item("converged", s.converged)?;
+    d.set_item("note", &s.note)?;
+    let hopf = s.hopf.as_ref();
+    d.set_item("frequency", hopf.map(|h| h.frequency))?;
+    d.set_item("first_lyapunov_coefficient", hopf.and_then(|h| h.lyapunov.clone().ok()))?;
+    d.set_item("criticality", hopf.map(|h| h.criticality()))?;
+    Ok(d)
+}
+
+fn steady_branch_dict<'py>(py: Python<'py>, b: &SteadyBranch, dim: usize) -> PyResult<Bound<'py, PyDict>> {
+    let d = branch_columns(py, &b.points, dim, dim, |p| {
+        (p.param, &p.state, p.spectrum.kind.is_stable(), &p.spectrum.eigenvalues)
+    })?;
+    let stability: Vec<&str> = b.points.iter().map(|p| p.spectrum.kind.label()).collect();
+    d.set_item("stability", stability)?;
+    let special = PyList::empty(py);
+    for s in &b.special_points {
+        special.append(steady_special_dict(py, s)?)?;
+    }
+    d.set_item("special_points", special)?;
+    Ok(d)
+}
+
+/// `sleigh continue-equilibria`. With `energy`: the families of equilibria of the conservative
+/// part on the level `E = energy` (or the one through `start`), continued in `param` (a model
+/// parameter, or `energy`) over `range`. Without: the branch of equilibria of the full system
+/// through the one near `start`, continued in the model parameter `param`, with its LP, BP, H
+/// and NSA points and the first Lyapunov coefficient at each H; a failed continuation raises
+/// `NumericalError` with the equilibrium it started from as `partial`.
 #[pyfunction]
 #[pyo3(signature = (model, energy, param, range, start = None, shape_box = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn continue_equilibria<'py>(
     py: Python<'py>,
     model: &Model,
-    energy: f64,
+    energy: Option<f64>,
     param: &str,
     range: (f64, f64),
     start: Option<&Bound<'py, PyAny>>,
@@ -320,12 +404,39 @@ pub fn continue_equilibria<'py>(
     let dim = inner.dim();
     let start = start.map(|s| arrays::state(s, "start", inner.info())).transpose()?;
     let (range, shape_box) = (self::range(range, "range")?, self::shape_box(shape_box)?);
+    let list = PyList::empty(py);
+    let Some(energy) = energy else {
+        let Some(start) = start else {
+            return Err(PyValueError::new_err(
+                "continue_equilibria: give start= to continue the equilibria of the full system through it, \
+                 or energy= for the families of the conservative part on an energy level",
+            ));
+        };
+        if shape_box.is_some() {
+            return Err(PyValueError::new_err(
+                "continue_equilibria: shape_box= bounds the search on an energy level and needs energy=",
+            ));
+        }
+        let result = interrupt::run(py, |stop| {
+            let mut m = Interruptible { inner, stop };
+            core::continue_steady(&mut m, &start, param, range)
+        })?;
+        return match result {
+            Ok((_, branch)) => {
+                list.append(steady_branch_dict(py, &branch, dim)?)?;
+                Ok(list)
+            }
+            Err((core::Failure::Numerical(m), Some(eq))) => {
+                Err(errors::numerical_error(py, &m, Some(steady_dict(py, eq)?.into_any())))
+            }
+            Err((f, _)) => Err(errors::to_py(py, f)),
+        };
+    };
     let branches = interrupt::run(py, |stop| {
         let mut m = Interruptible { inner, stop };
         core::continue_equilibria(&mut m, energy, param, range, start.as_deref(), shape_box)
     })?
     .map_err(|f| errors::to_py(py, f))?;
-    let list = PyList::empty(py);
     for b in &branches {
         list.append(branch_dict(py, b, dim)?)?;
     }

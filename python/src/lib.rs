@@ -4,7 +4,7 @@
 //! - `model`: `sleigh.Model` (states, parameters, rhs, Jacobian, energy, mass matrix; batched
 //!   rhs) and `load` / `loads`;
 //! - `functions`: the analysis (`simulate`, `find_orbit`, `continue_orbit`,
-//!   `continue_bifurcation`, `equilibria`, `continue_equilibria`, `basin_shard`,
+//!   `continue_bifurcation`, `equilibria`, `equilibrium`, `continue_equilibria`, `basin_shard`,
 //!   `merge_shards`), each the command of the same name;
 //! - `core`: the one place that calls into `sleigh-analysis`, in plain Rust;
 //! - `interrupt`: computations without the GIL, stopped by Ctrl-C;
@@ -30,6 +30,7 @@ fn _sleigh(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(functions::continue_orbit, m)?)?;
     m.add_function(wrap_pyfunction!(functions::continue_bifurcation, m)?)?;
     m.add_function(wrap_pyfunction!(functions::equilibria, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::equilibrium, m)?)?;
     m.add_function(wrap_pyfunction!(functions::continue_equilibria, m)?)?;
     m.add_function(wrap_pyfunction!(functions::basin_shard, m)?)?;
     m.add_function(wrap_pyfunction!(functions::merge_shards, m)?)?;

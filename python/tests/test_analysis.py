@@ -173,7 +173,7 @@ def test_orbit_errors_are_value_errors_or_numerical_errors(sleigh2):
         sleigh.find_orbit(sleigh.load("duffing"), [0.5, 0.0], forcing_param="k")
     with pytest.raises(ValueError, match="Omeg"):
         sleigh.continue_orbit(sleigh2, TURNING_GUESS, param="Omeg", range=(17, 27))
-    with pytest.raises(ValueError, match="contains the current Omega = 21"):
+    with pytest.raises(ValueError, match="does not contain the starting value Omega = 21"):
         sleigh.continue_orbit(sleigh2, TURNING_GUESS, param="Omega", range=(22, 27))
     with pytest.raises(ValueError, match="range"):
         sleigh.continue_orbit(sleigh2, TURNING_GUESS, param="Omega", range=(27, 17))

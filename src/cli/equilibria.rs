@@ -5,6 +5,7 @@ use super::args::{ContinueEquilibriaArgs, EquilibriaArgs};
 use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
+use sleigh::continued::{self, Front};
 use sleigh::{overrides, source};
 use sleigh_analysis::continuation::EndReason;
 use sleigh_analysis::equilibria::branch::{
@@ -12,7 +13,6 @@ use sleigh_analysis::equilibria::branch::{
 };
 use sleigh_analysis::equilibria::equilibrium::polish_equilibrium;
 use sleigh_analysis::equilibria::error::EquilibriumError;
-use sleigh_analysis::equilibria::family::FamilyParameter;
 use sleigh_analysis::equilibria::search::{SearchOptions, SearchReport, find_equilibria};
 use sleigh_generated::Model;
 
@@ -179,17 +179,8 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
     m.set_params(&params);
     let energy = energy_level(energy)?;
     let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
-    let parameter = FamilyParameter::named(&**m, &a.param).map_err(|e| Failure::Input(format!("--param: {e}")))?;
-    let p0 = match parameter {
-        FamilyParameter::Model(k) => m.params()[k],
-        FamilyParameter::Energy => energy,
-    };
-    if !(range.0 <= p0 && p0 <= range.1) {
-        return Err(Failure::Input(format!(
-            "--range {}:{} does not contain the starting value {} = {p0}; the families are found there first",
-            range.0, range.1, a.param
-        )));
-    }
+    continued::family_parameter(&**m, energy, &a.param, range, Front::Cli, ("--param", "--range"))
+        .map_err(Failure::Input)?;
     let options = FamilyOptions::default().with_range(range.0, range.1);
     let branches = match &a.start {
         Some(text) => {

@@ -6,6 +6,7 @@ use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, OrbitArgs};
 use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
+use sleigh::continued::{self, Front};
 use sleigh::forcing::{self, ForcingError};
 use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
 use sleigh::{overrides, source};
@@ -116,21 +117,16 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     let mut model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
     let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
-    let Some(k) = model.info().parameter_index(&a.param) else {
-        return Err(Failure::Input(format!(
-            "--param: `{}` is not a parameter of `{}` ({})",
-            a.param,
-            model.info().name,
-            model.info().parameter_names.join(", ")
-        )));
-    };
-    let p0 = model.params()[k];
-    if !(range.0 <= p0 && p0 <= range.1) {
-        return Err(Failure::Input(format!(
-            "--range {}:{} does not contain the starting value {} = {p0}",
-            range.0, range.1, a.param
-        )));
-    }
+    continued::parameter_in_range(
+        model.info(),
+        model.params(),
+        &a.param,
+        range,
+        Front::Cli,
+        ("--param", "--range"),
+        ("", ""),
+    )
+    .map_err(Failure::Input)?;
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
@@ -194,20 +190,12 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             a.param
         )));
     }
-    for (name, r, flag) in [(&a.param, range, "--range"), (&a.param2, range2, "--range2")] {
-        let Some(k) = model.info().parameter_index(name) else {
-            return Err(Failure::Input(format!(
-                "`{name}` is not a parameter of `{}`",
-                model.info().name
-            )));
-        };
-        let v = model.params()[k];
-        if !(r.0 <= v && v <= r.1) {
-            return Err(Failure::Input(format!(
-                "{flag}: the range {}:{} does not contain {name} = {v}",
-                r.0, r.1
-            )));
-        }
+    for (name, r, spelled) in [
+        (&a.param, range, ("--param", "--range")),
+        (&a.param2, range2, ("--param2", "--range2")),
+    ] {
+        continued::parameter_in_range(model.info(), model.params(), name, r, Front::Cli, spelled, ("", ""))
+            .map_err(Failure::Input)?;
     }
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let options = OrbitContinuationOptions::default()

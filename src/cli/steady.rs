@@ -7,6 +7,7 @@ use super::equilibria::complex;
 use super::out::outln;
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
+use sleigh::continued::{self, Front};
 use sleigh::{overrides, source};
 use sleigh_analysis::steady::lyapunov::criticality;
 use sleigh_analysis::steady::{
@@ -82,16 +83,8 @@ fn special_json(s: &SteadySpecialPoint) -> Value {
     });
     if let Some(h) = &s.hopf {
         v["frequency"] = json!(h.frequency);
-        match &h.lyapunov {
-            Ok(l1) => {
-                v["first_lyapunov_coefficient"] = json!(l1);
-                v["criticality"] = json!(criticality(*l1));
-            }
-            Err(why) => {
-                v["first_lyapunov_coefficient"] = Value::Null;
-                v["criticality"] = json!(format!("unknown: {why}"));
-            }
-        }
+        v["first_lyapunov_coefficient"] = json!(h.lyapunov.as_ref().ok());
+        v["criticality"] = json!(h.criticality());
     }
     v
 }
@@ -133,21 +126,19 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
     let mut loaded = load(&a.model)?;
     let m = &mut loaded.model;
     let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
-    let Some(k) = m.info().parameter_index(&a.param) else {
-        return Err(Failure::Input(format!(
-            "--param: `{}` is not a parameter of `{}` ({}); `energy` needs --energy",
-            a.param,
-            m.info().name,
-            m.info().parameter_names.join(", ")
-        )));
-    };
-    let p0 = m.params()[k];
-    if !(range.0 <= p0 && p0 <= range.1) {
-        return Err(Failure::Input(format!(
-            "--range {}:{} does not contain the starting value {} = {p0}; set it with --set {}=VALUE",
-            range.0, range.1, a.param, a.param
-        )));
-    }
+    let k = continued::parameter_in_range(
+        m.info(),
+        m.params(),
+        &a.param,
+        range,
+        Front::Cli,
+        ("--param", "--range"),
+        (
+            "; `energy` needs --energy",
+            &format!("; set it with --set {}=VALUE", a.param),
+        ),
+    )
+    .map_err(Failure::Input)?;
     let guess = overrides::parse_state(m.info(), start, "--start").map_err(Failure::Input)?;
     let eq = find_equilibrium(&**m, &guess, &SteadyOptions::default()).map_err(failure)?;
     let branch = continue_steady(&mut **m, &eq.state, k, range, &BranchOptions::default()).map_err(failure)?;

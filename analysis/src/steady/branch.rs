@@ -87,6 +87,17 @@ pub struct HopfData {
     pub lyapunov: Result<f64, String>,
 }
 
+impl HopfData {
+    /// What the first Lyapunov coefficient says of the cycle born here
+    /// ([`super::lyapunov::criticality`]), or `unknown: ` and why it could not be computed.
+    pub fn criticality(&self) -> String {
+        match &self.lyapunov {
+            Ok(l1) => super::lyapunov::criticality(*l1).to_string(),
+            Err(why) => format!("unknown: {why}"),
+        }
+    }
+}
+
 /// A located special point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SteadySpecialPoint {
