@@ -10,6 +10,7 @@
 //! - [`basin`]: basins of gaits on a grid of starts, the cells of `sleigh basin`;
 //! - [`figures`]: declarative plots rendered to PNG and SVG with a bundled font (feature
 //!   `figures`, on by default, as is [`reproduce`], the study that draws them);
+//! - [`simulation`]: the checks of a simulation's settings, for both fronts;
 //! - [`sweep`]: parallel grids split into shards for job arrays, and their merge;
 //! - [`progress`]: progress of long work on stderr, drawn only on a terminal;
 //! - [`report`]: results in the shape of the command line's JSON, shared with the Python front.
@@ -58,6 +59,7 @@ pub mod progress;
 pub mod report;
 #[cfg(feature = "figures")]
 pub mod reproduce;
+pub mod simulation;
 pub mod source;
 pub mod sweep;
 

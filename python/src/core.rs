@@ -9,6 +9,7 @@ use sleigh::basin::{Basin, BasinAxis, BasinError, BasinSettings};
 use sleigh::continued::{self, Front};
 use sleigh::forcing::{self, ForcingError};
 use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
+use sleigh::simulation;
 use sleigh::sweep::{self, Task};
 use sleigh_analysis::equilibria::{
     EquilibriumBranch, EquilibriumError, FamilyOptions, SearchOptions, SearchReport,
@@ -161,20 +162,15 @@ pub struct Simulation {
 }
 
 pub fn simulate<M: Model>(mut model: M, s: &Simulation) -> (Trajectory, Option<Failure>) {
-    let bad = |m: String| (Trajectory::default(), Some(Failure::Input(m)));
-    if !(s.t_end.is_finite() && s.t_end > 0.0) {
-        return bad(format!("t_end: {} must be a positive number", s.t_end));
-    }
-    if s.samples == 0 {
-        return bad("samples: must be at least 1 (the number of intervals)".into());
-    }
-    if s.group0.len() != model.info().group_names.len() {
-        return bad(format!(
-            "group0: {} values given, but the model has {} group coordinates ({})",
-            s.group0.len(),
-            model.info().group_names.len(),
-            model.info().group_names.join(", ")
-        ));
+    let settings = simulation::Settings {
+        t_end: s.t_end,
+        samples: s.samples,
+        rtol: s.rtol,
+        atol: s.atol,
+        group0: &s.group0,
+    };
+    if let Err(m) = simulation::check(model.info(), &settings, Front::Python) {
+        return (Trajectory::default(), Some(Failure::Input(m)));
     }
     if s.conservative {
         model.set_parts(Parts::CONSERVATIVE);
@@ -368,6 +364,10 @@ pub fn equilibrium(model: &dyn Model, guess: &[f64]) -> Result<SteadyState, Fail
     Ok(find_equilibrium(model, guess, &SteadyOptions::default())?)
 }
 
+/// A failure of [`continue_steady`], with the equilibrium the branch was to start from once
+/// it is known.
+pub type SteadyFailure = (Failure, Option<Box<SteadyState>>);
+
 /// `sleigh continue-equilibria` without `--energy`: the equilibrium near `start` and its branch
 /// in `param` over `range`. When the continuation fails, the equilibrium it started from is
 /// the partial result.
@@ -376,7 +376,7 @@ pub fn continue_steady(
     start: &[f64],
     param: &str,
     range: (f64, f64),
-) -> Result<(SteadyState, SteadyBranch), (Failure, Option<SteadyState>)> {
+) -> Result<(SteadyState, SteadyBranch), SteadyFailure> {
     let set_it = format!("; set it with model.with_params({param}=...)");
     let k = parameter_in_range(
         model,
@@ -389,7 +389,7 @@ pub fn continue_steady(
     let eq = equilibrium(model, start).map_err(|f| (f, None))?;
     match analysis_continue_steady(model, &eq.state, k, range, &BranchOptions::default()) {
         Ok(branch) => Ok((eq, branch)),
-        Err(e) => Err((e.into(), Some(eq))),
+        Err(e) => Err((e.into(), Some(Box::new(eq)))),
     }
 }
 

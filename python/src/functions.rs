@@ -427,7 +427,7 @@ pub fn continue_equilibria<'py>(
                 Ok(list)
             }
             Err((core::Failure::Numerical(m), Some(eq))) => {
-                Err(errors::numerical_error(py, &m, Some(steady_dict(py, eq)?.into_any())))
+                Err(errors::numerical_error(py, &m, Some(steady_dict(py, *eq)?.into_any())))
             }
             Err((f, _)) => Err(errors::to_py(py, f)),
         };

@@ -61,10 +61,13 @@ def test_a_failed_simulation_carries_the_trajectory_so_far(sleigh2):
 
 
 @pytest.mark.parametrize("bad, match", [
-    (dict(t_end=-1.0), "t_end"),
-    (dict(samples=0), "samples"),
-    (dict(group0=[0.0]), "group0"),
+    (dict(t_end=-1.0), "t_end: -1 must be a positive number"),
+    (dict(t_end=1e16), "t_end: 1e16 is too large"),
+    (dict(samples=0), "samples: must be at least 1"),
+    (dict(group0=[0.0]), "group0: 1 values given"),
     (dict(x0=[1.0, 2.0]), "x0"),
+    (dict(rtol=1.5), "rtol must lie in"),
+    (dict(atol=0.0), "atol be positive"),
 ])
 def test_simulate_refuses_bad_input(sleigh2, bad, match):
     args = dict(x0=TURNING_GUESS, t_end=1.0)

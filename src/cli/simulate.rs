@@ -5,7 +5,9 @@ use super::args::SimulateArgs;
 use super::out::{self, outln};
 use super::{Failure, Outcome, json};
 use serde_json::json;
+use sleigh::continued::Front;
 use sleigh::output_file::OutputFile;
+use sleigh::simulation;
 use sleigh::{overrides, source};
 use sleigh_analysis::integrate::IntegrationError;
 use sleigh_analysis::integrate::{Integrator, Options};
@@ -22,48 +24,22 @@ pub fn run(a: SimulateArgs) -> Outcome {
         loaded.model.set_parts(Parts::CONSERVATIVE);
     }
     let x0 = overrides::parse_state(loaded.model.info(), &a.state, "--state").map_err(Failure::Input)?;
-    let groups = loaded.model.info().group_names.len();
     let g0 = match &a.group {
-        Some(text) => {
-            let v: Vec<f64> = text
-                .split(',')
-                .map(|s| overrides::parse_number(s, "--group"))
-                .collect::<Result<_, _>>()
-                .map_err(Failure::Input)?;
-            if v.len() != groups {
-                return Err(Failure::Input(format!(
-                    "--group: {} values given, but the model has {groups} group coordinates ({})",
-                    v.len(),
-                    loaded.model.info().group_names.join(", ")
-                )));
-            }
-            v
-        }
-        None => vec![0.0; groups],
+        Some(text) => text
+            .split(',')
+            .map(|s| overrides::parse_number(s, "--group"))
+            .collect::<Result<_, _>>()
+            .map_err(Failure::Input)?,
+        None => vec![0.0; loaded.model.info().group_names.len()],
     };
-    if !(a.t_end.is_finite() && a.t_end > 0.0) {
-        return Err(Failure::Input(format!(
-            "--t-end: {} must be a positive number",
-            a.t_end
-        )));
-    }
-    if a.t_end > MAX_T_END {
-        return Err(Failure::Input(format!(
-            "--t-end: {:e} is too large: time is an f64, and beyond {MAX_T_END:e} steps shorter than 0.1 \
-             are lost to rounding; give at most {MAX_T_END:e} (or rescale time)",
-            a.t_end
-        )));
-    }
-    if !(a.rtol > 0.0 && a.rtol < 1.0 && a.atol > 0.0) {
-        return Err(Failure::Input(
-            "--rtol must lie in (0, 1) and --atol be positive".into(),
-        ));
-    }
-    if a.samples == 0 {
-        return Err(Failure::Input(
-            "--samples: must be at least 1 (the number of intervals between CSV rows)".into(),
-        ));
-    }
+    let settings = simulation::Settings {
+        t_end: a.t_end,
+        samples: a.samples,
+        rtol: a.rtol,
+        atol: a.atol,
+        group0: &g0,
+    };
+    simulation::check(loaded.model.info(), &settings, Front::Cli).map_err(Failure::Input)?;
     if let (Some(path), sleigh::source::Origin::Interpreted(spec)) = (&a.csv, &loaded.origin) {
         out::refuse_overwrite(path, "--csv", &[spec])?;
     }
@@ -145,9 +121,6 @@ pub fn run(a: SimulateArgs) -> Outcome {
     }))?;
     Ok(())
 }
-
-/// Beyond 1e15 (about 2^50) an f64 time keeps fewer than four bits below 0.1.
-const MAX_T_END: f64 = 1e15;
 
 fn write_row(csv: &mut impl Write, t: f64, x: &[f64], outputs: &[f64], energy: f64) -> std::io::Result<()> {
     write!(csv, "{t:e}")?;
