@@ -219,8 +219,8 @@ pub fn find_orbit(
     Ok(OrbitReport::compute(model, &orbit)?)
 }
 
-/// The index of the model parameter `param` (the keyword `param_keyword`), whose current
-/// value `range` (the keyword `range_keyword`) must contain.
+/// The index of the model parameter `param`, whose current value `range` must contain; the
+/// messages name the two by `keywords` and end with `hints`.
 fn parameter_in_range(
     model: &dyn Model,
     param: &str,
