@@ -61,10 +61,13 @@ def test_a_failed_simulation_carries_the_trajectory_so_far(sleigh2):
 
 
 @pytest.mark.parametrize("bad, match", [
-    (dict(t_end=-1.0), "t_end"),
-    (dict(samples=0), "samples"),
-    (dict(group0=[0.0]), "group0"),
+    (dict(t_end=-1.0), "t_end: -1 must be a positive number"),
+    (dict(t_end=1e16), "t_end: 1e16 is too large"),
+    (dict(samples=0), "samples: must be at least 1"),
+    (dict(group0=[0.0]), "group0: 1 values given"),
     (dict(x0=[1.0, 2.0]), "x0"),
+    (dict(rtol=1.5), "rtol must lie in"),
+    (dict(atol=0.0), "atol be positive"),
 ])
 def test_simulate_refuses_bad_input(sleigh2, bad, match):
     args = dict(x0=TURNING_GUESS, t_end=1.0)
@@ -173,7 +176,7 @@ def test_orbit_errors_are_value_errors_or_numerical_errors(sleigh2):
         sleigh.find_orbit(sleigh.load("duffing"), [0.5, 0.0], forcing_param="k")
     with pytest.raises(ValueError, match="Omeg"):
         sleigh.continue_orbit(sleigh2, TURNING_GUESS, param="Omeg", range=(17, 27))
-    with pytest.raises(ValueError, match="contains the current Omega = 21"):
+    with pytest.raises(ValueError, match="does not contain the starting value Omega = 21"):
         sleigh.continue_orbit(sleigh2, TURNING_GUESS, param="Omega", range=(22, 27))
     with pytest.raises(ValueError, match="range"):
         sleigh.continue_orbit(sleigh2, TURNING_GUESS, param="Omega", range=(27, 17))
