@@ -3,9 +3,9 @@
 //! size budget: every way found to blow up the symbolic core has a spec here, which must fail
 //! fast.
 
+use codegen::symbolic::budget::work_admitted;
 use std::collections::BTreeSet;
 use std::path::Path;
-use std::time::{Duration, Instant};
 
 fn error_of(file: &str) -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad").join(file);
@@ -162,6 +162,9 @@ const CHECKS: &[(&str, &str, &str)] = &[
     ),
 ];
 
+/// A rejected blow-up does at most this many operations' worth of work at the work limit.
+const WORK_LIMIT: u64 = 10;
+
 /// The specs that exceed the size budget: (file, location, message).
 #[rustfmt::skip]
 const TOO_LARGE: &[(&str, &str, &str)] = &[
@@ -195,17 +198,34 @@ fn each_bad_spec_gets_its_located_message() {
 }
 
 /// Each blow-up is stopped quickly: before the budget, the slowest of these ran for 21 s or
-/// until memory ran out; now each takes well under a second (a generous limit here, for loaded
-/// machines and unoptimised builds).
+/// until memory ran out. Measured in the work the budget admits (term arithmetic, the units of
+/// `Budget::max_work`), not in seconds, so that a loaded machine cannot fail it: each is rejected
+/// within a few operations at the work limit (one such operation takes 0.2 to 0.4 s), and the
+/// whole two-link sleigh, derived for comparison, needs far less than one.
 #[test]
 fn each_blow_up_fails_fast() {
-    let limit = Duration::from_secs(if cfg!(debug_assertions) { 60 } else { 3 });
+    let max_work = codegen::symbolic::budget::Budget::DEFAULT.max_work;
+    let work_of = |f: &dyn Fn()| {
+        let before = work_admitted();
+        f();
+        work_admitted() - before
+    };
+    let sleigh = work_of(&|| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/two_link_sleigh.toml");
+        let spec = model_spec::Spec::from_path(&path).unwrap();
+        codegen::program(&spec).unwrap();
+    });
+    assert!(sleigh > 0 && sleigh < max_work, "the two-link sleigh: work {sleigh}");
     for &(file, _, _) in TOO_LARGE {
-        let start = Instant::now();
-        let e = error_of(file);
-        let elapsed = start.elapsed();
+        let e = std::cell::RefCell::new(String::new());
+        let work = work_of(&|| *e.borrow_mut() = error_of(file));
+        let e = e.into_inner();
         assert!(e.contains("expression too large"), "{file}: {e}");
-        assert!(elapsed < limit, "{file}: rejected only after {elapsed:?}");
+        assert!(
+            work <= WORK_LIMIT * max_work,
+            "{file}: rejected only after work {work} ({}x the limit of one operation)",
+            work / max_work
+        );
     }
 }
 

@@ -166,6 +166,17 @@ struct Scope {
 
 thread_local! {
     static SCOPE: Cell<Option<Scope>> = const { Cell::new(None) };
+    /// The work admitted on this thread so far, in every scope ([`work_admitted`]).
+    static ADMITTED: Cell<u64> = const { Cell::new(0) };
+}
+
+/// The work admitted on this thread so far, in every scope and in the units of
+/// [`Budget::max_work`]: the term arithmetic the expanding operations were allowed to do. The
+/// difference across a computation measures what it did before it finished or was stopped,
+/// independently of the machine's speed and load (the tests bound the work of a rejected
+/// blow-up by it, where a wall-clock limit would depend on the machine).
+pub fn work_admitted() -> u64 {
+    ADMITTED.with(Cell::get)
 }
 
 /// Runs `f` with `budget` installed on this thread. `Err` when any operation inside exceeded it
@@ -224,7 +235,16 @@ fn admit(test: impl FnOnce(&Budget) -> Option<Exceeded>) -> bool {
 
 /// Admits an operation estimated to do `units` of work.
 pub(crate) fn admit_work(units: u64) -> bool {
-    admit(|b| (units > b.max_work).then_some(Exceeded::Work(b.max_work)))
+    admit_work_total(units, units)
+}
+
+/// Admits an operation whose work so far is `total`, of which `increment` is new.
+fn admit_work_total(total: u64, increment: u64) -> bool {
+    let admitted = admit(|b| (total > b.max_work).then_some(Exceeded::Work(b.max_work)));
+    if admitted {
+        ADMITTED.with(|a| a.set(a.get().saturating_add(increment)));
+    }
+    admitted
 }
 
 /// Admits a new expression of the given size and depth whose largest number has `bits`.
@@ -263,7 +283,7 @@ impl Meter {
     /// Adds `units`; `false` (and the scope poisoned) once the total is over the limit.
     pub(crate) fn charge(&mut self, units: u64) -> bool {
         self.spent = self.spent.saturating_add(units);
-        admit_work(self.spent)
+        admit_work_total(self.spent, units)
     }
 }
 
