@@ -22,6 +22,9 @@
 //! - [`periodic`]: periodic orbits of the forced system as fixed points of the stroboscopic map
 //!   (single and multiple shooting), Floquet multipliers, continuation with LP, PD, NS and BP
 //!   points, switching at a flip, curves of LP, PD and NS points in two parameters, summaries.
+//! - [`cycle`]: cycles of autonomous models: shooting with the period free and a phase
+//!   condition, Floquet multipliers with the trivial one identified, continuation with LP, BP,
+//!   PD and NS points, and the start of a cycle branch at a Hopf point.
 //! - [`parameter`]: model parameters by name, the one lookup behind every function that takes
 //!   a parameter name.
 //! - [`reconstruct`]: the reduced state together with the group coordinates, as a model of its
@@ -33,6 +36,7 @@
 pub mod integrate;
 
 pub mod continuation;
+pub mod cycle;
 pub mod equilibria;
 pub mod linalg;
 pub mod newton;

@@ -27,6 +27,9 @@ pub enum OrbitError {
     Continuation { error: ContinuationError },
     /// Branch switching found no new branch (e.g. it fell back onto the primary orbit).
     Switching { message: String },
+    /// No cycle of an autonomous model where one was looked for (no return to the section, a
+    /// Newton run that fell onto an equilibrium, a degenerate Hopf point).
+    NoCycle { message: String },
 }
 
 impl OrbitError {
@@ -58,6 +61,7 @@ impl fmt::Display for OrbitError {
             OrbitError::Linalg { context, error } => write!(f, "periodic orbit: {context}: {error}"),
             OrbitError::Continuation { error } => write!(f, "periodic orbit: {error}"),
             OrbitError::Switching { message } => write!(f, "periodic orbit: branch switching: {message}"),
+            OrbitError::NoCycle { message } => write!(f, "cycle: {message}"),
         }
     }
 }

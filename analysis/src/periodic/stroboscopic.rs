@@ -54,6 +54,10 @@
 //! at `kappa / rho` from the eigenvalues of `J` at its start (see
 //! [`Stroboscopic::map_with_variations`]).
 //!
+//! The same map serves the cycles of autonomous models ([`crate::cycle`]): there the return
+//! time is not set by a forcing but is an unknown of its own ([`Stroboscopic::autonomous`],
+//! [`Stroboscopic::set_span`]), and no parameter moves the end time.
+//!
 //! Any trajectory that leaves the box `|xi|_inf <= max_state_norm`, or whose integration fails,
 //! ends the evaluation with an error that says where it happened.
 
@@ -115,12 +119,21 @@ impl MapEval {
     }
 }
 
+/// What sets the return time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Clock {
+    /// `K` periods of the forcing frequency, the parameter at this index.
+    Forcing(usize),
+    /// A given time: the period of an autonomous model's cycle, an unknown of its own.
+    Fixed(f64),
+}
+
 /// The stroboscopic map of a model: its settings and a reusable integrator.
 #[derive(Clone, Debug)]
 pub struct Stroboscopic {
     integrator: Integrator,
     integration: Options,
-    forcing: usize,
+    clock: Clock,
     periods: usize,
     t0: f64,
     max_norm: f64,
@@ -160,13 +173,50 @@ impl Stroboscopic {
         Ok(Stroboscopic {
             integrator: Integrator::for_model(model),
             integration: options.integration,
-            forcing,
+            clock: Clock::Forcing(forcing),
             periods: options.periods,
             t0: options.t0,
             max_norm: options.max_state_norm,
             segments: options.monodromy_segments,
             liouville_limit: options.liouville_limit,
         })
+    }
+
+    /// The flow map of an autonomous model over the time `span` (`periods` and the forcing of
+    /// `options` are not used).
+    pub fn autonomous<M: Model + ?Sized>(model: &M, options: &OrbitOptions, span: f64) -> Result<Self, OrbitError> {
+        options.validate().map_err(OrbitError::invalid)?;
+        let mut map = Stroboscopic {
+            integrator: Integrator::for_model(model),
+            integration: options.integration,
+            clock: Clock::Fixed(1.0),
+            periods: 1,
+            t0: 0.0,
+            max_norm: options.max_state_norm,
+            segments: options.monodromy_segments,
+            liouville_limit: options.liouville_limit,
+        };
+        map.set_span(span)?;
+        Ok(map)
+    }
+
+    /// The return time of an autonomous map ([`Stroboscopic::autonomous`]); refused for a
+    /// forced one, whose return time the forcing sets.
+    pub fn set_span(&mut self, span: f64) -> Result<(), OrbitError> {
+        if !(span.is_finite() && span > 0.0) {
+            return Err(OrbitError::invalid(format!(
+                "the return time {span} must be finite and positive"
+            )));
+        }
+        match self.clock {
+            Clock::Fixed(_) => {
+                self.clock = Clock::Fixed(span);
+                Ok(())
+            }
+            Clock::Forcing(_) => Err(OrbitError::invalid(
+                "internal: the return time of a forced map is set by its forcing frequency",
+            )),
+        }
     }
 
     /// The same map over `k` forcing periods.
@@ -185,9 +235,12 @@ impl Stroboscopic {
         self.t0
     }
 
-    /// Index of the forcing-frequency parameter.
-    pub fn forcing_index(&self) -> usize {
-        self.forcing
+    /// Index of the forcing-frequency parameter (`None` for an autonomous map).
+    pub fn forcing_index(&self) -> Option<usize> {
+        match self.clock {
+            Clock::Forcing(k) => Some(k),
+            Clock::Fixed(_) => None,
+        }
     }
 
     pub fn integration(&self) -> &Options {
@@ -201,17 +254,16 @@ impl Stroboscopic {
 
     /// The forcing frequency of `model`, checked to be finite and positive.
     pub fn frequency<M: Model + ?Sized>(&self, model: &M) -> Result<f64, OrbitError> {
-        let omega = model.params().get(self.forcing).copied().unwrap_or(f64::NAN);
+        let Clock::Forcing(forcing) = self.clock else {
+            return Err(OrbitError::invalid("an autonomous map has no forcing frequency"));
+        };
+        let omega = model.params().get(forcing).copied().unwrap_or(f64::NAN);
         if omega.is_finite() && omega > 0.0 {
             Ok(omega)
         } else {
             Err(OrbitError::invalid(format!(
                 "the forcing frequency {} = {omega} must be finite and positive",
-                model
-                    .info()
-                    .parameter_names
-                    .get(self.forcing)
-                    .map_or("?", |s| s.as_str())
+                model.info().parameter_names.get(forcing).map_or("?", |s| s.as_str())
             )))
         }
     }
@@ -221,9 +273,12 @@ impl Stroboscopic {
         Ok(2.0 * PI / self.frequency(model)?)
     }
 
-    /// The return time `K T`.
+    /// The return time `K T` (the given span of an autonomous map).
     pub fn return_time<M: Model + ?Sized>(&self, model: &M) -> Result<f64, OrbitError> {
-        Ok(self.periods as f64 * self.forcing_period(model)?)
+        match self.clock {
+            Clock::Forcing(_) => Ok(self.periods as f64 * self.forcing_period(model)?),
+            Clock::Fixed(span) => Ok(span),
+        }
     }
 
     fn check_start<M: Model + ?Sized>(&self, model: &M, x: &[f64]) -> Result<(), OrbitError> {
@@ -336,7 +391,8 @@ impl Stroboscopic {
             liouville_defect,
             steps,
         } = run?;
-        if param == Some(self.forcing)
+        if param.is_some()
+            && param == self.forcing_index()
             && let Some(d) = dp.as_mut()
         {
             // dP/dOmega = S(t1) + F(t1, P) dt1/dOmega with dt1/dOmega = -(t1 - t0)/Omega.
