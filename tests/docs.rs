@@ -480,6 +480,31 @@ fn json_runs() -> BTreeMap<&'static str, Vec<Vec<&'static str>>> {
             ]],
         ),
         (
+            "cycle",
+            vec![vec![
+                "cycle",
+                "tests/specs/van_der_pol.toml",
+                "--guess",
+                "0,2",
+                "--json",
+            ]],
+        ),
+        (
+            "continue-cycle",
+            vec![vec![
+                "continue-cycle",
+                "tests/specs/van_der_pol_scaled.toml",
+                "--from-hopf",
+                "1",
+                "--start",
+                "0,0",
+                "--param",
+                "mu",
+                "--range=-0.5:0.3",
+                "--json",
+            ]],
+        ),
+        (
             "continue-bifurcation",
             vec![
                 vec![

@@ -11,38 +11,6 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_sleigh");
 
-/// `x'' - (mu + s x^2) x' + x = 0` from the Rayleigh function `R = -(mu + s x^2) x_dot^2 / 2`
-/// (the force `-dR/dx_dot` pumps energy in where `mu + s x^2 > 0`). With `s = -1` it is van der
-/// Pol's oscillator in the scaling `x -> sqrt(mu) x` that keeps the cubic term at `mu = 0`.
-/// State `(v, x)`: `v' = (mu + s x^2) v - x`, `x' = v`, eigenvalues of the origin
-/// `mu/2 +- i sqrt(1 - mu^2/4)`: a Hopf point at `mu = 0` with `omega = 1`.
-const VAN_DER_POL: &str = r#"
-[model]
-name = "van_der_pol"
-description = "van der Pol oscillator with a negative Rayleigh function"
-
-[parameters]
-mu = { value = -0.5, doc = "linear (anti)damping" }
-s  = { value = -1.0, doc = "sign of the cubic damping: -1 van der Pol, +1 subcritical" }
-
-[coordinates]
-names = ["x"]
-
-[energy]
-kinetic = "x_dot^2/2"
-potential = "x^2/2"
-
-[dissipation]
-rayleigh = "-(mu + s*x^2)*x_dot^2/2"
-
-[reduction]
-velocities = ["v"]
-kinematics = { x_dot = "v" }
-group = []
-shape = { x = "x" }
-state = ["v", "x"]
-"#;
-
 /// `x'' = 1 + x^2`: no equilibrium at all.
 const NO_REST: &str = r#"
 [model]
@@ -100,7 +68,7 @@ fn num(v: &Value) -> f64 {
 
 /// The H points of the van der Pol spec with `s`, continued in mu over [-1, 1].
 fn van_der_pol_hopf(s: &str) -> Vec<Value> {
-    let path = spec("van_der_pol", VAN_DER_POL);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/specs/van_der_pol_scaled.toml");
     let set = format!("s={s}");
     let v = json(&[
         "continue-equilibria",

@@ -53,6 +53,13 @@ pub enum Command {
     /// first Lyapunov coefficient), or the families of an energy level with --energy.
     #[command(name = "continue-equilibria")]
     ContinueEquilibria(ContinueEquilibriaArgs),
+    /// The limit cycle of an autonomous model by shooting with the period free, its Floquet
+    /// multipliers (the trivial one identified) and stability.
+    Cycle(CycleArgs),
+    /// Continue a limit cycle in a parameter (LP, BP, PD, NS), from a guess or from a Hopf point
+    /// of an equilibrium branch.
+    #[command(name = "continue-cycle")]
+    ContinueCycle(ContinueCycleArgs),
     /// Merge the shard files of a sweep (one per task of a job array) into the whole sweep.
     Merge(MergeArgs),
 }
@@ -204,6 +211,54 @@ pub struct ContinueEquilibriaArgs {
     /// Search interval LO:HI of every shape variable (default -pi:pi).
     #[arg(long = "shape-box", allow_hyphen_values = true)]
     pub shape_box: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct CycleArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// A state on (or near) the cycle, comma-separated in state order (not an equilibrium).
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: String,
+    /// Guess of the period (default: the first return of the trajectory from --guess to the
+    /// section through it).
+    #[arg(long)]
+    pub period: Option<f64>,
+    /// Shooting segments (1: single shooting; more for strongly unstable cycles).
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub segments: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueCycleArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The parameter to continue in.
+    #[arg(long)]
+    pub param: String,
+    /// The parameter interval LO:HI; it must contain the current value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub range: String,
+    /// A state on the start cycle (with --period), comma-separated in state order.
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: Option<String>,
+    /// Guess of the start cycle's period (default: the first return to the section).
+    #[arg(long)]
+    pub period: Option<f64>,
+    /// Start at the K-th H point (1, 2, ... by arclength) of the equilibrium branch through
+    /// --start in --param over --range, as `continue-equilibria --start` finds it.
+    #[arg(long = "from-hopf", value_parser = at_least_one, allow_negative_numbers = true)]
+    pub from_hopf: Option<usize>,
+    /// The equilibrium (or a guess of it) whose branch has the H point, for --from-hopf.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// The first cycle's amplitude 2|z| in the normal form at the H point (default
+    /// 0.01 (1 + |x*|)).
+    #[arg(long)]
+    pub amplitude: Option<f64>,
+    /// Shooting segments.
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub segments: usize,
 }
 
 #[derive(Args, Debug)]

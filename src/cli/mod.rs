@@ -5,6 +5,7 @@ pub(crate) mod args;
 mod basin;
 mod check;
 mod codegen_cmd;
+mod cycle;
 mod equilibria;
 mod eval;
 mod json;
@@ -85,6 +86,8 @@ where
         args::Command::Equilibria(a) => equilibria::run(a),
         args::Command::Equilibrium(a) => steady::run(a),
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
+        args::Command::Cycle(a) => cycle::run(a),
+        args::Command::ContinueCycle(a) => cycle::run_continue(a),
         args::Command::Merge(a) => merge::run(a),
     };
     exit_code(result.and_then(|()| out::flush_stdout()))

@@ -15,7 +15,7 @@ use sleigh_analysis::periodic::{
 };
 use sleigh_generated::Model;
 
-fn failure(e: OrbitError) -> Failure {
+pub(super) fn failure(e: OrbitError) -> Failure {
     match e {
         OrbitError::InvalidInput { .. } | OrbitError::UnknownParameter { .. } => Failure::Input(e.to_string()),
         other => Failure::Numerical(other.to_string()),
@@ -45,7 +45,7 @@ pub fn forcing_failure(e: ForcingError) -> Failure {
     }
 }
 
-fn pairs(v: &[[f64; 2]]) -> Value {
+pub(super) fn pairs(v: &[[f64; 2]]) -> Value {
     Value::Array(v.iter().map(|c| json!([c[0], c[1]])).collect())
 }
 

@@ -14,7 +14,7 @@ use sleigh_analysis::steady::{
     find_equilibrium,
 };
 
-fn failure(e: SteadyError) -> Failure {
+pub(super) fn failure(e: SteadyError) -> Failure {
     match e {
         SteadyError::InvalidInput { .. } | SteadyError::TimeDependent { .. } => Failure::Input(e.to_string()),
         other => Failure::Numerical(other.to_string()),
@@ -22,7 +22,7 @@ fn failure(e: SteadyError) -> Failure {
 }
 
 /// The model with the `--set` overrides applied.
-fn load(a: &ModelArgs) -> Result<source::LoadedModel, Failure> {
+pub(super) fn load(a: &ModelArgs) -> Result<source::LoadedModel, Failure> {
     let mut loaded = source::load(&a.model)?;
     let params = overrides::apply_set(loaded.model.info(), loaded.model.params(), &a.set).map_err(Failure::Input)?;
     loaded.model.set_params(&params);
@@ -68,7 +68,7 @@ pub fn run(a: EquilibriumArgs) -> Outcome {
     Ok(())
 }
 
-fn special_json(s: &SteadySpecialPoint) -> Value {
+pub(super) fn special_json(s: &SteadySpecialPoint) -> Value {
     let mut v = json!({
         "type": s.kind.label(),
         "param": s.param,

@@ -100,6 +100,15 @@ fn check_values(command: &Command) {
                 range("--shape-box", b);
             }
         }
+        Command::Cycle(a) => model_values(&a.model, &[("--guess", &a.guess)]),
+        Command::ContinueCycle(a) => {
+            let states: Vec<(&str, &str)> = [("--guess", &a.guess), ("--start", &a.start)]
+                .into_iter()
+                .filter_map(|(flag, s)| s.as_deref().map(|s| (flag, s)))
+                .collect();
+            model_values(&a.model, &states);
+            range("--range", &a.range);
+        }
         Command::Models(_)
         | Command::Check(_)
         | Command::Codegen(_)

@@ -1,0 +1,263 @@
+//! `sleigh cycle` and `sleigh continue-cycle`: limit cycles of autonomous models by shooting
+//! with the period free, their Floquet multipliers with the trivial one identified, and their
+//! branches in a parameter, from a guess or from a Hopf point of an equilibrium branch.
+
+use super::args::{ContinueCycleArgs, CycleArgs};
+use super::orbit::{failure, pairs};
+use super::out::{note, outln};
+use super::steady::{self, special_json};
+use super::{Failure, Outcome, json};
+use serde_json::{Value, json};
+use sleigh::overrides;
+use sleigh_analysis::continuation::Direction;
+use sleigh_analysis::cycle::{
+    Cycle, CycleBranch, CycleContinuationOptions, CycleOptions, CyclePoint, HopfPoint, continue_cycle, cycle_from_hopf,
+    find_cycle,
+};
+use sleigh_analysis::steady::{BranchOptions, SteadyOptions, SteadySpecialKind, continue_steady, find_equilibrium};
+use sleigh_generated::Model;
+
+fn cycle_json(model: &dyn Model, c: &Cycle) -> Value {
+    let f = &c.floquet;
+    json!({
+        "model": model.info().name,
+        "state_names": model.info().state_names,
+        "params": json::params(model.info(), &c.params),
+        "state0": c.state0,
+        "period": c.period,
+        "multipliers": pairs(&f.floquet.pairs()),
+        "trivial_multiplier": f.trivial,
+        "trivial_defect": f.trivial_defect,
+        "eigenvector_defect": f.eigenvector_defect,
+        "stable": c.stable(),
+        "liouville_defect": f.floquet.liouville_defect,
+        "liouville_defect_absolute": f.floquet.liouville_defect_absolute,
+        "segments": c.segments,
+        "newton_iterations": c.newton_iterations,
+        "residual": c.residual,
+        "residual_history": c.residual_history,
+        "warnings": f.floquet.warnings,
+    })
+}
+
+fn options(segments: usize) -> CycleOptions {
+    CycleOptions::default().with_segments(segments)
+}
+
+pub fn run(a: CycleArgs) -> Outcome {
+    let loaded = steady::load(&a.model)?;
+    let m = &*loaded.model;
+    let guess = overrides::parse_state(m.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let c = find_cycle(m, &guess, a.period, &options(a.segments)).map_err(failure)?;
+    if a.model.json {
+        return json::print(&cycle_json(m, &c));
+    }
+    let f = &c.floquet;
+    outln!(
+        "cycle of {} (period {:.12}): {} after {} Newton iterations, residual {:.1e}",
+        m.info().name,
+        c.period,
+        if c.stable() { "stable" } else { "unstable" },
+        c.newton_iterations,
+        c.residual
+    )?;
+    outln!("  state0 = {:?}", c.state0)?;
+    let moduli: Vec<String> = f
+        .nontrivial()
+        .iter()
+        .map(|v| format!("{:.6}", v.0.hypot(v.1)))
+        .collect();
+    outln!(
+        "  |non-trivial multipliers| = [{}], trivial multiplier 1 {:+.1e}, Liouville defect {:.1e}",
+        moduli.join(", "),
+        f.trivial_defect,
+        f.floquet.liouville_defect
+    )?;
+    for w in &f.floquet.warnings {
+        note!("warning: {w}");
+    }
+    Ok(())
+}
+
+fn point_json(p: &CyclePoint) -> Value {
+    json!({
+        "param": p.param,
+        "period": p.period,
+        "state0": p.state0,
+        "multipliers": pairs(&p.multipliers.iter().map(|m| [m.0, m.1]).collect::<Vec<_>>()),
+        "trivial_multiplier": p.trivial,
+        "trivial_defect": p.trivial_defect,
+        "stable": p.stable,
+    })
+}
+
+fn branch_json(b: &CycleBranch) -> Value {
+    json!({
+        "points": b.points.iter().map(point_json).collect::<Vec<_>>(),
+        "special_points": b.special_points.iter().map(|s| {
+            let mut v = point_json(&s.point);
+            v["type"] = json!(s.kind.label());
+            v["located"] = json!(s.located);
+            v["note"] = json!(s.note);
+            v
+        }).collect::<Vec<_>>(),
+        "evaluations": b.evaluations,
+    })
+}
+
+/// The H point picked by `--from-hopf K` on the equilibrium branch through `--start`, with its
+/// description for the output.
+fn hopf_point(
+    model: &mut dyn Model,
+    a: &ContinueCycleArgs,
+    k: usize,
+    range: (f64, f64),
+) -> Result<(HopfPoint, Value), Failure> {
+    let Some(start) = &a.start else {
+        return Err(Failure::Input(
+            "continue-cycle --from-hopf: give --start S, the equilibrium whose branch in --param has the H point"
+                .into(),
+        ));
+    };
+    let guess = overrides::parse_state(model.info(), start, "--start").map_err(Failure::Input)?;
+    let param = model.info().parameter_index(&a.param).unwrap_or(0);
+    let eq = find_equilibrium(&*model, &guess, &SteadyOptions::default()).map_err(steady::failure)?;
+    let branch = continue_steady(model, &eq.state, param, range, &BranchOptions::default()).map_err(steady::failure)?;
+    let hs: Vec<_> = branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SteadySpecialKind::H)
+        .collect();
+    let Some(h) = hs.get(k - 1) else {
+        return Err(Failure::Input(format!(
+            "continue-cycle --from-hopf {k}: the equilibrium branch through {:?} in {} over [{}, {}] has {} H \
+             point(s); see them with `sleigh continue-equilibria --start`",
+            eq.state,
+            a.param,
+            range.0,
+            range.1,
+            hs.len()
+        )));
+    };
+    let data = h
+        .hopf
+        .as_ref()
+        .ok_or_else(|| Failure::Numerical("internal: an H point without its normal form".into()))?;
+    let l1 = data.lyapunov.clone().map_err(|why| {
+        Failure::Numerical(format!(
+            "continue-cycle --from-hopf {k}: the first Lyapunov coefficient at {} = {} is unknown ({why}): the \
+             normal form gives no amplitude; start from --guess and --period instead",
+            a.param, h.param
+        ))
+    })?;
+    let point = HopfPoint {
+        state: h.state.clone(),
+        param,
+        value: h.param,
+        omega: data.frequency,
+        l1,
+    };
+    Ok((point, special_json(h)))
+}
+
+pub fn run_continue(a: ContinueCycleArgs) -> Outcome {
+    let mut loaded = steady::load(&a.model)?;
+    let m = &mut *loaded.model;
+    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
+    let Some(k) = m.info().parameter_index(&a.param) else {
+        return Err(Failure::Input(format!(
+            "--param: `{}` is not a parameter of `{}` ({})",
+            a.param,
+            m.info().name,
+            m.info().parameter_names.join(", ")
+        )));
+    };
+    let p0 = m.params()[k];
+    if !(range.0 <= p0 && p0 <= range.1) {
+        return Err(Failure::Input(format!(
+            "--range {}:{} does not contain the starting value {} = {p0}; set it with --set {}=VALUE",
+            range.0, range.1, a.param, a.param
+        )));
+    }
+    let mut copts = CycleContinuationOptions::default().with_range(range.0, range.1);
+    copts.cycle = options(a.segments);
+    let (start, hopf) = match (a.from_hopf, &a.guess) {
+        (Some(_), Some(_)) | (None, None) => {
+            return Err(Failure::Input(
+                "continue-cycle: give either --guess S (with --period T) for a cycle, or --from-hopf K with --start S \
+                 for the cycles born at the K-th H point of an equilibrium branch"
+                    .into(),
+            ));
+        }
+        (None, Some(g)) => {
+            let guess = overrides::parse_state(m.info(), g, "--guess").map_err(Failure::Input)?;
+            (
+                find_cycle(&*m, &guess, a.period, &copts.cycle).map_err(failure)?,
+                Value::Null,
+            )
+        }
+        (Some(kh), None) => {
+            let (h, described) = hopf_point(m, &a, kh, range)?;
+            let amplitude = a
+                .amplitude
+                .unwrap_or(0.01 * (1.0 + h.state.iter().fold(0.0, |s: f64, v| s.max(v.abs()))));
+            let hc = cycle_from_hopf(m, &h, amplitude, &copts.cycle).map_err(failure)?;
+            if !(range.0 <= hc.param_value && hc.param_value <= range.1) {
+                return Err(Failure::Input(format!(
+                    "continue-cycle --from-hopf: the first cycle (amplitude {amplitude}) lies at {} = {}, outside \
+                     --range {}:{}; widen the range or lower --amplitude",
+                    a.param, hc.param_value, range.0, range.1
+                )));
+            }
+            // Away from the H point: towards larger cycles.
+            copts.continuation.direction = if hc.param_value > h.value {
+                Direction::Forward
+            } else {
+                Direction::Backward
+            };
+            let mut v = described;
+            v["start_param"] = json!(hc.param_value);
+            v["amplitude"] = json!(hc.amplitude);
+            v["transversality"] = json!(hc.transversality);
+            v["predicted_period"] = json!(hc.predicted_period);
+            (hc.cycle, v)
+        }
+    };
+    let branch = continue_cycle(m, &start, k, &copts).map_err(failure)?;
+    if a.model.json {
+        return json::print(&json!({
+            "model": m.info().name,
+            "state_names": m.info().state_names,
+            "params": json::params(m.info(), &start.params),
+            "param": a.param,
+            "range": [range.0, range.1],
+            "hopf": hopf,
+            "start": cycle_json(m, &start),
+            "branch": branch_json(&branch),
+        }));
+    }
+    outln!(
+        "cycles of {} from {} = {} (period {:.9}), {} in [{}, {}]: {} points",
+        m.info().name,
+        a.param,
+        start.params[k],
+        start.period,
+        a.param,
+        range.0,
+        range.1,
+        branch.points.len()
+    )?;
+    for s in &branch.special_points {
+        outln!(
+            "  {} at {} = {:.12} period {:.9} state0 {:?} ({}){}",
+            s.kind.label(),
+            a.param,
+            s.point.param,
+            s.point.period,
+            s.point.state0,
+            if s.point.stable { "stable" } else { "unstable" },
+            s.note.as_ref().map(|n| format!(": {n}")).unwrap_or_default()
+        )?;
+    }
+    Ok(())
+}
