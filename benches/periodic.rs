@@ -13,15 +13,29 @@
 //! - `ns_curve`: the curve in (Omega, A) of a Neimark-Sacker point of the period-2 gait born at
 //!   the flip, A in [0.5, 1.5].
 //!
+//!
+//! Criterion group `cycle` (autonomous cycles, interpreted specs of tests/specs/):
+//! - `vdp_cycle`: van der Pol's limit cycle at mu = 1 by single shooting from the state (0, 1.5)
+//!   with the period from the first return; `vdp_cycle_4_segments` the same by multiple
+//!   shooting over 4 segments;
+//! - `hopf_continuation`: `lienard_fold.toml` from its subcritical H point at mu = 0 (located
+//!   on the equilibrium branch first, outside the timing), the first cycle from the normal form
+//!   and the branch over mu in [-0.5, 0.3] with its fold of cycles located.
+//!
 //! What each measured computation found (points, special points, map runs) is printed before
 //! it is timed, so that a figure cannot silently come from a run that failed early.
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
+use sleigh_analysis::continuation::Direction;
+use sleigh_analysis::cycle::{
+    CycleContinuationOptions, CycleOptions, HopfPoint, continue_cycle, cycle_from_hopf, find_cycle,
+};
 use sleigh_analysis::periodic::{
     BifurcationCurve, CurveKind, CurveOptions, CurveStart, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
     OrbitSpecialPoint, Stroboscopic, continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit,
 };
+use sleigh_analysis::steady::{BranchOptions, SteadySpecialKind, continue_steady};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -151,9 +165,84 @@ fn in_omega_and_a(
     continue_bifurcation(m, &start, "A", options).expect("a curve in (Omega, A)")
 }
 
+/// An interpreted spec of tests/specs/.
+fn test_spec(name: &str) -> Box<dyn sleigh_generated::Model> {
+    let path = format!("{}/tests/specs/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    sleigh::source::load(&path).expect("a test spec").model
+}
+
+fn cycles(c: &mut Criterion) {
+    let mut group = c.benchmark_group("cycle");
+    let vdp = test_spec("van_der_pol");
+    let options = CycleOptions::default();
+    let cycle = find_cycle(&*vdp, &[0.0, 1.5], None, &options).expect("van der Pol's cycle");
+    eprintln!(
+        "cycle/vdp_cycle: period {:.12} after {} Newton steps, trivial multiplier defect {:.1e}",
+        cycle.period, cycle.newton_iterations, cycle.floquet.trivial_defect
+    );
+    group.bench_function("vdp_cycle", |b| {
+        b.iter(|| {
+            find_cycle(&*vdp, black_box(&[0.0, 1.5]), None, &options)
+                .expect("cycle")
+                .period
+        })
+    });
+
+    let multiple = options.clone().with_segments(4);
+    group.bench_function("vdp_cycle_4_segments", |b| {
+        b.iter(|| {
+            find_cycle(&*vdp, black_box(&[0.0, 1.5]), None, &multiple)
+                .expect("cycle")
+                .period
+        })
+    });
+
+    let mut m = test_spec("lienard_fold");
+    let equilibria =
+        continue_steady(&mut *m, &[0.0, 0.0], 0, (-0.5, 0.3), &BranchOptions::default()).expect("equilibria");
+    let h = equilibria
+        .special_points
+        .iter()
+        .find(|s| s.kind == SteadySpecialKind::H)
+        .expect("an H point");
+    let data = h.hopf.as_ref().expect("its normal form");
+    let hopf = HopfPoint {
+        state: h.state.clone(),
+        param: 0,
+        value: h.param,
+        omega: data.frequency,
+        l1: *data.lyapunov.as_ref().expect("l1"),
+    };
+    let mut copts = CycleContinuationOptions::default().with_range(-0.5, 0.3);
+    copts.continuation.direction = Direction::Backward;
+    let mut run = || {
+        let start = cycle_from_hopf(&mut *m, &hopf, 0.01, &copts.cycle).expect("the first cycle");
+        continue_cycle(&mut *m, &start.cycle, 0, &copts).expect("the cycle branch")
+    };
+    let branch = run();
+    let specials: Vec<String> = branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind != OrbitSpecialKind::EP)
+        .map(|s| format!("{:?} {:.6}", s.kind, s.point.param))
+        .collect();
+    eprintln!(
+        "cycle/hopf_continuation: {} points, {} variational runs, special points: {}",
+        branch.points.len(),
+        branch.evaluations,
+        specials.join(", ")
+    );
+    // About 0.2 s a run: 20 samples of one call.
+    group.sample_size(20);
+    group.sampling_mode(SamplingMode::Flat);
+    group.measurement_time(Duration::from_secs(5));
+    group.bench_function("hopf_continuation", |b| b.iter(|| run().points.len()));
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = config::criterion();
-    targets = periodic
+    targets = periodic, cycles
 }
 criterion_main!(benches);
