@@ -4,14 +4,19 @@
 //! `exp(T d/dr[mu + l r^2 + q r^4] r) = exp(T r^2 (2 l + 4 q r^2))`; with `q < 0 < l` a fold of
 //! cycles at `mu = -l^2 / (4 q)`. Single against multiple shooting on an unstable cycle, the
 //! continuation with its fold, the switch at a Hopf point of an equilibrium branch, and the
-//! refusals (an equilibrium as guess, a guess near no cycle, a degenerate Hopf point).
+//! refusals (an equilibrium as guess, a guess near no cycle, a degenerate Hopf point). And the
+//! first period doubling of Rössler's system (`a = b = 0.2`, at `c = 2.8324`), cross-checked: a
+//! multiplier -1 where it is located, the doubled cycle of twice the period that is not the
+//! primary one.
 
 mod common_periodic;
 
 use common_periodic::{Field, Simple};
 use sleigh_analysis::cycle::{
-    Cycle, CycleContinuationOptions, CycleOptions, HopfPoint, continue_cycle, cycle_from_hopf, find_cycle,
+    Cycle, CycleContinuationOptions, CycleOptions, HopfPoint, continue_cycle, continue_period_doubled_cycle,
+    cycle_from_hopf, find_cycle,
 };
+use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::periodic::{OrbitError, OrbitSpecialKind};
 use sleigh_analysis::steady::{BranchOptions, SteadySpecialKind, continue_steady};
 use sleigh_generated::Model;
@@ -255,4 +260,113 @@ fn refusals_equilibrium_guess_no_cycle_and_degenerate_hopf() {
         matches!(&e, Some(OrbitError::NoCycle { message }) if message.contains("degenerate")),
         "{e:?}"
     );
+}
+
+/// Rössler's system `x' = -y - z`, `y' = x + a y`, `z' = b + z (x - c)`; parameters `(a, b, c)`.
+struct Rossler;
+
+impl Field for Rossler {
+    fn name(&self) -> &'static str {
+        "rossler"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["x", "y", "z"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["a", "b", "c"]
+    }
+    fn rhs(&self, p: &[f64], _t: f64, v: &[f64], out: &mut [f64]) {
+        out[0] = -v[1] - v[2];
+        out[1] = v[0] + p[0] * v[1];
+        out[2] = p[1] + v[2] * (v[0] - p[2]);
+    }
+    fn jac(&self, p: &[f64], _t: f64, v: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&[0.0, -1.0, -1.0, 1.0, p[0], 0.0, v[2], 0.0, v[0] - p[2]]);
+    }
+    fn pjac(&self, _p: &[f64], _t: f64, v: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&[0.0, 0.0, 0.0, v[1], 0.0, 0.0, 0.0, 1.0, -v[2]]);
+    }
+    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+    }
+    fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
+        x.iter().map(|v| v * v).sum::<f64>() / 2.0
+    }
+    fn power(&self, _p: &[f64], _t: f64, _x: &[f64]) -> f64 {
+        0.0
+    }
+}
+
+#[test]
+fn rossler_period_doubling_located_and_switched_onto_the_doubled_cycle() {
+    let mut m = Simple::new(Rossler, &[0.2, 0.2, 2.5]);
+    // A state on the attracting cycle: the end of a simulation past its transient.
+    let mut integrator = Integrator::for_model(&m);
+    let settled = integrator
+        .flow(&m, 0.0, &[1.0, 1.0, 0.0], 300.0, &Options::with_tol(1e-10, 1e-10))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let start = find_cycle(&m, &settled.x, None, &CycleOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(start.stable());
+    let options = CycleContinuationOptions::default().with_range(2.5, 3.2);
+    let branch = continue_cycle(&mut m, &start, 2, &options).unwrap_or_else(|e| panic!("{e}"));
+    let pds: Vec<_> = branch.special(OrbitSpecialKind::PD).collect();
+    assert_eq!(pds.len(), 1, "{:?}", branch.special_points);
+    let pd = pds[0];
+    // Where it is located a non-trivial multiplier is -1 (the trivial one stays 1).
+    let at_minus_one = pd
+        .point
+        .multipliers
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != pd.point.trivial)
+        .map(|(_, m)| (m.0 + 1.0).hypot(m.1))
+        .fold(f64::INFINITY, f64::min);
+    assert!(at_minus_one < 1e-6, "{pd:?}");
+    assert!(pd.point.trivial_defect < 1e-8);
+    assert!(
+        pd.point.param > 2.7 && pd.point.param < 2.95,
+        "PD at c = {}",
+        pd.point.param
+    );
+    // Stable before, unstable after.
+    for p in &branch.points {
+        if (p.param - pd.point.param).abs() > 1e-3 {
+            assert_eq!(p.stable, p.param < pd.point.param, "{p:?}");
+        }
+    }
+    let (doubled, after) =
+        continue_period_doubled_cycle(&mut m, pd, 2, &options, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        (doubled.period / pd.point.period - 2.0).abs() < 1e-3,
+        "{} {}",
+        doubled.period,
+        pd.point.period
+    );
+    // Not the primary cycle traversed twice: half its period does not bring it back.
+    let half = integrator
+        .flow(
+            &m,
+            0.0,
+            &doubled.state0,
+            doubled.period / 2.0,
+            &Options::with_tol(1e-12, 1e-12),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    let back = half
+        .x
+        .iter()
+        .zip(&doubled.state0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(back > 1e-4, "{back}");
+    // Beyond the flip the doubled cycle is the stable one, of about twice the period.
+    let beyond: Vec<_> = after
+        .points
+        .iter()
+        .filter(|p| p.param > pd.point.param + 0.05)
+        .collect();
+    assert!(!beyond.is_empty(), "{:?}", after.ends);
+    for p in beyond {
+        assert!(p.stable && p.period > 1.9 * pd.point.period, "{p:?}");
+    }
 }

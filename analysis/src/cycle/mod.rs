@@ -19,6 +19,9 @@
 //! other `n - 1` ([`problem`], [`branch`]). Folds and branch points are those of the
 //! continuation engine ([`crate::continuation`]) on `(x_0, T, p)`.
 //!
+//! At a period doubling the cycles of twice the period are reached by branch switching
+//! ([`switching`]).
+//!
 //! At a Hopf point of an equilibrium branch, the normal form gives the first cycle's
 //! parameter, amplitude and period ([`hopf`]), from which the branch is continued.
 //!
@@ -89,6 +92,7 @@ pub mod hopf;
 pub mod options;
 pub mod problem;
 pub mod shooting;
+pub mod switching;
 
 pub use branch::{CycleBranch, CycleContinuationOptions, CyclePoint, CycleSpecialPoint, continue_cycle};
 pub use floquet::CycleFloquet;
@@ -96,3 +100,4 @@ pub use hopf::{HopfCycle, HopfPoint, cycle_from_hopf};
 pub use options::CycleOptions;
 pub use problem::CycleProblem;
 pub use shooting::{Cycle, find_cycle};
+pub use switching::{continue_period_doubled_cycle, switch_at_period_doubling};

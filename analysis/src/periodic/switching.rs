@@ -44,7 +44,7 @@ pub struct DoubledStart {
 }
 
 /// The real eigenvector of the multiplier closest to `-1`.
-fn flip_vector(phi: &[f64], n: usize) -> Result<Vec<f64>, OrbitError> {
+pub(crate) fn flip_vector(phi: &[f64], n: usize) -> Result<Vec<f64>, OrbitError> {
     let evd = eigen(phi, n).map_err(|error| OrbitError::Linalg {
         context: "the flip eigenvector".into(),
         error,
