@@ -1,8 +1,7 @@
 //! `sleigh cycle` and `sleigh continue-cycle` against van der Pol's oscillator written as a
 //! mechanical spec (a negative Rayleigh function): its limit cycle's period at `mu = 1`,
-//! `T = 6.663286859323130189...` (the value of the literature, e.g. M. Andersen and J. Geer,
-//! SIAM J. Appl. Math. 42 (1982) 678; checked to 30 digits by a Taylor-series shooting in
-//! mpmath, see BENCHMARKS.md), the same cycle in reverse time (`mu = -1`: unstable) by single
+//! `T = 6.663286859323130189...` (the value quoted in issue 14; checked here to 30 digits by
+//! a Taylor-series shooting in mpmath, see BENCHMARKS.md), the same cycle in reverse time (`mu = -1`: unstable) by single
 //! and multiple shooting; the branch switched onto at the Hopf point of the scaled oscillator
 //! `x'' - (mu + s x^2) x' + x = 0` (`x = sqrt(|mu|) y` turns it into van der Pol's with
 //! parameter `|mu|`, forward in time for `s = -1`, backward for `s = +1`), which reaches the
