@@ -66,6 +66,12 @@ pub enum OrbitError {
         /// What the switching found instead.
         message: String,
     },
+    /// No cycle of an autonomous model where one was looked for (no return to the section, a
+    /// Newton run that fell onto an equilibrium, a degenerate Hopf point).
+    NoCycle {
+        /// What was found instead, and what to try.
+        message: String,
+    },
 }
 
 impl OrbitError {
@@ -97,6 +103,7 @@ impl fmt::Display for OrbitError {
             OrbitError::Linalg { context, error } => write!(f, "periodic orbit: {context}: {error}"),
             OrbitError::Continuation { error } => write!(f, "periodic orbit: {error}"),
             OrbitError::Switching { message } => write!(f, "periodic orbit: branch switching: {message}"),
+            OrbitError::NoCycle { message } => write!(f, "cycle: {message}"),
         }
     }
 }
