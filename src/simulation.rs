@@ -13,10 +13,13 @@ pub const MAX_T_END: f64 = 1e15;
 /// What a simulation is asked for.
 #[derive(Clone, Copy, Debug)]
 pub struct Settings<'a> {
+    /// The end time (the run starts at t = 0), at most [`MAX_T_END`].
     pub t_end: f64,
     /// The number of sampling intervals from 0 to `t_end`.
     pub samples: usize,
+    /// The integrator's relative tolerance.
     pub rtol: f64,
+    /// The integrator's absolute tolerance.
     pub atol: f64,
     /// The starting group coordinates.
     pub group0: &'a [f64],

@@ -55,6 +55,7 @@ impl Default for CycleContinuationOptions {
 }
 
 impl CycleContinuationOptions {
+    /// The same options with the parameter bounded to `[lo, hi]`.
     pub fn with_range(mut self, lo: f64, hi: f64) -> Self {
         self.continuation = self.continuation.with_range(lo, hi);
         self
@@ -64,8 +65,11 @@ impl CycleContinuationOptions {
 /// A cycle of the branch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CyclePoint {
+    /// The value of the continued parameter.
     pub param: f64,
+    /// The cycle's period `T`.
     pub period: f64,
+    /// The state on the cycle where the phase condition holds.
     pub state0: Vec<f64>,
     /// Every multiplier, by decreasing modulus, the trivial one included.
     pub multipliers: Vec<(f64, f64)>,
@@ -75,15 +79,20 @@ pub struct CyclePoint {
     pub trivial_defect: f64,
     /// From the non-trivial multipliers.
     pub stable: bool,
+    /// `det Phi / exp(int tr J dt) - 1` over the period: the accuracy of the monodromy.
     pub liouville_defect: f64,
+    /// The pseudo-arclength along the branch from its start.
     pub arclength: f64,
+    /// `|residual|_inf` of the shooting equations at the accepted point.
     pub residual: f64,
 }
 
 /// A special point of the branch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CycleSpecialPoint {
+    /// LP, BP, PD, NS, or EP for an end of the branch.
     pub kind: OrbitSpecialKind,
+    /// The cycle there.
     pub point: CyclePoint,
     /// The located test function's value (0 for end points).
     pub test_value: f64,
@@ -96,12 +105,15 @@ pub struct CycleSpecialPoint {
 /// A branch of cycles in one parameter.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CycleBranch {
+    /// The index of the continued parameter in the model's parameters.
     pub param_index: usize,
     /// Ordered along the branch.
     pub points: Vec<CyclePoint>,
     /// By arclength; end points included.
     pub special_points: Vec<CycleSpecialPoint>,
+    /// Why each direction of the branch ended.
     pub ends: Vec<BranchEnd>,
+    /// The index in `points` of the starting cycle.
     pub start_index: usize,
     /// Variational runs (the cost of the run).
     pub evaluations: usize,

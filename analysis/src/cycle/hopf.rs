@@ -43,8 +43,9 @@ use std::f64::consts::PI;
 pub struct HopfPoint {
     /// The equilibrium `x*`.
     pub state: Vec<f64>,
-    /// The index of the branch's parameter and its value `p*`.
+    /// The index of the branch's parameter.
     pub param: usize,
+    /// The parameter's value `p*` at the Hopf point.
     pub value: f64,
     /// `omega` of the critical pair `+- i omega`.
     pub omega: f64,

@@ -38,6 +38,7 @@ impl Default for CycleOptions {
 }
 
 impl CycleOptions {
+    /// The same options with `m` shooting segments (1: single shooting).
     pub fn with_segments(mut self, m: usize) -> Self {
         self.segments = m;
         self

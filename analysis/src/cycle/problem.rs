@@ -69,6 +69,7 @@ impl<'a, M: Model + ?Sized> CycleProblem<'a, M> {
         })
     }
 
+    /// The model whose cycles the problem continues.
     pub fn model(&self) -> &M {
         self.model
     }

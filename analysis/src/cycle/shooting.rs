@@ -48,21 +48,26 @@ use sleigh_generated::Model;
 pub struct Cycle {
     /// The state on the cycle where the phase condition holds.
     pub state0: Vec<f64>,
+    /// The period `T`.
     pub period: f64,
     /// The model's parameters when the cycle was computed.
     pub params: Vec<f64>,
     /// `Phi(T)` at `state0`, row-major (the product of the segments').
     pub monodromy: Vec<f64>,
+    /// The Floquet multipliers with the trivial one identified.
     pub floquet: CycleFloquet,
+    /// Newton iterations taken.
     pub newton_iterations: usize,
     /// `|residual|_inf` of the shooting equations.
     pub residual: f64,
     /// The same at every Newton iterate, the guess first.
     pub residual_history: Vec<f64>,
+    /// Shooting segments used (1: single shooting).
     pub segments: usize,
 }
 
 impl Cycle {
+    /// Whether the non-trivial multipliers are inside the unit circle.
     pub fn stable(&self) -> bool {
         self.floquet.floquet.stable
     }
