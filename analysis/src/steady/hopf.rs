@@ -7,21 +7,18 @@
 //! where nothing bifurcates.
 //!
 //! The zero is polished by Newton on `[H(y); g(y)] = 0`, `n + 1` equations in `y = (x, p)`,
-//! where `g` is the bordered test of singularity of `M = 2J (.) I` (as for folds in
-//! [`crate::continuation::fold`]): `[M b; c^T 0] [v; g] = [0; 1]`, `[M b; c^T 0]^T [w; g] =
-//! [0; 1]`, so `g = det M / det [M b; c^T 0]`, regular where `M` has a one-dimensional kernel.
-//! The borders are the kernel vectors at the located point: `c = u_1 ^ u_2` for a real basis
-//! `u_1, u_2` of the critical invariant plane of `J` (`Re q`, `Im q` for a Hopf pair),
-//! `b` the same for `J^T`. `M` is linear in `J`, so `dg/dy_k = -w^T (2 (dJ/dy_k) (.) I) v`, with
-//! `dJ/dy_k` by central differences of the analytic Jacobian (step `6e-6 (1 + |y|)`, error
-//! `O(1e-11)`: it slows Newton slightly and leaves the root, defined by `H` and `g` exactly,
-//! where it is).
+//! where `g` is the bordered test of singularity of `M = 2J (.) I` of [`super::augmented`]
+//! (`g = det M / det [M b; c^T 0]`, regular where `M` has a one-dimensional kernel). The borders
+//! are the kernel vectors at the located point: `c = u_1 ^ u_2` for a real basis `u_1, u_2` of
+//! the critical invariant plane of `J` (`Re q`, `Im q` for a Hopf pair), `b` the same for
+//! `J^T`.
 
-use super::bialternate::{bialternate, wedge};
+use super::augmented::{Singular, bordered_test, gradient};
+use super::bialternate::wedge;
 use super::problem::SteadyProblem;
 use crate::continuation::ContinuationProblem;
 use crate::continuation::fold::solve_extended;
-use crate::linalg::{Lu, eigen, eigenvalues};
+use crate::linalg::{eigen, eigenvalues};
 use sleigh_generated::Model;
 
 /// What a zero of the Hopf test is.
@@ -90,26 +87,24 @@ fn plane_wedge(a: &[f64], n: usize, pair: [(f64, f64); 2], hopf: bool) -> Result
     }
 }
 
-/// `g`, `v`, `w` of the bordered system for `M = 2J (.) I`.
-fn bordered(jac: &[f64], n: usize, b: &[f64], c: &[f64]) -> Result<(f64, Vec<f64>, Vec<f64>), String> {
-    let m = n * (n - 1) / 2;
-    let m1 = m + 1;
-    let inner = bialternate(jac, n);
-    let mut big = vec![0.0; m1 * m1];
-    for r in 0..m {
-        big[r * m1..r * m1 + m].copy_from_slice(&inner[r * m..(r + 1) * m]);
-        big[r * m1 + m] = b[r];
+/// The borders of the bordered `2J (.) I` at (or near) a zero of the Hopf test, `b` for `J^T`
+/// and `c` for `J` (see the module doc), and what the critical pair is.
+pub fn hopf_borders(jac: &[f64], n: usize) -> Result<(Vec<f64>, Vec<f64>, PairKind), String> {
+    let values = eigenvalues(jac, n).map_err(|e| e.to_string())?;
+    let (i, j, kind) = critical_pair_kind(&values).ok_or("fewer than two eigenvalues")?;
+    let hopf = matches!(kind, PairKind::Hopf { .. });
+    let (li, lj) = (values[i], values[j]);
+    // For a Hopf pair the member with the positive imaginary part gives q.
+    let pair_values = if li.1 >= lj.1 { [li, lj] } else { [lj, li] };
+    let c = plane_wedge(jac, n, pair_values, hopf)?;
+    let mut jt = vec![0.0; n * n];
+    for r in 0..n {
+        for s in 0..n {
+            jt[s * n + r] = jac[r * n + s];
+        }
     }
-    big[m * m1..m * m1 + m].copy_from_slice(c);
-    let lu = Lu::factor(&big, m1).map_err(|e| e.to_string())?;
-    let mut vg = vec![0.0; m1];
-    vg[m] = 1.0;
-    lu.solve(&mut vg).map_err(|e| format!("bordered Hopf matrix: {e}"))?;
-    let mut wg = vec![0.0; m1];
-    wg[m] = 1.0;
-    lu.solve_transpose(&mut wg)
-        .map_err(|e| format!("bordered Hopf matrix: {e}"))?;
-    Ok((vg[m], vg[..m].to_vec(), wg[..m].to_vec()))
+    let b = plane_wedge(&jt, n, pair_values, hopf)?;
+    Ok((b, c, kind))
 }
 
 /// A zero of the Hopf test polished by the minimally augmented system.
@@ -129,20 +124,7 @@ pub fn refine_hopf<M: Model + ?Sized>(problem: &mut SteadyProblem<M>, start: &[f
     let n1 = start.len();
     let n = n1 - 1;
     let jac0 = problem.jacobian(start).map_err(|e| e.to_string())?;
-    let values = eigenvalues(&jac0, n).map_err(|e| e.to_string())?;
-    let (i, j, kind) = critical_pair_kind(&values).ok_or("fewer than two eigenvalues")?;
-    let hopf = matches!(kind, PairKind::Hopf { .. });
-    let (li, lj) = (values[i], values[j]);
-    // For a Hopf pair the member with the positive imaginary part gives q.
-    let pair_values = if li.1 >= lj.1 { [li, lj] } else { [lj, li] };
-    let c = plane_wedge(&jac0, n, pair_values, hopf)?;
-    let mut jt = vec![0.0; n * n];
-    for r in 0..n {
-        for s in 0..n {
-            jt[s * n + r] = jac0[r * n + s];
-        }
-    }
-    let b = plane_wedge(&jt, n, pair_values, hopf)?;
+    let (b, c, _) = hopf_borders(&jac0, n)?;
     let eval = |y: &[f64], f: &mut [f64], jac: Option<&mut [f64]>| -> Result<(), String> {
         let mut h = vec![0.0; n];
         let mut dh = vec![0.0; n * n1];
@@ -150,29 +132,15 @@ pub fn refine_hopf<M: Model + ?Sized>(problem: &mut SteadyProblem<M>, start: &[f
             .residual_and_jacobian(y, &mut h, &mut dh)
             .map_err(|e| e.to_string())?;
         let jx = problem.jacobian(y).map_err(|e| e.to_string())?;
-        let (g, v, w) = bordered(&jx, n, &b, &c)?;
+        let (matrix, m) = Singular::Hopf.matrix(&jx, n);
+        let test = bordered_test(&matrix, m, &b, &c)?;
         f[..n].copy_from_slice(&h);
-        f[n] = g;
+        f[n] = test.g;
         if let Some(jac) = jac {
             jac[..n * n1].copy_from_slice(&dh);
-            let scale = 1.0 + y.iter().fold(0.0, |a: f64, t| a.max(t.abs()));
-            let step = 6e-6 * scale;
-            for k in 0..n1 {
-                let mut plus = y.to_vec();
-                let mut minus = y.to_vec();
-                plus[k] += step;
-                minus[k] -= step;
-                let jp = problem.jacobian(&plus).map_err(|e| e.to_string())?;
-                let jm = problem.jacobian(&minus).map_err(|e| e.to_string())?;
-                let djk: Vec<f64> = jp.iter().zip(&jm).map(|(p, m)| (p - m) / (2.0 * step)).collect();
-                let dm = bialternate(&djk, n);
-                let m = w.len();
-                let mut s = 0.0;
-                for r in 0..m {
-                    s += w[r] * (0..m).map(|col| dm[r * m + col] * v[col]).sum::<f64>();
-                }
-                jac[n * n1 + k] = -s;
-            }
+            let mut jacobian = |y: &[f64]| problem.jacobian(y).map_err(|e| e.to_string());
+            let row = gradient(Singular::Hopf, &mut jacobian, y, n, &test)?;
+            jac[n * n1..].copy_from_slice(&row);
         }
         Ok(())
     };

@@ -20,6 +20,7 @@
 //! complex coordinate `z = <p, (x, y)>` with `r^2 = 2 |z|^2`, so `z' = (mu + i) z + 2 s z |z|^2`
 //! and `l1 = 2 s`.
 
+use super::augmented::JacobianAt;
 use super::problem::SteadyProblem;
 
 /// Below this `|l1|` the sign is within the error of the differences: a degenerate Hopf point
@@ -48,21 +49,34 @@ pub fn first_lyapunov_coefficient<M: Model + ?Sized>(
     y: &[f64],
     omega: f64,
 ) -> Result<f64, String> {
-    let n = y.len() - 1;
-    let jac = problem.jacobian(y).map_err(|e| e.to_string())?;
+    let (x, p) = y.split_at(y.len() - 1);
+    let mut jacobian = |x: &[f64]| {
+        let mut z = x.to_vec();
+        z.extend_from_slice(p);
+        problem.jacobian(&z).map_err(|e| e.to_string())
+    };
+    lyapunov_of(&mut jacobian, x, omega)
+}
+
+/// `l1` at the Hopf point `x` of the vector field whose Jacobian at a state is `jacobian(state)`
+/// (its parameters fixed), as [`first_lyapunov_coefficient`].
+pub fn lyapunov_of(
+    jacobian: &mut JacobianAt,
+    x: &[f64],
+    omega: f64,
+) -> Result<f64, String> {
+    let n = x.len();
+    let jac = jacobian(x)?;
     let pair = critical_pair(&jac, n, (0.0, omega)).map_err(|e| format!("critical eigenvectors: {e}"))?;
     let omega = pair.lambda.1;
     if omega.is_nan() || omega <= 0.0 {
         return Err("the critical pair is real (omega = 0): a Bogdanov-Takens point, l1 is undefined".into());
     }
-    let scale = 1.0 + y[..n].iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+    let scale = 1.0 + x.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
     let h = 1e-4 * scale;
     let mut at = |part: fn(&(f64, f64)) -> f64, sign: f64| -> Result<Vec<f64>, String> {
-        let mut shifted = y.to_vec();
-        for (s, c) in shifted.iter_mut().zip(&pair.q) {
-            *s += sign * h * part(c);
-        }
-        problem.jacobian(&shifted).map_err(|e| e.to_string())
+        let shifted: Vec<f64> = x.iter().zip(&pair.q).map(|(s, c)| s + sign * h * part(c)).collect();
+        jacobian(&shifted)
     };
     let (plus_a, minus_a) = (at(|c| c.0, 1.0)?, at(|c| c.0, -1.0)?);
     let (plus_b, minus_b) = (at(|c| c.1, 1.0)?, at(|c| c.1, -1.0)?);

@@ -33,10 +33,18 @@
 //! Kuznetsov's formula with the multilinear forms `B`, `C` by differences of the analytic
 //! Jacobian; `l1 < 0` supercritical, `l1 > 0` subcritical, normalized by `|q| = 1` (the normal
 //! form `z' = (mu + i) z + s z |z|^2` in real coordinates has `l1 = 2 s`).
+//!
+//! # Curves in two parameters ([`codim2`])
+//!
+//! Folds and Hopf points continued in a second parameter by the same minimally augmented
+//! systems ([`augmented`]), with the cusp, Bogdanov-Takens, generalized Hopf, zero-Hopf and
+//! Hopf-Hopf points on them.
 
+pub mod augmented;
 pub mod autonomy;
 pub mod bialternate;
 pub mod branch;
+pub mod codim2;
 pub mod equilibrium;
 pub mod error;
 pub mod hopf;
@@ -46,6 +54,10 @@ pub mod spectrum;
 
 pub use branch::{
     BranchOptions, HopfData, SteadyBranch, SteadyPoint, SteadySpecialKind, SteadySpecialPoint, continue_steady,
+};
+pub use codim2::{
+    SteadyCurve, SteadyCurveKind, SteadyCurveOptions, SteadyCurvePoint, SteadyCurveSpecialKind,
+    SteadyCurveSpecialPoint, SteadyCurveStart, continue_steady_curve, continue_steady_curve_from,
 };
 pub use equilibrium::{SteadyOptions, SteadyState, find_equilibrium};
 pub use error::SteadyError;

@@ -1,0 +1,141 @@
+//! The start and the settings of a curve of equilibria in two parameters, and the computed
+//! curve.
+
+use super::kind::{SteadyCurveKind, SteadyCurveSpecialKind};
+use crate::continuation::ContinuationOptions;
+use crate::newton::NewtonOptions;
+use crate::steady::{SteadyError, SteadySpecialPoint};
+
+/// Where a curve starts: the equilibrium `state` of kind `kind` at `value` of the parameter
+/// `param` (the model's other parameters as they are).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteadyCurveStart {
+    pub kind: SteadyCurveKind,
+    pub param: String,
+    pub value: f64,
+    pub state: Vec<f64>,
+}
+
+impl SteadyCurveStart {
+    /// The start at the special point `special` (LP or H) of a branch in the parameter named
+    /// `param`.
+    pub fn at(param: &str, special: &SteadySpecialPoint) -> Result<SteadyCurveStart, SteadyError> {
+        let kind = SteadyCurveKind::of(special.kind).ok_or_else(|| SteadyError::InvalidInput {
+            message: format!(
+                "a curve of equilibria starts at an LP or H point, not at an {} point",
+                special.kind.label()
+            ),
+        })?;
+        Ok(SteadyCurveStart {
+            kind,
+            param: param.into(),
+            value: special.param,
+            state: special.state.clone(),
+        })
+    }
+}
+
+/// Settings of [`continue_steady_curve`](super::continue_steady_curve).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteadyCurveOptions {
+    /// Range of the first parameter.
+    pub range: (f64, f64),
+    /// Range of the second parameter.
+    pub range2: (f64, f64),
+    /// Relative tolerance of the half planes (see [`crate::steady::spectrum`]), and of the
+    /// imaginary axis for telling a zero-Hopf or Hopf-Hopf point from a neutral saddle.
+    pub stability_tol: f64,
+    /// Step control, corrector and location settings (its own parameter range and bounds are
+    /// replaced by `range` and `range2`; folds, branch points and loops of the curve itself are
+    /// not detected).
+    pub continuation: ContinuationOptions,
+}
+
+impl Default for SteadyCurveOptions {
+    fn default() -> Self {
+        SteadyCurveOptions {
+            range: (f64::NEG_INFINITY, f64::INFINITY),
+            range2: (f64::NEG_INFINITY, f64::INFINITY),
+            stability_tol: 1e-8,
+            continuation: ContinuationOptions {
+                initial_step: 1e-2,
+                min_step: 1e-9,
+                max_step: 0.1,
+                max_points: 2000,
+                corrector: NewtonOptions {
+                    max_iterations: 8,
+                    residual_tol: 1e-12,
+                    step_tol: 1e-13,
+                    damped: true,
+                    max_backtracks: 2,
+                },
+                // The cusp test is a difference quotient (relative noise about 1e-10): a
+                // tighter arclength would only cost trials.
+                location_tol: 1e-10,
+                ..ContinuationOptions::default()
+            },
+        }
+    }
+}
+
+impl SteadyCurveOptions {
+    pub fn with_ranges(mut self, range: (f64, f64), range2: (f64, f64)) -> Self {
+        self.range = range;
+        self.range2 = range2;
+        self
+    }
+}
+
+/// A point of the curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteadyCurvePoint {
+    pub param: f64,
+    pub param2: f64,
+    pub state: Vec<f64>,
+    /// The eigenvalues of `J`, as [`crate::steady::Spectrum`] orders them.
+    pub eigenvalues: Vec<(f64, f64)>,
+    /// Signed arclength from the start (in `(x, p, q)`).
+    pub arclength: f64,
+    /// The values of the curve's test functions, in the order of
+    /// [`SteadyCurveKind::tests`] (see [`super`] for what each is).
+    pub tests: Vec<f64>,
+}
+
+/// A special point of the curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteadyCurveSpecialPoint {
+    pub kind: SteadyCurveSpecialKind,
+    pub param: f64,
+    pub param2: f64,
+    pub state: Vec<f64>,
+    pub eigenvalues: Vec<(f64, f64)>,
+    pub arclength: f64,
+    /// The test function there (0 for ends).
+    pub test_value: f64,
+    pub located: bool,
+    pub note: Option<String>,
+}
+
+/// A curve of folds or Hopf points of equilibria in two parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteadyCurve {
+    pub kind: SteadyCurveKind,
+    pub param_name: String,
+    pub param2_name: String,
+    /// Ordered along the curve.
+    pub points: Vec<SteadyCurvePoint>,
+    /// By arclength; end points included.
+    pub special_points: Vec<SteadyCurveSpecialPoint>,
+}
+
+impl SteadyCurve {
+    pub fn special(&self, kind: SteadyCurveSpecialKind) -> impl Iterator<Item = &SteadyCurveSpecialPoint> {
+        self.special_points.iter().filter(move |s| s.kind == kind)
+    }
+
+    /// The value of the test function of `which` at `point`, if the curve has that test.
+    pub fn test_value(&self, point: &SteadyCurvePoint, which: SteadyCurveSpecialKind) -> Option<f64> {
+        let k = self.kind.tests().iter().position(|&t| t == which)?;
+        point.tests.get(k).copied()
+    }
+}

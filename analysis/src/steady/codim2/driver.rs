@@ -1,0 +1,202 @@
+//! The run of a curve of equilibria: the start (borders from the critical eigenvectors), the
+//! continuation driver with both parameters bounded, and the curve read off its branch.
+
+use super::curve::{SteadyCurve, SteadyCurveOptions, SteadyCurvePoint, SteadyCurveSpecialPoint, SteadyCurveStart};
+use super::kind::SteadyCurveSpecialKind;
+use super::problem::CurveProblem;
+use crate::continuation::{Bound, Branch, ContinuationOptions, SpecialKind, continue_branch};
+use crate::parameter::parameter_index;
+use crate::steady::autonomy::check_autonomous;
+use crate::steady::{SteadyBranch, SteadyError, SteadySpecialPoint};
+use sleigh_generated::Model;
+
+fn invalid(message: impl Into<String>) -> SteadyError {
+    SteadyError::InvalidInput {
+        message: message.into(),
+    }
+}
+
+/// Follow the fold or Hopf point `special` of the equilibrium branch `branch` as a curve in
+/// (the branch's parameter, `param2`), from the model's current `param2`: the curve of
+/// [`continue_steady_curve`] from [`SteadyCurveStart::at`].
+///
+/// `model` is left with its parameters as they were on entry.
+pub fn continue_steady_curve_from<M: Model + ?Sized>(
+    model: &mut M,
+    branch: &SteadyBranch,
+    special: &SteadySpecialPoint,
+    param2: &str,
+    options: &SteadyCurveOptions,
+) -> Result<SteadyCurve, SteadyError> {
+    let name = model
+        .info()
+        .parameter_names
+        .get(branch.param)
+        .cloned()
+        .ok_or_else(|| invalid(format!("the branch's parameter index {} is out of range", branch.param)))?;
+    continue_steady_curve(model, &SteadyCurveStart::at(&name, special)?, param2, options)
+}
+
+/// Follow the codimension-one point `start` as a curve in (`start.param`, `param2`), from the
+/// model's current `param2`.
+///
+/// `model` is left with its parameters as they were on entry.
+pub fn continue_steady_curve<M: Model + ?Sized>(
+    model: &mut M,
+    start: &SteadyCurveStart,
+    param2: &str,
+    options: &SteadyCurveOptions,
+) -> Result<SteadyCurve, SteadyError> {
+    let p = parameter_index(&*model, &start.param).map_err(|e| invalid(e.to_string()))?;
+    let q = parameter_index(&*model, param2).map_err(|e| invalid(e.to_string()))?;
+    if p == q {
+        return Err(invalid("the two parameters of a curve must differ"));
+    }
+    let saved = model.params().to_vec();
+    let result = run_curve(model, start, p, q, options);
+    model.set_params(&saved);
+    result.map(|mut c| {
+        c.param_name = start.param.clone();
+        c.param2_name = param2.into();
+        c
+    })
+}
+
+/// The range widened by a margin: where the model may still be evaluated.
+fn window(range: (f64, f64), margin: f64) -> (f64, f64) {
+    let w = range.1 - range.0;
+    let m = margin + if w.is_finite() { 0.1 * w } else { 0.0 };
+    (range.0 - m, range.1 + m)
+}
+
+fn run_curve<M: Model + ?Sized>(
+    model: &mut M,
+    start: &SteadyCurveStart,
+    p: usize,
+    q: usize,
+    options: &SteadyCurveOptions,
+) -> Result<SteadyCurve, SteadyError> {
+    let n = model.dim();
+    if start.state.len() != n || !start.state.iter().all(|v| v.is_finite()) {
+        return Err(invalid(format!("the start must be {n} finite numbers, one per state")));
+    }
+    let ((lo, hi), (lo2, hi2)) = (options.range, options.range2);
+    if lo.is_nan() || hi.is_nan() || lo > hi || lo2.is_nan() || hi2.is_nan() || lo2 > hi2 {
+        return Err(invalid("empty parameter range"));
+    }
+    let (p0, q0) = (start.value, model.params()[q]);
+    if !(p0 >= lo && p0 <= hi && q0 >= lo2 && q0 <= hi2) {
+        return Err(invalid(format!(
+            "the start ({p0}, {q0}) lies outside the ranges [{lo}, {hi}] x [{lo2}, {hi2}]"
+        )));
+    }
+    model.set_param(p, p0);
+    check_autonomous(&*model, &start.state)?;
+    let copts = &options.continuation;
+    let mut problem = CurveProblem {
+        model,
+        kind: start.kind,
+        p,
+        q,
+        n,
+        b: Vec::new(),
+        c: Vec::new(),
+        window: [
+            window(options.range, copts.max_step),
+            window(options.range2, copts.max_step),
+        ],
+        stability_tol: options.stability_tol,
+        start: None,
+    };
+    let mut y0 = start.state.clone();
+    y0.extend([p0, q0]);
+    problem
+        .initial_borders(&y0)
+        .map_err(|e| invalid(format!("the {} start: {e}", start.kind.label())))?;
+    // Both parameters are bounds of the driver (the engine's own parameter, q, has none, so
+    // that a range end names which parameter it reached); folds, branch points and loops of
+    // the curve are no special points of it (at a cusp both parameter components of the
+    // tangent vanish, and the CP test is what sees it).
+    let bound = |index: usize, range: (f64, f64), name: &str| Bound {
+        index,
+        min: range.0,
+        max: range.1,
+        name: name.into(),
+    };
+    let copts = ContinuationOptions {
+        param_min: f64::NEG_INFINITY,
+        param_max: f64::INFINITY,
+        bounds: vec![
+            bound(n, options.range, "parameter 1"),
+            bound(n + 1, options.range2, "parameter 2"),
+        ],
+        detect_folds: false,
+        refine_folds: false,
+        detect_branch_points: false,
+        detect_loops: false,
+        ..copts.clone()
+    };
+    let branch = continue_branch(&mut problem, &y0, &copts)?;
+    Ok(curve_of(&problem, branch))
+}
+
+/// The curve from the driver's branch; zeros of a pair-sum test that are neutral saddles left
+/// out.
+fn curve_of<M: Model + ?Sized>(problem: &CurveProblem<'_, M>, branch: Branch) -> SteadyCurve {
+    let n = problem.n;
+    let kind = problem.kind;
+    let eigenvalues =
+        |s: &Option<crate::continuation::Stability>| s.as_ref().map(|s| s.eigenvalues.clone()).unwrap_or_default();
+    let points = branch
+        .points
+        .iter()
+        .map(|bp| SteadyCurvePoint {
+            param: bp.y[n],
+            param2: bp.y[n + 1],
+            state: bp.y[..n].to_vec(),
+            eigenvalues: eigenvalues(&bp.stability),
+            arclength: bp.arclength,
+            tests: bp.test_values.clone(),
+        })
+        .collect();
+    let special_points = branch
+        .special_points
+        .into_iter()
+        .filter_map(|sp| {
+            let ev = eigenvalues(&sp.stability);
+            let which = match &sp.kind {
+                SpecialKind::EP => SteadyCurveSpecialKind::EP,
+                SpecialKind::User(label) => *kind.tests().iter().find(|k| k.label() == label)?,
+                SpecialKind::LP | SpecialKind::BP => return None,
+            };
+            if !problem.confirmed(which, &ev) {
+                return None;
+            }
+            let note = match (&sp.kind, sp.note) {
+                (SpecialKind::User(_), None) => Some(format!(
+                    "located on the arclength in {} re-corrected trials",
+                    sp.evaluations
+                )),
+                (_, note) => note,
+            };
+            Some(SteadyCurveSpecialPoint {
+                kind: which,
+                param: sp.y[n],
+                param2: sp.y[n + 1],
+                state: sp.y[..n].to_vec(),
+                eigenvalues: ev,
+                arclength: sp.arclength,
+                test_value: sp.test_value,
+                located: sp.converged,
+                note,
+            })
+        })
+        .collect();
+    SteadyCurve {
+        kind,
+        param_name: String::new(),
+        param2_name: String::new(),
+        points,
+        special_points,
+    }
+}
