@@ -3,7 +3,8 @@
 //! Hopf curve `b1 = 0`, `b2 < 0`, BT at the origin), the same in coordinates bent by a
 //! nonlinear change (the curves in the parameter plane do not move), the cusp normal form
 //! (fold curve `27 b1^2 = 4 b2^3`, CP at the origin) and the Bautin normal form (Hopf curve
-//! `beta1 = 0` with `l1 = 2 beta2`, GH at `beta2 = 0`); and the refusals: a start that is no LP
+//! `beta1 = 0` with `l1 = 2 beta2`, GH at `beta2 = 0`); a curve of centres (`l1 = 0`
+//! identically: no GH reported from its noise); and the refusals: a start that is no LP
 //! or H point, equal parameters, a start outside the ranges.
 
 mod common_periodic;
@@ -142,6 +143,47 @@ impl Field for Bautin {
     }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         (x[0] * x[0] + x[1] * x[1]) / 2.0
+    }
+    fn power(&self, _p: &[f64], _t: f64, _x: &[f64]) -> f64 {
+        0.0
+    }
+}
+
+/// The unforced Duffing oscillator `x' = v`, `v' = -c v - k u - u^3` in `u = x - X0` (the
+/// equilibrium off the origin, so that the differences of `l1` carry rounding noise), parameters
+/// `(c, k)`: a Hopf curve `c = 0` of centres (`l1 = 0` identically, conservative) ending at the
+/// BT point `c = k = 0`.
+struct Centre;
+
+const X0: f64 = 0.37;
+
+impl Field for Centre {
+    fn name(&self) -> &'static str {
+        "centre"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        &["x", "v"]
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["c", "k"]
+    }
+    fn rhs(&self, p: &[f64], _t: f64, s: &[f64], out: &mut [f64]) {
+        out[0] = s[1];
+        let u = s[0] - X0;
+        out[1] = -p[0] * s[1] - p[1] * u - u.powi(3);
+    }
+    fn jac(&self, p: &[f64], _t: f64, s: &[f64], out: &mut [f64]) {
+        let u = s[0] - X0;
+        out.copy_from_slice(&[0.0, 1.0, -p[1] - 3.0 * u * u, -p[0]]);
+    }
+    fn pjac(&self, _p: &[f64], _t: f64, s: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&[0.0, 0.0, -s[1], X0 - s[0]]);
+    }
+    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+    }
+    fn energy(&self, _p: &[f64], s: &[f64]) -> f64 {
+        s[1] * s[1] / 2.0 + (s[0] - X0).powi(4) / 4.0
     }
     fn power(&self, _p: &[f64], _t: f64, _x: &[f64]) -> f64 {
         0.0
@@ -306,6 +348,24 @@ fn bautin_normal_form() {
         "GH and the two ends: {:?}",
         curve.special_points
     );
+}
+
+#[test]
+fn a_curve_of_centres_has_no_generalized_hopf_points() {
+    let mut m = Simple::new(Centre, &[-0.2, 1.0]);
+    let (branch, k) = branch_point(&mut m, &[X0, 0.0], (-0.5, 0.5), SteadySpecialKind::H);
+    let curve = curve_from(&mut m, &branch, k, ((-0.5, 0.5), (-0.5, 1.5)));
+    for p in &curve.points {
+        assert!(p.param.abs() < 1e-10 && p.param2 > -1e-8, "c = 0, k > 0: {p:?}");
+    }
+    assert_eq!(
+        curve.special(SteadyCurveSpecialKind::GH).count(),
+        0,
+        "{:?}",
+        curve.special_points
+    );
+    let bt = only(&curve, SteadyCurveSpecialKind::BT);
+    assert!(bt.param.abs() < 1e-8 && bt.param2.abs() < 1e-8, "BT at {bt:?}");
 }
 
 #[test]

@@ -60,11 +60,7 @@ pub fn first_lyapunov_coefficient<M: Model + ?Sized>(
 
 /// `l1` at the Hopf point `x` of the vector field whose Jacobian at a state is `jacobian(state)`
 /// (its parameters fixed), as [`first_lyapunov_coefficient`].
-pub fn lyapunov_of(
-    jacobian: &mut JacobianAt,
-    x: &[f64],
-    omega: f64,
-) -> Result<f64, String> {
+pub fn lyapunov_of(jacobian: &mut JacobianAt, x: &[f64], omega: f64) -> Result<f64, String> {
     let n = x.len();
     let jac = jacobian(x)?;
     let pair = critical_pair(&jac, n, (0.0, omega)).map_err(|e| format!("critical eigenvectors: {e}"))?;
