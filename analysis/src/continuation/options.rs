@@ -120,6 +120,32 @@ impl ContinuationOptions {
         self
     }
 
+    /// These settings for a curve of codimension-one points in two parameters, the components
+    /// `index` and `index + 1` of `y`: both are bounds of the driver (the engine's own
+    /// parameter has none, so that a range end names which parameter it reached), and folds,
+    /// branch points and loops of the curve are no special points of it.
+    pub fn for_curve(&self, index: usize, range: (f64, f64), range2: (f64, f64)) -> ContinuationOptions {
+        let bound = |index: usize, range: (f64, f64), name: &str| Bound {
+            index,
+            min: range.0,
+            max: range.1,
+            name: name.into(),
+        };
+        ContinuationOptions {
+            param_min: f64::NEG_INFINITY,
+            param_max: f64::INFINITY,
+            bounds: vec![
+                bound(index, range, "parameter 1"),
+                bound(index + 1, range2, "parameter 2"),
+            ],
+            detect_folds: false,
+            refine_folds: false,
+            detect_branch_points: false,
+            detect_loops: false,
+            ..self.clone()
+        }
+    }
+
     /// A sentence naming the first unusable setting, if any.
     pub(crate) fn validate(&self) -> Result<(), String> {
         let positive = |v: f64| v.is_finite() && v > 0.0;
@@ -153,4 +179,12 @@ impl ContinuationOptions {
         }
         Ok(())
     }
+}
+
+/// `range` widened by `margin` and a tenth of its width: where a curve's corrector may still
+/// evaluate the model (beyond, a point is refused as running away).
+pub(crate) fn evaluation_window(range: (f64, f64), margin: f64) -> (f64, f64) {
+    let w = range.1 - range.0;
+    let m = margin + if w.is_finite() { 0.1 * w } else { 0.0 };
+    (range.0 - m, range.1 + m)
 }

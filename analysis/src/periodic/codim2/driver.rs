@@ -5,7 +5,8 @@
 use super::curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint, CurveStart};
 use super::kind::{CurveKind, CurveSpecialKind};
 use super::problem::CurveProblem;
-use crate::continuation::{Bound, Branch, ContinuationOptions, SpecialKind, Stability, continue_branch};
+use crate::continuation::options::evaluation_window;
+use crate::continuation::{Branch, SpecialKind, Stability, continue_branch};
 use crate::parameter::parameter_index;
 use crate::periodic::branch::{OrbitBranch, OrbitSpecialPoint};
 use crate::periodic::error::OrbitError;
@@ -54,12 +55,6 @@ pub fn continue_bifurcation<M: Model + ?Sized>(
     })
 }
 
-fn window(range: (f64, f64), margin: f64) -> (f64, f64) {
-    let w = range.1 - range.0;
-    let m = margin + if w.is_finite() { 0.1 * w } else { 0.0 };
-    (range.0 - m, range.1 + m)
-}
-
 fn run_curve<M: Model + ?Sized>(
     model: &mut M,
     state0: &[f64],
@@ -106,8 +101,8 @@ fn run_curve<M: Model + ?Sized>(
         },
         ns: None,
         window: [
-            window(options.range, copts.max_step),
-            window(options.range2, copts.max_step),
+            evaluation_window(options.range, copts.max_step),
+            evaluation_window(options.range2, copts.max_step),
         ],
         cache: Vec::new(),
         tests_at: None,
@@ -130,28 +125,7 @@ fn run_curve<M: Model + ?Sized>(
             y0.push(start.kappa);
         }
     }
-    // Both parameters are bounds of the driver (the engine's own parameter, q, has none, so
-    // that a range end names which parameter it reached); folds, branch points and loops of
-    // the curve are no special points of it.
-    let bound = |index: usize, range: (f64, f64), name: &str| Bound {
-        index,
-        min: range.0,
-        max: range.1,
-        name: name.into(),
-    };
-    let copts = ContinuationOptions {
-        param_min: f64::NEG_INFINITY,
-        param_max: f64::INFINITY,
-        bounds: vec![
-            bound(n, options.range, "parameter 1"),
-            bound(n + 1, options.range2, "parameter 2"),
-        ],
-        detect_folds: false,
-        refine_folds: false,
-        detect_branch_points: false,
-        detect_loops: false,
-        ..copts.clone()
-    };
+    let copts = copts.for_curve(n, options.range, options.range2);
     let branch = continue_branch(&mut problem, &y0, &copts)?;
     Ok(curve_of(&mut problem, branch))
 }

@@ -4,7 +4,8 @@
 use super::curve::{SteadyCurve, SteadyCurveOptions, SteadyCurvePoint, SteadyCurveSpecialPoint, SteadyCurveStart};
 use super::kind::SteadyCurveSpecialKind;
 use super::problem::CurveProblem;
-use crate::continuation::{Bound, Branch, ContinuationOptions, SpecialKind, continue_branch};
+use crate::continuation::options::evaluation_window;
+use crate::continuation::{Branch, SpecialKind, continue_branch};
 use crate::parameter::parameter_index;
 use crate::steady::autonomy::check_autonomous;
 use crate::steady::{SteadyBranch, SteadyError, SteadySpecialPoint};
@@ -62,13 +63,6 @@ pub fn continue_steady_curve<M: Model + ?Sized>(
     })
 }
 
-/// The range widened by a margin: where the model may still be evaluated.
-fn window(range: (f64, f64), margin: f64) -> (f64, f64) {
-    let w = range.1 - range.0;
-    let m = margin + if w.is_finite() { 0.1 * w } else { 0.0 };
-    (range.0 - m, range.1 + m)
-}
-
 fn run_curve<M: Model + ?Sized>(
     model: &mut M,
     start: &SteadyCurveStart,
@@ -102,8 +96,8 @@ fn run_curve<M: Model + ?Sized>(
         b: Vec::new(),
         c: Vec::new(),
         window: [
-            window(options.range, copts.max_step),
-            window(options.range2, copts.max_step),
+            evaluation_window(options.range, copts.max_step),
+            evaluation_window(options.range2, copts.max_step),
         ],
         stability_tol: options.stability_tol,
         start: None,
@@ -113,29 +107,7 @@ fn run_curve<M: Model + ?Sized>(
     problem
         .initial_borders(&y0)
         .map_err(|e| invalid(format!("the {} start: {e}", start.kind.label())))?;
-    // Both parameters are bounds of the driver (the engine's own parameter, q, has none, so
-    // that a range end names which parameter it reached); folds, branch points and loops of
-    // the curve are no special points of it (at a cusp both parameter components of the
-    // tangent vanish, and the CP test is what sees it).
-    let bound = |index: usize, range: (f64, f64), name: &str| Bound {
-        index,
-        min: range.0,
-        max: range.1,
-        name: name.into(),
-    };
-    let copts = ContinuationOptions {
-        param_min: f64::NEG_INFINITY,
-        param_max: f64::INFINITY,
-        bounds: vec![
-            bound(n, options.range, "parameter 1"),
-            bound(n + 1, options.range2, "parameter 2"),
-        ],
-        detect_folds: false,
-        refine_folds: false,
-        detect_branch_points: false,
-        detect_loops: false,
-        ..copts.clone()
-    };
+    let copts = copts.for_curve(n, options.range, options.range2);
     let branch = continue_branch(&mut problem, &y0, &copts)?;
     Ok(curve_of(&problem, branch))
 }
