@@ -53,6 +53,10 @@ pub enum Command {
     /// first Lyapunov coefficient), or the families of an energy level with --energy.
     #[command(name = "continue-equilibria")]
     ContinueEquilibria(ContinueEquilibriaArgs),
+    /// Follow a fold (LP) or Hopf point (H) of an equilibrium branch as a curve in two
+    /// parameters, with its CP, BT, GH, ZH and HH points.
+    #[command(name = "continue-equilibrium-curve")]
+    ContinueEquilibriumCurve(ContinueEquilibriumCurveArgs),
     /// Merge the shard files of a sweep (one per task of a job array) into the whole sweep.
     Merge(MergeArgs),
 }
@@ -204,6 +208,30 @@ pub struct ContinueEquilibriaArgs {
     /// Search interval LO:HI of every shape variable (default -pi:pi).
     #[arg(long = "shape-box", allow_hyphen_values = true)]
     pub shape_box: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueEquilibriumCurveArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// An equilibrium guess (polished by Newton) on the branch that has the point to follow.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: String,
+    /// First parameter: the branch through --start is continued in it to find the point.
+    #[arg(long)]
+    pub param: String,
+    /// Second parameter of the curve.
+    #[arg(long)]
+    pub param2: String,
+    /// LP (fold) or H (Hopf).
+    #[arg(long = "type")]
+    pub kind: String,
+    /// The interval LO:HI of the first parameter; it must contain the current value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub range: String,
+    /// The interval LO:HI of the second parameter; it must contain the current value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub range2: String,
 }
 
 #[derive(Args, Debug)]

@@ -85,6 +85,7 @@ where
         args::Command::Equilibria(a) => equilibria::run(a),
         args::Command::Equilibrium(a) => steady::run(a),
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
+        args::Command::ContinueEquilibriumCurve(a) => steady::run_curve(a),
         args::Command::Merge(a) => merge::run(a),
     };
     exit_code(result.and_then(|()| out::flush_stdout()))

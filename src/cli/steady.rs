@@ -1,8 +1,10 @@
 //! `sleigh equilibrium` and `sleigh continue-equilibria` without `--energy`: equilibria of the
 //! full system (every part of the model on), their spectrum, and their branches in a parameter
-//! with LP, BP and H points (and neutral saddles, NSA), the first Lyapunov coefficient at each H.
+//! with LP, BP and H points (and neutral saddles, NSA), the first Lyapunov coefficient at each H;
+//! `sleigh continue-equilibrium-curve`: an LP or H point of such a branch followed in two
+//! parameters.
 
-use super::args::{ContinueEquilibriaArgs, EquilibriumArgs, ModelArgs};
+use super::args::{ContinueEquilibriaArgs, ContinueEquilibriumCurveArgs, EquilibriumArgs, ModelArgs};
 use super::equilibria::complex;
 use super::out::outln;
 use super::{Failure, Outcome, json};
@@ -10,8 +12,8 @@ use serde_json::{Value, json};
 use sleigh::{overrides, source};
 use sleigh_analysis::steady::lyapunov::criticality;
 use sleigh_analysis::steady::{
-    BranchOptions, Spectrum, SteadyBranch, SteadyError, SteadyOptions, SteadySpecialPoint, continue_steady,
-    find_equilibrium,
+    BranchOptions, Spectrum, SteadyBranch, SteadyCurveOptions, SteadyError, SteadyOptions, SteadySpecialKind,
+    SteadySpecialPoint, continue_steady, continue_steady_curve_from, find_equilibrium,
 };
 
 fn failure(e: SteadyError) -> Failure {
@@ -186,6 +188,128 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
         "param": a.param,
         "range": [range.0, range.1],
         "branches": [branch_json(&branch)],
+    }))?;
+    Ok(())
+}
+
+/// `continue-equilibrium-curve`: the branch through `--start` in `--param`, its first point of
+/// `--type`, and the curve of such points in (`--param`, `--param2`).
+pub fn run_curve(a: ContinueEquilibriumCurveArgs) -> Outcome {
+    let wanted = match a.kind.as_str() {
+        "LP" => SteadySpecialKind::LP,
+        "H" => SteadySpecialKind::H,
+        other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, H"))),
+    };
+    if a.param == a.param2 {
+        return Err(Failure::Input(format!(
+            "--param and --param2 are both `{}`: a curve needs two different parameters",
+            a.param
+        )));
+    }
+    let mut loaded = load(&a.model)?;
+    let m = &mut loaded.model;
+    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
+    let range2 = overrides::parse_range(&a.range2, "--range2").map_err(Failure::Input)?;
+    let mut k = 0;
+    for (name, r, flag) in [(&a.param2, range2, "--range2"), (&a.param, range, "--range")] {
+        let Some(index) = m.info().parameter_index(name) else {
+            return Err(Failure::Input(format!(
+                "`{name}` is not a parameter of `{}` ({})",
+                m.info().name,
+                m.info().parameter_names.join(", ")
+            )));
+        };
+        let v = m.params()[index];
+        if !(r.0 <= v && v <= r.1) {
+            return Err(Failure::Input(format!(
+                "{flag}: the range {}:{} does not contain {name} = {v}; set it with --set {name}=VALUE",
+                r.0, r.1
+            )));
+        }
+        k = index;
+    }
+    let guess = overrides::parse_state(m.info(), &a.start, "--start").map_err(Failure::Input)?;
+    let eq = find_equilibrium(&**m, &guess, &SteadyOptions::default()).map_err(failure)?;
+    let branch = continue_steady(&mut **m, &eq.state, k, range, &BranchOptions::default()).map_err(failure)?;
+    let Some(start) = branch.special_points.iter().find(|s| s.kind == wanted) else {
+        return Err(Failure::Numerical(format!(
+            "no {} point on the branch in {} over [{}, {}]: nothing to follow",
+            a.kind, a.param, range.0, range.1
+        )));
+    };
+    let options = SteadyCurveOptions::default().with_ranges(range, range2);
+    let curve = continue_steady_curve_from(&mut **m, &branch, start, &a.param2, &options).map_err(failure)?;
+    let info = m.info();
+    if !a.model.json {
+        outln!(
+            "{} curve of {} through {} = {:.12}: {} points in ({}, {})",
+            a.kind,
+            info.name,
+            a.param,
+            start.param,
+            curve.points.len(),
+            a.param,
+            a.param2
+        )?;
+        for s in &curve.special_points {
+            outln!(
+                "  {} at {} = {:.9}, {} = {:.9}{}",
+                s.kind.label(),
+                a.param,
+                s.param,
+                a.param2,
+                s.param2,
+                s.note.as_deref().map(|n| format!(" ({n})")).unwrap_or_default()
+            )?;
+        }
+        return Ok(());
+    }
+    let points: Vec<Value> = curve
+        .points
+        .iter()
+        .map(|p| {
+            let tests: serde_json::Map<String, Value> = curve
+                .kind
+                .tests()
+                .iter()
+                .zip(&p.tests)
+                .map(|(t, v)| (t.label().to_string(), json!(v)))
+                .collect();
+            json!({
+                "param": p.param,
+                "param2": p.param2,
+                "state": p.state,
+                "eigenvalues": complex(&p.eigenvalues),
+                "tests": tests,
+            })
+        })
+        .collect();
+    let specials: Vec<Value> = curve
+        .special_points
+        .iter()
+        .map(|s| {
+            json!({
+                "type": s.kind.label(),
+                "param": s.param,
+                "param2": s.param2,
+                "state": s.state,
+                "eigenvalues": complex(&s.eigenvalues),
+                "test_value": s.test_value,
+                "located": s.located,
+                "note": s.note,
+            })
+        })
+        .collect();
+    json::print(&json!({
+        "model": info.name,
+        "state_names": info.state_names,
+        "params": json::params(info, m.params()),
+        "type": curve.kind.label(),
+        "param": a.param,
+        "param2": a.param2,
+        "start": {"param": start.param, "state": start.state},
+        "curve": points,
+        "special_points": specials,
     }))?;
     Ok(())
 }

@@ -75,6 +75,11 @@ fn check_values(command: &Command) {
             model_values(&a.model, &[("--guess", &a.guess)]);
             range("--range", &a.range);
         }
+        Command::ContinueEquilibriumCurve(a) => {
+            model_values(&a.model, &[("--start", &a.start)]);
+            range("--range", &a.range);
+            range("--range2", &a.range2);
+        }
         Command::ContinueBifurcation(a) => {
             model_values(&a.model, &[("--guess", &a.guess)]);
             range("--range", &a.range);
