@@ -97,6 +97,7 @@ where
         args::Command::ContinueEquilibria(a) => equilibria::run_continue(a),
         args::Command::Cycle(a) => cycle::run(a),
         args::Command::ContinueCycle(a) => cycle::run_continue(a),
+        args::Command::ContinueEquilibriumCurve(a) => steady::run_curve(a),
         args::Command::Merge(a) => merge::run(a),
         args::Command::Lyapunov(a) => lyapunov::run(a),
         args::Command::Regime(a) => regime::run(a),
