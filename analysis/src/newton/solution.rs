@@ -19,3 +19,21 @@ pub struct NewtonSolution {
     /// Estimated reciprocal condition number of the last Jacobian factored (1 when none was).
     pub rcond: f64,
 }
+
+impl NewtonSolution {
+    /// The last iterate of a failed iteration taken as the root, for a caller that knows it is
+    /// one to the accuracy of `F` (a stall at the noise floor). A failure keeps neither `F` nor
+    /// the steps, so `residual`, `step_norms` and `damping` are empty and `rcond` is 0.
+    pub fn accepted(error: super::NewtonError) -> Self {
+        NewtonSolution {
+            residual_norm: error.last_residual().unwrap_or(f64::NAN),
+            x: error.x,
+            residual: Vec::new(),
+            history: error.history,
+            step_norms: Vec::new(),
+            damping: Vec::new(),
+            iterations: error.iterations,
+            rcond: 0.0,
+        }
+    }
+}

@@ -31,10 +31,10 @@
 use super::error::OrbitError;
 use super::floquet::floquet;
 use super::options::OrbitOptions;
-use super::shooting::Orbit;
+use super::shooting::{Orbit, at_noise_floor};
 use super::stroboscopic::Stroboscopic;
 use crate::integrate::VariationalFlow;
-use crate::newton::solve;
+use crate::newton::{NewtonSolution, solve};
 use sleigh_generated::Model;
 
 /// Row-major `n x n` product `a b`.
@@ -166,10 +166,16 @@ pub fn find_orbit_multiple_from<M: Model + ?Sized>(
         starts,
         &options.newton,
     );
-    let sol = result.map_err(|error| OrbitError::Newton {
-        context: format!("multiple shooting over {segments} segments"),
-        error,
-    })?;
+    let sol = match result {
+        Ok(sol) => sol,
+        Err(error) if at_noise_floor(&error, &options.newton) => NewtonSolution::accepted(error),
+        Err(error) => {
+            return Err(OrbitError::Newton {
+                context: format!("multiple shooting over {segments} segments"),
+                error,
+            });
+        }
+    };
     if flows_at != sol.x || flows.len() != segments {
         eval_all(&sol.x, &mut flows)?;
     }

@@ -22,7 +22,9 @@ pub struct OrbitOptions {
     /// 1e-12`): multipliers then do not move when the tolerance is halved (see the tests), and
     /// the Liouville defect stays near `1e-11`.
     pub integration: Options,
-    /// Newton's method on the shooting equations (damped by default).
+    /// Newton's method on the shooting equations (damped by default); where it stalls (a
+    /// singular Jacobian, no decrease) below `residual_tol max(1, |x|_inf)`, the scale of the
+    /// map's noise, the iterate is accepted.
     pub newton: NewtonOptions,
     /// A map evaluation that reaches `|xi|_inf > max_state_norm` is reported as an escape.
     pub max_state_norm: f64,

@@ -8,7 +8,10 @@
 //! ([`crate::newton::solve()`]); the residual history is kept.
 //!
 //! `Phi - I` is singular exactly when a multiplier is 1 (a fold of the orbit family): there
-//! Newton reports a singular Jacobian, and the orbit is found by continuation instead.
+//! Newton reports a singular Jacobian, and the orbit is found by continuation instead. The
+//! residual where Newton stalls at a residual below `residual_tol max(1, |x|_inf)` (the noise floor of
+//! the map) is accepted, so a fold state given as the guess (the end of a branch) is accepted
+//! as it is.
 //!
 //! Each Newton evaluation integrates the variational equations once: a trial point of the line
 //! search is integrated with them, and when it is accepted its monodromy is reused for the next
@@ -18,7 +21,7 @@ use super::error::OrbitError;
 use super::floquet::{Floquet, floquet};
 use super::options::OrbitOptions;
 use super::stroboscopic::{MapEval, Stroboscopic};
-use crate::newton::solve;
+use crate::newton::{NewtonError, NewtonFailure, NewtonOptions, NewtonSolution, solve};
 use sleigh_generated::Model;
 
 /// A converged periodic orbit.
@@ -50,6 +53,21 @@ impl Orbit {
     pub fn stable(&self) -> bool {
         self.floquet.stable
     }
+}
+
+/// Whether a failed Newton iteration stopped at an iterate that is already a root to the
+/// accuracy of the map: singular, or with no step decreasing `|F|`, at a residual below
+/// `residual_tol max(1, |x|_inf)`. `P(x) - x` is the difference of two numbers of the size of
+/// `x`, each integrated to a relative tolerance, so its noise floor grows with `|x|_inf`; at a
+/// fold `Phi - I` is singular and no step can go below it (an exact fold state of a fast gait,
+/// `|x| ~ 130`, has `|P(x) - x| ~ 1e-10`). Away from folds the iteration goes on to the absolute
+/// tolerance as before.
+pub(crate) fn at_noise_floor(error: &NewtonError, newton: &NewtonOptions) -> bool {
+    let scale = error.x.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+    matches!(
+        error.failure,
+        NewtonFailure::SingularJacobian { .. } | NewtonFailure::NoDecrease { .. }
+    ) && error.last_residual().is_some_and(|r| r <= newton.residual_tol * scale)
 }
 
 /// `Phi - I` into `out`.
@@ -141,6 +159,7 @@ pub fn find_orbit_with<M: Model + ?Sized>(
     );
     let sol = match result {
         Ok(sol) => sol,
+        Err(error) if at_noise_floor(&error, &options.newton) => NewtonSolution::accepted(error),
         Err(error) => {
             // An escape at the guess itself is clearer as such than as a Newton failure.
             if error.iterations == 0
