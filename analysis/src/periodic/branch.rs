@@ -13,8 +13,10 @@
 //! - `psi_LP` with the parameter component of the tangent changing sign too: a fold (LP),
 //!   located by Newton on its minimally augmented system from the Hermite estimate of the
 //!   tangent's zero; with the tangent not turning: a branch point (BP, two families cross),
-//!   located on the arclength (skipped when the engine's own branch-point test, the sign of
-//!   `det [dH/dy; t^T]`, reported it in the same step);
+//!   located on the arclength at the zero of `psi_LP` with the tight location corrector (and
+//!   replacing the engine's own branch point in the same step, from the sign of
+//!   `det [dH/dy; t^T]` with the continuation's loose corrector); a branch point that does not
+//!   meet the location tolerance is kept with `located: false` and the reason in its note;
 //! - `psi_PD`: a flip (PD), by its minimally augmented system from the Hermite point at the
 //!   secant zero of the test;
 //! - `psi_NS`: at a complex pair, by Newton on the NS system of [`super::neimark_sacker`] in
@@ -360,15 +362,13 @@ fn follow<M: Model + ?Sized>(
                 ("PD", _) => OrbitSpecialKind::PD,
                 _ => OrbitSpecialKind::NS,
             };
-            if kind == OrbitSpecialKind::BP
-                && specials.iter().any(|s| {
-                    s.kind == OrbitSpecialKind::BP
-                        && s.arclength >= a.arclength.min(b.arclength)
-                        && s.arclength <= a.arclength.max(b.arclength)
-                })
-            {
-                // The engine's determinant test found this branch point already.
-                continue;
+            if kind == OrbitSpecialKind::BP {
+                // The engine's determinant test may have found this branch point already, but
+                // with the continuation's loose corrector (a few iterations, the parameter off
+                // by up to the step): it is located again here on psi_LP, like the folds' and
+                // flips' fallback, with the tight location corrector.
+                let (lo, hi) = (a.arclength.min(b.arclength), a.arclength.max(b.arclength));
+                specials.retain(|s| !(s.kind == OrbitSpecialKind::BP && s.arclength >= lo && s.arclength <= hi));
             }
             let (ya, ta, yb, tb) = (&a.y, &a.tangent, &b.y, &b.tangent);
             let (pa, pb) = (psi_a[which], psi_b[which]);

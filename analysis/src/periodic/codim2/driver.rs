@@ -115,6 +115,7 @@ fn run_curve<M: Model + ?Sized>(
         liouville_limit: options.orbit.liouville_limit,
         defects: Vec::new(),
         evaluations: 0,
+        start_borders: None,
     };
     // Borders from the eigenvectors of the critical multiplier at the start.
     match kind.extended() {

@@ -21,7 +21,9 @@
 //! note says why. After each accepted point the borders are replaced by that point's unit null
 //! vectors `v`, `w` (the driver's [`accept`](crate::continuation::ContinuationProblem::accept)
 //! hook), which keeps the bordered matrix well conditioned and the orientation of `v`, `w`
-//! continuous.
+//! continuous; each side begins with the start's own borders (not those the other side ended
+//! with, against which the null vectors can come out reversed at the start and fake an R1 or a
+//! cusp at the first step).
 //!
 //! An NS curve is followed the same way in `Y = (x, p, q, kappa)`, `kappa = cos theta` of the
 //! critical pair: `H = 0` with two entries of the bordered `G` of [`super::neimark_sacker`]

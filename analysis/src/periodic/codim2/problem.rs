@@ -49,6 +49,8 @@ pub(super) struct CurveProblem<'a, M: Model + ?Sized> {
     /// The relative Liouville defect of every point whose stability the driver asked for.
     pub(super) defects: Vec<(Vec<f64>, f64)>,
     pub(super) evaluations: usize,
+    /// The start point with its own borders, from the first accepted point (see `accept`).
+    pub(super) start_borders: Option<(Vec<f64>, Borders, Option<NsBorders>)>,
 }
 
 impl<M: Model + ?Sized> CurveProblem<'_, M> {
@@ -250,11 +252,28 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
     }
 
     fn accept(&mut self, y: &[f64]) -> Result<(), ProblemError> {
+        // Each side of the curve begins with an accept at the start. The second side must
+        // begin with the start's own borders, not with those the first side ended with: the
+        // null vectors turn along a curve, and normalized against far-away borders
+        // (`c^T v = 1`) they can come out with the opposite orientation at the start, so that
+        // the tests of the first step (`w^T v`, the cusp numerator) change sign there without
+        // any R1 or cusp.
+        if let Some((at, borders, ns)) = &self.start_borders
+            && at.as_slice() == y
+        {
+            self.borders = borders.clone();
+            self.ns = ns.clone();
+            return Ok(());
+        }
         self.update_borders(y).map_err(|_| {
             ProblemError::new(
                 "the bordering vectors could not be updated (the critical multiplier is no longer simple?)",
             )
-        })
+        })?;
+        if self.start_borders.is_none() {
+            self.start_borders = Some((y.to_vec(), self.borders.clone(), self.ns.clone()));
+        }
+        Ok(())
     }
 
     fn test_functions(&mut self, y: &[f64], _tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
