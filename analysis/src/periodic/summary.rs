@@ -17,14 +17,20 @@
 //!   after every period, so the averaged path is a straight line), turning otherwise; a turning
 //!   gait's mean radius is `mean speed / |turning rate|`, with the mean speed of the point whose
 //!   position in the plane the roles name (path length over the period, from the samples);
+//! - the gait observables per return time: displacement, turning radius, forward speed, input
+//!   power, output averages ([`super::observables`]);
 //! - the path of that point over any number of periods ([`orbit_path`]).
 //!
 //! No name means anything by itself: a state called `w1` is the heading rate only if the roles
 //! say so (in a three-link sleigh `w1` is a joint rate).
 
+use super::branch::OrbitBranch;
 use super::error::OrbitError;
+use super::observables::{GaitObservables, gait_observables};
+use super::options::OrbitOptions;
 use super::path::{Path, reconstruct_path};
 use super::shooting::Orbit;
+use super::stroboscopic::Stroboscopic;
 use crate::integrate::Options;
 use sleigh_generated::{Locomotion, Model, ModelInfo};
 
@@ -80,6 +86,8 @@ pub struct OrbitSummary {
     pub mean_speed: Option<f64>,
     /// The gait class, when there is a turning rate.
     pub gait: Option<Gait>,
+    /// Displacement, turning radius, input power and output averages per return time.
+    pub observables: GaitObservables,
     pub samples: usize,
 }
 
@@ -121,11 +129,6 @@ fn resolve_roles(info: &ModelInfo, roles: &Locomotion) -> Result<Roles, OrbitErr
     Ok(Roles { heading_rate, heading })
 }
 
-/// Samples over one return time (`samples + 1` points, both ends).
-fn sample_orbit<M: Model + ?Sized>(model: &M, orbit: &Orbit, options: &SummaryOptions) -> Result<Path, OrbitError> {
-    orbit_path(model, orbit, 1, options.samples, &options.integration)
-}
-
 /// The extreme of `values` (periodic samples) refined by a parabola through its neighbours.
 fn refined_extreme(values: &[f64], max: bool) -> f64 {
     let n = values.len();
@@ -160,13 +163,57 @@ pub fn summarize<M: Model + ?Sized>(
     orbit: &Orbit,
     options: &SummaryOptions,
 ) -> Result<OrbitSummary, OrbitError> {
+    summarize_state(model, &orbit.state0, orbit.t0, orbit.period, options)
+}
+
+/// Summarize every point of `branch` (computed with `orbit`'s settings), each at its own
+/// parameter value; `model` is left with its parameters as they were on entry.
+pub fn summarize_branch<M: Model + ?Sized>(
+    model: &mut M,
+    branch: &OrbitBranch,
+    orbit: &OrbitOptions,
+    options: &SummaryOptions,
+) -> Result<Vec<OrbitSummary>, OrbitError> {
+    let map = Stroboscopic::new(&*model, &orbit.clone().with_periods(branch.periods))?;
+    let saved = model.params().to_vec();
+    let result = branch
+        .points
+        .iter()
+        .map(|p| {
+            model.set_param(branch.param_index, p.param);
+            let period = map.return_time(&*model)?;
+            summarize_state(&*model, &p.state0, map.t0(), period, options)
+        })
+        .collect();
+    model.set_params(&saved);
+    result
+}
+
+/// The summary of the orbit through `state0` at the section time `t0` with return time
+/// `period`.
+fn summarize_state<M: Model + ?Sized>(
+    model: &M,
+    state0: &[f64],
+    t0: f64,
+    period: f64,
+    options: &SummaryOptions,
+) -> Result<OrbitSummary, OrbitError> {
     if options.samples < 3 {
         return Err(OrbitError::invalid("an orbit summary needs at least 3 samples"));
     }
     let info = model.info();
     let locomotion = options.locomotion.as_ref().unwrap_or(&info.locomotion);
     let roles = resolve_roles(info, locomotion)?;
-    let path = sample_orbit(model, orbit, options)?;
+    let ng = info.group_names.len();
+    let path = reconstruct_path(
+        model,
+        state0,
+        &vec![0.0; ng],
+        t0,
+        period,
+        options.samples,
+        &options.integration,
+    )?;
     let n = model.dim();
     let count = options.samples;
     if path.state.len() != count + 1 {
@@ -193,16 +240,14 @@ pub fn summarize<M: Model + ?Sized>(
         (None, Some(g)) => {
             let first = path.group.first().map_or(0.0, |v| v[g]);
             let last = path.group.last().map_or(0.0, |v| v[g]);
-            Some(((last - first) / orbit.period, info.group_names[g].clone()))
+            Some(((last - first) / period, info.group_names[g].clone()))
         }
         (None, None) => None,
     };
     let (turning_rate, turning_source) = turning.unzip();
-    let heading_change = turning_rate.map(|w| w * orbit.period);
-    let mean_speed = path.position(locomotion).map(|p| {
-        let length: f64 = p.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
-        length / orbit.period
-    });
+    let heading_change = turning_rate.map(|w| w * period);
+    let observables = gait_observables(model, &path, period, locomotion, heading_change, options.straight_tol);
+    let mean_speed = observables.mean_speed;
     let gait = turning_rate.zip(heading_change).map(|(rate, change)| {
         if change.abs() <= options.straight_tol {
             Gait::Straight
@@ -220,6 +265,7 @@ pub fn summarize<M: Model + ?Sized>(
         heading_change,
         mean_speed,
         gait,
+        observables,
         samples: count,
     })
 }
