@@ -5,7 +5,8 @@
 //! Python front builds its results from the same reports, so both give the same numbers.
 
 use sleigh_analysis::periodic::{
-    BifurcationCurve, Orbit, OrbitBranch, OrbitError, OrbitSpecialPoint, OrbitSummary, SummaryOptions, summarize,
+    BifurcationCurve, GaitObservables, Orbit, OrbitBranch, OrbitError, OrbitOptions, OrbitSpecialPoint, OrbitSummary,
+    SummaryOptions, summarize, summarize_branch,
 };
 use sleigh_generated::Model;
 
@@ -31,6 +32,8 @@ pub struct OrbitReport {
     pub residual_history: Vec<f64>,
     pub warnings: Vec<String>,
     pub turning_rate: Option<f64>,
+    /// The gait observables (the JSON's `observables`).
+    pub observables: GaitObservables,
 }
 
 impl OrbitReport {
@@ -49,6 +52,7 @@ impl OrbitReport {
             residual_history: orbit.residual_history.clone(),
             warnings: orbit.floquet.warnings.clone(),
             turning_rate: summary.turning_rate,
+            observables: summary.observables.clone(),
         }
     }
 
@@ -66,6 +70,8 @@ pub struct PointReport {
     pub state0: Vec<f64>,
     pub multipliers: Vec<[f64; 2]>,
     pub stable: bool,
+    /// The gait observables, once [`ContinueOrbitReport::observe`] has computed them.
+    pub observables: Option<GaitObservables>,
 }
 
 /// A special point of `continue-orbit` (`type`: LP, PD, NS, BP or EP).
@@ -78,6 +84,8 @@ pub struct SpecialReport {
     pub multipliers: Vec<[f64; 2]>,
     /// Extra: how it was located or why the branch ended.
     pub note: Option<String>,
+    /// Extra: whether the location met its tolerance (ends: true); when not, the note says why.
+    pub located: bool,
 }
 
 impl SpecialReport {
@@ -88,6 +96,7 @@ impl SpecialReport {
             state0: s.state0.clone(),
             multipliers: pairs(&s.multipliers),
             note: s.note.clone(),
+            located: s.located,
         }
     }
 }
@@ -110,10 +119,26 @@ impl ContinueOrbitReport {
                     state0: p.state0.clone(),
                     multipliers: pairs(&p.multipliers),
                     stable: p.stable,
+                    observables: None,
                 })
                 .collect(),
             special_points: branch.special_points.iter().map(SpecialReport::new).collect(),
         }
+    }
+
+    /// The gait observables of every point of `branch` (the branch this report was built from,
+    /// computed with the settings `orbit`).
+    pub fn observe<M: Model + ?Sized>(
+        &mut self,
+        model: &mut M,
+        branch: &OrbitBranch,
+        orbit: &OrbitOptions,
+    ) -> Result<(), OrbitError> {
+        let summaries = summarize_branch(model, branch, orbit, &SummaryOptions::default())?;
+        for (p, s) in self.points.iter_mut().zip(summaries) {
+            p.observables = Some(s.observables);
+        }
+        Ok(())
     }
 }
 

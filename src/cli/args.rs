@@ -262,6 +262,13 @@ pub struct OrbitArgs {
     /// forcing_frequency`).
     #[arg(long = "forcing-param")]
     pub forcing_param: Option<String>,
+    /// The weight in the cost of transport: a positive number or the name of a parameter.
+    #[arg(long, default_value = "1")]
+    pub weight: String,
+    /// Multiple shooting over M segments of the period (1: single shooting), for strongly
+    /// unstable or contracting orbits.
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub segments: usize,
 }
 
 #[derive(Args, Debug)]
@@ -280,6 +287,12 @@ pub struct ContinueOrbitArgs {
     pub periods: usize,
     #[arg(long = "forcing-param")]
     pub forcing_param: Option<String>,
+    /// The weight in the cost of transport: a positive number or the name of a parameter.
+    #[arg(long, default_value = "1")]
+    pub weight: String,
+    /// Largest number of points per direction of the branch.
+    #[arg(long = "max-points", default_value_t = 400, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub max_points: usize,
 }
 
 #[derive(Args, Debug)]
@@ -297,14 +310,28 @@ pub struct ContinueBifurcationArgs {
     /// LP (fold), PD (flip) or NS (Neimark-Sacker).
     #[arg(long = "type")]
     pub kind: String,
+    /// The interval of P the branch is continued over to find the special point.
     #[arg(long, allow_hyphen_values = true)]
     pub range: String,
     #[arg(long, allow_hyphen_values = true)]
     pub range2: String,
+    /// The interval of P that bounds the curve (default: --range).
+    #[arg(long = "curve-range", allow_hyphen_values = true)]
+    pub curve_range: Option<String>,
+    /// Start from the K-th point of --type on the branch, in the order of its special points
+    /// (1: the first).
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub special: usize,
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub periods: usize,
     #[arg(long = "forcing-param")]
     pub forcing_param: Option<String>,
+    /// Largest number of points per direction of the curve.
+    #[arg(long = "max-points", default_value_t = 300, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub max_points: usize,
+    /// Largest number of points per direction of the branch the special point is found on.
+    #[arg(long = "branch-max-points", default_value_t = 400, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub branch_max_points: usize,
 }
 
 #[derive(Args, Debug)]

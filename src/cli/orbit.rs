@@ -11,9 +11,10 @@ use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport
 use sleigh::{overrides, source};
 use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
-    OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
+    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
+    find_orbit_multiple,
 };
-use sleigh_generated::Model;
+use sleigh_generated::{Model, ModelInfo};
 
 fn failure(e: OrbitError) -> Failure {
     match e {
@@ -45,6 +46,52 @@ pub fn forcing_failure(e: ForcingError) -> Failure {
     }
 }
 
+/// `--weight`: a positive number, or the value of the parameter it names.
+fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
+    let info = model.info();
+    let value = match text.trim().parse::<f64>() {
+        Ok(w) => w,
+        Err(_) => match info.parameter_index(text.trim()) {
+            Some(k) => model.params()[k],
+            None => {
+                return Err(Failure::Input(format!(
+                    "--weight: `{text}` is neither a number nor a parameter of `{}` ({})",
+                    info.name,
+                    info.parameter_names.join(", ")
+                )));
+            }
+        },
+    };
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Failure::Input(format!(
+            "--weight: {text} = {value}; the weight in the cost of transport must be positive and finite"
+        )))
+    }
+}
+
+/// The JSON `observables` object.
+fn observables(info: &ModelInfo, o: &GaitObservables, weight: f64) -> Value {
+    let outputs: serde_json::Map<String, Value> = info
+        .output_names
+        .iter()
+        .zip(&o.output_means)
+        .map(|(name, v)| (name.clone(), json!(v)))
+        .collect();
+    json!({
+        "mean_speed": o.mean_speed,
+        "forward_speed": o.forward_speed,
+        "net_displacement": o.net_displacement,
+        "heading_change": o.heading_change,
+        "turning_radius": o.turning_radius,
+        "mean_input_power": o.mean_input_power,
+        "cost_of_transport": o.cost_of_transport(weight),
+        "weight": weight,
+        "output_means": outputs,
+    })
+}
+
 fn pairs(v: &[[f64; 2]]) -> Value {
     Value::Array(v.iter().map(|c| json!([c[0], c[1]])).collect())
 }
@@ -52,8 +99,14 @@ fn pairs(v: &[[f64; 2]]) -> Value {
 pub fn run(a: OrbitArgs) -> Outcome {
     let model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let weight = weight(&*model, &a.weight)?;
     let options = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let orbit = find_orbit(&*model, &guess, &options).map_err(failure)?;
+    let orbit = if a.segments > 1 {
+        find_orbit_multiple(&*model, &guess, a.segments, &options)
+    } else {
+        find_orbit(&*model, &guess, &options)
+    }
+    .map_err(failure)?;
     let r = OrbitReport::compute(&*model, &orbit).map_err(failure)?;
     if !a.model.json {
         outln!(
@@ -93,21 +146,30 @@ pub fn run(a: OrbitArgs) -> Outcome {
         "liouville_defect": r.liouville_defect,
         "liouville_defect_absolute": r.liouville_defect_absolute,
         "newton_iterations": r.newton_iterations,
+        "segments": orbit.segments,
         "residual": r.residual,
         "residual_history": r.residual_history,
         "turning_rate": r.turning_rate,
+        "observables": observables(model.info(), &r.observables, weight),
         "warnings": r.warnings,
     }))?;
     Ok(())
 }
 
-fn continue_report(r: &ContinueOrbitReport) -> Value {
+fn continue_report(info: &ModelInfo, r: &ContinueOrbitReport, weight: f64) -> Value {
     json!({
-        "points": r.points.iter().map(|p| json!({
-            "param": p.param, "state0": p.state0, "multipliers": pairs(&p.multipliers), "stable": p.stable,
-        })).collect::<Vec<_>>(),
+        "points": r.points.iter().map(|p| {
+            let mut v = json!({
+                "param": p.param, "state0": p.state0, "multipliers": pairs(&p.multipliers), "stable": p.stable,
+            });
+            if let Some(o) = &p.observables {
+                v["observables"] = observables(info, o, weight);
+            }
+            v
+        }).collect::<Vec<_>>(),
         "special_points": r.special_points.iter().map(|s| json!({
             "type": s.kind, "param": s.param, "state0": s.state0, "multipliers": pairs(&s.multipliers), "note": s.note,
+            "located": s.located,
         })).collect::<Vec<_>>(),
     })
 }
@@ -131,12 +193,14 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
             range.0, range.1, a.param
         )));
     }
+    let weight = weight(&*model, &a.weight)?;
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let options = OrbitContinuationOptions::default()
+    let mut options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
         .with_range(range.0, range.1);
+    options.continuation.max_points = a.max_points;
     let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
-    let r = ContinueOrbitReport::new(&branch);
+    let mut r = ContinueOrbitReport::new(&branch);
     if !a.model.json {
         outln!(
             "{} points of the branch in {} over [{}, {}]",
@@ -161,7 +225,8 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
         }
         return Ok(());
     }
-    let mut v = continue_report(&r);
+    r.observe(&mut *model, &branch, &options.orbit).map_err(failure)?;
+    let mut v = continue_report(model.info(), &r, weight);
     v["param"] = json!(a.param);
     v["state_names"] = json!(model.info().state_names);
     v["max_liouville_defect"] = json!(branch.max_liouville_defect());
@@ -209,18 +274,33 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             )));
         }
     }
+    let curve_range = match &a.curve_range {
+        Some(text) => overrides::parse_range(text, "--curve-range").map_err(Failure::Input)?,
+        None => range,
+    };
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let options = OrbitContinuationOptions::default()
+    let mut options = OrbitContinuationOptions::default()
         .with_orbit(orbit.clone())
         .with_range(range.0, range.1);
+    options.continuation.max_points = a.branch_max_points;
     let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
-    let Some(start) = branch.special(wanted).next() else {
+    let found = branch.special(wanted).count();
+    let Some(start) = branch.special(wanted).nth(a.special - 1) else {
         return Err(Failure::Numerical(format!(
-            "no {} point on the branch in {} over [{}, {}]: nothing to follow",
-            a.kind, a.param, range.0, range.1
+            "--special {}: the branch in {} over [{}, {}] has {found} {} point(s): nothing to follow",
+            a.special, a.param, range.0, range.1, a.kind
         )));
     };
-    let curve_options = CurveOptions::default().with_orbit(orbit).with_ranges(range, range2);
+    if !(curve_range.0 <= start.param && start.param <= curve_range.1) {
+        return Err(Failure::Input(format!(
+            "--curve-range {}:{} does not contain the {} point at {} = {}",
+            curve_range.0, curve_range.1, a.kind, a.param, start.param
+        )));
+    }
+    let mut curve_options = CurveOptions::default()
+        .with_orbit(orbit)
+        .with_ranges(curve_range, range2);
+    curve_options.continuation.max_points = a.max_points;
     let curve = continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options).map_err(failure)?;
     let r = ContinueBifurcationReport::new(&curve);
     if !a.model.json {
