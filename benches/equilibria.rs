@@ -12,8 +12,8 @@
 
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
-use sleigh_analysis::equilibria::branch::{FamilyOptions, continue_equilibrium};
-use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
+use sleigh_analysis::equilibria::{FamilyOptions, continue_equilibrium};
+use sleigh_analysis::equilibria::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
 use std::hint::black_box;
 use std::time::Duration;

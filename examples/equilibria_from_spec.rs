@@ -6,7 +6,7 @@
 //! Run with `cargo run --release --example equilibria_from_spec [SPEC [E]]`.
 
 use sleigh::Model;
-use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
+use sleigh::analysis::equilibria::{SearchOptions, find_equilibria};
 
 fn main() {
     // `Display`, not the `Debug` a `main` returning `Result` would print: the errors of the
@@ -27,8 +27,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 
     // Parse and check the spec (errors carry file, line and column), then derive and lower its
     // equations into an interpreter that implements the same `Model` trait as compiled models.
-    let spec = model_spec::Spec::from_path(std::path::Path::new(&path))?;
-    let mut model = codegen::interpret(&spec)?;
+    let spec = sleigh::spec::Spec::from_path(std::path::Path::new(&path))?;
+    let mut model = sleigh::codegen::interpret(&spec)?;
     let info = model.info().clone();
     println!("{} ({}), state {}", info.name, path, info.state_names.join(", "));
 

@@ -8,10 +8,10 @@
 //!
 //! Run with `cargo run --release --example fold_curve`.
 
-use sleigh::models::two_link_sleigh::TwoLinkSleigh;
-use sleigh_analysis::periodic::{
+use sleigh::analysis::periodic::{
     CurveOptions, OrbitContinuationOptions, OrbitSpecialKind, continue_bifurcation_from, continue_orbit,
 };
+use sleigh::models::two_link_sleigh::TwoLinkSleigh;
 
 fn main() {
     // `Display`, not the `Debug` a `main` returning `Result` would print.

@@ -6,8 +6,8 @@
 //! Run with `cargo run --release --example orbit_continuation`.
 
 use sleigh::Model;
+use sleigh::analysis::periodic::{OrbitContinuationOptions, OrbitOptions, continue_orbit, find_orbit};
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
-use sleigh_analysis::periodic::{OrbitContinuationOptions, OrbitOptions, continue_orbit, find_orbit};
 
 fn main() {
     // `Display`, not the `Debug` a `main` returning `Result` would print: the errors of the

@@ -20,22 +20,13 @@
 //!
 //! # Example
 //!
-//! The turning gait of the compiled two-link sleigh at its default parameters (`A = 1`,
-//! `Omega = 21`): a fixed point of the stroboscopic map, found by Newton shooting from a rough
-//! guess, with its Floquet multipliers. `examples/orbit_continuation.rs` continues it in `Omega`.
+//! `examples/plain_ode.rs`: a forced Duffing oscillator written as a closure (through
+//! [`analysis::ode`]), its periodic orbit and Floquet multipliers, its continuation in the
+//! forcing frequency with its folds, each checked against the same oscillator compiled from
+//! `models/duffing.toml` (`cargo run --release --example plain_ode`).
 //!
 //! ```
-//! use sleigh::models::two_link_sleigh::TwoLinkSleigh;
-//! use sleigh_analysis::periodic::{OrbitOptions, find_orbit};
-//!
-//! let model = TwoLinkSleigh::default();
-//! let guess = [23.085, 20.377, 2.655, 1.890];
-//! let orbit = find_orbit(&model, &guess, &OrbitOptions::default())?;
-//! // Stable: every multiplier inside the unit circle; the heading rate w1 at t = 0 is 20.377.
-//! assert!(orbit.floquet.stable);
-//! assert!(orbit.floquet.multipliers.iter().all(|(re, im)| re.hypot(*im) < 1.0));
-//! assert!((orbit.state0[1] - 20.3774).abs() < 1e-3);
-//! # Ok::<(), sleigh_analysis::periodic::OrbitError>(())
+#![doc = include_str!("../examples/plain_ode.rs")]
 //! ```
 
 // The command line lives in the library (the binary only calls `cli::main`) so that the fuzz
@@ -64,4 +55,9 @@ pub mod models {
     include!(concat!(env!("OUT_DIR"), "/models.rs"));
 }
 
-pub use sleigh_generated::{Model, ModelInfo, Parts};
+pub use sleigh_generated::{Locomotion, Model, ModelInfo, Parts};
+
+// The crates a user of the library needs, so that `sleigh` is the one dependency to add.
+pub use codegen;
+pub use model_spec as spec;
+pub use sleigh_analysis as analysis;

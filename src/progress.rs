@@ -13,11 +13,13 @@
 //! compare-and-swap on the time of the last one, at most every [`REDRAW`], so that a sweep of
 //! many cheap points does not spend its time writing to the terminal. A continuation (points
 //! along a branch, of unknown number) reports through the same handle: [`Progress::tick`] per
-//! point, [`Progress::note_special`] per special point located.
+//! point, [`Progress::note_special`] per special point located, from the continuation driver's
+//! [`Observer`] ([`observed`]).
 
+use sleigh_analysis::continuation::{Observer, RunEvent};
 use std::io::{IsTerminal, Write};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// The shortest time between two redraws: a few per second, as the eye follows them.
@@ -148,6 +150,18 @@ impl Drop for Progress {
             let _ = write!(out, "\r\x1b[K").and_then(|()| out.flush());
         }
     }
+}
+
+/// `work` given a continuation [`Observer`] that draws the progress of its runs on stderr,
+/// labelled `label` (points and special points so far; when stderr is a terminal and not
+/// `quiet`), the line cleared once `work` has returned and dropped its options.
+pub fn observed<T>(label: &str, quiet: bool, work: impl FnOnce(Observer) -> T) -> T {
+    let progress = Arc::new(Progress::stderr(label, None, quiet));
+    let drawn = Arc::clone(&progress);
+    work(Observer::new(move |event| match event {
+        RunEvent::Point => drawn.tick(),
+        RunEvent::Special => drawn.note_special(),
+    }))
 }
 
 /// The text of a progress line: the label, the points done (of the total, with the percentage),

@@ -341,6 +341,65 @@ fn a_piped_basin_prints_no_progress_and_quiet_changes_nothing_else() {
     }
 }
 
+/// The continuations draw progress only on a terminal: piped, their stderr stays empty, and
+/// `--quiet` changes nothing on stdout.
+#[test]
+fn piped_continuations_print_no_progress() {
+    let orbit = [
+        "continue-orbit",
+        "duffing",
+        "--set",
+        "c=0,A=0.05",
+        "--guess",
+        "0,-0.116",
+        "--param",
+        "Omega",
+        "--range",
+        "1.05:1.3",
+        "--json",
+    ];
+    let equilibria = [
+        "continue-equilibria",
+        "duffing",
+        "--set",
+        "A=0",
+        "--start",
+        "0,0",
+        "--param",
+        "k",
+        "--range",
+        "0.5:1.5",
+    ];
+    let curve = [
+        "continue-bifurcation",
+        "duffing",
+        "--guess",
+        "0.5297,0.9027",
+        "--param",
+        "Omega",
+        "--param2",
+        "A",
+        "--type",
+        "LP",
+        "--range",
+        "1:2",
+        "--range2",
+        "0.25:0.35",
+    ];
+    for args in [&orbit[..], &equilibria[..], &curve[..]] {
+        let (code, plain, err) = sleigh(args);
+        assert_eq!(
+            (code, err.as_str()),
+            (0, ""),
+            "{args:?}: a piped run prints nothing on stderr"
+        );
+        assert!(!plain.contains('\r'), "{plain}");
+        let (code, quiet, err) = sleigh(&[args, &["--quiet"]].concat());
+        assert_eq!((code, err.as_str()), (0, ""), "{args:?} --quiet");
+        assert_eq!(quiet, plain, "{args:?}: --quiet changes the output");
+    }
+}
+
 #[test]
 fn a_sharded_basin_sweep_merges_to_the_unsharded_one_byte_for_byte() {
     let dir = std::env::temp_dir().join(format!("sleigh-basin-{}", std::process::id()));

@@ -3,10 +3,10 @@
 //! folds of the buckled families satisfy the fold conditions and are met from both sides.
 
 use sleigh::models::two_link_sleigh::TwoLinkSleigh;
-use sleigh_analysis::equilibria::branch::{FamilyOptions, continue_equilibrium};
-use sleigh_analysis::equilibria::energy::energy_gradient;
-use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
-use sleigh_analysis::equilibria::stability::restricted_eigenvalues;
+use sleigh_analysis::equilibria::energy_gradient;
+use sleigh_analysis::equilibria::restricted_eigenvalues;
+use sleigh_analysis::equilibria::{FamilyOptions, continue_equilibrium};
+use sleigh_analysis::equilibria::{SearchOptions, find_equilibria};
 use sleigh_generated::{Model, Parts};
 
 fn delta_star(eps: f64) -> f64 {

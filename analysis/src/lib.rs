@@ -22,6 +22,8 @@
 //! - [`periodic`]: periodic orbits of the forced system as fixed points of the stroboscopic map
 //!   (single and multiple shooting), Floquet multipliers, continuation with LP, PD, NS and BP
 //!   points, switching at a flip, curves of LP, PD and NS points in two parameters, summaries.
+//! - [`ode`]: a plain ODE `x' = f(t, x; p)` written as Rust closures, as a model: the whole
+//!   analysis without implementing the model trait by hand (Jacobians by differences unless given).
 //! - [`parameter`]: model parameters by name, the one lookup behind every function that takes
 //!   a parameter name.
 //! - [`reconstruct`]: the reduced state together with the group coordinates, as a model of its
@@ -29,6 +31,16 @@
 //!
 //! The user documentation (docs/ of the repository) shows these from the command line;
 //! `examples/` in the repository uses them from Rust.
+//!
+//! # Example
+//!
+//! `examples/forced_oscillator.rs` of this crate (`cargo run --release -p sleigh-analysis
+//! --example forced_oscillator`): a forced linear oscillator written as a closure, its orbit, its
+//! multipliers and, unforced, its equilibrium, against their closed forms.
+//!
+//! ```
+#![doc = include_str!("../examples/forced_oscillator.rs")]
+//! ```
 
 pub mod integrate;
 
@@ -37,6 +49,7 @@ pub mod equilibria;
 pub mod linalg;
 pub mod newton;
 pub mod normal_form;
+pub mod ode;
 pub mod parameter;
 pub mod periodic;
 pub mod reconstruct;

@@ -1,6 +1,6 @@
 //! The cubic coefficient of the normal form at a critical complex pair, shared by the Hopf
 //! points of equilibria ([`crate::steady::lyapunov`]) and the Neimark-Sacker points of the
-//! stroboscopic map ([`crate::periodic::lyapunov`]).
+//! stroboscopic map ([`lyapunov`](crate::periodic::ns_lyapunov_coefficient)).
 //!
 //! At a point `x` with linearization `A` (the Jacobian of a flow, or the monodromy of a map),
 //! `A q = lambda q` for the critical eigenvalue `lambda` (taken with positive imaginary part),

@@ -46,6 +46,37 @@ fn folds(b: &Branch) -> Vec<(f64, f64)> {
 }
 
 #[test]
+fn the_observer_is_told_every_accepted_point_and_special_point() {
+    use sleigh_analysis::continuation::{Observer, RunEvent};
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let (points, specials) = (Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
+    let (p2, s2) = (points.clone(), specials.clone());
+    let mut options = ContinuationOptions::default().with_range(-2.0, 2.0);
+    options.observer = Observer::new(move |event| {
+        let count = if event == RunEvent::Point { &p2 } else { &s2 };
+        count.fetch_add(1, Ordering::Relaxed);
+    });
+    let branch = run(&mut cubic(), &[0.0, 0.0], &options);
+    // Every point but the start, which no step accepted; every special point but the ends.
+    assert_eq!(points.load(Ordering::Relaxed), branch.points.len() - 1);
+    let located = branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind != SpecialKind::EP)
+        .count();
+    assert_eq!((specials.load(Ordering::Relaxed), located), (2, 2));
+    // The observer changes nothing of the run.
+    let plain = run(
+        &mut cubic(),
+        &[0.0, 0.0],
+        &ContinuationOptions::default().with_range(-2.0, 2.0),
+    );
+    assert_eq!(folds(&plain), folds(&branch));
+    assert_eq!(plain.points.len(), branch.points.len());
+}
+
+#[test]
 fn cubic_has_two_folds_located_to_1e12() {
     let mut p = cubic();
     let branch = run(

@@ -5,8 +5,9 @@
 
 mod common_periodic;
 
-use common_periodic::{MathieuPair, Simple};
+use common_periodic::{MathieuPair, ode};
 use sleigh_analysis::integrate::{Integrator, Options};
+use sleigh_analysis::ode::Ode;
 use sleigh_analysis::periodic::{
     OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, Stroboscopic, continue_orbit, continue_period_doubled,
     find_orbit, switch_at_flip, test_values,
@@ -17,8 +18,8 @@ use std::f64::consts::PI;
 // c1, delta, eps, beta, c2, k2, A, Omega
 const P: [f64; 8] = [0.05, 0.3, 0.5, 1.0, 1e-4, 2.0, 0.5, 2.0];
 
-fn model() -> Simple<MathieuPair> {
-    Simple::new(MathieuPair, &P)
+fn model() -> Ode {
+    ode(MathieuPair, &P)
 }
 
 /// `det(Phi_x + I)` of the Mathieu block at `delta`, integrated directly (no shooting, no

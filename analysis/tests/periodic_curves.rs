@@ -5,7 +5,8 @@
 
 mod common_periodic;
 
-use common_periodic::{Duffing, MathieuPair, NormalFormNs, Oscillator, Simple};
+use common_periodic::{Duffing, MathieuPair, NormalFormNs, Oscillator, ode};
+use sleigh_analysis::ode::Ode;
 use sleigh_analysis::periodic::{
     BifurcationCurve, CurveOptions, CurveSpecialKind, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
     OrbitSpecialPoint, continue_bifurcation_from, continue_orbit, find_orbit,
@@ -26,7 +27,7 @@ fn crossings(points: &[sleigh_analysis::periodic::CurvePoint], level: f64) -> Ve
 
 #[test]
 fn duffing_fold_curve_has_a_cusp_joining_both_folds() {
-    let mut m = Simple::new(Duffing, &[0.1, 1.0, 1.0, 0.3, 0.6]);
+    let mut m = ode(Duffing, &[0.1, 1.0, 1.0, 0.3, 0.6]);
     let orbit = find_orbit(&m, &[0.0, 0.0], &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     let branch = continue_orbit(
         &mut m,
@@ -77,7 +78,7 @@ fn duffing_fold_curve_has_a_cusp_joining_both_folds() {
 fn flip_curve_is_the_instability_tongue() {
     // c1, delta, eps, beta, c2, k2, A, Omega
     let p = [0.05, 0.3, 0.5, 1.0, 1e-4, 2.0, 0.5, 2.0];
-    let mut m = Simple::new(MathieuPair, &p);
+    let mut m = ode(MathieuPair, &p);
     let branch = continue_orbit(
         &mut m,
         &[0.0; 4],
@@ -127,7 +128,7 @@ fn neimark_sacker_curve_of_the_undamped_oscillator_with_its_resonances() {
     // with cos theta = cos(sqrt(k) T), T = 2 pi / Omega. Its strong resonances in k in
     // [0.5, 1.6]: R3 where sqrt(k) T = 4 pi / 3, R4 where sqrt(k) T = 3 pi / 2.
     let omega = 1.3;
-    let mut m = Simple::new(Oscillator, &[0.05, 1.0, 0.7, omega]);
+    let mut m = ode(Oscillator, &[0.05, 1.0, 0.7, omega]);
     let (_, curve) = ns_curve_from_rest(&mut m, "c", "k", (0.5, 1.6));
     for s in &curve.special_points {
         println!(
@@ -178,7 +179,7 @@ fn neimark_sacker_curve_of_the_undamped_oscillator_with_its_resonances() {
 #[test]
 fn normal_form_jacobians_match_differences() {
     // The hand-written derivatives of the test field, against central differences.
-    let m = Simple::new(NormalFormNs, &[0.1, 1.0, 0.3, -0.2, 0.7, 1.3]);
+    let m = ode(NormalFormNs, &[0.1, 1.0, 0.3, -0.2, 0.7, 1.3]);
     let u = [0.3, -0.4];
     let (mut jac, mut pjac) = ([0.0; 4], [0.0; 12]);
     m.jacobian(0.0, &u, &mut jac);
@@ -199,7 +200,7 @@ fn normal_form_jacobians_match_differences() {
         }
     }
     for k in 0..6 {
-        let mut mp = Simple::new(NormalFormNs, &[0.1, 1.0, 0.3, -0.2, 0.7, 1.3]);
+        let mut mp = ode(NormalFormNs, &[0.1, 1.0, 0.3, -0.2, 0.7, 1.3]);
         let base = mp.params().to_vec();
         let (mut fa, mut fb) = ([0.0; 2], [0.0; 2]);
         mp.set_param(k, base[k] + h);
@@ -221,7 +222,7 @@ fn chenciner_point_of_a_normal_form_in_curved_coordinates() {
     // mu = 0, its first Lyapunov coefficient is proportional to a (the curved coordinates
     // change it by no offset: the quadratic terms' contributions must cancel, which checks
     // them), so the Chenciner point is at a = 0.
-    let mut m = Simple::new(NormalFormNs, &[-0.02, 1.0, 0.3, -1.0, 0.7, 1.3]);
+    let mut m = ode(NormalFormNs, &[-0.02, 1.0, 0.3, -1.0, 0.7, 1.3]);
     let (ns, curve) = ns_curve_from_rest(&mut m, "mu", "a", (-0.5, 0.5));
     assert!(ns.param.abs() < 1e-10, "NS at mu = {}", ns.param);
     for s in &curve.special_points {
@@ -259,8 +260,8 @@ fn chenciner_point_of_a_normal_form_in_curved_coordinates() {
 
 /// The NS point of the fixed point 0 in `param` over [-0.05, 0.05] (the start value inside),
 /// and its curve in (`param`, `param2`) over `range2`.
-fn ns_curve_from_rest<F: common_periodic::Field>(
-    m: &mut Simple<F>,
+fn ns_curve_from_rest(
+    m: &mut Ode,
     param: &str,
     param2: &str,
     range2: (f64, f64),

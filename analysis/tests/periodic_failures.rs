@@ -3,7 +3,7 @@
 
 mod common_periodic;
 
-use common_periodic::{Blowup, Bounded, Duffing, Oscillator, Simple};
+use common_periodic::{Blowup, Bounded, Duffing, Oscillator, ode};
 use sleigh_analysis::newton::NewtonOptions;
 use sleigh_analysis::periodic::{
     CurveKind, CurveOptions, CurveStart, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind,
@@ -13,7 +13,7 @@ use sleigh_generated::Model;
 
 #[test]
 fn bad_inputs_are_reported() {
-    let m = Simple::new(Oscillator, &[0.3, 1.0, 0.7, 1.3]);
+    let m = ode(Oscillator, &[0.3, 1.0, 0.7, 1.3]);
     let e = find_orbit(&m, &[0.0], &OrbitOptions::default()).err();
     assert!(matches!(e, Some(OrbitError::InvalidInput { .. })), "{e:?}");
     let e = find_orbit(&m, &[f64::NAN, 0.0], &OrbitOptions::default()).err();
@@ -28,11 +28,11 @@ fn bad_inputs_are_reported() {
     }
     let e = find_orbit(&m, &[0.0, 0.0], &OrbitOptions::default().with_periods(0)).err();
     assert!(e.is_some_and(|e| e.to_string().contains("at least 1")));
-    let zero = Simple::new(Oscillator, &[0.3, 1.0, 0.7, 0.0]);
+    let zero = ode(Oscillator, &[0.3, 1.0, 0.7, 0.0]);
     let e = find_orbit(&zero, &[0.0, 0.0], &OrbitOptions::default()).err();
     assert!(e.is_some_and(|e| e.to_string().contains("positive")));
     assert!(find_orbit_multiple(&m, &[0.0, 0.0], 0, &OrbitOptions::default()).is_err());
-    let mut mm = Simple::new(Oscillator, &[0.3, 1.0, 0.7, 1.3]);
+    let mut mm = ode(Oscillator, &[0.3, 1.0, 0.7, 1.3]);
     let e = continue_orbit(
         &mut mm,
         &[0.0, 0.0],
@@ -56,7 +56,7 @@ fn bad_inputs_are_reported() {
 #[test]
 fn blow_up_is_an_error_not_a_hang() {
     // Every solution of x' = 1 + x^2 + ... blows up within about pi < T = 2 pi.
-    let m = Simple::new(Blowup, &[1.0]);
+    let m = ode(Blowup, &[1.0]);
     let e = find_orbit(&m, &[0.0], &OrbitOptions::default()).err();
     let msg = e.map(|e| e.to_string()).unwrap_or_default();
     assert!(msg.contains("left the region") || msg.contains("integration"), "{msg}");
@@ -64,7 +64,7 @@ fn blow_up_is_an_error_not_a_hang() {
 
 #[test]
 fn newton_failure_says_what_happened() {
-    let m = Simple::new(Duffing, &[0.1, 1.0, 1.0, 0.3, 0.5]);
+    let m = ode(Duffing, &[0.1, 1.0, 1.0, 0.3, 0.5]);
     let options = OrbitOptions {
         newton: NewtonOptions::default().with_max_iterations(1),
         ..OrbitOptions::default()
@@ -80,7 +80,7 @@ fn newton_failure_says_what_happened() {
 fn leaving_the_domain_ends_the_branch_with_an_explained_end_point() {
     // The orbit's amplitude A / sqrt(1 + Omega^2) reaches the edge |x| = 1 of the model's
     // domain at A = sqrt(2) for Omega = 1.
-    let mut m = Simple::new(Bounded, &[0.5, 1.0]);
+    let mut m = ode(Bounded, &[0.5, 1.0]);
     let mut options = OrbitContinuationOptions::default().with_range(0.0, 5.0);
     options.orbit.integration.max_steps = 5_000;
     let branch = continue_orbit(&mut m, &[0.0], "A", &options).unwrap_or_else(|e| panic!("{e}"));
@@ -104,7 +104,7 @@ fn leaving_the_domain_ends_the_branch_with_an_explained_end_point() {
 
 #[test]
 fn a_branch_never_runs_past_its_point_limit() {
-    let mut m = Simple::new(Oscillator, &[0.3, 1.0, 0.7, 1.3]);
+    let mut m = ode(Oscillator, &[0.3, 1.0, 0.7, 1.3]);
     let mut options = OrbitContinuationOptions::default().with_range(0.5, 3.0);
     options.continuation.max_points = 5;
     options = options.with_steps(0.005, 1e-7, 0.01);

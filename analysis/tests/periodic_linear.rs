@@ -4,8 +4,9 @@
 
 mod common_periodic;
 
-use common_periodic::{Oscillator, Simple, max_abs_diff};
+use common_periodic::{Oscillator, max_abs_diff, ode};
 use proptest::prelude::*;
+use sleigh_analysis::ode::Ode;
 use sleigh_analysis::periodic::{
     OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, Stroboscopic, checked_liouville_defect, continue_orbit,
     find_orbit, find_orbit_multiple, floquet,
@@ -15,8 +16,8 @@ use std::f64::consts::PI;
 
 const P: [f64; 4] = [0.3, 1.0, 0.7, 1.3];
 
-fn oscillator(p: &[f64]) -> Simple<Oscillator> {
-    Simple::new(Oscillator, p)
+fn oscillator(p: &[f64]) -> Ode {
+    ode(Oscillator, p)
 }
 
 fn sorted(mut m: Vec<(f64, f64)>) -> Vec<(f64, f64)> {

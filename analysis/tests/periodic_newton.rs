@@ -4,14 +4,14 @@
 
 mod common_periodic;
 
-use common_periodic::{Duffing, Saddle, Simple, max_abs_diff};
+use common_periodic::{Duffing, Saddle, max_abs_diff, ode};
 use sleigh_analysis::periodic::{OrbitOptions, find_orbit, find_orbit_multiple};
 use std::f64::consts::PI;
 
 #[test]
 fn newton_converges_quadratically() {
     // Small-amplitude orbit of x'' + 0.1 x' + x + x^3 = 0.3 cos(0.5 t), from a rough guess.
-    let m = Simple::new(Duffing, &[0.1, 1.0, 1.0, 0.3, 0.5]);
+    let m = ode(Duffing, &[0.1, 1.0, 1.0, 0.3, 0.5]);
     let mut options = OrbitOptions::default();
     options.newton.residual_tol = 1e-13;
     let orbit = find_orbit(&m, &[0.6, 0.3], &options).unwrap_or_else(|e| panic!("{e}"));
@@ -42,7 +42,7 @@ fn newton_converges_quadratically() {
 fn strongly_expanding_orbit_by_multiple_shooting() {
     // Multipliers exp(+-a T) = exp(+-4 pi) ~ 3e5, 3e-6: spread 8e10.
     let (a, w) = (2.0, 1.0);
-    let m = Simple::new(Saddle, &[a, w]);
+    let m = ode(Saddle, &[a, w]);
     let exact = [-a / (a * a + w * w), -w / (a * a + w * w)];
     let multi = find_orbit_multiple(&m, &[0.0, 0.0], 8, &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     assert!(max_abs_diff(&multi.state0, &exact) < 1e-12, "{:?}", multi.state0);

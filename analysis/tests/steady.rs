@@ -7,7 +7,7 @@
 
 mod common_periodic;
 
-use common_periodic::{Duffing, Field, Simple};
+use common_periodic::{Duffing, Field, ode};
 use sleigh_analysis::steady::{
     BranchOptions, SteadyError, SteadyKind, SteadyOptions, SteadySpecialKind, continue_steady, find_equilibrium,
 };
@@ -38,9 +38,6 @@ impl Field for Linear {
     }
     fn pjac(&self, _p: &[f64], _t: f64, x: &[f64], out: &mut [f64]) {
         out.copy_from_slice(&[x[0], -x[1], 0.0, x[1], x[0], 0.0, 0.0, 0.0, x[2]]);
-    }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
     }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         x.iter().map(|v| v * v).sum::<f64>() / 2.0
@@ -90,9 +87,6 @@ impl Field for Planar {
         out[11] = y * r2;
         out[16..20].copy_from_slice(&[x * x, x * y, y * y, y.powi(3)]);
     }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         (x[0] * x[0] + x[1] * x[1]) / 2.0
     }
@@ -125,9 +119,6 @@ impl Field for Fold {
     fn pjac(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
         out.copy_from_slice(&[1.0, 0.0]);
     }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         x[1] * x[1] / 2.0
     }
@@ -142,7 +133,7 @@ fn close(a: (f64, f64), b: (f64, f64), tol: f64) -> bool {
 
 #[test]
 fn linear_system_newton_and_spectrum() {
-    let m = Simple::new(Linear, &[-0.5, 2.0, 3.0]);
+    let m = ode(Linear, &[-0.5, 2.0, 3.0]);
     let eq = find_equilibrium(&m, &[1.0, -2.0, 0.5], &SteadyOptions::default()).unwrap();
     assert!(eq.state.iter().all(|v| v.abs() < 1e-14), "{:?}", eq.state);
     assert!(eq.newton_iterations <= 2, "a linear system converges in one step");
@@ -154,10 +145,10 @@ fn linear_system_newton_and_spectrum() {
     );
     assert_eq!((eq.spectrum.left, eq.spectrum.axis, eq.spectrum.right), (2, 0, 1));
     assert_eq!(eq.spectrum.kind, SteadyKind::Saddle);
-    let stable = Simple::new(Linear, &[-0.5, 2.0, -3.0]);
+    let stable = ode(Linear, &[-0.5, 2.0, -3.0]);
     let eq = find_equilibrium(&stable, &[1.0, 1.0, 1.0], &SteadyOptions::default()).unwrap();
     assert_eq!(eq.spectrum.kind, SteadyKind::StableFocus);
-    let node = Simple::new(Linear, &[-0.5, 0.0, -3.0]);
+    let node = ode(Linear, &[-0.5, 0.0, -3.0]);
     let eq = find_equilibrium(&node, &[1.0, 1.0, 1.0], &SteadyOptions::default()).unwrap();
     assert_eq!(eq.spectrum.kind, SteadyKind::StableNode);
 }
@@ -165,7 +156,7 @@ fn linear_system_newton_and_spectrum() {
 #[test]
 fn linear_hopf_at_zero_real_part_with_vanishing_lyapunov_coefficient() {
     // The pair a +- 2i crosses the axis at a = 0; a linear field has B = C = 0, so l1 = 0.
-    let mut m = Simple::new(Linear, &[-1.0, 2.0, -3.0]);
+    let mut m = ode(Linear, &[-1.0, 2.0, -3.0]);
     let branch = continue_steady(&mut m, &[0.0; 3], 0, (-1.0, 1.0), &BranchOptions::default()).unwrap();
     assert_eq!(m.params(), &[-1.0, 2.0, -3.0], "parameters restored");
     let h: Vec<_> = branch
@@ -193,7 +184,7 @@ fn linear_hopf_at_zero_real_part_with_vanishing_lyapunov_coefficient() {
 
 /// The H point of `Planar` with parameters `p` (mu continued from -0.3, in [-0.4, 0.4]).
 fn planar_hopf(p: &[f64]) -> (f64, f64) {
-    let mut m = Simple::new(Planar, p);
+    let mut m = ode(Planar, p);
     m.set_param(0, -0.3);
     let branch = continue_steady(&mut m, &[0.0, 0.0], 0, (-0.4, 0.4), &BranchOptions::default()).unwrap();
     let h: Vec<_> = branch
@@ -237,7 +228,7 @@ fn quadratic_terms_enter_as_in_the_guckenheimer_holmes_formula() {
 
 #[test]
 fn fold_located_and_the_neutral_saddle_is_not_a_hopf_point() {
-    let mut m = Simple::new(Fold, &[1.0]);
+    let mut m = ode(Fold, &[1.0]);
     let branch = continue_steady(&mut m, &[1.0, 0.0], 0, (-1.0, 2.0), &BranchOptions::default()).unwrap();
     let kinds: Vec<_> = branch.special_points.iter().map(|s| s.kind.label()).collect();
     let lp: Vec<_> = branch
@@ -275,7 +266,7 @@ fn unforced_duffing_equilibria_and_pitchfork() {
     // x'' + c x' + k x + beta x^3 = 0 with k < 0: x = +-sqrt(-k / beta), eigenvalues of
     // lambda^2 + c lambda - 2k = 0 there; x = 0 a saddle.
     let (c, k, beta) = (0.1, -1.0, 2.0);
-    let mut m = Simple::new(Duffing, &[c, k, beta, 0.0, 1.2]);
+    let mut m = ode(Duffing, &[c, k, beta, 0.0, 1.2]);
     let eq = find_equilibrium(&m, &[0.9, 0.1], &SteadyOptions::default()).unwrap();
     assert!((eq.state[0] - (-k / beta).sqrt()).abs() < 1e-13 && eq.state[1].abs() < 1e-13);
     let im = (-2.0 * k - c * c / 4.0).sqrt();
@@ -305,20 +296,20 @@ fn unforced_duffing_equilibria_and_pitchfork() {
 
 #[test]
 fn time_dependent_rhs_and_hopeless_guess_are_refused() {
-    let m = Simple::new(Duffing, &[0.1, 1.0, 1.0, 0.3, 1.2]);
+    let m = ode(Duffing, &[0.1, 1.0, 1.0, 0.3, 1.2]);
     match find_equilibrium(&m, &[0.0, 0.0], &SteadyOptions::default()) {
         Err(e @ SteadyError::TimeDependent { .. }) => {
             assert!(e.to_string().contains("forcing amplitude to zero"), "{e}");
         }
         other => panic!("{other:?}"),
     }
-    let mut forced = Simple::new(Duffing, &[0.1, 1.0, 1.0, 0.3, 1.2]);
+    let mut forced = ode(Duffing, &[0.1, 1.0, 1.0, 0.3, 1.2]);
     assert!(matches!(
         continue_steady(&mut forced, &[0.0, 0.0], 1, (0.0, 2.0), &BranchOptions::default()),
         Err(SteadyError::TimeDependent { .. })
     ));
     // x' = -1 - x^2 has no equilibrium.
-    let none = Simple::new(Fold, &[-1.0]);
+    let none = ode(Fold, &[-1.0]);
     match find_equilibrium(&none, &[0.3, 0.0], &SteadyOptions::default()) {
         Err(SteadyError::Newton { error }) => assert!(!error.x.is_empty()),
         other => panic!("{other:?}"),

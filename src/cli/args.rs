@@ -204,6 +204,9 @@ pub struct ContinueEquilibriaArgs {
     /// Search interval LO:HI of every shape variable (default -pi:pi).
     #[arg(long = "shape-box", allow_hyphen_values = true)]
     pub shape_box: Option<String>,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 #[derive(Args, Debug)]
@@ -280,6 +283,9 @@ pub struct ContinueOrbitArgs {
     pub periods: usize,
     #[arg(long = "forcing-param")]
     pub forcing_param: Option<String>,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 #[derive(Args, Debug)]
@@ -305,6 +311,9 @@ pub struct ContinueBifurcationArgs {
     pub periods: usize,
     #[arg(long = "forcing-param")]
     pub forcing_param: Option<String>,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 #[derive(Args, Debug)]

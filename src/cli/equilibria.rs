@@ -5,15 +5,13 @@ use super::args::{ContinueEquilibriaArgs, EquilibriaArgs};
 use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
-use sleigh::{overrides, source};
+use sleigh::{overrides, progress, source};
 use sleigh_analysis::continuation::EndReason;
-use sleigh_analysis::equilibria::branch::{
-    EquilibriumBranch, FamilyOptions, continue_equilibria, continue_equilibrium,
-};
-use sleigh_analysis::equilibria::equilibrium::polish_equilibrium;
-use sleigh_analysis::equilibria::error::EquilibriumError;
-use sleigh_analysis::equilibria::family::FamilyParameter;
-use sleigh_analysis::equilibria::search::{SearchOptions, SearchReport, find_equilibria};
+use sleigh_analysis::equilibria::EquilibriumError;
+use sleigh_analysis::equilibria::FamilyParameter;
+use sleigh_analysis::equilibria::polish_equilibrium;
+use sleigh_analysis::equilibria::{EquilibriumBranch, FamilyOptions, continue_equilibria, continue_equilibrium};
+use sleigh_analysis::equilibria::{SearchOptions, SearchReport, find_equilibria};
 use sleigh_generated::Model;
 
 pub(super) fn complex(v: &[(f64, f64)]) -> Value {
@@ -190,19 +188,22 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
             range.0, range.1, a.param
         )));
     }
-    let options = FamilyOptions::default().with_range(range.0, range.1);
-    let branches = match &a.start {
-        Some(text) => {
-            let guess = overrides::parse_state(m.info(), text, "--start").map_err(Failure::Input)?;
-            let eq = polish_equilibrium(&mut **m, &guess, energy, &Default::default(), options.stability_tol)
-                .map_err(failure)?;
-            vec![continue_equilibrium(&mut **m, &eq.state, energy, &a.param, &options).map_err(failure)?]
-        }
-        None => {
-            let search = search_options(&**m, a.shape_box.as_deref())?;
-            continue_equilibria(&mut **m, energy, &a.param, &search, &options).map_err(failure)?
-        }
-    };
+    let mut options = FamilyOptions::default().with_range(range.0, range.1);
+    let branches = progress::observed("continue-equilibria", a.quiet, |observer| {
+        options.continuation.observer = observer;
+        Ok::<_, Failure>(match &a.start {
+            Some(text) => {
+                let guess = overrides::parse_state(m.info(), text, "--start").map_err(Failure::Input)?;
+                let eq = polish_equilibrium(&mut **m, &guess, energy, &Default::default(), options.stability_tol)
+                    .map_err(failure)?;
+                vec![continue_equilibrium(&mut **m, &eq.state, energy, &a.param, &options).map_err(failure)?]
+            }
+            None => {
+                let search = search_options(&**m, a.shape_box.as_deref())?;
+                continue_equilibria(&mut **m, energy, &a.param, &search, &options).map_err(failure)?
+            }
+        })
+    })?;
     let info = m.info();
     if !a.model.json {
         outln!(

@@ -8,8 +8,8 @@ use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::forcing::{self, ForcingError};
 use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
-use sleigh::{overrides, source};
-use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation_from};
+use sleigh::{overrides, progress, source};
+use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
     OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
 };
@@ -132,10 +132,14 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
         )));
     }
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let options = OrbitContinuationOptions::default()
+    let mut options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
         .with_range(range.0, range.1);
-    let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+    let branch = progress::observed("continue-orbit", a.quiet, |observer| {
+        options.continuation.observer = observer;
+        continue_orbit(&mut *model, &guess, &a.param, &options)
+    })
+    .map_err(failure)?;
     let r = ContinueOrbitReport::new(&branch);
     if !a.model.json {
         outln!(
@@ -210,18 +214,25 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         }
     }
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let options = OrbitContinuationOptions::default()
+    let mut options = OrbitContinuationOptions::default()
         .with_orbit(orbit.clone())
         .with_range(range.0, range.1);
-    let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
-    let Some(start) = branch.special(wanted).next() else {
-        return Err(Failure::Numerical(format!(
-            "no {} point on the branch in {} over [{}, {}]: nothing to follow",
-            a.kind, a.param, range.0, range.1
-        )));
-    };
-    let curve_options = CurveOptions::default().with_orbit(orbit).with_ranges(range, range2);
-    let curve = continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options).map_err(failure)?;
+    let mut curve_options = CurveOptions::default().with_orbit(orbit).with_ranges(range, range2);
+    // One progress line for both runs: the branch, then the curve from its special point.
+    let (start, curve) = progress::observed("continue-bifurcation", a.quiet, |observer| {
+        options.continuation.observer = observer.clone();
+        curve_options.continuation.observer = observer;
+        let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+        let Some(start) = branch.special(wanted).next() else {
+            return Err(Failure::Numerical(format!(
+                "no {} point on the branch in {} over [{}, {}]: nothing to follow",
+                a.kind, a.param, range.0, range.1
+            )));
+        };
+        let curve =
+            continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options).map_err(failure)?;
+        Ok((start.clone(), curve))
+    })?;
     let r = ContinueBifurcationReport::new(&curve);
     if !a.model.json {
         outln!(

@@ -5,9 +5,9 @@ use super::context::{Context, ReproduceError, csv};
 use super::study::{Ours, Printed, Reason};
 use crate::figures::{Figure, Marker, RefLine, Series, branch};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
-use sleigh_analysis::equilibria::branch::{EquilibriumBranch, FamilyOptions, continue_equilibrium};
-use sleigh_analysis::equilibria::equilibrium::polish_equilibrium;
-use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
+use sleigh_analysis::equilibria::polish_equilibrium;
+use sleigh_analysis::equilibria::{EquilibriumBranch, FamilyOptions, continue_equilibrium};
+use sleigh_analysis::equilibria::{SearchOptions, find_equilibria};
 use sleigh_generated::Model;
 use std::fmt::Write;
 

@@ -8,9 +8,9 @@ use super::equilibria::buckled_locus;
 use super::study::{Ours, Printed, Reason};
 use crate::figures::{Figure, Legend, Marker, Panels, RefLine, Series, Style, branch as stability_branch};
 use crate::models::two_link_sleigh::TwoLinkSleigh;
-use sleigh_analysis::equilibria::search::{SearchOptions, find_equilibria};
+use sleigh_analysis::equilibria::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
-use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation_from};
+use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
     Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, OrbitSpecialPoint,
     SummaryOptions, continue_orbit_from, find_orbit, orbit_path, summarize,

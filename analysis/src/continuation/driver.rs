@@ -13,7 +13,7 @@ use super::events::{TestKind, crossings};
 use super::fold::refine_fold;
 use super::hooks::ProblemLocation;
 use super::locate::locate;
-use super::options::{Bound, ContinuationOptions, Direction};
+use super::options::{Bound, ContinuationOptions, Direction, RunEvent};
 use super::point::{PointState, evaluate_point};
 use super::predictor::curvature;
 use super::problem::ContinuationProblem;
@@ -379,12 +379,14 @@ fn run_side<P: ContinuationProblem + ?Sized>(
             options.detect_branch_points,
         ) {
             specials.push(special_point(problem, &cur, &next, s_next, kind, arclength, options, p));
+            options.observer.tell(RunEvent::Special);
         }
         if let Some(message) = problem.ends_before(&next.y) {
             break EndReason::ProblemEnd { message };
         }
         arclength += s_next;
         points.push(to_branch_point(problem, &next, arclength, p));
+        options.observer.tell(RunEvent::Point);
         let closed =
             end.is_none() && options.detect_loops && points.len() >= 3 && passes(&cur.y, &next.y, &start_y) && {
                 let c: f64 = next.tangent.iter().zip(&start_t).map(|(a, b)| a * b).sum();

@@ -9,7 +9,7 @@
 //!
 //! For a fold, `phi = t_p` vanishes linearly in `s` while the parameter has an extremum there:
 //! an error `ds` in `s` is an error `O(ds^2)` in the parameter. Folds are then polished by the
-//! minimally augmented system ([`super::fold`]).
+//! minimally augmented system ([`fold`](crate::continuation::fold_test)).
 
 use super::corrector::correct;
 use super::events::TestKind;

@@ -16,7 +16,7 @@
 //!   the curvature `kappa ~ (t - t_prev)/ds_prev` estimated from the previous point (Euler at a
 //!   start).
 //! - corrector ([`corrector`]): Newton on `[H(y); t^T (y - y_pred)] = 0`, regular at folds.
-//! - step control ([`step`], [`driver`]): the step grows by `step_growth` after a fast
+//! - step control ([`step`], [`driver`](continue_branch)): the step grows by `step_growth` after a fast
 //!   corrector, halves after a rejected step (corrector failure, excessive correction or tangent
 //!   turn), and the side ends with "step size underflow" below `min_step`; a step crossing a
 //!   parameter bound (or a bound of another component, [`Bound`]) is replaced by a corrected
@@ -24,12 +24,12 @@
 //! - events ([`events`]): between consecutive points, sign changes of the fold test `t_p` (the
 //!   parameter component of the tangent), of the branch-point test `det [dH/dy; t^T]`, and of
 //!   the problem's test functions, with the problem's optional ways of locating them
-//!   ([`hooks`]).
+//!   ([`hooks`](TestLevel)).
 //! - location ([`locate`]): the zero of the test function on the arclength of the step, by the
 //!   Illinois method, every trial point re-corrected onto the branch; folds are then polished
-//!   by Newton on the minimally augmented system `[H; g] = 0` ([`fold`]), where `g` is the
+//!   by Newton on the minimally augmented system `[H; g] = 0` ([`fold`](fold_test)), where `g` is the
 //!   bordered-determinant test of singularity of `dH/dx`.
-//! - output ([`branch`]): points (state, tangent, stability from the problem), special points
+//! - output ([`branch`](Branch)): points (state, tangent, stability from the problem), special points
 //!   labelled LP, BP, EP or with the problem's labels, each with its parameter, state, residual
 //!   and test value, and the reason each side ended (range end, maximum points, step underflow,
 //!   closed loop, failure). Partial results are always kept.
@@ -65,18 +65,18 @@
 //! # }
 //! ```
 
-pub mod branch;
+mod branch;
 pub mod corrector;
-pub mod driver;
-pub mod error;
+mod driver;
+mod error;
 pub mod events;
-pub mod fold;
-pub mod hooks;
+pub(crate) mod fold;
+mod hooks;
 pub mod locate;
-pub mod options;
+mod options;
 pub mod point;
 pub mod predictor;
-pub mod problem;
+mod problem;
 pub mod step;
 pub mod tangent;
 
@@ -85,5 +85,5 @@ pub use driver::continue_branch;
 pub use error::ContinuationError;
 pub use fold::{FoldBorders, FoldTest, fold_borders, fold_test};
 pub use hooks::{ProblemLocation, TestLevel};
-pub use options::{Bound, ContinuationOptions, Direction};
+pub use options::{Bound, ContinuationOptions, Direction, Observer, RunEvent};
 pub use problem::{ContinuationProblem, ProblemError, Stability};

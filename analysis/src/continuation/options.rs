@@ -1,6 +1,8 @@
 //! Settings of a continuation run.
 
 use crate::newton::NewtonOptions;
+use std::fmt;
+use std::sync::Arc;
 
 /// Which way to go from the start point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -24,6 +26,55 @@ pub struct Bound {
     pub max: f64,
     /// How the range end names it (`"parameter 2"`).
     pub name: String,
+}
+
+/// What the run tells an [`Observer`] as it goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunEvent {
+    /// A point was accepted on the branch.
+    Point,
+    /// A special point was detected (and located) in the last step.
+    Special,
+}
+
+/// A callback told of every accepted point and special point of a run, as it happens: for a
+/// progress display (the command line's, on a terminal). The default tells no one.
+#[derive(Clone, Default)]
+pub struct Observer(Option<Arc<dyn Fn(RunEvent) + Send + Sync>>);
+
+impl Observer {
+    /// An observer that calls `tell` with each event.
+    pub fn new(tell: impl Fn(RunEvent) + Send + Sync + 'static) -> Self {
+        Observer(Some(Arc::new(tell)))
+    }
+
+    pub(crate) fn tell(&self, event: RunEvent) {
+        if let Some(tell) = &self.0 {
+            tell(event)
+        }
+    }
+}
+
+impl fmt::Debug for Observer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(if self.0.is_some() {
+            "Observer(..)"
+        } else {
+            "Observer(none)"
+        })
+    }
+}
+
+// Options compare equal when they tell the same callback (or none): a closure has no value to
+// compare.
+impl PartialEq for Observer {
+    fn eq(&self, other: &Self) -> bool {
+        match (&self.0, &other.0) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        }
+    }
 }
 
 /// Step control, limits and location settings of [`super::continue_branch`].
@@ -62,12 +113,14 @@ pub struct ContinuationOptions {
     pub max_location_evaluations: usize,
     /// Detect folds (sign changes of the parameter component of the tangent).
     pub detect_folds: bool,
-    /// Polish located folds with the minimally augmented system (see [`super::fold`]).
+    /// Polish located folds with the minimally augmented system (see [`fold`](crate::continuation::fold_test)).
     pub refine_folds: bool,
     /// Detect branch points (sign changes of `det [dH/dy; t^T]`).
     pub detect_branch_points: bool,
     /// End a run that comes back to its start point (a closed branch).
     pub detect_loops: bool,
+    /// Told of each accepted point and special point (progress).
+    pub observer: Observer,
 }
 
 impl Default for ContinuationOptions {
@@ -92,6 +145,7 @@ impl Default for ContinuationOptions {
             refine_folds: true,
             detect_branch_points: true,
             detect_loops: true,
+            observer: Observer::default(),
         }
     }
 }

@@ -103,7 +103,7 @@ pub trait ContinuationProblem {
     }
 
     /// The level of an unknown on which test function `i` vanishes, if there is one (see
-    /// [`super::hooks`]).
+    /// [`hooks`](crate::continuation::TestLevel)).
     fn test_level(&self, _i: usize) -> Option<TestLevel> {
         None
     }

@@ -16,7 +16,7 @@
 //! At a solution `mu = 0`: dotting the first equation with `grad E` gives
 //! `mu |grad E|^2 = 0`. This holds for any vector field `a(xi)` in place of `grad E` with
 //! `a . grad E != 0`, so the computed equilibria satisfy `rhs = 0` exactly (to Newton's
-//! tolerance) even though `grad E` is a finite difference ([`energy`], accurate to about
+//! tolerance) even though `grad E` is a finite difference ([`energy`](energy_gradient), accurate to about
 //! `1e-12` relative). The Jacobian `[[J, grad E], [grad E^T, 0]]` is regular exactly when the
 //! restricted Jacobian below is.
 //!
@@ -24,11 +24,11 @@
 //!
 //! `grad E^T J = 0` at an equilibrium, so `J` maps into `ker grad E^T`; with an orthonormal
 //! basis `Q` of it (one Householder reflector), the `n - 1` eigenvalues of `Q^T J Q` are the
-//! restricted ones (the trivial zero of the family direction removed) ([`stability`]). Stable:
+//! restricted ones (the trivial zero of the family direction removed) ([`stability`](classify)). Stable:
 //! every real part below `-tol`; the nonholonomic sleigh has such asymptotically stable motions
 //! without any damping.
 //!
-//! # The search ([`search`], [`starts`])
+//! # The search ([`search`](find_equilibria), [`starts`])
 //!
 //! Newton (damped) on the unfolded system from a deterministic set of starts covering the
 //! energy surface: a grid of each shape variable over its interval (default `[-pi, pi]`, 13
@@ -40,7 +40,7 @@
 //! and gives the 10 equilibria of the box (2 straight, 8 buckled); 8 more with the spring
 //! wound past a half turn (`delta = +-(2 pi - delta*)`) exist outside it.
 //!
-//! # Families ([`family`], [`branch`])
+//! # Families ([`family`](EquilibriumFamily), [`branch`](continue_equilibria))
 //!
 //! `y = (xi, mu, p)` with `p` a model parameter at fixed energy or the energy itself, followed
 //! by [`crate::continuation`]. Folds (LP) of this system are exactly where two equilibria of the
@@ -49,13 +49,13 @@
 //! are listed, and Hopf points of the restricted spectrum are located with the test function
 //! `prod_(i<j) (lambda_i + lambda_j)`.
 
-pub mod branch;
-pub mod energy;
-pub mod equilibrium;
-pub mod error;
-pub mod family;
-pub mod search;
-pub mod stability;
+pub(crate) mod branch;
+mod energy;
+mod equilibrium;
+mod error;
+mod family;
+mod search;
+mod stability;
 pub mod starts;
 pub mod system;
 
@@ -66,6 +66,6 @@ pub use branch::{
 pub use energy::{energy_gradient, energy_hessian};
 pub use equilibrium::{Equilibrium, describe, polish_equilibrium};
 pub use error::EquilibriumError;
-pub use family::{EquilibriumFamily, FamilyParameter};
+pub use family::{ENERGY, EquilibriumFamily, FamilyParameter};
 pub use search::{SearchOptions, SearchReport, find_equilibria};
 pub use stability::{StabilityKind, classify, hopf_test, restricted_eigenvalues};

@@ -2,28 +2,28 @@
 //! checked wrappers over faer on row-major slices, the layout of the [`sleigh_generated::Model`]
 //! contract.
 //!
-//! - [`lu`]: `P A = L U` with partial pivoting, a Hager-Higham estimate of the reciprocal
+//! - [`lu`](Lu): `P A = L U` with partial pivoting, a Hager-Higham estimate of the reciprocal
 //!   condition number, and the determinant as sign and logarithm; singular systems are refused
 //!   with the estimate rather than solved into garbage.
-//! - [`eigen`](mod@eigen): eigenvalues (and unit right eigenvectors) of a real matrix by the real Schur
+//! - [`eigen`](fn@eigen): eigenvalues (and unit right eigenvectors) of a real matrix by the real Schur
 //!   form, sorted deterministically (decreasing real part, then decreasing imaginary part).
 //! - [`francis`]: eigenvalues alone of small matrices (up to 12 x 12) by Hessenberg reduction
 //!   and the Francis double-shift iteration on the stack, several times faster than the general
 //!   routine at these sizes.
-//! - [`householder`]: orthonormal bases of `ker v^T` and `span v` for one row `v^T` (one
+//! - [`householder`](null_space_of_row): orthonormal bases of `ker v^T` and `span v` for one row `v^T` (one
 //!   reflector), used to restrict Jacobians to an energy level.
-//! - [`kernel`]: an orthonormal kernel basis of a wide matrix from the QR decomposition of its
+//! - [`kernel`](kernel_of_wide): an orthonormal kernel basis of a wide matrix from the QR decomposition of its
 //!   transpose, used for the first tangent of a continuation.
 //!
 //! Every input is checked for size and finiteness (faer asserts on sizes, and iterates on NaN),
 //! and every faer failure is mapped to [`LinalgError`], which implements `std::error::Error`.
 
-pub mod eigen;
-pub mod error;
+mod eigen;
+pub(crate) mod error;
 pub mod francis;
-pub mod householder;
-pub mod kernel;
-pub mod lu;
+mod householder;
+mod kernel;
+mod lu;
 
 pub use eigen::{EigenDecomposition, eigen, eigen_order, eigenvalues};
 pub use error::LinalgError;

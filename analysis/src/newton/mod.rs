@@ -23,11 +23,11 @@
 //! [`bracket::illinois`] finds a scalar root in a sign-change bracket (used to locate special
 //! points of a continuation and to put a search start on an energy level).
 
-pub mod bracket;
-pub mod error;
-pub mod options;
-pub mod solution;
-pub mod solve;
+mod bracket;
+mod error;
+mod options;
+mod solution;
+mod solve;
 
 pub use bracket::{BracketRoot, illinois};
 pub use error::{NewtonError, NewtonFailure};

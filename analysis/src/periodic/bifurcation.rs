@@ -113,16 +113,6 @@ pub fn closest_multiplier(multipliers: &[(f64, f64)], target: f64) -> Option<((f
         .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
-/// The Neimark-Sacker angle `arg mu` (in `(0, pi)`) of the complex pair closest to the unit
-/// circle, if any.
-pub fn ns_angle(multipliers: &[(f64, f64)]) -> Option<f64> {
-    multipliers
-        .iter()
-        .filter(|m| m.1 > 0.0)
-        .min_by(|a, b| (a.0.hypot(a.1) - 1.0).abs().total_cmp(&(b.0.hypot(b.1) - 1.0).abs()))
-        .map(|m| m.1.atan2(m.0))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

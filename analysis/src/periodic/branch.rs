@@ -155,7 +155,7 @@ pub struct OrbitBranchPoint {
     /// `(re, im)`, by decreasing modulus.
     pub multipliers: Vec<(f64, f64)>,
     pub stable: bool,
-    /// Relative and absolute Liouville defects (see [`super::floquet`](mod@super::floquet)).
+    /// Relative and absolute Liouville defects (see [`floquet`](fn@crate::periodic::floquet)).
     pub liouville_defect: f64,
     pub liouville_defect_absolute: f64,
     /// Signed pseudo-arclength from the start orbit.
@@ -375,9 +375,9 @@ fn follow<M: Model + ?Sized>(
             let attempt = match kind {
                 OrbitSpecialKind::LP | OrbitSpecialKind::PD => {
                     let ext = if kind == OrbitSpecialKind::LP {
-                        ExtendedKind::Fold
+                        ExtendedKind::LP
                     } else {
-                        ExtendedKind::Flip
+                        ExtendedKind::PD
                     };
                     Some(locate_extended(&mut problem, ya, ta, yb, tb, pa, pb, ext))
                 }

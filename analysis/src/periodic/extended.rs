@@ -46,21 +46,22 @@ use crate::continuation::ContinuationProblem;
 use crate::linalg::{Lu, eigen};
 use sleigh_generated::Model;
 
-/// Which multiplier the extended system puts on the unit circle.
+/// Which multiplier the extended system puts on the unit circle, by the AUTO label of the
+/// special point it locates (as [`OrbitSpecialKind`](super::OrbitSpecialKind)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ExtendedKind {
-    /// A multiplier +1: `G = Phi - I`.
-    Fold,
-    /// A multiplier -1: `G = Phi + I`.
-    Flip,
+    /// Fold: a multiplier +1, `G = Phi - I`.
+    LP,
+    /// Flip (period doubling): a multiplier -1, `G = Phi + I`.
+    PD,
 }
 
 impl ExtendedKind {
     /// The critical multiplier.
     pub fn multiplier(self) -> f64 {
         match self {
-            ExtendedKind::Fold => 1.0,
-            ExtendedKind::Flip => -1.0,
+            ExtendedKind::LP => 1.0,
+            ExtendedKind::PD => -1.0,
         }
     }
 }
@@ -160,7 +161,7 @@ fn critical_matrix(jac: &[f64], n: usize, m1: usize, kind: ExtendedKind) -> Vec<
     let mut g = vec![0.0; n * n];
     for i in 0..n {
         g[i * n..(i + 1) * n].copy_from_slice(&jac[i * m1..i * m1 + n]);
-        if kind == ExtendedKind::Flip {
+        if kind == ExtendedKind::PD {
             // (Phi - I) + 2 I = Phi + I
             g[i * n + i] += 2.0;
         }

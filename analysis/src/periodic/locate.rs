@@ -147,8 +147,8 @@ pub fn locate_extended<M: Model + ?Sized>(
     kind: ExtendedKind,
 ) -> Result<Located, OrbitError> {
     let theta = match kind {
-        ExtendedKind::Fold => hermite_turn(a, t_a, b, t_b, a.len() - 1),
-        ExtendedKind::Flip => secant_zero(psi_a, psi_b),
+        ExtendedKind::LP => hermite_turn(a, t_a, b, t_b, a.len() - 1),
+        ExtendedKind::PD => secant_zero(psi_a, psi_b),
     };
     let before = problem.evaluations;
     let start = hermite(a, t_a, b, t_b, theta);
@@ -169,7 +169,7 @@ pub fn locate_extended<M: Model + ?Sized>(
 }
 
 /// An NS point between `a` (tangent `t_a`) and `b` (tangent `t_b`), where `psi_NS` goes from
-/// `psi_a` to `psi_b`, by the extended system of [`super::neimark_sacker`] from the Hermite
+/// `psi_a` to `psi_b`, by the extended system of [`neimark_sacker`](crate::periodic::refine_neimark_sacker) from the Hermite
 /// point at the secant zero of the test.
 #[allow(clippy::too_many_arguments)]
 pub fn locate_neimark_sacker<M: Model + ?Sized>(

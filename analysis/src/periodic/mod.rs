@@ -4,29 +4,29 @@
 //! # The mathematics
 //!
 //! A `K T`-periodic orbit (`T = 2 pi / Omega`, `K >= 1`) is a fixed point of the stroboscopic
-//! map `P: xi(t0) -> xi(t0 + K T)` ([`stroboscopic`]). The forcing fixes the phase, so there is
+//! map `P: xi(t0) -> xi(t0 + K T)` ([`stroboscopic`](Stroboscopic)). The forcing fixes the phase, so there is
 //! no appended oscillator, no phase condition and no trivial multiplier.
 //!
-//! - Shooting ([`shooting`]): Newton on `P(x) - x = 0` with Jacobian `Phi - I`, `Phi` the
+//! - Shooting ([`shooting`](find_orbit)): Newton on `P(x) - x = 0` with Jacobian `Phi - I`, `Phi` the
 //!   monodromy from the variational equations on the steps of the state (the exact derivative
 //!   of the numerical map, hence quadratic convergence). Multiple shooting over `M` segments
-//!   ([`multiple`]) for strongly contracting or expanding orbits.
-//! - Floquet multipliers ([`floquet`](mod@floquet)): the eigenvalues `mu_i` of `Phi`; stable when every
+//!   ([`multiple`](find_orbit_multiple)) for strongly contracting or expanding orbits.
+//! - Floquet multipliers ([`floquet`](fn@floquet)): the eigenvalues `mu_i` of `Phi`; stable when every
 //!   `|mu_i| < 1`. Every result carries the Liouville defect
 //!   `|det Phi exp(-int tr J) - 1|` and a warning when `max |mu| / min |mu|` is too large for
 //!   single shooting.
-//! - Continuation ([`problem`], [`branch`]): `H(x, p) = P(x; p) - x` followed by
+//! - Continuation ([`problem`](OrbitProblem), [`branch`](continue_orbit)): `H(x, p) = P(x; p) - x` followed by
 //!   pseudo-arclength continuation in any parameter, the forcing frequency included (its
-//!   period change handled exactly by the chain rule, see [`stroboscopic`]).
-//! - Bifurcations ([`bifurcation`], [`extended`]): sign changes of
+//!   period change handled exactly by the chain rule, see [`stroboscopic`](Stroboscopic)).
+//! - Bifurcations ([`bifurcation`](test_values), [`extended`](refine_special)): sign changes of
 //!   `det(Phi - I)` (LP, or BP where the branch does not turn), `det(Phi + I)` (PD) and
 //!   `prod_(i<j) (mu_i mu_j - 1)` (NS, neutral saddles excluded), located by Newton on their
-//!   minimally augmented systems ([`extended`] for LP and PD, [`neimark_sacker`] for NS), on
+//!   minimally augmented systems ([`extended`](refine_special) for LP and PD, [`neimark_sacker`](refine_neimark_sacker) for NS), on
 //!   the arclength with every trial point re-corrected where those fail.
-//! - Branch switching at a flip onto the period-`2K` branch ([`switching`]), two-parameter
+//! - Branch switching at a flip onto the period-`2K` branch ([`switching`](switch_at_flip)), two-parameter
 //!   continuation of LP, PD and NS points with cusp detection on fold curves and the strong
-//!   resonances, fold-NS and flip-NS points on NS curves ([`codim2`]).
-//! - Summaries ([`summary`], [`path`]): energy range, time averages, turning rate, gait class,
+//!   resonances, fold-NS and flip-NS points on NS curves ([`codim2`](continue_bifurcation)).
+//! - Summaries ([`summary`](summarize), [`path`](reconstruct_path)): energy range, time averages, turning rate, gait class,
 //!   and the path in the plane from the reconstruction equations.
 //!
 //! # Example: the forced, damped linear oscillator
@@ -89,24 +89,24 @@
 //! # Ok::<(), sleigh_analysis::periodic::OrbitError>(())
 //! ```
 
-pub mod average;
-pub mod bifurcation;
-pub mod branch;
-pub mod codim2;
-pub mod error;
-pub mod extended;
-pub mod floquet;
-pub mod locate;
-pub mod lyapunov;
-pub mod multiple;
-pub mod neimark_sacker;
-pub mod options;
-pub mod path;
-pub mod problem;
-pub mod shooting;
-pub mod stroboscopic;
-pub mod summary;
-pub mod switching;
+mod average;
+mod bifurcation;
+mod branch;
+mod codim2;
+mod error;
+mod extended;
+mod floquet;
+mod locate;
+mod lyapunov;
+mod multiple;
+mod neimark_sacker;
+mod options;
+mod path;
+mod problem;
+mod shooting;
+mod stroboscopic;
+mod summary;
+mod switching;
 
 pub use average::settled_mean;
 pub use bifurcation::{OrbitSpecialKind, test_values};

@@ -31,7 +31,7 @@ pub struct OrbitOptions {
     /// Liouville defect above which a warning says the monodromy is inaccurate.
     pub liouville_limit: f64,
     /// Sub-intervals of the return time over which the variational equations are integrated
-    /// separately and composed (see [`super::stroboscopic`]): keeps each factor well
+    /// separately and composed (see [`stroboscopic`](crate::periodic::Stroboscopic)): keeps each factor well
     /// conditioned for strongly contracting orbits.
     pub monodromy_segments: usize,
 }

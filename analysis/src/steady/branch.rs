@@ -17,7 +17,7 @@ use sleigh_generated::Model;
 pub struct BranchOptions {
     /// The engine's settings; its parameter range is replaced by the `range` argument.
     pub continuation: ContinuationOptions,
-    /// Relative tolerance of the half planes (see [`super::spectrum`]).
+    /// Relative tolerance of the half planes (see [`spectrum`](crate::steady::Spectrum)).
     pub stability_tol: f64,
     /// Detect Hopf points and neutral saddles (up to [`super::problem::MAX_HOPF_DIM`] states).
     pub hopf: bool,

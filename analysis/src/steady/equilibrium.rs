@@ -11,7 +11,7 @@ use sleigh_generated::Model;
 pub struct SteadyOptions {
     /// Damped Newton on `rhs(0, x) = 0`.
     pub newton: NewtonOptions,
-    /// Relative tolerance of the half planes (see [`super::spectrum`]).
+    /// Relative tolerance of the half planes (see [`spectrum`](crate::steady::Spectrum)).
     pub stability_tol: f64,
 }
 

@@ -8,7 +8,7 @@
 //!
 //! The zero is polished by Newton on `[H(y); g(y)] = 0`, `n + 1` equations in `y = (x, p)`,
 //! where `g` is the bordered test of singularity of `M = 2J (.) I` (as for folds in
-//! [`crate::continuation::fold`]): `[M b; c^T 0] [v; g] = [0; 1]`, `[M b; c^T 0]^T [w; g] =
+//! [`fold`](crate::continuation::fold_test)): `[M b; c^T 0] [v; g] = [0; 1]`, `[M b; c^T 0]^T [w; g] =
 //! [0; 1]`, so `g = det M / det [M b; c^T 0]`, regular where `M` has a one-dimensional kernel.
 //! The borders are the kernel vectors at the located point: `c = u_1 ^ u_2` for a real basis
 //! `u_1, u_2` of the critical invariant plane of `J` (`Re q`, `Im q` for a Hopf pair),

@@ -8,13 +8,13 @@
 //! right-hand side is compared at a few times first ([`autonomy`]), and a time-dependent one is
 //! refused with the advice to set the forcing amplitude to zero.
 //!
-//! # One equilibrium ([`equilibrium`], [`spectrum`])
+//! # One equilibrium ([`equilibrium`](find_equilibrium), [`spectrum`](Spectrum))
 //!
 //! Damped Newton on `rhs(0, x) = 0` with the model's analytic Jacobian `J`; the equilibrium's
 //! class (stable node or focus, saddle, unstable node or focus, non-hyperbolic) and the number
 //! of eigenvalues of `J` in each half plane and on the axis.
 //!
-//! # Branches ([`problem`], [`branch`])
+//! # Branches ([`problem`], [`branch`](continue_steady))
 //!
 //! `y = (x, p)` with `H(y) = rhs(x; p)`, followed by [`crate::continuation`]. Its test
 //! functions, none of which depends on which eigenvalue is nearest the axis:
@@ -36,13 +36,13 @@
 
 pub mod autonomy;
 pub mod bialternate;
-pub mod branch;
-pub mod equilibrium;
-pub mod error;
+mod branch;
+mod equilibrium;
+mod error;
 pub mod hopf;
 pub mod lyapunov;
 pub mod problem;
-pub mod spectrum;
+mod spectrum;
 
 pub use branch::{
     BranchOptions, HopfData, SteadyBranch, SteadyPoint, SteadySpecialKind, SteadySpecialPoint, continue_steady,

@@ -1,8 +1,9 @@
 //! Hand-written forced test models for the periodic-orbit tests, every trait method analytic,
-//! built from a small vector-field description ([`Field`]) with `N = I`.
+//! built from a small vector-field description ([`Field`]) through the public adapter [`Ode`].
 #![allow(dead_code)]
 
-use sleigh_generated::{Model, ModelInfo, Parts};
+use sleigh_analysis::ode::Ode;
+use std::sync::Arc;
 
 /// A vector field `x' = F(t, x; p)` with its derivatives, written out by hand.
 pub trait Field: Send + Sync {
@@ -13,103 +14,29 @@ pub trait Field: Send + Sync {
     fn jac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]);
     /// `dF/dp`, `dim x nparams` row-major.
     fn pjac(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]);
-    /// The explicitly time-dependent part of `F`.
-    fn forcing(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]);
     fn energy(&self, p: &[f64], x: &[f64]) -> f64;
     fn power(&self, p: &[f64], t: f64, x: &[f64]) -> f64;
 }
 
-/// A [`Field`] as a [`Model`].
-pub struct Simple<F: Field> {
-    info: ModelInfo,
-    p: Vec<f64>,
-    parts: Parts,
-    pub field: F,
-}
-
-impl<F: Field> Simple<F> {
-    pub fn new(field: F, values: &[f64]) -> Self {
-        assert_eq!(values.len(), field.params().len());
-        let info = ModelInfo {
-            name: field.name().into(),
-            description: format!("test model {}", field.name()),
-            state_names: field.states().iter().map(|s| s.to_string()).collect(),
-            velocity_indices: vec![],
-            parameter_names: field.params().iter().map(|s| s.to_string()).collect(),
-            parameter_defaults: values.to_vec(),
-            parameter_docs: field.params().iter().map(|s| format!("parameter {s}")).collect(),
-            group_names: vec![],
-            output_names: vec![],
-            // The test fields that are forced call their forcing frequency Omega.
-            forcing_frequency: field.params().contains(&"Omega").then(|| "Omega".into()),
-            spec_hash: "test".into(),
-            ..ModelInfo::default()
-        };
-        Simple {
-            info,
-            p: values.to_vec(),
-            parts: Parts::ALL,
-            field,
-        }
+/// A [`Field`] as the public adapter [`Ode`], every derivative analytic. The test fields that
+/// are forced call their forcing frequency Omega.
+pub fn ode<F: Field + 'static>(field: F, values: &[f64]) -> Ode {
+    assert_eq!(values.len(), field.params().len());
+    let parameters: Vec<(&str, f64)> = field.params().iter().copied().zip(values.iter().copied()).collect();
+    let (name, states, forced) = (field.name(), field.states(), field.params().contains(&"Omega"));
+    let field = Arc::new(field);
+    let (f1, f2, f3, f4) = (field.clone(), field.clone(), field.clone(), field.clone());
+    let ode = Ode::new(name, states, &parameters, move |t, x, p, out| field.rhs(p, t, x, out))
+        .expect("the test fields have unique names")
+        .with_jacobian(move |t, x, p, out| f1.jac(p, t, x, out))
+        .with_parameter_jacobian(move |t, x, p, out| f2.pjac(p, t, x, out))
+        .with_energy(move |x, p| f3.energy(p, x))
+        .with_power(move |t, x, p| f4.power(p, t, x));
+    if forced {
+        ode.with_forcing_frequency("Omega").expect("Omega is a parameter")
+    } else {
+        ode
     }
-}
-
-impl<F: Field> Model for Simple<F> {
-    fn info(&self) -> &ModelInfo {
-        &self.info
-    }
-    fn params(&self) -> &[f64] {
-        &self.p
-    }
-    fn set_params(&mut self, values: &[f64]) {
-        self.p.copy_from_slice(values)
-    }
-    fn parts(&self) -> Parts {
-        self.parts
-    }
-    fn set_parts(&mut self, parts: Parts) {
-        self.parts = parts
-    }
-    fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
-        let n = state.len();
-        out[..n * n].fill(0.0);
-        for i in 0..n {
-            out[i * n + i] = 1.0;
-        }
-    }
-    fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
-        let n = state.len();
-        let mut f = vec![0.0; n];
-        self.field.rhs(&self.p, 0.0, state, out);
-        self.field.forcing(&self.p, 0.0, state, &mut f);
-        for (o, fi) in out.iter_mut().zip(&f) {
-            *o -= fi;
-        }
-    }
-    fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]) {
-        self.field.forcing(&self.p, t, state, out)
-    }
-    fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
-        self.field.rhs(&self.p, t, state, out)
-    }
-    fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
-        self.field.jac(&self.p, t, state, out)
-    }
-    fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
-        self.field.rhs(&self.p, t, state, rhs);
-        self.field.jac(&self.p, t, state, jac);
-    }
-    fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
-        self.field.pjac(&self.p, t, state, out)
-    }
-    fn energy(&self, state: &[f64]) -> f64 {
-        self.field.energy(&self.p, state)
-    }
-    fn power(&self, t: f64, state: &[f64]) -> f64 {
-        self.field.power(&self.p, t, state)
-    }
-    fn group_rates(&self, _state: &[f64], _group: &[f64], _out: &mut [f64]) {}
-    fn outputs(&self, _state: &[f64], _group: &[f64], _out: &mut [f64]) {}
 }
 
 /// `x'' + c x' + k x = A cos(Omega t)`, state `(x, v)`, parameters `(c, k, A, Omega)`.
@@ -138,10 +65,6 @@ impl Field for Oscillator {
         out[5] = -x[0];
         out[6] = (p[3] * t).cos();
         out[7] = -p[2] * t * (p[3] * t).sin();
-    }
-    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
-        out[0] = 0.0;
-        out[1] = p[2] * (p[3] * t).cos();
     }
     fn energy(&self, p: &[f64], x: &[f64]) -> f64 {
         0.5 * x[1] * x[1] + 0.5 * p[1] * x[0] * x[0]
@@ -223,10 +146,6 @@ impl Field for Duffing {
         out[8] = (p[4] * t).cos();
         out[9] = -p[3] * t * (p[4] * t).sin();
     }
-    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
-        out[0] = 0.0;
-        out[1] = p[3] * (p[4] * t).cos();
-    }
     fn energy(&self, p: &[f64], x: &[f64]) -> f64 {
         0.5 * x[1] * x[1] + 0.5 * p[1] * x[0] * x[0] + 0.25 * p[2] * x[0].powi(4)
     }
@@ -285,12 +204,6 @@ impl Field for MathieuPair {
         out[3 * np + 6] = co;
         out[3 * np + 7] = -p[6] * t * si;
     }
-    fn forcing(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
-        let co = (p[7] * t).cos();
-        out.fill(0.0);
-        out[1] = -p[2] * co * x[0];
-        out[3] = p[6] * co;
-    }
     fn energy(&self, p: &[f64], x: &[f64]) -> f64 {
         0.5 * x[1] * x[1]
             + 0.5 * p[1] * x[0] * x[0]
@@ -331,10 +244,6 @@ impl Field for Saddle {
         out[2] = -x[1];
         out[3] = t * (p[1] * t).cos();
     }
-    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
-        out[0] = (p[1] * t).cos();
-        out[1] = (p[1] * t).sin();
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         0.5 * (x[0] * x[0] + x[1] * x[1])
     }
@@ -374,9 +283,6 @@ impl Field for Bounded {
         out[0] = if ok { (p[1] * t).cos() } else { f64::NAN };
         out[1] = if ok { -p[0] * t * (p[1] * t).sin() } else { f64::NAN };
     }
-    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
-        out[0] = p[0] * (p[1] * t).cos();
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         0.5 * x[0] * x[0]
     }
@@ -407,9 +313,6 @@ impl Field for Blowup {
     }
     fn pjac(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
         out[0] = -0.1 * t * (p[0] * t).sin();
-    }
-    fn forcing(&self, p: &[f64], t: f64, _x: &[f64], out: &mut [f64]) {
-        out[0] = 0.1 * (p[0] * t).cos();
     }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         0.5 * x[0] * x[0]
@@ -499,9 +402,6 @@ impl Field for NormalFormNs {
         let (d1, d2) = (df[0] * dxi1, df[2] * dxi1);
         out[4] = d1 + 2.0 * u[1] * f[1] + 2.0 * alpha * u[1] * d2;
         out[10] = d2;
-    }
-    fn forcing(&self, _p: &[f64], _t: f64, _u: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
     }
     fn energy(&self, _p: &[f64], u: &[f64]) -> f64 {
         0.5 * (u[0] * u[0] + u[1] * u[1])

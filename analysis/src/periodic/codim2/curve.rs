@@ -106,7 +106,7 @@ pub struct CurvePoint {
     /// `cos theta` of the critical pair `e^(+-i theta)` (NS curves).
     pub kappa: Option<f64>,
     /// The first Lyapunov coefficient `d` of the NS point (NS curves; see
-    /// [`crate::periodic::lyapunov`]): negative where the torus born there attracts.
+    /// [`lyapunov`](crate::periodic::ns_lyapunov_coefficient)): negative where the torus born there attracts.
     pub first_lyapunov: Option<f64>,
 }
 

@@ -99,8 +99,8 @@ impl CurveKind {
     /// The minimally augmented system of a fold or flip.
     pub(crate) fn extended(self) -> Option<ExtendedKind> {
         match self {
-            CurveKind::LP => Some(ExtendedKind::Fold),
-            CurveKind::PD => Some(ExtendedKind::Flip),
+            CurveKind::LP => Some(ExtendedKind::LP),
+            CurveKind::PD => Some(ExtendedKind::PD),
             CurveKind::NS => None,
         }
     }

@@ -122,8 +122,8 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         let n = self.n;
         let kind = *self.kind.tests().get(i)?;
         let critical = match kind {
-            CurveSpecialKind::R1 => ExtendedKind::Fold,
-            CurveSpecialKind::R2 => ExtendedKind::Flip,
+            CurveSpecialKind::R1 => ExtendedKind::LP,
+            CurveSpecialKind::R2 => ExtendedKind::PD,
             _ => return None,
         };
         if self.kind != CurveKind::NS {
@@ -144,7 +144,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
                 let note = format!(
                     "the {} system with w^T v = 0 (a double multiplier {level:+}) from the cubic estimate of the \
                      step: {iterations} Newton iterations",
-                    if critical == ExtendedKind::Fold { "fold" } else { "flip" }
+                    if critical == ExtendedKind::LP { "fold" } else { "flip" }
                 );
                 ProblemLocation {
                     y,

@@ -287,7 +287,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                         let (borders, kind) = (self.borders.clone(), self.kind.extended());
                         let kind = kind.ok_or_else(|| ProblemError::new("internal: not a fold or flip curve"))?;
                         // The quadratic coefficient needs the Jacobian's directional difference.
-                        let fold = kind == ExtendedKind::Fold;
+                        let fold = kind == ExtendedKind::LP;
                         let e = extended_eval(self, y, kind, &borders, fold).map_err(problem_error)?;
                         (e.quadratic.unwrap_or(f64::NAN), e.wv)
                     }
