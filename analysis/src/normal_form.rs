@@ -26,6 +26,7 @@
 //!     B(q, conj q) = B(a, a) + B(b, b),      B(q, q) = B(a, a) - B(b, b) + 2 i B(a, b).
 //! ```
 
+use crate::linalg::dense;
 use crate::linalg::{LinalgError, Lu, eigen};
 
 /// A complex number `(re, im)`.
@@ -51,16 +52,6 @@ fn inner(p: &[Complex], v: &[Complex]) -> Complex {
 fn apply(m: &[f64], v: &[f64]) -> Vec<f64> {
     let n = v.len();
     (0..n).map(|i| (0..n).map(|j| m[i * n + j] * v[j]).sum()).collect()
-}
-
-fn transpose(a: &[f64], n: usize) -> Vec<f64> {
-    let mut t = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            t[j * n + i] = a[i * n + j];
-        }
-    }
-    t
 }
 
 /// The critical eigenvectors: `A q = lambda q` (`Im lambda >= 0`, `|q| = 1`) and
@@ -90,7 +81,7 @@ pub fn critical_pair(a: &[f64], n: usize, target: Complex) -> Result<CriticalPai
     } else {
         (conj(lambda), q.into_iter().map(conj).collect())
     };
-    let (_, p0) = nearest(&transpose(a, n), n, conj(lambda))?;
+    let (_, p0) = nearest(&dense::transpose(a, n), n, conj(lambda))?;
     let s = inner(&p0, &q);
     let cs = conj(s);
     let d = cs.0 * cs.0 + cs.1 * cs.1;

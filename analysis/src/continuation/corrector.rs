@@ -7,6 +7,7 @@
 //! `level = p_b` it lands on a given parameter value (the end of the range).
 
 use super::problem::ContinuationProblem;
+use crate::linalg::dense;
 use crate::newton::{NewtonError, NewtonOptions, NewtonSolution, solve};
 
 /// Solve `[H(y); c . y - level] = 0` by Newton from `start`.
@@ -27,7 +28,7 @@ pub fn correct<P: ContinuationProblem + ?Sized>(
             }
             None => problem.residual(y, &mut f[..m])?,
         }
-        f[m] = y.iter().zip(c).map(|(a, b)| a * b).sum::<f64>() - level;
+        f[m] = dense::dot(y, c) - level;
         Ok::<(), super::problem::ProblemError>(())
     };
     solve(eval, start, options)

@@ -19,6 +19,7 @@ use super::predictor::curvature;
 use super::problem::ContinuationProblem;
 use super::step::step;
 use super::tangent::initial_tangent;
+use crate::linalg::dense;
 use crate::newton::{NewtonError, NewtonOptions, NewtonSolution};
 
 /// Follow the branch of `H(y) = 0` through (a point near) `y0`.
@@ -257,7 +258,7 @@ fn start_point<P: ContinuationProblem + ?Sized>(
                 .map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
             let (t, _) =
                 initial_tangent(&jac, m1, p).map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
-            let level: f64 = t.iter().zip(y0).map(|(a, b)| a * b).sum();
+            let level: f64 = dense::dot(&t, y0);
             correct(problem, y0, &t, level, &start_options).map_err(|_| ContinuationError::Start { error: first })?
         }
     };
@@ -389,7 +390,7 @@ fn run_side<P: ContinuationProblem + ?Sized>(
         options.observer.tell(RunEvent::Point);
         let closed =
             end.is_none() && options.detect_loops && points.len() >= 3 && passes(&cur.y, &next.y, &start_y) && {
-                let c: f64 = next.tangent.iter().zip(&start_t).map(|(a, b)| a * b).sum();
+                let c: f64 = dense::dot(&next.tangent, &start_t);
                 c > 0.0
             };
         if let Err(e) = problem.accept(&next.y) {
@@ -644,7 +645,7 @@ fn interpolated_tangent(cur: &PointState, next: &PointState, theta: f64) -> Vec<
         .zip(&next.tangent)
         .map(|(a, b)| a + theta * (b - a))
         .collect();
-    let norm = t.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = dense::norm(&t);
     if norm > 0.0 && norm.is_finite() {
         t.iter().map(|x| x / norm).collect()
     } else {

@@ -27,6 +27,7 @@
 use super::point::{PointState, evaluate_point};
 use super::problem::{ContinuationProblem, ProblemError};
 use super::tangent::bordered;
+use crate::linalg::dense;
 use crate::linalg::error::check_len;
 use crate::linalg::{LinalgError, Lu};
 use crate::newton::{NewtonOptions, NewtonSolution, solve};
@@ -59,7 +60,7 @@ fn state_part(y: &[f64], param: usize) -> Vec<f64> {
 }
 
 fn unit(v: Vec<f64>) -> Option<Vec<f64>> {
-    let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let n = dense::norm(&v);
     if n > 0.0 && n.is_finite() {
         Some(v.into_iter().map(|x| x / n).collect())
     } else {
@@ -183,7 +184,7 @@ pub fn refine_fold<P: ContinuationProblem + ?Sized>(
                     k += 1;
                 }
             }
-            let vnorm = dir.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let vnorm = dense::norm(&dir);
             if !(vnorm > 0.0 && vnorm.is_finite()) {
                 return Err("fold null vector vanished".into());
             }

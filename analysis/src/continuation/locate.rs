@@ -17,6 +17,7 @@ use super::options::ContinuationOptions;
 use super::point::{PointState, evaluate_point};
 use super::predictor::predict;
 use super::problem::ContinuationProblem;
+use crate::linalg::dense;
 use crate::newton::illinois;
 
 /// A located zero of a test function.
@@ -48,7 +49,7 @@ pub fn locate<P: ContinuationProblem + ?Sized>(
     let fb = next.tests.value(kind, reference);
     let phi = |s: f64| -> Result<(f64, PointState), String> {
         let y_pred = predict(&prev.y, &prev.tangent, None, s);
-        let level: f64 = y_pred.iter().zip(&prev.tangent).map(|(a, b)| a * b).sum();
+        let level: f64 = dense::dot(&y_pred, &prev.tangent);
         let sol = correct(problem, &y_pred, &prev.tangent, level, &options.corrector).map_err(|e| e.to_string())?;
         let pt = evaluate_point(problem, sol.x, &prev.tangent, sol.iterations).map_err(|e| e.to_string())?;
         Ok((pt.tests.value(kind, reference), pt))

@@ -13,6 +13,7 @@ use super::options::ContinuationOptions;
 use super::point::{PointState, evaluate_point};
 use super::predictor::predict;
 use super::problem::ContinuationProblem;
+use crate::linalg::dense;
 
 /// Take one step of length `ds` from `cur`; `Err` says why it was rejected.
 pub fn step<P: ContinuationProblem + ?Sized>(
@@ -22,7 +23,7 @@ pub fn step<P: ContinuationProblem + ?Sized>(
     options: &ContinuationOptions,
 ) -> Result<PointState, String> {
     let y_pred = predict(&cur.y, &cur.tangent, cur.curvature.as_deref(), ds);
-    let level: f64 = y_pred.iter().zip(&cur.tangent).map(|(a, b)| a * b).sum();
+    let level: f64 = dense::dot(&y_pred, &cur.tangent);
     let sol = correct(problem, &y_pred, &cur.tangent, level, &options.corrector).map_err(|e| e.to_string())?;
     let correction = sol
         .x
@@ -35,7 +36,7 @@ pub fn step<P: ContinuationProblem + ?Sized>(
         return Err(format!("correction {correction:.3e} too large for step {ds:.3e}"));
     }
     let next = evaluate_point(problem, sol.x, &cur.tangent, sol.iterations).map_err(|e| e.to_string())?;
-    let cos: f64 = next.tangent.iter().zip(&cur.tangent).map(|(a, b)| a * b).sum();
+    let cos: f64 = dense::dot(&next.tangent, &cur.tangent);
     if cos < options.max_tangent_angle.cos() {
         return Err(format!(
             "tangent turned by {:.3} rad in one step of {ds:.3e}",

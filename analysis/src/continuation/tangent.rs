@@ -25,6 +25,7 @@
 //! The first tangent, with no previous one, is the last column of `Q` in `J^T = Q R`
 //! ([`crate::linalg::kernel_of_wide`]).
 
+use crate::linalg::dense;
 use crate::linalg::{LinalgError, Lu, kernel_of_wide};
 
 /// A unit tangent with the determinant of the bordered Jacobian `[J; t^T]`.
@@ -60,7 +61,7 @@ pub fn tangent(jac: &[f64], prev: &[f64]) -> Result<Tangent, LinalgError> {
         // Exactly at a branch point (or with `prev` orthogonal to the kernel): the kernel from
         // QR, oriented along `prev`; the determinant is zero to working precision.
         let (mut t, _) = initial_tangent(jac, m1, 0)?;
-        if t.iter().zip(prev).map(|(a, b)| a * b).sum::<f64>() < 0.0 {
+        if dense::dot(&t, prev) < 0.0 {
             for v in &mut t {
                 *v = -*v;
             }

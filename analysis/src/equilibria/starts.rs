@@ -16,6 +16,7 @@
 //! with `V(q) > E0` lie outside the energy surface and give no starts. With no declared
 //! velocities, every component is treated as one (rays from the origin).
 
+use crate::linalg::dense;
 use crate::newton::illinois;
 use sleigh_generated::Model;
 
@@ -68,7 +69,7 @@ pub fn cube_directions(k: usize, levels: usize) -> Vec<Vec<f64>> {
             v.push(value(i));
         }
         if on_boundary {
-            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let norm = dense::norm(&v);
             out.push(v.into_iter().map(|x| x / norm).collect());
         }
     }

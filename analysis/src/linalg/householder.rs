@@ -9,6 +9,7 @@
 //! orthonormal to rounding, whatever `v`.
 
 use super::error::{LinalgError, check_finite, check_len};
+use crate::linalg::dense;
 
 /// The splitting `R^n = span(v) + ker(v^T)` into orthonormal bases.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,7 +76,7 @@ impl RowComplement {
 pub fn null_space_of_row(v: &[f64]) -> Result<RowComplement, LinalgError> {
     check_finite("row vector", v)?;
     let n = v.len();
-    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = dense::norm(v);
     if n == 0 || norm == 0.0 || !norm.is_finite() {
         return Err(LinalgError::ZeroVector { what: "row vector" });
     }

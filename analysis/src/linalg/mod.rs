@@ -2,6 +2,8 @@
 //! checked wrappers over faer on row-major slices, the layout of the [`sleigh_generated::Model`]
 //! contract.
 //!
+//! - [`dense`]: products, transposes, dot products and norms on row-major slices, the one copy
+//!   of each for the crate.
 //! - [`lu`](Lu): `P A = L U` with partial pivoting, a Hager-Higham estimate of the reciprocal
 //!   condition number, and the determinant as sign and logarithm; singular systems are refused
 //!   with the estimate rather than solved into garbage.
@@ -18,6 +20,7 @@
 //! Every input is checked for size and finiteness (faer asserts on sizes, and iterates on NaN),
 //! and every faer failure is mapped to [`LinalgError`], which implements `std::error::Error`.
 
+pub mod dense;
 mod eigen;
 pub(crate) mod error;
 pub mod francis;

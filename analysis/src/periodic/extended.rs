@@ -43,6 +43,7 @@
 use super::error::OrbitError;
 use super::problem::OrbitProblem;
 use crate::continuation::ContinuationProblem;
+use crate::linalg::dense;
 use crate::linalg::{Lu, eigen};
 use sleigh_generated::Model;
 
@@ -84,7 +85,7 @@ pub struct BorderedTest {
 }
 
 fn unit(v: &[f64]) -> Option<Vec<f64>> {
-    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = dense::norm(v);
     (norm > 0.0 && norm.is_finite()).then(|| v.iter().map(|x| x / norm).collect())
 }
 
@@ -96,16 +97,6 @@ pub(crate) fn monodromy(jac: &[f64], n: usize, m1: usize) -> Vec<f64> {
         phi[i * n + i] += 1.0;
     }
     phi
-}
-
-pub(crate) fn transpose(a: &[f64], n: usize) -> Vec<f64> {
-    let mut t = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            t[j * n + i] = a[i * n + j];
-        }
-    }
-    t
 }
 
 /// An eigenvalue `(re, im)` with the real and imaginary parts of its eigenvector.
@@ -152,7 +143,7 @@ fn real_eigenvector(a: &[f64], n: usize, target: f64) -> Result<Vec<f64>, OrbitE
 pub fn initial_borders(phi: &[f64], n: usize, kind: ExtendedKind) -> Result<Borders, OrbitError> {
     let target = kind.multiplier();
     let c = real_eigenvector(phi, n, target)?;
-    let b = real_eigenvector(&transpose(phi, n), n, target)?;
+    let b = real_eigenvector(&dense::transpose(phi, n), n, target)?;
     Ok(Borders { b, c })
 }
 
@@ -242,7 +233,7 @@ pub fn extended_eval<S: ShootingJacobian + ?Sized>(
         (Some(v), Some(w)) => (v, w),
         _ => return Err(OrbitError::invalid("the null vectors of the extended system vanished")),
     };
-    let wv: f64 = vu.iter().zip(&wu).map(|(a, b)| a * b).sum();
+    let wv: f64 = dense::dot(&vu, &wu);
     if !jacobian {
         return Ok(ExtendedEval {
             h,
@@ -252,7 +243,7 @@ pub fn extended_eval<S: ShootingJacobian + ?Sized>(
             wv,
         });
     }
-    let vnorm = test.v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let vnorm = dense::norm(&test.v);
     let scale = 1.0 + y[..n].iter().fold(0.0, |a: f64, b| a.max(b.abs()));
     let step = 1e-5 * scale;
     let shifted = |sign: f64| -> Vec<f64> {

@@ -34,24 +34,9 @@ use super::options::OrbitOptions;
 use super::shooting::Orbit;
 use super::stroboscopic::Stroboscopic;
 use crate::integrate::VariationalFlow;
+use crate::linalg::dense;
 use crate::newton::solve;
 use sleigh_generated::Model;
-
-/// Row-major `n x n` product `a b`.
-pub(crate) fn matmul(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
-    let mut c = vec![0.0; n * n];
-    for i in 0..n {
-        for k in 0..n {
-            let aik = a[i * n + k];
-            if aik != 0.0 {
-                for j in 0..n {
-                    c[i * n + j] += aik * b[k * n + j];
-                }
-            }
-        }
-    }
-    c
-}
 
 /// The segment times `t_0 < ... < t_M`.
 fn segment_times(t0: f64, span: f64, m: usize) -> Vec<f64> {
@@ -177,7 +162,7 @@ pub fn find_orbit_multiple_from<M: Model + ?Sized>(
     let mut factor = 1.0;
     for (j, flow) in flows.iter().enumerate() {
         if j > 0 {
-            monodromy = matmul(&flow.phi, &monodromy, n);
+            monodromy = dense::matmul(&flow.phi, &monodromy, n);
         }
         factor *= 1.0 + flow.liouville_defect();
     }

@@ -34,8 +34,9 @@
 //! regular pairs are tried in turn when it has not.
 
 use super::error::OrbitError;
-use super::extended::{ShootingJacobian, eigenpair_nearest, monodromy, transpose};
+use super::extended::{ShootingJacobian, eigenpair_nearest, monodromy};
 use crate::linalg::Lu;
+use crate::linalg::dense;
 
 /// A located NS point.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,28 +53,15 @@ pub struct NeimarkSacker {
 /// Newton iterations at most.
 const MAX_ITERATIONS: usize = 20;
 
-fn matmul(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
-    let mut out = vec![0.0; n * n];
-    for i in 0..n {
-        for k in 0..n {
-            let aik = a[i * n + k];
-            for j in 0..n {
-                out[i * n + j] += aik * b[k * n + j];
-            }
-        }
-    }
-    out
-}
-
 /// Orthonormal columns (Gram-Schmidt) of the `n x 2` matrix given as two vectors.
 fn orthonormal(u: &[f64], v: &[f64]) -> Option<[Vec<f64>; 2]> {
-    let norm = |w: &[f64]| w.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = dense::norm;
     let nu = norm(u);
     if !(nu > 0.0 && nu.is_finite()) {
         return None;
     }
     let e1: Vec<f64> = u.iter().map(|x| x / nu).collect();
-    let d: f64 = e1.iter().zip(v).map(|(a, b)| a * b).sum();
+    let d: f64 = dense::dot(&e1, v);
     let w: Vec<f64> = v.iter().zip(&e1).map(|(b, a)| b - d * a).collect();
     let nw = norm(&w);
     (nw > 1e-8 * nu.max(norm(v)) && nw.is_finite()).then(|| [e1, w.iter().map(|x| x / nw).collect()])
@@ -109,7 +97,7 @@ fn bordered_solve(
     c: &[Vec<f64>; 2],
     vectors: bool,
 ) -> Result<([f64; 4], Option<Kernels>), OrbitError> {
-    let mut a = matmul(phi, phi, n);
+    let mut a = dense::matmul(phi, phi, n);
     for (ai, pi) in a.iter_mut().zip(phi) {
         *ai -= 2.0 * kappa * pi;
     }
@@ -292,7 +280,7 @@ impl NsBorders {
         let (_, jac) = source.shooting(y, false)?;
         let phi = monodromy(&jac, n, y.len());
         let (c, kappa) = critical_plane(&phi, n)?;
-        let (b, _) = critical_plane(&transpose(&phi, n), n)?;
+        let (b, _) = critical_plane(&dense::transpose(&phi, n), n)?;
         let parts = ns_parts(source, y, kappa, &b, &c, true)?;
         let mut ranked = parts.ranked_pairs(n, skip);
         if ranked.is_empty() {

@@ -59,9 +59,9 @@
 
 use super::error::OrbitError;
 use super::floquet::checked_liouville_defect;
-use super::multiple::matmul;
 use super::options::OrbitOptions;
 use crate::integrate::{Integrator, Options, Tolerances, VariationalFlow};
+use crate::linalg::dense;
 use crate::linalg::eigenvalues;
 use crate::parameter::parameter_index;
 use sleigh_generated::Model;
@@ -438,7 +438,7 @@ impl Stroboscopic {
                     }
                     *d = next;
                 }
-                phi = matmul(&flow.phi, &phi, n);
+                phi = dense::matmul(&flow.phi, &phi, n);
             }
             factor *= 1.0 + flow.liouville_defect();
             trace_integral += flow.trace_integral;

@@ -22,6 +22,7 @@ use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
 use super::stroboscopic::Stroboscopic;
 use crate::continuation::corrector::correct;
+use crate::linalg::dense;
 use crate::linalg::eigen;
 use crate::newton::NewtonOptions;
 use crate::parameter::parameter_index;
@@ -64,7 +65,7 @@ fn flip_vector(phi: &[f64], n: usize) -> Result<Vec<f64>, OrbitError> {
     } else {
         im
     };
-    let norm = pick.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = dense::norm(&pick);
     if !(norm > 0.0 && norm.is_finite()) {
         return Err(OrbitError::invalid("the flip eigenvector vanished"));
     }

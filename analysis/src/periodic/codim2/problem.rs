@@ -9,6 +9,7 @@ use crate::continuation::point::PointState;
 use crate::continuation::{
     ContinuationOptions, ContinuationProblem, ProblemError, ProblemLocation, Stability, TestLevel,
 };
+use crate::linalg::dense;
 use crate::periodic::bifurcation::test_values;
 use crate::periodic::error::OrbitError;
 use crate::periodic::extended::{Borders, ExtendedKind, ShootingJacobian, extended_eval, monodromy};
@@ -85,7 +86,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         let borders = self.borders.clone();
         let e = extended_eval(self, y, kind, &borders, false)?;
         let unit = |v: &[f64]| -> Option<Vec<f64>> {
-            let s = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let s = dense::norm(v);
             (s > 0.0 && s.is_finite()).then(|| v.iter().map(|x| x / s).collect())
         };
         if let (Some(c), Some(b)) = (unit(&e.test.v), unit(&e.test.w)) {
