@@ -27,6 +27,8 @@
 //!   PD and NS points, and the start of a cycle branch at a Hopf point.
 //! - [`lyapunov`]: the Lyapunov spectrum of any trajectory by QR re-orthonormalisation of the
 //!   variational equations, with its running convergence and the Liouville check of its sum.
+//! - [`ode`]: a plain ODE `x' = f(t, x; p)` written as Rust closures, as a model: the whole
+//!   analysis without implementing the model trait by hand (Jacobians by differences unless given).
 //! - [`parameter`]: model parameters by name, the one lookup behind every function that takes
 //!   a parameter name.
 //! - [`reconstruct`]: the reduced state together with the group coordinates, as a model of its
@@ -34,6 +36,16 @@
 //!
 //! The user documentation (docs/ of the repository) shows these from the command line;
 //! `examples/` in the repository uses them from Rust.
+//!
+//! # Example
+//!
+//! `examples/forced_oscillator.rs` of this crate (`cargo run --release -p sleigh-analysis
+//! --example forced_oscillator`): a forced linear oscillator written as a closure, its orbit, its
+//! multipliers and, unforced, its equilibrium, against their closed forms.
+//!
+//! ```
+#![doc = include_str!("../examples/forced_oscillator.rs")]
+//! ```
 
 pub mod integrate;
 
@@ -44,6 +56,7 @@ pub mod linalg;
 pub mod lyapunov;
 pub mod newton;
 pub mod normal_form;
+pub mod ode;
 pub mod parameter;
 pub mod periodic;
 pub mod reconstruct;

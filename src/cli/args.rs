@@ -252,6 +252,9 @@ pub struct ContinueEquilibriaArgs {
     /// Search interval LO:HI of every shape variable (default -pi:pi).
     #[arg(long = "shape-box", allow_hyphen_values = true)]
     pub shape_box: Option<String>,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 #[derive(Args, Debug)]
@@ -413,6 +416,9 @@ pub struct ContinueOrbitArgs {
     /// Largest number of points per direction of the branch.
     #[arg(long = "max-points", default_value_t = 400, value_parser = at_least_one, allow_negative_numbers = true)]
     pub max_points: usize,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 #[derive(Args, Debug)]
@@ -452,6 +458,9 @@ pub struct ContinueBifurcationArgs {
     /// Largest number of points per direction of the branch the special point is found on.
     #[arg(long = "branch-max-points", default_value_t = 400, value_parser = at_least_one, allow_negative_numbers = true)]
     pub branch_max_points: usize,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 #[derive(Args, Debug)]

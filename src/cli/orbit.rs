@@ -9,8 +9,8 @@ use serde_json::{Value, json};
 use sleigh::continued::{self, Front};
 use sleigh::forcing::{self, ForcingError};
 use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
-use sleigh::{overrides, source};
-use sleigh_analysis::periodic::codim2::{CurveOptions, continue_bifurcation_from};
+use sleigh::{overrides, progress, source};
+use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
     GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
     find_orbit_multiple,
@@ -195,7 +195,11 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
         .with_orbit(orbit)
         .with_range(range.0, range.1);
     options.continuation.max_points = a.max_points;
-    let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+    let branch = progress::observed("continue-orbit", a.quiet, |observer| {
+        options.continuation.observer = observer;
+        continue_orbit(&mut *model, &guess, &a.param, &options)
+    })
+    .map_err(failure)?;
     let mut r = ContinueOrbitReport::new(&branch);
     if !a.model.json {
         outln!(
@@ -271,25 +275,32 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         .with_orbit(orbit.clone())
         .with_range(range.0, range.1);
     options.continuation.max_points = a.branch_max_points;
-    let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
-    let found = branch.special(wanted).count();
-    let Some(start) = branch.special(wanted).nth(a.special - 1) else {
-        return Err(Failure::Numerical(format!(
-            "--special {}: the branch in {} over [{}, {}] has {found} {} point(s): nothing to follow",
-            a.special, a.param, range.0, range.1, a.kind
-        )));
-    };
-    if !(curve_range.0 <= start.param && start.param <= curve_range.1) {
-        return Err(Failure::Input(format!(
-            "--curve-range {}:{} does not contain the {} point at {} = {}",
-            curve_range.0, curve_range.1, a.kind, a.param, start.param
-        )));
-    }
     let mut curve_options = CurveOptions::default()
         .with_orbit(orbit)
         .with_ranges(curve_range, range2);
     curve_options.continuation.max_points = a.max_points;
-    let curve = continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options).map_err(failure)?;
+    // One progress line for both runs: the branch, then the curve from its special point.
+    let (start, curve) = progress::observed("continue-bifurcation", a.quiet, |observer| {
+        options.continuation.observer = observer.clone();
+        curve_options.continuation.observer = observer;
+        let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+        let found = branch.special(wanted).count();
+        let Some(start) = branch.special(wanted).nth(a.special - 1) else {
+            return Err(Failure::Numerical(format!(
+                "--special {}: the branch in {} over [{}, {}] has {found} {} point(s): nothing to follow",
+                a.special, a.param, range.0, range.1, a.kind
+            )));
+        };
+        if !(curve_range.0 <= start.param && start.param <= curve_range.1) {
+            return Err(Failure::Input(format!(
+                "--curve-range {}:{} does not contain the {} point at {} = {}",
+                curve_range.0, curve_range.1, a.kind, a.param, start.param
+            )));
+        }
+        let curve =
+            continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options).map_err(failure)?;
+        Ok((start.clone(), curve))
+    })?;
     let r = ContinueBifurcationReport::new(&curve);
     if !a.model.json {
         outln!(

@@ -13,12 +13,13 @@ use super::events::{TestKind, crossings};
 use super::fold::refine_fold;
 use super::hooks::ProblemLocation;
 use super::locate::locate;
-use super::options::{Bound, ContinuationOptions, Direction};
+use super::options::{Bound, ContinuationOptions, Direction, RunEvent};
 use super::point::{PointState, evaluate_point};
 use super::predictor::curvature;
 use super::problem::ContinuationProblem;
 use super::step::step;
 use super::tangent::initial_tangent;
+use crate::linalg::dense;
 use crate::newton::{NewtonError, NewtonOptions, NewtonSolution};
 
 /// Follow the branch of `H(y) = 0` through (a point near) `y0`.
@@ -257,7 +258,7 @@ fn start_point<P: ContinuationProblem + ?Sized>(
                 .map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
             let (t, _) =
                 initial_tangent(&jac, m1, p).map_err(|e| ContinuationError::StartPoint { message: e.to_string() })?;
-            let level: f64 = t.iter().zip(y0).map(|(a, b)| a * b).sum();
+            let level: f64 = dense::dot(&t, y0);
             correct(problem, y0, &t, level, &start_options).map_err(|_| ContinuationError::Start { error: first })?
         }
     };
@@ -379,15 +380,17 @@ fn run_side<P: ContinuationProblem + ?Sized>(
             options.detect_branch_points,
         ) {
             specials.push(special_point(problem, &cur, &next, s_next, kind, arclength, options, p));
+            options.observer.tell(RunEvent::Special);
         }
         if let Some(message) = problem.ends_before(&next.y) {
             break EndReason::ProblemEnd { message };
         }
         arclength += s_next;
         points.push(to_branch_point(problem, &next, arclength, p));
+        options.observer.tell(RunEvent::Point);
         let closed =
             end.is_none() && options.detect_loops && points.len() >= 3 && passes(&cur.y, &next.y, &start_y) && {
-                let c: f64 = next.tangent.iter().zip(&start_t).map(|(a, b)| a * b).sum();
+                let c: f64 = dense::dot(&next.tangent, &start_t);
                 c > 0.0
             };
         if let Err(e) = problem.accept(&next.y) {
@@ -642,7 +645,7 @@ fn interpolated_tangent(cur: &PointState, next: &PointState, theta: f64) -> Vec<
         .zip(&next.tangent)
         .map(|(a, b)| a + theta * (b - a))
         .collect();
-    let norm = t.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = dense::norm(&t);
     if norm > 0.0 && norm.is_finite() {
         t.iter().map(|x| x / norm).collect()
     } else {

@@ -38,7 +38,7 @@ use super::floquet::{CycleFloquet, cycle_floquet};
 use super::options::CycleOptions;
 use crate::integrate::Crossing;
 use crate::newton::solve;
-use crate::periodic::multiple::matmul;
+use crate::linalg::dense::matmul;
 use crate::periodic::{MapEval, OrbitError, OrbitOptions, Stroboscopic};
 use crate::steady::autonomy::check_autonomous;
 use sleigh_generated::Model;

@@ -164,7 +164,7 @@ pub struct OrbitBranchPoint {
     /// Every multiplier strictly inside the unit circle.
     pub stable: bool,
     /// The relative Liouville defect `|det Phi exp(-int tr J) - 1|`, a check of the monodromy (see
-    /// [`super::floquet`](mod@super::floquet)).
+    /// [`floquet`](fn@crate::periodic::floquet)).
     pub liouville_defect: f64,
     /// The absolute Liouville defect `|det Phi - exp(int tr J)|`.
     pub liouville_defect_absolute: f64,
@@ -393,9 +393,9 @@ fn follow<M: Model + ?Sized>(
             let attempt = match kind {
                 OrbitSpecialKind::LP | OrbitSpecialKind::PD => {
                     let ext = if kind == OrbitSpecialKind::LP {
-                        ExtendedKind::Fold
+                        ExtendedKind::LP
                     } else {
-                        ExtendedKind::Flip
+                        ExtendedKind::PD
                     };
                     Some(locate_extended(&mut problem, ya, ta, yb, tb, pa, pb, ext))
                 }

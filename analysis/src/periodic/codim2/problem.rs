@@ -9,6 +9,7 @@ use crate::continuation::point::PointState;
 use crate::continuation::{
     ContinuationOptions, ContinuationProblem, ProblemError, ProblemLocation, Stability, TestLevel,
 };
+use crate::linalg::dense;
 use crate::periodic::bifurcation::test_values;
 use crate::periodic::error::OrbitError;
 use crate::periodic::extended::{Borders, ExtendedKind, ShootingJacobian, extended_eval, monodromy};
@@ -87,7 +88,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
         let borders = self.borders.clone();
         let e = extended_eval(self, y, kind, &borders, false)?;
         let unit = |v: &[f64]| -> Option<Vec<f64>> {
-            let s = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let s = dense::norm(v);
             (s > 0.0 && s.is_finite()).then(|| v.iter().map(|x| x / s).collect())
         };
         if let (Some(c), Some(b)) = (unit(&e.test.v), unit(&e.test.w)) {
@@ -306,7 +307,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                         let (borders, kind) = (self.borders.clone(), self.kind.extended());
                         let kind = kind.ok_or_else(|| ProblemError::new("internal: not a fold or flip curve"))?;
                         // The quadratic coefficient needs the Jacobian's directional difference.
-                        let fold = kind == ExtendedKind::Fold;
+                        let fold = kind == ExtendedKind::LP;
                         let e = extended_eval(self, y, kind, &borders, fold).map_err(problem_error)?;
                         (e.quadratic.unwrap_or(f64::NAN), e.wv)
                     }
