@@ -37,8 +37,8 @@
 use super::floquet::{CycleFloquet, cycle_floquet};
 use super::options::CycleOptions;
 use crate::integrate::Crossing;
-use crate::newton::solve;
 use crate::linalg::dense::matmul;
+use crate::newton::solve;
 use crate::periodic::{MapEval, OrbitError, OrbitOptions, Stroboscopic};
 use crate::steady::autonomy::check_autonomous;
 use sleigh_generated::Model;

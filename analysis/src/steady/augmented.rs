@@ -46,8 +46,11 @@ impl Singular {
 /// `g`, `v`, `w` of the bordered system at one point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bordered {
+    /// The test function: zero exactly where the matrix is singular.
     pub g: f64,
+    /// The right kernel vector (approximate off the curve).
     pub v: Vec<f64>,
+    /// The left kernel vector (approximate off the curve).
     pub w: Vec<f64>,
 }
 

@@ -10,9 +10,13 @@ use crate::steady::{SteadyError, SteadySpecialPoint};
 /// `param` (the model's other parameters as they are).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SteadyCurveStart {
+    /// Whether the start is a fold or a Hopf point.
     pub kind: SteadyCurveKind,
+    /// The name of the first parameter.
     pub param: String,
+    /// Its value at the start.
     pub value: f64,
+    /// The equilibrium at the start.
     pub state: Vec<f64>,
 }
 
@@ -79,6 +83,7 @@ impl Default for SteadyCurveOptions {
 }
 
 impl SteadyCurveOptions {
+    /// The same options with the ranges of both parameters.
     pub fn with_ranges(mut self, range: (f64, f64), range2: (f64, f64)) -> Self {
         self.range = range;
         self.range2 = range2;
@@ -89,8 +94,11 @@ impl SteadyCurveOptions {
 /// A point of the curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SteadyCurvePoint {
+    /// The first parameter's value.
     pub param: f64,
+    /// The second parameter's value.
     pub param2: f64,
+    /// The equilibrium.
     pub state: Vec<f64>,
     /// The eigenvalues of `J`, as [`crate::steady::Spectrum`] orders them.
     pub eigenvalues: Vec<(f64, f64)>,
@@ -104,23 +112,34 @@ pub struct SteadyCurvePoint {
 /// A special point of the curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SteadyCurveSpecialPoint {
+    /// CP, BT, GH, ZH, HH, or EP for an end of the curve.
     pub kind: SteadyCurveSpecialKind,
+    /// The first parameter's value.
     pub param: f64,
+    /// The second parameter's value.
     pub param2: f64,
+    /// The equilibrium there.
     pub state: Vec<f64>,
+    /// The eigenvalues of `J` there.
     pub eigenvalues: Vec<(f64, f64)>,
+    /// Signed arclength from the start.
     pub arclength: f64,
     /// The test function there (0 for ends).
     pub test_value: f64,
+    /// The location met its tolerance (ends: true).
     pub located: bool,
+    /// How it was located, or why the curve ended (EP).
     pub note: Option<String>,
 }
 
 /// A curve of folds or Hopf points of equilibria in two parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SteadyCurve {
+    /// Fold or Hopf curve.
     pub kind: SteadyCurveKind,
+    /// The name of the first parameter.
     pub param_name: String,
+    /// The name of the second parameter.
     pub param2_name: String,
     /// Ordered along the curve.
     pub points: Vec<SteadyCurvePoint>,
@@ -129,6 +148,7 @@ pub struct SteadyCurve {
 }
 
 impl SteadyCurve {
+    /// The special points of one kind.
     pub fn special(&self, kind: SteadyCurveSpecialKind) -> impl Iterator<Item = &SteadyCurveSpecialPoint> {
         self.special_points.iter().filter(move |s| s.kind == kind)
     }

@@ -32,6 +32,7 @@ pub enum SteadyCurveSpecialKind {
 }
 
 impl SteadyCurveKind {
+    /// The AUTO label of the points the curve follows.
     pub fn label(&self) -> &'static str {
         match self {
             SteadyCurveKind::LP => "LP",
@@ -67,6 +68,7 @@ impl SteadyCurveKind {
 }
 
 impl SteadyCurveSpecialKind {
+    /// The AUTO/MatCont label.
     pub fn label(&self) -> &'static str {
         match self {
             SteadyCurveSpecialKind::CP => "CP",
