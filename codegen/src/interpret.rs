@@ -6,16 +6,137 @@
 //! interpreted model performs exactly the floating-point operations of its compiled twin, in the
 //! same order: the two agree to the last bit, and any difference is a bug in one of them.
 
-use crate::lower::{Input, Kernel, Op, Program};
+use crate::lower::{Input, Kernel, Op, Program, StructuredProgram, Tape};
+use crate::structured::TapePieces;
 use sleigh_generated::assemble::{self, ForceParts};
+use sleigh_generated::scalar::Scalar;
+use sleigh_generated::structured::Structured;
 use sleigh_generated::{Model, ModelInfo, Parts};
 use std::cell::RefCell;
 use std::sync::Arc;
 
-/// A model evaluated from its [`Program`] at run time, with the numbers of the compiled model of
-/// the same spec; clones share the program.
+/// A model evaluated from its [`Program`] (expanded) or [`StructuredProgram`] at run time, with
+/// the numbers of the compiled model of the same spec and strategy; clones share the program.
 #[derive(Clone)]
-pub struct Interpreted {
+pub struct Interpreted(Inner);
+
+#[derive(Clone)]
+enum Inner {
+    Expanded(Expanded),
+    Structured(Structured<TapePieces>),
+}
+
+impl Interpreted {
+    /// The model of an expanded `program` at its parameter defaults, every force part included.
+    pub fn new(program: Arc<Program>) -> Self {
+        Interpreted(Inner::Expanded(Expanded::new(program)))
+    }
+
+    /// The model of a structured `program` at its parameter defaults.
+    pub fn structured(program: Arc<StructuredProgram>) -> Self {
+        let (info, layout) = (program.info.clone(), program.layout.clone());
+        Interpreted(Inner::Structured(Structured::new(
+            TapePieces::new(program),
+            info,
+            layout,
+        )))
+    }
+
+    fn model(&self) -> &dyn Model {
+        match &self.0 {
+            Inner::Expanded(m) => m,
+            Inner::Structured(m) => m,
+        }
+    }
+
+    fn model_mut(&mut self) -> &mut dyn Model {
+        match &mut self.0 {
+            Inner::Expanded(m) => m,
+            Inner::Structured(m) => m,
+        }
+    }
+}
+
+impl Model for Interpreted {
+    fn info(&self) -> &ModelInfo {
+        self.model().info()
+    }
+    fn dim(&self) -> usize {
+        self.model().dim()
+    }
+    fn params(&self) -> &[f64] {
+        self.model().params()
+    }
+    fn set_params(&mut self, values: &[f64]) {
+        self.model_mut().set_params(values)
+    }
+    fn set_param(&mut self, index: usize, value: f64) {
+        self.model_mut().set_param(index, value)
+    }
+    fn parts(&self) -> Parts {
+        self.model().parts()
+    }
+    fn set_parts(&mut self, parts: Parts) {
+        self.model_mut().set_parts(parts)
+    }
+    fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
+        self.model().mass_matrix(state, out)
+    }
+    fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
+        self.model().autonomous_force(state, out)
+    }
+    fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.model().forcing(t, state, out)
+    }
+    fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.model().rhs(t, state, out)
+    }
+    fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.model().jacobian(t, state, out)
+    }
+    fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
+        self.model().rhs_and_jacobian(t, state, rhs, jac)
+    }
+    fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.model().param_jacobian(t, state, out)
+    }
+    fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
+        self.model().param_derivative(t, state, rhs, index, out)
+    }
+    fn rhs_jacobian_param(
+        &self,
+        t: f64,
+        state: &[f64],
+        index: usize,
+        rhs: &mut [f64],
+        jac: &mut [f64],
+        dfdp: &mut [f64],
+    ) {
+        self.model().rhs_jacobian_param(t, state, index, rhs, jac, dfdp)
+    }
+    fn energy(&self, state: &[f64]) -> f64 {
+        self.model().energy(state)
+    }
+    fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
+        self.model().energy_at(t, state)
+    }
+    fn power(&self, t: f64, state: &[f64]) -> f64 {
+        self.model().power(t, state)
+    }
+    fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.model().group_rates(state, group, out)
+    }
+    fn group_rates_at(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.model().group_rates_at(t, state, group, out)
+    }
+    fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.model().outputs(state, group, out)
+    }
+}
+
+/// The interpreter of an expanded [`Program`].
+#[derive(Clone)]
+struct Expanded {
     program: Arc<Program>,
     params: Vec<f64>,
     k: Vec<f64>,
@@ -34,37 +155,46 @@ struct Inputs<'a> {
     group: &'a [f64],
 }
 
+/// Executes `tape` into `regs` over any scalar, reading its inputs through `input`: one value
+/// per operation, each computed as the emitter writes it.
+pub(crate) fn execute<S: Scalar>(tape: &Tape, input: impl Fn(Input) -> S, regs: &mut Vec<S>) {
+    regs.clear();
+    regs.reserve(tape.ops.len());
+    for op in &tape.ops {
+        let r = |v: u32| regs[v as usize];
+        let value = match *op {
+            Op::Input(i) => input(i),
+            Op::Literal(bits) => S::from_f64(f64::from_bits(bits)),
+            Op::Add(a, b) => r(a) + r(b),
+            Op::Sub(a, b) => r(a) - r(b),
+            Op::Mul(a, b) => r(a) * r(b),
+            Op::Div(a, b) => r(a) / r(b),
+            Op::Neg(a) => -r(a),
+            Op::Powf(a, bits) => r(a).powf(f64::from_bits(bits)),
+            Op::Sqrt(a) => r(a).sqrt(),
+            Op::Abs(a) => r(a).abs(),
+            Op::Sin(a) => r(a).sin(),
+            Op::Cos(a) => r(a).cos(),
+            Op::Tan(a) => r(a).tan(),
+            Op::Exp(a) => r(a).exp(),
+            Op::Ln(a) => r(a).ln(),
+        };
+        regs.push(value);
+    }
+}
+
 /// Runs `kernel`, writing each output array (zero-filled first) into `outs`, in kernel order.
 fn run(kernel: &Kernel, inputs: &Inputs, outs: &mut [&mut [f64]]) {
     REGISTERS.with(|cell| {
         let mut regs = cell.borrow_mut();
-        regs.clear();
-        regs.reserve(kernel.tape.ops.len());
-        for op in &kernel.tape.ops {
-            let r = |v: u32| regs[v as usize];
-            let value = match *op {
-                Op::Input(Input::State(i)) => inputs.x[i as usize],
-                Op::Input(Input::Time) => inputs.t,
-                Op::Input(Input::Group(i)) => inputs.group[i as usize],
-                Op::Input(Input::Param(i)) => inputs.params[i as usize],
-                Op::Input(Input::Constant(i)) => inputs.k.get(i as usize).copied().unwrap_or(f64::NAN),
-                Op::Literal(bits) => f64::from_bits(bits),
-                Op::Add(a, b) => r(a) + r(b),
-                Op::Sub(a, b) => r(a) - r(b),
-                Op::Mul(a, b) => r(a) * r(b),
-                Op::Div(a, b) => r(a) / r(b),
-                Op::Neg(a) => -r(a),
-                Op::Powf(a, bits) => r(a).powf(f64::from_bits(bits)),
-                Op::Sqrt(a) => r(a).sqrt(),
-                Op::Abs(a) => r(a).abs(),
-                Op::Sin(a) => r(a).sin(),
-                Op::Cos(a) => r(a).cos(),
-                Op::Tan(a) => r(a).tan(),
-                Op::Exp(a) => r(a).exp(),
-                Op::Ln(a) => r(a).ln(),
-            };
-            regs.push(value);
-        }
+        let input = |i: Input| match i {
+            Input::State(i) => inputs.x[i as usize],
+            Input::Time => inputs.t,
+            Input::Group(i) => inputs.group[i as usize],
+            Input::Param(i) => inputs.params[i as usize],
+            Input::Constant(i) => inputs.k.get(i as usize).copied().unwrap_or(f64::NAN),
+        };
+        execute(&kernel.tape, input, &mut regs);
         for (out, array) in outs.iter_mut().zip(&kernel.outputs) {
             out[..array.len].fill(0.0);
             for &(i, v) in &array.entries {
@@ -74,11 +204,10 @@ fn run(kernel: &Kernel, inputs: &Inputs, outs: &mut [&mut [f64]]) {
     })
 }
 
-impl Interpreted {
-    /// The model of `program` at its parameter defaults, with every force part included.
-    pub fn new(program: Arc<Program>) -> Self {
+impl Expanded {
+    fn new(program: Arc<Program>) -> Self {
         let params = program.info.parameter_defaults.clone();
-        let mut m = Interpreted {
+        let mut m = Expanded {
             k: vec![0.0; program.constant_count],
             program,
             params,
@@ -219,7 +348,7 @@ impl Interpreted {
     }
 }
 
-impl Model for Interpreted {
+impl Model for Expanded {
     fn info(&self) -> &ModelInfo {
         &self.program.info
     }

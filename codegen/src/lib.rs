@@ -23,11 +23,14 @@ pub mod emit;
 pub mod interpret;
 pub mod lower;
 pub mod mechanics;
+mod strategy;
+pub mod structured;
 pub mod symbolic;
 
 pub use config::{Config, Error};
 pub use interpret::Interpreted;
-pub use lower::Program;
+pub use lower::{Program, StructuredProgram};
+pub use strategy::Strategy;
 
 use model_spec::{Diagnostic, Spec};
 use sleigh_generated::{Locomotion, ModelInfo};
@@ -66,9 +69,16 @@ pub(crate) fn emit_type_name(name: &str) -> String {
     emit::camel_case(name)
 }
 
-/// Derives and lowers a spec: the common input of emission and interpretation.
+/// Derives and lowers a spec in the expanded form: the common input of emission and
+/// interpretation.
 pub fn program(spec: &Spec) -> Result<Program, Diagnostic> {
     let derived = mechanics::derive(spec)?;
+    let info = model_info(spec, derived.equations.velocity_indices.clone());
+    Ok(lower::lower(&derived, info))
+}
+
+/// The description of `spec`'s model, whose quasi-velocities sit at `velocity_indices`.
+pub(crate) fn model_info(spec: &Spec, velocity_indices: Vec<usize>) -> ModelInfo {
     let red = &spec.reduction;
     let roles = &spec.locomotion;
     let state_names = red
@@ -79,11 +89,11 @@ pub fn program(spec: &Spec) -> Result<Program, Diagnostic> {
             model_spec::StateEntry::Shape(i) => red.shape[*i].name.clone(),
         })
         .collect();
-    let info = ModelInfo {
+    ModelInfo {
         name: spec.name.clone(),
         description: spec.description.clone(),
         state_names,
-        velocity_indices: derived.equations.velocity_indices.clone(),
+        velocity_indices,
         parameter_names: spec.parameters.iter().map(|p| p.name.clone()).collect(),
         parameter_defaults: spec.parameters.iter().map(|p| p.value).collect(),
         parameter_docs: spec.parameters.iter().map(|p| p.doc.clone()).collect(),
@@ -100,22 +110,61 @@ pub fn program(spec: &Spec) -> Result<Program, Diagnostic> {
             position: roles.position.as_ref().map(|p| p.clone().map(|n| n.name)),
         },
         spec_hash: hash(&spec.source),
+    }
+}
+
+/// A spec derived and lowered in the form a [`Strategy`] chose.
+pub enum Chosen {
+    /// Every entry of `N`, `g` and their derivatives written out.
+    Expanded(Program),
+    /// The spec's pieces, assembled at run time.
+    Structured(Arc<StructuredProgram>),
+}
+
+/// The program of `spec` in the form `strategy` chooses (see [`Strategy`]).
+pub fn choose(spec: &Spec, strategy: Strategy) -> Result<Chosen, Diagnostic> {
+    use mechanics::Refusal;
+    let structured = match strategy {
+        Strategy::Expanded => return Ok(Chosen::Expanded(program(spec)?)),
+        Strategy::Automatic if !strategy::prefers_structured(spec) => return Ok(Chosen::Expanded(program(spec)?)),
+        Strategy::Automatic | Strategy::Structured => structured::program(spec),
     };
-    Ok(lower::lower(&derived, info))
+    match structured {
+        Ok(p) => Ok(Chosen::Structured(p)),
+        Err(Refusal::Spec(d)) => Err(d),
+        Err(Refusal::Unsupported(_)) if strategy == Strategy::Automatic => Ok(Chosen::Expanded(program(spec)?)),
+        Err(Refusal::Unsupported(why)) => Err(spec.diagnostic(
+            mechanics::kinetic_span(spec),
+            format!("the structured strategy cannot generate this spec: {why}"),
+            Some("generate it with the expanded strategy (`--strategy expanded`, or `automatic`)".into()),
+        )),
+    }
 }
 
 /// The generated Rust module for a spec, formatted; the header names `spec.file`.
 pub fn generate(spec: &Spec) -> Result<String, GenerateError> {
-    generate_named(spec, &spec.file)
+    generate_named(spec, &spec.file, Strategy::Automatic)
 }
 
-/// As [`generate`], naming the spec as `shown` in the header.
-pub fn generate_named(spec: &Spec, shown: &str) -> Result<String, GenerateError> {
-    let program = program(spec).map_err(GenerateError::Spec)?;
-    emit::emit(&program, shown).map_err(GenerateError::Emit)
+/// As [`generate`], naming the spec as `shown` in the header, in the form `strategy` chooses.
+pub fn generate_named(spec: &Spec, shown: &str, strategy: Strategy) -> Result<String, GenerateError> {
+    match choose(spec, strategy).map_err(GenerateError::Spec)? {
+        Chosen::Expanded(program) => emit::emit(&program, shown),
+        Chosen::Structured(program) => emit::emit_structured(&program, shown),
+    }
+    .map_err(GenerateError::Emit)
 }
 
-/// An interpreted model for a spec read at run time.
+/// An interpreted model for a spec read at run time, in the form the automatic strategy
+/// chooses (the form its compiled twin has).
 pub fn interpret(spec: &Spec) -> Result<Interpreted, Diagnostic> {
-    Ok(Interpreted::new(Arc::new(program(spec)?)))
+    interpret_with(spec, Strategy::Automatic)
+}
+
+/// An interpreted model for a spec, in the form `strategy` chooses.
+pub fn interpret_with(spec: &Spec, strategy: Strategy) -> Result<Interpreted, Diagnostic> {
+    Ok(match choose(spec, strategy)? {
+        Chosen::Expanded(program) => Interpreted::new(Arc::new(program)),
+        Chosen::Structured(program) => Interpreted::structured(program),
+    })
 }

@@ -25,6 +25,8 @@
 pub mod assemble;
 pub mod linalg;
 mod model;
+pub mod scalar;
+pub mod structured;
 
 pub use model::{Locomotion, Model, ModelInfo, Parts};
 

@@ -34,6 +34,8 @@ pub struct Inputs {
     pub group: Ident,
     pub params: Ident,
     pub constants: Ident,
+    /// Literals as `S::from_f64(..)`, for a kernel generic over the scalar `S`.
+    pub generic: bool,
 }
 
 impl Default for Inputs {
@@ -44,6 +46,7 @@ impl Default for Inputs {
             group: format_ident!("grp"),
             params: format_ident!("p"),
             constants: format_ident!("k"),
+            generic: false,
         }
     }
 }
@@ -86,7 +89,7 @@ pub fn body(kernel: &Kernel, inputs: &Inputs) -> TokenStream {
     let live = live(kernel);
     let operand = |v: Val| -> TokenStream {
         match ops[v as usize] {
-            Op::Literal(bits) => float(f64::from_bits(bits)),
+            Op::Literal(bits) => scalar(float(f64::from_bits(bits)), inputs),
             Op::Input(input) => input_tokens(input, inputs),
             _ => {
                 let id = Ident::new(&format!("v{v}"), Span::call_site());
@@ -146,6 +149,15 @@ pub fn body(kernel: &Kernel, inputs: &Inputs) -> TokenStream {
     quote!(#(#statements)*)
 }
 
+/// An `f64` constant as an operand: itself, or lifted into the scalar of a generic kernel.
+fn scalar(value: TokenStream, names: &Inputs) -> TokenStream {
+    if names.generic {
+        quote!(S::from_f64(#value))
+    } else {
+        value
+    }
+}
+
 fn unary(a: TokenStream, method: &str) -> TokenStream {
     let m = Ident::new(method, Span::call_site());
     quote!(#a.#m())
@@ -169,7 +181,7 @@ fn input_tokens(input: Input, names: &Inputs) -> TokenStream {
             let (p, i) = (&names.params, index(i as usize));
             quote!(#p[#i])
         }
-        Input::Constant(u32::MAX) => quote!(f64::NAN),
+        Input::Constant(u32::MAX) => scalar(quote!(f64::NAN), names),
         Input::Constant(i) => {
             let (k, i) = (&names.constants, index(i as usize));
             quote!(#k[#i])

@@ -8,6 +8,8 @@
 mod idents;
 mod kernel;
 mod model;
+mod pieces;
 
 pub use idents::camel_case;
 pub use model::emit;
+pub use pieces::emit_structured;

@@ -27,7 +27,11 @@
 //! - `constants`: `k` (constant count), from raw parameters.
 
 mod factor;
+mod pieces;
 mod tape;
+
+pub(crate) use pieces::lower_pieces;
+pub use pieces::{PIECES, StructuredProgram};
 
 pub use tape::{Input, Kernel, Op, OutputArray, Tape, Val};
 
@@ -89,7 +93,7 @@ struct Builder<'a> {
     constants: Constants,
 }
 
-fn array(name: &'static str, exprs: &[Expr], lowerer: &mut Lowerer) -> OutputArray {
+pub(crate) fn array(name: &'static str, exprs: &[Expr], lowerer: &mut Lowerer) -> OutputArray {
     let entries = exprs
         .iter()
         .enumerate()

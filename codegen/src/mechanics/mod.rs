@@ -23,12 +23,14 @@ mod kinematics;
 mod kinetic;
 mod maggi;
 mod nonsingular;
+mod pieces;
 mod reduction;
 mod symbols;
 mod too_large;
 
 pub use jacobian::Jacobians;
 pub use nonsingular::not_positive_definite;
+pub use pieces::{DerivedPieces, Refusal, check_assembled, derive_pieces};
 pub use reduction::ReducedEquations;
 pub use symbols::SymbolTable;
 

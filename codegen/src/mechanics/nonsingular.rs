@@ -20,7 +20,7 @@ use model_spec::{Diagnostic, Spec};
 use sleigh_generated::linalg::lu_factor;
 
 /// Shape samples tried.
-const SAMPLES: u64 = 8;
+pub(crate) const SAMPLES: u64 = 8;
 
 /// `N` (dim x dim, row-major) at shape sample `k` and the parameter defaults, with the shapes
 /// of that sample as text (`delta = 0.3`) for messages.
@@ -42,9 +42,18 @@ fn identities(d: &Derived) -> Identities<'_> {
 pub fn check(spec: &Spec, d: &Derived) -> Result<(), Diagnostic> {
     let identities = identities(d);
     let dim = d.equations.state.len();
+    regular_somewhere(spec, dim, (0..SAMPLES).map(|sample| n_at(d, &identities, sample)))
+}
+
+/// `Ok` when one of the samples `(N, its shapes as text)` (dim x dim) is regular, else the
+/// diagnostic of a mass matrix singular everywhere.
+pub fn regular_somewhere(
+    spec: &Spec,
+    dim: usize,
+    samples: impl Iterator<Item = (Vec<f64>, String)>,
+) -> Result<(), Diagnostic> {
     let mut example = None;
-    for sample in 0..SAMPLES {
-        let (mut n, shapes) = n_at(d, &identities, sample);
+    for (mut n, shapes) in samples {
         equilibrate(&mut n, dim);
         let scale = n.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut piv = vec![0; dim];

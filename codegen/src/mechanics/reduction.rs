@@ -91,12 +91,13 @@ fn invert(mut a: Vec<Vec<Rational>>) -> Option<Vec<Vec<Rational>>> {
     Some(inv)
 }
 
-pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Result<ReducedEquations, Diagnostic> {
+/// The coordinates in the group coordinates and the shape variables: the rational rows `C` of
+/// `s = C q + s0`, one per shape variable, and `q(g, s)` (the module docs).
+pub fn coordinates(conv: &Converter) -> Result<(Vec<Vec<Rational>>, BTreeMap<Symbol, Expr>), Diagnostic> {
     let spec = conv.spec;
     let sym = conv.symbols;
     let red = &spec.reduction;
     let n = spec.coordinates.len();
-    let group: Vec<Symbol> = red.group.iter().map(|(i, _)| sym.coord(*i)).collect();
     if red.group.len() + red.shape.len() != n {
         return Err(spec.diagnostic(
             red.span,
@@ -169,6 +170,16 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
             (sym.coord(i), e)
         })
         .collect();
+    Ok((shape_coefficients, q_of))
+}
+
+pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Result<ReducedEquations, Diagnostic> {
+    let spec = conv.spec;
+    let sym = conv.symbols;
+    let red = &spec.reduction;
+    let n = spec.coordinates.len();
+    let group: Vec<Symbol> = red.group.iter().map(|(i, _)| sym.coord(*i)).collect();
+    let (shape_coefficients, q_of) = coordinates(conv)?;
 
     let reduce_one = |e: &Expr| e.subs(&q_of);
     let depends_on_group = |e: &Expr| conv.identities.without(e, &group);

@@ -1,0 +1,572 @@
+//! Structured models: small generated pieces, assembled numerically at run time.
+//!
+//! The expanded form writes every entry of `N`, `g` and their derivatives as one polynomial in
+//! the state, which grows about as `B^4.6` for a chain of `B` bodies. A structured model instead
+//! generates only what each spec item is, as straight-line code over any [`Scalar`]
+//! ([`Piece`]: the coordinates from the reduced state, the kinematics rates
+//! `q_dot = v(q, nu)`, each body's pose `(x_b, y_b, phi_b)(q)` and inertia `(m_b, I_b)`, the
+//! potential `V(q)`, the Rayleigh function `R(q, q_dot)`, the applied forces `Q(q, q_dot, t)`
+//! and the outputs), whose total size is linear in the size of the spec after its definitions
+//! are substituted (quadratic in `B` for a chain, whose body positions are sums over the links
+//! before them). Every derivative is then taken numerically by forward mode ([`Dual`]) on
+//! those pieces, and Maggi's equations are assembled from them at `q(g = 0, s)` (the group
+//! coordinates drop out of the reduced equations, which the generator checks):
+//!
+//! ```text
+//!     S_ia   = d v_i / d nu_a                         (a dual in nu_a)
+//!     a_i    = (d v_i / d q) v + d v_i / d t          (the drift of q_ddot = S nu' + a)
+//!     JS_b   = d pose_b / d q  S                      (a dual in q along each column of S)
+//!     u_b    = d pose_b / dt,   c_b = d^2 pose_b / dt^2 at nu' = 0
+//!                                                     (a hyper-dual along (v, v, a))
+//!     N      = sum_b JS_b^T W_b JS_b,                 W_b = diag(m_b, m_b, I_b)
+//!     g_con  = -sum_b JS_b^T W_b c_b - S^T dV/dq      (velocity rows)
+//!     g_dis  = -S^T dR/dq_dot,   g_app + f = S^T Q    at q_dot = v
+//!     s'     = C v                                    (shape rows, s = C q + s0)
+//!     E      = 1/2 sum_b u_b^T W_b u_b + V
+//! ```
+//!
+//! For planar rigid bodies `T = 1/2 sum_b r_b_dot^T W_b r_b_dot`, and
+//! `d/dt dT/dq_dot - dT/dq = sum_b J_b^T W_b r_b_ddot` (the Lagrange form of Newton-Euler,
+//! Goldstein, *Classical Mechanics*, 3rd ed., sec. 1.4), which with `q_ddot = S nu' + a` is
+//! `M S nu' + sum_b J_b^T W_b c_b`: the projection on `S` gives `N` and `g_con` above, the same
+//! equations as the expanded form's `S^T M S` and `-S^T [M a + M_dot q_dot - dT/dq + dV/dq]`.
+//! The Jacobian and the parameter derivatives of the right-hand side follow as
+//! `dr/dz = N^-1 (d(g + f)/dz - (dN/dz) r)` (see [`crate::assemble`]), with every derivative in
+//! `z` one more dual layer over the same evaluation, seeded on a state component or (through the
+//! parameter-only constants) on a parameter.
+
+use crate::assemble::{self, ForceParts};
+use crate::linalg::lu_solve_mapped;
+use crate::scalar::{Dual, Scalar};
+use crate::{Model, ModelInfo, Parts};
+
+/// One generated piece of a structured model. Every piece reads the inputs
+/// `z = [q (n), q_dot (n), nu (k), shapes (s)]` (the layout of [`Layout::inputs`]), the time and
+/// the parameter-only constants, and writes [`Layout::len`] outputs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Piece {
+    /// `q(g, s)`: the coordinates from the group coordinates (read from their `q` slots) and
+    /// the shapes.
+    Coordinates,
+    /// `v(q, nu)`, the kinematics `q_dot = S(q) nu`.
+    Rates,
+    /// `(x_b, y_b, phi_b)` of every body, in spec order.
+    Poses,
+    /// `(m_b, I_b)` of every body.
+    Inertias,
+    /// `V(q)` (one value; 0 without a potential).
+    Potential,
+    /// `R(q, q_dot)` (one value).
+    Rayleigh,
+    /// `Q(q, q_dot, t)` per coordinate: the autonomous part (n), then the terms with `t` (n).
+    Forces,
+    /// The spec's `[outputs]`.
+    Outputs,
+}
+
+/// The sizes and index maps of a structured model.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Layout {
+    /// `n`, the number of coordinates `q`.
+    pub coordinates: usize,
+    /// `k`, the number of quasi-velocities.
+    pub velocities: usize,
+    /// The number of shape variables.
+    pub shapes: usize,
+    /// The number of rigid bodies.
+    pub bodies: usize,
+    /// The number of outputs.
+    pub outputs: usize,
+    /// The number of parameter-only constants.
+    pub constants: usize,
+    /// The state position of each quasi-velocity.
+    pub velocity_state: Vec<usize>,
+    /// The state position of each shape variable.
+    pub shape_state: Vec<usize>,
+    /// The coordinate index of each group coordinate.
+    pub group_coordinates: Vec<usize>,
+    /// `C` (shapes x n, row-major) of `s = C q + s0`: the shape rows `s' = C v`.
+    pub shape_rates: Vec<f64>,
+}
+
+impl Layout {
+    /// The length of the input vector `z` of every piece.
+    pub fn inputs(&self) -> usize {
+        2 * self.coordinates + self.velocities + self.shapes
+    }
+
+    /// The dimension of the reduced state.
+    pub fn dim(&self) -> usize {
+        self.velocities + self.shapes
+    }
+
+    /// The number of outputs of `piece`.
+    pub fn len(&self, piece: Piece) -> usize {
+        match piece {
+            Piece::Coordinates | Piece::Rates => self.coordinates,
+            Piece::Poses => 3 * self.bodies,
+            Piece::Inertias => 2 * self.bodies,
+            Piece::Potential | Piece::Rayleigh => 1,
+            Piece::Forces => 2 * self.coordinates,
+            Piece::Outputs => self.outputs,
+        }
+    }
+}
+
+/// The generated pieces of a structured model (compiled, or interpreted from their tapes).
+pub trait Pieces: Send + Sync {
+    /// The parameter-only constants `k` from the parameters `p`.
+    fn constants<S: Scalar>(&self, p: &[S], k: &mut [S]);
+    /// Evaluates `piece` into `out` (zeroed by the caller, [`Layout::len`] long).
+    fn piece<S: Scalar>(&self, piece: Piece, k: &[S], t: S, z: &[S], out: &mut [S]);
+}
+
+/// Pieces that know their model: what a compiled structured model's `Default` needs.
+pub trait Described: Pieces + Default {
+    /// The model's description and layout.
+    fn describe() -> (ModelInfo, Layout);
+}
+
+/// `N_vv`, the force parts and the energy of a structured model at one point.
+#[derive(Clone, Debug)]
+pub struct Evaluation<T> {
+    /// The velocity block of `N` (k x k, row-major).
+    pub n_vv: Vec<T>,
+    /// `g_con` (dim, state order; the shape rates on the shape rows).
+    pub conservative: Vec<T>,
+    /// `g_dis` (dim).
+    pub dissipative: Vec<T>,
+    /// `g_app` (dim).
+    pub applied: Vec<T>,
+    /// `f(t, xi)` (dim).
+    pub time: Vec<T>,
+    /// `T + V`.
+    pub energy: T,
+}
+
+impl Evaluation<f64> {
+    fn parts(&self) -> ForceParts<'_> {
+        ForceParts {
+            conservative: &self.conservative,
+            dissipative: &self.dissipative,
+            applied: &self.applied,
+            time: &self.time,
+        }
+    }
+}
+
+/// A structured model: its pieces, parameters and included parts.
+#[derive(Clone, Debug)]
+pub struct Structured<P> {
+    pieces: P,
+    info: ModelInfo,
+    layout: Layout,
+    params: Vec<f64>,
+    k: Vec<f64>,
+    parts: Parts,
+}
+
+impl<P: Described> Default for Structured<P> {
+    fn default() -> Self {
+        let (info, layout) = P::describe();
+        Structured::new(P::default(), info, layout)
+    }
+}
+
+fn run<T: Scalar, P: Pieces>(pieces: &P, layout: &Layout, piece: Piece, k: &[T], t: T, z: &[T]) -> Vec<T> {
+    let mut out = vec![T::default(); layout.len(piece)];
+    pieces.piece(piece, k, t, z, &mut out);
+    out
+}
+
+fn lift<T: Scalar>(v: &[T]) -> Vec<Dual<T>> {
+    v.iter().map(|&x| Dual::new(x, T::default())).collect()
+}
+
+impl<P: Pieces> Structured<P> {
+    /// The model of `pieces` at its parameter defaults, with every force part included.
+    pub fn new(pieces: P, info: ModelInfo, layout: Layout) -> Self {
+        let params = info.parameter_defaults.clone();
+        let mut m = Structured {
+            pieces,
+            info,
+            k: vec![0.0; layout.constants],
+            layout,
+            params,
+            parts: Parts::ALL,
+        };
+        m.k = m.constants_of(&m.params);
+        m
+    }
+
+    /// The layout of the model's pieces.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// The parameter-only constants of the current parameters: the `k` of [`Structured::evaluate`].
+    pub fn constants(&self) -> Vec<f64> {
+        self.k.clone()
+    }
+
+    fn constants_of<T: Scalar>(&self, p: &[T]) -> Vec<T> {
+        let mut k = vec![T::default(); self.layout.constants];
+        self.pieces.constants(p, &mut k);
+        k
+    }
+
+    /// The piece inputs `z` at `(t, state, group)`, with `q` and `q_dot = v` filled in.
+    fn inputs<T: Scalar>(&self, k: &[T], t: T, state: &[T], group: &[T]) -> Vec<T> {
+        let l = &self.layout;
+        let n = l.coordinates;
+        let mut z = vec![T::default(); l.inputs()];
+        for (&i, &g) in l.group_coordinates.iter().zip(group) {
+            z[i] = g;
+        }
+        for (a, &s) in l.velocity_state.iter().enumerate() {
+            z[2 * n + a] = state[s];
+        }
+        for (j, &s) in l.shape_state.iter().enumerate() {
+            z[2 * n + l.velocities + j] = state[s];
+        }
+        let q = run(&self.pieces, l, Piece::Coordinates, k, t, &z);
+        z[..n].copy_from_slice(&q);
+        let v = run(&self.pieces, l, Piece::Rates, k, t, &z);
+        z[n..2 * n].copy_from_slice(&v);
+        z
+    }
+
+    /// `N_vv`, the force parts and the energy at `(t, state)` with the group coordinates at
+    /// `group` (the reduced equations do not depend on them; the generator checks this with
+    /// other values than the zeros the model uses).
+    pub fn evaluate<T: Scalar>(&self, k: &[T], t: T, state: &[T], group: &[T]) -> Evaluation<T> {
+        let l = &self.layout;
+        let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
+        let rows = 3 * l.bodies;
+        let pieces = &self.pieces;
+        let z = self.inputs(k, t, state, group);
+        let (kd, td) = (lift(k), Dual::new(t, T::default()));
+        let one = T::from_f64(1.0);
+        // S (n x k), column by column.
+        let mut s = vec![T::default(); n * kv];
+        for a in 0..kv {
+            let mut zd = lift(&z);
+            zd[2 * n + a].eps = one;
+            let dv = run(pieces, l, Piece::Rates, &kd, td, &zd);
+            for i in 0..n {
+                s[i * kv + a] = dv[i].eps;
+            }
+        }
+        let seeded = |slots: usize, column: usize| {
+            let mut zd = lift(&z);
+            for i in 0..n {
+                zd[slots + i].eps = s[i * kv + column];
+            }
+            zd
+        };
+        // JS (3B x k) and the projections of the gradients of V and R on S.
+        let mut js = vec![T::default(); rows * kv];
+        let mut dv_s = vec![T::default(); kv];
+        let mut dr_s = vec![T::default(); kv];
+        for a in 0..kv {
+            let zq = seeded(0, a);
+            let poses = run(pieces, l, Piece::Poses, &kd, td, &zq);
+            for r in 0..rows {
+                js[r * kv + a] = poses[r].eps;
+            }
+            dv_s[a] = run(pieces, l, Piece::Potential, &kd, td, &zq)[0].eps;
+            dr_s[a] = run(pieces, l, Piece::Rayleigh, &kd, td, &seeded(n, a))[0].eps;
+        }
+        // The drift a = dv/dq v + dv/dt, then u_b and c_b along q(t) = q + v t + a t^2 / 2.
+        let mut zd = lift(&z);
+        for i in 0..n {
+            zd[i].eps = z[n + i];
+        }
+        let drift = run(pieces, l, Piece::Rates, &kd, Dual::new(t, one), &zd);
+        let zh: Vec<Dual<Dual<T>>> = (0..z.len())
+            .map(|i| {
+                if i < n {
+                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], drift[i].eps))
+                } else {
+                    Dual::new(Dual::new(z[i], T::default()), Dual::default())
+                }
+            })
+            .collect();
+        let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
+        let poses = run(pieces, l, Piece::Poses, &lift(&kd), th, &zh);
+        let inertias = run(pieces, l, Piece::Inertias, k, t, &z);
+        let weight = |r: usize| {
+            let b = r / 3;
+            if r % 3 == 2 {
+                inertias[2 * b + 1]
+            } else {
+                inertias[2 * b]
+            }
+        };
+        let mut n_vv = vec![T::default(); kv * kv];
+        for a in 0..kv {
+            for b in a..kv {
+                let mut sum = T::default();
+                for r in 0..rows {
+                    sum = sum + weight(r) * js[r * kv + a] * js[r * kv + b];
+                }
+                n_vv[a * kv + b] = sum;
+                n_vv[b * kv + a] = sum;
+            }
+        }
+        let forces = run(pieces, l, Piece::Forces, k, t, &z);
+        let zero = vec![T::default(); dim];
+        let (mut conservative, mut dissipative, mut applied, mut time) =
+            (zero.clone(), zero.clone(), zero.clone(), zero);
+        for (a, &at) in l.velocity_state.iter().enumerate() {
+            let mut bias = T::default();
+            for r in 0..rows {
+                bias = bias + weight(r) * js[r * kv + a] * poses[r].eps.eps;
+            }
+            conservative[at] = -bias - dv_s[a];
+            dissipative[at] = -dr_s[a];
+            let (mut app, mut timed) = (T::default(), T::default());
+            for i in 0..n {
+                app = app + s[i * kv + a] * forces[i];
+                timed = timed + s[i * kv + a] * forces[n + i];
+            }
+            applied[at] = app;
+            time[at] = timed;
+        }
+        for (j, &at) in l.shape_state.iter().enumerate() {
+            let mut rate = T::default();
+            for i in 0..n {
+                let c = l.shape_rates[j * n + i];
+                if c != 0.0 {
+                    rate = rate + T::from_f64(c) * z[n + i];
+                }
+            }
+            conservative[at] = rate;
+        }
+        let mut kinetic = T::default();
+        for r in 0..rows {
+            let u = poses[r].re.eps;
+            kinetic = kinetic + weight(r) * u * u;
+        }
+        let potential = run(pieces, l, Piece::Potential, k, t, &z)[0];
+        Evaluation {
+            n_vv,
+            conservative,
+            dissipative,
+            applied,
+            time,
+            energy: T::from_f64(0.5) * kinetic + potential,
+        }
+    }
+
+    fn at(&self, t: f64, state: &[f64]) -> Evaluation<f64> {
+        let group = vec![0.0; self.layout.group_coordinates.len()];
+        self.evaluate(&self.k, t, &state[..self.layout.dim()], &group)
+    }
+
+    /// The right-hand side into `out`, leaving the factored `N_vv` and its pivots.
+    fn solve(&self, t: f64, state: &[f64], out: &mut [f64]) -> (Vec<f64>, Vec<usize>) {
+        let e = self.at(t, state);
+        let mut piv = vec![0; self.layout.velocities];
+        let mut lu = e.n_vv.clone();
+        let dim = self.layout.dim();
+        assemble::rhs(
+            &self.layout.velocity_state,
+            self.parts,
+            &mut lu,
+            &mut piv,
+            e.parts(),
+            &mut out[..dim],
+        );
+        (lu, piv)
+    }
+
+    /// `N^-1 (d(g + f) - dN r)` from the tangents of a dual evaluation, into `out` (dim, with
+    /// `stride` between entries).
+    fn column(&self, d: &Evaluation<Dual<f64>>, lu: &[f64], piv: &[usize], r: &[f64], out: &mut [f64], stride: usize) {
+        let (dim, kv) = (self.layout.dim(), self.layout.velocities);
+        let vel = &self.layout.velocity_state;
+        let eps = |v: &[Dual<f64>]| v.iter().map(|x| x.eps).collect::<Vec<f64>>();
+        let (c, di, a, f) = (eps(&d.conservative), eps(&d.dissipative), eps(&d.applied), eps(&d.time));
+        let parts = ForceParts {
+            conservative: &c,
+            dissipative: &di,
+            applied: &a,
+            time: &f,
+        };
+        let (mut g, mut ft) = (vec![0.0; dim], vec![0.0; dim]);
+        assemble::autonomous(self.parts, parts, &mut g);
+        assemble::forcing(self.parts, parts, &mut ft);
+        let mut w: Vec<f64> = g.iter().zip(&ft).map(|(x, y)| x + y).collect();
+        for a in 0..kv {
+            for b in 0..kv {
+                w[vel[a]] -= d.n_vv[a * kv + b].eps * r[vel[b]];
+            }
+        }
+        lu_solve_mapped(lu, kv, piv, &mut w, 1, |a| vel[a]);
+        for (i, v) in w.into_iter().enumerate() {
+            out[i * stride] = v;
+        }
+    }
+
+    /// The dual evaluation with the tangent seeded on state component `j`.
+    fn state_tangent(&self, t: f64, state: &[f64], j: usize) -> Evaluation<Dual<f64>> {
+        let dim = self.layout.dim();
+        let mut x = lift(&state[..dim]);
+        x[j].eps = 1.0;
+        let group = vec![Dual::default(); self.layout.group_coordinates.len()];
+        self.evaluate(&lift(&self.k), Dual::new(t, 0.0), &x, &group)
+    }
+
+    /// The dual evaluation with the tangent seeded on parameter `j`.
+    fn param_tangent(&self, t: f64, state: &[f64], j: usize) -> Evaluation<Dual<f64>> {
+        let mut p = lift(&self.params);
+        p[j].eps = 1.0;
+        let k = self.constants_of(&p);
+        let group = vec![Dual::default(); self.layout.group_coordinates.len()];
+        self.evaluate(&k, Dual::new(t, 0.0), &lift(&state[..self.layout.dim()]), &group)
+    }
+
+    fn state_columns(&self, t: f64, state: &[f64], lu: &[f64], piv: &[usize], r: &[f64], jac: &mut [f64]) {
+        let dim = self.layout.dim();
+        for j in 0..dim {
+            let d = self.state_tangent(t, state, j);
+            self.column(&d, lu, piv, r, &mut jac[j..], dim);
+        }
+    }
+
+    fn pieces_at(&self, state: &[f64], group: &[f64], piece: Piece) -> Vec<f64> {
+        let z = self.inputs(&self.k, 0.0, &state[..self.layout.dim()], group);
+        run(&self.pieces, &self.layout, piece, &self.k, 0.0, &z)
+    }
+}
+
+impl<P: Pieces> Model for Structured<P> {
+    fn info(&self) -> &ModelInfo {
+        &self.info
+    }
+
+    fn params(&self) -> &[f64] {
+        &self.params
+    }
+
+    fn set_params(&mut self, values: &[f64]) {
+        self.params = values.to_vec();
+        self.k = self.constants_of(&self.params);
+    }
+
+    fn parts(&self) -> Parts {
+        self.parts
+    }
+
+    fn set_parts(&mut self, parts: Parts) {
+        self.parts = parts;
+    }
+
+    fn mass_matrix(&self, state: &[f64], out: &mut [f64]) {
+        let e = self.at(0.0, state);
+        let (dim, kv) = (self.layout.dim(), self.layout.velocities);
+        out[..dim * dim].fill(0.0);
+        for (a, &i) in self.layout.velocity_state.iter().enumerate() {
+            for (b, &j) in self.layout.velocity_state.iter().enumerate() {
+                out[i * dim + j] = e.n_vv[a * kv + b];
+            }
+        }
+        for &i in &self.layout.shape_state {
+            out[i * dim + i] = 1.0;
+        }
+    }
+
+    fn autonomous_force(&self, state: &[f64], out: &mut [f64]) {
+        let e = self.at(0.0, state);
+        assemble::autonomous(self.parts, e.parts(), &mut out[..self.layout.dim()]);
+    }
+
+    fn forcing(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        let e = self.at(t, state);
+        assemble::forcing(self.parts, e.parts(), &mut out[..self.layout.dim()]);
+    }
+
+    fn rhs(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        self.solve(t, state, out);
+    }
+
+    fn jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        let mut r = vec![0.0; self.layout.dim()];
+        self.rhs_and_jacobian(t, state, &mut r, out);
+    }
+
+    fn rhs_and_jacobian(&self, t: f64, state: &[f64], rhs: &mut [f64], jac: &mut [f64]) {
+        let (lu, piv) = self.solve(t, state, rhs);
+        self.state_columns(t, state, &lu, &piv, rhs, jac);
+    }
+
+    fn param_jacobian(&self, t: f64, state: &[f64], out: &mut [f64]) {
+        let mut r = vec![0.0; self.layout.dim()];
+        let (lu, piv) = self.solve(t, state, &mut r);
+        let np = self.params.len();
+        for j in 0..np {
+            let d = self.param_tangent(t, state, j);
+            self.column(&d, &lu, &piv, &r, &mut out[j..], np);
+        }
+    }
+
+    fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
+        let dim = self.layout.dim();
+        if index >= self.params.len() {
+            out[..dim].fill(f64::NAN);
+            return;
+        }
+        let mut scratch = vec![0.0; dim];
+        let (lu, piv) = self.solve(t, state, &mut scratch);
+        let d = self.param_tangent(t, state, index);
+        self.column(&d, &lu, &piv, rhs, out, 1);
+    }
+
+    fn rhs_jacobian_param(
+        &self,
+        t: f64,
+        state: &[f64],
+        index: usize,
+        rhs: &mut [f64],
+        jac: &mut [f64],
+        dfdp: &mut [f64],
+    ) {
+        let (lu, piv) = self.solve(t, state, rhs);
+        self.state_columns(t, state, &lu, &piv, rhs, jac);
+        if index >= self.params.len() {
+            dfdp[..self.layout.dim()].fill(f64::NAN);
+            return;
+        }
+        let d = self.param_tangent(t, state, index);
+        self.column(&d, &lu, &piv, rhs, dfdp, 1);
+    }
+
+    fn energy(&self, state: &[f64]) -> f64 {
+        self.at(0.0, state).energy
+    }
+
+    fn power(&self, t: f64, state: &[f64]) -> f64 {
+        let e = self.at(t, state);
+        let along = |part: &[f64]| {
+            self.layout
+                .velocity_state
+                .iter()
+                .fold(0.0, |p, &i| p + state[i] * part[i])
+        };
+        assemble::power(self.parts, along(&e.dissipative), along(&e.applied), along(&e.time))
+    }
+
+    fn group_rates(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let l = &self.layout;
+        let z = self.inputs(&self.k, 0.0, &state[..l.dim()], group);
+        for (o, &i) in out.iter_mut().zip(&l.group_coordinates) {
+            *o = z[l.coordinates + i];
+        }
+    }
+
+    fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let values = self.pieces_at(state, group, Piece::Outputs);
+        out[..values.len()].copy_from_slice(&values);
+    }
+}
