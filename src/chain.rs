@@ -55,16 +55,16 @@ impl ChainDefaults {
     }
 }
 
-/// The longest chain the generator derives: it writes every entry of `N`, `g` and the Jacobian
-/// fully expanded, so code size grows about as `N^4.6`; 16 links take about 30 s and 2 GB, and
-/// 17 exceed its expression-size limit. Offering more would hand out specs that `check` refuses.
-pub const MAX_LINKS: usize = 16;
+/// The longest chain offered: chains from `codegen::strategy::STRUCTURED_FROM_BODIES` links on
+/// are generated in the structured form, whose code grows about as `N^2` (the expanded form's
+/// as `N^4.6`, beyond reach from 17 links); tests/structured.rs derives the longest.
+pub const MAX_LINKS: usize = 64;
 
 /// The spec text of an N-link chain (`1 <= links <= MAX_LINKS`).
 pub fn chain_spec(links: usize) -> Result<String, String> {
     if !(1..=MAX_LINKS).contains(&links) {
         return Err(format!(
-            "--links {links}: a chain needs between 1 and {MAX_LINKS} links (longer chains exceed what the generator can expand)"
+            "--links {links}: a chain needs between 1 and {MAX_LINKS} links"
         ));
     }
     let d = ChainDefaults::study(links);

@@ -153,7 +153,7 @@ const CASES: &[(&str, &str)] = &[
     ("new chain --links abc", "--links"),
     ("new chain --links 0", "--links"),
     ("new chain --links -1", "--links"),
-    ("new chain --links 17", "between 1 and 16 links"),
+    ("new chain --links 65", "between 1 and 64 links"),
     ("reproduce --threads abc", "--threads"),
     // Empty, inverted and non-numeric ranges.
     ("equilibria two_link_sleigh --energy 1 --shape-box 1:1 --json", "--shape-box"),

@@ -23,7 +23,7 @@ pub mod emit;
 pub mod interpret;
 pub mod lower;
 pub mod mechanics;
-mod strategy;
+pub mod strategy;
 pub mod structured;
 pub mod symbolic;
 

@@ -77,6 +77,14 @@ pub struct CodegenArgs {
     /// Write to this file instead of stdout.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// expanded (every entry written out), structured (the spec's pieces, assembled at run
+    /// time: for many bodies) or automatic (structured from 8 bodies on, where it applies).
+    #[arg(long, default_value = "automatic", value_parser = strategy)]
+    pub strategy: codegen::Strategy,
+}
+
+fn strategy(s: &str) -> Result<codegen::Strategy, String> {
+    s.parse()
 }
 
 #[derive(Args, Debug)]

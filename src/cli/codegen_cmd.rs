@@ -1,4 +1,4 @@
-//! `sleigh codegen SPEC [-o FILE]`: the generated Rust for a spec.
+//! `sleigh codegen SPEC [-o FILE] [--strategy S]`: the generated Rust for a spec.
 
 use super::args::CodegenArgs;
 use super::out::{self, out};
@@ -9,7 +9,7 @@ pub fn run(a: CodegenArgs) -> Outcome {
         out::refuse_overwrite(path, "-o", &[&a.spec])?;
     }
     let spec = model_spec::Spec::from_path(&a.spec).map_err(|d| Failure::Input(d.to_string()))?;
-    let code = codegen::generate(&spec).map_err(|e| Failure::Input(e.to_string()))?;
+    let code = codegen::generate_named(&spec, &spec.file, a.strategy).map_err(|e| Failure::Input(e.to_string()))?;
     match a.output {
         Some(path) => out::write_file(&path, code.as_bytes()),
         None => out!("{code}"),
