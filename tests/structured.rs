@@ -181,3 +181,74 @@ fn compiled_and_interpreted_structured_models_agree() {
         1e-12,
     );
 }
+
+/// Central differences of `f` (the right-hand side at `t`) around `x` along each coordinate of
+/// `z` (set into a copy by `set`), as columns of a dim x len(z) matrix.
+fn central(dim: usize, z: &[f64], mut f: impl FnMut(&[f64], &mut [f64])) -> Vec<f64> {
+    let mut out = vec![0.0; dim * z.len()];
+    let (mut plus, mut minus) = (vec![0.0; dim], vec![0.0; dim]);
+    for j in 0..z.len() {
+        let h = 1e-6 * (1.0 + z[j].abs());
+        let mut w = z.to_vec();
+        w[j] = z[j] + h;
+        f(&w, &mut plus);
+        w[j] = z[j] - h;
+        f(&w, &mut minus);
+        for i in 0..dim {
+            out[i * z.len() + j] = (plus[i] - minus[i]) / (2.0 * h);
+        }
+    }
+    out
+}
+
+#[test]
+fn structured_derivatives_agree_with_central_differences() {
+    // Analytic (forward mode) against differences of the right-hand side alone: an error in
+    // the dual layers of the assembly would show here, whatever the expanded form says.
+    let mut rng = Lcg(5);
+    for links in [3, 5] {
+        let spec = chain(links);
+        let mut m = codegen::interpret_with(&spec, Strategy::Structured).unwrap();
+        let dim = m.dim();
+        for _ in 0..3 {
+            let x: Vec<f64> = (0..dim).map(|_| rng.next()).collect();
+            let t = 2.0 * rng.next();
+            let mut jac = vec![0.0; dim * dim];
+            m.jacobian(t, &x, &mut jac);
+            let fd = central(dim, &x, |y, out| m.rhs(t, y, out));
+            assert_close(&format!("{links} links: d rhs / d xi"), &jac, &fd, 1e-6);
+            let np = m.params().len();
+            let mut pj = vec![0.0; dim * np];
+            m.param_jacobian(t, &x, &mut pj);
+            let p0 = m.params().to_vec();
+            let fd = central(dim, &p0, |p, out| {
+                m.set_params(p);
+                m.rhs(t, &x, out);
+            });
+            m.set_params(&p0);
+            assert_close(&format!("{links} links: d rhs / d p"), &pj, &fd, 1e-6);
+        }
+    }
+}
+
+#[test]
+fn specs_outside_the_structured_form_are_refused_with_the_reason() {
+    // The Duffing oscillator's kinetic energy is one expression, not bodies.
+    let spec = model_spec::Spec::from_path(&root().join("models/duffing.toml")).unwrap();
+    let e = codegen::interpret_with(&spec, Strategy::Structured)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("cannot generate this spec") && e.contains("[[bodies]]"),
+        "{e}"
+    );
+    // The automatic choice leaves it to the expanded form.
+    assert!(codegen::interpret_with(&spec, Strategy::Automatic).is_ok());
+    // And so does the command line, with exit code 2.
+    let (code, _, err) = common::sleigh(&["codegen", "models/duffing.toml", "--strategy", "structured"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cannot generate this spec"), "{err}");
+    let (code, _, err) = common::sleigh(&["codegen", "models/duffing.toml", "--strategy", "fastest"]);
+    assert_eq!(code, 2, "{err}");
+}
