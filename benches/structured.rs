@@ -66,7 +66,7 @@ fn codegen(c: &mut Criterion) {
         let text = sleigh::chain::chain_spec(links).expect("chain spec");
         let spec = model_spec::Spec::parse("chain.toml", &text).expect("parses");
         group.bench_with_input(BenchmarkId::new("generate", links), &spec, |b, spec| {
-            b.iter(|| codegen::generate_named(spec, "chain.toml", codegen::Strategy::Structured).expect("generates"))
+            b.iter(|| codegen::generate_with(spec, "chain.toml", codegen::Strategy::Structured).expect("generates"))
         });
     }
     group.finish();

@@ -6,7 +6,7 @@
 //! by relative path (`include!` resolves relative to the file it appears in, also inside an
 //! included file), so it is valid in whatever directory it was written to.
 
-use crate::{GenerateError, Strategy, generate_named};
+use crate::{GenerateError, Strategy, generate_with};
 use model_spec::Spec;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -216,7 +216,7 @@ impl Config {
                     spec: path.clone(),
                 });
             }
-            let code = generate_named(&spec, &shown, self.strategy).map_err(generate_error)?;
+            let code = generate_with(&spec, &shown, self.strategy).map_err(generate_error)?;
             files.push((out.join(file), code));
             models.push((spec.name.clone(), path.clone()));
         }

@@ -23,7 +23,7 @@ pub struct Interpreted(Inner);
 #[derive(Clone)]
 enum Inner {
     Expanded(Expanded),
-    Structured(Structured<TapePieces>),
+    Structured(Box<Structured<TapePieces>>),
 }
 
 impl Interpreted {
@@ -35,24 +35,21 @@ impl Interpreted {
     /// The model of a structured `program` at its parameter defaults.
     pub fn structured(program: Arc<StructuredProgram>) -> Self {
         let (info, layout) = (program.info.clone(), program.layout.clone());
-        Interpreted(Inner::Structured(Structured::new(
-            TapePieces::new(program),
-            info,
-            layout,
-        )))
+        let model = Structured::new(TapePieces::new(program), info, layout);
+        Interpreted(Inner::Structured(Box::new(model)))
     }
 
     fn model(&self) -> &dyn Model {
         match &self.0 {
             Inner::Expanded(m) => m,
-            Inner::Structured(m) => m,
+            Inner::Structured(m) => &**m,
         }
     }
 
     fn model_mut(&mut self) -> &mut dyn Model {
         match &mut self.0 {
             Inner::Expanded(m) => m,
-            Inner::Structured(m) => m,
+            Inner::Structured(m) => &mut **m,
         }
     }
 }

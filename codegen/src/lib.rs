@@ -116,7 +116,7 @@ pub(crate) fn model_info(spec: &Spec, velocity_indices: Vec<usize>) -> ModelInfo
 /// A spec derived and lowered in the form a [`Strategy`] chose.
 pub enum Chosen {
     /// Every entry of `N`, `g` and their derivatives written out.
-    Expanded(Program),
+    Expanded(Box<Program>),
     /// The spec's pieces, assembled at run time.
     Structured(Arc<StructuredProgram>),
 }
@@ -125,14 +125,18 @@ pub enum Chosen {
 pub fn choose(spec: &Spec, strategy: Strategy) -> Result<Chosen, Diagnostic> {
     use mechanics::Refusal;
     let structured = match strategy {
-        Strategy::Expanded => return Ok(Chosen::Expanded(program(spec)?)),
-        Strategy::Automatic if !strategy::prefers_structured(spec) => return Ok(Chosen::Expanded(program(spec)?)),
+        Strategy::Expanded => return Ok(Chosen::Expanded(Box::new(program(spec)?))),
+        Strategy::Automatic if !strategy::prefers_structured(spec) => {
+            return Ok(Chosen::Expanded(Box::new(program(spec)?)));
+        }
         Strategy::Automatic | Strategy::Structured => structured::program(spec),
     };
     match structured {
         Ok(p) => Ok(Chosen::Structured(p)),
         Err(Refusal::Spec(d)) => Err(d),
-        Err(Refusal::Unsupported(_)) if strategy == Strategy::Automatic => Ok(Chosen::Expanded(program(spec)?)),
+        Err(Refusal::Unsupported(_)) if strategy == Strategy::Automatic => {
+            Ok(Chosen::Expanded(Box::new(program(spec)?)))
+        }
         Err(Refusal::Unsupported(why)) => Err(spec.diagnostic(
             mechanics::kinetic_span(spec),
             format!("the structured strategy cannot generate this spec: {why}"),
@@ -143,11 +147,16 @@ pub fn choose(spec: &Spec, strategy: Strategy) -> Result<Chosen, Diagnostic> {
 
 /// The generated Rust module for a spec, formatted; the header names `spec.file`.
 pub fn generate(spec: &Spec) -> Result<String, GenerateError> {
-    generate_named(spec, &spec.file, Strategy::Automatic)
+    generate_named(spec, &spec.file)
 }
 
-/// As [`generate`], naming the spec as `shown` in the header, in the form `strategy` chooses.
-pub fn generate_named(spec: &Spec, shown: &str, strategy: Strategy) -> Result<String, GenerateError> {
+/// As [`generate`], naming the spec as `shown` in the header.
+pub fn generate_named(spec: &Spec, shown: &str) -> Result<String, GenerateError> {
+    generate_with(spec, shown, Strategy::Automatic)
+}
+
+/// As [`generate_named`], in the form `strategy` chooses.
+pub fn generate_with(spec: &Spec, shown: &str, strategy: Strategy) -> Result<String, GenerateError> {
     match choose(spec, strategy).map_err(GenerateError::Spec)? {
         Chosen::Expanded(program) => emit::emit(&program, shown),
         Chosen::Structured(program) => emit::emit_structured(&program, shown),
@@ -164,7 +173,7 @@ pub fn interpret(spec: &Spec) -> Result<Interpreted, Diagnostic> {
 /// An interpreted model for a spec, in the form `strategy` chooses.
 pub fn interpret_with(spec: &Spec, strategy: Strategy) -> Result<Interpreted, Diagnostic> {
     Ok(match choose(spec, strategy)? {
-        Chosen::Expanded(program) => Interpreted::new(Arc::new(program)),
+        Chosen::Expanded(program) => Interpreted::new(Arc::new(*program)),
         Chosen::Structured(program) => Interpreted::structured(program),
     })
 }

@@ -9,7 +9,7 @@ pub fn run(a: CodegenArgs) -> Outcome {
         out::refuse_overwrite(path, "-o", &[&a.spec])?;
     }
     let spec = model_spec::Spec::from_path(&a.spec).map_err(|d| Failure::Input(d.to_string()))?;
-    let code = codegen::generate_named(&spec, &spec.file, a.strategy).map_err(|e| Failure::Input(e.to_string()))?;
+    let code = codegen::generate_with(&spec, &spec.file, a.strategy).map_err(|e| Failure::Input(e.to_string()))?;
     match a.output {
         Some(path) => out::write_file(&path, code.as_bytes()),
         None => out!("{code}"),

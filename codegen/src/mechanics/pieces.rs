@@ -200,7 +200,10 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<DerivedPiec
         }
         outputs.push(e);
     }
-    let (shape_rates, q_of) = reduction::coordinates(&conv)?;
+    let reduction::Coordinates {
+        shape_rows: shape_rates,
+        q_of,
+    } = reduction::coordinates(&conv)?;
     let coordinates = (0..n)
         .map(|i| q_of.get(&sym.coord(i)).cloned().unwrap_or_else(Expr::zero))
         .collect();

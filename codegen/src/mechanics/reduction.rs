@@ -91,9 +91,16 @@ fn invert(mut a: Vec<Vec<Rational>>) -> Option<Vec<Vec<Rational>>> {
     Some(inv)
 }
 
-/// The coordinates in the group coordinates and the shape variables: the rational rows `C` of
-/// `s = C q + s0`, one per shape variable, and `q(g, s)` (the module docs).
-pub fn coordinates(conv: &Converter) -> Result<(Vec<Vec<Rational>>, BTreeMap<Symbol, Expr>), Diagnostic> {
+/// The coordinates in the group coordinates and the shape variables (the module docs).
+pub struct Coordinates {
+    /// The rational rows `C` of `s = C q + s0`, one per shape variable.
+    pub shape_rows: Vec<Vec<Rational>>,
+    /// `q(g, s)`, by coordinate symbol.
+    pub q_of: BTreeMap<Symbol, Expr>,
+}
+
+/// Solves the shape definitions and the group coordinates for the coordinates.
+pub fn coordinates(conv: &Converter) -> Result<Coordinates, Diagnostic> {
     let spec = conv.spec;
     let sym = conv.symbols;
     let red = &spec.reduction;
@@ -170,7 +177,10 @@ pub fn coordinates(conv: &Converter) -> Result<(Vec<Vec<Rational>>, BTreeMap<Sym
             (sym.coord(i), e)
         })
         .collect();
-    Ok((shape_coefficients, q_of))
+    Ok(Coordinates {
+        shape_rows: shape_coefficients,
+        q_of,
+    })
 }
 
 pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Result<ReducedEquations, Diagnostic> {
@@ -179,7 +189,10 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
     let red = &spec.reduction;
     let n = spec.coordinates.len();
     let group: Vec<Symbol> = red.group.iter().map(|(i, _)| sym.coord(*i)).collect();
-    let (shape_coefficients, q_of) = coordinates(conv)?;
+    let Coordinates {
+        shape_rows: shape_coefficients,
+        q_of,
+    } = coordinates(conv)?;
 
     let reduce_one = |e: &Expr| e.subs(&q_of);
     let depends_on_group = |e: &Expr| conv.identities.without(e, &group);
