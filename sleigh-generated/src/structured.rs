@@ -34,6 +34,10 @@
 //! `dr/dz = N^-1 (d(g + f)/dz - (dN/dz) r)` (see [`crate::assemble`]), with every derivative in
 //! `z` one more dual layer over the same evaluation, seeded on a state component or (through the
 //! parameter-only constants) on a parameter.
+//!
+//! Unlike the expanded form, this assembly allocates its work arrays on every call, and it
+//! evaluates each pose piece once per column of `S` (and once more per state component for the
+//! Jacobian); BENCHMARKS.md ("Structured models") has what that costs and what would remove it.
 
 use crate::assemble::{self, ForceParts};
 use crate::linalg::lu_solve_mapped;
