@@ -22,6 +22,8 @@
 pub mod assemble;
 pub mod linalg;
 mod model;
+pub mod scalar;
+pub mod structured;
 
 pub use model::{Locomotion, Model, ModelInfo, Parts};
 

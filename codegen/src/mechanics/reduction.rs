@@ -91,12 +91,20 @@ fn invert(mut a: Vec<Vec<Rational>>) -> Option<Vec<Vec<Rational>>> {
     Some(inv)
 }
 
-pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Result<ReducedEquations, Diagnostic> {
+/// The coordinates in the group coordinates and the shape variables (the module docs).
+pub struct Coordinates {
+    /// The rational rows `C` of `s = C q + s0`, one per shape variable.
+    pub shape_rows: Vec<Vec<Rational>>,
+    /// `q(g, s)`, by coordinate symbol.
+    pub q_of: BTreeMap<Symbol, Expr>,
+}
+
+/// Solves the shape definitions and the group coordinates for the coordinates.
+pub fn coordinates(conv: &Converter) -> Result<Coordinates, Diagnostic> {
     let spec = conv.spec;
     let sym = conv.symbols;
     let red = &spec.reduction;
     let n = spec.coordinates.len();
-    let group: Vec<Symbol> = red.group.iter().map(|(i, _)| sym.coord(*i)).collect();
     if red.group.len() + red.shape.len() != n {
         return Err(spec.diagnostic(
             red.span,
@@ -169,6 +177,22 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
             (sym.coord(i), e)
         })
         .collect();
+    Ok(Coordinates {
+        shape_rows: shape_coefficients,
+        q_of,
+    })
+}
+
+pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Result<ReducedEquations, Diagnostic> {
+    let spec = conv.spec;
+    let sym = conv.symbols;
+    let red = &spec.reduction;
+    let n = spec.coordinates.len();
+    let group: Vec<Symbol> = red.group.iter().map(|(i, _)| sym.coord(*i)).collect();
+    let Coordinates {
+        shape_rows: shape_coefficients,
+        q_of,
+    } = coordinates(conv)?;
 
     let reduce_one = |e: &Expr| e.subs(&q_of);
     let depends_on_group = |e: &Expr| conv.identities.without(e, &group);
