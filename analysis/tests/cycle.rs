@@ -11,12 +11,13 @@
 
 mod common_periodic;
 
-use common_periodic::{Field, Simple};
+use common_periodic::{Field, ode};
 use sleigh_analysis::cycle::{
     Cycle, CycleContinuationOptions, CycleOptions, HopfPoint, continue_cycle, continue_period_doubled_cycle,
     cycle_from_hopf, find_cycle,
 };
 use sleigh_analysis::integrate::{Integrator, Options};
+use sleigh_analysis::ode::Ode;
 use sleigh_analysis::periodic::{OrbitError, OrbitSpecialKind};
 use sleigh_analysis::steady::{BranchOptions, SteadySpecialKind, continue_steady};
 use sleigh_generated::Model;
@@ -59,9 +60,6 @@ impl Field for Polar {
         let r2 = x * x + y * y;
         out.copy_from_slice(&[x, x * r2, x * r2 * r2, -y, y, y * r2, y * r2 * r2, x]);
     }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         (x[0] * x[0] + x[1] * x[1]) / 2.0
     }
@@ -103,7 +101,7 @@ fn check_cycle(c: &Cycle, p: &[f64], r: f64, tol: f64) {
 #[test]
 fn supercritical_cycle_radius_period_and_multiplier() {
     let p = [0.2, -1.0, 0.0, 2.0];
-    let m = Simple::new(Polar, &p);
+    let m = ode(Polar, &p);
     let r = 0.2f64.sqrt();
     // A guess off the cycle and off its period; without a period, the first return gives it.
     for (segments, period) in [(1, Some(3.0)), (3, Some(3.0)), (1, None)] {
@@ -121,7 +119,7 @@ fn supercritical_cycle_radius_period_and_multiplier() {
 #[test]
 fn subcritical_unstable_cycle_single_and_multiple_shooting_agree() {
     let p = [-0.2, 1.0, 0.0, 1.5];
-    let m = Simple::new(Polar, &p);
+    let m = ode(Polar, &p);
     let r = 0.2f64.sqrt();
     let single = find_cycle(&m, &[0.5, 0.0], Some(4.0), &CycleOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     let multiple = find_cycle(&m, &[0.5, 0.0], Some(4.0), &CycleOptions::default().with_segments(4))
@@ -141,7 +139,7 @@ fn subcritical_unstable_cycle_single_and_multiple_shooting_agree() {
 fn fold_of_cycles_located_and_both_branches_on_the_oracle() {
     // g = r^2 - r^4: cycles r^2 = (1 +- sqrt(1 + 4 mu))/2, the fold at mu = -1/4, r^2 = 1/2.
     let p = [-0.1, 1.0, -1.0, 1.0];
-    let mut m = Simple::new(Polar, &p);
+    let mut m = ode(Polar, &p);
     let outer = ((1.0 + 0.6f64.sqrt()) / 2.0).sqrt();
     let start =
         find_cycle(&m, &[outer + 0.05, 0.0], Some(6.0), &CycleOptions::default()).unwrap_or_else(|e| panic!("{e}"));
@@ -183,7 +181,7 @@ fn fold_of_cycles_located_and_both_branches_on_the_oracle() {
 
 /// The H point of the equilibrium branch through the origin in `mu`, as `continue-equilibria`
 /// finds it.
-fn hopf_point(m: &mut Simple<Polar>) -> HopfPoint {
+fn hopf_point(m: &mut Ode) -> HopfPoint {
     let branch = continue_steady(m, &[0.0, 0.0], 0, (-0.3, 0.3), &BranchOptions::default()).unwrap();
     let h = branch
         .special_points
@@ -204,7 +202,7 @@ fn hopf_point(m: &mut Simple<Polar>) -> HopfPoint {
 fn hopf_switch_onto_the_cycle_branch_on_the_right_side() {
     for l in [-1.0, 1.0] {
         let p = [-0.25, l, 0.0, 2.0];
-        let mut m = Simple::new(Polar, &p);
+        let mut m = ode(Polar, &p);
         let h = hopf_point(&mut m);
         assert!(h.value.abs() < 1e-10 && (h.omega - 2.0).abs() < 1e-10);
         let start = cycle_from_hopf(&mut m, &h, 0.1, &CycleOptions::default()).unwrap_or_else(|e| panic!("{e}"));
@@ -237,7 +235,7 @@ fn hopf_switch_onto_the_cycle_branch_on_the_right_side() {
 
 #[test]
 fn refusals_equilibrium_guess_no_cycle_and_degenerate_hopf() {
-    let mut m = Simple::new(Polar, &[0.2, -1.0, 0.0, 1.0]);
+    let mut m = ode(Polar, &[0.2, -1.0, 0.0, 1.0]);
     let e = find_cycle(&m, &[0.0, 0.0], Some(6.0), &CycleOptions::default()).err();
     assert!(
         matches!(&e, Some(OrbitError::InvalidInput { message }) if message.contains("equilibrium")),
@@ -253,7 +251,7 @@ fn refusals_equilibrium_guess_no_cycle_and_degenerate_hopf() {
         "{e:?}"
     );
     // A centre (l = q = 0): l1 = 0, the normal form fixes no amplitude.
-    let mut centre = Simple::new(Polar, &[-0.25, 0.0, 0.0, 1.0]);
+    let mut centre = ode(Polar, &[-0.25, 0.0, 0.0, 1.0]);
     let h = hopf_point(&mut centre);
     let e = cycle_from_hopf(&mut centre, &h, 0.1, &CycleOptions::default()).err();
     assert!(
@@ -286,9 +284,6 @@ impl Field for Rossler {
     fn pjac(&self, _p: &[f64], _t: f64, v: &[f64], out: &mut [f64]) {
         out.copy_from_slice(&[0.0, 0.0, 0.0, v[1], 0.0, 0.0, 0.0, 1.0, -v[2]]);
     }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         x.iter().map(|v| v * v).sum::<f64>() / 2.0
     }
@@ -299,7 +294,7 @@ impl Field for Rossler {
 
 #[test]
 fn rossler_period_doubling_located_and_switched_onto_the_doubled_cycle() {
-    let mut m = Simple::new(Rossler, &[0.2, 0.2, 2.5]);
+    let mut m = ode(Rossler, &[0.2, 0.2, 2.5]);
     // A state on the attracting cycle: the end of a simulation past its transient.
     let mut integrator = Integrator::for_model(&m);
     let settled = integrator

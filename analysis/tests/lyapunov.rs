@@ -7,7 +7,7 @@ mod common;
 mod common_periodic;
 
 use common::{Linear, VanDerPol};
-use common_periodic::{Blowup, Field, MathieuPair, Simple};
+use common_periodic::{Blowup, Field, MathieuPair, ode};
 use sleigh_analysis::linalg::eigenvalues;
 use sleigh_analysis::lyapunov::{LyapunovError, LyapunovOptions, Spectrum, lyapunov_spectrum};
 use sleigh_analysis::periodic::{OrbitOptions, find_orbit};
@@ -71,7 +71,7 @@ fn stable_forced_orbit_exponents_are_log_multipliers_over_the_period() {
     // (damping wins): its x multipliers are real and distinct, so the exponents are not fixed
     // by the trace alone; the y pair sits at -c2 / 2.
     let p = [0.2, 1.0, 0.3, 1.0, 0.05, 1.7, 0.5, 2.0];
-    let m = Simple::new(MathieuPair, &p);
+    let m = ode(MathieuPair, &p);
     let orbit = find_orbit(&m, &[0.0, 0.0, 0.1, 0.1], &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     assert!(orbit.stable());
     let period = orbit.period;
@@ -148,9 +148,6 @@ impl Field for Lorenz {
     fn pjac(&self, _p: &[f64], _t: f64, x: &[f64], out: &mut [f64]) {
         out.copy_from_slice(&[x[1] - x[0], 0.0, 0.0, 0.0, x[0], 0.0, 0.0, 0.0, -x[2]]);
     }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         0.5 * x.iter().map(|v| v * v).sum::<f64>()
     }
@@ -166,7 +163,7 @@ fn lorenz_attractor_spectrum() {
     // sigma = 10, rho = 28, beta = 8/3: 0.9056, 0, -14.5723 (Sprott, *Chaos and Time-Series
     // Analysis*, Oxford 2003, and his table of Lyapunov exponents of common flows). The
     // divergence is -(sigma + 1 + beta) everywhere, so the sum is exact whatever the length.
-    let m = Simple::new(Lorenz, &[10.0, 28.0, 8.0 / 3.0]);
+    let m = ode(Lorenz, &[10.0, 28.0, 8.0 / 3.0]);
     let s = run(&m, &[1.0, 1.0, 20.0], 20.0, 0.5, 1020.0);
     check_liouville(&s);
     assert!(
@@ -215,7 +212,7 @@ fn bad_settings_are_refused_and_a_blow_up_keeps_the_partial_spectrum() {
 
     // x' = 1 + x^2 + ...: from x = -5 about tan(t - atan 5), which blows up near
     // t = pi / 2 + atan 5 = 2.94.
-    let m = Simple::new(Blowup, &[1.0]);
+    let m = ode(Blowup, &[1.0]);
     let o = LyapunovOptions {
         interval: 0.25,
         ..LyapunovOptions::new(10.0)

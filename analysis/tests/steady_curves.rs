@@ -9,7 +9,8 @@
 
 mod common_periodic;
 
-use common_periodic::{Field, Simple};
+use common_periodic::{Field, ode};
+use sleigh_analysis::ode::Ode;
 use sleigh_analysis::steady::{
     BranchOptions, SteadyBranch, SteadyCurve, SteadyCurveKind, SteadyCurveOptions, SteadyCurveSpecialKind, SteadyError,
     SteadySpecialKind, continue_steady, continue_steady_curve_from,
@@ -59,9 +60,6 @@ impl Field for Bt {
         let s_column = if self.bent { x * (y - x * x) } else { x * y };
         out.copy_from_slice(&[0.0, 0.0, 0.0, 1.0, x, s_column]);
     }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         (x[0] * x[0] + x[1] * x[1]) / 2.0
     }
@@ -91,9 +89,6 @@ impl Field for Cusp {
     }
     fn pjac(&self, _p: &[f64], _t: f64, x: &[f64], out: &mut [f64]) {
         out.copy_from_slice(&[1.0, x[0]]);
-    }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
     }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         x[0] * x[0] / 2.0
@@ -138,9 +133,6 @@ impl Field for Bautin {
         let r2 = x * x + y * y;
         out.copy_from_slice(&[x, x * r2, y, y * r2]);
     }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
     fn energy(&self, _p: &[f64], x: &[f64]) -> f64 {
         (x[0] * x[0] + x[1] * x[1]) / 2.0
     }
@@ -179,9 +171,6 @@ impl Field for Centre {
     fn pjac(&self, _p: &[f64], _t: f64, s: &[f64], out: &mut [f64]) {
         out.copy_from_slice(&[0.0, 0.0, -s[1], X0 - s[0]]);
     }
-    fn forcing(&self, _p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-    }
     fn energy(&self, _p: &[f64], s: &[f64]) -> f64 {
         s[1] * s[1] / 2.0 + (s[0] - X0).powi(4) / 4.0
     }
@@ -191,12 +180,7 @@ impl Field for Centre {
 }
 
 /// The branch through `start` in parameter 0 over `range`, and its one point of `kind`.
-fn branch_point<F: Field>(
-    m: &mut Simple<F>,
-    start: &[f64],
-    range: (f64, f64),
-    kind: SteadySpecialKind,
-) -> (SteadyBranch, usize) {
+fn branch_point(m: &mut Ode, start: &[f64], range: (f64, f64), kind: SteadySpecialKind) -> (SteadyBranch, usize) {
     let branch = continue_steady(m, start, 0, range, &BranchOptions::default()).unwrap();
     let found: Vec<usize> = (0..branch.special_points.len())
         .filter(|&k| branch.special_points[k].kind == kind)
@@ -205,12 +189,7 @@ fn branch_point<F: Field>(
     (branch, found[0])
 }
 
-fn curve_from<F: Field>(
-    m: &mut Simple<F>,
-    branch: &SteadyBranch,
-    k: usize,
-    ranges: ((f64, f64), (f64, f64)),
-) -> SteadyCurve {
+fn curve_from(m: &mut Ode, branch: &SteadyBranch, k: usize, ranges: ((f64, f64), (f64, f64))) -> SteadyCurve {
     let options = SteadyCurveOptions::default().with_ranges(ranges.0, ranges.1);
     let before = m.params().to_vec();
     let param2 = m.info().parameter_names[1].clone();
@@ -228,7 +207,7 @@ fn only(curve: &SteadyCurve, kind: SteadyCurveSpecialKind) -> &sleigh_analysis::
 /// The fold and Hopf curves of the BT normal form (`bent`: in the bent coordinates).
 fn bogdanov_takens(bent: bool) {
     // b2 = -1: equilibria x^2 - x + b1 = 0; H at b1 = 0 (x = 0), LP at b1 = 1/4 (x = 1/2).
-    let mut m = Simple::new(Bt { bent }, &[-0.1, -1.0, 1.0]);
+    let mut m = ode(Bt { bent }, &[-0.1, -1.0, 1.0]);
     let x0 = (1.0 - 1.4f64.sqrt()) / 2.0;
     let start = [x0, if bent { x0 * x0 } else { 0.0 }];
     let ranges = ((-1.0, 1.0), (-1.5, 1.5));
@@ -293,7 +272,7 @@ fn bogdanov_takens_curves_do_not_move_under_a_change_of_coordinates() {
 #[test]
 fn cusp_normal_form() {
     // b2 = 1, b1 = 0: x = 0 on the middle branch, folds at x = -+ 1/sqrt 3.
-    let mut m = Simple::new(Cusp, &[0.0, 1.0]);
+    let mut m = ode(Cusp, &[0.0, 1.0]);
     let branch = continue_steady(&mut m, &[0.0], 0, (-1.0, 1.0), &BranchOptions::default()).unwrap();
     let k = branch
         .special_points
@@ -325,7 +304,7 @@ fn cusp_normal_form() {
 #[test]
 fn bautin_normal_form() {
     // beta2 = -1/2: a supercritical Hopf point at beta1 = 0.
-    let mut m = Simple::new(Bautin, &[-0.3, -0.5]);
+    let mut m = ode(Bautin, &[-0.3, -0.5]);
     let (branch, k) = branch_point(&mut m, &[0.0, 0.0], (-1.0, 1.0), SteadySpecialKind::H);
     let curve = curve_from(&mut m, &branch, k, ((-1.0, 1.0), (-1.0, 1.0)));
     for p in &curve.points {
@@ -352,7 +331,7 @@ fn bautin_normal_form() {
 
 #[test]
 fn a_curve_of_centres_has_no_generalized_hopf_points() {
-    let mut m = Simple::new(Centre, &[-0.2, 1.0]);
+    let mut m = ode(Centre, &[-0.2, 1.0]);
     let (branch, k) = branch_point(&mut m, &[X0, 0.0], (-0.5, 0.5), SteadySpecialKind::H);
     let curve = curve_from(&mut m, &branch, k, ((-0.5, 0.5), (-0.5, 1.5)));
     for p in &curve.points {
@@ -370,7 +349,7 @@ fn a_curve_of_centres_has_no_generalized_hopf_points() {
 
 #[test]
 fn refusals() {
-    let mut m = Simple::new(Bautin, &[-0.3, -0.5]);
+    let mut m = ode(Bautin, &[-0.3, -0.5]);
     let branch = continue_steady(&mut m, &[0.0, 0.0], 0, (-1.0, 1.0), &BranchOptions::default()).unwrap();
     let ep = branch
         .special_points
