@@ -250,7 +250,7 @@ const SYMMETRY_SAMPLES: u64 = 4;
 /// `model` of `d` at the parameter defaults: the group coordinates drop out (`N`, the force
 /// parts and the energy are the same at other group values than the model's zeros, to
 /// rounding, at sample states and times: the analytic dependence would show at generic points)
-/// and `N` is regular at one shape sample at least (the test of [`super::nonsingular`]).
+/// and `N` is regular at one shape sample at least (the test the expanded form uses, in `mechanics::nonsingular`).
 pub fn check_assembled<P: sleigh_generated::structured::Pieces>(
     spec: &Spec,
     d: &DerivedPieces,
