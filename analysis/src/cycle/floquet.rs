@@ -5,12 +5,12 @@
 //! monodromy for the eigenvalue 1, whatever the stability (Kuznetsov, *Elements of Applied
 //! Bifurcation Theory*, 3rd ed., sec. 1.5). That trivial multiplier says nothing about
 //! stability or bifurcations: the cycle is stable when the other `n - 1` have `|mu| < 1`, and
-//! the test functions of [`crate::periodic::bifurcation`] are taken over those `n - 1` only.
+//! the test functions of [`test_values`](crate::periodic::test_values) are taken over those `n - 1` only.
 //!
 //! The trivial multiplier is identified as the real one nearest the Rayleigh quotient
 //! `rho = f . Phi f / f . f` of `f(x0)` (not merely the one nearest 1, which near a fold or a
 //! branch point is ambiguous: there a second multiplier approaches 1). Two diagnostics go with
-//! it, beside the Liouville defect of [`crate::periodic::floquet`](mod@crate::periodic::floquet):
+//! it, beside the Liouville defect of [`floquet`](fn@crate::periodic::floquet):
 //! `|mu_trivial - 1|`, zero for an exact cycle and an exact monodromy, so of the order of the
 //! shooting residual and the integration error; and `|Phi f - f| / |f|`, how far `f(x0)` is
 //! from being its eigenvector.

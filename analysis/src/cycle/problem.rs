@@ -7,7 +7,7 @@
 //! `[dH/dz | dH/dp]` has the parameter column from the sensitivity of the variational
 //! equations. Folds (LP) and branch points (BP) are the engine's (the parameter component of
 //! the tangent, the sign of `det [dH/dy; t^T]`); the problem's test functions are `psi_PD` and
-//! `psi_NS` of [`crate::periodic::bifurcation`] over the non-trivial multipliers
+//! `psi_NS` of [`test_values`] over the non-trivial multipliers
 //! ([`super::floquet`](mod@super::floquet)), so the trivial multiplier 1 never makes them vanish, located by the
 //! engine on the arclength. The period is kept within `[0, max_period]` as a bound of the
 //! engine: a branch whose period grows without bound (towards a homoclinic orbit) ends there.

@@ -4,7 +4,7 @@
 //! twice the period the point is a pitchfork: the cycle traversed twice solves the doubled
 //! shooting equations too, and the new branch leaves it along `v`,
 //! `x = x* + eps v + O(eps^2)`, `T = 2 T* + O(eps^2)`, `p = p* + O(eps^2)` (Kuznetsov, sec. 10.3).
-//! It is reached as the forced flip is ([`crate::periodic::switching`]): Newton on the doubled
+//! It is reached as the forced flip is ([`switch_at_flip`](crate::periodic::switch_at_flip)): Newton on the doubled
 //! shooting equations of [`super::problem`] (single shooting over `2 T`, the phase condition
 //! through `x* + eps v`) bordered by `v . (x - x*) = eps`, in `(x, T, p)`, from
 //! `(x* + eps v, 2 T*, p*)`. The result is accepted when it is not the primary cycle, i.e. when

@@ -34,7 +34,7 @@
 //! Jacobian; `l1 < 0` supercritical, `l1 > 0` subcritical, normalized by `|q| = 1` (the normal
 //! form `z' = (mu + i) z + s z |z|^2` in real coordinates has `l1 = 2 s`).
 //!
-//! # Curves in two parameters ([`codim2`])
+//! # Curves in two parameters ([`continue_steady_curve`])
 //!
 //! Folds and Hopf points continued in a second parameter by the same minimally augmented
 //! systems ([`augmented`]), with the cusp, Bogdanov-Takens, generalized Hopf, zero-Hopf and

@@ -46,7 +46,7 @@ pub struct SteadyCurveOptions {
     pub range: (f64, f64),
     /// Range of the second parameter.
     pub range2: (f64, f64),
-    /// Relative tolerance of the half planes (see [`crate::steady::spectrum`]), and of the
+    /// Relative tolerance of the half planes (see [`Spectrum`](crate::steady::Spectrum)), and of the
     /// imaginary axis for telling a zero-Hopf or Hopf-Hopf point from a neutral saddle.
     pub stability_tol: f64,
     /// Step control, corrector and location settings (its own parameter range and bounds are
@@ -105,7 +105,7 @@ pub struct SteadyCurvePoint {
     /// Signed arclength from the start (in `(x, p, q)`).
     pub arclength: f64,
     /// The values of the curve's test functions, in the order of
-    /// [`SteadyCurveKind::tests`] (see [`super`] for what each is).
+    /// [`SteadyCurveKind::tests`] (see the [`steady`](crate::steady) module doc for what each is).
     pub tests: Vec<f64>,
 }
 
