@@ -253,3 +253,25 @@ pub(crate) fn evaluation_window(range: (f64, f64), margin: f64) -> (f64, f64) {
     let m = margin + if w.is_finite() { 0.1 * w } else { 0.0 };
     (range.0 - m, range.1 + m)
 }
+
+/// Sets the two parameters of a curve, `indices`, to `values` (the last two unknowns of a curve
+/// point), refusing a value outside its [`evaluation_window`] (a corrector running away).
+pub(crate) fn set_curve_params<M: sleigh_generated::Model + ?Sized>(
+    model: &mut M,
+    indices: [usize; 2],
+    windows: [(f64, f64); 2],
+    values: &[f64],
+) -> Result<(), String> {
+    for ((idx, win), &v) in indices.into_iter().zip(windows).zip(values) {
+        if !v.is_finite() || v < win.0 || v > win.1 {
+            return Err(format!(
+                "parameter value {v} is far outside its range (window [{}, {}])",
+                win.0, win.1
+            ));
+        }
+        if model.params()[idx] != v {
+            model.set_param(idx, v);
+        }
+    }
+    Ok(())
+}

@@ -5,6 +5,7 @@
 
 use super::kind::CurveKind;
 use super::ns;
+use crate::continuation::options::set_curve_params;
 use crate::continuation::point::PointState;
 use crate::continuation::{
     ContinuationOptions, ContinuationProblem, ProblemError, ProblemLocation, Stability, TestLevel,
@@ -56,23 +57,8 @@ pub(super) struct CurveProblem<'a, M: Model + ?Sized> {
 
 impl<M: Model + ?Sized> CurveProblem<'_, M> {
     fn set_params(&mut self, y: &[f64]) -> Result<(), OrbitError> {
-        let n = self.n;
-        for (k, (idx, win)) in [(self.p, self.window[0]), (self.q, self.window[1])]
-            .into_iter()
-            .enumerate()
-        {
-            let v = y[n + k];
-            if !v.is_finite() || v < win.0 || v > win.1 {
-                return Err(OrbitError::invalid(format!(
-                    "parameter value {v} is far outside its range (window [{}, {}])",
-                    win.0, win.1
-                )));
-            }
-            if self.model.params()[idx] != v {
-                self.model.set_param(idx, v);
-            }
-        }
-        Ok(())
+        set_curve_params(&mut *self.model, [self.p, self.q], self.window, &y[self.n..self.n + 2])
+            .map_err(OrbitError::invalid)
     }
 
     /// Replace the borders by the unit null vectors at `y` (NS: the kernel estimates).

@@ -5,7 +5,9 @@
 
 use super::kind::{SteadyCurveKind, SteadyCurveSpecialKind};
 use super::spectral;
+use crate::continuation::options::set_curve_params;
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
+use crate::linalg::dense::transpose;
 use crate::linalg::eigen;
 use crate::steady::augmented::{Bordered, bordered_test, gradient};
 use crate::steady::hopf::{PairKind, critical_pair_kind, hopf_borders};
@@ -50,29 +52,10 @@ fn null_vector(a: &[f64], n: usize) -> Result<Vec<f64>, String> {
     unit(if norm(&re) >= norm(&im) { &re } else { &im }).ok_or_else(|| "the null vector vanished".into())
 }
 
-fn transpose(a: &[f64], n: usize) -> Vec<f64> {
-    (0..n * n).map(|k| a[(k % n) * n + k / n]).collect()
-}
-
 impl<M: Model + ?Sized> CurveProblem<'_, M> {
     fn set_params(&mut self, y: &[f64]) -> Result<(), ProblemError> {
-        let n = self.n;
-        for (k, (idx, win)) in [(self.p, self.window[0]), (self.q, self.window[1])]
-            .into_iter()
-            .enumerate()
-        {
-            let v = y[n + k];
-            if !v.is_finite() || v < win.0 || v > win.1 {
-                return Err(ProblemError::new(format!(
-                    "parameter value {v} is far outside its range (window [{}, {}])",
-                    win.0, win.1
-                )));
-            }
-            if self.model.params()[idx] != v {
-                self.model.set_param(idx, v);
-            }
-        }
-        Ok(())
+        set_curve_params(&mut *self.model, [self.p, self.q], self.window, &y[self.n..self.n + 2])
+            .map_err(ProblemError::new)
     }
 
     /// `J = d rhs / dx` at `y = (x, p, q)`.
