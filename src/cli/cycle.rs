@@ -8,6 +8,7 @@ use super::out::{note, outln};
 use super::steady::{self, special_json};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
+use sleigh::continued::{self, Front};
 use sleigh::overrides;
 use sleigh_analysis::continuation::Direction;
 use sleigh_analysis::cycle::{
@@ -164,21 +165,17 @@ pub fn run_continue(a: ContinueCycleArgs) -> Outcome {
     let mut loaded = steady::load(&a.model)?;
     let m = &mut *loaded.model;
     let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
-    let Some(k) = m.info().parameter_index(&a.param) else {
-        return Err(Failure::Input(format!(
-            "--param: `{}` is not a parameter of `{}` ({})",
-            a.param,
-            m.info().name,
-            m.info().parameter_names.join(", ")
-        )));
-    };
-    let p0 = m.params()[k];
-    if !(range.0 <= p0 && p0 <= range.1) {
-        return Err(Failure::Input(format!(
-            "--range {}:{} does not contain the starting value {} = {p0}; set it with --set {}=VALUE",
-            range.0, range.1, a.param, a.param
-        )));
-    }
+    let hint = format!("; set it with --set {}=VALUE", a.param);
+    let k = continued::parameter_in_range(
+        m.info(),
+        m.params(),
+        &a.param,
+        range,
+        Front::Cli,
+        ("--param", "--range"),
+        ("", &hint),
+    )
+    .map_err(Failure::Input)?;
     let mut copts = CycleContinuationOptions::default().with_range(range.0, range.1);
     copts.cycle = options(a.segments);
     let (start, hopf) = match (a.from_hopf, &a.guess) {
