@@ -179,3 +179,80 @@ fn mass_matrix_is_the_hessian_of_the_kinetic_energy() {
         }
     }
 }
+
+/// Checks the energy gradient and Hessian of `m` at `x`: against sixth-order differences of
+/// the energy and central differences of the gradient itself, symmetric, with the velocity
+/// block of the Hessian equal to `N_vv` (`E` is `1/2 v^T N_vv v + V`), and `grad E . rhs` equal
+/// to the power at `t = 0` (for models whose energy does not depend on time).
+fn check_energy_derivatives(what: &str, m: &dyn Model, x: &[f64]) {
+    use sleigh_generated::difference;
+    let n = m.dim();
+    let (mut grad, mut hess) = (vec![0.0; n], vec![0.0; n * n]);
+    m.energy_gradient(x, &mut grad);
+    m.energy_hessian(x, &mut hess);
+    let mut fd = vec![0.0; n];
+    difference::energy_gradient(m, x, &mut fd);
+    assert_close(&format!("{what} grad E"), &grad, &fd, 1e-10);
+    let mut fd2 = vec![0.0; n * n];
+    for j in 0..n {
+        let h = 1e-5 * (1.0 + x[j].abs());
+        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+        xp[j] += h;
+        xm[j] -= h;
+        let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
+        m.energy_gradient(&xp, &mut gp);
+        m.energy_gradient(&xm, &mut gm);
+        for i in 0..n {
+            fd2[i * n + j] = (gp[i] - gm[i]) / (2.0 * h);
+        }
+    }
+    assert_close(&format!("{what} Hess E vs d(grad E)"), &hess, &fd2, 1e-8);
+    difference::energy_hessian(m, x, &mut fd2);
+    assert_close(&format!("{what} Hess E vs second differences of E"), &hess, &fd2, 1e-5);
+    let transposed: Vec<f64> = (0..n * n).map(|k| hess[(k % n) * n + k / n]).collect();
+    assert_close(&format!("{what} Hess E symmetric"), &hess, &transposed, 1e-14);
+    let mut nm = vec![0.0; n * n];
+    m.mass_matrix(x, &mut nm);
+    for &a in &m.info().velocity_indices {
+        for &b in &m.info().velocity_indices {
+            let (h, e) = (hess[a * n + b], nm[a * n + b]);
+            assert_close(&format!("{what} Hess E[{a},{b}] = N[{a},{b}]"), &[h], &[e], 1e-12);
+        }
+    }
+    let r = rhs(m, 0.0, x);
+    let along: f64 = grad.iter().zip(&r).map(|(g, v)| g * v).sum();
+    let scale = grad.iter().zip(&r).fold(0.0f64, |s, (g, v)| s.max((g * v).abs()));
+    assert_close(
+        &format!("{what} grad E . rhs = power"),
+        &[along / (1.0 + scale)],
+        &[m.power(0.0, x) / (1.0 + scale)],
+        1e-12,
+    );
+}
+
+#[test]
+fn energy_gradients_and_hessians_are_the_derivatives_of_the_energy() {
+    let mut rng = Lcg(23);
+    for name in models::NAMES {
+        let m = models::by_name(name).unwrap();
+        for _ in 0..20 {
+            let x = sample_states(&*m, &mut rng);
+            check_energy_derivatives(name, &*m, &x);
+        }
+    }
+    // Chains, in the expanded form (symbolic derivatives) and the structured one (hyper-duals
+    // over the per-body pieces).
+    for (links, strategy) in [
+        (3, codegen::Strategy::Expanded),
+        (3, codegen::Strategy::Structured),
+        (6, codegen::Strategy::Structured),
+    ] {
+        let text = sleigh::chain::chain_spec(links).unwrap();
+        let spec = model_spec::Spec::parse(&format!("sleigh_chain_{links}.toml"), &text).unwrap();
+        let m = codegen::interpret_with(&spec, strategy).unwrap();
+        for _ in 0..5 {
+            let x = sample_states(&m, &mut rng);
+            check_energy_derivatives(&format!("{links}-link chain ({strategy})"), &m, &x);
+        }
+    }
+}

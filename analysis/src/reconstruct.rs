@@ -150,6 +150,23 @@ impl<M: Model> Model for Reconstructed<M> {
         self.inner.energy_at(t, &state[..self.inner.dim()])
     }
 
+    // The energy does not depend on the group coordinates: their rows and columns are zero.
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        let (n, dim) = (self.inner.dim(), self.dim());
+        self.inner.energy_gradient(&state[..n], &mut out[..n]);
+        out[n..dim].fill(0.0);
+    }
+
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        let (n, dim) = (self.inner.dim(), self.dim());
+        let mut inner = vec![0.0; n * n];
+        self.inner.energy_hessian(&state[..n], &mut inner);
+        out[..dim * dim].fill(0.0);
+        for i in 0..n {
+            out[i * dim..i * dim + n].copy_from_slice(&inner[i * n..(i + 1) * n]);
+        }
+    }
+
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         self.inner.power(t, &state[..self.inner.dim()])
     }

@@ -117,6 +117,12 @@ impl Model for Interpreted {
     fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
         self.model().energy_at(t, state)
     }
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        self.model().energy_gradient(state, out)
+    }
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        self.model().energy_hessian(state, out)
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         self.model().power(t, state)
     }
@@ -475,6 +481,14 @@ impl Model for Expanded {
         let mut e = [0.0];
         run(&self.program.energy, &self.inputs(t, state, &[]), &mut [&mut e]);
         e[0]
+    }
+
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        run(&self.program.energy_gradient, &self.inputs(0.0, state, &[]), &mut [out]);
+    }
+
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        run(&self.program.energy_hessian, &self.inputs(0.0, state, &[]), &mut [out]);
     }
 
     fn power(&self, t: f64, state: &[f64]) -> f64 {

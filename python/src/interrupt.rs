@@ -104,6 +104,12 @@ impl<M: Model + ?Sized> Model for Interruptible<'_, M> {
     fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
         self.inner.energy_at(t, state)
     }
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        self.inner.energy_gradient(state, out)
+    }
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        self.inner.energy_hessian(state, out)
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         self.inner.power(t, state)
     }

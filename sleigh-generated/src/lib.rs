@@ -16,10 +16,12 @@
 //! - matrices are row-major slices, `m[i * cols + j]`;
 //! - `jacobian` is `d rhs_i / d xi_j` (dim x dim), `param_jacobian` is `d rhs_i / d p_k`
 //!   (dim x parameter count);
+//! - `energy_hessian` is `d^2 E / d xi_i d xi_j` (dim x dim);
 //! - `group` is the vector of group (symmetry) coordinates, in the order of
 //!   [`ModelInfo::group_names`].
 
 pub mod assemble;
+pub mod difference;
 pub mod linalg;
 mod model;
 pub mod scalar;

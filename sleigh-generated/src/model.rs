@@ -212,6 +212,21 @@ pub trait Model: Send + Sync {
         self.energy(state)
     }
 
+    /// `grad E(state)` into `out` (dim): the gradient of [`Model::energy`] in the state.
+    /// Generated and interpreted models evaluate its exact derivative; this default, for a
+    /// model written by hand, takes sixth-order central differences of the energy
+    /// ([`crate::difference`], about `1e-12` relative).
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        crate::difference::energy_gradient(self, state, out)
+    }
+
+    /// The Hessian of [`Model::energy`] in the state into `out` (dim x dim, row-major,
+    /// symmetric). Generated and interpreted models evaluate it exactly; this default takes
+    /// second differences of the energy ([`crate::difference`], about `1e-7` relative).
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        crate::difference::energy_hessian(self, state, out)
+    }
+
     /// `dE/dt` along the flow at `(t, xi)`: the power of the dissipative and applied forces, and
     /// of the constraint forces where affine constraints prescribe a motion.
     fn power(&self, t: f64, state: &[f64]) -> f64;
@@ -292,6 +307,12 @@ impl<M: Model + ?Sized> Model for Box<M> {
     }
     fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
         (**self).energy_at(t, state)
+    }
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        (**self).energy_gradient(state, out)
+    }
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        (**self).energy_hessian(state, out)
     }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         (**self).power(t, state)

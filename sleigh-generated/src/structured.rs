@@ -25,6 +25,12 @@
 //!     E      = 1/2 sum_b u_b^T W_b u_b + V
 //! ```
 //!
+//! The energy alone needs only `u_b` (a dual in `t` along `q_dot = v`), and its gradient and
+//! Hessian in the reduced state are one and two more dual layers over that evaluation, seeded
+//! on state components: `dim` evaluations for the gradient, `dim (dim + 1) / 2` for the Hessian
+//! (each entry `d^2 E / d xi_i d xi_j` the `e1 e2` coefficient with `e1` on `xi_i`, `e2` on
+//! `xi_j`; the lower triangle mirrors the upper one).
+//!
 //! For planar rigid bodies `T = 1/2 sum_b r_b_dot^T W_b r_b_dot`, and
 //! `d/dt dT/dq_dot - dT/dq = sum_b J_b^T W_b r_b_ddot` (the Lagrange form of Newton-Euler,
 //! Goldstein, *Classical Mechanics*, 3rd ed., sec. 1.4), which with `q_ddot = S nu' + a` is
@@ -187,6 +193,27 @@ fn lift<T: Scalar>(v: &[T]) -> Vec<Dual<T>> {
     v.iter().map(|&x| Dual::new(x, T::default())).collect()
 }
 
+/// `W_b` on pose row `r` (x, y, phi of body `r / 3`): the mass on the positions, the moment of
+/// inertia on the angle.
+fn weight<T: Copy>(inertias: &[T], r: usize) -> T {
+    let b = r / 3;
+    if r % 3 == 2 {
+        inertias[2 * b + 1]
+    } else {
+        inertias[2 * b]
+    }
+}
+
+/// `E = 1/2 sum_r W_r u_r^2 + V` from the pose rates `u` (one per pose row).
+fn total_energy<T: Scalar>(inertias: &[T], u: impl Fn(usize) -> T, rows: usize, potential: T) -> T {
+    let mut kinetic = T::default();
+    for r in 0..rows {
+        let u = u(r);
+        kinetic = kinetic + weight(inertias, r) * u * u;
+    }
+    T::from_f64(0.5) * kinetic + potential
+}
+
 impl<P: Pieces> Structured<P> {
     /// The model of `pieces` at its parameter defaults, with every force part included.
     pub fn new(pieces: P, info: ModelInfo, layout: Layout) -> Self {
@@ -299,14 +326,7 @@ impl<P: Pieces> Structured<P> {
         let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
         let poses = run(pieces, l, Piece::Poses, &lift(&kd), th, &zh);
         let inertias = run(pieces, l, Piece::Inertias, k, t, &z);
-        let weight = |r: usize| {
-            let b = r / 3;
-            if r % 3 == 2 {
-                inertias[2 * b + 1]
-            } else {
-                inertias[2 * b]
-            }
-        };
+        let weight = |r: usize| weight(&inertias, r);
         let mut n_vv = vec![T::default(); kv * kv];
         for a in 0..kv {
             for b in a..kv {
@@ -347,11 +367,6 @@ impl<P: Pieces> Structured<P> {
             }
             conservative[at] = rate;
         }
-        let mut kinetic = T::default();
-        for r in 0..rows {
-            let u = poses[r].re.eps;
-            kinetic = kinetic + weight(r) * u * u;
-        }
         let potential = run(pieces, l, Piece::Potential, k, t, &z)[0];
         Evaluation {
             n_vv,
@@ -359,8 +374,31 @@ impl<P: Pieces> Structured<P> {
             dissipative,
             applied,
             time,
-            energy: T::from_f64(0.5) * kinetic + potential,
+            energy: total_energy(&inertias, |r| poses[r].re.eps, rows, potential),
         }
+    }
+
+    /// The energy alone at `(t, state)` (group coordinates at zero): the `energy` of
+    /// [`Structured::evaluate`], by the same operations, without the forces.
+    pub fn energy_of<T: Scalar>(&self, k: &[T], t: T, state: &[T]) -> T {
+        let l = &self.layout;
+        let n = l.coordinates;
+        let group = vec![T::default(); l.group_coordinates.len()];
+        let z = self.inputs(k, t, state, &group);
+        let zd: Vec<Dual<T>> = (0..z.len())
+            .map(|i| Dual::new(z[i], if i < n { z[n + i] } else { T::default() }))
+            .collect();
+        let poses = run(
+            &self.pieces,
+            l,
+            Piece::Poses,
+            &lift(k),
+            Dual::new(t, T::from_f64(1.0)),
+            &zd,
+        );
+        let inertias = run(&self.pieces, l, Piece::Inertias, k, t, &z);
+        let potential = run(&self.pieces, l, Piece::Potential, k, t, &z)[0];
+        total_energy(&inertias, |r| poses[r].eps, 3 * l.bodies, potential)
     }
 
     fn at(&self, t: f64, state: &[f64]) -> Evaluation<f64> {
@@ -547,7 +585,33 @@ impl<P: Pieces> Model for Structured<P> {
     }
 
     fn energy(&self, state: &[f64]) -> f64 {
-        self.at(0.0, state).energy
+        self.energy_of(&self.k, 0.0, &state[..self.layout.dim()])
+    }
+
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        let dim = self.layout.dim();
+        let k = lift(&self.k);
+        for (j, o) in out[..dim].iter_mut().enumerate() {
+            let mut x = lift(&state[..dim]);
+            x[j].eps = 1.0;
+            *o = self.energy_of(&k, Dual::new(0.0, 0.0), &x).eps;
+        }
+    }
+
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        let dim = self.layout.dim();
+        let k = lift(&lift(&self.k));
+        let zero = Dual::default();
+        for i in 0..dim {
+            for j in i..dim {
+                let mut x = lift(&lift(&state[..dim]));
+                x[i].re.eps = 1.0;
+                x[j].eps.re = 1.0;
+                let h = self.energy_of(&k, zero, &x).eps.eps;
+                out[i * dim + j] = h;
+                out[j * dim + i] = h;
+            }
+        }
     }
 
     fn power(&self, t: f64, state: &[f64]) -> f64 {

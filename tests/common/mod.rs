@@ -71,6 +71,12 @@ pub fn all_outputs(m: &dyn Model, t: f64, x: &[f64], group: &[f64]) -> Vec<(Stri
     });
     out.push(("param_derivative (columns)".into(), columns.collect()));
     out.push(("energy".into(), vec![m.energy(x)]));
+    let mut grad = vec![0.0; n];
+    m.energy_gradient(x, &mut grad);
+    out.push(("energy_gradient".into(), grad));
+    let mut hess = vec![0.0; n * n];
+    m.energy_hessian(x, &mut hess);
+    out.push(("energy_hessian".into(), hess));
     out.push(("power".into(), vec![m.power(t, x)]));
     let mut gr = vec![0.0; info.group_names.len()];
     m.group_rates(x, group, &mut gr);

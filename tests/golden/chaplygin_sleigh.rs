@@ -494,6 +494,18 @@ impl Model for ChaplyginSleigh {
         kernel_energy(&self.k, x, &mut e);
         e[0]
     }
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<2>(state);
+        let mut r = [0.0; 2];
+        kernel_energy_gradient(&self.k, x, &mut r);
+        out[..2].copy_from_slice(&r);
+    }
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<2>(state);
+        let mut r = [0.0; 4];
+        kernel_energy_hessian(&self.k, &mut r);
+        out[..4].copy_from_slice(&r);
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         let x = sleigh_generated::fixed::<2>(state);
         let (mut pd, mut pa, mut pt) = ([0.0; 1], [0.0; 1], [0.0; 1]);
@@ -723,4 +735,18 @@ fn kernel_group_rates(x: &[f64; 2], grp: &[f64; 3], group_rates: &mut [f64; 3]) 
 fn kernel_outputs(grp: &[f64; 3], outputs: &mut [f64; 2]) {
     outputs[0] = grp[0];
     outputs[1] = grp[1];
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_energy_gradient(k: &[f64; 9], x: &[f64; 2], gradient: &mut [f64; 2]) {
+    let v2 = k[0] * x[0];
+    let v5 = k[1] * x[1];
+    gradient[0] = v2;
+    gradient[1] = v5;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_energy_hessian(k: &[f64; 9], hessian: &mut [f64; 4]) {
+    hessian[0] = k[0];
+    hessian[3] = k[1];
 }

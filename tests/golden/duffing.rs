@@ -534,6 +534,18 @@ impl Model for Duffing {
         kernel_energy(&self.k, x, &mut e);
         e[0]
     }
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<2>(state);
+        let mut r = [0.0; 2];
+        kernel_energy_gradient(&self.k, x, &mut r);
+        out[..2].copy_from_slice(&r);
+    }
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<2>(state);
+        let mut r = [0.0; 4];
+        kernel_energy_hessian(&self.k, x, &mut r);
+        out[..4].copy_from_slice(&r);
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         let x = sleigh_generated::fixed::<2>(state);
         let (mut pd, mut pa, mut pt) = ([0.0; 1], [0.0; 1], [0.0; 1]);
@@ -759,3 +771,23 @@ fn kernel_group_rates(group_rates: &mut [f64; 0]) {}
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_outputs(outputs: &mut [f64; 0]) {}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_energy_gradient(k: &[f64; 8], x: &[f64; 2], gradient: &mut [f64; 2]) {
+    let v3 = k[0] * x[1];
+    let v4 = x[1] * x[1];
+    let v5 = v4 * x[1];
+    let v7 = k[1] * v5;
+    let v8 = v3 + v7;
+    gradient[0] = x[0];
+    gradient[1] = v8;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_energy_hessian(k: &[f64; 8], x: &[f64; 2], hessian: &mut [f64; 4]) {
+    let v3 = x[1] * x[1];
+    let v5 = k[5] * v3;
+    let v6 = k[0] + v5;
+    hessian[0] = 1f64;
+    hessian[3] = v6;
+}

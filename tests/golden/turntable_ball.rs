@@ -503,6 +503,18 @@ impl Model for TurntableBall {
         kernel_energy(&self.k, x, &mut e);
         e[0]
     }
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<5>(state);
+        let mut r = [0.0; 5];
+        kernel_energy_gradient(&self.k, x, &mut r);
+        out[..5].copy_from_slice(&r);
+    }
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<5>(state);
+        let mut r = [0.0; 25];
+        kernel_energy_hessian(&self.k, &mut r);
+        out[..25].copy_from_slice(&r);
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         let x = sleigh_generated::fixed::<5>(state);
         let (mut pd, mut pa, mut pt, mut pc) = ([0.0; 1], [0.0; 1], [0.0; 1], [0.0; 1]);
@@ -822,3 +834,41 @@ fn kernel_group_rates(x: &[f64; 5], grp: &[f64; 3], group_rates: &mut [f64; 3]) 
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_outputs(outputs: &mut [f64; 0]) {}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_energy_gradient(k: &[f64; 17], x: &[f64; 5], gradient: &mut [f64; 5]) {
+    let v2 = k[0] * x[0];
+    let v5 = k[13] * x[3];
+    let v6 = v2 - v5;
+    let v8 = k[0] * x[1];
+    let v10 = k[13] * x[4];
+    let v11 = v8 - v10;
+    let v14 = k[1] * x[2];
+    let v15 = k[13] * x[0];
+    let v16 = -v15;
+    let v18 = k[10] * x[3];
+    let v19 = v16 + v18;
+    let v20 = k[13] * x[1];
+    let v21 = -v20;
+    let v22 = k[10] * x[4];
+    let v23 = v21 + v22;
+    gradient[0] = v6;
+    gradient[1] = v11;
+    gradient[2] = v14;
+    gradient[3] = v19;
+    gradient[4] = v23;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_energy_hessian(k: &[f64; 17], hessian: &mut [f64; 25]) {
+    let v2 = -k[13];
+    hessian[0] = k[0];
+    hessian[3] = v2;
+    hessian[6] = k[0];
+    hessian[9] = v2;
+    hessian[12] = k[1];
+    hessian[15] = v2;
+    hessian[18] = k[10];
+    hessian[21] = v2;
+    hessian[24] = k[10];
+}

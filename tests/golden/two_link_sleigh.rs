@@ -641,6 +641,18 @@ impl Model for TwoLinkSleigh {
         kernel_energy(&self.k, x, &mut e);
         e[0]
     }
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<4>(state);
+        let mut r = [0.0; 4];
+        kernel_energy_gradient(&self.k, x, &mut r);
+        out[..4].copy_from_slice(&r);
+    }
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<4>(state);
+        let mut r = [0.0; 16];
+        kernel_energy_hessian(&self.k, x, &mut r);
+        out[..16].copy_from_slice(&r);
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         let x = sleigh_generated::fixed::<4>(state);
         let (mut pd, mut pa, mut pt) = ([0.0; 1], [0.0; 1], [0.0; 1]);
@@ -1292,4 +1304,117 @@ fn kernel_group_rates(x: &[f64; 4], grp: &[f64; 3], group_rates: &mut [f64; 3]) 
 fn kernel_outputs(grp: &[f64; 3], outputs: &mut [f64; 2]) {
     outputs[0] = grp[0];
     outputs[1] = grp[1];
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_energy_gradient(k: &[f64; 26], x: &[f64; 4], gradient: &mut [f64; 4]) {
+    let v3 = x[3].sin();
+    let v4 = x[1] * v3;
+    let v6 = k[0] * v4;
+    let v7 = x[0] - v6;
+    let v9 = x[2] * v3;
+    let v10 = k[0] * v9;
+    let v11 = v7 - v10;
+    let v12 = x[0] * v3;
+    let v13 = k[0] * v12;
+    let v14 = -v13;
+    let v16 = k[1] * x[1];
+    let v17 = v14 + v16;
+    let v18 = x[3].cos();
+    let v19 = x[1] * v18;
+    let v21 = k[2] * v19;
+    let v22 = v17 + v21;
+    let v24 = k[3] * x[2];
+    let v25 = v22 + v24;
+    let v26 = x[2] * v18;
+    let v28 = k[4] * v26;
+    let v29 = v25 + v28;
+    let v30 = k[3] * x[1];
+    let v31 = v14 + v30;
+    let v32 = k[4] * v19;
+    let v33 = v31 + v32;
+    let v34 = v33 + v24;
+    let v35 = x[0] * x[1];
+    let v36 = v35 * v18;
+    let v37 = k[0] * v36;
+    let v38 = -v37;
+    let v39 = x[0] * x[2];
+    let v40 = v39 * v18;
+    let v41 = k[0] * v40;
+    let v42 = v38 - v41;
+    let v43 = x[1] * x[2];
+    let v44 = v43 * v3;
+    let v45 = k[4] * v44;
+    let v46 = v42 - v45;
+    let v47 = x[1] * x[1];
+    let v48 = v47 * v3;
+    let v49 = k[4] * v48;
+    let v50 = v46 - v49;
+    let v52 = k[7] * x[3];
+    let v53 = v50 + v52;
+    gradient[0] = v11;
+    gradient[1] = v29;
+    gradient[2] = v34;
+    gradient[3] = v53;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_energy_hessian(k: &[f64; 26], x: &[f64; 4], hessian: &mut [f64; 16]) {
+    let v2 = x[3].sin();
+    let v4 = k[0] * v2;
+    let v5 = -v4;
+    let v7 = x[3].cos();
+    let v8 = x[1] * v7;
+    let v9 = k[0] * v8;
+    let v10 = -v9;
+    let v12 = x[2] * v7;
+    let v13 = k[0] * v12;
+    let v14 = v10 - v13;
+    let v17 = k[2] * v7;
+    let v18 = k[1] + v17;
+    let v21 = k[4] * v7;
+    let v22 = k[3] + v21;
+    let v24 = x[0] * v7;
+    let v25 = k[0] * v24;
+    let v26 = -v25;
+    let v27 = x[1] * v2;
+    let v28 = k[2] * v27;
+    let v29 = v26 - v28;
+    let v30 = x[2] * v2;
+    let v31 = k[4] * v30;
+    let v32 = v29 - v31;
+    let v33 = k[4] * v27;
+    let v34 = v26 - v33;
+    let v36 = x[0] * x[1];
+    let v37 = v36 * v2;
+    let v38 = k[0] * v37;
+    let v39 = k[7] + v38;
+    let v40 = x[0] * x[2];
+    let v41 = v40 * v2;
+    let v42 = k[0] * v41;
+    let v43 = v39 + v42;
+    let v44 = x[1] * x[2];
+    let v45 = v44 * v7;
+    let v46 = k[4] * v45;
+    let v47 = v43 - v46;
+    let v48 = x[1] * x[1];
+    let v49 = v48 * v7;
+    let v50 = k[4] * v49;
+    let v51 = v47 - v50;
+    hessian[0] = 1f64;
+    hessian[1] = v5;
+    hessian[2] = v5;
+    hessian[3] = v14;
+    hessian[4] = v5;
+    hessian[5] = v18;
+    hessian[6] = v22;
+    hessian[7] = v32;
+    hessian[8] = v5;
+    hessian[9] = v22;
+    hessian[10] = k[3];
+    hessian[11] = v34;
+    hessian[12] = v14;
+    hessian[13] = v32;
+    hessian[14] = v34;
+    hessian[15] = v51;
 }

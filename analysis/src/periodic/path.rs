@@ -56,6 +56,12 @@ impl<M: Model + ?Sized> Model for Borrowed<'_, M> {
     fn energy_at(&self, t: f64, state: &[f64]) -> f64 {
         self.0.energy_at(t, state)
     }
+    fn energy_gradient(&self, state: &[f64], out: &mut [f64]) {
+        self.0.energy_gradient(state, out)
+    }
+    fn energy_hessian(&self, state: &[f64], out: &mut [f64]) {
+        self.0.energy_hessian(state, out)
+    }
     fn power(&self, t: f64, state: &[f64]) -> f64 {
         self.0.power(t, state)
     }

@@ -242,6 +242,8 @@ fn tokens(program: &Program) -> TokenStream {
     let power_fn = kernel_fn("kernel_power", &program.power, dim, np, nk, ng);
     let group_fn = kernel_fn("kernel_group_rates", &program.group_rates, dim, np, nk, ng);
     let outputs_fn = kernel_fn("kernel_outputs", &program.outputs, dim, np, nk, ng);
+    let gradient_fn = kernel_fn("kernel_energy_gradient", &program.energy_gradient, dim, np, nk, ng);
+    let hessian_fn = kernel_fn("kernel_energy_hessian", &program.energy_hessian, dim, np, nk, ng);
 
     let force_outs = [
         quote!(&mut n),
@@ -366,6 +368,28 @@ fn tokens(program: &Program) -> TokenStream {
         },
     );
     let call_outputs = kernel_call("kernel_outputs", &program.outputs, &[quote!(&mut r)]);
+    // The derivatives of `energy`, which is the energy at t = 0 when the constraints move.
+    let derivative_fn = |method: &str, kernel_name: &str, kernel: &Kernel, len: &Literal| {
+        let method = format_ident!("{}", method);
+        let call = kernel_call(kernel_name, kernel, &[quote!(&mut r)]);
+        let time = kernel.reads(|i| matches!(i, Input::Time)).then(|| quote!(let t = 0.0;));
+        quote! {
+            fn #method(&self, state: &[f64], out: &mut [f64]) {
+                let x = sleigh_generated::fixed::<#d>(state);
+                #time
+                let mut r = [0.0; #len];
+                #call;
+                out[..#len].copy_from_slice(&r);
+            }
+        }
+    };
+    let gradient_method = derivative_fn(
+        "energy_gradient",
+        "kernel_energy_gradient",
+        &program.energy_gradient,
+        &d,
+    );
+    let hessian_method = derivative_fn("energy_hessian", "kernel_energy_hessian", &program.energy_hessian, &dd);
 
     quote! {
         use sleigh_generated::assemble::{self, ForceParts};
@@ -641,6 +665,10 @@ fn tokens(program: &Program) -> TokenStream {
 
             #energy_fns
 
+            #gradient_method
+
+            #hessian_method
+
             fn power(&self, t: f64, state: &[f64]) -> f64 {
                 #power_body
             }
@@ -665,5 +693,7 @@ fn tokens(program: &Program) -> TokenStream {
         #power_fn
         #group_fn
         #outputs_fn
+        #gradient_fn
+        #hessian_fn
     }
 }

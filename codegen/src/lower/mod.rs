@@ -24,6 +24,9 @@
 //!   `drift` (1) and `drift_rates` (dim), the power of the constraint forces along the drift as
 //!   `drift + drift_rates . rhs`;
 //! - `group_rates` (group count), `outputs` (output count);
+//! - `energy_gradient`: `gradient` (dim); `energy_hessian`: `hessian` (dim x dim), the exact
+//!   derivatives of `energy` in the state (lowered last, so that the hoisted constants of the
+//!   kernels above keep their places);
 //! - `constants`: `k` (constant count), from raw parameters.
 
 mod factor;
@@ -86,6 +89,10 @@ pub struct Program {
     pub group_rates: Kernel,
     /// The observables of `[outputs]`, at `(xi, group)`.
     pub outputs: Kernel,
+    /// `grad E` at `(t, xi)`.
+    pub energy_gradient: Kernel,
+    /// The Hessian of `E` in the state at `(t, xi)`.
+    pub energy_hessian: Kernel,
 }
 
 struct Builder<'a> {
@@ -222,6 +229,8 @@ pub(crate) fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let power = b.kernel(power_arrays);
     let group_rates = b.kernel(vec![("group_rates", eq.group_rates.clone())]);
     let outputs = b.kernel(vec![("outputs", eq.outputs.clone())]);
+    let energy_gradient = b.kernel(vec![("gradient", jac_parts.energy_gradient.clone())]);
+    let energy_hessian = b.kernel(vec![("hessian", jac_parts.energy_hessian.clone())]);
 
     let (tape, entries) = factor::lower_constants(&b.constants, params.len());
     let constant_count = b.constants.exprs.len();
@@ -249,5 +258,7 @@ pub(crate) fn lower(derived: &Derived, info: ModelInfo) -> Program {
         power,
         group_rates,
         outputs,
+        energy_gradient,
+        energy_hessian,
     }
 }

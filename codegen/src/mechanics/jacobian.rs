@@ -1,6 +1,7 @@
 //! The derivatives the generated code evaluates besides the equations themselves: the Jacobians
 //! `d g / d xi` and `d f / d xi` of every force part, the nonzero entries of `d N_vv / d xi_j`,
-//! and the same with respect to the parameters (`d / d p`), all exact.
+//! and the same with respect to the parameters (`d / d p`), and the gradient and Hessian of
+//! the energy in the state, all exact.
 //!
 //! They belong to the derivation rather than to lowering because they can grow: differentiating
 //! is where nested functions multiply (see [`crate::symbolic::budget`]), so they are computed,
@@ -45,6 +46,11 @@ pub struct Jacobians {
     pub dn_dp_index: Vec<(usize, usize, usize)>,
     /// The nonzero derivatives `d N_vv[a][b] / d p_j`, in the order of `dn_dp_index`.
     pub dn_dp: Vec<Expr>,
+    /// `d E / d xi`, dim.
+    pub energy_gradient: Vec<Expr>,
+    /// `d^2 E / d xi_i d xi_j`, dim x dim; each entry below the diagonal is the one above it
+    /// (the derivatives are taken once, in the order `d/d xi_j` of `d E / d xi_i`, `j >= i`).
+    pub energy_hessian: Vec<Expr>,
 }
 
 /// `d v_i / d z_j` as a row-major `len(v) x len(z)` array.
@@ -86,6 +92,7 @@ enum Part {
     Dissipative,
     Applied,
     MassMatrix,
+    Energy,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -120,6 +127,9 @@ pub fn jacobians(conv: &Converter, eq: &ReducedEquations) -> Result<Jacobians, D
     fits(Part::Applied, Wrt::Parameters)?;
     let (dn_dp_index, dn_dp) = block_gradient(&n_vv, &params);
     fits(Part::MassMatrix, Wrt::Parameters)?;
+    let energy_gradient = gradient(std::slice::from_ref(&eq.energy), &eq.state);
+    let energy_hessian = symmetric_hessian(&energy_gradient, &eq.state);
+    fits(Part::Energy, Wrt::State)?;
     Ok(Jacobians {
         dg_conservative,
         dg_dissipative,
@@ -133,7 +143,25 @@ pub fn jacobians(conv: &Converter, eq: &ReducedEquations) -> Result<Jacobians, D
         df_time_dp,
         dn_dp_index,
         dn_dp,
+        energy_gradient,
+        energy_hessian,
     })
+}
+
+/// `d grad_i / d z_j` (row-major, `len(z)` square) for the gradient `grad` of one function: the
+/// upper triangle differentiated, the lower one its mirror (the derivatives commute, and their
+/// canonical forms are equal).
+fn symmetric_hessian(grad: &[Expr], z: &[Symbol]) -> Vec<Expr> {
+    let n = z.len();
+    let mut h = vec![Expr::zero(); n * n];
+    for i in 0..n {
+        for j in i..n {
+            let d = grad[i].diff(z[j]);
+            h[j * n + i] = d.clone();
+            h[i * n + j] = d;
+        }
+    }
+    h
 }
 
 /// The items that feed the Jacobian of `part`, each with the derivatives the Jacobian takes of it.
@@ -152,7 +180,8 @@ fn suspects<'s>(conv: &Converter<'s>, part: Part, wrt: Wrt) -> Vec<Suspect<'s>> 
     };
     let mut suspects = Vec::new();
     match part {
-        Part::Conservative => {
+        // The energy's Hessian takes the potential's second derivatives, as g_con's Jacobian does.
+        Part::Conservative | Part::Energy => {
             if let Some(e) = &spec.potential {
                 suspects.push(Suspect {
                     expr: e,
@@ -200,6 +229,10 @@ fn derived_from(conv: &Converter, part: Part) -> (Span, Subject) {
     );
     match part {
         Part::Conservative | Part::MassMatrix => kinetic,
+        Part::Energy => (
+            super::kinetic_span(spec),
+            Subject::Derived("the Hessian of the energy derived from this kinetic energy"),
+        ),
         Part::Dissipative => spec.rayleigh.as_ref().map_or(kinetic, |e| {
             (
                 e.span,
