@@ -1,6 +1,5 @@
 //! One equilibrium on an energy level: its description, and Newton polishing from a guess.
 
-use super::energy::gradient_into;
 use super::error::EquilibriumError;
 use super::stability::{StabilityKind, classify, restricted_eigenvalues};
 use super::system::level_system;
@@ -56,7 +55,7 @@ pub fn describe<M: Model + ?Sized>(
     let mut jac = vec![0.0; n * n];
     model.rhs_and_jacobian(0.0, state, &mut rhs, &mut jac);
     let mut grad = vec![0.0; n];
-    gradient_into(model, state, &mut grad);
+    model.energy_gradient(state, &mut grad);
     let eigenvalues = restricted_eigenvalues(&jac, &grad)?;
     let stability = classify(&eigenvalues, stability_tol);
     let energy = model.energy(state);

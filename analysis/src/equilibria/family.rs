@@ -16,7 +16,7 @@
 //! `"H"` = `prod_(i<j) (lambda_i + lambda_j)` over them, vanishes where a complex pair crosses
 //! the imaginary axis (or at a neutral saddle; those are filtered out afterwards).
 
-use super::energy::{gradient_into, hessian_into, param_derivatives_into};
+use super::energy::param_derivatives_into;
 use super::error::EquilibriumError;
 use super::stability::{StabilityKind, classify, hopf_test, restricted_eigenvalues};
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
@@ -115,7 +115,7 @@ impl<'a, M: Model + ?Sized> EquilibriumFamily<'a, M> {
         let mut jac = vec![0.0; n * n];
         self.model.rhs_and_jacobian(0.0, xi, &mut rhs, &mut jac);
         let mut grad = vec![0.0; n];
-        gradient_into(&*self.model, xi, &mut grad);
+        self.model.energy_gradient(xi, &mut grad);
         restricted_eigenvalues(&jac, &grad).map_err(|e| ProblemError::new(e.to_string()))
     }
 
@@ -146,10 +146,10 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
         let mut j = vec![0.0; n * n];
         self.model.rhs_and_jacobian(0.0, xi, &mut rhs, &mut j);
         let mut grad = vec![0.0; n];
-        gradient_into(&*self.model, xi, &mut grad);
+        self.model.energy_gradient(xi, &mut grad);
         let mut hess = vec![0.0; n * n];
         if mu != 0.0 {
-            hessian_into(&*self.model, xi, &mut hess);
+            self.model.energy_hessian(xi, &mut hess);
         }
         let mut d_rhs = vec![0.0; n];
         let mut d_grad = vec![0.0; n];
@@ -182,7 +182,7 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
         let xi = &y[..n];
         let mu = y[n];
         let mut grad = vec![0.0; n];
-        gradient_into(&*self.model, xi, &mut grad);
+        self.model.energy_gradient(xi, &mut grad);
         self.model.rhs(0.0, xi, &mut h[..n]);
         for r in 0..n {
             h[r] += mu * grad[r];

@@ -16,8 +16,9 @@
 //! At a solution `mu = 0`: dotting the first equation with `grad E` gives
 //! `mu |grad E|^2 = 0`. This holds for any vector field `a(xi)` in place of `grad E` with
 //! `a . grad E != 0`, so the computed equilibria satisfy `rhs = 0` exactly (to Newton's
-//! tolerance) even though `grad E` is a finite difference ([`energy`](energy_gradient), accurate to about
-//! `1e-12` relative). The Jacobian `[[J, grad E], [grad E^T, 0]]` is regular exactly when the
+//! tolerance) whatever the accuracy of `grad E` ([`energy`](energy_gradient): the model's own, exact
+//! for generated and interpreted models, a difference accurate to about `1e-12` relative for a
+//! model written by hand). The Jacobian `[[J, grad E], [grad E^T, 0]]` is regular exactly when the
 //! restricted Jacobian below is.
 //!
 //! # Stability on the level

@@ -6,7 +6,6 @@
 //!             [ E(xi) - E0              ]           [ grad E^T        0      ]
 //! ```
 
-use super::energy::{gradient_into, hessian_into};
 use sleigh_generated::Model;
 
 /// Evaluate `F` (length `n + 1`) and, when asked, `dF` (row-major `(n + 1) x (n + 1)`).
@@ -25,7 +24,7 @@ pub fn level_system<M: Model + ?Sized>(
     let xi = &z[..n];
     let mu = z[n];
     let mut grad = vec![0.0; n];
-    gradient_into(model, xi, &mut grad);
+    model.energy_gradient(xi, &mut grad);
     let e = model.energy(xi);
     match jac {
         None => model.rhs(0.0, xi, &mut f[..n]),
@@ -34,7 +33,7 @@ pub fn level_system<M: Model + ?Sized>(
             model.rhs_and_jacobian(0.0, xi, &mut f[..n], &mut j);
             let mut hess = vec![0.0; n * n];
             if mu != 0.0 {
-                hessian_into(model, xi, &mut hess);
+                model.energy_hessian(xi, &mut hess);
             }
             let n1 = n + 1;
             for r in 0..n {
