@@ -30,7 +30,7 @@ pub use lower::{Program, StructuredProgram};
 pub use strategy::Strategy;
 
 use model_spec::{Diagnostic, Spec};
-use sleigh_generated::{Locomotion, ModelInfo};
+use sleigh_generated::{Locomotion, ModelInfo, Symmetry};
 use std::sync::Arc;
 
 /// Why [`generate`] produced no Rust source.
@@ -70,12 +70,17 @@ pub(crate) fn emit_type_name(name: &str) -> String {
 /// interpretation.
 pub fn program(spec: &Spec) -> Result<Program, Diagnostic> {
     let derived = mechanics::derive(spec)?;
-    let info = model_info(spec, derived.equations.velocity_indices.clone());
+    let symmetry = derived.symmetry.as_ref().map(|s| Symmetry {
+        name: s.name.clone(),
+        matrix: s.matrix.iter().flatten().map(symbolic::rational::to_f64).collect(),
+        time_shift: s.time_shift,
+    });
+    let info = model_info(spec, derived.equations.velocity_indices.clone(), symmetry);
     Ok(lower::lower(&derived, info))
 }
 
 /// The description of `spec`'s model, whose quasi-velocities sit at `velocity_indices`.
-pub(crate) fn model_info(spec: &Spec, velocity_indices: Vec<usize>) -> ModelInfo {
+pub(crate) fn model_info(spec: &Spec, velocity_indices: Vec<usize>, symmetry: Option<Symmetry>) -> ModelInfo {
     let red = &spec.reduction;
     let roles = &spec.locomotion;
     let state_names = red
@@ -107,6 +112,7 @@ pub(crate) fn model_info(spec: &Spec, velocity_indices: Vec<usize>) -> ModelInfo
             position: roles.position.as_ref().map(|p| p.clone().map(|n| n.name)),
         },
         spec_hash: hash(&spec.source),
+        symmetry,
     }
 }
 

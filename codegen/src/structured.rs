@@ -14,10 +14,16 @@ use std::sync::Arc;
 /// The structured program of `spec`, checked: `Err` with the reason when the spec is outside
 /// what the structured form assembles, or with the diagnostic when it breaks the contract.
 pub fn program(spec: &Spec) -> Result<Arc<StructuredProgram>, Refusal> {
+    if spec.symmetry.is_some() {
+        // The symmetry is proved on the expanded N, g and f, which this form never builds.
+        return Err(Refusal::Unsupported(
+            "a declared [[symmetry]] is proved on the expanded equations".into(),
+        ));
+    }
     let derived = derive_pieces(spec)?;
     let mut velocity_indices = derived.velocity_state.clone();
     velocity_indices.sort_unstable();
-    let info = crate::model_info(spec, velocity_indices);
+    let info = crate::model_info(spec, velocity_indices, None);
     let program = Arc::new(lower_pieces(&derived, info));
     let model = Structured::new(
         TapePieces::new(program.clone()),

@@ -160,6 +160,16 @@ const CHECKS: &[(&str, &str, &str)] = &[
         "dependent_quasi_velocities.toml:12:14:",
         "the quasi-velocities are not independent",
     ),
+    (
+        "symmetry_broken_by_quadratic_stiffness.toml",
+        "symmetry_broken_by_quadratic_stiffness.toml:35:14:",
+        "[[symmetry]] `reflection` does not hold: the conservative force g(R xi) != R g(xi) in row `v` (the defect is ",
+    ),
+    (
+        "symmetry_without_time_shift.toml",
+        "symmetry_without_time_shift.toml:36:14:",
+        "[[symmetry]] `reflection` does not hold: the forcing f(t, R xi) != R f(t, xi) in row `v` (the defect is ",
+    ),
 ];
 
 /// A rejected blow-up does at most this many operations' worth of work at the work limit.

@@ -25,7 +25,7 @@
 mod common;
 
 use common::{C, Point, Slot, c, coordinates_of_shapes, eval, kinetic, rank, rate, richardson, s_column};
-use model_spec::{ConstraintForm, Diagnostic, Expr, Kinetic, Name, Spec};
+use model_spec::{ConstraintForm, Diagnostic, Expr, Kinetic, Name, Spec, StateEntry};
 use std::path::Path;
 
 /// Decimals of a printed coordinate (`{:.6}`): each is off by up to half a unit of the last.
@@ -301,6 +301,87 @@ fn reduced(spec: &Spec, what: &str, p: &Point) -> Vec<C> {
     }
 }
 
+/// A refused symmetry of a force part, `g(R xi) - R g(xi)` (or, for the forcing,
+/// `f(t, R xi) - R f(t + tau, xi)`) in the row the message names, from the numerical reduced
+/// forces of [`reduced`] at the point and at its image, `R` applied by evaluating the map's
+/// expressions. Rows of quasi-velocities whose image involves velocities only (the specs here).
+fn symmetry_defect(spec: &Spec, m: &str, w: &Witness) -> Result<(), String> {
+    let symmetry = spec
+        .symmetry
+        .as_ref()
+        .ok_or("a symmetry refusal without [[symmetry]]")?;
+    let what = if m.contains("the forcing f(t, R xi)") {
+        "the time-dependent force"
+    } else {
+        ["the conservative force", "the dissipative force", "the applied force"]
+            .into_iter()
+            .find(|part| m.contains(&format!("does not hold: {part} g(R xi)")))
+            .ok_or("a symmetry refusal of N, not checked numerically here")?
+    };
+    let row = quoted(m, "in row");
+    let names = spec.state_names();
+    let i = names
+        .iter()
+        .position(|s| *s == row)
+        .ok_or("the row is not a state component")?;
+    let velocity = |k: usize| match spec.reduction.state[k].0 {
+        StateEntry::Velocity(a) => Some(a),
+        StateEntry::Shape(_) => None,
+    };
+    let a = velocity(i).ok_or("the row is a shape row")?;
+    let images = |p: &Point| -> Point {
+        let mut q = p.clone();
+        for (k, (e, _)) in symmetry.map.iter().enumerate() {
+            let v = eval(spec, e, p);
+            match spec.reduction.state[k].0 {
+                StateEntry::Velocity(b) => q.nu[b] = v,
+                StateEntry::Shape(b) => q.shape[b] = v,
+            }
+        }
+        q
+    };
+    // R's row i as numbers: the image of the row's component at the unit states.
+    let coefficient = |k: usize| -> f64 {
+        let mut unit = point(spec, &[], 0);
+        unit.nu
+            .iter_mut()
+            .chain(unit.shape.iter_mut())
+            .for_each(|v| *v = c(0.0));
+        match spec.reduction.state[k].0 {
+            StateEntry::Velocity(b) => unit.nu[b] = c(1.0),
+            StateEntry::Shape(b) => unit.shape[b] = c(1.0),
+        }
+        eval(spec, &symmetry.map[i].0, &unit).re
+    };
+    if (0..names.len()).any(|k| velocity(k).is_none() && coefficient(k) != 0.0) {
+        return Err("the row's image involves a shape variable, not checked numerically here".into());
+    }
+    let shift = if symmetry.half_period {
+        let omega = spec
+            .forcing_frequency
+            .as_ref()
+            .ok_or("a half-period shift without a forcing frequency")?;
+        Some(spec.parameters.iter().position(|p| p.name == omega.name).unwrap())
+    } else {
+        None
+    };
+    agrees(spec, w, &|p| {
+        let mapped = reduced(spec, what, &images(p))[a].re;
+        let later = match (what, shift) {
+            ("the time-dependent force", Some(o)) => Point {
+                t: p.t + c(std::f64::consts::PI / p.params[o].re),
+                ..p.clone()
+            },
+            _ => p.clone(),
+        };
+        let g = reduced(spec, what, &later);
+        let applied: f64 = (0..names.len())
+            .map(|k| velocity(k).map_or(0.0, |b| coefficient(k) * g[b].re))
+            .sum();
+        mapped - applied
+    })
+}
+
 /// The expression a message prints for the quantity before its witness, as in
 /// "(it is cos(2*theta); it is 8.18e-1 at ...)"; not "a sum of N terms".
 fn printed_text(message: &str) -> Option<&str> {
@@ -419,6 +500,8 @@ fn check(spec: &Spec, d: &Diagnostic) -> Result<(), String> {
             .position(|v| v.abs() > VALUE_AGREEMENT * w.value.abs())
             .ok_or_else(|| format!("{what} does not depend on `{group}` at the witness"))?;
         agrees(spec, &w, &|p| derivatives(p)[first])
+    } else if m.starts_with("[[symmetry]] `") && m.contains(" does not hold: ") {
+        symmetry_defect(spec, m, &need()?)
     } else if m.starts_with("the kinematics add a constraint of their own") {
         freedom(spec, m)
     } else if m.starts_with("the quasi-velocities are not independent") {

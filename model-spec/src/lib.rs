@@ -38,5 +38,5 @@ pub use parser::{ExprError, MAX_DEPTH, MAX_NESTING, MAX_TERMS, parse_expression}
 pub use span::Span;
 pub use spec::{
     Body, Constraint, ConstraintForm, Definition, Force, Kinetic, Locomotion, Named, Output, Parameter, Reduction,
-    Shape, Spec, StateEntry,
+    Shape, Spec, StateEntry, Symmetry,
 };

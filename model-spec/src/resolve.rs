@@ -10,16 +10,20 @@
 //! 3. unknown names in expressions;
 //! 4. cycles among definitions, and their dependency order (stable with respect to the file);
 //! 5. contexts: each place may use only certain kinds of names. A definition carries every kind
-//!    it uses, transitively, and is checked at each place it is used.
+//!    it uses, transitively, and is checked at each place it is used;
+//! 6. the symmetry map: its keys and the names in its expressions are state components (a
+//!    shape variable named like its coordinate is the shape variable here), each key once, and
+//!    a half-period time shift needs a forcing frequency.
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use crate::ast::{Expr, Func, Name, RawKind};
+use crate::ast::{Expr, ExprKind, Func, Name, RawKind};
 use crate::diagnostic::{Diagnostic, FirstError, Source};
-use crate::schema::{Document, Item, LExpr, RawForm, RawKinetic};
+use crate::schema::{Document, Item, LExpr, RawForm, RawKinetic, RawSymmetry};
 use crate::span::Span;
 use crate::spec::{
     Body, Constraint, ConstraintForm, Definition, Force, Kinetic, Named, Output, Reduction, Shape, Spec, StateEntry,
+    Symmetry,
 };
 use crate::suggest::{closest, quoted_list};
 
@@ -109,7 +113,10 @@ pub(crate) fn resolve(src: &Source<'_>, doc: Document) -> R<Spec> {
     check_unknown_names(src, &doc, &symbols, &places)?;
     let order = definition_order(src, &doc, &symbols)?;
     check_contexts(src, &doc, &symbols, &places, &order)?;
-    Ok(build(src, doc, &symbols, &order, references))
+    let symmetry = symmetry(src, &doc)?;
+    let mut spec = build(src, doc, &symbols, &order, references);
+    spec.symmetry = symmetry;
+    Ok(spec)
 }
 
 struct Declaration<'a> {
@@ -897,5 +904,89 @@ fn build(
         },
         outputs,
         locomotion: doc.locomotion.clone(),
+        symmetry: None,
     }
+}
+
+/// The checked `[[symmetry]]` (step 6 of the module doc), its map in state order.
+fn symmetry(src: &Source<'_>, doc: &Document) -> R<Option<Symmetry>> {
+    let Some(RawSymmetry {
+        name,
+        map,
+        map_span,
+        time_shift,
+        span,
+    }) = &doc.symmetry
+    else {
+        return Ok(None);
+    };
+    let red = &doc.reduction;
+    let state: Vec<&str> = red.state.iter().map(|s| s.name.as_str()).collect();
+    let state_name = |text: &str| -> Option<Name> {
+        if let Some(i) = red.velocities.iter().position(|v| v.name == text) {
+            return Some(Name::Velocity(i));
+        }
+        red.shape.iter().position(|s| s.name == text).map(Name::Shape)
+    };
+    let place = format!("the map of [[symmetry]] `{}`", name.name);
+    let mut images: Vec<Option<(Expr, Span)>> = vec![None; state.len()];
+    for item in map {
+        let Some(k) = state.iter().position(|s| *s == item.name) else {
+            return Err(src.error(
+                item.span,
+                format!("`{}` in {place} is not a state component", item.name),
+                Some(not_found_help(&item.name, &state, "state components")),
+            ));
+        };
+        if images[k].is_some() {
+            return Err(src.error(
+                item.span,
+                format!("{place} gives `{}` twice", item.name),
+                Some("give each state component's image once".into()),
+            ));
+        }
+        let mut unknown: Option<(&str, Span)> = None;
+        item.expr.expr.for_each_name(&mut |n, at| {
+            if unknown.is_none() && state_name(n).is_none() {
+                unknown = Some((n, at));
+            }
+        });
+        if let Some((n, at)) = unknown {
+            return Err(src.error(
+                at,
+                format!("`{n}` cannot appear in {place}: the map is linear in the state components, with constant coefficients"),
+                Some(format!("write each image in {} and numbers, e.g. \"-{}\"", quoted_list(&state), state[0])),
+            ));
+        }
+        images[k] = Some((item.expr.expr.resolve(&state_name), item.expr.expr.span));
+    }
+    let map = images
+        .into_iter()
+        .zip(&red.state)
+        .map(|(image, s)| {
+            image.unwrap_or_else(|| {
+                // Step 2 checked that the state lists only velocities and shape variables.
+                let kind = ExprKind::Name(state_name(&s.name).unwrap_or(Name::Time));
+                (Expr { kind, span: *map_span }, *map_span)
+            })
+        })
+        .collect();
+    let (half_period, time_shift_span) = time_shift.unwrap_or((false, *span));
+    if half_period && doc.forcing_frequency.is_none() {
+        return Err(src.error(
+            time_shift_span,
+            format!(
+                "[[symmetry]] `{}` shifts time by half a forcing period, but the model declares no forcing frequency",
+                name.name
+            ),
+            Some("declare the forcing frequency's parameter in [model] forcing_frequency, or remove time_shift".into()),
+        ));
+    }
+    Ok(Some(Symmetry {
+        name: name.name.clone(),
+        map,
+        half_period,
+        time_shift_span,
+        span: *span,
+    }))
 }

@@ -66,6 +66,18 @@ pub(crate) struct RawConstraint {
     pub span: Span,
 }
 
+/// A `[[symmetry]]` table, names unchecked.
+#[derive(Clone, Debug)]
+pub(crate) struct RawSymmetry {
+    pub name: Named,
+    /// `STATE = "expr"` entries of `map`, keys as written, in file order.
+    pub map: Vec<Item>,
+    pub map_span: Span,
+    /// `time_shift = "half_period"` (true) or `"none"` (false), with its value's span.
+    pub time_shift: Option<(bool, Span)>,
+    pub span: Span,
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct RawReduction {
     pub velocities: Vec<Named>,
@@ -98,6 +110,7 @@ pub(crate) struct Document {
     pub outputs: Vec<Item>,
     /// Names unchecked; resolve checks them.
     pub locomotion: Locomotion,
+    pub symmetry: Option<RawSymmetry>,
 }
 
 /// The `[model]` section: the name, the description and the forcing frequency's parameter.
@@ -107,7 +120,7 @@ struct ModelSection {
     forcing_frequency: Option<Named>,
 }
 
-const SECTIONS: [&str; 12] = [
+const SECTIONS: [&str; 13] = [
     "model",
     "parameters",
     "definitions",
@@ -120,11 +133,12 @@ const SECTIONS: [&str; 12] = [
     "reduction",
     "outputs",
     "locomotion",
+    "symmetry",
 ];
 
 fn header(section: &str) -> String {
     match section {
-        "bodies" | "constraints" => format!("[[{section}]]"),
+        "bodies" | "constraints" | "symmetry" => format!("[[{section}]]"),
         _ => format!("[{section}]"),
     }
 }
@@ -155,6 +169,7 @@ pub(crate) fn read(src: &Source<'_>) -> R<Document> {
             "reduction" => sections.reduction = Some(reader.reduction(value)?),
             "outputs" => sections.outputs = reader.items(value, "[outputs]", Some("output"))?,
             "locomotion" => sections.locomotion = reader.locomotion(value)?,
+            "symmetry" => sections.symmetry = reader.symmetry(value)?,
             other => return Err(reader.unknown_section(key, other, value)),
         }
     }
@@ -175,6 +190,7 @@ struct Sections {
     reduction: Option<RawReduction>,
     outputs: Vec<Item>,
     locomotion: Locomotion,
+    symmetry: Option<RawSymmetry>,
 }
 
 struct Energy {
@@ -306,6 +322,7 @@ fn assemble(src: &Source<'_>, s: Sections) -> R<Document> {
         reduction,
         outputs: s.outputs,
         locomotion: s.locomotion,
+        symmetry: s.symmetry,
     })
 }
 
@@ -985,6 +1002,61 @@ impl Reader<'_> {
             }
         }
         Ok(rayleigh)
+    }
+
+    fn symmetry(&self, v: &Value<'_>) -> R<Option<RawSymmetry>> {
+        const KEYS: [&str; 3] = ["name", "map", "time_shift"];
+        const SHIFTS: [&str; 2] = ["none", "half_period"];
+        let mut found: Option<RawSymmetry> = None;
+        for (item, table, name, label) in self.table_array(v, "symmetry", "symmetry")? {
+            if let Some(first) = &found {
+                return Err(self.error(
+                    name.span,
+                    format!("a second [[symmetry]], `{}`: a model declares at most one", name.name),
+                    format!("keep `{}` or this one", first.name.name),
+                ));
+            }
+            let mut map = None;
+            let mut time_shift = None;
+            for (key, value) in ordered(table) {
+                match key.name.as_ref() {
+                    "name" => {}
+                    "map" => {
+                        let items = self.items(value, &format!("{label} map"), None)?;
+                        map = Some((items, span(value.span)));
+                    }
+                    "time_shift" => {
+                        let text = self.string(value, &format!("{label} time_shift"))?;
+                        let at = span(value.span);
+                        let Some(k) = SHIFTS.iter().position(|s| *s == text) else {
+                            let help = match closest(text, SHIFTS) {
+                                Some(s) => format!("did you mean \"{s}\"?"),
+                                None => format!("time_shift is one of {}", quoted_list(&SHIFTS)),
+                            };
+                            return Err(self.error(at, format!("unknown time_shift \"{text}\" in {label}"), help));
+                        };
+                        time_shift = Some((k == 1, at));
+                    }
+                    _ => return Err(self.unknown_key(key, &label, &KEYS)),
+                }
+            }
+            let (map, map_span) = map.ok_or_else(|| {
+                self.missing(
+                    item,
+                    &label,
+                    "map",
+                    "give the image of each state component that changes, e.g. map = { w = \"-w\", delta = \"-delta\" }",
+                )
+            })?;
+            found = Some(RawSymmetry {
+                name,
+                map,
+                map_span,
+                time_shift,
+                span: span(item.span),
+            });
+        }
+        Ok(found)
     }
 
     fn reduction(&self, v: &Value<'_>) -> R<RawReduction> {

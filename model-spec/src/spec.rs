@@ -184,6 +184,26 @@ pub struct Locomotion {
     pub position: Option<[Named; 2]>,
 }
 
+/// A discrete symmetry of the reduced equations (`[[symmetry]]`): the state map `xi -> R xi`,
+/// linear with constant rational coefficients, and the time shift that goes with it. The spec
+/// only names it; the generator proves it (the equations commute with it, `R R = I`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Symmetry {
+    /// The symmetry's `name`.
+    pub name: String,
+    /// One per state component, in state order: `(R xi)_i` as an expression in the state
+    /// components (the identity for a component the map does not list), with the span of its
+    /// value in the spec source (of the whole `map` for an unlisted one).
+    pub map: Vec<(Expr, Span)>,
+    /// Whether the map comes with a shift of half a forcing period, `t -> t + pi / Omega`
+    /// (`time_shift = "half_period"`): the forcing changes sign under the map.
+    pub half_period: bool,
+    /// The `time_shift` value, or the table when there is none.
+    pub time_shift_span: Span,
+    /// The `[[symmetry]]` table in the spec source.
+    pub span: Span,
+}
+
 /// A parsed, name-checked spec. Mechanics-level checks (symmetry of M, quadratic T, W S = 0,
 /// ...) are not done here; later stages report them through [`Spec::diagnostic`].
 #[derive(Clone, Debug, PartialEq)]
@@ -229,6 +249,8 @@ pub struct Spec {
     /// The `[locomotion]` roles: which state is the heading rate, which group coordinate the
     /// heading, which outputs the position in the plane (each optional).
     pub locomotion: Locomotion,
+    /// The declared discrete symmetry (`[[symmetry]]`), at most one.
+    pub symmetry: Option<Symmetry>,
 }
 
 /// The largest spec file read: far above any real spec (the 64-link chain template is about

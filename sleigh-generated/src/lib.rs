@@ -25,7 +25,7 @@ mod model;
 pub mod scalar;
 pub mod structured;
 
-pub use model::{Locomotion, Model, ModelInfo, Parts};
+pub use model::{Locomotion, Model, ModelInfo, Parts, Symmetry};
 
 /// A state slice as a fixed-size array, for generated code.
 ///

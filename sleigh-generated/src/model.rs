@@ -50,6 +50,28 @@ pub struct Locomotion {
     pub position: Option<[String; 2]>,
 }
 
+/// A discrete symmetry of the reduced equations, proved by the generator: if `xi(t)` is a
+/// solution, so is `R xi(t + tau)`, with `R R = I` and `tau` a multiple of the forcing period.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Symmetry {
+    /// The name the spec gives it (`[[symmetry]] name`).
+    pub name: String,
+    /// `R`, row-major `dim x dim`, in state order (exact rationals of the spec, rounded).
+    pub matrix: Vec<f64>,
+    /// `tau` in forcing periods: `0.5` for a half-period shift, `0` for none.
+    pub time_shift: f64,
+}
+
+impl Symmetry {
+    /// `R x`.
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        let n = x.len();
+        (0..n)
+            .map(|i| (0..n).map(|j| self.matrix[i * n + j] * x[j]).sum())
+            .collect()
+    }
+}
+
 /// What a model is: names, parameter defaults, the provenance of its equations.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ModelInfo {
@@ -82,6 +104,8 @@ pub struct ModelInfo {
     pub locomotion: Locomotion,
     /// Hex hash of the spec text the equations were derived from.
     pub spec_hash: String,
+    /// The declared discrete symmetry (`[[symmetry]]`), proved on the equations.
+    pub symmetry: Option<Symmetry>,
 }
 
 impl ModelInfo {

@@ -13,7 +13,7 @@ use sleigh::{overrides, progress, source};
 use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
     GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
-    find_orbit_multiple,
+    find_orbit_multiple, is_symmetric,
 };
 use sleigh_generated::{Model, ModelInfo};
 
@@ -109,6 +109,7 @@ pub fn run(a: OrbitArgs) -> Outcome {
     }
     .map_err(failure)?;
     let r = OrbitReport::compute(&*model, &orbit).map_err(failure)?;
+    let symmetric = is_symmetric(&*model, &orbit.state0, &options).map_err(failure)?;
     if !a.model.json {
         outln!(
             "{}-periodic orbit of {} (period {:.12}): {} after {} Newton iterations, residual {:.1e}",
@@ -120,6 +121,10 @@ pub fn run(a: OrbitArgs) -> Outcome {
             r.residual
         )?;
         outln!("  state0 = {:?}", r.state0)?;
+        if let (Some(s), Some(symmetry)) = (symmetric, &model.info().symmetry) {
+            let verdict = if s { "symmetric" } else { "asymmetric" };
+            outln!("  {verdict} under `{}`", symmetry.name)?;
+        }
         let moduli: Vec<String> = r
             .multipliers
             .iter()
@@ -153,6 +158,7 @@ pub fn run(a: OrbitArgs) -> Outcome {
         "turning_rate": r.turning_rate,
         "observables": observables(model.info(), &r.observables, weight),
         "warnings": r.warnings,
+        "symmetric": symmetric,
     }))?;
     Ok(())
 }

@@ -106,6 +106,7 @@ impl ChaplyginSleigh {
                 position: Some(["px".to_string(), "py".to_string()]),
             },
             spec_hash: "21a27206a37ee6bb".to_string(),
+            symmetry: None,
         })
     }
     /// State positions of the quasi-velocities (the rows of the block `N_vv`).

@@ -111,6 +111,7 @@ impl Duffing {
                 position: None,
             },
             spec_hash: "ec485e5d0de52fb4".to_string(),
+            symmetry: None,
         })
     }
     /// State positions of the quasi-velocities (the rows of the block `N_vv`).

@@ -110,6 +110,7 @@ impl TurntableBall {
                 position: None,
             },
             spec_hash: "b32f593428440af5".to_string(),
+            symmetry: None,
         })
     }
     /// State positions of the quasi-velocities (the rows of the block `N_vv`).

@@ -135,6 +135,7 @@ impl TwoLinkSleigh {
                 position: Some(["px".to_string(), "py".to_string()]),
             },
             spec_hash: "9fd653f0121af8bd".to_string(),
+            symmetry: None,
         })
     }
     /// State positions of the quasi-velocities (the rows of the block `N_vv`).

@@ -135,6 +135,7 @@ impl TwoLinkSleighStudy {
                 position: Some(["px".to_string(), "py".to_string()]),
             },
             spec_hash: "704b954f7e58c08f".to_string(),
+            symmetry: None,
         })
     }
     /// State positions of the quasi-velocities (the rows of the block `N_vv`).

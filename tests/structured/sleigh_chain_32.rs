@@ -1568,6 +1568,7 @@ impl Described for SleighChain32Pieces {
                 position: Some(["px".to_string(), "py".to_string()]),
             },
             spec_hash: "a1ab5537f7d0b16e".to_string(),
+            symmetry: None,
         };
         let layout = Layout {
             coordinates: 34,

@@ -272,6 +272,7 @@ impl Described for SleighChain4Pieces {
                 position: Some(["px".to_string(), "py".to_string()]),
             },
             spec_hash: "8084d6bf30ea5a3c".to_string(),
+            symmetry: None,
         };
         let layout = Layout {
             coordinates: 6,

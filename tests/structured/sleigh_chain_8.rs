@@ -454,6 +454,7 @@ impl Described for SleighChain8Pieces {
                 position: Some(["px".to_string(), "py".to_string()]),
             },
             spec_hash: "6b277aaaf748fd88".to_string(),
+            symmetry: None,
         };
         let layout = Layout {
             coordinates: 10,

@@ -190,6 +190,7 @@ impl Described for TwoLinkSleighPieces {
                 position: Some(["px".to_string(), "py".to_string()]),
             },
             spec_hash: "9fd653f0121af8bd".to_string(),
+            symmetry: None,
         };
         let layout = Layout {
             coordinates: 4,

@@ -23,6 +23,10 @@
 //!   `prod_(i<j) (mu_i mu_j - 1)` (NS, neutral saddles excluded), located by Newton on their
 //!   minimally augmented systems ([`extended`](refine_special) for LP and PD, [`neimark_sacker`](refine_neimark_sacker) for NS), on
 //!   the arclength with every trial point re-corrected where those fail.
+//! - Symmetric orbits ([`symmetric`](is_symmetric)) of a model with a declared symmetry: fixed
+//!   points of the half-period map composed with the reflection, `G`, whose flip is the
+//!   symmetry-breaking pitchfork (located on `G`'s minimally augmented system), and the switch
+//!   onto the asymmetric pair.
 //! - Branch switching at a flip onto the period-`2K` branch ([`switching`](switch_at_flip)), two-parameter
 //!   continuation of LP, PD and NS points with cusp detection on fold curves and the strong
 //!   resonances, fold-NS and flip-NS points on NS curves ([`codim2`](continue_bifurcation)).
@@ -108,6 +112,7 @@ mod shooting;
 mod stroboscopic;
 mod summary;
 pub(crate) mod switching;
+mod symmetric;
 
 pub use average::settled_mean;
 pub use bifurcation::{OrbitSpecialKind, test_values};
@@ -119,7 +124,7 @@ pub use codim2::{
     continue_bifurcation, continue_bifurcation_from,
 };
 pub use error::OrbitError;
-pub use extended::{ExtendedKind, refine_special};
+pub use extended::{Borders, ExtendedKind, bordered_test, initial_borders, refine_special};
 pub use floquet::{Floquet, checked_liouville_defect, floquet};
 pub use locate::{Located, locate_extended, locate_neimark_sacker, locate_on_arclength};
 pub use lyapunov::ns_lyapunov_coefficient;
@@ -133,3 +138,7 @@ pub use shooting::{Orbit, find_orbit, find_orbit_with};
 pub use stroboscopic::{MapEval, Stroboscopic};
 pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize, summarize_branch};
 pub use switching::{DoubledStart, continue_period_doubled, switch_at_flip};
+pub use symmetric::{
+    AsymmetricPair, HalfMapEval, SYMMETRIC_TOLERANCE, SymmetricProblem, SymmetryBreaking, half_map,
+    half_map_eigenvalues, half_period_symmetry, is_symmetric, locate_symmetry_breaking, switch_at_symmetry_breaking,
+};

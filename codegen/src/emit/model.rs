@@ -75,6 +75,16 @@ pub(super) fn info_literal(info: &sleigh_generated::ModelInfo) -> TokenStream {
     let group_names = strings(&info.group_names);
     let output_names = strings(&info.output_names);
     let (forcing_frequency, locomotion) = roles(info);
+    let symmetry = optional(&info.symmetry, |s| {
+        let name = &s.name;
+        let matrix: Vec<_> = s.matrix.iter().map(|v| float(*v)).collect();
+        let shift = float(s.time_shift);
+        quote!(sleigh_generated::Symmetry {
+            name: #name.to_string(),
+            matrix: vec![#(#matrix),*],
+            time_shift: #shift,
+        })
+    });
     quote!(ModelInfo {
         name: #name.to_string(),
         description: #description.to_string(),
@@ -88,6 +98,7 @@ pub(super) fn info_literal(info: &sleigh_generated::ModelInfo) -> TokenStream {
         forcing_frequency: #forcing_frequency,
         locomotion: #locomotion,
         spec_hash: #hash.to_string(),
+        symmetry: #symmetry,
     })
 }
 

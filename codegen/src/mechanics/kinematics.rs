@@ -145,7 +145,7 @@ pub fn check_constraints(conv: &Converter, kin: &Kinematics) -> Result<Vec<Vec<E
 }
 
 /// An expression for a one-line message: itself when short, its number of terms otherwise.
-fn shown(conv: &Converter, e: &Expr) -> String {
+pub(super) fn shown(conv: &Converter, e: &Expr) -> String {
     if e.size() <= SHOWN_SIZE {
         e.display(&|s| conv.symbols.name(s).to_string()).to_string()
     } else {

@@ -6,7 +6,8 @@
 //! Every check of the spec contract that needs algebra happens here, with a located diagnostic:
 //! symmetric mass matrix, quadratic `T` and `R`, linear constraints and kinematics, `W S = 0`,
 //! kinematics that span exactly the velocities the constraints allow, solvable shape variables,
-//! group coordinates that drop out, and `N` nonsingular at the parameter defaults. Each identity
+//! group coordinates that drop out, `N` nonsingular at the parameter defaults, and a declared
+//! discrete symmetry that the equations have (the module `symmetry`). Each identity
 //! is decided exactly where the algebra allows and otherwise numerically, and refused only with
 //! a witness (the module `identity`).
 //!
@@ -26,6 +27,7 @@ mod nonsingular;
 mod pieces;
 mod reduction;
 mod symbols;
+mod symmetry;
 mod too_large;
 
 pub use jacobian::Jacobians;
@@ -33,6 +35,7 @@ pub use nonsingular::not_positive_definite;
 pub use pieces::{DerivedPieces, Refusal, check_assembled, derive_pieces};
 pub use reduction::ReducedEquations;
 pub use symbols::SymbolTable;
+pub use symmetry::ProvedSymmetry;
 
 use crate::symbolic::Expr;
 use crate::symbolic::budget::{self, Budget};
@@ -59,6 +62,8 @@ pub struct Derived {
     /// The spec's parameter values, in parameter order: where the numerical checks (such as
     /// `N` nonsingular) are made.
     pub parameter_defaults: Vec<f64>,
+    /// The declared discrete symmetry, proved on the equations (the module `symmetry`).
+    pub symmetry: Option<ProvedSymmetry>,
 }
 
 /// Derives the reduced equations and their Jacobians under the default [`Budget`].
@@ -93,6 +98,7 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Di
     freedom::check(&conv, &kinem, &constraint_rows)?;
     let projected = maggi::project(&conv, &kin, &kinem)?;
     let equations = reduction::reduce(&conv, &kinem, &projected)?;
+    let symmetry = symmetry::prove(&conv, &equations)?;
     let power = |part: &[Expr]| {
         equations.velocity_indices.iter().fold(Expr::zero(), |acc, &i| {
             acc.add(&Expr::symbol(equations.state[i]).mul(&part[i]))
@@ -118,6 +124,7 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Di
         power_time,
         jacobians,
         parameter_defaults: spec.parameters.iter().map(|p| p.value).collect(),
+        symmetry,
         equations,
         symbols,
     };
