@@ -153,44 +153,9 @@ impl<'a, M: Model + ?Sized> SymmetricProblem<'a, M> {
         let strobe = Stroboscopic::new(&*model, &options.clone().with_periods(1))?;
         Ok(SymmetricProblem { model, strobe, param })
     }
-
-    /// The model, at the parameter of the last evaluation.
-    pub fn model(&self) -> &M {
-        self.model
-    }
-
-    /// Newton on `G(x) - x = 0` at the model's current parameters from `guess`: the symmetric
-    /// orbit, to `1e-12 (1 + |x|)` in the step.
-    pub fn find(&mut self, guess: &[f64]) -> Result<Vec<f64>, OrbitError> {
-        let n = guess.len();
-        let mut x = guess.to_vec();
-        for _ in 0..MAX_NEWTON {
-            let g = half_map(&mut self.strobe, &*self.model, &x, None)?;
-            let mut a = g.jacobian.clone();
-            for i in 0..n {
-                a[i * n + i] -= 1.0;
-            }
-            let mut step: Vec<f64> = g.image.iter().zip(&x).map(|(gi, xi)| xi - gi).collect();
-            Lu::factor(&a, n)
-                .and_then(|lu| lu.solve(&mut step))
-                .map_err(|error| OrbitError::Linalg {
-                    context: "Newton on the symmetric orbit (DG - I singular: a fold of the symmetric family)".into(),
-                    error,
-                })?;
-            for (xi, d) in x.iter_mut().zip(&step) {
-                *xi += d;
-            }
-            if norm(&step) <= 1e-12 * (1.0 + norm(&x)) {
-                return Ok(x);
-            }
-        }
-        Err(OrbitError::invalid(format!(
-            "Newton on G(x) = x did not converge in {MAX_NEWTON} iterations"
-        )))
-    }
 }
 
-/// Newton iterations of [`SymmetricProblem::find`].
+/// Newton iterations of [`switch_at_symmetry_breaking`].
 const MAX_NEWTON: usize = 30;
 
 impl<M: Model + ?Sized> ShootingJacobian for SymmetricProblem<'_, M> {
