@@ -279,6 +279,10 @@ pub struct CycleArgs {
     /// Shooting segments (1: single shooting; more for strongly unstable cycles).
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub segments: usize,
+    /// The cycle of the conservative part (no dissipation, no forcing) on this energy level,
+    /// with its multipliers restricted to the level.
+    #[arg(long, allow_hyphen_values = true)]
+    pub energy: Option<f64>,
 }
 
 #[derive(Args, Debug)]
@@ -311,6 +315,10 @@ pub struct ContinueCycleArgs {
     /// Shooting segments.
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub segments: usize,
+    /// Cycles of the conservative part on this energy level (fixed, unless --param is
+    /// `energy`); --from-hopf then starts at an H point of the level's equilibria.
+    #[arg(long, allow_hyphen_values = true)]
+    pub energy: Option<f64>,
 }
 
 #[derive(Args, Debug)]

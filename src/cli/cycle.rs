@@ -46,6 +46,9 @@ fn options(segments: usize) -> CycleOptions {
 }
 
 pub fn run(a: CycleArgs) -> Outcome {
+    if let Some(energy) = a.energy {
+        return super::level_cycle::run(a, energy);
+    }
     let loaded = steady::load(&a.model)?;
     let m = &*loaded.model;
     let guess = overrides::parse_state(m.info(), &a.guess, "--guess").map_err(Failure::Input)?;
@@ -162,6 +165,9 @@ fn hopf_point(
 }
 
 pub fn run_continue(a: ContinueCycleArgs) -> Outcome {
+    if let Some(energy) = a.energy {
+        return super::level_cycle::run_continue(a, energy);
+    }
     let mut loaded = steady::load(&a.model)?;
     let m = &mut *loaded.model;
     let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;

@@ -9,6 +9,7 @@ mod cycle;
 mod equilibria;
 mod eval;
 mod json;
+mod level_cycle;
 mod lyapunov;
 mod merge;
 mod models;

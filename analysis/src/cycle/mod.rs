@@ -25,6 +25,10 @@
 //! At a Hopf point of an equilibrium branch, the normal form gives the first cycle's
 //! parameter, amplitude and period ([`hopf`]), from which the branch is continued.
 //!
+//! Conservative models have their cycles in families across the energy levels: those on one
+//! level, by an unfolding parameter that makes the system regular, with their multipliers
+//! restricted to the level ([`level`]).
+//!
 //! # Example: the Hopf normal form
 //!
 //! `x' = mu x - y + s x r^2`, `y' = x + mu y + s y r^2` has, for `mu s < 0`, the cycle
@@ -89,6 +93,7 @@
 pub mod branch;
 pub mod floquet;
 pub mod hopf;
+pub mod level;
 pub mod options;
 pub mod problem;
 pub mod shooting;

@@ -162,10 +162,6 @@ impl Shooting {
         self.m
     }
 
-    pub fn strobe_mut(&mut self) -> &mut Stroboscopic {
-        &mut self.strobe
-    }
-
     /// Runs the segments at `z` (the parameter sensitivity of `param` too), unless done.
     pub fn evaluate<M: Model + ?Sized>(
         &mut self,
@@ -235,8 +231,10 @@ impl Shooting {
         jac[size * stride..size * stride + n].copy_from_slice(&phase.normal);
     }
 
-    /// The monodromy over the whole period and the Floquet analysis at the last evaluation.
-    pub fn floquet(&self, orbit: &OrbitOptions) -> Result<(Vec<f64>, CycleFloquet), OrbitError> {
+    /// At the last evaluation: the monodromy over the whole period (the product of the
+    /// segments'), its relative Liouville defect, the trace integral, and `f` at the end of the
+    /// last segment (`f(x_0)` on a converged cycle).
+    pub fn monodromy(&self) -> (Vec<f64>, f64, f64, &[f64]) {
         let n = self.n;
         let mut phi = self.evals[0].monodromy.clone();
         let mut factor = 1.0 + self.evals[0].liouville_defect;
@@ -246,16 +244,44 @@ impl Shooting {
             factor *= 1.0 + e.liouville_defect;
             trace += e.trace_integral;
         }
-        // f at the end of the last segment is f at x_0 on the converged cycle.
-        let f0 = &self.ends[self.m - 1];
-        let fl = cycle_floquet(&phi, n, f0, (factor - 1.0).abs(), trace, orbit)?;
+        (phi, (factor - 1.0).abs(), trace, &self.ends[self.m - 1])
+    }
+
+    /// The monodromy over the whole period and the Floquet analysis at the last evaluation.
+    pub fn floquet(&self, orbit: &OrbitOptions) -> Result<(Vec<f64>, CycleFloquet), OrbitError> {
+        let (phi, defect, trace, f0) = self.monodromy();
+        let fl = cycle_floquet(&phi, self.n, f0, defect, trace, orbit)?;
         Ok((phi, fl))
+    }
+
+    /// The unknowns `(x_0, ..., x_(M-1), T)` of a cycle through `x` with period `period`: `x`
+    /// and its images over `T/M, 2T/M, ...`; a segment start that cannot be integrated stays
+    /// at `x` (Newton then reports what fails).
+    pub fn starts<M: Model + ?Sized>(&mut self, model: &M, x: &[f64], period: f64) -> Result<Vec<f64>, OrbitError> {
+        let m = self.m;
+        let mut z = Vec::with_capacity(self.size());
+        let mut y = x.to_vec();
+        for j in 0..m {
+            z.extend_from_slice(&y);
+            if j + 1 < m {
+                self.strobe.set_span(period * (j + 1) as f64 / m as f64)?;
+                if let Ok(next) = self.strobe.map(model, x) {
+                    y = next;
+                }
+            }
+        }
+        z.push(period);
+        Ok(z)
     }
 }
 
 /// The first return time of the trajectory from `x` to the section of `phase` (crossing it in
 /// the direction of the flow), up to `max_time`.
-fn first_return<M: Model + ?Sized>(model: &M, phase: &Phase, options: &CycleOptions) -> Result<f64, OrbitError> {
+pub(crate) fn first_return<M: Model + ?Sized>(
+    model: &M,
+    phase: &Phase,
+    options: &CycleOptions,
+) -> Result<f64, OrbitError> {
     let mut integrator = crate::integrate::Integrator::for_model(model);
     let run = integrator
         .flow_until_event(
@@ -317,19 +343,7 @@ pub fn find_cycle<M: Model + ?Sized>(
     };
     let mut shooting = Shooting::new(model, options)?;
     let m = shooting.segments();
-    let mut z = Vec::with_capacity(shooting.size());
-    let mut x = guess.to_vec();
-    for j in 0..m {
-        z.extend_from_slice(&x);
-        if j + 1 < m {
-            // A start that cannot be integrated stays at the guess; Newton reports the rest.
-            shooting.strobe_mut().set_span(t_guess * (j + 1) as f64 / m as f64)?;
-            if let Ok(y) = shooting.strobe_mut().map(model, guess) {
-                x = y;
-            }
-        }
-    }
-    z.push(t_guess);
+    let z = shooting.starts(model, guess, t_guess)?;
     let (lo, hi) = (t_guess / options.period_ratio, t_guess * options.period_ratio);
     let stride = shooting.size();
     let result = solve(

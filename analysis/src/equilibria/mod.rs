@@ -50,7 +50,7 @@
 //! `prod_(i<j) (lambda_i + lambda_j)`.
 
 pub(crate) mod branch;
-mod energy;
+pub(crate) mod energy;
 mod equilibrium;
 mod error;
 mod family;
