@@ -190,7 +190,7 @@ fn hopf_point(
         "param": h.param,
         "state": h.state,
         "eigenvalues": complex(&h.eigenvalues),
-        "omega": omega,
+        "frequency": omega,
     });
     let point = LevelHopfPoint {
         state: h.state.clone(),
