@@ -46,6 +46,7 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
         "buckled equilibria",
         "Omega branch",
         "fold and flip curves",
+        "cycles on the level born at the H points",
         "basins",
         "printed formulas",
     ] {
@@ -71,6 +72,27 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
     let v: Value =
         serde_json::from_str(&sleigh(&["equilibria", "two_link_sleigh", "--energy", "300", "--json"]).1).unwrap();
     let eqs = v["equilibria"].as_array().unwrap();
+
+    // A cycle on the level of the family born at the H point: `sleigh cycle --energy` from its
+    // state and period returns it (the same cycle, the same period), with sigma = 0.
+    let cycles = rows(&dir.join("data/level_cycles_eps.csv"));
+    let c = &cycles[cycles.len() / 3];
+    let (code, out, err) = sleigh(&[
+        "cycle",
+        "two_link_sleigh",
+        "--energy",
+        &c[1].to_string(),
+        "--set",
+        &format!("eps={:?}", c[0]),
+        &format!("--guess={:?},{:?},{:?},{:?}", c[5], c[6], c[7], c[8]),
+        "--period",
+        &format!("{:?}", c[2]),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let cycle: Value = serde_json::from_str(&out).unwrap();
+    assert!((cycle["period"].as_f64().unwrap() - c[2]).abs() < 1e-9, "{cycle} vs {c:?}");
+    assert!(cycle["sigma"].as_f64().unwrap().abs() < 1e-10, "{cycle}");
 
     // Straight motions at E = 300: the forward one's restricted eigenvalues.
     let straight = rows(&dir.join("data/straight_equilibria.csv"));

@@ -7,6 +7,7 @@
 mod coexistence;
 mod context;
 mod equilibria;
+mod level_cycles;
 pub mod orbits;
 mod printed;
 mod report;
@@ -35,6 +36,7 @@ pub fn run(options: &Options) -> Result<PathBuf, ReproduceError> {
     let mut sections = Vec::new();
     sections.push(cx.step("straight equilibria over the energy", equilibria::straight)?);
     sections.push(cx.step("buckled equilibria against eps", equilibria::buckled)?);
+    sections.push(cx.step("cycles on the level born at the H points", level_cycles::hopf_families)?);
     let mut gaits = None;
     sections.push(cx.step("the two gaits and the Omega branch of the turning gait", |cx| {
         let (body, g) = orbits::gaits(cx)?;

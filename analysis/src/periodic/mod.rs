@@ -131,5 +131,5 @@ pub use path::{Path, reconstruct_path};
 pub use problem::OrbitProblem;
 pub use shooting::{Orbit, find_orbit, find_orbit_with};
 pub use stroboscopic::{MapEval, Stroboscopic};
-pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize, summarize_branch};
+pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize, summarize_branch, summarize_state};
 pub use switching::{DoubledStart, continue_period_doubled, switch_at_flip};

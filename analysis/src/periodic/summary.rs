@@ -195,7 +195,7 @@ pub fn summarize_branch<M: Model + ?Sized>(
 
 /// The summary of the orbit through `state0` at the section time `t0` with return time
 /// `period`.
-fn summarize_state<M: Model + ?Sized>(
+pub fn summarize_state<M: Model + ?Sized>(
     model: &M,
     state0: &[f64],
     t0: f64,
