@@ -91,7 +91,10 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
     ]);
     assert_eq!(code, 0, "{err}");
     let cycle: Value = serde_json::from_str(&out).unwrap();
-    assert!((cycle["period"].as_f64().unwrap() - c[2]).abs() < 1e-9, "{cycle} vs {c:?}");
+    assert!(
+        (cycle["period"].as_f64().unwrap() - c[2]).abs() < 1e-9,
+        "{cycle} vs {c:?}"
+    );
     assert!(cycle["sigma"].as_f64().unwrap().abs() < 1e-10, "{cycle}");
 
     // Straight motions at E = 300: the forward one's restricted eigenvalues.
