@@ -126,6 +126,18 @@ impl CycleBranch {
     }
 }
 
+/// The orbit label of an engine's special point of a cycle branch (LP, BP, PD, NS, EP).
+pub(crate) fn cycle_kind(kind: &SpecialKind) -> Option<OrbitSpecialKind> {
+    match kind.label() {
+        "LP" => Some(OrbitSpecialKind::LP),
+        "BP" => Some(OrbitSpecialKind::BP),
+        "PD" => Some(OrbitSpecialKind::PD),
+        "NS" => Some(OrbitSpecialKind::NS),
+        "EP" => Some(OrbitSpecialKind::EP),
+        _ => None,
+    }
+}
+
 fn point(y: &[f64], n: usize, fl: &CycleFloquet, arclength: f64, residual: f64) -> CyclePoint {
     let size = y.len() - 1;
     CyclePoint {
@@ -210,13 +222,8 @@ fn follow<M: Model + ?Sized>(
     }
     let mut special_points = Vec::new();
     for sp in &branch.special_points {
-        let kind = match sp.kind.label() {
-            "LP" => OrbitSpecialKind::LP,
-            "BP" => OrbitSpecialKind::BP,
-            "PD" => OrbitSpecialKind::PD,
-            "NS" => OrbitSpecialKind::NS,
-            "EP" => OrbitSpecialKind::EP,
-            _ => continue,
+        let Some(kind) = cycle_kind(&sp.kind) else {
+            continue;
         };
         let Ok(fl) = problem.floquet_at(&sp.y) else {
             continue;

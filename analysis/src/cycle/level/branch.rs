@@ -2,14 +2,14 @@
 //! the energy at fixed parameters, with the special points of [`crate::cycle::branch`] (LP and
 //! BP from the engine, PD and NS from the restricted multipliers). In a Hamiltonian system the
 //! restricted multipliers come in pairs on the unit circle, where `psi_NS` vanishes identically:
-//! NS labels are then meaningless, and they are kept only where [`is_neimark_sacker`] accepts
+//! NS labels are then meaningless, and they are kept only where the Neimark-Sacker check accepts
 //! the pair.
 
 use super::cycle::LevelCycle;
 use super::floquet::LevelFloquet;
 use super::problem::LevelCycleProblem;
 use crate::continuation::{Bound, BranchEnd, SpecialKind, continue_branch};
-use crate::cycle::branch::CycleContinuationOptions;
+use crate::cycle::branch::{CycleContinuationOptions, cycle_kind};
 use crate::equilibria::branch::Restore;
 use crate::equilibria::{FamilyParameter, StabilityKind};
 use crate::periodic::bifurcation::is_neimark_sacker;
@@ -160,13 +160,8 @@ pub fn continue_level_cycle<M: Model + ?Sized>(
     }
     let mut special_points = Vec::new();
     for sp in &branch.special_points {
-        let kind = match sp.kind.label() {
-            "LP" => OrbitSpecialKind::LP,
-            "BP" => OrbitSpecialKind::BP,
-            "PD" => OrbitSpecialKind::PD,
-            "NS" => OrbitSpecialKind::NS,
-            "EP" => OrbitSpecialKind::EP,
-            _ => continue,
+        let Some(kind) = cycle_kind(&sp.kind) else {
+            continue;
         };
         let Ok(fl) = problem.floquet_at(&sp.y) else {
             continue;

@@ -1,5 +1,5 @@
 //! One cycle on an energy level from a guess: the corrector of the level shooting system
-//! ([`super::problem`]) with the energy held at `E0`.
+//! (`problem`) with the energy held at `E0`.
 //!
 //! Refusals, each with what to change: a model whose energy is not conserved in its
 //! conservative parts (moving constraints), a level below the potential energy at the guess's

@@ -12,7 +12,7 @@
 //! `grad E . f = 0`, so the rows of the matching equations miss the direction across the
 //! levels. Following Muñoz-Almaraz, Freire, Galán, Doedel and Vanderbauwhede (*Continuation of
 //! periodic orbits in conservative and Hamiltonian systems*, Physica D 181 (2003) 1-38), the
-//! field is unfolded, `x' = f(x) + sigma grad E(x)` ([`unfolded`]), with `sigma` one more
+//! field is unfolded, `x' = f(x) + sigma grad E(x)` (module `unfolded`), with `sigma` one more
 //! unknown. Then:
 //!
 //! - along a solution `dE/dt = sigma |grad E|^2`, so on a cycle `sigma = 0`: the computed cycles
@@ -25,7 +25,7 @@
 //!   regular too).
 //!
 //! The equations, their continuation in a parameter or the energy and the test functions are
-//! those of [`problem`]; the restricted multipliers, the two trivial ones identified (along the
+//! those of the module `problem`; the restricted multipliers, the two trivial ones identified (along the
 //! flow and across the levels) and reported as accuracy diagnostics, those of [`floquet`].
 //! A cycle from a guess: [`find_level_cycle`]; a family: [`continue_level_cycle`]; the first
 //! cycle at a Hopf point of the level's equilibria: [`level_cycle_from_hopf`].
