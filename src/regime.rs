@@ -251,9 +251,9 @@ impl Regime {
 
     /// Task `task`'s share of the map on `threads` threads (0: all cores), each with a model
     /// from `make` (called once per thread that needs one).
-    pub fn shard(
+    pub fn shard<'m>(
         &self,
-        make: &(dyn Fn() -> Box<dyn Model> + Sync),
+        make: &(dyn Fn() -> Box<dyn Model + 'm> + Sync),
         task: Task,
         threads: usize,
         quiet: bool,
@@ -261,7 +261,7 @@ impl Regime {
         let failures: Vec<AtomicUsize> = (0..=FAILURES.len()).map(|_| AtomicUsize::new(0)).collect();
         let share = crate::sweep::shard(self.sweep.grid.len(), task.id, task.count).map_err(|e| e.to_string())?;
         let progress = Progress::stderr("regime", Some(share.len()), quiet);
-        let pool: Mutex<Vec<Box<dyn Model>>> = Mutex::new(Vec::new());
+        let pool: Mutex<Vec<Box<dyn Model + 'm>>> = Mutex::new(Vec::new());
         let classify = |p: &[f64]| -> Vec<Cell> {
             let taken = pool.lock().ok().and_then(|mut free| free.pop());
             let mut model = taken.unwrap_or_else(make);

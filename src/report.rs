@@ -1,14 +1,16 @@
-//! The results in the shape of the command line's JSON (docs/cli.md): `orbit`,
-//! `continue-orbit` and `continue-bifurcation`. Field names are the contract (complex numbers
+//! The results in the shape of the command line's JSON (docs/cli.md): `orbit` (and its gait
+//! observables), `continue-orbit` and `continue-bifurcation`, and the accuracy warning of
+//! `lyapunov`. Field names are the contract (complex numbers
 //! are `[re, im]`); the `type` field of a special point is [`SpecialReport::kind`] (a Rust
 //! keyword otherwise), its label the string to print. Serialization is the command line's; the
 //! Python front builds its results from the same reports, so both give the same numbers.
 
+use sleigh_analysis::lyapunov::Spectrum;
 use sleigh_analysis::periodic::{
     BifurcationCurve, GaitObservables, Orbit, OrbitBranch, OrbitError, OrbitOptions, OrbitSpecialPoint, OrbitSummary,
     SummaryOptions, summarize, summarize_branch,
 };
-use sleigh_generated::Model;
+use sleigh_generated::{Model, ModelInfo};
 
 fn pairs(m: &[(f64, f64)]) -> Vec<[f64; 2]> {
     m.iter().map(|c| [c.0, c.1]).collect()
@@ -73,6 +75,70 @@ impl OrbitReport {
     pub fn compute<M: Model + ?Sized>(model: &M, orbit: &Orbit) -> Result<Self, OrbitError> {
         let summary = summarize(model, orbit, &SummaryOptions::default())?;
         Ok(OrbitReport::new(orbit, &summary))
+    }
+}
+
+/// The gait observables of an orbit as reported (`orbit --json`'s `observables`): the values
+/// by name (`None` where the model declares no heading or path), the cost of transport at
+/// `weight`, and the mean of each output the spec declares.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObservablesReport {
+    /// `mean_speed`, `forward_speed`, `net_displacement`, `heading_change`, `turning_radius`,
+    /// `mean_input_power` and `cost_of_transport`, in that order.
+    pub values: Vec<(&'static str, Option<f64>)>,
+    /// The weight the cost of transport divides by.
+    pub weight: f64,
+    /// The period mean of each declared output, by name.
+    pub output_means: Vec<(String, f64)>,
+}
+
+impl ObservablesReport {
+    /// The report of `o`, observed on a model described by `info`.
+    pub fn new(info: &ModelInfo, o: &GaitObservables, weight: f64) -> Self {
+        ObservablesReport {
+            values: vec![
+                ("mean_speed", o.mean_speed),
+                ("forward_speed", o.forward_speed),
+                ("net_displacement", o.net_displacement),
+                ("heading_change", o.heading_change),
+                ("turning_radius", o.turning_radius),
+                ("mean_input_power", Some(o.mean_input_power)),
+                ("cost_of_transport", o.cost_of_transport(weight)),
+            ],
+            weight,
+            output_means: info
+                .output_names
+                .iter()
+                .cloned()
+                .zip(o.output_means.iter().copied())
+                .collect(),
+        }
+    }
+}
+
+/// The weight in the cost of transport, given as text (the setting `spelled`): a positive
+/// number, or the name of the parameter whose value it is.
+pub fn weight(model: &dyn Model, text: &str, spelled: &str) -> Result<f64, String> {
+    let info = model.info();
+    let value = match text.trim().parse::<f64>() {
+        Ok(w) => w,
+        Err(_) => match info.parameter_index(text.trim()) {
+            Some(k) => model.params()[k],
+            None => {
+                return Err(format!(
+                    "{spelled}: `{text}` is neither a number nor a parameter of `{}` ({})",
+                    info.name,
+                    info.parameter_names.join(", ")
+                ));
+            }
+        },
+    };
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{spelled}: {text} = {value}; the weight in the cost of transport must be positive and finite"
+        ))
     }
 }
 
@@ -232,4 +298,24 @@ impl ContinueBifurcationReport {
                 .collect(),
         }
     }
+}
+
+/// Relative Liouville difference of a Lyapunov spectrum above which the run is reported as
+/// inaccurate: far above what the default tolerances give (1e-10 to 1e-8 in the tests), far
+/// below a useful exponent.
+const LIOUVILLE_WARNING: f64 = 1e-6;
+
+/// The warning of `sleigh lyapunov` when the spectrum's sum differs from the mean trace of the
+/// Jacobian (the Liouville identity, exact for the exact flow) beyond what the integration
+/// tolerances explain; `tolerances` names the settings to tighten.
+pub fn liouville_warning(s: &Spectrum, tolerances: &str) -> Option<String> {
+    let scale = 1.0 + s.exponents.iter().map(|l| l.abs()).sum::<f64>();
+    (s.liouville_difference.abs() > LIOUVILLE_WARNING * scale).then(|| {
+        format!(
+            "warning: the sum of the exponents differs from the mean trace of J by {:.2e} (relative {:.1e}): the \
+             variational integration is inaccurate; tighten {tolerances}",
+            s.liouville_difference,
+            s.liouville_difference.abs() / scale
+        )
+    })
 }

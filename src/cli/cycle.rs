@@ -9,13 +9,11 @@ use super::steady::{self, special_json};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::continued::{self, Front};
+use sleigh::cycle_start::{CycleFrom, StartError, start_cycle};
 use sleigh::overrides;
-use sleigh_analysis::continuation::Direction;
 use sleigh_analysis::cycle::{
-    Cycle, CycleBranch, CycleContinuationOptions, CycleOptions, CyclePoint, HopfPoint, continue_cycle, cycle_from_hopf,
-    find_cycle,
+    Cycle, CycleBranch, CycleContinuationOptions, CycleOptions, CyclePoint, continue_cycle, find_cycle,
 };
-use sleigh_analysis::steady::{BranchOptions, SteadyOptions, SteadySpecialKind, continue_steady, find_equilibrium};
 use sleigh_generated::Model;
 
 fn cycle_json(model: &dyn Model, c: &Cycle) -> Value {
@@ -39,6 +37,16 @@ fn cycle_json(model: &dyn Model, c: &Cycle) -> Value {
         "residual_history": c.residual_history,
         "warnings": f.floquet.warnings,
     })
+}
+
+/// A failure of the first cycle, classified as its analysis's errors are elsewhere.
+fn start_failure(e: StartError) -> Failure {
+    match e {
+        StartError::Steady(e) => steady::failure(e),
+        StartError::Cycle(e) => failure(e),
+        StartError::Input(m) => Failure::Input(m),
+        StartError::Numerical(m) => Failure::Numerical(m),
+    }
 }
 
 fn options(segments: usize) -> CycleOptions {
@@ -106,61 +114,6 @@ fn branch_json(b: &CycleBranch) -> Value {
     })
 }
 
-/// The H point picked by `--from-hopf K` on the equilibrium branch through `--start`, with its
-/// description for the output.
-fn hopf_point(
-    model: &mut dyn Model,
-    a: &ContinueCycleArgs,
-    k: usize,
-    range: (f64, f64),
-) -> Result<(HopfPoint, Value), Failure> {
-    let Some(start) = &a.start else {
-        return Err(Failure::Input(
-            "continue-cycle --from-hopf: give --start S, the equilibrium whose branch in --param has the H point"
-                .into(),
-        ));
-    };
-    let guess = overrides::parse_state(model.info(), start, "--start").map_err(Failure::Input)?;
-    let param = model.info().parameter_index(&a.param).unwrap_or(0);
-    let eq = find_equilibrium(&*model, &guess, &SteadyOptions::default()).map_err(steady::failure)?;
-    let branch = continue_steady(model, &eq.state, param, range, &BranchOptions::default()).map_err(steady::failure)?;
-    let hs: Vec<_> = branch
-        .special_points
-        .iter()
-        .filter(|s| s.kind == SteadySpecialKind::H)
-        .collect();
-    let Some(h) = hs.get(k - 1) else {
-        return Err(Failure::Input(format!(
-            "continue-cycle --from-hopf {k}: the equilibrium branch through {:?} in {} over [{}, {}] has {} H \
-             point(s); see them with `sleigh continue-equilibria --start`",
-            eq.state,
-            a.param,
-            range.0,
-            range.1,
-            hs.len()
-        )));
-    };
-    let data = h
-        .hopf
-        .as_ref()
-        .ok_or_else(|| Failure::Numerical("internal: an H point without its normal form".into()))?;
-    let l1 = data.lyapunov.clone().map_err(|why| {
-        Failure::Numerical(format!(
-            "continue-cycle --from-hopf {k}: the first Lyapunov coefficient at {} = {} is unknown ({why}): the \
-             normal form gives no amplitude; start from --guess and --period instead",
-            a.param, h.param
-        ))
-    })?;
-    let point = HopfPoint {
-        state: h.state.clone(),
-        param,
-        value: h.param,
-        omega: data.frequency,
-        l1,
-    };
-    Ok((point, special_json(h)))
-}
-
 pub fn run_continue(a: ContinueCycleArgs) -> Outcome {
     let mut loaded = steady::load(&a.model)?;
     let m = &mut *loaded.model;
@@ -178,7 +131,8 @@ pub fn run_continue(a: ContinueCycleArgs) -> Outcome {
     .map_err(Failure::Input)?;
     let mut copts = CycleContinuationOptions::default().with_range(range.0, range.1);
     copts.cycle = options(a.segments);
-    let (start, hopf) = match (a.from_hopf, &a.guess) {
+    let (guess, hopf_start);
+    let from = match (a.from_hopf, &a.guess) {
         (Some(_), Some(_)) | (None, None) => {
             return Err(Failure::Input(
                 "continue-cycle: give either --guess S (with --period T) for a cycle, or --from-hopf K with --start S \
@@ -187,37 +141,39 @@ pub fn run_continue(a: ContinueCycleArgs) -> Outcome {
             ));
         }
         (None, Some(g)) => {
-            let guess = overrides::parse_state(m.info(), g, "--guess").map_err(Failure::Input)?;
-            (
-                find_cycle(&*m, &guess, a.period, &copts.cycle).map_err(failure)?,
-                Value::Null,
-            )
+            guess = overrides::parse_state(m.info(), g, "--guess").map_err(Failure::Input)?;
+            CycleFrom::Guess {
+                guess: &guess,
+                period: a.period,
+            }
         }
         (Some(kh), None) => {
-            let (h, described) = hopf_point(m, &a, kh, range)?;
-            let amplitude = a
-                .amplitude
-                .unwrap_or(0.01 * (1.0 + h.state.iter().fold(0.0, |s: f64, v| s.max(v.abs()))));
-            let hc = cycle_from_hopf(m, &h, amplitude, &copts.cycle).map_err(failure)?;
-            if !(range.0 <= hc.param_value && hc.param_value <= range.1) {
-                return Err(Failure::Input(format!(
-                    "continue-cycle --from-hopf: the first cycle (amplitude {amplitude}) lies at {} = {}, outside \
-                     --range {}:{}; widen the range or lower --amplitude",
-                    a.param, hc.param_value, range.0, range.1
-                )));
-            }
-            // Away from the H point: towards larger cycles.
-            copts.continuation.direction = if hc.param_value > h.value {
-                Direction::Forward
-            } else {
-                Direction::Backward
+            let Some(start) = &a.start else {
+                return Err(Failure::Input(
+                    "continue-cycle --from-hopf: give --start S, the equilibrium whose branch in --param has the H \
+                     point"
+                        .into(),
+                ));
             };
-            let mut v = described;
+            hopf_start = overrides::parse_state(m.info(), start, "--start").map_err(Failure::Input)?;
+            CycleFrom::Hopf {
+                k: kh,
+                start: &hopf_start,
+                amplitude: a.amplitude,
+            }
+        }
+    };
+    let started = start_cycle(m, from, k, range, &mut copts, Front::Cli).map_err(start_failure)?;
+    let start = started.cycle;
+    let hopf = match &started.hopf {
+        None => Value::Null,
+        Some((h, hc)) => {
+            let mut v = special_json(h);
             v["start_param"] = json!(hc.param_value);
             v["amplitude"] = json!(hc.amplitude);
             v["transversality"] = json!(hc.transversality);
             v["predicted_period"] = json!(hc.predicted_period);
-            (hc.cycle, v)
+            v
         }
     };
     let branch = continue_cycle(m, &start, k, &copts).map_err(failure)?;

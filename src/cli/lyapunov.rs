@@ -5,13 +5,9 @@ use super::args::LyapunovArgs;
 use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::json;
-use sleigh::{overrides, source};
+use sleigh::{overrides, report, source};
 use sleigh_analysis::integrate::Options;
 use sleigh_analysis::lyapunov::{Estimate, LyapunovError, LyapunovOptions, lyapunov_spectrum};
-
-/// Relative Liouville difference above which the run is reported as inaccurate: far above what
-/// the default tolerances give (1e-10 to 1e-8 in the tests), far below a useful exponent.
-const LIOUVILLE_WARNING: f64 = 1e-6;
 
 fn failure(e: LyapunovError) -> Failure {
     match e {
@@ -47,15 +43,8 @@ pub fn run(a: LyapunovArgs) -> Outcome {
     };
     let s = lyapunov_spectrum(m, &state, &options).map_err(failure)?;
     let info = m.info();
-    // The Liouville identity holds exactly for the exact flow: a difference above the
-    // integration tolerance's reach means the variational run itself is inaccurate.
-    let scale = 1.0 + s.exponents.iter().map(|l| l.abs()).sum::<f64>();
-    if s.liouville_difference.abs() > LIOUVILLE_WARNING * scale {
-        note!(
-            "warning: the sum of the exponents differs from the mean trace of J by {:.2e} (relative {:.1e}): the variational integration is inaccurate; tighten --rtol and --atol",
-            s.liouville_difference,
-            s.liouville_difference.abs() / scale
-        );
+    if let Some(w) = report::liouville_warning(&s, "--rtol and --atol") {
+        note!("{w}");
     }
     if !a.model.json {
         outln!(

@@ -8,7 +8,7 @@ use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::continued::{self, Front};
 use sleigh::forcing::{self, ForcingError};
-use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
+use sleigh::report::{self, ContinueBifurcationReport, ContinueOrbitReport, ObservablesReport, OrbitReport};
 use sleigh::{overrides, progress, source};
 use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
@@ -47,50 +47,23 @@ pub fn forcing_failure(e: ForcingError) -> Failure {
     }
 }
 
-/// `--weight`: a positive number, or the value of the parameter it names.
+/// `--weight`, as a number.
 fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
-    let info = model.info();
-    let value = match text.trim().parse::<f64>() {
-        Ok(w) => w,
-        Err(_) => match info.parameter_index(text.trim()) {
-            Some(k) => model.params()[k],
-            None => {
-                return Err(Failure::Input(format!(
-                    "--weight: `{text}` is neither a number nor a parameter of `{}` ({})",
-                    info.name,
-                    info.parameter_names.join(", ")
-                )));
-            }
-        },
-    };
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(Failure::Input(format!(
-            "--weight: {text} = {value}; the weight in the cost of transport must be positive and finite"
-        )))
-    }
+    report::weight(model, text, "--weight").map_err(Failure::Input)
 }
 
 /// The JSON `observables` object.
 fn observables(info: &ModelInfo, o: &GaitObservables, weight: f64) -> Value {
-    let outputs: serde_json::Map<String, Value> = info
-        .output_names
+    let r = ObservablesReport::new(info, o, weight);
+    let outputs: serde_json::Map<String, Value> = r
+        .output_means
         .iter()
-        .zip(&o.output_means)
         .map(|(name, v)| (name.clone(), json!(v)))
         .collect();
-    json!({
-        "mean_speed": o.mean_speed,
-        "forward_speed": o.forward_speed,
-        "net_displacement": o.net_displacement,
-        "heading_change": o.heading_change,
-        "turning_radius": o.turning_radius,
-        "mean_input_power": o.mean_input_power,
-        "cost_of_transport": o.cost_of_transport(weight),
-        "weight": weight,
-        "output_means": outputs,
-    })
+    let mut v: serde_json::Map<String, Value> = r.values.iter().map(|(k, x)| (k.to_string(), json!(x))).collect();
+    v.insert("weight".into(), json!(r.weight));
+    v.insert("output_means".into(), Value::Object(outputs));
+    Value::Object(v)
 }
 
 pub(super) fn pairs(v: &[[f64; 2]]) -> Value {

@@ -10,11 +10,12 @@ use super::out::outln;
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::continued::{self, Front};
+use sleigh::equilibrium_curve::{CurveError, CurveSettings, equilibrium_curve};
 use sleigh::{overrides, source};
 use sleigh_analysis::steady::lyapunov::criticality;
 use sleigh_analysis::steady::{
-    BranchOptions, Spectrum, SteadyBranch, SteadyCurveOptions, SteadyError, SteadyOptions, SteadySpecialKind,
-    SteadySpecialPoint, continue_steady, continue_steady_curve_from, find_equilibrium,
+    BranchOptions, Spectrum, SteadyBranch, SteadyError, SteadyOptions, SteadySpecialPoint, continue_steady,
+    find_equilibrium,
 };
 
 pub(super) fn failure(e: SteadyError) -> Failure {
@@ -186,50 +187,24 @@ pub fn run_continue(a: ContinueEquilibriaArgs) -> Outcome {
 /// `continue-equilibrium-curve`: the branch through `--start` in `--param`, its first point of
 /// `--type`, and the curve of such points in (`--param`, `--param2`).
 pub fn run_curve(a: ContinueEquilibriumCurveArgs) -> Outcome {
-    let wanted = match a.kind.as_str() {
-        "LP" => SteadySpecialKind::LP,
-        "H" => SteadySpecialKind::H,
-        other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, H"))),
-    };
-    if a.param == a.param2 {
-        return Err(Failure::Input(format!(
-            "--param and --param2 are both `{}`: a curve needs two different parameters",
-            a.param
-        )));
-    }
     let mut loaded = load(&a.model)?;
     let m = &mut loaded.model;
     let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
     let range2 = overrides::parse_range(&a.range2, "--range2").map_err(Failure::Input)?;
-    let mut k = 0;
-    for (name, r, flag) in [(&a.param2, range2, "--range2"), (&a.param, range, "--range")] {
-        let Some(index) = m.info().parameter_index(name) else {
-            return Err(Failure::Input(format!(
-                "`{name}` is not a parameter of `{}` ({})",
-                m.info().name,
-                m.info().parameter_names.join(", ")
-            )));
-        };
-        let v = m.params()[index];
-        if !(r.0 <= v && v <= r.1) {
-            return Err(Failure::Input(format!(
-                "{flag}: the range {}:{} does not contain {name} = {v}; set it with --set {name}=VALUE",
-                r.0, r.1
-            )));
-        }
-        k = index;
-    }
     let guess = overrides::parse_state(m.info(), &a.start, "--start").map_err(Failure::Input)?;
-    let eq = find_equilibrium(&**m, &guess, &SteadyOptions::default()).map_err(failure)?;
-    let branch = continue_steady(&mut **m, &eq.state, k, range, &BranchOptions::default()).map_err(failure)?;
-    let Some(start) = branch.special_points.iter().find(|s| s.kind == wanted) else {
-        return Err(Failure::Numerical(format!(
-            "no {} point on the branch in {} over [{}, {}]: nothing to follow",
-            a.kind, a.param, range.0, range.1
-        )));
+    let settings = CurveSettings {
+        start: &guess,
+        param: &a.param,
+        param2: &a.param2,
+        kind: &a.kind,
+        range,
+        range2,
     };
-    let options = SteadyCurveOptions::default().with_ranges(range, range2);
-    let curve = continue_steady_curve_from(&mut **m, &branch, start, &a.param2, &options).map_err(failure)?;
+    let (start, curve) = equilibrium_curve(&mut **m, &settings, Front::Cli).map_err(|e| match e {
+        CurveError::Steady(e) => failure(e),
+        CurveError::Input(m) => Failure::Input(m),
+        CurveError::Numerical(m) => Failure::Numerical(m),
+    })?;
     let info = m.info();
     if !a.model.json {
         outln!(
