@@ -19,7 +19,7 @@ fail.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -39,7 +39,12 @@ __all__ = [
     "equilibria",
     "equilibrium",
     "continue_equilibria",
+    "continue_equilibrium_curve",
+    "cycle",
+    "continue_cycle",
+    "lyapunov",
     "basin_shard",
+    "regime_shard",
     "merge_shards",
     "Trajectory",
     "Orbit",
@@ -54,6 +59,12 @@ __all__ = [
     "SteadyState",
     "SteadyBranch",
     "SteadySpecialPoint",
+    "EquilibriumCurve",
+    "EquilibriumCurveSpecialPoint",
+    "Cycle",
+    "CycleBranch",
+    "CycleSpecialPoint",
+    "LyapunovSpectrum",
     "SpecError",
     "NumericalError",
 ]
@@ -79,7 +90,13 @@ class Trajectory:
 class Orbit:
     """A periodic orbit: its state at t = 0, period ``K 2 pi / Omega``, Floquet multipliers
     (complex), stability (every ``|mu| < 1``), the Liouville defect
-    ``|det Phi exp(-int tr J) - 1|`` and the fields of ``sleigh orbit --json``."""
+    ``|det Phi exp(-int tr J) - 1|`` and the fields of ``sleigh orbit --json``.
+
+    ``observables`` is the gait over one period, the dict of ``orbit --json``'s
+    ``observables``: ``mean_speed``, ``forward_speed``, ``net_displacement``,
+    ``heading_change``, ``turning_radius`` (``None`` for a model without a declared path or
+    heading), ``mean_input_power``, ``cost_of_transport`` (mean input power / (weight x mean
+    speed)), ``weight`` and ``output_means`` (name -> period mean of each declared output)."""
 
     state0: np.ndarray
     period: float
@@ -93,6 +110,7 @@ class Orbit:
     residual: float
     residual_history: np.ndarray
     turning_rate: float
+    observables: Dict[str, Any]
     warnings: List[str]
 
 
@@ -258,6 +276,128 @@ class SteadyBranch:
     special_points: List[SteadySpecialPoint]
 
 
+@dataclass(frozen=True)
+class EquilibriumCurveSpecialPoint:
+    """A codimension-2 point of a curve of equilibria: CP (cusp) or BT (Bogdanov-Takens) on an
+    LP curve; GH (generalized Hopf), BT, ZH (zero-Hopf) or HH (double Hopf) on an H curve; EP
+    where the curve ends. ``test_value`` is the test function there, ``located`` whether its
+    location met the tolerance (``note`` says how, or why not)."""
+
+    kind: str
+    param: float
+    param2: float
+    state: np.ndarray
+    eigenvalues: np.ndarray
+    test_value: float
+    located: bool
+    note: Optional[str]
+
+
+@dataclass(frozen=True)
+class EquilibriumCurve:
+    """A curve of folds (``kind`` LP) or Hopf points (H) of equilibria in ``(param, param2)``:
+    ``params``, ``params2`` (n,), ``states`` (n, dim), ``eigenvalues`` (n, dim) complex, the
+    test functions of its codimension-2 points along it (``tests``: name -> (n,)), the point of
+    the branch in ``param`` it started from (``start``) and its special points."""
+
+    kind: str
+    param: str
+    param2: str
+    start: SteadySpecialPoint
+    params: np.ndarray
+    params2: np.ndarray
+    states: np.ndarray
+    eigenvalues: np.ndarray
+    tests: Dict[str, np.ndarray]
+    special_points: List[EquilibriumCurveSpecialPoint]
+
+
+@dataclass(frozen=True)
+class Cycle:
+    """A limit cycle of an autonomous model (``sleigh cycle --json``): ``state0`` where the
+    phase condition holds, the period, the parameters, the Floquet multipliers (dim, complex)
+    of which ``multipliers[trivial_multiplier]`` is the trivial one (along the flow;
+    ``trivial_defect`` is its distance from 1, ``eigenvector_defect`` how far its eigenvector
+    is from the flow direction), ``stable`` (every non-trivial ``|mu| < 1``)."""
+
+    state0: np.ndarray
+    period: float
+    params: Dict[str, float]
+    multipliers: np.ndarray
+    trivial_multiplier: int
+    trivial_defect: float
+    eigenvector_defect: float
+    stable: bool
+    liouville_defect: float
+    liouville_defect_absolute: float
+    segments: int
+    newton_iterations: int
+    residual: float
+    residual_history: np.ndarray
+    warnings: List[str]
+
+
+@dataclass(frozen=True)
+class CycleSpecialPoint:
+    """A special point of a branch of limit cycles: ``kind`` LP (fold), BP (branch point), PD
+    (flip), NS (torus) or EP (end point), with the cycle there."""
+
+    kind: str
+    param: float
+    period: float
+    state0: np.ndarray
+    multipliers: np.ndarray
+    trivial_multiplier: int
+    trivial_defect: float
+    stable: bool
+    located: bool
+    note: Optional[str]
+
+
+@dataclass(frozen=True)
+class CycleBranch:
+    """A branch of limit cycles in ``param`` (``sleigh continue-cycle --json``): one row per
+    point of ``params``, ``periods`` (n,), ``states`` (n, dim), ``multipliers`` (n, dim)
+    complex, ``trivial_multiplier`` and ``trivial_defect`` (n,), ``stable`` (n,) bool; the first
+    cycle ``start``; at a start from a Hopf point, ``hopf`` is that H point (as a
+    :class:`SteadySpecialPoint` dict) with ``start_param``, ``amplitude``, ``transversality``
+    and ``predicted_period``, else ``None``; ``evaluations`` counts the shooting runs."""
+
+    param: str
+    start: Cycle
+    hopf: Optional[Dict[str, Any]]
+    params: np.ndarray
+    periods: np.ndarray
+    states: np.ndarray
+    multipliers: np.ndarray
+    trivial_multiplier: np.ndarray
+    trivial_defect: np.ndarray
+    stable: np.ndarray
+    special_points: List[CycleSpecialPoint]
+    evaluations: int
+
+
+@dataclass(frozen=True)
+class LyapunovSpectrum:
+    """The Lyapunov exponents (``sleigh lyapunov --json``), largest first, averaged over
+    ``[transient, t_end]``; their ``sum`` against the ``mean_trace`` of the Jacobian along the
+    run (Liouville: equal for the exact flow, ``liouville_difference``); for an autonomous
+    model, ``zero_exponent`` names the exponent of the flow direction (``index``,
+    ``flow_exponent``: its own estimate), else ``None``. ``running_t`` (n,) and
+    ``running_exponents`` (n, dim) are the running estimate after every interval (the JSON's
+    ``running``, in full)."""
+
+    exponents: np.ndarray
+    sum: float
+    mean_trace: float
+    liouville_difference: float
+    zero_exponent: Optional[Dict[str, Any]]
+    final_state: np.ndarray
+    steps: int
+    running_t: np.ndarray
+    running_exponents: np.ndarray
+
+
 def simulate(
     model: Model,
     x0: Sequence[float],
@@ -284,12 +424,18 @@ def simulate(
 
 
 def find_orbit(
-    model: Model, guess: Sequence[float], periods: int = 1, forcing_param: Optional[str] = None
+    model: Model,
+    guess: Sequence[float],
+    periods: int = 1,
+    forcing_param: Optional[str] = None,
+    weight: Union[float, str] = 1.0,
 ) -> Orbit:
     """The ``periods``-periodic orbit of the forced system near ``guess``: a fixed point of
     the stroboscopic map over ``periods`` forcing periods ``2 pi / forcing_param``, by Newton
-    shooting, with its Floquet multipliers (``sleigh orbit``)."""
-    return Orbit(**_sleigh.find_orbit(model, guess, periods, forcing_param))
+    shooting, with its Floquet multipliers and its gait observables (``sleigh orbit
+    --weight``): the cost of transport divides by ``weight``, a positive number or the name of
+    the parameter whose value it is."""
+    return Orbit(**_sleigh.find_orbit(model, guess, periods, forcing_param, str(weight)))
 
 
 def continue_orbit(
@@ -434,6 +580,139 @@ def basin_shard(
         threads,
         periods,
         observe,
+        threshold,
+        forcing_param,
+        max_steps,
+    )
+    if warning is not None:
+        import warnings
+
+        warnings.warn(warning, RuntimeWarning, stacklevel=2)
+    return text
+
+
+def continue_equilibrium_curve(
+    model: Model,
+    start: Sequence[float],
+    param: str,
+    param2: str,
+    kind: str,
+    range: Range,
+    range2: Range,
+) -> EquilibriumCurve:
+    """The curve of folds (``kind="LP"``) or Hopf points (``"H"``) of equilibria of the full
+    system in ``(param, param2)`` over ``range`` x ``range2`` (each containing its parameter's
+    current value): the equilibrium near ``start`` (Newton), its branch in ``param``, the
+    first point of ``kind`` on it, followed in both parameters with its codimension-2 points
+    (CP, BT on LP curves; GH, BT, ZH, HH on H curves) located (``sleigh
+    continue-equilibrium-curve``). A branch without such a point raises
+    :class:`NumericalError`."""
+    d = _sleigh.continue_equilibrium_curve(model, start, param, param2, kind, tuple(range), tuple(range2))
+    d["start"] = SteadySpecialPoint(**d["start"])
+    d["special_points"] = [EquilibriumCurveSpecialPoint(**s) for s in d["special_points"]]
+    return EquilibriumCurve(**d)
+
+
+def cycle(
+    model: Model, guess: Sequence[float], period: Optional[float] = None, segments: int = 1
+) -> Cycle:
+    """The limit cycle of the autonomous ``model`` near ``guess`` (``sleigh cycle``): shooting
+    with the period free, from ``period`` (default: the first return of the trajectory from
+    ``guess`` to the section through it), over ``segments`` segments (1: single shooting; more
+    for strongly unstable cycles), with its Floquet multipliers, the trivial one identified. A
+    model forced in time or a guess at an equilibrium raises ``ValueError``; no cycle near the
+    guess, :class:`NumericalError`."""
+    return Cycle(**_sleigh.cycle(model, guess, period, segments))
+
+
+def continue_cycle(
+    model: Model,
+    param: str,
+    range: Range,
+    guess: Optional[Sequence[float]] = None,
+    period: Optional[float] = None,
+    from_hopf: Optional[int] = None,
+    start: Optional[Sequence[float]] = None,
+    amplitude: Optional[float] = None,
+    segments: int = 1,
+) -> CycleBranch:
+    """The branch of limit cycles in ``param`` over ``range`` (which must contain the current
+    value) with its LP, BP, PD and NS points located (``sleigh continue-cycle``). It starts
+    either from the cycle near ``guess`` (with ``period``, as :func:`cycle`), or, with
+    ``from_hopf=K``, at the K-th H point (1, 2, ... along the branch) of the equilibrium branch
+    through ``start`` in ``param``: the cycle of normal-form amplitude ``amplitude`` (default
+    ``0.01 (1 + |x*|)``) born there, continued away from the H point."""
+    d = _sleigh.continue_cycle(
+        model, param, tuple(range), guess, period, from_hopf, start, amplitude, segments
+    )
+    d["start"] = Cycle(**d["start"])
+    d["special_points"] = [CycleSpecialPoint(**s) for s in d["special_points"]]
+    d["stable"] = np.array(d["stable"], dtype=bool)
+    d["trivial_multiplier"] = np.array(d["trivial_multiplier"], dtype=np.int64)
+    return CycleBranch(**d)
+
+
+def lyapunov(
+    model: Model,
+    state: Sequence[float],
+    t_end: float,
+    transient: float = 0.0,
+    interval: float = 1.0,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    max_steps: int = 1_000_000,
+) -> LyapunovSpectrum:
+    """The Lyapunov spectrum along the trajectory from ``state`` at t = 0 (``sleigh
+    lyapunov``): the variational equations integrated with the trajectory, re-orthonormalised
+    (QR) every ``interval``, the logarithms of the stretchings averaged over ``[transient,
+    t_end]``; ``max_steps`` bounds the steps per interval. When the Liouville check fails
+    beyond what the tolerances explain, a ``RuntimeWarning`` says so."""
+    d = _sleigh.lyapunov(model, state, t_end, transient, interval, rtol, atol, max_steps)
+    warning = d.pop("warning")
+    if warning is not None:
+        import warnings
+
+        warnings.warn(warning, RuntimeWarning, stacklevel=2)
+    return LyapunovSpectrum(**d)
+
+
+def regime_shard(
+    model: Model,
+    state: Sequence[float],
+    x: Tuple[str, float, float, int],
+    y: Tuple[str, float, float, int],
+    task_id: int = 0,
+    tasks: int = 1,
+    threads: int = 1,
+    transient: int = 200,
+    periods: int = 200,
+    max_period: int = 8,
+    subdivisions: int = 1,
+    threshold: float = 1e-3,
+    forcing_param: Optional[str] = None,
+    max_steps: int = 100_000,
+) -> str:
+    """Task ``task_id`` of ``tasks`` of a regime map, as the text of its shard file (``sleigh
+    regime --task-id I --tasks N``): at each point of the grid of the parameters
+    ``x = (name, lo, hi, n)`` and ``y``, the run from ``state`` over ``transient`` forcing
+    periods, then ``periods`` more with the variational equations (``subdivisions``
+    re-orthonormalisations per period): its largest Lyapunov exponent, the period (up to
+    ``max_period``) of the stroboscopic map, and the regime (periodic, chaotic above
+    ``threshold``, quasi_periodic, unresolved). ``threads`` = 0 uses all cores.
+    :func:`merge_shards` joins the tasks, byte for byte the unsharded map. Failed cells are
+    warned about with ``warnings.warn``."""
+    text, warning = _sleigh.regime_shard(
+        model,
+        state,
+        tuple(x),
+        tuple(y),
+        task_id,
+        tasks,
+        threads,
+        transient,
+        periods,
+        max_period,
+        subdivisions,
         threshold,
         forcing_param,
         max_steps,

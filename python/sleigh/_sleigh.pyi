@@ -45,7 +45,9 @@ def simulate(
     atol: float = 1e-12,
     max_steps: int = 10_000_000,
 ) -> Dict[str, Any]: ...
-def find_orbit(model: Model, guess: ArrayLike, periods: int = 1, forcing_param: Optional[str] = None) -> Dict[str, Any]: ...
+def find_orbit(
+    model: Model, guess: ArrayLike, periods: int = 1, forcing_param: Optional[str] = None, weight: str = "1"
+) -> Dict[str, Any]: ...
 def continue_orbit(
     model: Model,
     guess: ArrayLike,
@@ -91,3 +93,50 @@ def basin_shard(
     max_steps: int = 100_000,
 ) -> Tuple[str, Optional[str]]: ...
 def merge_shards(shards: List[str]) -> str: ...
+def continue_equilibrium_curve(
+    model: Model,
+    start: ArrayLike,
+    param: str,
+    param2: str,
+    kind: str,
+    range: Tuple[float, float],
+    range2: Tuple[float, float],
+) -> Dict[str, Any]: ...
+def cycle(model: Model, guess: ArrayLike, period: Optional[float] = None, segments: int = 1) -> Dict[str, Any]: ...
+def continue_cycle(
+    model: Model,
+    param: str,
+    range: Tuple[float, float],
+    guess: Optional[ArrayLike] = None,
+    period: Optional[float] = None,
+    from_hopf: Optional[int] = None,
+    start: Optional[ArrayLike] = None,
+    amplitude: Optional[float] = None,
+    segments: int = 1,
+) -> Dict[str, Any]: ...
+def lyapunov(
+    model: Model,
+    state: ArrayLike,
+    t_end: float,
+    transient: float = 0.0,
+    interval: float = 1.0,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    max_steps: int = 1_000_000,
+) -> Dict[str, Any]: ...
+def regime_shard(
+    model: Model,
+    state: ArrayLike,
+    x: Tuple[str, float, float, int],
+    y: Tuple[str, float, float, int],
+    task_id: int = 0,
+    tasks: int = 1,
+    threads: int = 1,
+    transient: int = 200,
+    periods: int = 200,
+    max_period: int = 8,
+    subdivisions: int = 1,
+    threshold: float = 1e-3,
+    forcing_param: Optional[str] = None,
+    max_steps: int = 100_000,
+) -> Tuple[str, Optional[str]]: ...

@@ -7,23 +7,30 @@
 use model_spec::Diagnostic;
 use sleigh::basin::{Basin, BasinAxis, BasinError, BasinSettings};
 use sleigh::continued::{self, Front};
+use sleigh::cycle_start::{CycleFrom, CycleStart, StartError, start_cycle};
+use sleigh::equilibrium_curve::{CurveError, CurveSettings, equilibrium_curve};
 use sleigh::forcing::{self, ForcingError};
-use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
+use sleigh::regime::{Regime, RegimeSettings};
+use sleigh::report::{self, ContinueBifurcationReport, ContinueOrbitReport, ObservablesReport, OrbitReport};
 use sleigh::simulation;
 use sleigh::sweep::{self, Task};
+use sleigh_analysis::cycle::{
+    Cycle, CycleBranch, CycleContinuationOptions, CycleOptions, continue_cycle as analysis_continue_cycle, find_cycle,
+};
 use sleigh_analysis::equilibria::{
     EquilibriumBranch, EquilibriumError, FamilyOptions, SearchOptions, SearchReport,
     continue_equilibria as analysis_continue_equilibria, continue_equilibrium, find_equilibria, polish_equilibrium,
 };
 use sleigh_analysis::integrate::{IntegrationError, Integrator, Options};
+use sleigh_analysis::lyapunov::{LyapunovError, LyapunovOptions, Spectrum as LyapunovSpectrum, lyapunov_spectrum};
 use sleigh_analysis::periodic::{
     CurveKind, CurveOptions, OrbitContinuationOptions, OrbitError, continue_bifurcation as analysis_bifurcation,
     continue_orbit as analysis_continue_orbit, find_orbit as analysis_find_orbit,
 };
 use sleigh_analysis::reconstruct::Reconstructed;
 use sleigh_analysis::steady::{
-    BranchOptions, SteadyBranch, SteadyError, SteadyOptions, SteadyState, continue_steady as analysis_continue_steady,
-    find_equilibrium,
+    BranchOptions, SteadyBranch, SteadyCurve, SteadyError, SteadyOptions, SteadySpecialPoint, SteadyState,
+    continue_steady as analysis_continue_steady, find_equilibrium,
 };
 use sleigh_generated::{Model, Parts};
 use std::path::Path;
@@ -78,6 +85,36 @@ impl From<BasinError> for Failure {
         match e {
             BasinError::Input(m) => Failure::Input(m),
             BasinError::Numerical(m) => Failure::Numerical(m),
+        }
+    }
+}
+
+impl From<LyapunovError> for Failure {
+    fn from(e: LyapunovError) -> Self {
+        match e {
+            LyapunovError::InvalidInput { .. } => Failure::Input(e.to_string()),
+            other => Failure::Numerical(other.to_string()),
+        }
+    }
+}
+
+impl From<StartError> for Failure {
+    fn from(e: StartError) -> Self {
+        match e {
+            StartError::Steady(e) => e.into(),
+            StartError::Cycle(e) => e.into(),
+            StartError::Input(m) => Failure::Input(m),
+            StartError::Numerical(m) => Failure::Numerical(m),
+        }
+    }
+}
+
+impl From<CurveError> for Failure {
+    fn from(e: CurveError) -> Self {
+        match e {
+            CurveError::Steady(e) => e.into(),
+            CurveError::Input(m) => Failure::Input(m),
+            CurveError::Numerical(m) => Failure::Numerical(m),
         }
     }
 }
@@ -207,16 +244,20 @@ pub fn simulate<M: Model>(mut model: M, s: &Simulation) -> (Trajectory, Option<F
     }
 }
 
-/// `sleigh orbit`.
+/// `sleigh orbit --weight W`: the report and its observables.
 pub fn find_orbit(
     model: &dyn Model,
     guess: &[f64],
     periods: usize,
     forcing_param: Option<&str>,
-) -> Result<OrbitReport, Failure> {
+    weight: &str,
+) -> Result<(OrbitReport, ObservablesReport), Failure> {
+    let weight = report::weight(model, weight, "weight=").map_err(Failure::Input)?;
     let options = forcing::orbit_options(model, guess, periods, forcing_param, "forcing_param=")?;
     let orbit = analysis_find_orbit(model, guess, &options)?;
-    Ok(OrbitReport::compute(model, &orbit)?)
+    let r = OrbitReport::compute(model, &orbit)?;
+    let observables = ObservablesReport::new(model.info(), &r.observables, weight);
+    Ok((r, observables))
 }
 
 /// The index of the model parameter `param`, whose current value `range` must contain; the
@@ -430,4 +471,66 @@ pub fn basin_shard(
 /// `sleigh merge`, on the shards' texts (named for the messages).
 pub fn merge(shards: &[(String, String)]) -> Result<String, Failure> {
     sweep::merge_texts(shards).map_err(|e| Failure::Input(e.to_string()))
+}
+
+/// `sleigh cycle`.
+pub fn cycle(model: &dyn Model, guess: &[f64], period: Option<f64>, segments: usize) -> Result<Cycle, Failure> {
+    Ok(find_cycle(
+        model,
+        guess,
+        period,
+        &CycleOptions::default().with_segments(segments),
+    )?)
+}
+
+/// `sleigh continue-cycle`: the first cycle and its branch in `param` over `range`.
+pub fn continue_cycle(
+    model: &mut dyn Model,
+    from: CycleFrom<'_>,
+    param: &str,
+    range: (f64, f64),
+    segments: usize,
+) -> Result<(CycleStart, CycleBranch), Failure> {
+    let hint = format!("; set it with model.with_params({param}=...)");
+    let k = parameter_in_range(model, param, range, ("param", "range"), ("", &hint))?;
+    let mut options = CycleContinuationOptions::default().with_range(range.0, range.1);
+    options.cycle = CycleOptions::default().with_segments(segments);
+    let start = start_cycle(model, from, k, range, &mut options, Front::Python)?;
+    let branch = analysis_continue_cycle(model, &start.cycle, k, &options)?;
+    Ok((start, branch))
+}
+
+/// `sleigh lyapunov` (the running estimate in full) and the warning about its accuracy, if any.
+pub fn lyapunov(
+    model: &dyn Model,
+    state: &[f64],
+    options: &LyapunovOptions,
+) -> Result<(LyapunovSpectrum, Option<String>), Failure> {
+    let s = lyapunov_spectrum(model, state, options)?;
+    let warning = report::liouville_warning(&s, "rtol= and atol=");
+    Ok((s, warning))
+}
+
+/// `sleigh regime --task-id I --tasks N`: the shard file's text and the warning about failed
+/// cells, if any; each worker thread's model comes from `make`.
+pub fn regime_shard<'m>(
+    model: &dyn Model,
+    make: &(dyn Fn() -> Box<dyn Model + 'm> + Sync),
+    settings: RegimeSettings,
+    task: (usize, usize),
+    threads: usize,
+) -> Result<(String, Option<String>), Failure> {
+    let regime = Regime::new(model, settings, keyword).map_err(Failure::Input)?;
+    let task = Task::new(task.0, task.1).map_err(|e| Failure::Input(e.to_string()))?;
+    let shard = regime.shard(make, task, threads, true).map_err(Failure::Numerical)?;
+    let warning = shard.warning();
+    Ok((shard.text, warning))
+}
+
+/// `sleigh continue-equilibrium-curve`: the point the curve starts from and the curve.
+pub fn continue_equilibrium_curve(
+    model: &mut dyn Model,
+    settings: &CurveSettings<'_>,
+) -> Result<(SteadySpecialPoint, SteadyCurve), Failure> {
+    Ok(equilibrium_curve(model, settings, Front::Python)?)
 }

@@ -13,15 +13,16 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use sleigh::basin::BasinAxis;
 use sleigh::continued::{self, Front};
+use sleigh::equilibrium_curve::CurveSettings;
 use sleigh::report::PointReport;
 use sleigh_analysis::equilibria::EquilibriumBranch;
 use sleigh_analysis::steady::{Spectrum, SteadyBranch, SteadySpecialPoint, SteadyState};
 
-fn range(r: (f64, f64), what: &str) -> PyResult<(f64, f64)> {
+pub(crate) fn range(r: (f64, f64), what: &str) -> PyResult<(f64, f64)> {
     continued::interval(r, Front::Python, what).map_err(PyValueError::new_err)
 }
 
-fn pairs(v: &[(f64, f64)]) -> Vec<[f64; 2]> {
+pub(crate) fn pairs(v: &[(f64, f64)]) -> Vec<[f64; 2]> {
     v.iter().map(|c| [c.0, c.1]).collect()
 }
 
@@ -78,22 +79,34 @@ pub fn simulate<'py>(
     }
 }
 
-/// `sleigh orbit`: the `periods`-periodic orbit near `guess` by Newton shooting.
+/// `sleigh orbit`: the `periods`-periodic orbit near `guess` by Newton shooting, and its gait
+/// observables (the cost of transport divided by `weight`: a number, or a parameter's name).
 #[pyfunction]
-#[pyo3(signature = (model, guess, periods = 1, forcing_param = None))]
+#[pyo3(signature = (model, guess, periods = 1, forcing_param = None, weight = "1"))]
 pub fn find_orbit<'py>(
     py: Python<'py>,
     model: &Model,
     guess: &Bound<'py, PyAny>,
     periods: usize,
     forcing_param: Option<&str>,
+    weight: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let inner = model.instance();
     let guess = arrays::state(guess, "guess", inner.info())?;
-    let r = interrupt::run(py, |stop| {
-        core::find_orbit(&Interruptible { inner, stop }, &guess, periods, forcing_param)
+    let (r, observables) = interrupt::run(py, |stop| {
+        core::find_orbit(&Interruptible { inner, stop }, &guess, periods, forcing_param, weight)
     })?
     .map_err(|f| errors::to_py(py, f))?;
+    let o = PyDict::new(py);
+    for (name, v) in &observables.values {
+        o.set_item(*name, *v)?;
+    }
+    o.set_item("weight", observables.weight)?;
+    let outputs = PyDict::new(py);
+    for (name, v) in &observables.output_means {
+        outputs.set_item(name, *v)?;
+    }
+    o.set_item("output_means", outputs)?;
     let d = PyDict::new(py);
     d.set_item("state0", arrays::vector(py, r.state0))?;
     d.set_item("period", r.period)?;
@@ -107,6 +120,7 @@ pub fn find_orbit<'py>(
     d.set_item("residual", r.residual)?;
     d.set_item("residual_history", arrays::vector(py, r.residual_history))?;
     d.set_item("turning_rate", r.turning_rate)?;
+    d.set_item("observables", o)?;
     d.set_item("warnings", r.warnings)?;
     Ok(d)
 }
@@ -350,7 +364,7 @@ pub fn equilibrium<'py>(py: Python<'py>, model: &Model, guess: &Bound<'py, PyAny
     steady_dict(py, eq)
 }
 
-fn steady_special_dict<'py>(py: Python<'py>, s: &SteadySpecialPoint) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn steady_special_dict<'py>(py: Python<'py>, s: &SteadySpecialPoint) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("kind", s.kind.label())?;
     d.set_item("param", s.param)?;
@@ -441,6 +455,82 @@ pub fn continue_equilibria<'py>(
         list.append(branch_dict(py, b, dim)?)?;
     }
     Ok(list)
+}
+
+/// `sleigh continue-equilibrium-curve`: the branch of equilibria through the one near `start`
+/// in `param` over `range`, its first point of `kind` (LP or H), and the curve of such points in
+/// `(param, param2)` over `range` x `range2` with its codimension-two points.
+#[pyfunction]
+#[pyo3(signature = (model, start, param, param2, kind, range, range2))]
+#[allow(clippy::too_many_arguments)]
+pub fn continue_equilibrium_curve<'py>(
+    py: Python<'py>,
+    model: &Model,
+    start: &Bound<'py, PyAny>,
+    param: &str,
+    param2: &str,
+    kind: &str,
+    range: (f64, f64),
+    range2: (f64, f64),
+) -> PyResult<Bound<'py, PyDict>> {
+    let inner = model.instance();
+    let dim = inner.dim();
+    let start = arrays::state(start, "start", inner.info())?;
+    let (range, range2) = (self::range(range, "range")?, self::range(range2, "range2")?);
+    let settings = CurveSettings {
+        start: &start,
+        param,
+        param2,
+        kind,
+        range,
+        range2,
+    };
+    let (from, curve) = interrupt::run(py, |stop| {
+        let mut m = Interruptible { inner, stop };
+        core::continue_equilibrium_curve(&mut m, &settings)
+    })?
+    .map_err(|f| errors::to_py(py, f))?;
+    let d = PyDict::new(py);
+    let p = &curve.points;
+    d.set_item("kind", curve.kind.label())?;
+    d.set_item("param", param)?;
+    d.set_item("param2", param2)?;
+    d.set_item("start", steady_special_dict(py, &from)?)?;
+    d.set_item("params", arrays::vector(py, p.iter().map(|p| p.param).collect()))?;
+    d.set_item("params2", arrays::vector(py, p.iter().map(|p| p.param2).collect()))?;
+    d.set_item(
+        "states",
+        arrays::matrix(py, p.iter().flat_map(|p| p.state.iter().copied()).collect(), dim)?,
+    )?;
+    let eig: Vec<Vec<[f64; 2]>> = p.iter().map(|p| pairs(&p.eigenvalues)).collect();
+    let eig: Vec<&[[f64; 2]]> = eig.iter().map(Vec::as_slice).collect();
+    d.set_item("eigenvalues", arrays::complex_rows(py, &eig, dim)?)?;
+    let tests = PyDict::new(py);
+    for (i, t) in curve.kind.tests().iter().enumerate() {
+        tests.set_item(
+            t.label(),
+            arrays::vector(
+                py,
+                p.iter().map(|p| p.tests.get(i).copied().unwrap_or(f64::NAN)).collect(),
+            ),
+        )?;
+    }
+    d.set_item("tests", tests)?;
+    let special = PyList::empty(py);
+    for s in &curve.special_points {
+        let e = PyDict::new(py);
+        e.set_item("kind", s.kind.label())?;
+        e.set_item("param", s.param)?;
+        e.set_item("param2", s.param2)?;
+        e.set_item("state", arrays::vector(py, s.state.clone()))?;
+        e.set_item("eigenvalues", arrays::complex(py, &pairs(&s.eigenvalues)))?;
+        e.set_item("test_value", s.test_value)?;
+        e.set_item("located", s.located)?;
+        e.set_item("note", &s.note)?;
+        special.append(e)?;
+    }
+    d.set_item("special_points", special)?;
+    Ok(d)
 }
 
 /// `sleigh basin --task-id I --tasks N`: one shard of a basin map, as the text of its shard

@@ -4,17 +4,22 @@
 //! - `model`: `sleigh.Model` (states, parameters, rhs, Jacobian, energy, mass matrix; batched
 //!   rhs) and `load` / `loads`;
 //! - `functions`: the analysis (`simulate`, `find_orbit`, `continue_orbit`,
-//!   `continue_bifurcation`, `equilibria`, `equilibrium`, `continue_equilibria`, `basin_shard`,
-//!   `merge_shards`), each the command of the same name;
+//!   `continue_bifurcation`, `equilibria`, `equilibrium`, `continue_equilibria`,
+//!   `continue_equilibrium_curve`, `basin_shard`, `merge_shards`), each the command of the same
+//!   name;
+//! - `cycles`: limit cycles of autonomous models (`cycle`, `continue_cycle`);
+//! - `lyapunov`: Lyapunov exponents (`lyapunov`) and regime maps (`regime_shard`);
 //! - `core`: the one place that calls into `sleigh-analysis`, in plain Rust;
 //! - `interrupt`: computations without the GIL, stopped by Ctrl-C;
 //! - `arrays`, `errors`: numpy arrays and Python exceptions.
 
 mod arrays;
 mod core;
+mod cycles;
 mod errors;
 mod functions;
 mod interrupt;
+mod lyapunov;
 mod model;
 
 use pyo3::prelude::*;
@@ -34,5 +39,10 @@ fn _sleigh(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(functions::continue_equilibria, m)?)?;
     m.add_function(wrap_pyfunction!(functions::basin_shard, m)?)?;
     m.add_function(wrap_pyfunction!(functions::merge_shards, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::continue_equilibrium_curve, m)?)?;
+    m.add_function(wrap_pyfunction!(cycles::cycle, m)?)?;
+    m.add_function(wrap_pyfunction!(cycles::continue_cycle, m)?)?;
+    m.add_function(wrap_pyfunction!(lyapunov::lyapunov, m)?)?;
+    m.add_function(wrap_pyfunction!(lyapunov::regime_shard, m)?)?;
     Ok(())
 }

@@ -35,6 +35,12 @@ impl Model {
         m
     }
 
+    /// How to make fresh copies with the same parameters from any thread, without the model
+    /// (a computation that needs one model per worker thread).
+    pub fn recipe(&self) -> (Source, Vec<f64>) {
+        (self.source.clone(), self.model.params().to_vec())
+    }
+
     fn info(&self) -> &sleigh_generated::ModelInfo {
         self.model.info()
     }

@@ -90,8 +90,28 @@ def test_find_orbit_is_orbit_bit_for_bit(sleigh2):
     assert o.newton_iterations == e["newton_iterations"]
     assert o.residual_history.tolist() == e["residual_history"]
     assert o.turning_rate == e["turning_rate"]
+    assert o.observables == e["observables"]
+    # The turning gait turns: its heading changes by the turning rate times the period.
+    assert abs(o.observables["heading_change"] - o.turning_rate * o.period) < 1e-9 * abs(o.turning_rate * o.period)
     # Liouville: the product of the multipliers is exp(int tr J), checked by the defect.
     assert o.liouville_defect < 1e-8
+
+
+def test_the_weight_of_the_cost_of_transport_is_orbit_weight(sleigh2):
+    e = cli_json("orbit", "two_link_sleigh", "--guess", GUESS, "--weight", "A")
+    o = sleigh.find_orbit(sleigh2, TURNING_GUESS, weight=2.5)
+    heavy = o.observables
+    assert heavy["weight"] == 2.5
+    o1 = sleigh.find_orbit(sleigh2, TURNING_GUESS, weight="A")
+    assert o1.observables == e["observables"] and o1.observables["weight"] == sleigh2.params["A"]
+    # The cost of transport is the mean input power over weight times forward speed.
+    for obs in (heavy, o1.observables):
+        cot = obs["mean_input_power"] / (obs["weight"] * obs["forward_speed"])
+        assert abs(obs["cost_of_transport"] - cot) <= 1e-15 * abs(cot)
+    with pytest.raises(ValueError, match="weight=: `zz` is neither a number nor a parameter"):
+        sleigh.find_orbit(sleigh2, TURNING_GUESS, weight="zz")
+    with pytest.raises(ValueError, match="weight=: -1"):
+        sleigh.find_orbit(sleigh2, TURNING_GUESS, weight=-1.0)
 
 
 def test_an_orbit_at_other_parameters_is_orbit_with_set(sleigh2):
