@@ -398,6 +398,14 @@ class LyapunovSpectrum:
     running_exponents: np.ndarray
 
 
+def _warn(warning: Optional[str]) -> None:
+    """A warning of the computation (failed cells, an inaccurate run) for the caller's caller."""
+    if warning is not None:
+        import warnings
+
+        warnings.warn(warning, RuntimeWarning, stacklevel=3)
+
+
 def simulate(
     model: Model,
     x0: Sequence[float],
@@ -584,10 +592,7 @@ def basin_shard(
         forcing_param,
         max_steps,
     )
-    if warning is not None:
-        import warnings
-
-        warnings.warn(warning, RuntimeWarning, stacklevel=2)
+    _warn(warning)
     return text
 
 
@@ -669,10 +674,7 @@ def lyapunov(
     beyond what the tolerances explain, a ``RuntimeWarning`` says so."""
     d = _sleigh.lyapunov(model, state, t_end, transient, interval, rtol, atol, max_steps)
     warning = d.pop("warning")
-    if warning is not None:
-        import warnings
-
-        warnings.warn(warning, RuntimeWarning, stacklevel=2)
+    _warn(warning)
     return LyapunovSpectrum(**d)
 
 
@@ -717,10 +719,7 @@ def regime_shard(
         forcing_param,
         max_steps,
     )
-    if warning is not None:
-        import warnings
-
-        warnings.warn(warning, RuntimeWarning, stacklevel=2)
+    _warn(warning)
     return text
 
 

@@ -533,6 +533,11 @@ pub fn continue_equilibrium_curve<'py>(
     Ok(d)
 }
 
+/// A grid axis `(name, lo, hi, n)` as the sweeps take it.
+pub(crate) fn axis((state, lo, hi, n): (String, f64, f64, usize)) -> BasinAxis {
+    BasinAxis { state, lo, hi, n }
+}
+
 /// `sleigh basin --task-id I --tasks N`: one shard of a basin map, as the text of its shard
 /// file, and the warning about failed cells (or `None`).
 #[pyfunction]
@@ -555,7 +560,6 @@ pub fn basin_shard<'py>(
 ) -> PyResult<(String, Option<String>)> {
     let inner = model.instance();
     let base = arrays::state(base, "base", inner.info())?;
-    let axis = |(state, lo, hi, n): (String, f64, f64, usize)| BasinAxis { state, lo, hi, n };
     let (x, y) = (axis(x), axis(y));
     interrupt::run(py, |stop| {
         let m = Interruptible { inner, stop };

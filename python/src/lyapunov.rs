@@ -5,11 +5,11 @@
 use crate::arrays;
 use crate::core::{self, Source};
 use crate::errors;
+use crate::functions::axis;
 use crate::interrupt::{self, Interruptible};
 use crate::model::Model;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sleigh::basin::BasinAxis;
 use sleigh::regime::RegimeSettings;
 use sleigh_analysis::integrate::Options;
 use sleigh_analysis::lyapunov::LyapunovOptions;
@@ -104,7 +104,6 @@ pub fn regime_shard<'py>(
 ) -> PyResult<(String, Option<String>)> {
     let inner = model.instance();
     let base = arrays::state(state, "state", inner.info())?;
-    let axis = |(state, lo, hi, n): (String, f64, f64, usize)| BasinAxis { state, lo, hi, n };
     let settings = RegimeSettings {
         base,
         x: axis(x),
