@@ -14,7 +14,6 @@ use crate::cycle::options::CycleOptions;
 use crate::cycle::shooting::{Phase, field, first_return, max_norm};
 use crate::equilibria::FamilyParameter;
 use crate::equilibria::branch::Restore;
-use crate::equilibria::energy::gradient_into;
 use crate::periodic::OrbitError;
 use crate::steady::autonomy::check_autonomous;
 use sleigh_generated::{Model, Parts};
@@ -58,7 +57,7 @@ pub(crate) fn check_level<M: Model + ?Sized>(model: &M, energy: f64, x: &[f64]) 
     check_autonomous(model, x).map_err(|e| OrbitError::invalid(e.to_string()))?;
     let f = field(model, x);
     let mut grad = vec![0.0; n];
-    gradient_into(model, x, &mut grad);
+    model.energy_gradient(x, &mut grad);
     let power: f64 = f.iter().zip(&grad).map(|(a, b)| a * b).sum();
     let scale = max_norm(&f) * max_norm(&grad);
     if !(power.abs() <= 1e-8 * scale.max(1e-300)) && scale > 0.0 {

@@ -23,7 +23,7 @@ use crate::cycle::problem::CYCLE_TESTS;
 use crate::cycle::shooting::{Phase, Shooting};
 use crate::equilibria::FamilyParameter;
 use crate::equilibria::StabilityKind;
-use crate::equilibria::energy::{gradient_into, param_derivatives_into};
+use crate::equilibria::energy::param_derivatives_into;
 use crate::periodic::OrbitError;
 use crate::periodic::bifurcation::test_values;
 use sleigh_generated::Model;
@@ -153,7 +153,7 @@ impl<'a, M: Model + ?Sized> LevelCycleProblem<'a, M> {
         self.sigma_runs.fill(&y[..s], &self.phase, h, Some((&mut *jac, stride)));
         let row = &mut jac[s * stride..(s + 1) * stride];
         row.fill(0.0);
-        gradient_into(&*self.unfolded.model, x0, &mut row[..n]);
+        self.unfolded.model.energy_gradient(x0, &mut row[..n]);
         match self.parameter {
             FamilyParameter::Energy => row[s + 1] = -1.0,
             FamilyParameter::Model(k) => {
@@ -181,7 +181,7 @@ impl<'a, M: Model + ?Sized> LevelCycleProblem<'a, M> {
         let n = self.unfolded.dim();
         let (phi, defect, trace, f0) = self.sigma_runs.monodromy();
         let mut grad = vec![0.0; n];
-        gradient_into(&*self.unfolded.model, &y[..n], &mut grad);
+        self.unfolded.model.energy_gradient(&y[..n], &mut grad);
         let fl = level_floquet(&phi, f0, &grad, defect, trace, &self.options.orbit)?;
         self.records.push((y.to_vec(), fl.clone()));
         Ok(fl)

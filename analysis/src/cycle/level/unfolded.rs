@@ -14,7 +14,6 @@
 //! [`Model::param_jacobian`] for the same reason: it multiplies `sigma`, so it changes neither
 //! the solutions nor Newton's quadratic convergence.
 
-use crate::equilibria::energy::{gradient_into, hessian_into};
 use sleigh_generated::{Model, ModelInfo, Parts};
 
 /// The model's field plus `sigma grad E` (`sigma` the last parameter).
@@ -48,7 +47,7 @@ impl<'a, M: Model + ?Sized> Unfolded<'a, M> {
 
     fn sigma_grad(&self, state: &[f64]) -> Vec<f64> {
         let mut g = vec![0.0; state.len()];
-        gradient_into(&*self.model, state, &mut g);
+        self.model.energy_gradient(state, &mut g);
         g
     }
 
@@ -65,7 +64,7 @@ impl<'a, M: Model + ?Sized> Unfolded<'a, M> {
         let sigma = self.sigma();
         if sigma != 0.0 {
             let mut h = vec![0.0; jac.len()];
-            hessian_into(&*self.model, state, &mut h);
+            self.model.energy_hessian(state, &mut h);
             for (j, h) in jac.iter_mut().zip(h) {
                 *j += sigma * h;
             }
@@ -150,7 +149,7 @@ impl<M: Model + ?Sized> Model for Unfolded<'_, M> {
 
     fn param_derivative(&self, t: f64, state: &[f64], rhs: &[f64], index: usize, out: &mut [f64]) {
         if index == self.sigma_index() {
-            gradient_into(&*self.model, state, &mut out[..state.len()]);
+            self.model.energy_gradient(state, &mut out[..state.len()]);
         } else {
             self.model.param_derivative(t, state, rhs, index, out);
         }
@@ -167,7 +166,7 @@ impl<M: Model + ?Sized> Model for Unfolded<'_, M> {
     ) {
         if index == self.sigma_index() {
             self.rhs_and_jacobian(t, state, rhs, jac);
-            gradient_into(&*self.model, state, &mut dfdp[..state.len()]);
+            self.model.energy_gradient(state, &mut dfdp[..state.len()]);
         } else {
             self.model.rhs_jacobian_param(t, state, index, rhs, jac, dfdp);
             self.add_field(state, rhs);
