@@ -13,7 +13,8 @@
 //! joint rates `w_(j+1) = delta_j_dot`; the reduced state is
 //! `(u, w_1, ..., w_N, delta_1, ..., delta_(N-1))`, with `x, y, theta` (SE(2)) dropping out.
 //! Potential `sum_j k_j delta_j^2 / 2`, Rayleigh function
-//! `(c_u u^2 + c_w w_1^2 + sum_j c_j w_(j+1)^2) / 2`, torque `A_j sin(Omega t)` on `delta_j`.
+//! `(c_u u^2 + c_w w_1^2 + sum_j c_j w_(j+1)^2) / 2`, torque `A_j sin(Omega t)` on `delta_j`,
+//! or, for a serpentine gait ([`Drive::Wave`]), the travelling wave `A sin(Omega t - j lag)`.
 //!
 //! With `L_1 = 2 eps`, `L_2 = 2 (1 - eps)`, `m_1 = eps`, `m_2 = 1 - eps`,
 //! `I_i = gamma m_i (4 L_i^2 + r^2)` (the study's inertias), `k_1 = alpha^2`, `A_1 = A` and
@@ -66,8 +67,26 @@ impl ChainDefaults {
 /// as `N^4.6`, beyond reach from 17 links); tests/structured.rs derives the longest.
 pub const MAX_LINKS: usize = 64;
 
-/// The spec text of an N-link chain (`1 <= links <= MAX_LINKS`).
+/// How the joints of a chain are driven.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Drive {
+    /// A torque `A_j sin(Omega t)` at every joint, each with its own amplitude (joint 1 driven
+    /// by default, the others at 0).
+    Joints,
+    /// A travelling wave of torques: `A sin(Omega t - j lag)` at joint `j`, one amplitude `A`
+    /// and one phase lag `lag` between neighbouring joints (the serpentine gait of a snake
+    /// robot, Hirose, *Biologically Inspired Robots*, 1993).
+    Wave,
+}
+
+/// The spec text of an N-link chain (`1 <= links <= MAX_LINKS`) with a torque `A_j sin(Omega t)`
+/// at every joint.
 pub fn chain_spec(links: usize) -> Result<String, String> {
+    chain_spec_driven(links, Drive::Joints)
+}
+
+/// The spec text of an N-link chain driven as `drive` says.
+pub fn chain_spec_driven(links: usize, drive: Drive) -> Result<String, String> {
     if !(1..=MAX_LINKS).contains(&links) {
         return Err(format!(
             "--links {links}: a chain needs between 1 and {MAX_LINKS} links"
@@ -89,10 +108,14 @@ pub fn chain_spec(links: usize) -> Result<String, String> {
         "# relative angle of joint j; u is P's forward speed, w1 = theta_dot, w(j+1) = delta_j_dot."
     );
     let _ = writeln!(s, "# Edit the parameters freely; the structure is the template's.\n");
-    let _ = writeln!(s, "[model]\nname = \"sleigh_chain_{links}\"");
+    let (name, driven) = match drive {
+        Drive::Joints => ("sleigh_chain", ""),
+        Drive::Wave => ("sleigh_wave", ", driven by a travelling wave of joint torques"),
+    };
+    let _ = writeln!(s, "[model]\nname = \"{name}_{links}\"");
     let _ = writeln!(
         s,
-        "description = \"{links}-link sleigh chain with torsional springs, knife edge at the tail end\""
+        "description = \"{links}-link sleigh chain with torsional springs, knife edge at the tail end{driven}\""
     );
     let _ = writeln!(s, "forcing_frequency = \"Omega\"\n");
     let _ = writeln!(s, "[parameters]");
@@ -113,10 +136,19 @@ pub fn chain_spec(links: usize) -> Result<String, String> {
     for j in 1..=joints {
         let _ = writeln!(s, "k{j} = {{ value = 10.0, doc = \"stiffness of joint {j}\" }}");
         let _ = writeln!(s, "c{j} = {{ value = 0.001, doc = \"damping of joint {j}\" }}");
-        let amp = if j == 1 { 1.0 } else { 0.0 };
+        if drive == Drive::Joints {
+            let amp = if j == 1 { 1.0 } else { 0.0 };
+            let _ = writeln!(
+                s,
+                "A{j} = {{ value = {amp:?}, doc = \"torque amplitude at joint {j}\" }}"
+            );
+        }
+    }
+    if drive == Drive::Wave && joints > 0 {
+        let _ = writeln!(s, "A = {{ value = 1.0, doc = \"torque amplitude at every joint\" }}");
         let _ = writeln!(
             s,
-            "A{j} = {{ value = {amp:?}, doc = \"torque amplitude at joint {j}\" }}"
+            "lag = {{ value = 0.5, doc = \"phase lag of the torque wave from one joint to the next\" }}"
         );
     }
     let _ = writeln!(s, "cu = {{ value = 0.001, doc = \"damping of the forward speed\" }}");
@@ -176,7 +208,11 @@ pub fn chain_spec(links: usize) -> Result<String, String> {
     if joints > 0 {
         let _ = writeln!(s, "[forces]");
         for j in 1..=joints {
-            let _ = writeln!(s, "delta{j} = \"A{j}*sin(Omega*t)\"");
+            let torque = match drive {
+                Drive::Joints => format!("A{j}*sin(Omega*t)"),
+                Drive::Wave => format!("A*sin(Omega*t - {j}*lag)"),
+            };
+            let _ = writeln!(s, "delta{j} = \"{torque}\"");
         }
         let _ = writeln!(s);
     }

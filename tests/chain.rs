@@ -352,3 +352,40 @@ fn new_chain_writes_a_spec_that_eval_runs() {
     assert_eq!(code, 2);
     assert!(err.starts_with("error: cannot write"), "{err}");
 }
+
+#[test]
+fn wave_chain_drives_joint_j_with_the_lagged_torque() {
+    // `sleigh new chain --wave`: the torque on delta_j is A sin(Omega t - j lag), and delta_j's
+    // rate is the quasi-velocity w(j+1) alone, so f on that row is the torque itself.
+    use sleigh::chain::{Drive, chain_spec_driven};
+    let links = 4;
+    let text = chain_spec_driven(links, Drive::Wave).unwrap();
+    let spec = model_spec::Spec::parse("sleigh_wave_4.toml", &text).unwrap_or_else(|d| panic!("{d}"));
+    let mut m = codegen::interpret(&spec).unwrap();
+    let info = m.info().clone();
+    assert_eq!(info.name, "sleigh_wave_4");
+    assert!(info.parameter_index("A1").is_none(), "one amplitude for every joint");
+    let (a, lag, omega) = (0.7, 0.45, 3.0);
+    for (name, v) in [("A", a), ("lag", lag), ("Omega", omega)] {
+        let i = info.parameter_index(name).unwrap();
+        m.set_param(i, v);
+    }
+    let x: Vec<f64> = (0..m.dim()).map(|i| 0.1 * i as f64).collect();
+    let mut f = vec![0.0; m.dim()];
+    for t in [0.0, 0.3, 1.7] {
+        m.forcing(t, &x, &mut f);
+        for j in 1..links {
+            let row = info.state_index(&format!("w{}", j + 1)).unwrap();
+            let want = a * (omega * t - j as f64 * lag).sin();
+            assert!(
+                (f[row] - want).abs() < 1e-14,
+                "t = {t}, joint {j}: {} vs {want}",
+                f[row]
+            );
+        }
+    }
+    // The CLI writes the same spec.
+    let (code, out, err) = sleigh(&["new", "chain", "--links", "4", "--wave"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, text);
+}

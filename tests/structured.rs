@@ -252,3 +252,54 @@ fn specs_outside_the_structured_form_are_refused_with_the_reason() {
     let (code, _, err) = common::sleigh(&["codegen", "models/duffing.toml", "--strategy", "fastest"]);
     assert_eq!(code, 2, "{err}");
 }
+
+#[test]
+fn floquet_multipliers_of_a_chain_beyond_the_small_matrix_path() {
+    // The period map of the compiled 8-link chain (16 states, past the stack Francis
+    // iteration's 12: faer's eigen-solver), as two half-period segments Phi = Phi2 Phi1. The
+    // multipliers of Phi equal the eigenvalues of the similar Phi1 Phi2 (a different matrix);
+    // they multiply to det Phi (an LU, not the Schur form), which Liouville's formula ties to
+    // the divergence integrated along the run.
+    use sleigh_analysis::linalg::{Lu, eigenvalues};
+    use sleigh_analysis::periodic::{OrbitOptions, Stroboscopic, floquet};
+    let m = compiled::by_name("sleigh_chain_8").unwrap();
+    let dim = m.dim();
+    assert!(dim > sleigh_analysis::linalg::francis::MAX_DIM);
+    let options = OrbitOptions::default();
+    let mut strobe = Stroboscopic::new(&*m, &options).unwrap();
+    let period = strobe.forcing_period(&*m).unwrap();
+    let x0: Vec<f64> = (0..dim).map(|i| 0.2 * (0.9 * i as f64).cos()).collect();
+    let first = strobe.segment(&*m, 0.0, &x0, period / 2.0, None).unwrap();
+    let second = strobe.segment(&*m, period / 2.0, &first.x, period, None).unwrap();
+    let product = |a: &[f64], b: &[f64]| -> Vec<f64> {
+        (0..dim * dim)
+            .map(|ij| (0..dim).map(|l| a[ij / dim * dim + l] * b[l * dim + ij % dim]).sum())
+            .collect()
+    };
+    let phi = product(&second.phi, &first.phi);
+    let trace = first.trace_integral + second.trace_integral;
+    let log_det = Lu::factor(&phi, dim).unwrap().log_abs_det();
+    let defect = ((log_det - trace).exp() - 1.0).abs();
+    assert!(defect < 1e-8, "Liouville: ln det Phi = {log_det}, int tr J = {trace}");
+    let fl = floquet(&phi, dim, defect, trace, options.spread_limit, options.liouville_limit).unwrap();
+    assert!(fl.warnings.is_empty(), "{:?}", fl.warnings);
+    let mut swapped = eigenvalues(&product(&first.phi, &second.phi), dim).unwrap();
+    assert_eq!(fl.multipliers.len(), dim);
+    for x in &fl.multipliers {
+        let (j, d) = swapped
+            .iter()
+            .enumerate()
+            .map(|(j, y)| (j, (x.0 - y.0).hypot(x.1 - y.1)))
+            .fold((0, f64::INFINITY), |m, c| if c.1 < m.1 { c } else { m });
+        assert!(
+            d < 1e-9 * x.0.hypot(x.1).max(1.0),
+            "{x:?}: {d:.1e} from the spectrum of Phi1 Phi2"
+        );
+        swapped.swap_remove(j);
+    }
+    let log_prod: f64 = fl.moduli().iter().map(|m| m.ln()).sum();
+    assert!(
+        (log_det - log_prod).abs() < 1e-9 * log_det.abs().max(1.0),
+        "{log_det} vs {log_prod}"
+    );
+}

@@ -13,6 +13,7 @@ use sleigh_analysis::periodic::{
 };
 use sleigh_generated::Model;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 const P: [f64; 4] = [0.3, 1.0, 0.7, 1.3];
 
@@ -286,4 +287,92 @@ fn branch_points_are_never_integrated_more_tightly_than_special_points() {
     );
     let same = default.with_branch_tolerances(None);
     assert_eq!(same.point_tolerances(), special);
+}
+
+/// `x' = A x + b cos(Omega t)` in 64 dimensions, `A = H B H` with `H` a Householder reflection
+/// and `B` block upper triangular: 32 diagonal blocks `[[a_k, w_k], [-w_k, a_k]]` (eigenvalues
+/// `a_k +- i w_k`) and a coupling above them, so that `A` is not normal. Its monodromy is
+/// `exp(A T)`, with multipliers `exp((a_k +- i w_k) T)` and `det = exp(tr A T)`: the oracle for
+/// Floquet multipliers beyond the small-matrix fast path (faer's eigen-solver) and for the
+/// Liouville diagnostic of a 64-dimensional variational run.
+#[test]
+fn multipliers_of_a_64_dimensional_monodromy_are_exact() {
+    const N: usize = 64;
+    let block = |k: usize| (-0.05 - 0.4 * (k as f64 / 31.0), 0.5 + 0.08 * k as f64);
+    let mut b = vec![0.0; N * N];
+    for k in 0..N / 2 {
+        let (a, w) = block(k);
+        let i = 2 * k;
+        b[i * N + i] = a;
+        b[i * N + i + 1] = w;
+        b[(i + 1) * N + i] = -w;
+        b[(i + 1) * N + i + 1] = a;
+        if i + 2 < N {
+            b[i * N + i + 2] = 0.3;
+            b[(i + 1) * N + i + 3] = -0.2;
+        }
+    }
+    let u: Vec<f64> = (0..N).map(|i| (0.37 * i as f64 + 0.2).sin()).collect();
+    let uu: f64 = u.iter().map(|x| x * x).sum();
+    let h = |i: usize, j: usize| f64::from(u8::from(i == j)) - 2.0 * u[i] * u[j] / uu;
+    let hb: Vec<f64> = (0..N * N)
+        .map(|ij| (0..N).map(|l| h(ij / N, l) * b[l * N + ij % N]).sum())
+        .collect();
+    let a: Vec<f64> = (0..N * N)
+        .map(|ij| (0..N).map(|l| hb[ij / N * N + l] * h(l, ij % N)).sum())
+        .collect();
+    let forcing: Vec<f64> = (0..N).map(|i| (1.3 * i as f64).cos()).collect();
+    let names: Vec<String> = (0..N).map(|i| format!("x{i}")).collect();
+    let states: Vec<&str> = names.iter().map(String::as_str).collect();
+    let (a1, a2) = (Arc::new(a), Arc::new(forcing));
+    let a3 = a1.clone();
+    let m = Ode::new("linear64", &states, &[("Omega", 2.0 * PI)], move |t, x, p, out| {
+        for (i, o) in out.iter_mut().enumerate() {
+            let row = &a1[i * N..(i + 1) * N];
+            *o = row.iter().zip(x).map(|(r, x)| r * x).sum::<f64>() + a2[i] * (p[0] * t).cos();
+        }
+    })
+    .unwrap()
+    .with_jacobian(move |_, _, _, out| out.copy_from_slice(&a3))
+    .with_forcing_frequency("Omega")
+    .unwrap();
+    let orbit = find_orbit(&m, &[0.0; N], &OrbitOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let period = 1.0;
+    assert!((orbit.period - period).abs() < 1e-15);
+    let mut want: Vec<(f64, f64)> = (0..N / 2)
+        .flat_map(|k| {
+            let (a, w) = block(k);
+            let r = (a * period).exp();
+            [
+                (r * (w * period).cos(), r * (w * period).sin()),
+                (r * (w * period).cos(), -r * (w * period).sin()),
+            ]
+        })
+        .collect();
+    let got = &orbit.floquet.multipliers;
+    assert_eq!(got.len(), N);
+    // Greedy matching: every exact multiplier has a computed one within 1e-9.
+    for g in got {
+        let (j, d) = want
+            .iter()
+            .enumerate()
+            .map(|(j, w)| (j, (g.0 - w.0).hypot(g.1 - w.1)))
+            .fold((0, f64::INFINITY), |m, c| if c.1 < m.1 { c } else { m });
+        assert!(d < 1e-9, "multiplier {g:?} is {d:.1e} from the nearest exact one");
+        want.swap_remove(j);
+    }
+    // Liouville: prod |mu| = exp(tr A T), and the run's own check agrees.
+    let trace: f64 = (0..N / 2).map(|k| 2.0 * block(k).0 * period).sum();
+    let log_det: f64 = got.iter().map(|m| m.0.hypot(m.1).ln()).sum();
+    assert!((log_det - trace).abs() < 1e-9, "{log_det} vs {trace}");
+    assert!(
+        orbit.floquet.liouville_defect < 1e-10,
+        "{}",
+        orbit.floquet.liouville_defect
+    );
+    assert!(
+        orbit.floquet.stable && orbit.floquet.warnings.is_empty(),
+        "{:?}",
+        orbit.floquet.warnings
+    );
 }

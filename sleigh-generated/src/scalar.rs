@@ -6,7 +6,10 @@
 //! operation (Griewank and Walther, *Evaluating Derivatives*, 2nd ed., SIAM 2008, ch. 3), so the
 //! tangent is the derivative of the program as written, to rounding, with no step size. Nesting
 //! (`Dual<Dual<f64>>`, hyper-dual numbers) gives mixed second derivatives: the `e1 e2`
-//! coefficient of `f(x + e1 u + e2 v + e1 e2 w)` is `f''[u, v] + f'[w]`.
+//! coefficient of `f(x + e1 u + e2 v + e1 e2 w)` is `f''[u, v] + f'[w]`. [`Lanes`] carries
+//! `W` tangents at once (vector forward mode, Griewank and Walther sec. 3.2): one evaluation of
+//! the program gives `W` directional derivatives, with every value (and every sine and cosine)
+//! computed once instead of once per direction.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -43,6 +46,9 @@ pub trait Scalar:
     fn exp(self) -> Self;
     /// The natural logarithm.
     fn ln(self) -> Self;
+    /// Whether the value and every tangent are exactly zero (a structural zero of a sparse
+    /// product, which the assembly skips).
+    fn is_zero(self) -> bool;
 }
 
 impl Scalar for f64 {
@@ -85,6 +91,22 @@ impl Scalar for f64 {
     #[inline(always)]
     fn ln(self) -> Self {
         f64::ln(self)
+    }
+    #[inline(always)]
+    fn is_zero(self) -> bool {
+        self == 0.0
+    }
+}
+
+/// The derivative of `|v|`, taken as 0 at 0.
+#[inline(always)]
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
     }
 }
 
@@ -172,15 +194,7 @@ impl<T: Scalar> Scalar for Dual<T> {
     }
     #[inline(always)]
     fn abs(self) -> Self {
-        let v = self.re.value();
-        let sign = if v > 0.0 {
-            1.0
-        } else if v < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        self.chain(self.re.abs(), T::from_f64(sign))
+        self.chain(self.re.abs(), T::from_f64(sign(self.re.value())))
     }
     #[inline(always)]
     fn sin(self) -> Self {
@@ -203,6 +217,165 @@ impl<T: Scalar> Scalar for Dual<T> {
     #[inline(always)]
     fn ln(self) -> Self {
         self.chain(self.re.ln(), T::from_f64(1.0) / self.re)
+    }
+    #[inline(always)]
+    fn is_zero(self) -> bool {
+        self.re.is_zero() && self.eps.is_zero()
+    }
+}
+
+/// `re + sum_j d_j e_j` with `e_i e_j = 0`: a value and `W` directional derivatives, each
+/// propagated exactly as the tangent of a [`Dual`] (the same operations, lane by lane).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lanes<T, const W: usize> {
+    /// The value.
+    pub re: T,
+    /// The derivatives along the `W` seeded directions.
+    pub d: [T; W],
+}
+
+impl<T: Scalar, const W: usize> Default for Lanes<T, W> {
+    #[inline(always)]
+    fn default() -> Self {
+        Lanes::constant(T::default())
+    }
+}
+
+impl<T: Scalar, const W: usize> Lanes<T, W> {
+    /// `re` with every tangent zero.
+    #[inline(always)]
+    pub fn constant(re: T) -> Self {
+        Lanes {
+            re,
+            d: [T::default(); W],
+        }
+    }
+
+    #[inline(always)]
+    fn chain(self, value: T, slope: T) -> Self {
+        let mut d = self.d;
+        for x in &mut d {
+            *x = slope * *x;
+        }
+        Lanes { re: value, d }
+    }
+
+    #[inline(always)]
+    fn zip(self, o: Self, f: impl Fn(T, T) -> T) -> [T; W] {
+        let mut d = self.d;
+        for (x, y) in d.iter_mut().zip(o.d) {
+            *x = f(*x, y);
+        }
+        d
+    }
+}
+
+impl<T: Scalar, const W: usize> Add for Lanes<T, W> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Lanes {
+            re: self.re + o.re,
+            d: self.zip(o, |x, y| x + y),
+        }
+    }
+}
+
+impl<T: Scalar, const W: usize> Sub for Lanes<T, W> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Lanes {
+            re: self.re - o.re,
+            d: self.zip(o, |x, y| x - y),
+        }
+    }
+}
+
+impl<T: Scalar, const W: usize> Mul for Lanes<T, W> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        let (a, b) = (self.re, o.re);
+        Lanes {
+            re: a * b,
+            d: self.zip(o, |x, y| a * y + x * b),
+        }
+    }
+}
+
+impl<T: Scalar, const W: usize> Div for Lanes<T, W> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let q = self.re / o.re;
+        let b = o.re;
+        Lanes {
+            re: q,
+            d: self.zip(o, |x, y| (x - q * y) / b),
+        }
+    }
+}
+
+impl<T: Scalar, const W: usize> Neg for Lanes<T, W> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        let mut d = self.d;
+        for x in &mut d {
+            *x = -*x;
+        }
+        Lanes { re: -self.re, d }
+    }
+}
+
+impl<T: Scalar, const W: usize> Scalar for Lanes<T, W> {
+    #[inline(always)]
+    fn from_f64(x: f64) -> Self {
+        Lanes::constant(T::from_f64(x))
+    }
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self.re.value()
+    }
+    #[inline(always)]
+    fn powf(self, e: f64) -> Self {
+        self.chain(self.re.powf(e), T::from_f64(e) * self.re.powf(e - 1.0))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let r = self.re.sqrt();
+        self.chain(r, T::from_f64(0.5) / r)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        self.chain(self.re.abs(), T::from_f64(sign(self.re.value())))
+    }
+    #[inline(always)]
+    fn sin(self) -> Self {
+        self.chain(self.re.sin(), self.re.cos())
+    }
+    #[inline(always)]
+    fn cos(self) -> Self {
+        self.chain(self.re.cos(), -self.re.sin())
+    }
+    #[inline(always)]
+    fn tan(self) -> Self {
+        let t = self.re.tan();
+        self.chain(t, T::from_f64(1.0) + t * t)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        let e = self.re.exp();
+        self.chain(e, e)
+    }
+    #[inline(always)]
+    fn ln(self) -> Self {
+        self.chain(self.re.ln(), T::from_f64(1.0) / self.re)
+    }
+    #[inline(always)]
+    fn is_zero(self) -> bool {
+        self.re.is_zero() && self.d.iter().all(|x| x.is_zero())
     }
 }
 
@@ -229,5 +402,31 @@ mod tests {
         assert_eq!(hd.re.eps, hd.eps.re, "both first derivatives are f'");
         let second = (f(x + h) - 2.0 * f(x) + f(x - h)) / (h * h);
         assert!((hd.eps.eps - second).abs() < 1e-4, "{} vs {second}", hd.eps.eps);
+    }
+
+    /// `g(x, y) = f(x y) / (x + y)`: each lane of one evaluation equals the tangent of a dual
+    /// evaluation seeded on the same direction, to the bit.
+    #[test]
+    fn each_lane_is_the_dual_tangent_of_its_direction() {
+        fn g<T: Scalar>(x: T, y: T) -> T {
+            f(x * y) / (x + y)
+        }
+        let (x, y) = (0.9, 0.8);
+        let l = g(
+            Lanes {
+                re: x,
+                d: [1.0, 0.0, 0.5],
+            },
+            Lanes {
+                re: y,
+                d: [0.0, 1.0, -2.0],
+            },
+        );
+        for (lane, (dx, dy)) in [(1.0, 0.0), (0.0, 1.0), (0.5, -2.0)].into_iter().enumerate() {
+            let d = g(Dual::new(x, dx), Dual::new(y, dy));
+            assert_eq!(l.re, d.re);
+            assert_eq!(l.d[lane], d.eps, "lane {lane}");
+        }
+        assert!(!l.is_zero() && Lanes::<f64, 3>::default().is_zero());
     }
 }

@@ -30,18 +30,25 @@
 //! Goldstein, *Classical Mechanics*, 3rd ed., sec. 1.4), which with `q_ddot = S nu' + a` is
 //! `M S nu' + sum_b J_b^T W_b c_b`: the projection on `S` gives `N` and `g_con` above, the same
 //! equations as the expanded form's `S^T M S` and `-S^T [M a + M_dot q_dot - dT/dq + dV/dq]`.
-//! The Jacobian and the parameter derivatives of the right-hand side follow as
-//! `dr/dz = N^-1 (d(g + f)/dz - (dN/dz) r)` (see [`crate::assemble`]), with every derivative in
-//! `z` one more dual layer over the same evaluation, seeded on a state component or (through the
-//! parameter-only constants) on a parameter.
+//! The derivatives of the right-hand side `r = N^-1 (g + f)` come from the residual of the
+//! equations of motion at fixed accelerations, `Phi(z; nu') = g + f - N nu'`, whose
+//! conservative part is `g_con - N nu' = -sum_b JS_b^T W_b (JS_b nu' + c_b) - S^T dV/dq`: the
+//! same sum with each body's acceleration `JS_b nu' + c_b` (the hyper-dual along
+//! `(v, v, a + S nu')`) in place of `c_b`. Since `Phi(z; r(z)) = 0`,
+//! `dr/dz = N^-1 dPhi/dz` at `nu' = r`, one dual layer over that evaluation per state
+//! component or parameter (seeded through the parameter-only constants), with neither `N` nor
+//! its derivative formed (the "inverse dynamics" route to forward-dynamics derivatives,
+//! Carpentier and Mansard, *Analytical derivatives of rigid body dynamics algorithms*, RSS 2018).
 //!
-//! Unlike the expanded form, this assembly allocates its work arrays on every call, and it
-//! evaluates each pose piece once per column of `S` (and once more per state component for the
-//! Jacobian); BENCHMARKS.md ("Structured models") has what that costs and what would remove it.
+//! The columns of `S` and `JS` are the tangents of [`Lanes`] evaluations, a few columns per
+//! evaluation of a piece, so that every value and every sine and cosine of a piece is computed
+//! once per group of columns; `N` sums only the structural nonzeros of each row of `JS` (a
+//! chain body's pose depends only on the joints before it). BENCHMARKS.md ("Structured models")
+//! has what this costs.
 
 use crate::assemble::{self, ForceParts};
 use crate::linalg::lu_solve_mapped;
-use crate::scalar::{Dual, Scalar};
+use crate::scalar::{Dual, Lanes, Scalar};
 use crate::{Model, ModelInfo, Parts};
 
 /// One generated piece of a structured model. Every piece reads the inputs
@@ -183,6 +190,29 @@ fn run<T: Scalar, P: Pieces>(pieces: &P, layout: &Layout, piece: Piece, k: &[T],
     out
 }
 
+/// How many columns of `S` one evaluation of a piece carries as tangents: for values, and for
+/// the dual residual behind the derivatives. The second is narrower because the generated
+/// pieces are compiled once per scalar type, and a `Lanes<Dual<f64>, W>` piece has
+/// `2 (W + 1)` times the code of an `f64` one; the lanes' arithmetic is the same either way,
+/// only the values and sines are recomputed once per group of columns.
+const VALUE_LANES: usize = 12;
+const DERIVATIVE_LANES: usize = 4;
+
+fn run_into<T: Scalar, P: Pieces>(pieces: &P, piece: Piece, k: &[T], t: T, z: &[T], out: &mut [T]) {
+    out.fill(T::default());
+    pieces.piece(piece, k, t, z, out);
+}
+
+fn lanes<T: Scalar, const W: usize>(v: &[T]) -> Vec<Lanes<T, W>> {
+    v.iter().map(|&x| Lanes::constant(x)).collect()
+}
+
+fn clear_tangents<T: Scalar, const W: usize>(v: &mut [Lanes<T, W>]) {
+    for x in v {
+        x.d = [T::default(); W];
+    }
+}
+
 fn lift<T: Scalar>(v: &[T]) -> Vec<Dual<T>> {
     v.iter().map(|&x| Dual::new(x, T::default())).collect()
 }
@@ -244,53 +274,87 @@ impl<P: Pieces> Structured<P> {
     /// `group` (the reduced equations do not depend on them; the generator checks this with
     /// other values than the zeros the model uses).
     pub fn evaluate<T: Scalar>(&self, k: &[T], t: T, state: &[T], group: &[T]) -> Evaluation<T> {
+        let rest = vec![T::default(); self.layout.velocities];
+        self.evaluate_at::<T, VALUE_LANES>(k, t, state, group, &rest, true)
+    }
+
+    /// [`Structured::evaluate`] along the accelerations `nu' = nu_dot` (velocity order): the
+    /// conservative part is then `g_con - N_vv nu'`, from the bodies' accelerations
+    /// `JS_b nu' + c_b` in place of `c_b`, the residual of the equations of motion at `nu'`;
+    /// `N_vv` is formed only with `with_n` (else left empty). The derivatives of the
+    /// right-hand side are that residual's tangents at `nu' = r`:
+    /// `dr/dz = N^-1 d(g + f - N nu')/dz`, with no derivative of `N` formed.
+    fn evaluate_at<T: Scalar, const W: usize>(
+        &self,
+        k: &[T],
+        t: T,
+        state: &[T],
+        group: &[T],
+        nu_dot: &[T],
+        with_n: bool,
+    ) -> Evaluation<T> {
         let l = &self.layout;
         let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
         let rows = 3 * l.bodies;
         let pieces = &self.pieces;
         let z = self.inputs(k, t, state, group);
-        let (kd, td) = (lift(k), Dual::new(t, T::default()));
+        let kd = lift(k);
         let one = T::from_f64(1.0);
-        // S (n x k), column by column.
+        // S (n x k), JS (3B x k) and the projections of the gradients of V and R on S, W
+        // columns per evaluation of each piece (vector forward mode).
+        let (kl, tl) = (lanes::<T, W>(k), Lanes::constant(t));
+        let mut zl = lanes::<T, W>(&z);
         let mut s = vec![T::default(); n * kv];
-        for a in 0..kv {
-            let mut zd = lift(&z);
-            zd[2 * n + a].eps = one;
-            let dv = run(pieces, l, Piece::Rates, &kd, td, &zd);
-            for i in 0..n {
-                s[i * kv + a] = dv[i].eps;
-            }
-        }
-        let seeded = |slots: usize, column: usize| {
-            let mut zd = lift(&z);
-            for i in 0..n {
-                zd[slots + i].eps = s[i * kv + column];
-            }
-            zd
-        };
-        // JS (3B x k) and the projections of the gradients of V and R on S.
         let mut js = vec![T::default(); rows * kv];
         let mut dv_s = vec![T::default(); kv];
         let mut dr_s = vec![T::default(); kv];
-        for a in 0..kv {
-            let zq = seeded(0, a);
-            let poses = run(pieces, l, Piece::Poses, &kd, td, &zq);
-            for r in 0..rows {
-                js[r * kv + a] = poses[r].eps;
+        let mut rates = vec![Lanes::default(); n];
+        let mut poses = vec![Lanes::default(); rows];
+        let mut scalar = [Lanes::default()];
+        for c0 in (0..kv).step_by(W) {
+            let w = W.min(kv - c0);
+            clear_tangents(&mut zl);
+            for j in 0..w {
+                zl[2 * n + c0 + j].d[j] = one;
             }
-            dv_s[a] = run(pieces, l, Piece::Potential, &kd, td, &zq)[0].eps;
-            dr_s[a] = run(pieces, l, Piece::Rayleigh, &kd, td, &seeded(n, a))[0].eps;
+            run_into(pieces, Piece::Rates, &kl, tl, &zl, &mut rates);
+            for (i, r) in rates.iter().enumerate() {
+                s[i * kv + c0..i * kv + c0 + w].copy_from_slice(&r.d[..w]);
+            }
+            clear_tangents(&mut zl);
+            for i in 0..n {
+                zl[i].d[..w].copy_from_slice(&s[i * kv + c0..i * kv + c0 + w]);
+            }
+            run_into(pieces, Piece::Poses, &kl, tl, &zl, &mut poses);
+            for (r, p) in poses.iter().enumerate() {
+                js[r * kv + c0..r * kv + c0 + w].copy_from_slice(&p.d[..w]);
+            }
+            run_into(pieces, Piece::Potential, &kl, tl, &zl, &mut scalar);
+            dv_s[c0..c0 + w].copy_from_slice(&scalar[0].d[..w]);
+            clear_tangents(&mut zl);
+            for i in 0..n {
+                zl[n + i].d[..w].copy_from_slice(&s[i * kv + c0..i * kv + c0 + w]);
+            }
+            run_into(pieces, Piece::Rayleigh, &kl, tl, &zl, &mut scalar);
+            dr_s[c0..c0 + w].copy_from_slice(&scalar[0].d[..w]);
         }
-        // The drift a = dv/dq v + dv/dt, then u_b and c_b along q(t) = q + v t + a t^2 / 2.
+        // The drift a = dv/dq v + dv/dt, then u_b and the accelerations c_b + JS_b nu' along
+        // q(t) = q + v t + (a + S nu') t^2 / 2.
         let mut zd = lift(&z);
         for i in 0..n {
             zd[i].eps = z[n + i];
         }
         let drift = run(pieces, l, Piece::Rates, &kd, Dual::new(t, one), &zd);
+        let q_ddot: Vec<T> = (0..n)
+            .map(|i| {
+                let row = &s[i * kv..(i + 1) * kv];
+                row.iter().zip(nu_dot).fold(drift[i].eps, |sum, (&x, &y)| sum + x * y)
+            })
+            .collect();
         let zh: Vec<Dual<Dual<T>>> = (0..z.len())
             .map(|i| {
                 if i < n {
-                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], drift[i].eps))
+                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], q_ddot[i]))
                 } else {
                     Dual::new(Dual::new(z[i], T::default()), Dual::default())
                 }
@@ -307,15 +371,28 @@ impl<P: Pieces> Structured<P> {
                 inertias[2 * b]
             }
         };
-        let mut n_vv = vec![T::default(); kv * kv];
-        for a in 0..kv {
-            for b in a..kv {
-                let mut sum = T::default();
-                for r in 0..rows {
-                    sum = sum + weight(r) * js[r * kv + a] * js[r * kv + b];
+        // N = sum_r W_r JS_r^T JS_r over the span of nonzero entries of each row of JS (a
+        // body's pose depends on the joints before it only: a chain's JS is triangular), the
+        // upper triangle as contiguous row updates.
+        let mut n_vv = vec![T::default(); if with_n { kv * kv } else { 0 }];
+        for r in (0..rows).filter(|_| with_n) {
+            let row = &js[r * kv..(r + 1) * kv];
+            let Some(lo) = row.iter().position(|x| !x.is_zero()) else {
+                continue;
+            };
+            let hi = kv - row.iter().rev().position(|x| !x.is_zero()).unwrap_or(0);
+            let w = weight(r);
+            for a in lo..hi {
+                let wa = w * row[a];
+                let target = &mut n_vv[a * kv + a..a * kv + hi];
+                for (x, &y) in target.iter_mut().zip(&row[a..hi]) {
+                    *x = *x + wa * y;
                 }
-                n_vv[a * kv + b] = sum;
-                n_vv[b * kv + a] = sum;
+            }
+        }
+        for a in (0..kv).filter(|_| with_n) {
+            for b in 0..a {
+                n_vv[a * kv + b] = n_vv[b * kv + a];
             }
         }
         let forces = run(pieces, l, Piece::Forces, k, t, &z);
@@ -385,9 +462,9 @@ impl<P: Pieces> Structured<P> {
         (lu, piv)
     }
 
-    /// `N^-1 (d(g + f) - dN r)` from the tangents of a dual evaluation, into `out` (dim, with
-    /// `stride` between entries).
-    fn column(&self, d: &Evaluation<Dual<f64>>, lu: &[f64], piv: &[usize], r: &[f64], out: &mut [f64], stride: usize) {
+    /// `N^-1 d(g + f - N nu')/dz` from the tangents of a dual residual evaluation at
+    /// `nu' = r` ([`Structured::evaluate_at`]), into `out` (dim, with `stride` between entries).
+    fn column(&self, d: &Evaluation<Dual<f64>>, lu: &[f64], piv: &[usize], out: &mut [f64], stride: usize) {
         let (dim, kv) = (self.layout.dim(), self.layout.velocities);
         let vel = &self.layout.velocity_state;
         let eps = |v: &[Dual<f64>]| v.iter().map(|x| x.eps).collect::<Vec<f64>>();
@@ -398,14 +475,11 @@ impl<P: Pieces> Structured<P> {
             applied: &a,
             time: &f,
         };
-        let (mut g, mut ft) = (vec![0.0; dim], vec![0.0; dim]);
-        assemble::autonomous(self.parts, parts, &mut g);
+        let (mut w, mut ft) = (vec![0.0; dim], vec![0.0; dim]);
+        assemble::autonomous(self.parts, parts, &mut w);
         assemble::forcing(self.parts, parts, &mut ft);
-        let mut w: Vec<f64> = g.iter().zip(&ft).map(|(x, y)| x + y).collect();
-        for a in 0..kv {
-            for b in 0..kv {
-                w[vel[a]] -= d.n_vv[a * kv + b].eps * r[vel[b]];
-            }
+        for (x, y) in w.iter_mut().zip(&ft) {
+            *x += y;
         }
         lu_solve_mapped(lu, kv, piv, &mut w, 1, |a| vel[a]);
         for (i, v) in w.into_iter().enumerate() {
@@ -413,29 +487,38 @@ impl<P: Pieces> Structured<P> {
         }
     }
 
-    /// The dual evaluation with the tangent seeded on state component `j`.
-    fn state_tangent(&self, t: f64, state: &[f64], j: usize) -> Evaluation<Dual<f64>> {
-        let dim = self.layout.dim();
-        let mut x = lift(&state[..dim]);
-        x[j].eps = 1.0;
+    /// The residual at `nu' = r` over duals at `(k, state)`.
+    fn residual(&self, k: &[Dual<f64>], t: f64, state: &[Dual<f64>], r: &[f64]) -> Evaluation<Dual<f64>> {
         let group = vec![Dual::default(); self.layout.group_coordinates.len()];
-        self.evaluate(&lift(&self.k), Dual::new(t, 0.0), &x, &group)
+        let nu_dot: Vec<Dual<f64>> = self
+            .layout
+            .velocity_state
+            .iter()
+            .map(|&i| Dual::new(r[i], 0.0))
+            .collect();
+        self.evaluate_at::<_, DERIVATIVE_LANES>(k, Dual::new(t, 0.0), state, &group, &nu_dot, false)
     }
 
-    /// The dual evaluation with the tangent seeded on parameter `j`.
-    fn param_tangent(&self, t: f64, state: &[f64], j: usize) -> Evaluation<Dual<f64>> {
+    /// The dual residual at `nu' = r` with the tangent seeded on state component `j`.
+    fn state_tangent(&self, t: f64, state: &[f64], r: &[f64], j: usize) -> Evaluation<Dual<f64>> {
+        let mut x = lift(&state[..self.layout.dim()]);
+        x[j].eps = 1.0;
+        self.residual(&lift(&self.k), t, &x, r)
+    }
+
+    /// The dual residual at `nu' = r` with the tangent seeded on parameter `j`.
+    fn param_tangent(&self, t: f64, state: &[f64], r: &[f64], j: usize) -> Evaluation<Dual<f64>> {
         let mut p = lift(&self.params);
         p[j].eps = 1.0;
         let k = self.constants_of(&p);
-        let group = vec![Dual::default(); self.layout.group_coordinates.len()];
-        self.evaluate(&k, Dual::new(t, 0.0), &lift(&state[..self.layout.dim()]), &group)
+        self.residual(&k, t, &lift(&state[..self.layout.dim()]), r)
     }
 
     fn state_columns(&self, t: f64, state: &[f64], lu: &[f64], piv: &[usize], r: &[f64], jac: &mut [f64]) {
         let dim = self.layout.dim();
         for j in 0..dim {
-            let d = self.state_tangent(t, state, j);
-            self.column(&d, lu, piv, r, &mut jac[j..], dim);
+            let d = self.state_tangent(t, state, r, j);
+            self.column(&d, lu, piv, &mut jac[j..], dim);
         }
     }
 
@@ -510,8 +593,8 @@ impl<P: Pieces> Model for Structured<P> {
         let (lu, piv) = self.solve(t, state, &mut r);
         let np = self.params.len();
         for j in 0..np {
-            let d = self.param_tangent(t, state, j);
-            self.column(&d, &lu, &piv, &r, &mut out[j..], np);
+            let d = self.param_tangent(t, state, &r, j);
+            self.column(&d, &lu, &piv, &mut out[j..], np);
         }
     }
 
@@ -523,8 +606,8 @@ impl<P: Pieces> Model for Structured<P> {
         }
         let mut scratch = vec![0.0; dim];
         let (lu, piv) = self.solve(t, state, &mut scratch);
-        let d = self.param_tangent(t, state, index);
-        self.column(&d, &lu, &piv, rhs, out, 1);
+        let d = self.param_tangent(t, state, rhs, index);
+        self.column(&d, &lu, &piv, out, 1);
     }
 
     fn rhs_jacobian_param(
@@ -542,8 +625,8 @@ impl<P: Pieces> Model for Structured<P> {
             dfdp[..self.layout.dim()].fill(f64::NAN);
             return;
         }
-        let d = self.param_tangent(t, state, index);
-        self.column(&d, &lu, &piv, rhs, dfdp, 1);
+        let d = self.param_tangent(t, state, rhs, index);
+        self.column(&d, &lu, &piv, dfdp, 1);
     }
 
     fn energy(&self, state: &[f64]) -> f64 {

@@ -185,6 +185,9 @@ pub struct NewChainArgs {
     /// Overwrite FILE if it exists.
     #[arg(long)]
     pub force: bool,
+    /// Drive the joints by a travelling wave A sin(Omega t - j lag) (a serpentine gait).
+    #[arg(long)]
+    pub wave: bool,
 }
 
 #[derive(Args, Debug)]

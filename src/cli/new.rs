@@ -1,4 +1,4 @@
-//! `sleigh new chain --links N [--out FILE] [--force]`: a spec from a template, to edit and run.
+//! `sleigh new chain --links N [--wave] [--out FILE] [--force]`: a spec from a template, to edit and run.
 //!
 //! The template is [`sleigh::chain::chain_spec`]: an N-link sleigh chain whose state is
 //! `(u, w1, ..., wN, delta1, ..., delta(N-1))`. Without `--out` the spec goes to stdout, so that
@@ -8,13 +8,15 @@
 use super::args::{NewArgs, NewTemplate};
 use super::out::{self, note, out};
 use super::{Failure, Outcome};
+use sleigh::chain::Drive;
 use sleigh::output_file::OutputFile;
 use std::io::Write;
 
 pub fn run(a: NewArgs) -> Outcome {
     match a.template {
         NewTemplate::Chain(c) => {
-            let text = sleigh::chain::chain_spec(c.links).map_err(Failure::Input)?;
+            let drive = if c.wave { Drive::Wave } else { Drive::Joints };
+            let text = sleigh::chain::chain_spec_driven(c.links, drive).map_err(Failure::Input)?;
             match c.out {
                 None => out!("{text}"),
                 Some(path) => {
