@@ -98,6 +98,49 @@ impl Scalar for f64 {
     }
 }
 
+/// The elementary functions of a first-order scalar with a value `re` and a method
+/// `chain(value, slope)` that scales every tangent by `slope`: the chain rule, written once for
+/// [`Dual`] and [`Lanes`].
+macro_rules! chain_rules {
+    () => {
+        #[inline(always)]
+        fn powf(self, e: f64) -> Self {
+            self.chain(self.re.powf(e), T::from_f64(e) * self.re.powf(e - 1.0))
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            let r = self.re.sqrt();
+            self.chain(r, T::from_f64(0.5) / r)
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            self.chain(self.re.abs(), T::from_f64(sign(self.re.value())))
+        }
+        #[inline(always)]
+        fn sin(self) -> Self {
+            self.chain(self.re.sin(), self.re.cos())
+        }
+        #[inline(always)]
+        fn cos(self) -> Self {
+            self.chain(self.re.cos(), -self.re.sin())
+        }
+        #[inline(always)]
+        fn tan(self) -> Self {
+            let t = self.re.tan();
+            self.chain(t, T::from_f64(1.0) + t * t)
+        }
+        #[inline(always)]
+        fn exp(self) -> Self {
+            let e = self.re.exp();
+            self.chain(e, e)
+        }
+        #[inline(always)]
+        fn ln(self) -> Self {
+            self.chain(self.re.ln(), T::from_f64(1.0) / self.re)
+        }
+    };
+}
+
 /// The derivative of `|v|`, taken as 0 at 0.
 #[inline(always)]
 fn sign(v: f64) -> f64 {
@@ -183,41 +226,7 @@ impl<T: Scalar> Scalar for Dual<T> {
     fn value(self) -> f64 {
         self.re.value()
     }
-    #[inline(always)]
-    fn powf(self, e: f64) -> Self {
-        self.chain(self.re.powf(e), T::from_f64(e) * self.re.powf(e - 1.0))
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        let r = self.re.sqrt();
-        self.chain(r, T::from_f64(0.5) / r)
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        self.chain(self.re.abs(), T::from_f64(sign(self.re.value())))
-    }
-    #[inline(always)]
-    fn sin(self) -> Self {
-        self.chain(self.re.sin(), self.re.cos())
-    }
-    #[inline(always)]
-    fn cos(self) -> Self {
-        self.chain(self.re.cos(), -self.re.sin())
-    }
-    #[inline(always)]
-    fn tan(self) -> Self {
-        let t = self.re.tan();
-        self.chain(t, T::from_f64(1.0) + t * t)
-    }
-    #[inline(always)]
-    fn exp(self) -> Self {
-        let e = self.re.exp();
-        self.chain(e, e)
-    }
-    #[inline(always)]
-    fn ln(self) -> Self {
-        self.chain(self.re.ln(), T::from_f64(1.0) / self.re)
-    }
+    chain_rules!();
     #[inline(always)]
     fn is_zero(self) -> bool {
         self.re.is_zero() && self.eps.is_zero()
@@ -294,6 +303,8 @@ impl<T: Scalar, const W: usize> Sub for Lanes<T, W> {
 
 impl<T: Scalar, const W: usize> Mul for Lanes<T, W> {
     type Output = Self;
+    // The product rule adds inside a product.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
         let (a, b) = (self.re, o.re);
@@ -306,6 +317,8 @@ impl<T: Scalar, const W: usize> Mul for Lanes<T, W> {
 
 impl<T: Scalar, const W: usize> Div for Lanes<T, W> {
     type Output = Self;
+    // The quotient rule subtracts and multiplies inside a quotient.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     #[inline(always)]
     fn div(self, o: Self) -> Self {
         let q = self.re / o.re;
@@ -338,41 +351,7 @@ impl<T: Scalar, const W: usize> Scalar for Lanes<T, W> {
     fn value(self) -> f64 {
         self.re.value()
     }
-    #[inline(always)]
-    fn powf(self, e: f64) -> Self {
-        self.chain(self.re.powf(e), T::from_f64(e) * self.re.powf(e - 1.0))
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        let r = self.re.sqrt();
-        self.chain(r, T::from_f64(0.5) / r)
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        self.chain(self.re.abs(), T::from_f64(sign(self.re.value())))
-    }
-    #[inline(always)]
-    fn sin(self) -> Self {
-        self.chain(self.re.sin(), self.re.cos())
-    }
-    #[inline(always)]
-    fn cos(self) -> Self {
-        self.chain(self.re.cos(), -self.re.sin())
-    }
-    #[inline(always)]
-    fn tan(self) -> Self {
-        let t = self.re.tan();
-        self.chain(t, T::from_f64(1.0) + t * t)
-    }
-    #[inline(always)]
-    fn exp(self) -> Self {
-        let e = self.re.exp();
-        self.chain(e, e)
-    }
-    #[inline(always)]
-    fn ln(self) -> Self {
-        self.chain(self.re.ln(), T::from_f64(1.0) / self.re)
-    }
+    chain_rules!();
     #[inline(always)]
     fn is_zero(self) -> bool {
         self.re.is_zero() && self.d.iter().all(|x| x.is_zero())
