@@ -98,11 +98,15 @@ impl Scalar for f64 {
     }
 }
 
-/// The elementary functions of a first-order scalar with a value `re` and a method
+/// The value and the elementary functions of a first-order scalar with a value `re` and a method
 /// `chain(value, slope)` that scales every tangent by `slope`: the chain rule, written once for
 /// [`Dual`] and [`Lanes`].
 macro_rules! chain_rules {
     () => {
+        #[inline(always)]
+        fn value(self) -> f64 {
+            self.re.value()
+        }
         #[inline(always)]
         fn powf(self, e: f64) -> Self {
             self.chain(self.re.powf(e), T::from_f64(e) * self.re.powf(e - 1.0))
@@ -221,10 +225,6 @@ impl<T: Scalar> Scalar for Dual<T> {
     #[inline(always)]
     fn from_f64(x: f64) -> Self {
         Dual::new(T::from_f64(x), T::default())
-    }
-    #[inline(always)]
-    fn value(self) -> f64 {
-        self.re.value()
     }
     chain_rules!();
     #[inline(always)]
@@ -346,10 +346,6 @@ impl<T: Scalar, const W: usize> Scalar for Lanes<T, W> {
     #[inline(always)]
     fn from_f64(x: f64) -> Self {
         Lanes::constant(T::from_f64(x))
-    }
-    #[inline(always)]
-    fn value(self) -> f64 {
-        self.re.value()
     }
     chain_rules!();
     #[inline(always)]
