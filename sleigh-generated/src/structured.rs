@@ -43,8 +43,8 @@
 //! The columns of `S` and `JS` are the tangents of [`Lanes`] evaluations, a few columns per
 //! evaluation of a piece, so that every value and every sine and cosine of a piece is computed
 //! once per group of columns; `N` sums only the structural nonzeros of each row of `JS` (a
-//! chain body's pose depends only on the joints before it). BENCHMARKS.md ("Structured models")
-//! has what this costs.
+//! chain body's pose depends only on the joints before it). The work arrays are still
+//! allocated on every call. BENCHMARKS.md ("Structured models") has what this costs.
 
 use crate::assemble::{self, ForceParts};
 use crate::linalg::lu_solve_mapped;
