@@ -6,7 +6,7 @@
 
 use sleigh_analysis::periodic::{
     BifurcationCurve, GaitObservables, Orbit, OrbitBranch, OrbitError, OrbitOptions, OrbitSpecialPoint, OrbitSummary,
-    SummaryOptions, summarize, summarize_branch,
+    SummaryOptions, summarize, summarize_branch_with_spare,
 };
 use sleigh_generated::Model;
 
@@ -150,14 +150,16 @@ impl ContinueOrbitReport {
     }
 
     /// The gait observables of every point of `branch` (the branch this report was built from,
-    /// computed with the settings `orbit`).
+    /// computed with the settings `orbit`); half of them on `spare`, a copy of `model` with the
+    /// same parameters, in a second thread, when it is given (the same numbers either way).
     pub fn observe<M: Model + ?Sized>(
         &mut self,
         model: &mut M,
+        spare: Option<&mut M>,
         branch: &OrbitBranch,
         orbit: &OrbitOptions,
     ) -> Result<(), OrbitError> {
-        let summaries = summarize_branch(model, branch, orbit, &SummaryOptions::default())?;
+        let summaries = summarize_branch_with_spare(model, spare, branch, orbit, &SummaryOptions::default())?;
         for (p, s) in self.points.iter_mut().zip(summaries) {
             p.observables = Some(s.observables);
         }

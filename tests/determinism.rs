@@ -104,3 +104,56 @@ fn compiled_and_spec_path_print_the_same_json() {
         first_difference(&compiled, &path)
     );
 }
+
+/// The same bytes with one thread and with two: the second thread traces the other direction,
+/// locates half of the special points and summarizes half of the points, each a function of
+/// its own start, so nothing may depend on which thread computed it.
+fn identical_on_one_and_two_threads(args: &[&str]) -> Vec<u8> {
+    let with = |threads: &str| sleigh(&[args, &["--threads", threads]].concat());
+    let (one, two) = (with("1"), with("2"));
+    assert!(
+        one == two,
+        "sleigh {} differs on 1 and 2 threads: {}",
+        args.join(" "),
+        first_difference(&one, &two)
+    );
+    one
+}
+
+#[test]
+fn orbit_continuations_are_the_same_on_one_and_two_threads() {
+    let guess = "23.0852,20.3774,2.6547,1.8896";
+    let branch = identical_on_one_and_two_threads(&[
+        "continue-orbit",
+        "two_link_sleigh",
+        "--guess",
+        guess,
+        "--param",
+        "Omega",
+        "--range",
+        "17:27",
+        "--json",
+    ]);
+    // Both directions and located points are in it: the folds on either side of the start.
+    let text = String::from_utf8_lossy(&branch);
+    assert!(text.matches("\"LP\"").count() >= 2, "{text}");
+    let curve = identical_on_one_and_two_threads(&[
+        "continue-bifurcation",
+        "two_link_sleigh",
+        "--guess",
+        guess,
+        "--param",
+        "Omega",
+        "--range",
+        "17:27",
+        "--param2",
+        "A",
+        "--range2",
+        "0.5:1.5",
+        "--type",
+        "LP",
+        "--json",
+    ]);
+    let text = String::from_utf8_lossy(&curve);
+    assert!(text.matches("\"EP\"").count() == 2, "both ends of the curve: {text}");
+}

@@ -427,6 +427,10 @@ pub struct ContinueOrbitArgs {
     /// No progress line on stderr (drawn only when stderr is a terminal).
     #[arg(long, short = 'q')]
     pub quiet: bool,
+    /// Threads: 1 computes on one; 2 or more (0: all cores) traces the two directions, locates
+    /// the special points and computes the summaries on two. The results are the same.
+    #[arg(long, default_value_t = 0, value_parser = whole_number, allow_negative_numbers = true)]
+    pub threads: usize,
 }
 
 #[derive(Args, Debug)]
@@ -469,6 +473,10 @@ pub struct ContinueBifurcationArgs {
     /// No progress line on stderr (drawn only when stderr is a terminal).
     #[arg(long, short = 'q')]
     pub quiet: bool,
+    /// Threads: 1 computes on one; 2 or more (0: all cores) traces the two directions of the
+    /// branch and of the curve and locates the special points on two. The results are the same.
+    #[arg(long, default_value_t = 0, value_parser = whole_number, allow_negative_numbers = true)]
+    pub threads: usize,
 }
 
 #[derive(Args, Debug)]

@@ -9,11 +9,11 @@ use serde_json::{Value, json};
 use sleigh::continued::{self, Front};
 use sleigh::forcing::{self, ForcingError};
 use sleigh::report::{ContinueBifurcationReport, ContinueOrbitReport, OrbitReport};
-use sleigh::{overrides, progress, source};
-use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from};
+use sleigh::{overrides, progress, source, sweep};
+use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from, continue_bifurcation_from_with_spare};
 use sleigh_analysis::periodic::{
-    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit, find_orbit,
-    find_orbit_multiple,
+    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit_with_spare,
+    find_orbit, find_orbit_multiple,
 };
 use sleigh_generated::{Model, ModelInfo};
 
@@ -29,6 +29,21 @@ fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
     let params = overrides::apply_set(loaded.model.info(), loaded.model.params(), set).map_err(Failure::Input)?;
     loaded.model.set_params(&params);
     Ok(loaded.model)
+}
+
+/// A second copy of the model (same parameters) for a second thread, when `threads` (0: all
+/// cores) allows one.
+fn spare(model: &str, set: &str, threads: usize) -> Result<Option<Box<dyn Model>>, Failure> {
+    let threads = if threads == 0 {
+        sweep::default_threads()
+    } else {
+        threads
+    };
+    if threads >= 2 {
+        prepare(model, set).map(Some)
+    } else {
+        Ok(None)
+    }
 }
 
 fn orbit_options(
@@ -195,9 +210,10 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
         .with_orbit(orbit)
         .with_range(range.0, range.1);
     options.continuation.max_points = a.max_points;
+    let mut spare = spare(&a.model.model, &a.model.set, a.threads)?;
     let branch = progress::observed("continue-orbit", a.quiet, |observer| {
         options.continuation.observer = observer;
-        continue_orbit(&mut *model, &guess, &a.param, &options)
+        continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.param, &options)
     })
     .map_err(failure)?;
     let mut r = ContinueOrbitReport::new(&branch);
@@ -225,7 +241,8 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
         }
         return Ok(());
     }
-    r.observe(&mut *model, &branch, &options.orbit).map_err(failure)?;
+    r.observe(&mut *model, spare.as_deref_mut(), &branch, &options.orbit)
+        .map_err(failure)?;
     let mut v = continue_report(model.info(), &r, weight);
     v["param"] = json!(a.param);
     v["state_names"] = json!(model.info().state_names);
@@ -279,11 +296,13 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         .with_orbit(orbit)
         .with_ranges(curve_range, range2);
     curve_options.continuation.max_points = a.max_points;
+    let mut spare = spare(&a.model.model, &a.model.set, a.threads)?;
     // One progress line for both runs: the branch, then the curve from its special point.
     let (start, curve) = progress::observed("continue-bifurcation", a.quiet, |observer| {
         options.continuation.observer = observer.clone();
         curve_options.continuation.observer = observer;
-        let branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+        let branch = continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.param, &options)
+            .map_err(failure)?;
         let found = branch.special(wanted).count();
         let Some(start) = branch.special(wanted).nth(a.special - 1) else {
             return Err(Failure::Numerical(format!(
@@ -297,8 +316,13 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
                 curve_range.0, curve_range.1, a.kind, a.param, start.param
             )));
         }
-        let curve =
-            continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options).map_err(failure)?;
+        let curve = match spare.as_deref_mut() {
+            Some(spare) => {
+                continue_bifurcation_from_with_spare(&mut *model, spare, &branch, start, &a.param2, &curve_options)
+            }
+            None => continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options),
+        }
+        .map_err(failure)?;
         Ok((start.clone(), curve))
     })?;
     let r = ContinueBifurcationReport::new(&curve);

@@ -33,6 +33,81 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
     y0: &[f64],
     options: &ContinuationOptions,
 ) -> Result<Branch, ContinuationError> {
+    trace(problem, y0, options, sides_in_turn)
+}
+
+/// [`continue_branch`] with the two sides traced at the same time, the backward one on
+/// `spare` (the same problem on its own copy of the model) in a second thread; `spare` first
+/// takes over the start's state ([`ContinuationProblem::adopt`]). Each side is a function of
+/// the start alone, so the branch is the one [`continue_branch`] gives, bit for bit; what the
+/// backward side recorded in its problem (stability records, evaluation counts) stays in
+/// `spare`. A one-sided run does not use `spare`.
+pub fn continue_branch_parallel<P: ContinuationProblem + Send>(
+    problem: &mut P,
+    spare: &mut P,
+    y0: &[f64],
+    options: &ContinuationOptions,
+) -> Result<Branch, ContinuationError> {
+    trace(problem, y0, options, |problem, start, sides, options, bounds, p| {
+        if sides.len() < 2 {
+            return sides_in_turn(problem, start, sides, options, bounds, p);
+        }
+        spare.adopt(problem);
+        let (forward, backward) = std::thread::scope(|scope| {
+            let backward = scope.spawn(|| run_side(spare, start.reversed(), options, bounds, p));
+            let forward = run_side(problem, start.clone(), options, bounds, p);
+            (
+                forward,
+                backward.join().unwrap_or_else(|e| std::panic::resume_unwind(e)),
+            )
+        });
+        // As in turn: a closed loop makes the backward side redundant.
+        let closed = forward.reason == EndReason::ClosedLoop;
+        (Some(forward), (!closed).then_some(backward))
+    })
+}
+
+/// The forward and the backward side of a run (`None`: not run).
+type Sides = (Option<SideResult>, Option<SideResult>);
+
+/// The sides of `sides` one after the other on `problem` (a closed loop ends the run).
+fn sides_in_turn<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    start: &PointState,
+    sides: &[Direction],
+    options: &ContinuationOptions,
+    bounds: &[Bound],
+    p: usize,
+) -> Sides {
+    let mut forward = None;
+    let mut backward = None;
+    for &side in sides {
+        let init = if side == Direction::Forward {
+            start.clone()
+        } else {
+            start.reversed()
+        };
+        let result = run_side(problem, init, options, bounds, p);
+        let closed = result.reason == EndReason::ClosedLoop;
+        if side == Direction::Forward {
+            forward = Some(result);
+        } else {
+            backward = Some(result);
+        }
+        if closed {
+            break;
+        }
+    }
+    (forward, backward)
+}
+
+/// The run of [`continue_branch`] with its sides traced by `run_sides`.
+fn trace<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    y0: &[f64],
+    options: &ContinuationOptions,
+    run_sides: impl FnOnce(&mut P, &PointState, &[Direction], &ContinuationOptions, &[Bound], usize) -> Sides,
+) -> Result<Branch, ContinuationError> {
     let invalid = |message: String| ContinuationError::InvalidInput { message };
     options.validate().map_err(invalid)?;
     let m1 = problem.dim();
@@ -74,25 +149,7 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
         Direction::Backward => &[Direction::Backward],
         Direction::Both => &[Direction::Forward, Direction::Backward],
     };
-    let mut forward = None;
-    let mut backward = None;
-    for &side in sides {
-        let init = if side == Direction::Forward {
-            start.clone()
-        } else {
-            start.reversed()
-        };
-        let result = run_side(problem, init, options, &bounds, p);
-        let closed = result.reason == EndReason::ClosedLoop;
-        if side == Direction::Forward {
-            forward = Some(result);
-        } else {
-            backward = Some(result);
-        }
-        if closed {
-            break;
-        }
-    }
+    let (forward, backward) = run_sides(problem, &start, sides, options, &bounds, p);
 
     let mut points = Vec::new();
     let mut special_points = Vec::new();

@@ -81,7 +81,7 @@ pub mod step;
 pub mod tangent;
 
 pub use branch::{Branch, BranchEnd, BranchPoint, EndReason, SpecialKind, SpecialPoint};
-pub use driver::continue_branch;
+pub use driver::{continue_branch, continue_branch_parallel};
 pub use error::ContinuationError;
 pub use fold::{FoldBorders, FoldTest, fold_borders, fold_test};
 pub use hooks::{ProblemLocation, TestLevel};

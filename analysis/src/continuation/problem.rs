@@ -139,6 +139,16 @@ pub trait ContinuationProblem {
     fn accept(&mut self, _y: &[f64]) -> Result<(), ProblemError> {
         Ok(())
     }
+
+    /// Take over from `other`, the same problem after the start of a run, what a side begins
+    /// with (bordering vectors kept from the start), so that this copy can trace the other
+    /// side in parallel ([`continue_branch_parallel`](crate::continuation::continue_branch_parallel)).
+    /// Nothing by default: most problems carry nothing from point to point.
+    fn adopt(&mut self, _other: &Self)
+    where
+        Self: Sized,
+    {
+    }
 }
 
 impl<P: ContinuationProblem + ?Sized> ContinuationProblem for &mut P {

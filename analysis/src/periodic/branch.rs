@@ -43,7 +43,9 @@ use super::locate::{locate_extended, locate_neimark_sacker, locate_on_arclength}
 use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
 use super::shooting::find_orbit;
-use crate::continuation::{BranchEnd, ContinuationOptions, SpecialKind, continue_branch};
+use crate::continuation::{
+    BranchEnd, BranchPoint, ContinuationOptions, SpecialKind, continue_branch, continue_branch_parallel,
+};
 use crate::integrate::Tolerances;
 use crate::newton::NewtonOptions;
 use crate::parameter::parameter_index;
@@ -250,14 +252,7 @@ pub fn continue_orbit<M: Model + ?Sized>(
     param: &str,
     options: &OrbitContinuationOptions,
 ) -> Result<OrbitBranch, OrbitError> {
-    let k = parameter_index(&*model, param)?;
-    let saved = model.params().to_vec();
-    let result = run(model, guess, k, options);
-    model.set_params(&saved);
-    result.map(|mut b| {
-        b.param_name = param.into();
-        b
-    })
+    continue_orbit_with_spare(model, None, guess, param, options)
 }
 
 /// The continuation from an orbit start `state0` known to lie on the branch at the model's
@@ -270,7 +265,38 @@ pub fn continue_orbit_from<M: Model + ?Sized>(
 ) -> Result<OrbitBranch, OrbitError> {
     let k = parameter_index(&*model, param)?;
     let saved = model.params().to_vec();
-    let result = follow(model, state0, k, options);
+    let result = follow(model, None, state0, k, options);
+    model.set_params(&saved);
+    result.map(|mut b| {
+        b.param_name = param.into();
+        b
+    })
+}
+
+/// [`continue_orbit`], on two threads when `spare` is given: `spare` is a copy of `model`
+/// with the same parameters, on which the backward side of the branch is traced while `model`
+/// traces the forward one ([`continue_branch_parallel`]), and on which half of the special
+/// points are located. Each side and each location is a function of its start alone, so the
+/// branch is the same bit for bit with or without `spare`; only the wall time differs.
+/// `model` and `spare` are left with their parameters as they were on entry.
+pub fn continue_orbit_with_spare<M: Model + ?Sized>(
+    model: &mut M,
+    spare: Option<&mut M>,
+    guess: &[f64],
+    param: &str,
+    options: &OrbitContinuationOptions,
+) -> Result<OrbitBranch, OrbitError> {
+    let k = parameter_index(&*model, param)?;
+    let saved = model.params().to_vec();
+    let result = match spare {
+        Some(spare) => {
+            let saved_spare = spare.params().to_vec();
+            let r = run(model, Some(&mut *spare), guess, k, options);
+            spare.set_params(&saved_spare);
+            r
+        }
+        None => run(model, None, guess, k, options),
+    };
     model.set_params(&saved);
     result.map(|mut b| {
         b.param_name = param.into();
@@ -280,6 +306,7 @@ pub fn continue_orbit_from<M: Model + ?Sized>(
 
 fn run<M: Model + ?Sized>(
     model: &mut M,
+    spare: Option<&mut M>,
     guess: &[f64],
     k: usize,
     options: &OrbitContinuationOptions,
@@ -295,11 +322,12 @@ fn run<M: Model + ?Sized>(
         )));
     }
     let orbit = find_orbit(&*model, guess, &options.orbit)?;
-    follow(model, &orbit.state0, k, options)
+    follow(model, spare, &orbit.state0, k, options)
 }
 
 fn follow<M: Model + ?Sized>(
     model: &mut M,
+    spare: Option<&mut M>,
     state0: &[f64],
     k: usize,
     options: &OrbitContinuationOptions,
@@ -314,16 +342,28 @@ fn follow<M: Model + ?Sized>(
         f64::INFINITY
     };
     let margin = c.max_step + 0.1 * width;
-    let mut problem = OrbitProblem::new(model, k, &options.orbit)?
-        .with_window(c.param_min - margin, c.param_max + margin)
-        .with_engine_tests(false);
-    problem.set_tolerances(options.point_tolerances());
+    let problem_of = |model| -> Result<OrbitProblem<'_, M>, OrbitError> {
+        let mut problem = OrbitProblem::new(model, k, &options.orbit)?
+            .with_window(c.param_min - margin, c.param_max + margin)
+            .with_engine_tests(false);
+        problem.set_tolerances(options.point_tolerances());
+        Ok(problem)
+    };
+    let mut problem = problem_of(model)?;
+    let mut second = spare.map(problem_of).transpose()?;
     let mut y0 = state0.to_vec();
     y0.push(p0);
     let mut copts = options.continuation.clone();
     copts.detect_folds = false;
     copts.refine_folds = false;
-    let branch = continue_branch(&mut problem, &y0, &copts)?;
+    let branch = match &mut second {
+        Some(second) => {
+            let branch = continue_branch_parallel(&mut problem, second, &y0, &copts)?;
+            problem.absorb_records(second);
+            branch
+        }
+        None => continue_branch(&mut problem, &y0, &copts)?,
+    };
 
     let mut points = Vec::with_capacity(branch.points.len());
     for bp in &branch.points {
@@ -364,7 +404,7 @@ fn follow<M: Model + ?Sized>(
     }
     // Sign changes of the multiplier tests between consecutive points, located at the
     // tolerances of the special points.
-    problem.set_tolerances(options.orbit.integration.tol);
+    let mut jobs = Vec::new();
     for (i, pair) in branch.points.windows(2).enumerate() {
         let (a, b) = (&pair[0], &pair[1]);
         let psi_a = test_values(&points[i].multipliers);
@@ -380,80 +420,61 @@ fn follow<M: Model + ?Sized>(
                 ("PD", _) => OrbitSpecialKind::PD,
                 _ => OrbitSpecialKind::NS,
             };
-            if kind == OrbitSpecialKind::BP {
-                // The engine's determinant test may have found this branch point already, but
-                // with the continuation's loose corrector (a few iterations, the parameter off
-                // by up to the step): it is located again here on psi_LP, like the folds' and
-                // flips' fallback, with the tight location corrector.
-                let (lo, hi) = (a.arclength.min(b.arclength), a.arclength.max(b.arclength));
-                specials.retain(|s| !(s.kind == OrbitSpecialKind::BP && s.arclength >= lo && s.arclength <= hi));
-            }
-            let (ya, ta, yb, tb) = (&a.y, &a.tangent, &b.y, &b.tangent);
-            let (pa, pb) = (psi_a[which], psi_b[which]);
-            let attempt = match kind {
-                OrbitSpecialKind::LP | OrbitSpecialKind::PD => {
-                    let ext = if kind == OrbitSpecialKind::LP {
-                        ExtendedKind::LP
-                    } else {
-                        ExtendedKind::PD
-                    };
-                    Some(locate_extended(&mut problem, ya, ta, yb, tb, pa, pb, ext))
-                }
-                // Only a complex pair can be an NS point (the test also vanishes at neutral
-                // saddles, real multipliers with product 1).
-                OrbitSpecialKind::NS
-                    if is_neimark_sacker(&points[i].multipliers, 0.0)
-                        || is_neimark_sacker(&points[i + 1].multipliers, 0.0) =>
-                {
-                    Some(locate_neimark_sacker(&mut problem, ya, ta, yb, tb, pa, pb))
-                }
-                _ => None,
-            };
-            let (located, failure) = match attempt {
-                Some(Ok(l)) => (Some(l), None),
-                Some(Err(e)) => (None, Some(e.to_string())),
-                None => (None, None),
-            };
-            let located = match located {
-                Some(l) => l,
-                None => {
-                    let mut l = locate_on_arclength(
-                        &mut problem,
-                        &a.y,
-                        &a.tangent,
-                        &b.y,
-                        psi_a[which],
-                        psi_b[which],
-                        which,
-                        c.location_tol,
-                        c.max_location_evaluations,
-                        &options.location_corrector,
-                    );
-                    if let Some(f) = failure {
-                        l.note = format!("{} (extended system: {f})", l.note);
-                    }
-                    l
-                }
-            };
-            let fl = problem.floquet_at(&located.y).ok();
-            let multipliers = fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default();
-            if kind == OrbitSpecialKind::NS && !is_neimark_sacker(&multipliers, options.ns_rel_im) {
-                // A neutral saddle: two real multipliers with product 1, no bifurcation.
-                continue;
-            }
-            specials.push(OrbitSpecialPoint {
+            jobs.push(Crossing {
+                step: i,
+                which,
                 kind,
-                param: located.y[n],
-                state0: located.y[..n].to_vec(),
-                stable: fl.as_ref().is_some_and(|f| f.stable),
-                multipliers,
-                arclength: a.arclength + located.fraction * (b.arclength - a.arclength),
-                test_value: located.test_value,
-                located: located.converged,
-                polish_shift: located.last_param_step,
-                note: Some(located.note),
+                psi: (psi_a[which], psi_b[which]),
             });
         }
+    }
+    let context = Context {
+        steps: &branch.points,
+        points: &points,
+        options,
+    };
+    problem.set_tolerances(options.orbit.integration.tol);
+    let located: Vec<Option<OrbitSpecialPoint>> = match &mut second {
+        Some(second) => {
+            second.set_tolerances(options.orbit.integration.tol);
+            // Every other crossing on the second thread: each location starts from its own
+            // step, so which problem computes it does not change it.
+            let (mine, theirs): (Vec<_>, Vec<_>) = jobs.iter().enumerate().partition(|(j, _)| j % 2 == 0);
+            let (mut mine, mut theirs) = std::thread::scope(|scope| {
+                let context = &context;
+                let other = scope.spawn(move || {
+                    let found: Vec<_> = theirs.iter().map(|(_, job)| context.locate(second, job)).collect();
+                    found
+                });
+                let found: Vec<_> = mine.iter().map(|(_, job)| context.locate(&mut problem, job)).collect();
+                (
+                    found.into_iter(),
+                    other
+                        .join()
+                        .unwrap_or_else(|e| std::panic::resume_unwind(e))
+                        .into_iter(),
+                )
+            });
+            (0..jobs.len())
+                .map(|j| if j % 2 == 0 { mine.next() } else { theirs.next() }.flatten())
+                .collect()
+        }
+        None => jobs.iter().map(|job| context.locate(&mut problem, job)).collect(),
+    };
+    for (job, found) in jobs.iter().zip(located) {
+        if job.kind == OrbitSpecialKind::BP {
+            // The engine's determinant test may have found this branch point already, but
+            // with the continuation's loose corrector (a few iterations, the parameter off
+            // by up to the step): it is located again here on psi_LP, like the folds' and
+            // flips' fallback, with the tight location corrector.
+            let (a, b) = (&branch.points[job.step], &branch.points[job.step + 1]);
+            let (lo, hi) = (a.arclength.min(b.arclength), a.arclength.max(b.arclength));
+            specials.retain(|s| !(s.kind == OrbitSpecialKind::BP && s.arclength >= lo && s.arclength <= hi));
+        }
+        specials.extend(found);
+    }
+    if let Some(second) = &mut second {
+        problem.absorb_records(second);
     }
     specials.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
     Ok(OrbitBranch {
@@ -466,6 +487,101 @@ fn follow<M: Model + ?Sized>(
         start_index: branch.start_index,
         map_evaluations: problem.evaluations,
     })
+}
+
+/// A sign change of the multiplier test `which` between the points `step` and `step + 1`.
+struct Crossing {
+    step: usize,
+    which: usize,
+    kind: OrbitSpecialKind,
+    /// The test's values at the two points.
+    psi: (f64, f64),
+}
+
+/// What every location reads: the engine's points and the orbit points made from them.
+struct Context<'b> {
+    steps: &'b [BranchPoint],
+    points: &'b [OrbitBranchPoint],
+    options: &'b OrbitContinuationOptions,
+}
+
+impl Context<'_> {
+    /// The special point of `job`, located on `problem` (`None`: a neutral saddle, no
+    /// bifurcation).
+    fn locate<M: Model + ?Sized>(
+        &self,
+        problem: &mut OrbitProblem<'_, M>,
+        job: &Crossing,
+    ) -> Option<OrbitSpecialPoint> {
+        let (options, c) = (self.options, &self.options.continuation);
+        let n = problem.model().dim();
+        let (a, b) = (&self.steps[job.step], &self.steps[job.step + 1]);
+        let (kind, which, (pa, pb)) = (job.kind, job.which, job.psi);
+        let (ya, ta, yb, tb) = (&a.y, &a.tangent, &b.y, &b.tangent);
+        let attempt = match kind {
+            OrbitSpecialKind::LP | OrbitSpecialKind::PD => {
+                let ext = if kind == OrbitSpecialKind::LP {
+                    ExtendedKind::LP
+                } else {
+                    ExtendedKind::PD
+                };
+                Some(locate_extended(problem, ya, ta, yb, tb, pa, pb, ext))
+            }
+            // Only a complex pair can be an NS point (the test also vanishes at neutral
+            // saddles, real multipliers with product 1).
+            OrbitSpecialKind::NS
+                if is_neimark_sacker(&self.points[job.step].multipliers, 0.0)
+                    || is_neimark_sacker(&self.points[job.step + 1].multipliers, 0.0) =>
+            {
+                Some(locate_neimark_sacker(problem, ya, ta, yb, tb, pa, pb))
+            }
+            _ => None,
+        };
+        let (located, failure) = match attempt {
+            Some(Ok(l)) => (Some(l), None),
+            Some(Err(e)) => (None, Some(e.to_string())),
+            None => (None, None),
+        };
+        let located = match located {
+            Some(l) => l,
+            None => {
+                let mut l = locate_on_arclength(
+                    problem,
+                    &a.y,
+                    &a.tangent,
+                    &b.y,
+                    pa,
+                    pb,
+                    which,
+                    c.location_tol,
+                    c.max_location_evaluations,
+                    &options.location_corrector,
+                );
+                if let Some(f) = failure {
+                    l.note = format!("{} (extended system: {f})", l.note);
+                }
+                l
+            }
+        };
+        let fl = problem.floquet_at(&located.y).ok();
+        let multipliers = fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default();
+        if kind == OrbitSpecialKind::NS && !is_neimark_sacker(&multipliers, options.ns_rel_im) {
+            // A neutral saddle: two real multipliers with product 1, no bifurcation.
+            return None;
+        }
+        Some(OrbitSpecialPoint {
+            kind,
+            param: located.y[n],
+            state0: located.y[..n].to_vec(),
+            stable: fl.as_ref().is_some_and(|f| f.stable),
+            multipliers,
+            arclength: a.arclength + located.fraction * (b.arclength - a.arclength),
+            test_value: located.test_value,
+            located: located.converged,
+            polish_shift: located.last_param_step,
+            note: Some(located.note),
+        })
+    }
 }
 
 /// The Floquet analysis recorded for `y` during the run (or a fresh one).

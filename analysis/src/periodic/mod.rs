@@ -113,10 +113,12 @@ pub use average::settled_mean;
 pub use bifurcation::{OrbitSpecialKind, test_values};
 pub use branch::{
     OrbitBranch, OrbitBranchPoint, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit, continue_orbit_from,
+    continue_orbit_with_spare,
 };
 pub use codim2::{
     BifurcationCurve, CurveKind, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, CurveStart,
-    continue_bifurcation, continue_bifurcation_from,
+    continue_bifurcation, continue_bifurcation_from, continue_bifurcation_from_with_spare,
+    continue_bifurcation_with_spare,
 };
 pub use error::OrbitError;
 pub use extended::{ExtendedKind, refine_special};
@@ -131,5 +133,7 @@ pub use path::{Path, reconstruct_path};
 pub use problem::OrbitProblem;
 pub use shooting::{Orbit, find_orbit, find_orbit_with};
 pub use stroboscopic::{MapEval, Stroboscopic};
-pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize, summarize_branch};
+pub use summary::{
+    Gait, OrbitSummary, SummaryOptions, orbit_path, summarize, summarize_branch, summarize_branch_with_spare,
+};
 pub use switching::{DoubledStart, continue_period_doubled, switch_at_flip};

@@ -113,6 +113,13 @@ impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
         &self.records
     }
 
+    /// Take over the Floquet records and the evaluation count of `other` (the same problem on
+    /// a copy of the model, which traced one side or located some points in parallel).
+    pub fn absorb_records(&mut self, other: &mut Self) {
+        self.records.append(&mut other.records);
+        self.evaluations += std::mem::take(&mut other.evaluations);
+    }
+
     /// Evaluate the map with other integration tolerances from now on (the cached
     /// evaluation, made with the old ones, is dropped).
     pub fn set_tolerances(&mut self, tol: Tolerances) {

@@ -24,7 +24,7 @@
 //! No name means anything by itself: a state called `w1` is the heading rate only if the roles
 //! say so (in a three-link sleigh `w1` is a joint rate).
 
-use super::branch::OrbitBranch;
+use super::branch::{OrbitBranch, OrbitBranchPoint};
 use super::error::OrbitError;
 use super::observables::{GaitObservables, gait_observables};
 use super::options::OrbitOptions;
@@ -178,19 +178,46 @@ pub fn summarize_branch<M: Model + ?Sized>(
     orbit: &OrbitOptions,
     options: &SummaryOptions,
 ) -> Result<Vec<OrbitSummary>, OrbitError> {
+    summarize_branch_with_spare(model, None, branch, orbit, options)
+}
+
+/// [`summarize_branch`], on two threads when `spare` (a copy of `model` with the same
+/// parameters) is given: the second half of the points is summarized on it. Every summary is a
+/// function of its point alone, so the result does not depend on the split; `spare` too is
+/// left with its parameters as they were on entry.
+pub fn summarize_branch_with_spare<M: Model + ?Sized>(
+    model: &mut M,
+    spare: Option<&mut M>,
+    branch: &OrbitBranch,
+    orbit: &OrbitOptions,
+    options: &SummaryOptions,
+) -> Result<Vec<OrbitSummary>, OrbitError> {
     let map = Stroboscopic::new(&*model, &orbit.clone().with_periods(branch.periods))?;
-    let saved = model.params().to_vec();
-    let result = branch
-        .points
-        .iter()
-        .map(|p| {
-            model.set_param(branch.param_index, p.param);
-            let period = map.return_time(&*model)?;
-            summarize_state(&*model, &p.state0, map.t0(), period, options)
-        })
-        .collect();
-    model.set_params(&saved);
-    result
+    let summarize_points = |model: &mut M, points: &[OrbitBranchPoint]| -> Result<Vec<OrbitSummary>, OrbitError> {
+        let saved = model.params().to_vec();
+        let result = points
+            .iter()
+            .map(|p| {
+                model.set_param(branch.param_index, p.param);
+                let period = map.return_time(&*model)?;
+                summarize_state(&*model, &p.state0, map.t0(), period, options)
+            })
+            .collect();
+        model.set_params(&saved);
+        result
+    };
+    let Some(spare) = spare else {
+        return summarize_points(model, &branch.points);
+    };
+    let (first, second) = branch.points.split_at(branch.points.len() / 2);
+    let (first, second) = std::thread::scope(|scope| {
+        let other = scope.spawn(|| summarize_points(spare, second));
+        let mine = summarize_points(model, first);
+        (mine, other.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+    });
+    let mut all = first?;
+    all.extend(second?);
+    Ok(all)
 }
 
 /// The summary of the orbit through `state0` at the section time `t0` with return time

@@ -6,7 +6,7 @@ use super::curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint
 use super::kind::{CurveKind, CurveSpecialKind};
 use super::problem::CurveProblem;
 use crate::continuation::options::evaluation_window;
-use crate::continuation::{Branch, SpecialKind, Stability, continue_branch};
+use crate::continuation::{Branch, SpecialKind, Stability, continue_branch, continue_branch_parallel};
 use crate::parameter::parameter_index;
 use crate::periodic::branch::{OrbitBranch, OrbitSpecialPoint};
 use crate::periodic::error::OrbitError;
@@ -30,6 +30,20 @@ pub fn continue_bifurcation_from<M: Model + ?Sized>(
     continue_bifurcation(model, &CurveStart::at(branch, special)?, param2, options)
 }
 
+/// [`continue_bifurcation_from`] with the two directions of the curve traced in parallel, the
+/// second on `spare`, a copy of `model` with the same parameters (see
+/// [`continue_bifurcation_with_spare`]).
+pub fn continue_bifurcation_from_with_spare<M: Model + ?Sized>(
+    model: &mut M,
+    spare: &mut M,
+    branch: &OrbitBranch,
+    special: &OrbitSpecialPoint,
+    param2: &str,
+    options: &CurveOptions,
+) -> Result<BifurcationCurve, OrbitError> {
+    continue_bifurcation_with_spare(model, Some(spare), &CurveStart::at(branch, special)?, param2, options)
+}
+
 /// Follow the codimension-one point `start` as a curve in (`start.param`, `param2`), from the
 /// model's current `param2`.
 ///
@@ -40,13 +54,47 @@ pub fn continue_bifurcation<M: Model + ?Sized>(
     param2: &str,
     options: &CurveOptions,
 ) -> Result<BifurcationCurve, OrbitError> {
+    continue_bifurcation_with_spare(model, None, start, param2, options)
+}
+
+/// [`continue_bifurcation`], with the two directions of the curve traced at the same time
+/// when `spare` is given: the second on `spare`, a copy of `model` with the same parameters,
+/// in a second thread ([`continue_branch_parallel`]). The curve is the same bit for bit; only
+/// the wall time differs. `spare` is left with its parameters as they were on entry.
+pub fn continue_bifurcation_with_spare<M: Model + ?Sized>(
+    model: &mut M,
+    spare: Option<&mut M>,
+    start: &CurveStart,
+    param2: &str,
+    options: &CurveOptions,
+) -> Result<BifurcationCurve, OrbitError> {
     let p = parameter_index(&*model, &start.param)?;
     let q = parameter_index(&*model, param2)?;
     if p == q {
         return Err(OrbitError::invalid("the two parameters of a curve must differ"));
     }
     let saved = model.params().to_vec();
-    let result = run_curve(model, &start.state0, start.value, start.kind, p, q, options);
+    let spare = spare.map(|s| {
+        let saved = s.params().to_vec();
+        (s, saved)
+    });
+    let result = match spare {
+        Some((s, saved_spare)) => {
+            let r = run_curve(
+                model,
+                Some(&mut *s),
+                &start.state0,
+                start.value,
+                start.kind,
+                p,
+                q,
+                options,
+            );
+            s.set_params(&saved_spare);
+            r
+        }
+        None => run_curve(model, None, &start.state0, start.value, start.kind, p, q, options),
+    };
     model.set_params(&saved);
     result.map(|mut c| {
         c.param_name = start.param.clone();
@@ -55,8 +103,10 @@ pub fn continue_bifurcation<M: Model + ?Sized>(
     })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn run_curve<M: Model + ?Sized>(
     model: &mut M,
+    spare: Option<&mut M>,
     state0: &[f64],
     p0: f64,
     kind: CurveKind,
@@ -88,9 +138,13 @@ fn run_curve<M: Model + ?Sized>(
     let mut y0 = state0.to_vec();
     y0.push(p0);
     y0.push(q0);
-    let mut problem = CurveProblem {
+    let window = [
+        evaluation_window(options.range, copts.max_step),
+        evaluation_window(options.range2, copts.max_step),
+    ];
+    let problem_of = |model| CurveProblem {
         model,
-        strobe,
+        strobe: strobe.clone(),
         kind,
         p,
         q,
@@ -100,10 +154,7 @@ fn run_curve<M: Model + ?Sized>(
             c: vec![0.0; n],
         },
         ns: None,
-        window: [
-            evaluation_window(options.range, copts.max_step),
-            evaluation_window(options.range2, copts.max_step),
-        ],
+        window,
         cache: Vec::new(),
         tests_at: None,
         spread_limit: options.orbit.spread_limit,
@@ -112,6 +163,7 @@ fn run_curve<M: Model + ?Sized>(
         evaluations: 0,
         start_borders: None,
     };
+    let mut problem = problem_of(model);
     // Borders from the eigenvectors of the critical multiplier at the start.
     match kind.extended() {
         Some(extended) => {
@@ -127,7 +179,17 @@ fn run_curve<M: Model + ?Sized>(
         }
     }
     let copts = copts.for_curve(n, options.range, options.range2);
-    let branch = continue_branch(&mut problem, &y0, &copts)?;
+    let branch = match spare {
+        Some(spare) => {
+            spare.set_param(p, p0);
+            let mut second = problem_of(spare);
+            let branch = continue_branch_parallel(&mut problem, &mut second, &y0, &copts)?;
+            problem.defects.append(&mut second.defects);
+            problem.evaluations += second.evaluations;
+            branch
+        }
+        None => continue_branch(&mut problem, &y0, &copts)?,
+    };
     Ok(curve_of(&mut problem, branch))
 }
 

@@ -70,5 +70,8 @@ mod ns;
 mod problem;
 
 pub use curve::{BifurcationCurve, CurveOptions, CurvePoint, CurveSpecialPoint, CurveStart};
-pub use driver::{continue_bifurcation, continue_bifurcation_from};
+pub use driver::{
+    continue_bifurcation, continue_bifurcation_from, continue_bifurcation_from_with_spare,
+    continue_bifurcation_with_spare,
+};
 pub use kind::{CurveKind, CurveSpecialKind};

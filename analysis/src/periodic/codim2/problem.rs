@@ -263,6 +263,13 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
         Ok(())
     }
 
+    fn adopt(&mut self, other: &Self) {
+        // A side begins at the start with the start's own borders (see `accept`).
+        self.borders = other.borders.clone();
+        self.ns = other.ns.clone();
+        self.start_borders = other.start_borders.clone();
+    }
+
     fn test_functions(&mut self, y: &[f64], _tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
         let mults = self.multipliers_at(y).map_err(problem_error)?.0.multipliers;
         let [lp, pd, _] = test_values(&mults);
