@@ -8,8 +8,10 @@
 //! - `orbit`: one buckled orbit by Newton shooting from a guess 1e-3 off (target 2 ms);
 //! - `omega_continuation`: the whole continuation of the buckled family in Omega over [17, 27]
 //!   with its special points located (target 0.05 s);
+//! - `omega_continuation_2_threads`: the same on two threads (the second side and half of the
+//!   special points on a second copy of the model; the same branch, checked);
 //! - `fold_curve`: the fold curve in (Omega, A) from the first fold across Omega in [17, 27]
-//!   (target 0.4 s);
+//!   (target 0.4 s); `fold_curve_2_threads` the same with its two directions on two threads;
 //! - `ns_curve`: the curve in (Omega, A) of a Neimark-Sacker point of the period-2 gait born at
 //!   the flip, A in [0.5, 1.5].
 //!
@@ -33,7 +35,8 @@ use sleigh_analysis::cycle::{
 };
 use sleigh_analysis::periodic::{
     BifurcationCurve, CurveKind, CurveOptions, CurveStart, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind,
-    OrbitSpecialPoint, Stroboscopic, continue_bifurcation, continue_orbit, continue_period_doubled, find_orbit,
+    OrbitSpecialPoint, Stroboscopic, continue_bifurcation, continue_bifurcation_with_spare, continue_orbit,
+    continue_orbit_with_spare, continue_period_doubled, find_orbit,
 };
 use sleigh_analysis::steady::{BranchOptions, SteadySpecialKind, continue_steady};
 use std::hint::black_box;
@@ -102,6 +105,21 @@ fn periodic(c: &mut Criterion) {
         })
     });
 
+    // The same on two threads (the backward side and half of the special points on a second
+    // copy of the model): the same branch, bit for bit.
+    let mut spare = TwoLinkSleigh::default();
+    let two =
+        continue_orbit_with_spare(&mut m, Some(&mut spare), &orbit.state0, "Omega", &copts).expect("Omega branch");
+    assert_eq!(two, branch, "the branch on two threads differs from the one on one");
+    group.bench_function("omega_continuation_2_threads", |b| {
+        b.iter(|| {
+            continue_orbit_with_spare(&mut m, Some(&mut spare), black_box(&orbit.state0), "Omega", &copts)
+                .expect("Omega branch")
+                .points
+                .len()
+        })
+    });
+
     let lp = branch
         .special(OrbitSpecialKind::LP)
         .min_by(|a, b| a.param.total_cmp(&b.param))
@@ -117,6 +135,23 @@ fn periodic(c: &mut Criterion) {
     );
     group.bench_function("fold_curve", |b| {
         b.iter(|| in_omega_and_a(&mut m, &lp, CurveKind::LP, &curve_options).points.len())
+    });
+    let lp_start = CurveStart {
+        kind: CurveKind::LP,
+        param: "Omega".into(),
+        value: lp.param,
+        state0: lp.state0.clone(),
+    };
+    let fold_on_two = |m: &mut TwoLinkSleigh, spare: &mut TwoLinkSleigh| {
+        continue_bifurcation_with_spare(m, Some(spare), &lp_start, "A", &curve_options).expect("a curve in (Omega, A)")
+    };
+    assert_eq!(
+        fold_on_two(&mut m, &mut spare),
+        curve,
+        "the fold curve on two threads differs"
+    );
+    group.bench_function("fold_curve_2_threads", |b| {
+        b.iter(|| fold_on_two(&mut m, &mut spare).points.len())
     });
 
     // The period-2 gait born at the flip, and the curve of its NS point near Omega = 26.5057.

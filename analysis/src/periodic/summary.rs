@@ -182,7 +182,7 @@ pub fn summarize_branch<M: Model + ?Sized>(
 }
 
 /// [`summarize_branch`], on two threads when `spare` (a copy of `model` with the same
-/// parameters) is given: the second half of the points is summarized on it. Every summary is a
+/// parameters) is given: every other point is summarized on it. Every summary is a
 /// function of its point alone, so the result does not depend on the split; `spare` too is
 /// left with its parameters as they were on entry.
 pub fn summarize_branch_with_spare<M: Model + ?Sized>(
@@ -193,31 +193,47 @@ pub fn summarize_branch_with_spare<M: Model + ?Sized>(
     options: &SummaryOptions,
 ) -> Result<Vec<OrbitSummary>, OrbitError> {
     let map = Stroboscopic::new(&*model, &orbit.clone().with_periods(branch.periods))?;
-    let summarize_points = |model: &mut M, points: &[OrbitBranchPoint]| -> Result<Vec<OrbitSummary>, OrbitError> {
+    // The summaries of `points` in order, up to the first failure.
+    let summarize_points = |model: &mut M, points: &[&OrbitBranchPoint]| {
         let saved = model.params().to_vec();
-        let result = points
-            .iter()
-            .map(|p| {
-                model.set_param(branch.param_index, p.param);
-                let period = map.return_time(&*model)?;
-                summarize_state(&*model, &p.state0, map.t0(), period, options)
-            })
-            .collect();
+        let mut out = Vec::with_capacity(points.len());
+        for p in points {
+            model.set_param(branch.param_index, p.param);
+            let summary = map
+                .return_time(&*model)
+                .and_then(|period| summarize_state(&*model, &p.state0, map.t0(), period, options));
+            let failed = summary.is_err();
+            out.push(summary);
+            if failed {
+                break;
+            }
+        }
         model.set_params(&saved);
-        result
+        out
     };
     let Some(spare) = spare else {
-        return summarize_points(model, &branch.points);
+        return summarize_points(model, &branch.points.iter().collect::<Vec<_>>())
+            .into_iter()
+            .collect();
     };
-    let (first, second) = branch.points.split_at(branch.points.len() / 2);
-    let (first, second) = std::thread::scope(|scope| {
-        let other = scope.spawn(|| summarize_points(spare, second));
-        let mine = summarize_points(model, first);
+    // Every other point on each thread: neighbours cost about the same, halves of a branch
+    // need not.
+    let every_other = |first: usize| branch.points.iter().skip(first).step_by(2).collect::<Vec<_>>();
+    let (even, odd) = (every_other(0), every_other(1));
+    let (even, odd) = std::thread::scope(|scope| {
+        let other = scope.spawn(|| summarize_points(spare, &odd));
+        let mine = summarize_points(model, &even);
         (mine, other.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
     });
-    let mut all = first?;
-    all.extend(second?);
-    Ok(all)
+    // Merged in the order of the points, the first failure is the one a single thread meets:
+    // each thread has every summary before its own first failure.
+    let (mut even, mut odd) = (even.into_iter(), odd.into_iter());
+    (0..branch.points.len())
+        .map(|i| {
+            if i % 2 == 0 { even.next() } else { odd.next() }
+                .unwrap_or_else(|| Err(OrbitError::invalid("internal: a summary is missing")))
+        })
+        .collect()
 }
 
 /// The summary of the orbit through `state0` at the section time `t0` with return time
