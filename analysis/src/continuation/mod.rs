@@ -33,6 +33,8 @@
 //!   labelled LP, BP, EP or with the problem's labels, each with its parameter, state, residual
 //!   and test value, and the reason each side ended (range end, maximum points, step underflow,
 //!   closed loop, failure). Partial results are always kept.
+//! - two threads ([`continue_branch_parallel`]): the backward side on a second copy of the
+//!   problem; each side depends only on the start, so the branch is the same bit for bit.
 //!
 //! # Example: the two folds of `x^3 - x - lambda = 0`
 //!
