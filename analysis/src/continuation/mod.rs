@@ -33,6 +33,8 @@
 //!   labelled LP, BP, EP or with the problem's labels, each with its parameter, state, residual
 //!   and test value, and the reason each side ended (range end, maximum points, step underflow,
 //!   closed loop, failure). Partial results are always kept.
+//! - two threads ([`continue_branch_parallel`]): the backward side on a second copy of the
+//!   problem; each side depends only on the start, so the branch is the same bit for bit.
 //!
 //! # Example: the two folds of `x^3 - x - lambda = 0`
 //!
@@ -81,7 +83,7 @@ pub mod step;
 pub mod tangent;
 
 pub use branch::{Branch, BranchEnd, BranchPoint, EndReason, SpecialKind, SpecialPoint};
-pub use driver::continue_branch;
+pub use driver::{continue_branch, continue_branch_parallel};
 pub use error::ContinuationError;
 pub use fold::{FoldBorders, FoldTest, fold_borders, fold_test};
 pub use hooks::{ProblemLocation, TestLevel};

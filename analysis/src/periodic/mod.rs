@@ -118,10 +118,12 @@ pub use average::settled_mean;
 pub use bifurcation::{OrbitSpecialKind, test_values};
 pub use branch::{
     OrbitBranch, OrbitBranchPoint, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit, continue_orbit_from,
+    continue_orbit_with_spare,
 };
 pub use codim2::{
     BifurcationCurve, CurveKind, CurveOptions, CurvePoint, CurveSpecialKind, CurveSpecialPoint, CurveStart,
-    continue_bifurcation, continue_bifurcation_from,
+    continue_bifurcation, continue_bifurcation_from, continue_bifurcation_from_with_spare,
+    continue_bifurcation_with_spare,
 };
 pub use error::OrbitError;
 pub use extended::{Borders, ExtendedKind, bordered_test, initial_borders, refine_special};
@@ -136,7 +138,10 @@ pub use path::{Path, reconstruct_path};
 pub use problem::OrbitProblem;
 pub use shooting::{Orbit, find_orbit, find_orbit_with};
 pub use stroboscopic::{MapEval, Stroboscopic};
-pub use summary::{Gait, OrbitSummary, SummaryOptions, orbit_path, summarize, summarize_branch, summarize_state};
+pub use summary::{
+    Gait, OrbitSummary, SummaryOptions, orbit_path, summarize, summarize_branch, summarize_branch_with_spare,
+    summarize_state,
+};
 pub use switching::{DoubledStart, continue_period_doubled, switch_at_flip};
 pub use symmetric::{
     AsymmetricPair, HalfMapEval, SYMMETRIC_TOLERANCE, SymmetricProblem, SymmetryBreaking, half_map,

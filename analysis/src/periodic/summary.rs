@@ -24,7 +24,7 @@
 //! No name means anything by itself: a state called `w1` is the heading rate only if the roles
 //! say so (in a three-link sleigh `w1` is a joint rate).
 
-use super::branch::OrbitBranch;
+use super::branch::{OrbitBranch, OrbitBranchPoint};
 use super::error::OrbitError;
 use super::observables::{GaitObservables, gait_observables};
 use super::options::OrbitOptions;
@@ -178,19 +178,62 @@ pub fn summarize_branch<M: Model + ?Sized>(
     orbit: &OrbitOptions,
     options: &SummaryOptions,
 ) -> Result<Vec<OrbitSummary>, OrbitError> {
+    summarize_branch_with_spare(model, None, branch, orbit, options)
+}
+
+/// [`summarize_branch`], on two threads when `spare` (a copy of `model` with the same
+/// parameters) is given: every other point is summarized on it. Every summary is a
+/// function of its point alone, so the result does not depend on the split; `spare` too is
+/// left with its parameters as they were on entry.
+pub fn summarize_branch_with_spare<M: Model + ?Sized>(
+    model: &mut M,
+    spare: Option<&mut M>,
+    branch: &OrbitBranch,
+    orbit: &OrbitOptions,
+    options: &SummaryOptions,
+) -> Result<Vec<OrbitSummary>, OrbitError> {
     let map = Stroboscopic::new(&*model, &orbit.clone().with_periods(branch.periods))?;
-    let saved = model.params().to_vec();
-    let result = branch
-        .points
-        .iter()
-        .map(|p| {
+    // The summaries of `points` in order, up to the first failure.
+    let summarize_points = |model: &mut M, points: &[&OrbitBranchPoint]| {
+        let saved = model.params().to_vec();
+        let mut out = Vec::with_capacity(points.len());
+        for p in points {
             model.set_param(branch.param_index, p.param);
-            let period = map.return_time(&*model)?;
-            summarize_state(&*model, &p.state0, map.t0(), period, options)
+            let summary = map
+                .return_time(&*model)
+                .and_then(|period| summarize_state(&*model, &p.state0, map.t0(), period, options));
+            let failed = summary.is_err();
+            out.push(summary);
+            if failed {
+                break;
+            }
+        }
+        model.set_params(&saved);
+        out
+    };
+    let Some(spare) = spare else {
+        return summarize_points(model, &branch.points.iter().collect::<Vec<_>>())
+            .into_iter()
+            .collect();
+    };
+    // Every other point on each thread: neighbours cost about the same, halves of a branch
+    // need not.
+    let every_other = |first: usize| branch.points.iter().skip(first).step_by(2).collect::<Vec<_>>();
+    let (even, odd) = (every_other(0), every_other(1));
+    let (even, odd) = std::thread::scope(|scope| {
+        let other = scope.spawn(|| summarize_points(spare, &odd));
+        let mine = summarize_points(model, &even);
+        (mine, other.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+    });
+    // Merged in the order of the points, the first failure is the one a single thread meets:
+    // each thread has every summary before its own first failure.
+    let (mut even, mut odd) = (even.into_iter(), odd.into_iter());
+    (0..branch.points.len())
+        .map(|i| {
+            if i % 2 == 0 { even.next() } else { odd.next() }
+                .unwrap_or_else(|| Err(OrbitError::invalid("internal: a summary is missing")))
         })
-        .collect();
-    model.set_params(&saved);
-    result
+        .collect()
 }
 
 /// The summary of the orbit through `state0` at the section time `t0` with return time
