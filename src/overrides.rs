@@ -69,6 +69,28 @@ pub fn parse_state(info: &ModelInfo, text: &str, flag: &str) -> Result<Vec<f64>,
         .collect()
 }
 
+/// Group coordinates, comma-separated in the model's group order; all zero when not given.
+pub fn parse_group(info: &ModelInfo, text: Option<&str>, flag: &str) -> Result<Vec<f64>, String> {
+    let Some(text) = text else {
+        return Ok(vec![0.0; info.group_names.len()]);
+    };
+    let items: Vec<&str> = text.split(',').collect();
+    if items.len() != info.group_names.len() {
+        return Err(format!(
+            "{flag}: {} values given, but model `{}` has {} group coordinates ({})",
+            items.len(),
+            info.name,
+            info.group_names.len(),
+            info.group_names.join(", ")
+        ));
+    }
+    items
+        .iter()
+        .zip(&info.group_names)
+        .map(|(v, name)| number(v, &format!("{flag} component `{name}`")))
+        .collect()
+}
+
 /// A finite number.
 pub fn parse_number(text: &str, flag: &str) -> Result<f64, String> {
     number(text, flag)

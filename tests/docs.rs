@@ -491,7 +491,21 @@ fn json_runs() -> BTreeMap<&'static str, Vec<Vec<&'static str>>> {
         ),
         (
             "orbit",
-            vec![vec!["orbit", "duffing", "--set", "A=0.05", "--guess", "0,0", "--json"]],
+            vec![
+                vec!["orbit", "duffing", "--set", "A=0.05", "--guess", "0,0", "--json"],
+                // A constraint force and the friction check.
+                vec![
+                    "orbit",
+                    "two_link_sleigh",
+                    "--guess",
+                    "15.15,0.133,-0.34,-0.022",
+                    "--friction",
+                    "0.5",
+                    "--normal-load",
+                    "1",
+                    "--json",
+                ],
+            ],
         ),
         (
             "continue-orbit",

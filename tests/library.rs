@@ -18,6 +18,9 @@ use sleigh_generated::Model;
 
 const TOL: f64 = 1e-12;
 const CASES: usize = 400;
+/// The constraint forces against the oracle's multipliers, relative to the terms of the force
+/// balance they come from (issue 15 asks for 1e-10).
+const LAMBDA_TOL: f64 = 1e-10;
 
 /// The spec in library/, or in models/ for the library systems that are also compiled (the
 /// turntable ball, the shipped model with affine constraints).
@@ -109,6 +112,7 @@ struct Agreement {
     rhs: f64,
     energy: f64,
     power: f64,
+    constraint_forces: f64,
 }
 
 /// A random admissible state, group and time, and the oracle there, whose own consistency is
@@ -153,7 +157,7 @@ fn compare(name: &str, sys: &dyn Unreduced, ranges: &Ranges) -> Agreement {
     for case in 0..CASES {
         let p = sample_params(&model, ranges, &mut rng);
         model.set_params(&p.values);
-        let (xi, _, t, o) = sample_case(name, sys, ranges, &p, &mut rng);
+        let (xi, group, t, o) = sample_case(name, sys, ranges, &p, &mut rng);
         let mut rhs = vec![0.0; xi.len()];
         model.rhs(t, &xi, &mut rhs);
         let d_rhs = rhs.iter().zip(&o.rates).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / o.rates_scale;
@@ -174,6 +178,26 @@ fn compare(name: &str, sys: &dyn Unreduced, ranges: &Ranges) -> Agreement {
             o.energy,
             o.power
         );
+        let mut lambda = vec![f64::NAN; o.lambda.len()];
+        model.constraint_forces(t, &xi, &group, &mut lambda);
+        assert_eq!(
+            model.info().constraint_names.len(),
+            o.lambda.len(),
+            "{name}: one multiplier per constraint"
+        );
+        let d_lambda = lambda
+            .iter()
+            .zip(&o.lambda)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+            / o.lambda_scale.max(f64::MIN_POSITIVE);
+        assert!(
+            d_lambda <= LAMBDA_TOL,
+            "{name} case {case} at xi = {xi:?}, t = {t}, params = {:?}: constraint forces {lambda:?}, \
+             oracle {:?} (relative {d_lambda:e})",
+            p.values,
+            o.lambda
+        );
+        worst.constraint_forces = worst.constraint_forces.max(d_lambda);
         worst.rhs = worst.rhs.max(d_rhs);
         worst.energy = worst.energy.max(d_energy);
         worst.power = worst.power.max(d_power);
@@ -2392,4 +2416,141 @@ fn sleigh_rotor_oracle_is_the_papers_equations() {
 #[test]
 fn sleigh_rotor_matches_lagrange() {
     compare("sleigh_rotor", &SleighRotor, &ROTOR_RANGES);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The shipped sleighs (models/): the classic Chaplygin sleigh and the two-link sleigh, whose
+// constraint forces are checked here with everything else (issue 15).
+
+struct Chaplygin;
+
+impl Unreduced for Chaplygin {
+    fn coordinates(&self) -> usize {
+        3
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let mut m = zeros(9);
+        add_sleigh(&mut m, 3, p["m"], p["I"], p["a"], q[2]);
+        m
+    }
+    fn constraints(&self, _p: &P, q: &[D]) -> Vec<Vec<D>> {
+        vec![row(3, &[(0, -q[2].sin()), (1, q[2].cos())])]
+    }
+    fn force(&self, p: &P, _t: f64, q: &[f64], qd: &[f64]) -> Vec<f64> {
+        // R = c/2 (u^2 + theta'^2), u the speed along the heading.
+        let (s, co) = q[2].sin_cos();
+        let u = co * qd[0] + s * qd[1];
+        vec![-p["c"] * u * co, -p["c"] * u * s, -p["c"] * qd[2]]
+    }
+    fn kinematics(&self, _p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        sleigh_kinematics(3, q[2])
+    }
+    fn configuration(&self, _p: &P, _shape: &[f64], group: &[f64]) -> Vec<f64> {
+        group.to_vec()
+    }
+}
+
+#[test]
+fn chaplygin_sleigh_matches_lagrange() {
+    let ranges = Ranges {
+        params: &[("m", 0.5, 2.0), ("I", 0.02, 0.5), ("a", 0.1, 1.0), ("c", 0.0, 0.2)],
+        state: &[(-2.0, 2.0), (-2.0, 2.0)],
+        group: &[(-2.0, 2.0), (-2.0, 2.0), (-3.2, 3.2)],
+    };
+    compare("chaplygin_sleigh", &Chaplygin, &ranges);
+}
+
+/// The two-link sleigh of models/two_link_sleigh.toml from its two bodies: q = (x, y, theta,
+/// delta) with (x, y) the knife edge at the tail's rear end, links of half-lengths eps and
+/// 1 - eps (their masses), inertias gamma m (16 l^2 + r^2).
+struct TwoLink;
+
+impl Unreduced for TwoLink {
+    fn coordinates(&self) -> usize {
+        4
+    }
+    fn mass(&self, p: &P, q: &[D]) -> Vec<D> {
+        let (eps, gamma, r) = (p["eps"], p["gamma"], p["r"]);
+        let (m1, m2) = (eps, 1.0 - eps);
+        let (th, head) = (q[2], q[2] + q[3]);
+        let mut m = zeros(16);
+        add_sleigh(&mut m, 4, m1, gamma * m1 * (16.0 * eps * eps + r * r), eps, th);
+        let centre = [
+            row(
+                4,
+                &[
+                    (0, c(1.0)),
+                    (2, -2.0 * eps * th.sin() - m2 * head.sin()),
+                    (3, -m2 * head.sin()),
+                ],
+            ),
+            row(
+                4,
+                &[
+                    (1, c(1.0)),
+                    (2, 2.0 * eps * th.cos() + m2 * head.cos()),
+                    (3, m2 * head.cos()),
+                ],
+            ),
+        ];
+        add_body(&mut m, c(m2), &centre);
+        let inertia = gamma * m2 * (16.0 * m2 * m2 + r * r);
+        add_body(&mut m, c(inertia), &[row(4, &[(2, c(1.0)), (3, c(1.0))])]);
+        m
+    }
+    fn potential(&self, p: &P, q: &[D]) -> D {
+        0.5 * p["alpha"] * p["alpha"] * q[3] * q[3]
+    }
+    fn constraints(&self, _p: &P, q: &[D]) -> Vec<Vec<D>> {
+        vec![row(4, &[(0, -q[2].sin()), (1, q[2].cos())])]
+    }
+    fn force(&self, p: &P, t: f64, q: &[f64], qd: &[f64]) -> Vec<f64> {
+        let (s, co) = q[2].sin_cos();
+        let u = co * qd[0] + s * qd[1];
+        let cc = p["c"];
+        vec![
+            -cc * u * co,
+            -cc * u * s,
+            -cc * qd[2],
+            p["A"] * (p["Omega"] * t).sin() - cc * qd[3],
+        ]
+    }
+    fn kinematics(&self, _p: &P, _t: D, q: &[D]) -> Vec<Vec<D>> {
+        sleigh_kinematics(4, q[2])
+    }
+    fn configuration(&self, _p: &P, shape: &[f64], group: &[f64]) -> Vec<f64> {
+        group.iter().chain(shape).copied().collect()
+    }
+    fn shape(&self, q: &[D]) -> Vec<D> {
+        vec![q[3]]
+    }
+}
+
+const TWO_LINK_RANGES: Ranges = Ranges {
+    params: &[
+        ("eps", 0.1, 0.5),
+        ("gamma", 0.05, 0.15),
+        ("r", 0.5, 1.5),
+        ("alpha", 1.0, 5.0),
+        ("c", 0.0, 0.1),
+        ("A", 0.0, 2.0),
+        ("Omega", 1.0, 25.0),
+    ],
+    state: &[(-2.0, 2.0), (-2.0, 2.0), (-2.0, 2.0), (-1.5, 1.5)],
+    group: &[(-2.0, 2.0), (-2.0, 2.0), (-3.2, 3.2)],
+};
+
+#[test]
+fn two_link_sleigh_matches_lagrange() {
+    compare("two_link_sleigh", &TwoLink, &TWO_LINK_RANGES);
+}
+
+/// The study's form has other coordinates (the tail's centre, absolute angles) and another row
+/// of W for the same constraint (`-sin x1' + cos y1' - eps theta1'` is the knife edge's lateral
+/// speed again), so its equations and its multiplier are those of the body form: the oracle of
+/// the body form checks it, at group values that mean other positions, which the reduced
+/// quantities do not see.
+#[test]
+fn two_link_sleigh_study_matches_lagrange() {
+    compare("two_link_sleigh_study", &TwoLink, &TWO_LINK_RANGES);
 }

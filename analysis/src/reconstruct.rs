@@ -165,4 +165,8 @@ impl<M: Model> Model for Reconstructed<M> {
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         self.inner.outputs(&state[..self.inner.dim()], group, out)
     }
+
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.inner.constraint_forces(t, &state[..self.inner.dim()], group, out)
+    }
 }

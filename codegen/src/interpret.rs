@@ -129,6 +129,9 @@ impl Model for Interpreted {
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         self.model().outputs(state, group, out)
     }
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.model().constraint_forces(t, state, group, out)
+    }
 }
 
 /// The interpreter of an expanded [`Program`].
@@ -505,5 +508,43 @@ impl Model for Expanded {
 
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         run(&self.program.outputs, &self.inputs(0.0, state, group), &mut [out]);
+    }
+
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let (m, k, dim) = (
+            self.program.constraint_count,
+            self.program.velocity_indices.len(),
+            self.program.dim,
+        );
+        if m == 0 {
+            return;
+        }
+        let (mut metric, mut rates) = (vec![0.0; m * m], vec![0.0; m * k]);
+        let [mut cc, mut cd, mut ca, mut ct] = [0, 1, 2, 3].map(|_| vec![0.0; m]);
+        run(
+            &self.program.constraints,
+            &self.inputs(t, state, group),
+            &mut [&mut metric, &mut rates, &mut cc, &mut cd, &mut ca, &mut ct],
+        );
+        let mut rhs = vec![0.0; dim];
+        self.rhs(t, state, &mut rhs);
+        let mut piv = vec![0; m];
+        let parts = ForceParts {
+            conservative: &cc,
+            dissipative: &cd,
+            applied: &ca,
+            time: &ct,
+        };
+        let velocity = &self.program.velocity_indices;
+        assemble::constraint_forces(
+            velocity,
+            self.parts,
+            &mut metric,
+            &mut piv,
+            &rates,
+            parts,
+            &rhs,
+            &mut out[..m],
+        );
     }
 }

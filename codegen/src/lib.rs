@@ -100,6 +100,7 @@ pub(crate) fn model_info(spec: &Spec, velocity_indices: Vec<usize>) -> ModelInfo
             .map(|(i, _)| spec.coordinates[*i].name.clone())
             .collect(),
         output_names: spec.outputs.iter().map(|o| o.name.clone()).collect(),
+        constraint_names: spec.constraints.iter().map(|c| c.name.clone()).collect(),
         forcing_frequency: spec.forcing_frequency.as_ref().map(|p| p.name.clone()),
         locomotion: Locomotion {
             heading_rate: roles.heading_rate.as_ref().map(|n| n.name.clone()),

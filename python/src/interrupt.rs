@@ -116,6 +116,9 @@ impl<M: Model + ?Sized> Model for Interruptible<'_, M> {
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         self.inner.outputs(state, group, out)
     }
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.inner.constraint_forces(t, state, group, out)
+    }
 }
 
 /// Runs `job` without the GIL on a worker thread, handing it the stop flag its

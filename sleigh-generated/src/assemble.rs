@@ -139,6 +139,34 @@ pub fn drift_power(c0: f64, c: &[f64], rhs: &[f64]) -> f64 {
     c.iter().zip(rhs).fold(c0, |p, (ci, ri)| p + ci * ri)
 }
 
+/// The multipliers of the constraints at the accelerations `rhs` of the right-hand side:
+/// `lambda = (W W^T)^-1 (W M S nu' + W (bias + dR/dq_dot - Q))`, from `metric = W W^T`
+/// (m x m, factored in place), `rates = W M S` (m x k, `k = velocity.len()`) and the four parts
+/// `f` of the rest (m each), chosen by `parts` as the forces are (see
+/// `codegen::mechanics::multipliers` for the mathematics).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn constraint_forces(
+    velocity: &[usize],
+    parts: Parts,
+    metric: &mut [f64],
+    piv: &mut [usize],
+    rates: &[f64],
+    f: ForceParts,
+    rhs: &[f64],
+    out: &mut [f64],
+) {
+    let (m, k) = (piv.len(), velocity.len());
+    for (i, o) in out[..m].iter_mut().enumerate() {
+        *o = velocity
+            .iter()
+            .enumerate()
+            .fold(total(parts, f, i), |acc, (a, &v)| acc + rates[i * k + a] * rhs[v]);
+    }
+    lu_factor(metric, m, piv);
+    lu_solve_mapped(metric, m, piv, out, 1, |a| a);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

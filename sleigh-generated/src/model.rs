@@ -75,6 +75,9 @@ pub struct ModelInfo {
     pub group_names: Vec<String>,
     /// Observables computed by [`Model::outputs`].
     pub output_names: Vec<String>,
+    /// The constraints whose multipliers [`Model::constraint_forces`] computes, in spec order;
+    /// empty for a model without them.
+    pub constraint_names: Vec<String>,
     /// The parameter that is the frequency `Omega` of the periodic forcing (period
     /// `2 pi / Omega`), when the spec declares one (`[model] forcing_frequency`).
     pub forcing_frequency: Option<String>,
@@ -228,6 +231,18 @@ pub trait Model: Send + Sync {
 
     /// The observables of the spec's `[outputs]` table at `(xi, group)`.
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]);
+
+    /// The multiplier `lambda` of each constraint of [`ModelInfo::constraint_names`] at
+    /// `(t, xi, group)` (with the current [`Parts`]): the Lagrange-d'Alembert equations are
+    /// `M q'' = F + W^T lambda` with `W` the constraint rows exactly as the spec writes them, so
+    /// the sign and the scale of each multiplier are those of its row. A row written in the
+    /// body's frame (the sleigh's knife edge) gives a multiplier independent of the group
+    /// coordinates; one written in the world's frame (the rolling disk's `x_dot = R cos(phi)
+    /// theta_dot`) a multiplier that turns with the heading. A model without constraints has
+    /// none, and this default writes nothing.
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let _ = (t, state, group, out);
+    }
 }
 
 impl<M: Model + ?Sized> Model for Box<M> {
@@ -304,5 +319,8 @@ impl<M: Model + ?Sized> Model for Box<M> {
     }
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         (**self).outputs(state, group, out)
+    }
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        (**self).constraint_forces(t, state, group, out)
     }
 }

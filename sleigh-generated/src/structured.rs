@@ -66,6 +66,8 @@ pub enum Piece {
     Forces,
     /// The spec's `[outputs]`.
     Outputs,
+    /// `W(q)`, the rows of the constraints (constraints x n, row-major).
+    Constraints,
 }
 
 /// The sizes and index maps of a structured model.
@@ -81,6 +83,8 @@ pub struct Layout {
     pub bodies: usize,
     /// The number of outputs.
     pub outputs: usize,
+    /// The number of constraints, the rows of `W`.
+    pub constraints: usize,
     /// The number of parameter-only constants.
     pub constants: usize,
     /// The state position of each quasi-velocity.
@@ -113,6 +117,7 @@ impl Layout {
             Piece::Potential | Piece::Rayleigh => 1,
             Piece::Forces => 2 * self.coordinates,
             Piece::Outputs => self.outputs,
+            Piece::Constraints => self.constraints * self.coordinates,
         }
     }
 }
@@ -187,6 +192,34 @@ fn lift<T: Scalar>(v: &[T]) -> Vec<Dual<T>> {
     v.iter().map(|&x| Dual::new(x, T::default())).collect()
 }
 
+/// The inputs `z` as duals with the tangent of column `column` of `s` (n x `kv`) on the `n`
+/// slots from `slots` (0: `q`, n: `q_dot`).
+fn seeded<T: Scalar>(z: &[T], s: &[T], kv: usize, slots: usize, column: usize) -> Vec<Dual<T>> {
+    let mut zd = lift(z);
+    for (i, row) in s.chunks(kv).enumerate() {
+        zd[slots + i].eps = row[column];
+    }
+    zd
+}
+
+/// The inputs `z` as duals with a unit tangent on slot `slot`.
+fn unit<T: Scalar>(z: &[T], slot: usize) -> Vec<Dual<T>> {
+    let mut zd = lift(z);
+    zd[slot].eps = T::from_f64(1.0);
+    zd
+}
+
+/// The kinematics and the bodies' motion at one point: `S` (n x k), `JS` (3B x k), and per row
+/// of the bodies' poses the velocity `u`, the acceleration at `nu' = 0` `c` and the weight
+/// (the mass, or the inertia on an angle row).
+struct Motion<T> {
+    s: Vec<T>,
+    js: Vec<T>,
+    velocities: Vec<T>,
+    accelerations: Vec<T>,
+    weights: Vec<T>,
+}
+
 impl<P: Pieces> Structured<P> {
     /// The model of `pieces` at its parameter defaults, with every force part included.
     pub fn new(pieces: P, info: ModelInfo, layout: Layout) -> Self {
@@ -240,49 +273,32 @@ impl<P: Pieces> Structured<P> {
         z
     }
 
-    /// `N_vv`, the force parts and the energy at `(t, state)` with the group coordinates at
-    /// `group` (the reduced equations do not depend on them; the generator checks this with
-    /// other values than the zeros the model uses).
-    pub fn evaluate<T: Scalar>(&self, k: &[T], t: T, state: &[T], group: &[T]) -> Evaluation<T> {
+    /// `S`, `JS` and the bodies' motion at the piece inputs `z` (see the module docs).
+    fn motion<T: Scalar>(&self, k: &[T], t: T, z: &[T]) -> Motion<T> {
         let l = &self.layout;
-        let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
+        let (n, kv) = (l.coordinates, l.velocities);
         let rows = 3 * l.bodies;
         let pieces = &self.pieces;
-        let z = self.inputs(k, t, state, group);
         let (kd, td) = (lift(k), Dual::new(t, T::default()));
         let one = T::from_f64(1.0);
         // S (n x k), column by column.
         let mut s = vec![T::default(); n * kv];
         for a in 0..kv {
-            let mut zd = lift(&z);
-            zd[2 * n + a].eps = one;
-            let dv = run(pieces, l, Piece::Rates, &kd, td, &zd);
+            let dv = run(pieces, l, Piece::Rates, &kd, td, &unit(z, 2 * n + a));
             for i in 0..n {
                 s[i * kv + a] = dv[i].eps;
             }
         }
-        let seeded = |slots: usize, column: usize| {
-            let mut zd = lift(&z);
-            for i in 0..n {
-                zd[slots + i].eps = s[i * kv + column];
-            }
-            zd
-        };
-        // JS (3B x k) and the projections of the gradients of V and R on S.
+        // JS (3B x k).
         let mut js = vec![T::default(); rows * kv];
-        let mut dv_s = vec![T::default(); kv];
-        let mut dr_s = vec![T::default(); kv];
         for a in 0..kv {
-            let zq = seeded(0, a);
-            let poses = run(pieces, l, Piece::Poses, &kd, td, &zq);
+            let poses = run(pieces, l, Piece::Poses, &kd, td, &seeded(z, &s, kv, 0, a));
             for r in 0..rows {
                 js[r * kv + a] = poses[r].eps;
             }
-            dv_s[a] = run(pieces, l, Piece::Potential, &kd, td, &zq)[0].eps;
-            dr_s[a] = run(pieces, l, Piece::Rayleigh, &kd, td, &seeded(n, a))[0].eps;
         }
         // The drift a = dv/dq v + dv/dt, then u_b and c_b along q(t) = q + v t + a t^2 / 2.
-        let mut zd = lift(&z);
+        let mut zd = lift(z);
         for i in 0..n {
             zd[i].eps = z[n + i];
         }
@@ -298,15 +314,45 @@ impl<P: Pieces> Structured<P> {
             .collect();
         let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
         let poses = run(pieces, l, Piece::Poses, &lift(&kd), th, &zh);
-        let inertias = run(pieces, l, Piece::Inertias, k, t, &z);
-        let weight = |r: usize| {
-            let b = r / 3;
-            if r % 3 == 2 {
-                inertias[2 * b + 1]
-            } else {
-                inertias[2 * b]
-            }
-        };
+        let inertias = run(pieces, l, Piece::Inertias, k, t, z);
+        let weights = (0..rows)
+            .map(|r| inertias[2 * (r / 3) + usize::from(r % 3 == 2)])
+            .collect();
+        Motion {
+            s,
+            js,
+            velocities: poses.iter().map(|p| p.re.eps).collect(),
+            accelerations: poses.iter().map(|p| p.eps.eps).collect(),
+            weights,
+        }
+    }
+
+    /// `N_vv`, the force parts and the energy at `(t, state)` with the group coordinates at
+    /// `group` (the reduced equations do not depend on them; the generator checks this with
+    /// other values than the zeros the model uses).
+    pub fn evaluate<T: Scalar>(&self, k: &[T], t: T, state: &[T], group: &[T]) -> Evaluation<T> {
+        let l = &self.layout;
+        let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
+        let rows = 3 * l.bodies;
+        let pieces = &self.pieces;
+        let z = self.inputs(k, t, state, group);
+        let (kd, td) = (lift(k), Dual::new(t, T::default()));
+        let Motion {
+            s,
+            js,
+            velocities,
+            accelerations,
+            weights,
+        } = self.motion(k, t, &z);
+        let weight = |r: usize| weights[r];
+        // The projections of the gradients of V and R on S.
+        let mut dv_s = vec![T::default(); kv];
+        let mut dr_s = vec![T::default(); kv];
+        for a in 0..kv {
+            let zq = seeded(&z, &s, kv, 0, a);
+            dv_s[a] = run(pieces, l, Piece::Potential, &kd, td, &zq)[0].eps;
+            dr_s[a] = run(pieces, l, Piece::Rayleigh, &kd, td, &seeded(&z, &s, kv, n, a))[0].eps;
+        }
         let mut n_vv = vec![T::default(); kv * kv];
         for a in 0..kv {
             for b in a..kv {
@@ -325,7 +371,7 @@ impl<P: Pieces> Structured<P> {
         for (a, &at) in l.velocity_state.iter().enumerate() {
             let mut bias = T::default();
             for r in 0..rows {
-                bias = bias + weight(r) * js[r * kv + a] * poses[r].eps.eps;
+                bias = bias + weight(r) * js[r * kv + a] * accelerations[r];
             }
             conservative[at] = -bias - dv_s[a];
             dissipative[at] = -dr_s[a];
@@ -349,7 +395,7 @@ impl<P: Pieces> Structured<P> {
         }
         let mut kinetic = T::default();
         for r in 0..rows {
-            let u = poses[r].re.eps;
+            let u = velocities[r];
             kinetic = kinetic + weight(r) * u * u;
         }
         let potential = run(pieces, l, Piece::Potential, k, t, &z)[0];
@@ -437,6 +483,75 @@ impl<P: Pieces> Structured<P> {
             let d = self.state_tangent(t, state, j);
             self.column(&d, lu, piv, r, &mut jac[j..], dim);
         }
+    }
+
+    /// The multipliers at `(t, state)`: `lambda = (W W^T)^-1 W r`, `r` the left side of the
+    /// unreduced Lagrange-d'Alembert equations `M q_ddot + M_dot q_dot - dT/dq + dV/dq +
+    /// dR/dq_dot - Q = W^T lambda` at the accelerations of the right-hand side (see
+    /// `codegen::mechanics::multipliers` for why this is lambda). With the bodies,
+    /// `M q_ddot + M_dot q_dot - dT/dq = sum_b J_b^T W_b (JS_b nu' + c_b)` (the module docs);
+    /// each column of `J_b`, `dV/dq` and `dR/dq_dot` is a dual in one coordinate.
+    fn multipliers(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let l = &self.layout;
+        let (n, kv, m, rows) = (l.coordinates, l.velocities, l.constraints, 3 * l.bodies);
+        if m == 0 {
+            return;
+        }
+        let (k, pieces) = (&self.k, &self.pieces);
+        let z = self.inputs(k, t, &state[..l.dim()], &group[..l.group_coordinates.len()]);
+        let motion = self.motion(k, t, &z);
+        let (kd, td) = (lift(k), Dual::new(t, 0.0));
+        // Per coordinate: the coefficients of nu' (n x k) and the rest of r, by part.
+        let mut inertial = vec![0.0; n * kv];
+        let (mut conservative, mut dissipative) = (vec![0.0; n], vec![0.0; n]);
+        for i in 0..n {
+            let zq = unit(&z, i);
+            let poses = run(pieces, l, Piece::Poses, &kd, td, &zq);
+            for r in 0..rows {
+                let jw = poses[r].eps * motion.weights[r];
+                conservative[i] += jw * motion.accelerations[r];
+                for a in 0..kv {
+                    inertial[i * kv + a] += jw * motion.js[r * kv + a];
+                }
+            }
+            conservative[i] += run(pieces, l, Piece::Potential, &kd, td, &zq)[0].eps;
+            dissipative[i] = run(pieces, l, Piece::Rayleigh, &kd, td, &unit(&z, n + i))[0].eps;
+        }
+        let forces = run(pieces, l, Piece::Forces, k, t, &z);
+        let w = run(pieces, l, Piece::Constraints, k, t, &z);
+        // W v, scaled by `sign`, for v with `cols` columns (n x cols, row-major).
+        let times_w = |v: &[f64], cols: usize, sign: f64| -> Vec<f64> {
+            (0..m * cols)
+                .map(|jc| {
+                    let (j, c) = (jc / cols, jc % cols);
+                    sign * (0..n).map(|i| w[j * n + i] * v[i * cols + c]).sum::<f64>()
+                })
+                .collect()
+        };
+        let w_t: Vec<f64> = (0..n * m).map(|ij| w[(ij % m) * n + ij / m]).collect();
+        let mut metric = times_w(&w_t, m, 1.0);
+        let rates = times_w(&inertial, kv, 1.0);
+        let (c, d) = (times_w(&conservative, 1, 1.0), times_w(&dissipative, 1, 1.0));
+        let (a, f) = (times_w(&forces[..n], 1, -1.0), times_w(&forces[n..], 1, -1.0));
+        let parts = ForceParts {
+            conservative: &c,
+            dissipative: &d,
+            applied: &a,
+            time: &f,
+        };
+        let mut rhs = vec![0.0; l.dim()];
+        self.rhs(t, state, &mut rhs);
+        let mut piv = vec![0; m];
+        assemble::constraint_forces(
+            &l.velocity_state,
+            self.parts,
+            &mut metric,
+            &mut piv,
+            &rates,
+            parts,
+            &rhs,
+            &mut out[..m],
+        );
     }
 
     fn pieces_at(&self, state: &[f64], group: &[f64], piece: Piece) -> Vec<f64> {
@@ -572,5 +687,9 @@ impl<P: Pieces> Model for Structured<P> {
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         let values = self.pieces_at(state, group, Piece::Outputs);
         out[..values.len()].copy_from_slice(&values);
+    }
+
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.multipliers(t, state, group, out)
     }
 }

@@ -126,6 +126,10 @@ pub struct EvalArgs {
     /// Time (for the explicitly time-dependent forces).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub t: f64,
+    /// Group coordinates, comma-separated (default: all zero): where the constraint forces of
+    /// rows written in the world's frame are evaluated.
+    #[arg(long, allow_hyphen_values = true)]
+    pub group: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -400,6 +404,14 @@ pub struct OrbitArgs {
     /// unstable or contracting orbits.
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub segments: usize,
+    /// The friction coefficient mu of the friction check (with --normal-load): a positive
+    /// number or the name of a parameter.
+    #[arg(long, requires = "normal_load")]
+    pub friction: Option<String>,
+    /// The normal load N of the friction check (with --friction): a positive number or the name
+    /// of a parameter.
+    #[arg(long = "normal-load", requires = "friction")]
+    pub normal_load: Option<String>,
 }
 
 #[derive(Args, Debug)]

@@ -49,6 +49,11 @@ pub fn forcing_failure(e: ForcingError) -> Failure {
 
 /// `--weight`: a positive number, or the value of the parameter it names.
 fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
+    positive(model, text, "--weight", "the weight in the cost of transport")
+}
+
+/// The value of `option` (`what`): a positive number, or the value of the parameter it names.
+fn positive(model: &dyn Model, text: &str, option: &str, what: &str) -> Result<f64, Failure> {
     let info = model.info();
     let value = match text.trim().parse::<f64>() {
         Ok(w) => w,
@@ -56,7 +61,7 @@ fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
             Some(k) => model.params()[k],
             None => {
                 return Err(Failure::Input(format!(
-                    "--weight: `{text}` is neither a number nor a parameter of `{}` ({})",
+                    "{option}: `{text}` is neither a number nor a parameter of `{}` ({})",
                     info.name,
                     info.parameter_names.join(", ")
                 )));
@@ -67,9 +72,47 @@ fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
         Ok(value)
     } else {
         Err(Failure::Input(format!(
-            "--weight: {text} = {value}; the weight in the cost of transport must be positive and finite"
+            "{option}: {text} = {value}; {what} must be positive and finite"
         )))
     }
+}
+
+/// `--friction MU --normal-load N`: `(mu, N)`, for a model with constraints.
+fn friction(model: &dyn Model, a: &OrbitArgs) -> Result<Option<(f64, f64)>, Failure> {
+    let (Some(mu), Some(load)) = (&a.friction, &a.normal_load) else {
+        return Ok(None);
+    };
+    let info = model.info();
+    if info.constraint_names.is_empty() {
+        return Err(Failure::Input(format!(
+            "--friction: `{}` has no constraints, so there is no constraint force to check against friction (the structured form computes none either: use a spec with [[constraints]] in the expanded form)",
+            info.name
+        )));
+    }
+    let mu = positive(model, mu, "--friction", "the friction coefficient")?;
+    let load = positive(model, load, "--normal-load", "the normal load")?;
+    Ok(Some((mu, load)))
+}
+
+/// The JSON `friction` object: where `|lambda| > mu N` over the period, per constraint.
+fn friction_report(info: &ModelInfo, o: &GaitObservables, (mu, load): (f64, f64)) -> Value {
+    let limit = mu * load;
+    let phases = o.slip_phases(limit);
+    let by_name = |f: &dyn Fn(&[[f64; 2]]) -> Value| -> serde_json::Map<String, Value> {
+        info.constraint_names
+            .iter()
+            .zip(&phases)
+            .map(|(name, p)| (name.clone(), f(p)))
+            .collect()
+    };
+    json!({
+        "coefficient": mu,
+        "normal_load": load,
+        "limit": limit,
+        "slips": phases.iter().any(|p| !p.is_empty()),
+        "slip_phases": by_name(&|p| pairs(p)),
+        "slip_fraction": by_name(&|p| json!(p.iter().map(|[a, b]| b - a).sum::<f64>())),
+    })
 }
 
 /// The JSON `observables` object.
@@ -79,6 +122,12 @@ fn observables(info: &ModelInfo, o: &GaitObservables, weight: f64) -> Value {
         .iter()
         .zip(&o.output_means)
         .map(|(name, v)| (name.clone(), json!(v)))
+        .collect();
+    let forces: serde_json::Map<String, Value> = info
+        .constraint_names
+        .iter()
+        .zip(&o.constraint_force_max)
+        .map(|(name, p)| (name.clone(), json!({ "max_abs": p.max_abs, "phase": p.phase })))
         .collect();
     json!({
         "mean_speed": o.mean_speed,
@@ -90,6 +139,7 @@ fn observables(info: &ModelInfo, o: &GaitObservables, weight: f64) -> Value {
         "cost_of_transport": o.cost_of_transport(weight),
         "weight": weight,
         "output_means": outputs,
+        "constraint_force_max": forces,
     })
 }
 
@@ -101,6 +151,7 @@ pub fn run(a: OrbitArgs) -> Outcome {
     let model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
     let weight = weight(&*model, &a.weight)?;
+    let friction = friction(&*model, &a)?;
     let options = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let orbit = if a.segments > 1 {
         find_orbit_multiple(&*model, &guess, a.segments, &options)
@@ -130,6 +181,29 @@ pub fn run(a: OrbitArgs) -> Outcome {
             moduli.join(", "),
             r.liouville_defect
         )?;
+        let info = model.info();
+        let limit = friction.map(|(mu, load)| mu * load);
+        let slips = limit.map(|l| r.observables.slip_phases(l));
+        for (j, (name, p)) in info
+            .constraint_names
+            .iter()
+            .zip(&r.observables.constraint_force_max)
+            .enumerate()
+        {
+            let slip = match (&slips, limit) {
+                (Some(s), Some(l)) if s[j].is_empty() => format!("; no slip at mu N = {l}"),
+                (Some(s), Some(l)) => {
+                    let spans: Vec<String> = s[j].iter().map(|[a, b]| format!("{a:.4}..{b:.4}")).collect();
+                    format!("; slips (|lambda| > mu N = {l}) at phases {}", spans.join(", "))
+                }
+                _ => String::new(),
+            };
+            outln!(
+                "  constraint force {name}: max |lambda| = {:.6e} at phase {:.4}{slip}",
+                p.max_abs,
+                p.phase
+            )?;
+        }
         for w in &r.warnings {
             note!("warning: {w}");
         }
@@ -152,6 +226,7 @@ pub fn run(a: OrbitArgs) -> Outcome {
         "residual_history": r.residual_history,
         "turning_rate": r.turning_rate,
         "observables": observables(model.info(), &r.observables, weight),
+        "friction": friction.map(|f| friction_report(model.info(), &r.observables, f)),
         "warnings": r.warnings,
     }))?;
     Ok(())

@@ -24,14 +24,7 @@ pub fn run(a: SimulateArgs) -> Outcome {
         loaded.model.set_parts(Parts::CONSERVATIVE);
     }
     let x0 = overrides::parse_state(loaded.model.info(), &a.state, "--state").map_err(Failure::Input)?;
-    let g0 = match &a.group {
-        Some(text) => text
-            .split(',')
-            .map(|s| overrides::parse_number(s, "--group"))
-            .collect::<Result<_, _>>()
-            .map_err(Failure::Input)?,
-        None => vec![0.0; loaded.model.info().group_names.len()],
-    };
+    let g0 = overrides::parse_group(loaded.model.info(), a.group.as_deref(), "--group").map_err(Failure::Input)?;
     let settings = simulation::Settings {
         t_end: a.t_end,
         samples: a.samples,
@@ -60,9 +53,10 @@ pub fn run(a: SimulateArgs) -> Outcome {
             // file that appears only once the run has succeeded.
             let mut csv = OutputFile::create(path).map_err(|e| out::file_failure(path, e))?;
             let info = model.info();
+            let constraints = &model.inner.info().constraint_names;
             let header = writeln!(
                 csv,
-                "t,{},{}energy",
+                "t,{},{}energy{}",
                 info.state_names.join(","),
                 model
                     .inner
@@ -70,13 +64,16 @@ pub fn run(a: SimulateArgs) -> Outcome {
                     .output_names
                     .iter()
                     .map(|o| format!("{o},"))
-                    .collect::<String>()
+                    .collect::<String>(),
+                constraints.iter().map(|c| format!(",lambda_{c}")).collect::<String>()
             );
             let mut failed = header.err();
             let mut row = vec![0.0; outputs];
+            let mut lambda = vec![0.0; constraints.len()];
             let result = integrator.sample_evenly(&model, 0.0, &start, a.t_end, a.samples, &opts, |t, x| {
                 model.outputs_at(x, &mut row);
-                let written = write_row(&mut csv, t, x, &row, model.energy_at(t, x));
+                model.inner.constraint_forces(t, &x[..n], &x[n..], &mut lambda);
+                let written = write_row(&mut csv, t, x, &row, model.energy_at(t, x), &lambda);
                 failed = written.err();
                 failed.is_none()
             });
@@ -122,12 +119,19 @@ pub fn run(a: SimulateArgs) -> Outcome {
     Ok(())
 }
 
-fn write_row(csv: &mut impl Write, t: f64, x: &[f64], outputs: &[f64], energy: f64) -> std::io::Result<()> {
+fn write_row(
+    csv: &mut impl Write,
+    t: f64,
+    x: &[f64],
+    outputs: &[f64],
+    energy: f64,
+    lambda: &[f64],
+) -> std::io::Result<()> {
     write!(csv, "{t:e}")?;
-    for v in x.iter().chain(outputs) {
+    for v in x.iter().chain(outputs).chain([&energy]).chain(lambda) {
         write!(csv, ",{v:e}")?;
     }
-    writeln!(csv, ",{energy:e}")
+    writeln!(csv)
 }
 
 fn simulate_failure(model: &Reconstructed<Box<dyn sleigh_generated::Model>>, e: IntegrationError) -> Failure {

@@ -251,6 +251,11 @@ pub struct Oracle {
     /// |W q_dot + b|, |S nu' - (q_ddot - S_dot nu - s_dot)|: the oracle's own consistency.
     pub constraint_residual: f64,
     pub kinematic_residual: f64,
+    /// The multipliers in the spec's convention, `M q_ddot + M_dot q_dot - dT/dq + dV/dq = Q +
+    /// W^T lambda`, one per constraint row.
+    pub lambda: Vec<f64>,
+    /// The size of the terms of the force balance that determines them (|M q_ddot|, |h|).
+    pub lambda_scale: f64,
 }
 
 fn seeded(x: &[f64], dx: &[f64]) -> Vec<D> {
@@ -321,6 +326,9 @@ pub fn oracle(sys: &dyn Unreduced, p: &P, t: f64, xi: &[f64], group: &[f64]) -> 
     }
     let solution = solve(a, size, rhs);
     let (qdd, lambda) = solution.split_at(n);
+    let m_qdd: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|j| mass[i * n + j].v * qdd[j]).sum())
+        .collect();
 
     // q_ddot = S nu' + (S_dot nu + s_dot): solve for nu' in the least-squares sense (S has full
     // column rank); the residual says whether the dynamics respect the kinematics.
@@ -378,6 +386,9 @@ pub fn oracle(sys: &dyn Unreduced, p: &P, t: f64, xi: &[f64], group: &[f64]) -> 
             .sum::<f64>(),
         constraint_residual: inf(&residuals),
         kinematic_residual,
+        // The system above carries W^T lambda on the left, the spec's convention on the right.
+        lambda: lambda.iter().map(|l| -l).collect(),
+        lambda_scale: inf(&m_qdd).max(inf(&h)),
         qd,
     }
 }

@@ -78,6 +78,9 @@ pub fn all_outputs(m: &dyn Model, t: f64, x: &[f64], group: &[f64]) -> Vec<(Stri
     let mut o = vec![0.0; info.output_names.len()];
     m.outputs(x, group, &mut o);
     out.push(("outputs".into(), o));
+    let mut lambda = vec![0.0; info.constraint_names.len()];
+    m.constraint_forces(t, x, group, &mut lambda);
+    out.push(("constraint_forces".into(), lambda));
     out
 }
 

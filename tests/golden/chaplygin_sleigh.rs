@@ -99,6 +99,7 @@ impl ChaplyginSleigh {
             ],
             group_names: vec!["x".to_string(), "y".to_string(), "theta".to_string()],
             output_names: vec!["px".to_string(), "py".to_string()],
+            constraint_names: vec!["knife_edge".to_string()],
             forcing_frequency: None,
             locomotion: sleigh_generated::Locomotion {
                 heading_rate: Some("w".to_string()),
@@ -514,6 +515,41 @@ impl Model for ChaplyginSleigh {
         kernel_outputs(grp, &mut r);
         out[..2].copy_from_slice(&r);
     }
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<2>(state);
+        let _ = group;
+        let (mut metric, mut rates) = ([0.0; 1], [0.0; 2]);
+        let (mut cc, mut cd, mut ca, mut ct) = ([0.0; 1], [0.0; 1], [0.0; 1], [0.0; 1]);
+        kernel_constraints(
+            &self.k,
+            x,
+            &mut metric,
+            &mut rates,
+            &mut cc,
+            &mut cd,
+            &mut ca,
+            &mut ct,
+        );
+        let mut rhs = [0.0; 2];
+        self.rhs(t, state, &mut rhs);
+        let mut piv = [0usize; 1];
+        let parts = ForceParts {
+            conservative: &cc,
+            dissipative: &cd,
+            applied: &ca,
+            time: &ct,
+        };
+        assemble::constraint_forces(
+            &Self::VELOCITY,
+            self.parts,
+            &mut metric,
+            &mut piv,
+            &rates,
+            parts,
+            &rhs,
+            &mut out[..1],
+        );
+    }
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
@@ -723,4 +759,22 @@ fn kernel_group_rates(x: &[f64; 2], grp: &[f64; 3], group_rates: &mut [f64; 3]) 
 fn kernel_outputs(grp: &[f64; 3], outputs: &mut [f64; 2]) {
     outputs[0] = grp[0];
     outputs[1] = grp[1];
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_constraints(
+    k: &[f64; 9],
+    x: &[f64; 2],
+    metric: &mut [f64; 1],
+    rates: &mut [f64; 2],
+    conservative: &mut [f64; 1],
+    dissipative: &mut [f64; 1],
+    applied: &mut [f64; 1],
+    time: &mut [f64; 1],
+) {
+    let v4 = x[0] * x[1];
+    let v6 = k[0] * v4;
+    metric[0] = 1f64;
+    rates[1] = k[2];
+    conservative[0] = v6;
 }

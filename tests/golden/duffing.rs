@@ -104,6 +104,7 @@ impl Duffing {
             ],
             group_names: vec![],
             output_names: vec![],
+            constraint_names: vec![],
             forcing_frequency: Some("Omega".to_string()),
             locomotion: sleigh_generated::Locomotion {
                 heading_rate: None,

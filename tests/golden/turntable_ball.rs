@@ -48,7 +48,7 @@ impl TurntableBallParams {
 #[derive(Clone, Debug)]
 pub struct TurntableBall {
     params: [f64; 4],
-    k: [f64; 17],
+    k: [f64; 28],
     parts: Parts,
 }
 impl Default for TurntableBall {
@@ -76,8 +76,8 @@ impl TurntableBall {
     pub fn parameters(&self) -> TurntableBallParams {
         TurntableBallParams::from_array(&self.params)
     }
-    fn constants(p: &[f64; 4]) -> [f64; 17] {
-        let mut k = [0.0; 17];
+    fn constants(p: &[f64; 4]) -> [f64; 28] {
+        let mut k = [0.0; 28];
         kernel_constants(p, &mut k);
         k
     }
@@ -103,6 +103,7 @@ impl TurntableBall {
             ],
             group_names: vec!["phi".to_string(), "theta".to_string(), "psi".to_string()],
             output_names: vec![],
+            constraint_names: vec!["roll_x".to_string(), "roll_y".to_string()],
             forcing_frequency: None,
             locomotion: sleigh_generated::Locomotion {
                 heading_rate: None,
@@ -526,10 +527,46 @@ impl Model for TurntableBall {
         kernel_outputs(&mut r);
         out[..0].copy_from_slice(&r);
     }
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<5>(state);
+        let grp = sleigh_generated::fixed::<3>(group);
+        let (mut metric, mut rates) = ([0.0; 4], [0.0; 6]);
+        let (mut cc, mut cd, mut ca, mut ct) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        kernel_constraints(
+            &self.k,
+            x,
+            grp,
+            &mut metric,
+            &mut rates,
+            &mut cc,
+            &mut cd,
+            &mut ca,
+            &mut ct,
+        );
+        let mut rhs = [0.0; 5];
+        self.rhs(t, state, &mut rhs);
+        let mut piv = [0usize; 2];
+        let parts = ForceParts {
+            conservative: &cc,
+            dissipative: &cd,
+            applied: &ca,
+            time: &ct,
+        };
+        assemble::constraint_forces(
+            &Self::VELOCITY,
+            self.parts,
+            &mut metric,
+            &mut piv,
+            &rates,
+            parts,
+            &rhs,
+            &mut out[..2],
+        );
+    }
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
-fn kernel_constants(p: &[f64; 4], k: &mut [f64; 17]) {
+fn kernel_constants(p: &[f64; 4], k: &mut [f64; 28]) {
     let v2 = p[1] * p[1];
     let v3 = p[0] * v2;
     let v5 = v3 + p[2];
@@ -547,6 +584,19 @@ fn kernel_constants(p: &[f64; 4], k: &mut [f64; 17]) {
     let v20 = 0.5f64 * p[2];
     let v21 = v19 + v20;
     let v22 = 0.5f64 * v16;
+    let v25 = 0.75f64 * v2;
+    let v26 = 1f64 + v25;
+    let v27 = 0.5f64 * v2;
+    let v29 = 0.25f64 * v2;
+    let v30 = p[1] * p[2];
+    let v31 = 0.5f64 * v30;
+    let v33 = 0.125f64 * v30;
+    let v35 = 0.375f64 * v30;
+    let v36 = v8 - v31;
+    let v37 = 0.25f64 * v30;
+    let v38 = 0.75f64 * v30;
+    let v40 = 0.875f64 * v30;
+    let v42 = 0.625f64 * v30;
     k[0] = v5;
     k[1] = p[2];
     k[2] = v7;
@@ -564,11 +614,22 @@ fn kernel_constants(p: &[f64; 4], k: &mut [f64; 17]) {
     k[14] = v21;
     k[15] = v20;
     k[16] = v22;
+    k[17] = v26;
+    k[18] = v27;
+    k[19] = v29;
+    k[20] = v31;
+    k[21] = v33;
+    k[22] = v35;
+    k[23] = v36;
+    k[24] = v37;
+    k[25] = v38;
+    k[26] = v40;
+    k[27] = v42;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_forces(
-    k: &[f64; 17],
+    k: &[f64; 28],
     x: &[f64; 5],
     n: &mut [f64; 9],
     g_conservative: &mut [f64; 5],
@@ -601,7 +662,7 @@ fn kernel_forces(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_jacobian(
-    k: &[f64; 17],
+    k: &[f64; 28],
     x: &[f64; 5],
     n: &mut [f64; 9],
     g_conservative: &mut [f64; 5],
@@ -650,7 +711,7 @@ fn kernel_jacobian(
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
-fn kernel_mass(k: &[f64; 17], n: &mut [f64; 9]) {
+fn kernel_mass(k: &[f64; 28], n: &mut [f64; 9]) {
     n[0] = k[0];
     n[4] = k[0];
     n[8] = k[1];
@@ -658,7 +719,7 @@ fn kernel_mass(k: &[f64; 17], n: &mut [f64; 9]) {
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_0(
-    k: &[f64; 17],
+    k: &[f64; 28],
     x: &[f64; 5],
     dg_conservative_dp: &mut [f64; 5],
     dg_dissipative_dp: &mut [f64; 5],
@@ -681,7 +742,7 @@ fn kernel_param_column_0(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_1(
-    k: &[f64; 17],
+    k: &[f64; 28],
     x: &[f64; 5],
     dg_conservative_dp: &mut [f64; 5],
     dg_dissipative_dp: &mut [f64; 5],
@@ -720,7 +781,7 @@ fn kernel_param_column_2(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_3(
-    k: &[f64; 17],
+    k: &[f64; 28],
     x: &[f64; 5],
     dg_conservative_dp: &mut [f64; 5],
     dg_dissipative_dp: &mut [f64; 5],
@@ -743,7 +804,7 @@ fn kernel_param_column_3(
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
-fn kernel_energy(k: &[f64; 17], x: &[f64; 5], energy: &mut [f64; 1]) {
+fn kernel_energy(k: &[f64; 28], x: &[f64; 5], energy: &mut [f64; 1]) {
     let v2 = x[0] * x[3];
     let v4 = k[13] * v2;
     let v5 = -v4;
@@ -770,7 +831,7 @@ fn kernel_energy(k: &[f64; 17], x: &[f64; 5], energy: &mut [f64; 1]) {
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_power(
-    k: &[f64; 17],
+    k: &[f64; 28],
     x: &[f64; 5],
     dissipative: &mut [f64; 1],
     applied: &mut [f64; 1],
@@ -822,3 +883,304 @@ fn kernel_group_rates(x: &[f64; 5], grp: &[f64; 3], group_rates: &mut [f64; 3]) 
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_outputs(outputs: &mut [f64; 0]) {}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_constraints(
+    k: &[f64; 28],
+    x: &[f64; 5],
+    grp: &[f64; 3],
+    metric: &mut [f64; 4],
+    rates: &mut [f64; 6],
+    conservative: &mut [f64; 2],
+    dissipative: &mut [f64; 2],
+    applied: &mut [f64; 2],
+    time: &mut [f64; 2],
+) {
+    let v3 = grp[0] - grp[1];
+    let v4 = v3.cos();
+    let v5 = grp[0] + grp[1];
+    let v6 = v5.cos();
+    let v7 = v4 * v6;
+    let v9 = k[18] * v7;
+    let v10 = k[17] - v9;
+    let v12 = 2f64 * grp[0];
+    let v13 = v12.cos();
+    let v14 = 2f64 * grp[1];
+    let v15 = v14.cos();
+    let v16 = v13 * v15;
+    let v18 = k[19] * v16;
+    let v19 = v10 - v18;
+    let v20 = v12.sin();
+    let v21 = grp[1].cos();
+    let v22 = v20 * v21;
+    let v23 = v22 * v21;
+    let v24 = k[18] * v23;
+    let v25 = -v24;
+    let v26 = v3.sin();
+    let v27 = v5.sin();
+    let v28 = v26 * v27;
+    let v29 = k[18] * v28;
+    let v30 = k[17] - v29;
+    let v31 = v30 + v18;
+    let v33 = k[20] * v20;
+    let v34 = -v33;
+    let v35 = grp[1].sin();
+    let v37 = 1f64 / v35;
+    let v39 = 3f64 * grp[1];
+    let v40 = v39.sin();
+    let v41 = v20 * v40;
+    let v42 = v37 * v41;
+    let v44 = k[21] * v42;
+    let v45 = v34 - v44;
+    let v46 = v20 * v35;
+    let v47 = v37 * v46;
+    let v49 = k[22] * v47;
+    let v50 = v45 + v49;
+    let v52 = k[20] * v13;
+    let v53 = k[23] + v52;
+    let v54 = grp[0].cos();
+    let v55 = v40 * v54;
+    let v56 = v55 * v54;
+    let v57 = v37 * v56;
+    let v59 = k[24] * v57;
+    let v60 = v53 + v59;
+    let v61 = v35 * v54;
+    let v62 = v61 * v54;
+    let v63 = v37 * v62;
+    let v65 = k[25] * v63;
+    let v66 = v60 - v65;
+    let v67 = v14.sin();
+    let v68 = v67 * v54;
+    let v69 = k[20] * v68;
+    let v70 = -k[23];
+    let v71 = v70 + v52;
+    let v72 = grp[0].sin();
+    let v73 = v72 * v72;
+    let v74 = v73 * v40;
+    let v75 = v37 * v74;
+    let v76 = k[24] * v75;
+    let v77 = v71 - v76;
+    let v78 = v73 * v35;
+    let v79 = v37 * v78;
+    let v80 = k[25] * v79;
+    let v81 = v77 + v80;
+    let v82 = v33 + v44;
+    let v83 = v82 - v49;
+    let v84 = v72 * v67;
+    let v85 = k[20] * v84;
+    let v88 = k[13] * x[0];
+    let v90 = x[0] * x[1];
+    let v91 = v35 * v35;
+    let v92 = 1f64 / v91;
+    let v93 = v90 * v92;
+    let v95 = 4f64 * grp[1];
+    let v96 = v95.sin();
+    let v97 = v96 * v54;
+    let v98 = v97 * v13;
+    let v99 = v93 * v98;
+    let v100 = k[24] * v99;
+    let v101 = v88 - v100;
+    let v102 = 3f64 * grp[0];
+    let v103 = v102.cos();
+    let v104 = v67 * v103;
+    let v105 = v93 * v104;
+    let v106 = k[20] * v105;
+    let v107 = v101 + v106;
+    let v108 = v90 * v37;
+    let v109 = v54 * v21;
+    let v110 = v109 * v15;
+    let v111 = v108 * v110;
+    let v112 = k[20] * v111;
+    let v113 = v107 + v112;
+    let v114 = v39.cos();
+    let v115 = v103 * v114;
+    let v116 = v108 * v115;
+    let v117 = k[24] * v116;
+    let v118 = v113 + v117;
+    let v119 = v103 * v21;
+    let v120 = v108 * v119;
+    let v121 = k[25] * v120;
+    let v122 = v118 - v121;
+    let v124 = x[0] * x[2];
+    let v125 = v21 * v21;
+    let v126 = v124 * v125;
+    let v127 = k[20] * v126;
+    let v128 = v122 + v127;
+    let v129 = v124 * v13;
+    let v130 = k[25] * v129;
+    let v131 = v128 - v130;
+    let v132 = v124 * v16;
+    let v133 = k[24] * v132;
+    let v134 = v131 + v133;
+    let v135 = v124 * v37;
+    let v136 = v135 * v56;
+    let v137 = k[24] * v136;
+    let v138 = v134 - v137;
+    let v139 = v35 * v13;
+    let v140 = v135 * v139;
+    let v142 = k[26] * v140;
+    let v143 = v138 + v142;
+    let v144 = v135 * v35;
+    let v145 = k[21] * v144;
+    let v146 = v143 - v145;
+    let v147 = x[0] * x[0];
+    let v148 = v147 * v92;
+    let v149 = v20 * v96;
+    let v150 = v149 * v54;
+    let v151 = v148 * v150;
+    let v152 = k[21] * v151;
+    let v153 = v146 + v152;
+    let v154 = v84 * v13;
+    let v155 = v148 * v154;
+    let v156 = k[20] * v155;
+    let v157 = v153 - v156;
+    let v158 = v147 * v37;
+    let v159 = v20 * v54;
+    let v160 = v159 * v114;
+    let v161 = v158 * v160;
+    let v162 = k[24] * v161;
+    let v163 = v157 - v162;
+    let v164 = v72 * v21;
+    let v165 = v158 * v164;
+    let v167 = k[27] * v165;
+    let v168 = v163 - v167;
+    let v169 = v102.sin();
+    let v170 = v169 * v21;
+    let v171 = v158 * v170;
+    let v172 = k[22] * v171;
+    let v173 = v168 + v172;
+    let v174 = x[1] * x[2];
+    let v175 = v174 * v20;
+    let v176 = k[25] * v175;
+    let v177 = v173 - v176;
+    let v178 = v20 * v15;
+    let v179 = v174 * v178;
+    let v180 = k[24] * v179;
+    let v181 = v177 + v180;
+    let v182 = v174 * v37;
+    let v183 = v182 * v41;
+    let v184 = k[21] * v183;
+    let v185 = v181 - v184;
+    let v186 = v182 * v46;
+    let v187 = k[26] * v186;
+    let v188 = v185 + v187;
+    let v189 = x[1] * x[1];
+    let v190 = v189 * v92;
+    let v191 = v190 * v150;
+    let v192 = k[21] * v191;
+    let v193 = v188 - v192;
+    let v194 = v20 * v67;
+    let v195 = v194 * v54;
+    let v196 = v190 * v195;
+    let v197 = k[20] * v196;
+    let v198 = v193 + v197;
+    let v199 = v189 * v37;
+    let v200 = v199 * v160;
+    let v201 = k[24] * v200;
+    let v202 = v198 + v201;
+    let v203 = v159 * v21;
+    let v204 = v199 * v203;
+    let v205 = k[25] * v204;
+    let v206 = v202 - v205;
+    let v209 = k[10] * x[3];
+    let v210 = v206 - v209;
+    let v211 = v72 * v96;
+    let v212 = v211 * v13;
+    let v213 = v93 * v212;
+    let v214 = k[24] * v213;
+    let v215 = -v214;
+    let v216 = v169 * v67;
+    let v217 = v93 * v216;
+    let v218 = k[20] * v217;
+    let v219 = v215 + v218;
+    let v220 = v164 * v15;
+    let v221 = v108 * v220;
+    let v222 = k[20] * v221;
+    let v223 = v219 - v222;
+    let v224 = v169 * v114;
+    let v225 = v108 * v224;
+    let v226 = k[24] * v225;
+    let v227 = v223 + v226;
+    let v228 = v108 * v170;
+    let v229 = k[25] * v228;
+    let v230 = v227 - v229;
+    let v231 = v124 * v20;
+    let v232 = k[25] * v231;
+    let v233 = v230 - v232;
+    let v234 = v124 * v178;
+    let v235 = k[24] * v234;
+    let v236 = v233 + v235;
+    let v237 = v135 * v41;
+    let v238 = k[21] * v237;
+    let v239 = v236 - v238;
+    let v240 = v135 * v46;
+    let v241 = k[26] * v240;
+    let v242 = v239 + v241;
+    let v243 = v72 * v20;
+    let v244 = v243 * v96;
+    let v245 = v148 * v244;
+    let v246 = k[21] * v245;
+    let v247 = v242 + v246;
+    let v248 = v243 * v67;
+    let v249 = v148 * v248;
+    let v250 = k[20] * v249;
+    let v251 = v247 - v250;
+    let v252 = v243 * v114;
+    let v253 = v158 * v252;
+    let v254 = k[24] * v253;
+    let v255 = v251 - v254;
+    let v256 = v243 * v21;
+    let v257 = v158 * v256;
+    let v258 = k[25] * v257;
+    let v259 = v255 + v258;
+    let v260 = k[13] * x[1];
+    let v261 = v259 + v260;
+    let v262 = v174 * v125;
+    let v263 = k[20] * v262;
+    let v264 = v261 + v263;
+    let v265 = v174 * v13;
+    let v266 = k[25] * v265;
+    let v267 = v264 + v266;
+    let v268 = v174 * v16;
+    let v269 = k[24] * v268;
+    let v270 = v267 - v269;
+    let v271 = v182 * v74;
+    let v272 = k[24] * v271;
+    let v273 = v270 - v272;
+    let v274 = v182 * v139;
+    let v275 = k[26] * v274;
+    let v276 = v273 - v275;
+    let v277 = v182 * v35;
+    let v278 = k[21] * v277;
+    let v279 = v276 - v278;
+    let v280 = v190 * v244;
+    let v281 = k[21] * v280;
+    let v282 = v279 - v281;
+    let v283 = v68 * v13;
+    let v284 = v190 * v283;
+    let v285 = k[20] * v284;
+    let v286 = v282 - v285;
+    let v287 = v199 * v252;
+    let v288 = k[24] * v287;
+    let v289 = v286 + v288;
+    let v290 = v199 * v109;
+    let v291 = k[27] * v290;
+    let v292 = v289 + v291;
+    let v293 = v199 * v119;
+    let v294 = k[22] * v293;
+    let v295 = v292 + v294;
+    let v297 = k[10] * x[4];
+    let v298 = v295 - v297;
+    metric[0] = v19;
+    metric[1] = v25;
+    metric[2] = v25;
+    metric[3] = v31;
+    rates[0] = v50;
+    rates[1] = v66;
+    rates[2] = v69;
+    rates[3] = v81;
+    rates[4] = v83;
+    rates[5] = v85;
+    conservative[0] = v210;
+    conservative[1] = v298;
+}

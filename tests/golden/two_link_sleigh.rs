@@ -128,6 +128,7 @@ impl TwoLinkSleigh {
             ],
             group_names: vec!["x".to_string(), "y".to_string(), "theta".to_string()],
             output_names: vec!["px".to_string(), "py".to_string()],
+            constraint_names: vec!["knife_edge".to_string()],
             forcing_frequency: Some("Omega".to_string()),
             locomotion: sleigh_generated::Locomotion {
                 heading_rate: Some("w1".to_string()),
@@ -660,6 +661,41 @@ impl Model for TwoLinkSleigh {
         let mut r = [0.0; 2];
         kernel_outputs(grp, &mut r);
         out[..2].copy_from_slice(&r);
+    }
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<4>(state);
+        let _ = group;
+        let (mut metric, mut rates) = ([0.0; 1], [0.0; 3]);
+        let (mut cc, mut cd, mut ca, mut ct) = ([0.0; 1], [0.0; 1], [0.0; 1], [0.0; 1]);
+        kernel_constraints(
+            &self.k,
+            x,
+            &mut metric,
+            &mut rates,
+            &mut cc,
+            &mut cd,
+            &mut ca,
+            &mut ct,
+        );
+        let mut rhs = [0.0; 4];
+        self.rhs(t, state, &mut rhs);
+        let mut piv = [0usize; 1];
+        let parts = ForceParts {
+            conservative: &cc,
+            dissipative: &cd,
+            applied: &ca,
+            time: &ct,
+        };
+        assemble::constraint_forces(
+            &Self::VELOCITY,
+            self.parts,
+            &mut metric,
+            &mut piv,
+            &rates,
+            parts,
+            &rhs,
+            &mut out[..1],
+        );
     }
 }
 #[inline(always)]
@@ -1292,4 +1328,38 @@ fn kernel_group_rates(x: &[f64; 4], grp: &[f64; 3], group_rates: &mut [f64; 3]) 
 fn kernel_outputs(grp: &[f64; 3], outputs: &mut [f64; 2]) {
     outputs[0] = grp[0];
     outputs[1] = grp[1];
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_constraints(
+    k: &[f64; 26],
+    x: &[f64; 4],
+    metric: &mut [f64; 1],
+    rates: &mut [f64; 3],
+    conservative: &mut [f64; 1],
+    dissipative: &mut [f64; 1],
+    applied: &mut [f64; 1],
+    time: &mut [f64; 1],
+) {
+    let v3 = x[3].cos();
+    let v5 = k[0] * v3;
+    let v6 = k[6] + v5;
+    let v9 = x[0] * x[1];
+    let v11 = x[1] * x[2];
+    let v12 = x[3].sin();
+    let v13 = v11 * v12;
+    let v15 = k[5] * v13;
+    let v16 = v9 - v15;
+    let v17 = x[1] * x[1];
+    let v18 = v17 * v12;
+    let v19 = k[0] * v18;
+    let v20 = v16 - v19;
+    let v21 = x[2] * x[2];
+    let v22 = v21 * v12;
+    let v23 = k[0] * v22;
+    let v24 = v20 - v23;
+    metric[0] = 1f64;
+    rates[1] = v6;
+    rates[2] = v5;
+    conservative[0] = v24;
 }

@@ -68,7 +68,7 @@ impl TwoLinkSleighStudyParams {
 #[derive(Clone, Debug)]
 pub struct TwoLinkSleighStudy {
     params: [f64; 7],
-    k: [f64; 27],
+    k: [f64; 35],
     parts: Parts,
 }
 impl Default for TwoLinkSleighStudy {
@@ -96,8 +96,8 @@ impl TwoLinkSleighStudy {
     pub fn parameters(&self) -> TwoLinkSleighStudyParams {
         TwoLinkSleighStudyParams::from_array(&self.params)
     }
-    fn constants(p: &[f64; 7]) -> [f64; 27] {
-        let mut k = [0.0; 27];
+    fn constants(p: &[f64; 7]) -> [f64; 35] {
+        let mut k = [0.0; 35];
         kernel_constants(p, &mut k);
         k
     }
@@ -128,6 +128,7 @@ impl TwoLinkSleighStudy {
             ],
             group_names: vec!["x1".to_string(), "y1".to_string(), "theta1".to_string()],
             output_names: vec!["px".to_string(), "py".to_string()],
+            constraint_names: vec!["knife_edge".to_string()],
             forcing_frequency: Some("Omega".to_string()),
             locomotion: sleigh_generated::Locomotion {
                 heading_rate: Some("w1".to_string()),
@@ -661,10 +662,46 @@ impl Model for TwoLinkSleighStudy {
         kernel_outputs(&self.k, grp, &mut r);
         out[..2].copy_from_slice(&r);
     }
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        let x = sleigh_generated::fixed::<4>(state);
+        let _ = group;
+        let (mut metric, mut rates) = ([0.0; 1], [0.0; 3]);
+        let (mut cc, mut cd, mut ca, mut ct) = ([0.0; 1], [0.0; 1], [0.0; 1], [0.0; 1]);
+        kernel_constraints(
+            &self.k,
+            t,
+            x,
+            &mut metric,
+            &mut rates,
+            &mut cc,
+            &mut cd,
+            &mut ca,
+            &mut ct,
+        );
+        let mut rhs = [0.0; 4];
+        self.rhs(t, state, &mut rhs);
+        let mut piv = [0usize; 1];
+        let parts = ForceParts {
+            conservative: &cc,
+            dissipative: &cd,
+            applied: &ca,
+            time: &ct,
+        };
+        assemble::constraint_forces(
+            &Self::VELOCITY,
+            self.parts,
+            &mut metric,
+            &mut piv,
+            &rates,
+            parts,
+            &rhs,
+            &mut out[..1],
+        );
+    }
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
-fn kernel_constants(p: &[f64; 7], k: &mut [f64; 27]) {
+fn kernel_constants(p: &[f64; 7], k: &mut [f64; 35]) {
     let v3 = 2f64 * p[0];
     let v4 = 1f64 - v3;
     let v5 = p[0] * p[0];
@@ -778,6 +815,25 @@ fn kernel_constants(p: &[f64; 7], k: &mut [f64; 27]) {
     let v133 = v132 + v120;
     let v134 = v133 + v122;
     let v135 = 0.5f64 * v57;
+    let v136 = 1f64 + v5;
+    let v137 = v18 * v29;
+    let v138 = v55 - v137;
+    let v139 = v138 - v50;
+    let v140 = v21 * p[0];
+    let v141 = 2f64 * v140;
+    let v142 = v139 + v141;
+    let v143 = v140 * p[1];
+    let v144 = 16f64 * v143;
+    let v145 = v142 - v144;
+    let v146 = v4 + v50;
+    let v147 = v146 - v140;
+    let v148 = 1f64 - v5;
+    let v149 = v148 + v21;
+    let v150 = v52 + v23;
+    let v151 = v150 - v141;
+    let v152 = p[0] * v57;
+    let v153 = p[0] * p[4];
+    let v154 = p[0] * p[5];
     k[0] = v6;
     k[1] = v31;
     k[2] = v36;
@@ -805,11 +861,19 @@ fn kernel_constants(p: &[f64; 7], k: &mut [f64; 27]) {
     k[24] = v134;
     k[25] = v135;
     k[26] = p[0];
+    k[27] = v136;
+    k[28] = v145;
+    k[29] = v147;
+    k[30] = v149;
+    k[31] = v151;
+    k[32] = v152;
+    k[33] = v153;
+    k[34] = v154;
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_forces(
-    k: &[f64; 27],
+    k: &[f64; 35],
     t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
@@ -887,7 +951,7 @@ fn kernel_forces(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_jacobian(
-    k: &[f64; 27],
+    k: &[f64; 35],
     t: f64,
     x: &[f64; 4],
     n: &mut [f64; 9],
@@ -1039,7 +1103,7 @@ fn kernel_jacobian(
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
-fn kernel_mass(k: &[f64; 27], x: &[f64; 4], n: &mut [f64; 9]) {
+fn kernel_mass(k: &[f64; 35], x: &[f64; 4], n: &mut [f64; 9]) {
     let v2 = x[3].sin();
     let v4 = k[0] * v2;
     let v5 = -v4;
@@ -1061,7 +1125,7 @@ fn kernel_mass(k: &[f64; 27], x: &[f64; 4], n: &mut [f64; 9]) {
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_0(
-    k: &[f64; 27],
+    k: &[f64; 35],
     x: &[f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
@@ -1123,7 +1187,7 @@ fn kernel_param_column_0(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_1(
-    k: &[f64; 27],
+    k: &[f64; 35],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1138,7 +1202,7 @@ fn kernel_param_column_1(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_2(
-    k: &[f64; 27],
+    k: &[f64; 35],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
     dg_applied_dp: &mut [f64; 4],
@@ -1154,7 +1218,7 @@ fn kernel_param_column_2(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_3(
-    k: &[f64; 27],
+    k: &[f64; 35],
     x: &[f64; 4],
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
@@ -1186,7 +1250,7 @@ fn kernel_param_column_4(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_5(
-    k: &[f64; 27],
+    k: &[f64; 35],
     t: f64,
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
@@ -1201,7 +1265,7 @@ fn kernel_param_column_5(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_param_column_6(
-    k: &[f64; 27],
+    k: &[f64; 35],
     t: f64,
     dg_conservative_dp: &mut [f64; 4],
     dg_dissipative_dp: &mut [f64; 4],
@@ -1217,7 +1281,7 @@ fn kernel_param_column_6(
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
-fn kernel_energy(k: &[f64; 27], x: &[f64; 4], energy: &mut [f64; 1]) {
+fn kernel_energy(k: &[f64; 35], x: &[f64; 4], energy: &mut [f64; 1]) {
     let v2 = x[0] * x[1];
     let v4 = x[3].sin();
     let v5 = v2 * v4;
@@ -1254,7 +1318,7 @@ fn kernel_energy(k: &[f64; 27], x: &[f64; 4], energy: &mut [f64; 1]) {
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_power(
-    k: &[f64; 27],
+    k: &[f64; 35],
     t: f64,
     x: &[f64; 4],
     dissipative: &mut [f64; 1],
@@ -1280,7 +1344,7 @@ fn kernel_power(
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
 fn kernel_group_rates(
-    k: &[f64; 27],
+    k: &[f64; 35],
     x: &[f64; 4],
     grp: &[f64; 3],
     group_rates: &mut [f64; 3],
@@ -1301,7 +1365,7 @@ fn kernel_group_rates(
 }
 #[inline(always)]
 #[allow(unused_variables, clippy::all)]
-fn kernel_outputs(k: &[f64; 27], grp: &[f64; 3], outputs: &mut [f64; 2]) {
+fn kernel_outputs(k: &[f64; 35], grp: &[f64; 3], outputs: &mut [f64; 2]) {
     let v1 = grp[2].cos();
     let v3 = k[26] * v1;
     let v4 = -v3;
@@ -1312,4 +1376,52 @@ fn kernel_outputs(k: &[f64; 27], grp: &[f64; 3], outputs: &mut [f64; 2]) {
     let v11 = v9 + grp[1];
     outputs[0] = v6;
     outputs[1] = v11;
+}
+#[inline(always)]
+#[allow(unused_variables, clippy::all)]
+fn kernel_constraints(
+    k: &[f64; 35],
+    t: f64,
+    x: &[f64; 4],
+    metric: &mut [f64; 1],
+    rates: &mut [f64; 3],
+    conservative: &mut [f64; 1],
+    dissipative: &mut [f64; 1],
+    applied: &mut [f64; 1],
+    time: &mut [f64; 1],
+) {
+    let v3 = x[3].cos();
+    let v5 = k[29] * v3;
+    let v6 = k[28] + v5;
+    let v9 = x[0] * x[1];
+    let v11 = k[30] * v9;
+    let v13 = x[1] * x[2];
+    let v14 = x[3].sin();
+    let v15 = v13 * v14;
+    let v17 = k[31] * v15;
+    let v18 = v11 - v17;
+    let v19 = x[1] * x[1];
+    let v20 = v19 * v14;
+    let v21 = k[29] * v20;
+    let v22 = v18 - v21;
+    let v23 = x[2] * x[2];
+    let v24 = v23 * v14;
+    let v25 = k[29] * v24;
+    let v26 = v22 - v25;
+    let v28 = k[32] * x[3];
+    let v29 = v26 + v28;
+    let v31 = k[33] * x[1];
+    let v32 = -v31;
+    let v33 = k[33] * x[2];
+    let v34 = v32 + v33;
+    let v37 = k[9] * t;
+    let v38 = v37.sin();
+    let v40 = k[34] * v38;
+    let v41 = -v40;
+    metric[0] = k[27];
+    rates[1] = v6;
+    rates[2] = v5;
+    conservative[0] = v29;
+    dissipative[0] = v34;
+    time[0] = v41;
 }

@@ -274,6 +274,14 @@ fn piece_outputs<S: Scalar>(k: &[S], t: S, z: &[S], out: &mut [S]) {
     out[0] = z[0];
     out[1] = z[1];
 }
+#[allow(unused_variables, clippy::all)]
+fn piece_constraints<S: Scalar>(k: &[S], t: S, z: &[S], out: &mut [S]) {
+    let v1 = z[2].sin();
+    let v2 = -v1;
+    let v3 = z[2].cos();
+    out[0] = v2;
+    out[1] = v3;
+}
 impl Pieces for SleighChain8Pieces {
     #[allow(unused_variables, clippy::all)]
     fn constants<S: Scalar>(&self, p: &[S], k: &mut [S]) {
@@ -367,6 +375,7 @@ impl Pieces for SleighChain8Pieces {
             Piece::Rayleigh => piece_rayleigh(k, t, z, out),
             Piece::Forces => piece_forces(k, t, z, out),
             Piece::Outputs => piece_outputs(k, t, z, out),
+            Piece::Constraints => piece_constraints(k, t, z, out),
         }
     }
 }
@@ -447,6 +456,7 @@ impl Described for SleighChain8Pieces {
             ],
             group_names: vec!["x".to_string(), "y".to_string(), "theta".to_string()],
             output_names: vec!["px".to_string(), "py".to_string()],
+            constraint_names: vec!["knife_edge".to_string()],
             forcing_frequency: Some("Omega".to_string()),
             locomotion: sleigh_generated::Locomotion {
                 heading_rate: Some("w1".to_string()),
@@ -461,6 +471,7 @@ impl Described for SleighChain8Pieces {
             shapes: 7,
             bodies: 8,
             outputs: 2,
+            constraints: 1,
             constants: 55,
             velocity_state: vec![0, 1, 2, 3, 4, 5, 6, 7, 8],
             shape_state: vec![9, 10, 11, 12, 13, 14, 15],

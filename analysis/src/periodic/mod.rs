@@ -125,7 +125,7 @@ pub use locate::{Located, locate_extended, locate_neimark_sacker, locate_on_arcl
 pub use lyapunov::ns_lyapunov_coefficient;
 pub use multiple::{find_orbit_multiple, find_orbit_multiple_from};
 pub use neimark_sacker::{NeimarkSacker, refine_neimark_sacker};
-pub use observables::GaitObservables;
+pub use observables::{ForcePeak, GaitObservables};
 pub use options::OrbitOptions;
 pub use path::{Path, reconstruct_path};
 pub use problem::OrbitProblem;

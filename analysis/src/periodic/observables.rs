@@ -27,7 +27,14 @@
 //!   force);
 //! - cost of transport `P_in / (W v_f)`, `W` the weight (a caller's choice: the models carry no
 //!   gravity), `v_f` the forward speed: the energy paid per unit weight and unit distance;
-//! - the time average of every declared output.
+//! - the time average of every declared output;
+//! - the constraint forces: the multiplier `lambda_j(t_k, xi(t_k), q_G(t_k))` of every constraint
+//!   (`Model::constraint_forces`) at the samples, the largest `|lambda_j|` over the return time
+//!   and its phase, both refined by the vertex of the parabola through the largest sample and
+//!   its neighbours (the error of the phase is third order in the spacing of the samples, that of
+//!   the maximum fourth order); and the friction check: the phases where `|lambda_j| > mu N`
+//!   (the gait would slip on a contact with friction coefficient `mu` under the normal load `N`),
+//!   each end where the samples cross the limit, by linear interpolation.
 //!
 //! The averages are the trapezoidal rule over the `N` samples of a periodic function,
 //! spectrally accurate for a smooth orbit.
@@ -38,7 +45,17 @@
 //! American Scientist 63 (1975) 413-419.
 
 use super::path::Path;
+use super::summary::refined_peak;
 use sleigh_generated::{Locomotion, Model};
+
+/// The largest force of one constraint over a return time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForcePeak {
+    /// `max |lambda|`.
+    pub max_abs: f64,
+    /// Where, as a fraction of the return time after the section time, in `[0, 1)`.
+    pub phase: f64,
+}
 
 /// The gait observables of one orbit (each `None` when the locomotion roles do not name what
 /// it needs).
@@ -59,9 +76,21 @@ pub struct GaitObservables {
     pub mean_input_power: f64,
     /// Time average of each output, in [`sleigh_generated::ModelInfo::output_names`] order.
     pub output_means: Vec<f64>,
+    /// The multiplier of each constraint (in [`sleigh_generated::ModelInfo::constraint_names`]
+    /// order) at the samples `t0 + k T_r / N`, `k < N`.
+    pub constraint_forces: Vec<Vec<f64>>,
+    /// The largest `|lambda|` of each constraint and its phase.
+    pub constraint_force_max: Vec<ForcePeak>,
 }
 
 impl GaitObservables {
+    /// For each constraint, the phase intervals `[start, end]` of the return time (fractions,
+    /// `0 <= start < 1`, `end > start`, an interval through the section time ending after 1)
+    /// where `|lambda| > limit`: where a contact of friction limit `mu N = limit` would slip.
+    pub fn slip_phases(&self, limit: f64) -> Vec<Vec<[f64; 2]>> {
+        self.constraint_forces.iter().map(|f| above(f, limit)).collect()
+    }
+
     /// `P_in / (weight v_f)`; `None` without a forward speed, or when it is not positive.
     pub fn cost_of_transport(&self, weight: f64) -> Option<f64> {
         self.forward_speed
@@ -143,7 +172,28 @@ pub(crate) fn gait_observables<M: Model + ?Sized>(
     for m in &mut output_means {
         *m /= count as f64;
     }
+    let mut constraint_forces = vec![Vec::with_capacity(count); info.constraint_names.len()];
+    let mut lambda = vec![0.0; info.constraint_names.len()];
+    for ((t, x), g) in path.t.iter().zip(&path.state).zip(&path.group).take(count) {
+        model.constraint_forces(*t, x, g, &mut lambda);
+        for (f, l) in constraint_forces.iter_mut().zip(&lambda) {
+            f.push(*l);
+        }
+    }
+    let constraint_force_max = constraint_forces
+        .iter()
+        .map(|f| {
+            let magnitude: Vec<f64> = f.iter().map(|l| l.abs()).collect();
+            let (at, max_abs) = refined_peak(&magnitude, true);
+            ForcePeak {
+                max_abs,
+                phase: at / count as f64,
+            }
+        })
+        .collect();
     GaitObservables {
+        constraint_forces,
+        constraint_force_max,
         net_displacement,
         mean_speed,
         forward_speed,
@@ -151,5 +201,67 @@ pub(crate) fn gait_observables<M: Model + ?Sized>(
         turning_radius,
         mean_input_power: power / count as f64,
         output_means,
+    }
+}
+
+/// The phase intervals where the periodic samples `|f|` exceed `limit` (see
+/// [`GaitObservables::slip_phases`]); `[[0, 1]]` when they exceed it everywhere.
+fn above(f: &[f64], limit: f64) -> Vec<[f64; 2]> {
+    let n = f.len();
+    let over = |k: usize| f[k % n].abs() > limit;
+    let Some(start) = (0..n).find(|&k| !over(k)) else {
+        return if n == 0 { Vec::new() } else { vec![[0.0, 1.0]] };
+    };
+    // Where |f| crosses the limit between samples k and k + 1, in samples.
+    let crossing = |k: usize| {
+        let (a, b) = (f[k % n].abs(), f[(k + 1) % n].abs());
+        k as f64 + (limit - a) / (b - a)
+    };
+    let mut intervals = Vec::new();
+    let mut begin = None;
+    // One turn from a sample below the limit: every interval is entered and left in it.
+    for k in start..start + n {
+        match (over(k), over(k + 1), begin) {
+            (false, true, _) => begin = Some(crossing(k)),
+            (true, false, Some(b)) => {
+                let (b, e) = (b / n as f64, crossing(k) / n as f64);
+                let shift = b.floor();
+                intervals.push([b - shift, e - shift]);
+                begin = None;
+            }
+            _ => {}
+        }
+    }
+    intervals.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    intervals
+}
+
+#[cfg(test)]
+mod tests {
+    use super::above;
+
+    #[test]
+    fn slip_phases_are_where_the_samples_cross_the_limit() {
+        // |sin| of 2 pi k / 8 over 1/sqrt(2) + 0.1: two intervals about phases 1/4 and 3/4,
+        // linear interpolation between the samples.
+        let f: Vec<f64> = (0..8).map(|k| (std::f64::consts::TAU * k as f64 / 8.0).sin()).collect();
+        let limit = 0.8;
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        let x = (limit - s) / (1.0 - s) / 8.0;
+        let got = above(&f, limit);
+        let expected = [[0.125 + x, 0.375 - x], [0.625 + x, 0.875 - x]];
+        assert_eq!(got.len(), 2);
+        for (g, e) in got.iter().zip(&expected) {
+            assert!((g[0] - e[0]).abs() < 1e-15 && (g[1] - e[1]).abs() < 1e-15, "{got:?}");
+        }
+        // An interval through the section time ends after 1; none below the limit, all above it.
+        let shifted: Vec<f64> = (0..8).map(|k| f[(k + 2) % 8]).collect();
+        let got = above(&shifted, limit);
+        assert!(
+            (got[1][0] - (0.875 + x)).abs() < 1e-15 && (got[1][1] - (1.125 - x)).abs() < 1e-15,
+            "{got:?}"
+        );
+        assert!(above(&f, 2.0).is_empty());
+        assert_eq!(above(&f, -1.0), vec![[0.0, 1.0]]);
     }
 }

@@ -68,6 +68,9 @@ impl<M: Model + ?Sized> Model for Borrowed<'_, M> {
     fn outputs(&self, state: &[f64], group: &[f64], out: &mut [f64]) {
         self.0.outputs(state, group, out)
     }
+    fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+        self.0.constraint_forces(t, state, group, out)
+    }
 }
 
 /// A sampled motion with its group coordinates and outputs.

@@ -135,6 +135,13 @@ fn resolve_roles(info: &ModelInfo, roles: &Locomotion) -> Result<Roles, OrbitErr
 
 /// The extreme of `values` (periodic samples) refined by a parabola through its neighbours.
 fn refined_extreme(values: &[f64], max: bool) -> f64 {
+    refined_peak(values, max).1
+}
+
+/// The extreme of `values` (periodic samples) refined by the vertex of the parabola through
+/// the extreme sample and its neighbours: `(where, value)`, `where` in samples (fractional,
+/// in `[0, n)`).
+pub(super) fn refined_peak(values: &[f64], max: bool) -> (f64, f64) {
     let n = values.len();
     let pick = |a: f64, b: f64| if max { a > b } else { a < b };
     let mut k = 0;
@@ -144,21 +151,26 @@ fn refined_extreme(values: &[f64], max: bool) -> f64 {
         }
     }
     let v0 = values[k];
+    let at_sample = (k as f64, v0);
     if n < 3 {
-        return v0;
+        return at_sample;
     }
     let (vm, vp) = (values[(k + n - 1) % n], values[(k + 1) % n]);
     let curvature = vm - 2.0 * v0 + vp;
     if curvature == 0.0 || !curvature.is_finite() {
-        return v0;
+        return at_sample;
     }
     // Vertex of the parabola through (-1, vm), (0, v0), (1, vp).
     let s = 0.5 * (vm - vp) / curvature;
     if s.abs() > 1.0 {
-        return v0;
+        return at_sample;
     }
     let vertex = v0 - 0.25 * (vm - vp) * s;
-    if pick(vertex, v0) { vertex } else { v0 }
+    if pick(vertex, v0) {
+        ((k as f64 + s).rem_euclid(n as f64), vertex)
+    } else {
+        at_sample
+    }
 }
 
 /// Summarize a converged orbit of `model` (with the parameters it was computed at).

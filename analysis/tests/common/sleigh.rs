@@ -70,6 +70,7 @@ impl Sleigh {
                 position: None,
             },
             spec_hash: "test".into(),
+            ..ModelInfo::default()
         };
         Sleigh {
             info,

@@ -74,6 +74,7 @@ pub(super) fn info_literal(info: &sleigh_generated::ModelInfo) -> TokenStream {
     let defaults: Vec<_> = info.parameter_defaults.iter().map(|v| float(*v)).collect();
     let group_names = strings(&info.group_names);
     let output_names = strings(&info.output_names);
+    let constraint_names = strings(&info.constraint_names);
     let (forcing_frequency, locomotion) = roles(info);
     quote!(ModelInfo {
         name: #name.to_string(),
@@ -85,6 +86,7 @@ pub(super) fn info_literal(info: &sleigh_generated::ModelInfo) -> TokenStream {
         parameter_docs: #param_docs,
         group_names: #group_names,
         output_names: #output_names,
+        constraint_names: #constraint_names,
         forcing_frequency: #forcing_frequency,
         locomotion: #locomotion,
         spec_hash: #hash.to_string(),
@@ -366,6 +368,7 @@ fn tokens(program: &Program) -> TokenStream {
         },
     );
     let call_outputs = kernel_call("kernel_outputs", &program.outputs, &[quote!(&mut r)]);
+    let (constraint_fns, constraints_fn) = constraint_forces(program);
 
     quote! {
         use sleigh_generated::assemble::{self, ForceParts};
@@ -654,6 +657,8 @@ fn tokens(program: &Program) -> TokenStream {
                 #call_outputs;
                 out[..#o].copy_from_slice(&r);
             }
+
+            #constraint_fns
         }
 
         #constants_fn
@@ -665,5 +670,57 @@ fn tokens(program: &Program) -> TokenStream {
         #power_fn
         #group_fn
         #outputs_fn
+        #constraints_fn
     }
+}
+
+/// `Model::constraint_forces` and its kernel; nothing for a model without constraints, which
+/// keeps the trait's default.
+fn constraint_forces(program: &Program) -> (TokenStream, TokenStream) {
+    let m = program.constraint_count;
+    if m == 0 {
+        return (quote!(), quote!());
+    }
+    let (dim, k) = (program.dim, program.velocity_indices.len());
+    let (d, ml, mm, mk) = (usize_lit(dim), usize_lit(m), usize_lit(m * m), usize_lit(m * k));
+    let (np, nk, ng) = (
+        program.param_count,
+        program.constant_count,
+        program.info.group_names.len(),
+    );
+    let kernel = kernel_fn("kernel_constraints", &program.constraints, dim, np, nk, ng);
+    let call = kernel_call(
+        "kernel_constraints",
+        &program.constraints,
+        &[
+            quote!(&mut metric),
+            quote!(&mut rates),
+            quote!(&mut cc),
+            quote!(&mut cd),
+            quote!(&mut ca),
+            quote!(&mut ct),
+        ],
+    );
+    // The multipliers of rows written in the world's frame turn with the group coordinates.
+    let group = if program.constraints.reads(|i| matches!(i, Input::Group(_))) {
+        let g = usize_lit(ng);
+        quote!(let grp = sleigh_generated::fixed::<#g>(group);)
+    } else {
+        quote!(let _ = group;)
+    };
+    let method = quote! {
+        fn constraint_forces(&self, t: f64, state: &[f64], group: &[f64], out: &mut [f64]) {
+            let x = sleigh_generated::fixed::<#d>(state);
+            #group
+            let (mut metric, mut rates) = ([0.0; #mm], [0.0; #mk]);
+            let (mut cc, mut cd, mut ca, mut ct) = ([0.0; #ml], [0.0; #ml], [0.0; #ml], [0.0; #ml]);
+            #call;
+            let mut rhs = [0.0; #d];
+            self.rhs(t, state, &mut rhs);
+            let mut piv = [0usize; #ml];
+            let parts = ForceParts { conservative: &cc, dissipative: &cd, applied: &ca, time: &ct };
+            assemble::constraint_forces(&Self::VELOCITY, self.parts, &mut metric, &mut piv, &rates, parts, &rhs, &mut out[..#ml]);
+        }
+    };
+    (method, kernel)
 }

@@ -27,6 +27,7 @@ fn piece_name(piece: Piece) -> &'static str {
         Piece::Rayleigh => "Rayleigh",
         Piece::Forces => "Forces",
         Piece::Outputs => "Outputs",
+        Piece::Constraints => "Constraints",
     }
 }
 
@@ -68,6 +69,7 @@ fn tokens(program: &StructuredProgram) -> TokenStream {
         lit(l.outputs),
         lit(l.constants),
     );
+    let m = lit(l.constraints);
     let (velocity_state, shape_state, group) = (
         usizes(&l.velocity_state),
         usizes(&l.shape_state),
@@ -114,6 +116,7 @@ fn tokens(program: &StructuredProgram) -> TokenStream {
                     shapes: #s,
                     bodies: #b,
                     outputs: #o,
+                    constraints: #m,
                     constants: #c,
                     velocity_state: #velocity_state,
                     shape_state: #shape_state,

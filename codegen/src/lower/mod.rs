@@ -24,6 +24,8 @@
 //!   `drift` (1) and `drift_rates` (dim), the power of the constraint forces along the drift as
 //!   `drift + drift_rates . rhs`;
 //! - `group_rates` (group count), `outputs` (output count);
+//! - `constraints`: the pieces of the multipliers (see `crate::mechanics::Multipliers`),
+//!   `metric` (m x m), `rates` (m x k), `conservative`, `dissipative`, `applied`, `time` (m);
 //! - `constants`: `k` (constant count), from raw parameters.
 
 mod factor;
@@ -86,6 +88,10 @@ pub struct Program {
     pub group_rates: Kernel,
     /// The observables of `[outputs]`, at `(xi, group)`.
     pub outputs: Kernel,
+    /// The number of constraints, m.
+    pub constraint_count: usize,
+    /// The pieces of the constraint forces at `(t, xi, group)`.
+    pub constraints: Kernel,
 }
 
 struct Builder<'a> {
@@ -222,6 +228,15 @@ pub(crate) fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let power = b.kernel(power_arrays);
     let group_rates = b.kernel(vec![("group_rates", eq.group_rates.clone())]);
     let outputs = b.kernel(vec![("outputs", eq.outputs.clone())]);
+    let mult = &eq.multipliers;
+    let constraints = b.kernel(vec![
+        ("metric", mult.metric.clone()),
+        ("rates", mult.rates.clone()),
+        ("conservative", mult.conservative.clone()),
+        ("dissipative", mult.dissipative.clone()),
+        ("applied", mult.applied.clone()),
+        ("time", mult.time.clone()),
+    ]);
 
     let (tape, entries) = factor::lower_constants(&b.constants, params.len());
     let constant_count = b.constants.exprs.len();
@@ -249,5 +264,7 @@ pub(crate) fn lower(derived: &Derived, info: ModelInfo) -> Program {
         power,
         group_rates,
         outputs,
+        constraint_count: mult.conservative.len(),
+        constraints,
     }
 }

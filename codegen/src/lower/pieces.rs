@@ -11,7 +11,7 @@ use sleigh_generated::ModelInfo;
 use sleigh_generated::structured::{Layout, Piece};
 
 /// Every piece, in the order of [`StructuredProgram::pieces`].
-pub const PIECES: [Piece; 8] = [
+pub const PIECES: [Piece; 9] = [
     Piece::Coordinates,
     Piece::Rates,
     Piece::Poses,
@@ -20,6 +20,7 @@ pub const PIECES: [Piece; 8] = [
     Piece::Rayleigh,
     Piece::Forces,
     Piece::Outputs,
+    Piece::Constraints,
 ];
 
 /// Everything needed to emit or interpret one structured model.
@@ -85,6 +86,7 @@ pub(crate) fn lower_pieces(d: &DerivedPieces, info: ModelInfo) -> StructuredProg
             Piece::Rayleigh => kernel(std::slice::from_ref(&d.rayleigh)),
             Piece::Forces => kernel(&d.forces),
             Piece::Outputs => kernel(&d.outputs),
+            Piece::Constraints => kernel(&d.constraints),
         })
         .collect();
     let (tape, entries) = factor::lower_constants(&constants, sym.param_count());
@@ -95,6 +97,7 @@ pub(crate) fn lower_pieces(d: &DerivedPieces, info: ModelInfo) -> StructuredProg
         shapes,
         bodies: d.poses.len() / 3,
         outputs: d.outputs.len(),
+        constraints: d.constraints.len() / n.max(1),
         constants: constant_count,
         velocity_state: d.velocity_state.clone(),
         shape_state: d.shape_state.clone(),

@@ -36,6 +36,7 @@ use super::convert::Converter;
 use super::identity::Verdict;
 use super::kinematics::Kinematics;
 use super::kinetic::{KineticEnergy, homogeneity};
+use super::multipliers::{self, Multipliers, Sources};
 use super::too_large::{Subject, kinematics_suspects};
 use crate::symbolic::{Expr, Rational, Symbol};
 use model_spec::Diagnostic;
@@ -51,13 +52,20 @@ pub struct Projected {
     pub energy: Expr,
     /// The power of the drift, `c_0 + sum_a c_a nu'_a`, as `(c_0, c)`; `None` without drift.
     pub drift_power: Option<(Expr, Vec<Expr>)>,
+    /// The pieces of the constraint forces (the module `multipliers`).
+    pub multipliers: Multipliers,
 }
 
 fn dot(a: &[Expr], b: &[Expr]) -> Expr {
     a.iter().zip(b).fold(Expr::zero(), |acc, (x, y)| acc.add(&x.mul(y)))
 }
 
-pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Result<Projected, Diagnostic> {
+pub fn project(
+    conv: &Converter,
+    kin: &KineticEnergy,
+    kinem: &Kinematics,
+    constraint_rows: &[Vec<Expr>],
+) -> Result<Projected, Diagnostic> {
     let spec = conv.spec;
     let sym = conv.symbols;
     let n = spec.coordinates.len();
@@ -207,9 +215,21 @@ pub fn project(conv: &Converter, kin: &KineticEnergy, kinem: &Kinematics) -> Res
             .collect();
         (c0, c)
     });
+    let multipliers = multipliers::unreduced(
+        conv,
+        &Sources {
+            rows: constraint_rows,
+            bias: &bias,
+            dissipation: &dissipation,
+            applied: &applied,
+            timed: &timed,
+            ms: &ms,
+        },
+    )?;
     let energy = kinetic.subs(&at_kinematics).add(&potential);
     conv.fits_blaming(equations, motion, || kinematics_suspects(conv, None))?;
     Ok(Projected {
+        multipliers,
         n: nmat,
         g_conservative,
         g_dissipative,

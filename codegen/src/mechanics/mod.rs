@@ -22,6 +22,7 @@ mod jacobian;
 mod kinematics;
 mod kinetic;
 mod maggi;
+mod multipliers;
 mod nonsingular;
 mod pieces;
 mod reduction;
@@ -29,6 +30,7 @@ mod symbols;
 mod too_large;
 
 pub use jacobian::Jacobians;
+pub use multipliers::Multipliers;
 pub use nonsingular::not_positive_definite;
 pub use pieces::{DerivedPieces, Refusal, check_assembled, derive_pieces};
 pub use reduction::ReducedEquations;
@@ -91,7 +93,7 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<Derived, Di
     let kinem = kinematics::kinematics(&conv)?;
     let constraint_rows = kinematics::check_constraints(&conv, &kinem)?;
     freedom::check(&conv, &kinem, &constraint_rows)?;
-    let projected = maggi::project(&conv, &kin, &kinem)?;
+    let projected = maggi::project(&conv, &kin, &kinem, &constraint_rows)?;
     let equations = reduction::reduce(&conv, &kinem, &projected)?;
     let power = |part: &[Expr]| {
         equations.velocity_indices.iter().fold(Expr::zero(), |acc, &i| {

@@ -63,6 +63,8 @@ pub struct DerivedPieces {
     pub forces: Vec<Expr>,
     /// The outputs.
     pub outputs: Vec<Expr>,
+    /// The rows of `W(q)`, flattened (constraints x coordinates).
+    pub constraints: Vec<Expr>,
     /// `C` of `s = C q + s0`, shapes x coordinates.
     pub shape_rates: Vec<Vec<Rational>>,
     /// The state symbols, in state order.
@@ -232,6 +234,7 @@ fn steps(spec: &Spec, limits: Budget, reporter: &Reporter) -> Result<DerivedPiec
         rayleigh,
         forces,
         outputs,
+        constraints: rows.into_iter().flatten().collect(),
         shape_rates,
         state,
         velocity_state,

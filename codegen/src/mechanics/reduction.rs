@@ -12,6 +12,7 @@ use super::convert::Converter;
 use super::identity::Dependence;
 use super::kinematics::Kinematics;
 use super::maggi::Projected;
+use super::multipliers::Multipliers;
 use super::too_large::Subject;
 use crate::symbolic::{Expr, Rational, Symbol};
 use model_spec::{Diagnostic, StateEntry};
@@ -56,6 +57,8 @@ pub struct ReducedEquations {
     /// The power of the constraint forces along the drift of affine kinematics,
     /// `c_0 + sum_i c_i xi'_i` as `(c_0, c)` with `c` in state order (see the module `maggi`).
     pub drift_power: Option<(Expr, Vec<Expr>)>,
+    /// The pieces of the constraint forces in the reduced state and the group coordinates.
+    pub multipliers: Multipliers,
 }
 
 /// Exact inverse of a square rational matrix, `None` when singular.
@@ -335,8 +338,15 @@ pub fn reduce(conv: &Converter, kinem: &Kinematics, projected: &Projected) -> Re
         outputs.push(reduce_one(&conv.convert(&o.expr)?));
         conv.fits(o.expr.span, Subject::Derived("this output in the shape variables"))?;
     }
+    let column_of: Vec<usize> = state_of_velocity
+        .iter()
+        .map(|s| velocity_indices.iter().position(|v| v == s).unwrap_or(0))
+        .collect();
+    let multipliers = projected.multipliers.reduce(&q_of, &column_of);
+    conv.fits(red.span, reduced)?;
     let [g_conservative, g_dissipative, g_applied, f_time] = vectors;
     Ok(ReducedEquations {
+        multipliers,
         state,
         velocity_indices,
         n: nmat,
