@@ -52,43 +52,34 @@ pub fn apply_set(info: &ModelInfo, params: &[f64], set: &str) -> Result<Vec<f64>
 
 /// A state of the model's dimension, in state order.
 pub fn parse_state(info: &ModelInfo, text: &str, flag: &str) -> Result<Vec<f64>, String> {
+    components(info, text, &info.state_names, "state components", flag)
+}
+
+/// One number per name of `names` (`what` of the model), comma-separated.
+fn components(info: &ModelInfo, text: &str, names: &[String], what: &str, flag: &str) -> Result<Vec<f64>, String> {
     let items: Vec<&str> = text.split(',').collect();
-    if items.len() != info.dim() {
+    if items.len() != names.len() {
         return Err(format!(
-            "{flag}: {} values given, but model `{}` has {} state components ({})",
+            "{flag}: {} values given, but model `{}` has {} {what} ({})",
             items.len(),
             info.name,
-            info.dim(),
-            info.state_names.join(", ")
+            names.len(),
+            names.join(", ")
         ));
     }
     items
         .iter()
-        .zip(&info.state_names)
+        .zip(names)
         .map(|(v, name)| number(v, &format!("{flag} component `{name}`")))
         .collect()
 }
 
 /// Group coordinates, comma-separated in the model's group order; all zero when not given.
 pub fn parse_group(info: &ModelInfo, text: Option<&str>, flag: &str) -> Result<Vec<f64>, String> {
-    let Some(text) = text else {
-        return Ok(vec![0.0; info.group_names.len()]);
-    };
-    let items: Vec<&str> = text.split(',').collect();
-    if items.len() != info.group_names.len() {
-        return Err(format!(
-            "{flag}: {} values given, but model `{}` has {} group coordinates ({})",
-            items.len(),
-            info.name,
-            info.group_names.len(),
-            info.group_names.join(", ")
-        ));
+    match text {
+        None => Ok(vec![0.0; info.group_names.len()]),
+        Some(text) => components(info, text, &info.group_names, "group coordinates", flag),
     }
-    items
-        .iter()
-        .zip(&info.group_names)
-        .map(|(v, name)| number(v, &format!("{flag} component `{name}`")))
-        .collect()
 }
 
 /// A finite number.

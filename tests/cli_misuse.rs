@@ -107,6 +107,10 @@ const CASES: &[(&str, &str)] = &[
     ("eval two_link_sleigh --state '' --json", "--state"),
     ("simulate duffing --state 1 --t-end 1 --json", "--state"),
     ("simulate duffing --state 1,2 --t-end 1 --group 1 --json", "--group"),
+    ("eval two_link_sleigh --state 1,2,3,4 --group 1,2 --json", "--group"),
+    // The friction check: a model without constraints, a load that is not positive.
+    ("orbit duffing --guess 0.5,0 --friction 0.5 --normal-load 1 --json", "no constraints"),
+    ("orbit two_link_sleigh --guess 15,0,0,0 --friction 0.5 --normal-load -1 --json", "--normal-load"),
     ("continue-equilibria two_link_sleigh --energy 1 --param eps --range 0.1:0.2 --start 1,2 --json", "--start"),
     ("equilibrium duffing --set A=0 --guess 1 --json", "--guess"),
     ("lyapunov duffing --state 1 --t-end 10 --json", "--state"),

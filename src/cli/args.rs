@@ -406,11 +406,11 @@ pub struct OrbitArgs {
     pub segments: usize,
     /// The friction coefficient mu of the friction check (with --normal-load): a positive
     /// number or the name of a parameter.
-    #[arg(long, requires = "normal_load")]
+    #[arg(long, requires = "normal_load", allow_hyphen_values = true)]
     pub friction: Option<String>,
     /// The normal load N of the friction check (with --friction): a positive number or the name
     /// of a parameter.
-    #[arg(long = "normal-load", requires = "friction")]
+    #[arg(long = "normal-load", requires = "friction", allow_hyphen_values = true)]
     pub normal_load: Option<String>,
 }
 

@@ -85,7 +85,7 @@ fn friction(model: &dyn Model, a: &OrbitArgs) -> Result<Option<(f64, f64)>, Fail
     let info = model.info();
     if info.constraint_names.is_empty() {
         return Err(Failure::Input(format!(
-            "--friction: `{}` has no constraints, so there is no constraint force to check against friction (the structured form computes none either: use a spec with [[constraints]] in the expanded form)",
+            "--friction: `{}` has no constraints, so there is no constraint force to check against friction (a spec declares them as [[constraints]])",
             info.name
         )));
     }
