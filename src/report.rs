@@ -90,6 +90,9 @@ pub struct ObservablesReport {
     pub weight: f64,
     /// The period mean of each declared output, by name.
     pub output_means: Vec<(String, f64)>,
+    /// Per constraint, by name: the largest `|lambda|` over the period and the phase (in
+    /// `[0, 1)` of the return time) where it occurs.
+    pub constraint_force_max: Vec<(String, f64, f64)>,
 }
 
 impl ObservablesReport {
@@ -112,6 +115,12 @@ impl ObservablesReport {
                 .cloned()
                 .zip(o.output_means.iter().copied())
                 .collect(),
+            constraint_force_max: info
+                .constraint_names
+                .iter()
+                .zip(&o.constraint_force_max)
+                .map(|(name, p)| (name.clone(), p.max_abs, p.phase))
+                .collect(),
         }
     }
 }
@@ -119,6 +128,12 @@ impl ObservablesReport {
 /// The weight in the cost of transport, given as text (the setting `spelled`): a positive
 /// number, or the name of the parameter whose value it is.
 pub fn weight(model: &dyn Model, text: &str, spelled: &str) -> Result<f64, String> {
+    positive_setting(model, text, spelled, "the weight in the cost of transport")
+}
+
+/// A setting (spelled `spelled`, meaning `what`) given as text: a positive number, or the name
+/// of the parameter whose value it is.
+pub fn positive_setting(model: &dyn Model, text: &str, spelled: &str, what: &str) -> Result<f64, String> {
     let info = model.info();
     let value = match text.trim().parse::<f64>() {
         Ok(w) => w,
@@ -137,7 +152,7 @@ pub fn weight(model: &dyn Model, text: &str, spelled: &str) -> Result<f64, Strin
         Ok(value)
     } else {
         Err(format!(
-            "{spelled}: {text} = {value}; the weight in the cost of transport must be positive and finite"
+            "{spelled}: {text} = {value}; {what} must be positive and finite"
         ))
     }
 }

@@ -107,6 +107,14 @@ pub fn find_orbit<'py>(
         outputs.set_item(name, *v)?;
     }
     o.set_item("output_means", outputs)?;
+    let forces = PyDict::new(py);
+    for (name, max_abs, phase) in &observables.constraint_force_max {
+        let p = PyDict::new(py);
+        p.set_item("max_abs", *max_abs)?;
+        p.set_item("phase", *phase)?;
+        forces.set_item(name, p)?;
+    }
+    o.set_item("constraint_force_max", forces)?;
     let d = PyDict::new(py);
     d.set_item("state0", arrays::vector(py, r.state0))?;
     d.set_item("period", r.period)?;

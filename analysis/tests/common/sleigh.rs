@@ -70,7 +70,7 @@ impl Sleigh {
                 position: None,
             },
             spec_hash: "test".into(),
-            symmetry: None,
+            ..ModelInfo::default()
         };
         Sleigh {
             info,

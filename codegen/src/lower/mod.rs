@@ -27,6 +27,8 @@
 //! - `energy_gradient`: `gradient` (dim); `energy_hessian`: `hessian` (dim x dim), the exact
 //!   derivatives of `energy` in the state (lowered last, so that the hoisted constants of the
 //!   kernels above keep their places);
+//! - `constraints`: the pieces of the multipliers (see `crate::mechanics::Multipliers`),
+//!   `metric` (m x m), `rates` (m x k), `conservative`, `dissipative`, `applied`, `time` (m);
 //! - `constants`: `k` (constant count), from raw parameters.
 
 mod factor;
@@ -93,6 +95,10 @@ pub struct Program {
     pub energy_gradient: Kernel,
     /// The Hessian of `E` in the state at `(t, xi)`.
     pub energy_hessian: Kernel,
+    /// The number of constraints, m.
+    pub constraint_count: usize,
+    /// The pieces of the constraint forces at `(t, xi, group)`.
+    pub constraints: Kernel,
 }
 
 struct Builder<'a> {
@@ -231,6 +237,15 @@ pub(crate) fn lower(derived: &Derived, info: ModelInfo) -> Program {
     let outputs = b.kernel(vec![("outputs", eq.outputs.clone())]);
     let energy_gradient = b.kernel(vec![("gradient", jac_parts.energy_gradient.clone())]);
     let energy_hessian = b.kernel(vec![("hessian", jac_parts.energy_hessian.clone())]);
+    let mult = &eq.multipliers;
+    let constraints = b.kernel(vec![
+        ("metric", mult.metric.clone()),
+        ("rates", mult.rates.clone()),
+        ("conservative", mult.conservative.clone()),
+        ("dissipative", mult.dissipative.clone()),
+        ("applied", mult.applied.clone()),
+        ("time", mult.time.clone()),
+    ]);
 
     let (tape, entries) = factor::lower_constants(&b.constants, params.len());
     let constant_count = b.constants.exprs.len();
@@ -260,5 +275,7 @@ pub(crate) fn lower(derived: &Derived, info: ModelInfo) -> Program {
         outputs,
         energy_gradient,
         energy_hessian,
+        constraint_count: mult.conservative.len(),
+        constraints,
     }
 }
