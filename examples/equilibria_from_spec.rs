@@ -46,7 +46,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         let eigenvalues: Vec<String> = e
             .eigenvalues
             .iter()
-            .map(|(re, im)| format!("{re:.4}{im:+.4}i"))
+            .map(|c| format!("{:.4}{:+.4}i", c.re, c.im))
             .collect();
         println!(
             "  ({}) {:<8} restricted eigenvalues {}",

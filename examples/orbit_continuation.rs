@@ -32,7 +32,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .floquet
         .multipliers
         .iter()
-        .map(|(re, im)| format!("{:.6}", re.hypot(*im)))
+        .map(|m| format!("{:.6}", m.norm()))
         .collect();
     println!(
         "orbit at Omega = 21: period {:.6}, {} after {} Newton iterations, |multipliers| {}",

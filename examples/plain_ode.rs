@@ -42,7 +42,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .floquet
         .multipliers
         .iter()
-        .fold((1.0, 0.0), |(a, b), &(re, im)| (a * re - b * im, a * im + b * re));
+        .product::<sleigh::analysis::linalg::c64>();
     println!(
         "orbit at Omega = 1.2: x(0) = {:.10}, v(0) = {:.10}, |multipliers| {:?}",
         orbit.state0[0],
@@ -51,11 +51,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!(
         "  product of the multipliers {:.12} (exp(-c T) = {:.12})",
-        product.0,
+        product.re,
         (-0.1 * period).exp()
     );
     // Liouville: det Phi = exp(int tr J) = exp(-c T), to the integration tolerance.
-    assert!((product.0 - (-0.1 * period).exp()).abs() < 1e-9 && product.1.abs() < 1e-12);
+    assert!((product.re - (-0.1 * period).exp()).abs() < 1e-9 && product.im.abs() < 1e-12);
 
     let compiled = Duffing::default();
     let reference = find_orbit(&compiled, &[orbit.state0[1], orbit.state0[0]], &OrbitOptions::default())?;

@@ -4,15 +4,12 @@
 //! keyword otherwise), its label the string to print. Serialization is the command line's; the
 //! Python front builds its results from the same reports, so both give the same numbers.
 
+use sleigh_analysis::linalg::pairs;
 use sleigh_analysis::periodic::{
     BifurcationCurve, GaitObservables, Orbit, OrbitBranch, OrbitError, OrbitOptions, OrbitSpecialPoint, OrbitSummary,
     SummaryOptions, summarize, summarize_branch,
 };
 use sleigh_generated::Model;
-
-fn pairs(m: &[(f64, f64)]) -> Vec<[f64; 2]> {
-    m.iter().map(|c| [c.0, c.1]).collect()
-}
 
 /// `sleigh orbit`.
 #[derive(Clone, Debug, PartialEq)]

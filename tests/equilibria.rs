@@ -82,8 +82,8 @@ fn folds_of_the_buckled_families_in_eps() {
         assert!(r.iter().all(|v| v.abs() < 1e-9), "rhs at the fold: {r:?}");
         let grad = energy_gradient(&at, &fold.state).unwrap();
         let ev = restricted_eigenvalues(&j, &grad).unwrap();
-        let smallest = ev.iter().map(|(re, im)| re.hypot(*im)).fold(f64::INFINITY, f64::min);
-        let largest = ev.iter().map(|(re, im)| re.hypot(*im)).fold(0.0, f64::max);
+        let smallest = ev.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min);
+        let largest = ev.iter().map(|l| l.norm()).fold(0.0, f64::max);
         assert!(smallest < 1e-7 * largest, "restricted eigenvalues at the fold: {ev:?}");
         assert!(fold.param < previous, "eps_l(E) decreases with E");
         previous = fold.param;

@@ -284,7 +284,7 @@ fn a_branch_point_is_located_like_a_fold() {
     let closest = b
         .multipliers
         .iter()
-        .map(|mu| (mu.0 - 1.0).hypot(mu.1))
+        .map(|mu| (mu.re - 1.0).hypot(mu.im))
         .fold(f64::INFINITY, f64::min);
     assert!(closest < 1e-8, "{b:?}");
 }

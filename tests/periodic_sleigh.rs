@@ -211,7 +211,7 @@ fn buckled_branch_in_omega_has_every_special_point_located() {
         let closest = s
             .multipliers
             .iter()
-            .map(|m| (m.0 - target).hypot(m.1))
+            .map(|m| (m.re - target).hypot(m.im))
             .fold(f64::INFINITY, f64::min);
         assert!(closest < 1e-8, "{s:?}");
     }
@@ -230,7 +230,7 @@ fn buckled_branch_in_omega_has_every_special_point_located() {
     assert!(worst <= 1e-10);
     assert!(b.max_liouville_defect_absolute() <= 1e-10);
     for p in &b.points {
-        let det: f64 = p.multipliers.iter().map(|m| m.0.hypot(m.1)).product();
+        let det: f64 = p.multipliers.iter().map(|m| m.re.hypot(m.im)).product();
         let scale = p.liouville_defect_absolute / p.liouville_defect;
         // |det Phi| is the product of the multipliers' moduli; the absolute defect is the
         // relative one times exp(int tr J) = det Phi to the accuracy of the defect.
@@ -285,7 +285,7 @@ fn fold_curve_in_omega_and_amplitude() {
             let closest = p
                 .multipliers
                 .iter()
-                .map(|m| (m.0 - 1.0).hypot(m.1))
+                .map(|m| (m.re - 1.0).hypot(m.im))
                 .fold(f64::INFINITY, f64::min);
             assert!(closest < 1e-7, "{p:?}");
             assert!(p.param >= 17.0 - 1e-12 && p.param <= 27.0 + 1e-12);
@@ -429,8 +429,8 @@ fn neimark_sacker_curve_of_the_period_doubled_gait() {
     for p in &curve.points {
         let kappa = p.kappa.unwrap_or(f64::NAN);
         let on_circle = p.multipliers.iter().any(|m| {
-            let r = m.0.hypot(m.1);
-            m.1 > 0.0 && (r - 1.0).abs() < 1e-8 && (m.0 / r - kappa).abs() < 1e-8
+            let r = m.re.hypot(m.im);
+            m.im > 0.0 && (r - 1.0).abs() < 1e-8 && (m.re / r - kappa).abs() < 1e-8
         });
         assert!(on_circle, "{p:?}");
     }
@@ -487,8 +487,8 @@ fn the_supercritical_torus_of_the_period_doubled_gait_has_the_predicted_size() {
     let kappa = ns
         .multipliers
         .iter()
-        .filter(|m| m.1 > 0.0)
-        .map(|m| m.0 / m.0.hypot(m.1))
+        .filter(|m| m.im > 0.0)
+        .map(|m| m.re / m.re.hypot(m.im))
         .next()
         .unwrap_or(f64::NAN);
     m.set_param(OMEGA, ns.param);
@@ -515,12 +515,9 @@ fn the_supercritical_torus_of_the_period_doubled_gait_has_the_predicted_size() {
         .monodromy;
     let evd = sleigh_analysis::linalg::eigen(&phi, 4).unwrap_or_else(|e| panic!("{e}"));
     let k = (0..4)
-        .max_by(|&i, &j| {
-            let r = |v: (f64, f64)| v.0.hypot(v.1);
-            r(evd.values[i]).total_cmp(&r(evd.values[j]))
-        })
+        .max_by(|&i, &j| evd.values[i].norm().total_cmp(&evd.values[j].norm()))
         .unwrap_or(0);
-    let (a, b): (Vec<f64>, Vec<f64>) = evd.vectors[k].iter().copied().unzip();
+    let (a, b): (Vec<f64>, Vec<f64>) = evd.vectors[k].iter().map(|c| (c.re, c.im)).unzip();
     let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(x, y)| x * y).sum::<f64>();
     let (aa, bb, ab) = (dot(&a, &a), dot(&b, &b), dot(&a, &b));
     let sigma1 = (0.5 * (aa + bb) + (0.25 * (aa - bb).powi(2) + ab * ab).sqrt()).sqrt();

@@ -41,8 +41,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rest.state, rest.spectrum.eigenvalues
     );
     assert!(rest.state.iter().all(|x| x.abs() < 1e-12));
-    for (re, im) in &rest.spectrum.eigenvalues {
-        assert!((re + c / 2.0).abs() < 1e-8 && (im.abs() - omega).abs() < 1e-8);
+    for l in &rest.spectrum.eigenvalues {
+        assert!((l.re + c / 2.0).abs() < 1e-8 && (l.im.abs() - omega).abs() < 1e-8);
     }
     Ok(())
 }

@@ -27,25 +27,11 @@
 //! ```
 
 use crate::linalg::dense;
-use crate::linalg::{LinalgError, Lu, eigen};
-
-/// A complex number `(re, im)`.
-pub type Complex = (f64, f64);
-
-pub(crate) fn cmul(a: Complex, b: Complex) -> Complex {
-    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
-}
-
-pub(crate) fn conj(a: Complex) -> Complex {
-    (a.0, -a.1)
-}
+use crate::linalg::{LinalgError, Lu, c64, eigen};
 
 /// `<p, v> = conj(p)^T v`.
-fn inner(p: &[Complex], v: &[Complex]) -> Complex {
-    p.iter().zip(v).fold((0.0, 0.0), |acc, (&pi, &vi)| {
-        let t = cmul(conj(pi), vi);
-        (acc.0 + t.0, acc.1 + t.1)
-    })
+fn inner(p: &[c64], v: &[c64]) -> c64 {
+    p.iter().zip(v).fold(c64::ZERO, |acc, (pi, vi)| acc + pi.conj() * vi)
 }
 
 /// `m v` for a real row-major `n x n` matrix.
@@ -59,17 +45,17 @@ fn apply(m: &[f64], v: &[f64]) -> Vec<f64> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct CriticalPair {
     /// The critical eigenvalue of `A`, with `Im lambda >= 0`.
-    pub lambda: Complex,
+    pub lambda: c64,
     /// The right eigenvector, `A q = lambda q`, of unit 2-norm.
-    pub q: Vec<Complex>,
+    pub q: Vec<c64>,
     /// The left eigenvector, `A^T p = conj(lambda) p`, normalised by `<p, q> = conj(p)^T q = 1`.
-    pub p: Vec<Complex>,
+    pub p: Vec<c64>,
 }
 
 /// The eigenvector of `a` for the eigenvalue nearest `target`, and its eigenvalue.
-fn nearest(a: &[f64], n: usize, target: Complex) -> Result<(Complex, Vec<Complex>), LinalgError> {
+fn nearest(a: &[f64], n: usize, target: c64) -> Result<(c64, Vec<c64>), LinalgError> {
     let evd = eigen(a, n)?;
-    let distance = |v: &Complex| (v.0 - target.0).hypot(v.1 - target.1);
+    let distance = |v: &c64| (v - target).norm();
     let k = (0..evd.values.len())
         .min_by(|&i, &j| distance(&evd.values[i]).total_cmp(&distance(&evd.values[j])))
         .ok_or(LinalgError::ZeroVector { what: "eigenvalues" })?;
@@ -77,24 +63,23 @@ fn nearest(a: &[f64], n: usize, target: Complex) -> Result<(Complex, Vec<Complex
 }
 
 /// The critical pair of the real `n x n` matrix `a` nearest the eigenvalue `target`.
-pub fn critical_pair(a: &[f64], n: usize, target: Complex) -> Result<CriticalPair, LinalgError> {
-    let (lambda, q) = nearest(a, n, (target.0, target.1.abs()))?;
-    let (lambda, q) = if lambda.1 >= 0.0 {
+pub fn critical_pair(a: &[f64], n: usize, target: c64) -> Result<CriticalPair, LinalgError> {
+    let (lambda, q) = nearest(a, n, c64::new(target.re, target.im.abs()))?;
+    let (lambda, q) = if lambda.im >= 0.0 {
         (lambda, q)
     } else {
-        (conj(lambda), q.into_iter().map(conj).collect())
+        (lambda.conj(), q.iter().map(c64::conj).collect())
     };
-    let (_, p0) = nearest(&dense::transpose(a, n), n, conj(lambda))?;
-    let s = inner(&p0, &q);
-    let cs = conj(s);
-    let d = cs.0 * cs.0 + cs.1 * cs.1;
+    let (_, p0) = nearest(&dense::transpose(a, n), n, lambda.conj())?;
+    let cs = inner(&p0, &q).conj();
+    let d = cs.norm_sqr();
     if !(d > 0.0 && d.is_finite()) {
         return Err(LinalgError::ZeroVector {
             what: "the product of the left and right critical eigenvectors",
         });
     }
-    let inv_conj_s = (cs.0 / d, -cs.1 / d);
-    let p = p0.iter().map(|&pi| cmul(pi, inv_conj_s)).collect();
+    let inv_conj_s = cs.inv();
+    let p = p0.iter().map(|pi| pi * inv_conj_s).collect();
     Ok(CriticalPair { lambda, q, p })
 }
 
@@ -137,14 +122,14 @@ impl Differences<'_> {
 }
 
 /// Solve `(s I - A) z = r` for complex `s`, `r` (`A` real `n x n`), as the real `2n` system.
-fn solve_shifted(a: &[f64], n: usize, s: Complex, r: &[Complex]) -> Result<Vec<Complex>, LinalgError> {
+fn solve_shifted(a: &[f64], n: usize, s: c64, r: &[c64]) -> Result<Vec<c64>, LinalgError> {
     let m = 2 * n;
     let mut big = vec![0.0; m * m];
     for i in 0..n {
         for j in 0..n {
             let d = if i == j { 1.0 } else { 0.0 };
-            let re = s.0 * d - a[i * n + j];
-            let im = s.1 * d;
+            let re = s.re * d - a[i * n + j];
+            let im = s.im * d;
             big[i * m + j] = re;
             big[i * m + n + j] = -im;
             big[(n + i) * m + j] = im;
@@ -152,17 +137,17 @@ fn solve_shifted(a: &[f64], n: usize, s: Complex, r: &[Complex]) -> Result<Vec<C
         }
     }
     let lu = Lu::factor(&big, m)?;
-    let mut rhs: Vec<f64> = r.iter().map(|c| c.0).chain(r.iter().map(|c| c.1)).collect();
+    let mut rhs: Vec<f64> = r.iter().map(|c| c.re).chain(r.iter().map(|c| c.im)).collect();
     lu.solve(&mut rhs)?;
-    Ok((0..n).map(|i| (rhs[i], rhs[n + i])).collect())
+    Ok((0..n).map(|i| c64::new(rhs[i], rhs[n + i])).collect())
 }
 
 /// The bracket of the module doc for the critical pair `pair` of `shifted.zero`, with the shifts
 /// `s1` and `s2`.
-pub fn cubic_bracket(shifted: &Shifted, pair: &CriticalPair, s1: Complex, s2: Complex) -> Result<Complex, LinalgError> {
+pub fn cubic_bracket(shifted: &Shifted, pair: &CriticalPair, s1: c64, s2: c64) -> Result<c64, LinalgError> {
     let n = pair.q.len();
-    let a: Vec<f64> = pair.q.iter().map(|c| c.0).collect();
-    let b: Vec<f64> = pair.q.iter().map(|c| c.1).collect();
+    let a: Vec<f64> = pair.q.iter().map(|c| c.re).collect();
+    let b: Vec<f64> = pair.q.iter().map(|c| c.im).collect();
     let da = Differences {
         plus: shifted.plus_a,
         zero: shifted.zero,
@@ -185,20 +170,20 @@ pub fn cubic_bracket(shifted: &Shifted, pair: &CriticalPair, s1: Complex, s2: Co
         shifted.zero,
         n,
         s1,
-        &add(&b_aa, &b_bb, 1.0).into_iter().map(|v| (v, 0.0)).collect::<Vec<_>>(),
+        &add(&b_aa, &b_bb, 1.0).into_iter().map(c64::from).collect::<Vec<_>>(),
     )?;
-    let wr: Vec<f64> = w.iter().map(|c| c.0).collect();
+    let wr: Vec<f64> = w.iter().map(|c| c.re).collect();
     let (bqw_re, bqw_im) = (da.first(&wr), db.first(&wr));
     // B(conj q, (s2 I - A)^-1 B(q, q)).
-    let bqq: Vec<Complex> = (0..n).map(|i| (b_aa[i] - b_bb[i], 2.0 * b_ab[i])).collect();
+    let bqq: Vec<c64> = (0..n).map(|i| c64::new(b_aa[i] - b_bb[i], 2.0 * b_ab[i])).collect();
     let z = solve_shifted(shifted.zero, n, s2, &bqq)?;
-    let zr: Vec<f64> = z.iter().map(|c| c.0).collect();
-    let zi: Vec<f64> = z.iter().map(|c| c.1).collect();
+    let zr: Vec<f64> = z.iter().map(|c| c.re).collect();
+    let zi: Vec<f64> = z.iter().map(|c| c.im).collect();
     let bz_re = add(&da.first(&zr), &db.first(&zi), 1.0);
     let bz_im = add(&da.first(&zi), &db.first(&zr), -1.0);
-    let total: Vec<Complex> = (0..n)
+    let total: Vec<c64> = (0..n)
         .map(|i| {
-            (
+            c64::new(
                 c_re[i] + 2.0 * bqw_re[i] + bz_re[i],
                 c_im[i] + 2.0 * bqw_im[i] + bz_im[i],
             )

@@ -89,7 +89,7 @@ fn check_cycle(c: &Cycle, p: &[f64], r: f64, tol: f64) {
     assert_eq!(others.len(), 1);
     let mu = multiplier(p, r);
     assert!(
-        (others[0].0 - mu).abs() < tol * mu.max(1.0) && others[0].1 == 0.0,
+        (others[0].re - mu).abs() < tol * mu.max(1.0) && others[0].im == 0.0,
         "{others:?} against {mu}"
     );
     assert_eq!(c.stable(), mu < 1.0);
@@ -131,7 +131,7 @@ fn subcritical_unstable_cycle_single_and_multiple_shooting_agree() {
     assert!((single.state0[0] - multiple.state0[0]).abs() < 1e-10);
     assert!((single.state0[1] - multiple.state0[1]).abs() < 1e-10);
     assert!((single.period - multiple.period).abs() < 1e-10);
-    let (a, b) = (single.floquet.nontrivial()[0].0, multiple.floquet.nontrivial()[0].0);
+    let (a, b) = (single.floquet.nontrivial()[0].re, multiple.floquet.nontrivial()[0].re);
     assert!((a - b).abs() < 1e-9 * a, "{a} {b}");
 }
 
@@ -314,7 +314,7 @@ fn rossler_period_doubling_located_and_switched_onto_the_doubled_cycle() {
         .iter()
         .enumerate()
         .filter(|&(i, _)| i != pd.point.trivial)
-        .map(|(_, m)| (m.0 + 1.0).hypot(m.1))
+        .map(|(_, m)| (m.re + 1.0).hypot(m.im))
         .fold(f64::INFINITY, f64::min);
     assert!(at_minus_one < 1e-6, "{pd:?}");
     assert!(pd.point.trivial_defect < 1e-8);

@@ -183,7 +183,7 @@ fn ten_equilibria_at_e300() {
             .find(|f| max_abs(&f.state.iter().zip(&image).map(|(a, b)| a - b).collect::<Vec<_>>()) < 1e-9);
         let twin = twin.unwrap_or_else(|| panic!("no mirror image of {:?}", e.state));
         for (a, b) in e.eigenvalues.iter().zip(&twin.eigenvalues) {
-            assert!((a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9);
+            assert!((a.re - b.re).abs() < 1e-9 && (a.im - b.im).abs() < 1e-9);
         }
     }
 }
@@ -223,13 +223,13 @@ fn restricted_eigenvalues_are_the_jacobian_spectrum_without_the_trivial_zero() {
         let mut jac = [0.0; 16];
         cons.jacobian(0.0, &e.state, &mut jac);
         let full = eigenvalues(&jac, 4).unwrap_or_else(|e| panic!("{e}"));
-        let scale = full.iter().map(|(a, b)| a.hypot(*b)).fold(1.0, f64::max);
+        let scale = full.iter().map(|l| l.norm()).fold(1.0, f64::max);
         // Remove the full eigenvalue closest to 0 and match the rest.
         let zero = (0..4)
-            .min_by(|&i, &j| full[i].0.hypot(full[i].1).total_cmp(&full[j].0.hypot(full[j].1)))
+            .min_by(|&i, &j| full[i].re.hypot(full[i].im).total_cmp(&full[j].re.hypot(full[j].im)))
             .unwrap_or(0);
-        assert!(full[zero].0.hypot(full[zero].1) < 1e-9 * scale, "{full:?}");
-        let mut rest: Vec<(f64, f64)> = full
+        assert!(full[zero].re.hypot(full[zero].im) < 1e-9 * scale, "{full:?}");
+        let mut rest: Vec<_> = full
             .iter()
             .enumerate()
             .filter(|(i, _)| *i != zero)
@@ -238,7 +238,7 @@ fn restricted_eigenvalues_are_the_jacobian_spectrum_without_the_trivial_zero() {
         rest.sort_by(sleigh_analysis::linalg::eigen_order);
         for (a, b) in rest.iter().zip(&e.eigenvalues) {
             assert!(
-                (a.0 - b.0).abs() < 1e-9 * scale && (a.1 - b.1).abs() < 1e-9 * scale,
+                (a.re - b.re).abs() < 1e-9 * scale && (a.im - b.im).abs() < 1e-9 * scale,
                 "{rest:?} vs {:?}",
                 e.eigenvalues
             );
@@ -384,8 +384,8 @@ fn folds_of_the_buckled_family() {
         assert!(test.g.abs() < 1e-10, "g = {}", test.g);
         // One restricted eigenvalue is zero there.
         let eig = fam.eigenvalues(&y).unwrap_or_else(|e| panic!("{e}"));
-        let scale = eig.iter().map(|(a, b)| a.hypot(*b)).fold(1.0, f64::max);
-        let smallest = eig.iter().map(|(a, b)| a.hypot(*b)).fold(f64::INFINITY, f64::min);
+        let scale = eig.iter().map(|l| l.norm()).fold(1.0, f64::max);
+        let smallest = eig.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min);
         assert!(smallest < 1e-9 * scale, "restricted eigenvalues at the fold {eig:?}");
         // The buckled structure and the independent oracle.
         assert!(lp.state[2].abs() < 1e-10);

@@ -3,7 +3,7 @@
 
 use proptest::prelude::*;
 use sleigh_analysis::linalg::francis::eigenvalues_small;
-use sleigh_analysis::linalg::{Lu, eigen, eigenvalues, kernel_of_wide, null_space_of_row};
+use sleigh_analysis::linalg::{Lu, c64, eigen, eigenvalues, kernel_of_wide, null_space_of_row};
 use sleigh_analysis::newton::{NewtonFailure, NewtonOptions, illinois, solve};
 
 fn matrix(n: usize) -> impl Strategy<Value = Vec<f64>> {
@@ -38,7 +38,7 @@ fn det(a: &[f64], n: usize) -> f64 {
 
 /// Largest distance from an eigenvalue of `a` to the nearest unmatched one of `b` (equal
 /// lengths), matching greedily.
-fn spectrum_distance(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
+fn spectrum_distance(a: &[c64], b: &[c64]) -> f64 {
     assert_eq!(a.len(), b.len());
     let mut used = vec![false; b.len()];
     let mut worst: f64 = 0.0;
@@ -47,7 +47,7 @@ fn spectrum_distance(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
             .iter()
             .enumerate()
             .filter(|(j, _)| !used[*j])
-            .map(|(j, y)| (j, (x.0 - y.0).hypot(x.1 - y.1)))
+            .map(|(j, y)| (j, (x - y).norm()))
             .fold((usize::MAX, f64::INFINITY), |m, c| if c.1 < m.1 { c } else { m });
         used[j] = true;
         worst = worst.max(d);
@@ -55,7 +55,7 @@ fn spectrum_distance(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
     worst
 }
 
-fn small(a: &[f64], n: usize) -> Vec<(f64, f64)> {
+fn small(a: &[f64], n: usize) -> Vec<c64> {
     eigenvalues_small(a, n).unwrap_or_else(|| panic!("no convergence for {a:?}"))
 }
 
@@ -72,14 +72,14 @@ proptest! {
         prop_assert!(spectrum_distance(&ours, &faer) <= 1e-9 * norm, "{ours:?} vs {faer:?}");
         // Conjugate pairs are exact pairs; sum and product are the trace and determinant.
         for x in &ours {
-            prop_assert!(x.1 == 0.0 || ours.iter().any(|y| y.0 == x.0 && y.1 == -x.1), "{ours:?}");
+            prop_assert!(x.im == 0.0 || ours.iter().any(|y| y.re == x.re && y.im == -x.im), "{ours:?}");
         }
         let trace: f64 = (0..n).map(|i| a[i * n + i]).sum();
-        let sum: f64 = ours.iter().map(|x| x.0).sum();
+        let sum: f64 = ours.iter().map(|x| x.re).sum();
         prop_assert!((sum - trace).abs() <= 1e-12 * norm, "{sum} vs trace {trace}");
         let (mut pr, mut pi) = (1.0, 0.0);
         for x in &ours {
-            (pr, pi) = (pr * x.0 - pi * x.1, pr * x.1 + pi * x.0);
+            (pr, pi) = (pr * x.re - pi * x.im, pr * x.im + pi * x.re);
         }
         let d = det(&a, n);
         prop_assert!((pr - d).abs() <= 1e-10 * norm.powi(n as i32) && pi.abs() <= 1e-10 * norm.powi(n as i32), "{pr} vs det {d}");
@@ -91,29 +91,31 @@ fn francis_eigenvalues_of_structured_matrices() {
     // Already triangular (every subdiagonal zero), the zero matrix, a rotation generator.
     let tri = [3.0, 1.0, 4.0, 0.0, -2.0, 5.0, 0.0, 0.0, 7.0];
     let mut values = small(&tri, 3);
-    values.sort_by(|a, b| a.0.total_cmp(&b.0));
-    assert_eq!(values, vec![(-2.0, 0.0), (3.0, 0.0), (7.0, 0.0)]);
-    assert!(small(&[0.0; 16], 4).iter().all(|v| *v == (0.0, 0.0)));
+    values.sort_by(|a, b| a.re.total_cmp(&b.re));
+    assert_eq!(
+        values,
+        vec![c64::new(-2.0, 0.0), c64::new(3.0, 0.0), c64::new(7.0, 0.0)]
+    );
+    assert!(small(&[0.0; 16], 4).iter().all(|v| *v == c64::ZERO));
     let rot = [0.0, -2.0, 2.0, 0.0];
-    assert_eq!(small(&rot, 2), vec![(0.0, 2.0), (0.0, -2.0)]);
+    assert_eq!(small(&rot, 2), vec![c64::new(0.0, 2.0), c64::new(0.0, -2.0)]);
     // The companion matrix of (x - 1)(x - 2)(x - 3)(x + 4)(x^2 + 1), whose roots are known.
-    let roots: [(f64, f64); 6] = [(1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (-4.0, 0.0), (0.0, 1.0), (0.0, -1.0)];
+    let roots =
+        [(1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (-4.0, 0.0), (0.0, 1.0), (0.0, -1.0)].map(|(re, im)| c64::new(re, im));
     // Coefficients of prod (x - r) from the roots, highest first.
-    let mut coeffs = vec![(1.0, 0.0)];
+    let mut coeffs = vec![c64::ONE];
     for r in roots {
-        let mut next = vec![(0.0, 0.0); coeffs.len() + 1];
-        for (i, c) in coeffs.iter().enumerate() {
-            next[i].0 += c.0;
-            next[i].1 += c.1;
-            next[i + 1].0 -= c.0 * r.0 - c.1 * r.1;
-            next[i + 1].1 -= c.0 * r.1 + c.1 * r.0;
+        let mut next = vec![c64::ZERO; coeffs.len() + 1];
+        for (i, &c) in coeffs.iter().enumerate() {
+            next[i] += c;
+            next[i + 1] -= c * r;
         }
         coeffs = next;
     }
     let n = 6;
     let mut companion = vec![0.0; n * n];
     for j in 0..n {
-        companion[j] = -coeffs[j + 1].0;
+        companion[j] = -coeffs[j + 1].re;
     }
     for i in 1..n {
         companion[i * n + i - 1] = 1.0;
@@ -130,8 +132,8 @@ fn francis_eigenvalues_of_structured_matrices() {
         }
     }
     let got = small(&jordan, 4);
-    assert!(got.iter().all(|v| (v.0 - 2.0).hypot(v.1) < 1e-3), "{got:?}");
-    assert!((got.iter().map(|v| v.0).sum::<f64>() - 8.0).abs() < 1e-12);
+    assert!(got.iter().all(|v| (v.re - 2.0).hypot(v.im) < 1e-3), "{got:?}");
+    assert!((got.iter().map(|v| v.re).sum::<f64>() - 8.0).abs() < 1e-12);
     // Multipliers of a strongly contracting orbit (1, 0.3, 1e-4, 5e-8) in a rotated basis: the
     // small ones come out to an absolute accuracy of eps times the largest.
     let q = {
@@ -154,7 +156,7 @@ fn francis_eigenvalues_of_structured_matrices() {
         }
     }
     let got = small(&m, 4);
-    let want: Vec<(f64, f64)> = d.iter().map(|&x| (x, 0.0)).collect();
+    let want: Vec<c64> = d.iter().map(|&x| c64::from(x)).collect();
     assert!(spectrum_distance(&got, &want) < 1e-15, "{got:?}");
     assert!(
         eigenvalues_small(&[0.0; 169], 13).is_none(),
@@ -195,26 +197,26 @@ proptest! {
         let ev = eigenvalues(&a, n).unwrap_or_else(|e| panic!("{e}"));
         prop_assert_eq!(ev.len(), n);
         let trace: f64 = (0..n).map(|i| a[i * n + i]).sum();
-        let sum_re: f64 = ev.iter().map(|v| v.0).sum();
-        let sum_im: f64 = ev.iter().map(|v| v.1).sum();
+        let sum_re: f64 = ev.iter().map(|v| v.re).sum();
+        let sum_im: f64 = ev.iter().map(|v| v.im).sum();
         prop_assert!((sum_re - trace).abs() < 1e-10 && sum_im.abs() < 1e-10);
         let (mut pr, mut pi) = (1.0, 0.0);
-        for (re, im) in &ev {
-            let r = pr * re - pi * im;
-            pi = pr * im + pi * re;
+        for l in &ev {
+            let r = pr * l.re - pi * l.im;
+            pi = pr * l.im + pi * l.re;
             pr = r;
         }
         prop_assert!((pr - det(&a, n)).abs() < 1e-9 && pi.abs() < 1e-9);
         // Sorted: decreasing real part, then decreasing imaginary part.
         for w in ev.windows(2) {
-            prop_assert!(w[0].0 > w[1].0 || (w[0].0 == w[1].0 && w[0].1 >= w[1].1));
+            prop_assert!(w[0].re > w[1].re || (w[0].re == w[1].re && w[0].im >= w[1].im));
         }
         // Eigenvectors satisfy A v = lambda v.
         let d = eigen(&a, n).unwrap_or_else(|e| panic!("{e}"));
         for (l, v) in d.values.iter().zip(&d.vectors) {
             for i in 0..n {
-                let re: f64 = (0..n).map(|j| a[i * n + j] * v[j].0).sum::<f64>() - (l.0 * v[i].0 - l.1 * v[i].1);
-                let im: f64 = (0..n).map(|j| a[i * n + j] * v[j].1).sum::<f64>() - (l.0 * v[i].1 + l.1 * v[i].0);
+                let re: f64 = (0..n).map(|j| a[i * n + j] * v[j].re).sum::<f64>() - (l.re * v[i].re - l.im * v[i].im);
+                let im: f64 = (0..n).map(|j| a[i * n + j] * v[j].im).sum::<f64>() - (l.re * v[i].im + l.im * v[i].re);
                 prop_assert!(re.abs() < 1e-9 && im.abs() < 1e-9);
             }
         }

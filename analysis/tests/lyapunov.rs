@@ -47,7 +47,7 @@ fn linear_system_exponents_are_the_real_parts_of_its_eigenvalues() {
     let mut re: Vec<f64> = eigenvalues(&m.a, 4)
         .unwrap_or_else(|e| panic!("{e}"))
         .iter()
-        .map(|z| z.0)
+        .map(|z| z.re)
         .collect();
     re.sort_by(|a, b| b.total_cmp(a));
     let t_end = 400.0;
@@ -79,10 +79,10 @@ fn stable_forced_orbit_exponents_are_log_multipliers_over_the_period() {
         .floquet
         .multipliers
         .iter()
-        .map(|mu| mu.0.hypot(mu.1).ln() / period)
+        .map(|mu| mu.re.hypot(mu.im).ln() / period)
         .collect();
     expected.sort_by(|a, b| b.total_cmp(a));
-    let real_x = orbit.floquet.multipliers.iter().filter(|mu| mu.1 == 0.0).count();
+    let real_x = orbit.floquet.multipliers.iter().filter(|mu| mu.im == 0.0).count();
     assert_eq!(
         real_x, 2,
         "the test needs the real pair: {:?}",

@@ -79,7 +79,7 @@ fn flips_are_found_past_a_pair_closer_to_the_unit_circle() {
         let closest = s
             .multipliers
             .iter()
-            .map(|m| (m.0 + 1.0).hypot(m.1))
+            .map(|m| (m.re + 1.0).hypot(m.im))
             .fold(f64::INFINITY, f64::min);
         assert!(closest < 1e-9, "{:?}", s.multipliers);
         // ... at the parameter an independent bisection of det(Phi + I) finds.
@@ -160,15 +160,19 @@ fn neimark_sacker_points_are_located_by_their_extended_system() {
     let pair = s
         .multipliers
         .iter()
-        .filter(|m| m.1 > 0.0)
-        .min_by(|a, b| (a.0.hypot(a.1) - 1.0).abs().total_cmp(&(b.0.hypot(b.1) - 1.0).abs()))
+        .filter(|m| m.im > 0.0)
+        .min_by(|a, b| {
+            (a.re.hypot(a.im) - 1.0)
+                .abs()
+                .total_cmp(&(b.re.hypot(b.im) - 1.0).abs())
+        })
         .unwrap();
-    let modulus = pair.0.hypot(pair.1);
+    let modulus = pair.re.hypot(pair.im);
     assert!((modulus - 1.0).abs() < 1e-9, "{pair:?}");
     assert!(
-        (pair.0 / modulus - expected).abs() < 1e-9,
+        (pair.re / modulus - expected).abs() < 1e-9,
         "cos theta {} vs {expected}",
-        pair.0 / modulus
+        pair.re / modulus
     );
     assert!(s.polish_shift.is_some_and(|d| d < 1e-9), "{s:?}");
 }

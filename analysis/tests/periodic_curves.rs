@@ -54,7 +54,7 @@ fn duffing_fold_curve_has_a_cusp_joining_both_folds() {
     let closest = cp
         .multipliers
         .iter()
-        .map(|m| (m.0 - 1.0).hypot(m.1))
+        .map(|m| (m.re - 1.0).hypot(m.im))
         .fold(f64::INFINITY, f64::min);
     assert!(closest < 1e-6, "{:?}", cp.multipliers);
     // Through the cusp, the curve comes back to A = 0.3 at the other fold.
@@ -67,7 +67,7 @@ fn duffing_fold_curve_has_a_cusp_joining_both_folds() {
         let closest = p
             .multipliers
             .iter()
-            .map(|m| (m.0 - 1.0).hypot(m.1))
+            .map(|m| (m.re - 1.0).hypot(m.im))
             .fold(f64::INFINITY, f64::min);
         assert!(closest < 1e-7, "{p:?}");
     }
@@ -95,7 +95,7 @@ fn flip_curve_is_the_instability_tongue() {
         let closest = p
             .multipliers
             .iter()
-            .map(|m| (m.0 + 1.0).hypot(m.1))
+            .map(|m| (m.re + 1.0).hypot(m.im))
             .fold(f64::INFINITY, f64::min);
         assert!(closest < 1e-7, "{p:?}");
     }
@@ -152,7 +152,7 @@ fn neimark_sacker_curve_of_the_undamped_oscillator_with_its_resonances() {
         let kappa = p.kappa.unwrap_or(f64::NAN);
         assert!((kappa - (p.param2.sqrt() * t).cos()).abs() < 1e-9, "{p:?}");
         assert!(
-            p.multipliers.iter().all(|m| (m.0.hypot(m.1) - 1.0).abs() < 1e-9),
+            p.multipliers.iter().all(|m| (m.re.hypot(m.im) - 1.0).abs() < 1e-9),
             "{p:?}"
         );
         let orbit = Oscillator::orbit(&[p.param, p.param2, 0.7, omega]);

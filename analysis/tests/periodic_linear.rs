@@ -6,6 +6,7 @@ mod common_periodic;
 
 use common_periodic::{Oscillator, max_abs_diff, ode};
 use proptest::prelude::*;
+use sleigh_analysis::linalg::c64;
 use sleigh_analysis::ode::Ode;
 use sleigh_analysis::periodic::{
     OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, Stroboscopic, checked_liouville_defect, continue_orbit,
@@ -20,8 +21,8 @@ fn oscillator(p: &[f64]) -> Ode {
     ode(Oscillator, p)
 }
 
-fn sorted(mut m: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    m.sort_by(|a, b| b.1.total_cmp(&a.1));
+fn sorted(mut m: Vec<c64>) -> Vec<c64> {
+    m.sort_by(|a, b| b.im.total_cmp(&a.im));
     m
 }
 
@@ -53,7 +54,7 @@ fn orbit_amplitude_phase_and_monodromy_are_exact() {
     let want = sorted(Oscillator::multipliers(&P, t).to_vec());
     for (g, w) in got.iter().zip(&want) {
         assert!(
-            (g.0 - w.0).abs() < 1e-11 && (g.1 - w.1).abs() < 1e-11,
+            (g.re - w.re).abs() < 1e-11 && (g.im - w.im).abs() < 1e-11,
             "{got:?} vs {want:?}"
         );
     }
@@ -82,7 +83,7 @@ fn results_do_not_depend_on_the_tolerance_once_tight() {
         find_orbit(&m, &[0.0, 0.0], &OrbitOptions::default().with_tol(5e-13, 5e-13)).unwrap_or_else(|e| panic!("{e}"));
     assert!(max_abs_diff(&a.state0, &b.state0) < 1e-9);
     for (x, y) in a.floquet.multipliers.iter().zip(&b.floquet.multipliers) {
-        assert!((x.0 - y.0).abs() < 1e-9 && (x.1 - y.1).abs() < 1e-9);
+        assert!((x.re - y.re).abs() < 1e-9 && (x.im - y.im).abs() < 1e-9);
     }
     // And on a fixed mesh fine enough: the same orbit.
     let mut fixed = OrbitOptions::default();
@@ -99,14 +100,9 @@ fn subharmonic_map_has_squared_multipliers() {
     assert_eq!(two.periods, 2);
     assert!((two.period - 2.0 * one.period).abs() < 1e-14);
     assert!(max_abs_diff(&one.state0, &two.state0) < 1e-11);
-    let sq: Vec<(f64, f64)> = one
-        .floquet
-        .multipliers
-        .iter()
-        .map(|m| (m.0 * m.0 - m.1 * m.1, 2.0 * m.0 * m.1))
-        .collect();
+    let sq: Vec<c64> = one.floquet.multipliers.iter().map(|m| m * m).collect();
     for (g, w) in sorted(two.floquet.multipliers.clone()).iter().zip(sorted(sq).iter()) {
-        assert!((g.0 - w.0).abs() < 1e-11 && (g.1 - w.1).abs() < 1e-11);
+        assert!((g.re - w.re).abs() < 1e-11 && (g.im - w.im).abs() < 1e-11);
     }
 }
 
@@ -180,7 +176,7 @@ fn neimark_sacker_at_zero_damping() {
     let ns: Vec<_> = branch.special(OrbitSpecialKind::NS).collect();
     assert_eq!(ns.len(), 1, "{:?}", branch.special_points);
     assert!(ns[0].param.abs() < 1e-10, "NS at c = {:e}", ns[0].param);
-    let moduli: Vec<f64> = ns[0].multipliers.iter().map(|m| m.0.hypot(m.1)).collect();
+    let moduli: Vec<f64> = ns[0].multipliers.iter().map(|m| m.re.hypot(m.im)).collect();
     assert!(moduli.iter().all(|r| (r - 1.0).abs() < 1e-9), "{moduli:?}");
     assert_eq!(branch.special(OrbitSpecialKind::LP).count(), 0);
     assert_eq!(branch.special(OrbitSpecialKind::PD).count(), 0);

@@ -8,6 +8,7 @@
 mod common_periodic;
 
 use common_periodic::{Duffing, Field, ode};
+use sleigh_analysis::linalg::c64;
 use sleigh_analysis::steady::{
     BranchOptions, SteadyError, SteadyKind, SteadyOptions, SteadySpecialKind, continue_steady, find_equilibrium,
 };
@@ -127,8 +128,8 @@ impl Field for Fold {
     }
 }
 
-fn close(a: (f64, f64), b: (f64, f64), tol: f64) -> bool {
-    (a.0 - b.0).abs() <= tol && (a.1 - b.1).abs() <= tol
+fn close(a: c64, (re, im): (f64, f64), tol: f64) -> bool {
+    (a.re - re).abs() <= tol && (a.im - im).abs() <= tol
 }
 
 #[test]

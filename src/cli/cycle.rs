@@ -66,7 +66,7 @@ pub fn run(a: CycleArgs) -> Outcome {
     let moduli: Vec<String> = f
         .nontrivial()
         .iter()
-        .map(|v| format!("{:.6}", v.0.hypot(v.1)))
+        .map(|v| format!("{:.6}", v.re.hypot(v.im)))
         .collect();
     outln!(
         "  |non-trivial multipliers| = [{}], trivial multiplier 1 {:+.1e}, Liouville defect {:.1e}",
@@ -85,7 +85,7 @@ fn point_json(p: &CyclePoint) -> Value {
         "param": p.param,
         "period": p.period,
         "state0": p.state0,
-        "multipliers": pairs(&p.multipliers.iter().map(|m| [m.0, m.1]).collect::<Vec<_>>()),
+        "multipliers": pairs(&p.multipliers.iter().map(|m| [m.re, m.im]).collect::<Vec<_>>()),
         "trivial_multiplier": p.trivial,
         "trivial_defect": p.trivial_defect,
         "stable": p.stable,

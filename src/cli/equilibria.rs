@@ -12,10 +12,11 @@ use sleigh_analysis::equilibria::EquilibriumError;
 use sleigh_analysis::equilibria::polish_equilibrium;
 use sleigh_analysis::equilibria::{EquilibriumBranch, FamilyOptions, continue_equilibria, continue_equilibrium};
 use sleigh_analysis::equilibria::{SearchOptions, SearchReport, find_equilibria};
+use sleigh_analysis::linalg::{c64, pairs};
 use sleigh_generated::Model;
 
-pub(super) fn complex(v: &[(f64, f64)]) -> Value {
-    Value::Array(v.iter().map(|(re, im)| json!([re, im])).collect())
+pub(super) fn complex(v: &[c64]) -> Value {
+    json!(pairs(v))
 }
 
 fn failure(e: EquilibriumError) -> Failure {
@@ -64,7 +65,11 @@ pub fn run(a: EquilibriaArgs) -> Outcome {
             report.converged
         )?;
         for e in &report.equilibria {
-            let ev: Vec<String> = e.eigenvalues.iter().map(|(r, i)| format!("{r:.6}{i:+.6}i")).collect();
+            let ev: Vec<String> = e
+                .eigenvalues
+                .iter()
+                .map(|c| format!("{:.6}{:+.6}i", c.re, c.im))
+                .collect();
             outln!("  {:?} {} [{}]", e.state, e.stability.label(), ev.join(", "))?;
         }
         return Ok(());

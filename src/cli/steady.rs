@@ -44,7 +44,11 @@ pub fn run(a: EquilibriumArgs) -> Outcome {
     let info = m.info();
     let s = &eq.spectrum;
     if !a.model.json {
-        let ev: Vec<String> = s.eigenvalues.iter().map(|(r, i)| format!("{r:.6}{i:+.6}i")).collect();
+        let ev: Vec<String> = s
+            .eigenvalues
+            .iter()
+            .map(|c| format!("{:.6}{:+.6}i", c.re, c.im))
+            .collect();
         outln!("equilibrium of {}: {:?}", info.name, eq.state)?;
         outln!(
             "  {} ({} eigenvalues left, {} on the axis, {} right): [{}]",

@@ -50,7 +50,7 @@ pub fn above_window(cx: &mut Context, gaits: &Gaits) -> Result<String, Reproduce
                 .floquet
                 .multipliers
                 .iter()
-                .map(|c| format!("{:.6}", c.0.hypot(c.1)))
+                .map(|c| format!("{:.6}", c.re.hypot(c.im)))
                 .collect();
             let _ = writeln!(
                 body,

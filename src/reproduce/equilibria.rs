@@ -8,6 +8,7 @@ use crate::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::polish_equilibrium;
 use sleigh_analysis::equilibria::{EquilibriumBranch, FamilyOptions, continue_equilibrium};
 use sleigh_analysis::equilibria::{SearchOptions, find_equilibria};
+use sleigh_analysis::linalg::c64;
 use sleigh_generated::Model;
 use std::fmt::Write;
 
@@ -34,8 +35,8 @@ pub(super) fn buckled_locus(params: &[f64], w1: impl IntoIterator<Item = f64>) -
 }
 
 /// Largest real part of a spectrum.
-fn leading(ev: &[(f64, f64)]) -> f64 {
-    ev.iter().map(|e| e.0).fold(f64::NEG_INFINITY, f64::max)
+fn leading(ev: &[c64]) -> f64 {
+    ev.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// Stability of the straight motions (u, 0, 0, 0), u = +-sqrt(2E/m), for 0 < E < 1000.
@@ -60,19 +61,19 @@ pub fn straight(cx: &mut Context) -> Result<String, ReproduceError> {
         all_backward_unstable &= !b.stable;
         let lf = leading(&f.eigenvalues);
         let lb = leading(&b.eigenvalues);
-        let im = f.eigenvalues.iter().map(|e| e.1.abs()).fold(0.0, f64::max);
+        let im = f.eigenvalues.iter().map(|e| e.im.abs()).fold(0.0, f64::max);
         fwd.push((energy, lf, f.stable));
         bwd.push((energy, lb, b.stable));
         fwd_im.push((energy, im));
         let mut row = vec![energy, f.state[0]];
-        row.extend(f.eigenvalues.iter().flat_map(|e| [e.0, e.1]));
-        row.extend(b.eigenvalues.iter().flat_map(|e| [e.0, e.1]));
+        row.extend(f.eigenvalues.iter().flat_map(|e| [e.re, e.im]));
+        row.extend(b.eigenvalues.iter().flat_map(|e| [e.re, e.im]));
         rows.push(row);
         if [100.0, 300.0, 1000.0].contains(&energy) {
             let ev: Vec<String> = f
                 .eigenvalues
                 .iter()
-                .map(|(r, i)| format!("{r:.4} {:+.4}i", i))
+                .map(|c| format!("{:.4} {:+.4}i", c.re, c.im))
                 .collect();
             let _ = writeln!(
                 table,
@@ -167,7 +168,7 @@ pub fn buckled(cx: &mut Context) -> Result<String, ReproduceError> {
             .find(|e| e.stable && e.state[0] > 0.0 && e.state[3] > 0.0)
             .ok_or_else(|| cx.fail(format!("no stable buckled equilibrium at E = {energy}")))?;
         if energy == 300.0 {
-            let frequency = |e: &[(f64, f64)]| e.iter().map(|e| e.1.abs()).fold(0.0, f64::max);
+            let frequency = |e: &[c64]| e.iter().map(|e| e.im.abs()).fold(0.0, f64::max);
             let straight = report
                 .equilibria
                 .iter()

@@ -10,6 +10,7 @@ use crate::figures::{Figure, Legend, Marker, Panels, RefLine, Series, Style, bra
 use crate::models::two_link_sleigh::TwoLinkSleigh;
 use sleigh_analysis::equilibria::{SearchOptions, find_equilibria};
 use sleigh_analysis::integrate::{Integrator, Options};
+use sleigh_analysis::linalg::c64;
 use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from};
 use sleigh_analysis::periodic::{
     Gait, Orbit, OrbitBranch, OrbitContinuationOptions, OrbitOptions, OrbitSpecialKind, OrbitSpecialPoint,
@@ -46,11 +47,11 @@ fn settle(m: &TwoLinkSleigh, x0: &[f64], periods: usize) -> Result<Orbit, String
     find_orbit(m, &flow.x, &OrbitOptions::default()).map_err(|e| e.to_string())
 }
 
-fn moduli(m: &[(f64, f64)]) -> Vec<f64> {
-    m.iter().map(|c| c.0.hypot(c.1)).collect()
+fn moduli(m: &[c64]) -> Vec<f64> {
+    m.iter().map(|c| c.norm()).collect()
 }
 
-fn fmt_moduli(m: &[(f64, f64)]) -> String {
+fn fmt_moduli(m: &[c64]) -> String {
     moduli(m)
         .iter()
         .map(|v| format!("{v:.6}"))
@@ -233,8 +234,8 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
         let mut row = vec![p.param, p.stable as u8 as f64, p.liouville_defect];
         row.extend(&p.state0);
         for c in &p.multipliers {
-            row.extend([c.0, c.1]);
-            cloud.push((c.0, c.1));
+            row.extend([c.re, c.im]);
+            cloud.push((c.re, c.im));
         }
         rows.push(row);
     }
@@ -247,8 +248,8 @@ pub fn gaits(cx: &mut Context) -> Result<(String, Gaits), ReproduceError> {
         let top = moduli(&s.multipliers).into_iter().fold(0.0, f64::max);
         fig = fig.with_marker(Marker::new(s.param, top, s.kind.label()));
         for c in &s.multipliers {
-            if (c.0.hypot(c.1) - 1.0).abs() < 1e-6 {
-                plane = plane.with_marker(Marker::new(c.0, c.1, s.kind.label()));
+            if (c.re.hypot(c.im) - 1.0).abs() < 1e-6 {
+                plane = plane.with_marker(Marker::new(c.re, c.im, s.kind.label()));
             }
         }
         table += &special_row(s);

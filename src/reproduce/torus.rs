@@ -46,9 +46,13 @@ pub fn torus_curves(cx: &mut Context, gaits: &Gaits) -> Result<String, Reproduce
             let theta = s
                 .multipliers
                 .iter()
-                .filter(|m| m.1 > 0.0)
-                .min_by(|a, b| (a.0.hypot(a.1) - 1.0).abs().total_cmp(&(b.0.hypot(b.1) - 1.0).abs()))
-                .map_or(f64::NAN, |m| m.1.atan2(m.0));
+                .filter(|m| m.im > 0.0)
+                .min_by(|a, b| {
+                    (a.re.hypot(a.im) - 1.0)
+                        .abs()
+                        .total_cmp(&(b.re.hypot(b.im) - 1.0).abs())
+                })
+                .map_or(f64::NAN, |m| m.im.atan2(m.re));
             ns.push((s.param, s.state0.clone(), theta));
         }
         let _ = writeln!(

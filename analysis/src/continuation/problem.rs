@@ -4,6 +4,7 @@
 use super::hooks::{ProblemLocation, TestLevel};
 use super::options::ContinuationOptions;
 use super::point::PointState;
+use crate::linalg::c64;
 use std::fmt;
 
 /// An evaluation of the problem failed (outside the domain, a failed inner solve, ...).
@@ -62,7 +63,7 @@ impl From<&str> for ProblemError {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stability {
     /// `(re, im)`, in the problem's order.
-    pub eigenvalues: Vec<(f64, f64)>,
+    pub eigenvalues: Vec<c64>,
     /// Whether the problem judges the solution stable (every eigenvalue in the left half plane,
     /// every multiplier inside the unit circle, ...).
     pub stable: bool,

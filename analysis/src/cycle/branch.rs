@@ -10,6 +10,7 @@ use super::options::CycleOptions;
 use super::problem::CycleProblem;
 use super::shooting::Cycle;
 use crate::continuation::{Bound, BranchEnd, ContinuationOptions, SpecialKind, continue_branch};
+use crate::linalg::c64;
 use crate::newton::NewtonOptions;
 use crate::periodic::bifurcation::is_neimark_sacker;
 use crate::periodic::{OrbitError, OrbitSpecialKind};
@@ -72,7 +73,7 @@ pub struct CyclePoint {
     /// The state on the cycle where the phase condition holds.
     pub state0: Vec<f64>,
     /// Every multiplier, by decreasing modulus, the trivial one included.
-    pub multipliers: Vec<(f64, f64)>,
+    pub multipliers: Vec<c64>,
     /// Index of the trivial multiplier.
     pub trivial: usize,
     /// `|mu_trivial - 1|`.

@@ -15,6 +15,7 @@
 //! shooting residual and the integration error; and `|Phi f - f| / |f|`, how far `f(x0)` is
 //! from being its eigenvector.
 
+use crate::linalg::c64;
 use crate::periodic::{Floquet, OrbitError, floquet};
 
 /// The multipliers of a cycle, the trivial one identified.
@@ -36,7 +37,7 @@ const TRIVIAL_LIMIT: f64 = 1e-6;
 
 impl CycleFloquet {
     /// The `n - 1` non-trivial multipliers, in the order of [`Floquet::multipliers`].
-    pub fn nontrivial(&self) -> Vec<(f64, f64)> {
+    pub fn nontrivial(&self) -> Vec<c64> {
         let m = &self.floquet.multipliers;
         m.iter()
             .enumerate()
@@ -68,22 +69,22 @@ pub(crate) fn cycle_floquet(
     let ff: f64 = f0.iter().map(|v| v * v).sum();
     let rho = pf.iter().zip(f0).map(|(a, b)| a * b).sum::<f64>() / ff;
     let eigenvector_defect = pf.iter().zip(f0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt() / ff.sqrt();
-    let distance = |m: &(f64, f64)| (m.0 - rho).hypot(m.1);
+    let distance = |m: &c64| (m - rho).norm();
     let trivial = (0..fl.multipliers.len())
         .min_by(|&a, &b| distance(&fl.multipliers[a]).total_cmp(&distance(&fl.multipliers[b])))
         .ok_or_else(|| OrbitError::invalid("a cycle needs a state of dimension at least 1"))?;
     let mu = fl.multipliers[trivial];
-    let trivial_defect = (mu.0 - 1.0).hypot(mu.1);
+    let trivial_defect = (mu - 1.0).norm();
     fl.stable = fl
         .multipliers
         .iter()
         .enumerate()
-        .all(|(i, m)| i == trivial || m.0.hypot(m.1) < 1.0);
+        .all(|(i, m)| i == trivial || m.norm() < 1.0);
     if !(trivial_defect <= TRIVIAL_LIMIT) {
         fl.warnings.push(format!(
             "the trivial multiplier is {:.6}{:+.6}i, {trivial_defect:.2e} from 1 (> {TRIVIAL_LIMIT:.0e}): the \
              cycle or its monodromy is inaccurate; tighten the integration tolerance",
-            mu.0, mu.1
+            mu.re, mu.im
         ));
     }
     Ok(CycleFloquet {

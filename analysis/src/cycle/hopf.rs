@@ -31,6 +31,7 @@
 
 use super::options::CycleOptions;
 use super::shooting::{Cycle, find_cycle};
+use crate::linalg::c64;
 use crate::linalg::{Lu, eigenvalues};
 use crate::normal_form::critical_pair;
 use crate::periodic::OrbitError;
@@ -81,7 +82,7 @@ fn jacobian<M: Model + ?Sized>(model: &M, x: &[f64]) -> Vec<f64> {
 }
 
 /// `d Re lambda / dp` of the eigenvalue nearest `lambda` along the equilibrium branch.
-fn transversality<M: Model + ?Sized>(model: &mut M, h: &HopfPoint, lambda: (f64, f64)) -> Result<f64, OrbitError> {
+fn transversality<M: Model + ?Sized>(model: &mut M, h: &HopfPoint, lambda: c64) -> Result<f64, OrbitError> {
     let n = h.state.len();
     let np = model.params().len();
     let mut fp = vec![0.0; n * np];
@@ -107,14 +108,10 @@ fn transversality<M: Model + ?Sized>(model: &mut M, h: &HopfPoint, lambda: (f64,
         })?;
         let near = values
             .iter()
-            .min_by(|a, b| {
-                (a.0 - lambda.0)
-                    .hypot(a.1 - lambda.1)
-                    .total_cmp(&(b.0 - lambda.0).hypot(b.1 - lambda.1))
-            })
+            .min_by(|&a, &b| (a - lambda).norm().total_cmp(&(b - lambda).norm()))
             .copied()
-            .unwrap_or((f64::NAN, f64::NAN));
-        re[k] = near.0;
+            .unwrap_or(c64::new(f64::NAN, f64::NAN));
+        re[k] = near.re;
     }
     model.set_param(h.param, h.value);
     Ok((re[0] - re[1]) / (2.0 * step))
@@ -160,11 +157,12 @@ fn from_normal_form<M: Model + ?Sized>(
     options: &CycleOptions,
 ) -> Result<HopfCycle, OrbitError> {
     let n = h.state.len();
-    let pair = critical_pair(&jacobian(&*model, &h.state), n, (0.0, h.omega)).map_err(|e| OrbitError::Linalg {
-        context: "the critical eigenvectors at the Hopf point".into(),
-        error: e,
-    })?;
-    let omega = pair.lambda.1;
+    let pair =
+        critical_pair(&jacobian(&*model, &h.state), n, c64::new(0.0, h.omega)).map_err(|e| OrbitError::Linalg {
+            context: "the critical eigenvectors at the Hopf point".into(),
+            error: e,
+        })?;
+    let omega = pair.lambda.im;
     if !(omega > 0.0) {
         return Err(degenerate(format!(
             "the critical pair at the Hopf point is real (omega = {omega}): not a Hopf point"
@@ -179,7 +177,7 @@ fn from_normal_form<M: Model + ?Sized>(
     }
     let z = amplitude / 2.0;
     let param_value = h.value - omega * h.l1 * z * z / slope;
-    let guess: Vec<f64> = h.state.iter().zip(&pair.q).map(|(x, q)| x + amplitude * q.0).collect();
+    let guess: Vec<f64> = h.state.iter().zip(&pair.q).map(|(x, q)| x + amplitude * q.re).collect();
     let predicted_period = 2.0 * PI / omega;
     model.set_param(h.param, param_value);
     let cycle = find_cycle(&*model, &guess, Some(predicted_period), options)?;

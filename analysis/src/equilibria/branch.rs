@@ -7,6 +7,7 @@ use super::search::{SearchOptions, find_equilibria};
 use super::stability::{StabilityKind, classify};
 use crate::continuation::corrector::correct;
 use crate::continuation::{Branch, BranchEnd, ContinuationOptions, SpecialKind, continue_branch};
+use crate::linalg::c64;
 use crate::newton::NewtonOptions;
 use sleigh_generated::{Model, Parts};
 
@@ -58,7 +59,7 @@ pub struct EquilibriumPoint {
     /// The stability class on the energy level, from the restricted eigenvalues.
     pub stability: StabilityKind,
     /// Restricted eigenvalues.
-    pub eigenvalues: Vec<(f64, f64)>,
+    pub eigenvalues: Vec<c64>,
     /// The unfolding multiplier `mu` (zero up to rounding).
     pub multiplier: f64,
     /// Signed pseudo-arclength from the start point (negative on the backward side).
@@ -76,7 +77,7 @@ pub struct EquilibriumSpecialPoint {
     /// The equilibrium state `xi` there.
     pub state: Vec<f64>,
     /// The restricted eigenvalues there, as `(re, im)` sorted by decreasing real part.
-    pub eigenvalues: Vec<(f64, f64)>,
+    pub eigenvalues: Vec<c64>,
     /// Whether every restricted eigenvalue has real part below the tolerance band there.
     pub stable: bool,
     /// `|H|_inf` of the unfolded system at the located point.
@@ -258,11 +259,11 @@ fn convert(branch: &Branch, parameter: FamilyParameter, energy: f64, n: usize, t
 }
 
 /// A complex pair on the imaginary axis (relative to the spectral scale).
-fn is_hopf(eigenvalues: &[(f64, f64)]) -> bool {
-    let scale = eigenvalues.iter().map(|(re, im)| re.hypot(*im)).fold(1e-300, f64::max);
+fn is_hopf(eigenvalues: &[c64]) -> bool {
+    let scale = eigenvalues.iter().map(|l| l.norm()).fold(1e-300, f64::max);
     eigenvalues
         .iter()
-        .any(|(re, im)| im.abs() > 1e-8 * scale && re.abs() <= 1e-6 * scale)
+        .any(|l| l.im.abs() > 1e-8 * scale && l.re.abs() <= 1e-6 * scale)
 }
 
 /// Does `branch` pass through the equilibrium `state` at the parameter value `p0`? Checked by

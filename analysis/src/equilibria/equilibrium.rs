@@ -4,6 +4,7 @@ use super::energy::gradient_into;
 use super::error::EquilibriumError;
 use super::stability::{StabilityKind, classify, restricted_eigenvalues};
 use super::system::level_system;
+use crate::linalg::c64;
 use crate::newton::{NewtonOptions, solve};
 use sleigh_generated::{Model, Parts};
 
@@ -17,7 +18,7 @@ pub struct Equilibrium {
     pub energy: f64,
     /// Eigenvalues restricted to the energy level (`n - 1`, the trivial zero removed), sorted by
     /// decreasing real part.
-    pub eigenvalues: Vec<(f64, f64)>,
+    pub eigenvalues: Vec<c64>,
     /// `stability == Stable`.
     pub stable: bool,
     /// The stability class on the level, from the restricted eigenvalues (see

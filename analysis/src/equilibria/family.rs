@@ -20,6 +20,7 @@ use super::energy::{gradient_into, hessian_into, param_derivatives_into};
 use super::error::EquilibriumError;
 use super::stability::{StabilityKind, classify, hopf_test, restricted_eigenvalues};
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
+use crate::linalg::c64;
 use crate::parameter::parameter_index;
 use sleigh_generated::Model;
 
@@ -101,7 +102,7 @@ impl<'a, M: Model + ?Sized> EquilibriumFamily<'a, M> {
     }
 
     /// Restricted eigenvalues at `y` (parameter applied).
-    pub fn eigenvalues(&mut self, y: &[f64]) -> Result<Vec<(f64, f64)>, ProblemError> {
+    pub fn eigenvalues(&mut self, y: &[f64]) -> Result<Vec<c64>, ProblemError> {
         if y.len() != self.n + 2 {
             return Err(ProblemError::new(format!(
                 "equilibrium family: expected {} unknowns",
@@ -121,7 +122,7 @@ impl<'a, M: Model + ?Sized> EquilibriumFamily<'a, M> {
 
     /// The stability class of restricted eigenvalues with the family's tolerance (see
     /// [`classify`]).
-    pub fn classify(&self, eigenvalues: &[(f64, f64)]) -> StabilityKind {
+    pub fn classify(&self, eigenvalues: &[c64]) -> StabilityKind {
         classify(eigenvalues, self.stability_tol)
     }
 }

@@ -14,6 +14,7 @@
 //! every restricted real part is below `-tol max(1, max |lambda|)`, *unstable* when one is above
 //! `+tol max(1, max |lambda|)`, and *neutral* otherwise.
 
+use crate::linalg::c64;
 use crate::linalg::{LinalgError, eigenvalues, null_space_of_row};
 
 /// Stability class of an equilibrium on its energy level.
@@ -43,19 +44,19 @@ impl StabilityKind {
 
 /// The eigenvalues of `J` (row-major `n x n`) restricted to `ker grad^T`, sorted by decreasing
 /// real part.
-pub fn restricted_eigenvalues(jac: &[f64], grad: &[f64]) -> Result<Vec<(f64, f64)>, LinalgError> {
+pub fn restricted_eigenvalues(jac: &[f64], grad: &[f64]) -> Result<Vec<c64>, LinalgError> {
     let rc = null_space_of_row(grad)?;
     let restricted = rc.restrict(jac)?;
     eigenvalues(&restricted, grad.len() - 1)
 }
 
 /// Classify restricted eigenvalues with relative tolerance `tol` (see the module doc).
-pub fn classify(eigenvalues: &[(f64, f64)], tol: f64) -> StabilityKind {
-    let scale = eigenvalues.iter().map(|(re, im)| re.hypot(*im)).fold(1.0, f64::max);
+pub fn classify(eigenvalues: &[c64], tol: f64) -> StabilityKind {
+    let scale = eigenvalues.iter().map(|l| l.norm()).fold(1.0, f64::max);
     let threshold = tol * scale;
-    if eigenvalues.iter().all(|(re, _)| *re < -threshold) {
+    if eigenvalues.iter().all(|l| l.re < -threshold) {
         StabilityKind::Stable
-    } else if eigenvalues.iter().any(|(re, _)| *re > threshold) {
+    } else if eigenvalues.iter().any(|l| l.re > threshold) {
         StabilityKind::Unstable
     } else {
         StabilityKind::Neutral
@@ -65,11 +66,14 @@ pub fn classify(eigenvalues: &[(f64, f64)], tol: f64) -> StabilityKind {
 /// `prod_(i<j) (lambda_i + lambda_j)`: real for a real matrix, zero exactly when two eigenvalues
 /// sum to zero, i.e. at a Hopf point (a pair `+- i w` on the imaginary axis) or a neutral
 /// saddle (`+- r`). The bialternate-product test of Hopf bifurcations.
-pub fn hopf_test(eigenvalues: &[(f64, f64)]) -> f64 {
+pub fn hopf_test(eigenvalues: &[c64]) -> f64 {
     let (mut re, mut im) = (1.0, 0.0);
     for i in 0..eigenvalues.len() {
         for j in i + 1..eigenvalues.len() {
-            let (a, b) = (eigenvalues[i].0 + eigenvalues[j].0, eigenvalues[i].1 + eigenvalues[j].1);
+            let (a, b) = (
+                eigenvalues[i].re + eigenvalues[j].re,
+                eigenvalues[i].im + eigenvalues[j].im,
+            );
             let r = re * a - im * b;
             im = re * b + im * a;
             re = r;

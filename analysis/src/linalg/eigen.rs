@@ -2,36 +2,36 @@
 //! (Hessenberg reduction and the Francis double-shift QR algorithm); eigenvalues alone of small
 //! matrices by the same algorithm on the stack ([`super::francis`]).
 //!
-//! Complex eigenvalues of a real matrix come in conjugate pairs; they are returned as `(re, im)`
+//! Complex eigenvalues of a real matrix come in conjugate pairs; they are returned as [`c64`]
 //! in a deterministic order: decreasing real part, then decreasing imaginary part (so the member
 //! of a pair with positive imaginary part comes first). Eigenvectors are normalized to unit
 //! Euclidean norm; their complex phase is the solver's.
 
 use super::error::{LinalgError, check_finite, check_len};
 use super::francis::eigenvalues_small;
-use faer::MatRef;
+use faer::{MatRef, c64};
 use std::cmp::Ordering;
 
 /// Eigenvalues with their right eigenvectors, in the same (sorted) order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EigenDecomposition {
-    /// `(re, im)`, sorted by [`eigen_order`].
-    pub values: Vec<(f64, f64)>,
-    /// `vectors[k]` is the unit right eigenvector of `values[k]`, entries `(re, im)`.
-    pub vectors: Vec<Vec<(f64, f64)>>,
+    /// The eigenvalues, sorted by [`eigen_order`].
+    pub values: Vec<c64>,
+    /// `vectors[k]` is the unit right eigenvector of `values[k]`.
+    pub vectors: Vec<Vec<c64>>,
 }
 
 /// An eigenvalue with its eigenvector, before sorting.
-type EigenPair = ((f64, f64), Vec<(f64, f64)>);
+type EigenPair = (c64, Vec<c64>);
 
 /// The order of the returned eigenvalues: decreasing real part, then decreasing imaginary part.
-pub fn eigen_order(a: &(f64, f64), b: &(f64, f64)) -> Ordering {
-    b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1))
+pub fn eigen_order(a: &c64, b: &c64) -> Ordering {
+    b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im))
 }
 
 /// Eigenvalues of the row-major `n x n` matrix `a` (up to [`super::francis::MAX_DIM`] by the
 /// Francis iteration of [`super::francis`], beyond that or if it fails to converge by faer).
-pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<(f64, f64)>, LinalgError> {
+pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<c64>, LinalgError> {
     check_len("matrix", a, n * n)?;
     check_finite("matrix", a)?;
     if n == 0 {
@@ -41,14 +41,11 @@ pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<(f64, f64)>, LinalgError> 
         Some(values) => values,
         None => MatRef::from_row_major_slice(a, n, n)
             .eigenvalues()
-            .map_err(|_| LinalgError::NoConvergence { what: "eigenvalues" })?
-            .iter()
-            .map(|c| (c.re, c.im))
-            .collect(),
+            .map_err(|_| LinalgError::NoConvergence { what: "eigenvalues" })?,
     };
     check_finite(
         "eigenvalues",
-        &values.iter().flat_map(|v| [v.0, v.1]).collect::<Vec<_>>(),
+        &values.iter().flat_map(|v| [v.re, v.im]).collect::<Vec<_>>(),
     )?;
     values.sort_by(eigen_order);
     Ok(values)
@@ -72,20 +69,19 @@ pub fn eigen(a: &[f64], n: usize) -> Result<EigenDecomposition, LinalgError> {
     let mut pairs: Vec<EigenPair> = (0..n)
         .map(|k| {
             let lambda = s[k];
-            let mut v: Vec<(f64, f64)> = (0..n).map(|i| (u[(i, k)].re, u[(i, k)].im)).collect();
-            let norm = v.iter().map(|(re, im)| re * re + im * im).sum::<f64>().sqrt();
+            let mut v: Vec<c64> = (0..n).map(|i| u[(i, k)]).collect();
+            let norm = v.iter().map(c64::norm_sqr).sum::<f64>().sqrt();
             if norm > 0.0 && norm.is_finite() {
                 for c in &mut v {
-                    c.0 /= norm;
-                    c.1 /= norm;
+                    *c /= norm;
                 }
             }
-            ((lambda.re, lambda.im), v)
+            (lambda, v)
         })
         .collect();
     let flat: Vec<f64> = pairs
         .iter()
-        .flat_map(|(l, v)| [l.0, l.1].into_iter().chain(v.iter().flat_map(|c| [c.0, c.1])))
+        .flat_map(|(l, v)| [l.re, l.im].into_iter().chain(v.iter().flat_map(|c| [c.re, c.im])))
         .collect();
     check_finite("eigen decomposition", &flat)?;
     pairs.sort_by(|a, b| eigen_order(&a.0, &b.0));
@@ -104,10 +100,15 @@ mod tests {
             1.0, -2.0, 0.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0, -1.0,
         ];
         let v = eigenvalues(&a, 4).unwrap_or_else(|e| panic!("{e}"));
-        let expected = [(3.0, 0.0), (1.0, 2.0), (1.0, -2.0), (-1.0, 0.0)];
+        let expected = [
+            c64::new(3.0, 0.0),
+            c64::new(1.0, 2.0),
+            c64::new(1.0, -2.0),
+            c64::new(-1.0, 0.0),
+        ];
         for (got, want) in v.iter().zip(expected) {
             assert!(
-                (got.0 - want.0).abs() < 1e-13 && (got.1 - want.1).abs() < 1e-13,
+                (got.re - want.re).abs() < 1e-13 && (got.im - want.im).abs() < 1e-13,
                 "{v:?}"
             );
         }
@@ -115,13 +116,9 @@ mod tests {
         // A v = lambda v for each pair.
         for (l, vec) in d.values.iter().zip(&d.vectors) {
             for i in 0..4 {
-                let (mut re, mut im) = (0.0, 0.0);
-                for j in 0..4 {
-                    re += a[i * 4 + j] * vec[j].0;
-                    im += a[i * 4 + j] * vec[j].1;
-                }
-                let (lr, li) = (l.0 * vec[i].0 - l.1 * vec[i].1, l.0 * vec[i].1 + l.1 * vec[i].0);
-                assert!((re - lr).abs() < 1e-13 && (im - li).abs() < 1e-13);
+                let av: c64 = (0..4).map(|j| vec[j] * a[i * 4 + j]).sum();
+                let lv = l * vec[i];
+                assert!((av.re - lv.re).abs() < 1e-13 && (av.im - lv.im).abs() < 1e-13);
             }
         }
         assert!(eigenvalues(&[f64::INFINITY], 1).is_err());

@@ -21,15 +21,17 @@
 //! `O(eps |A|)` of `A` (backward stable, as LAPACK's `dhseqr`). [`super::eigenvalues`] uses it
 //! up to [`MAX_DIM`] and falls back to faer when it does not converge.
 
+use faer::c64;
+
 /// The largest dimension handled here (the stack copy is `MAX_DIM^2` entries).
 pub const MAX_DIM: usize = 12;
 
 /// Francis steps allowed per eigenvalue before giving up.
 const MAX_STEPS: usize = 40;
 
-/// The eigenvalues `(re, im)` of the row-major `n x n` matrix `a` (`n <= MAX_DIM`), unsorted;
+/// The eigenvalues of the row-major `n x n` matrix `a` (`n <= MAX_DIM`), unsorted;
 /// `None` if the iteration did not converge or `n` is too large.
-pub fn eigenvalues_small(a: &[f64], n: usize) -> Option<Vec<(f64, f64)>> {
+pub fn eigenvalues_small(a: &[f64], n: usize) -> Option<Vec<c64>> {
     if n > MAX_DIM || a.len() < n * n {
         return None;
     }
@@ -139,20 +141,20 @@ impl Block<'_> {
         lo
     }
 
-    fn eigenvalues(&mut self) -> Option<Vec<(f64, f64)>> {
+    fn eigenvalues(&mut self) -> Option<Vec<c64>> {
         let n = self.n;
         let scale = self.h.iter().map(|v| v.abs()).sum::<f64>();
         if !scale.is_finite() {
             return None;
         }
-        let mut values = vec![(0.0, 0.0); n];
+        let mut values = vec![c64::ZERO; n];
         let mut hi = n;
         let mut steps = 0;
         while hi > 0 {
             let lo = self.block_start(hi, scale);
             match hi - lo {
                 1 => {
-                    values[lo] = (self.at(lo, lo), 0.0);
+                    values[lo] = c64::from(self.at(lo, lo));
                     hi = lo;
                     steps = 0;
                 }
@@ -242,13 +244,13 @@ impl Block<'_> {
 /// The eigenvalues of `[[a, b], [c, d]]`: a conjugate pair (positive imaginary part first) or
 /// two real values, the second from the product when the first is the larger in modulus (no
 /// cancellation).
-fn pair(a: f64, b: f64, c: f64, d: f64) -> ((f64, f64), (f64, f64)) {
+fn pair(a: f64, b: f64, c: f64, d: f64) -> (c64, c64) {
     let mean = 0.5 * (a + d);
     let half = 0.5 * (a - d);
     let disc = half * half + b * c;
     if disc < 0.0 {
         let im = (-disc).sqrt();
-        return ((mean, im), (mean, -im));
+        return (c64::new(mean, im), c64::new(mean, -im));
     }
     let root = disc.sqrt();
     let big = mean + root.copysign(mean);
@@ -258,5 +260,5 @@ fn pair(a: f64, b: f64, c: f64, d: f64) -> ((f64, f64), (f64, f64)) {
     } else {
         mean - root.copysign(mean)
     };
-    ((big, 0.0), (small, 0.0))
+    (c64::from(big), c64::from(small))
 }

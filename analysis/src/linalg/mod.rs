@@ -31,6 +31,16 @@ mod kernel;
 mod lu;
 mod qr;
 
+/// A complex number (faer's `c64`, num-complex's `Complex<f64>`): eigenvalues, Floquet
+/// multipliers, eigenvectors and normal-form coefficients across the crate.
+pub use faer::c64;
+
+/// Complex values as `[re, im]` pairs, the layout of the JSON of the command line and of the
+/// Python results.
+pub fn pairs(values: &[c64]) -> Vec<[f64; 2]> {
+    values.iter().map(|c| [c.re, c.im]).collect()
+}
+
 pub use eigen::{EigenDecomposition, eigen, eigen_order, eigenvalues};
 pub use error::LinalgError;
 pub use householder::{RowComplement, null_space_of_row};

@@ -25,6 +25,7 @@
 //! vanishes); where the branch passes through transversally, it is a branch point (BP: two
 //! families of orbits cross, e.g. a symmetry-breaking pitchfork).
 
+use crate::linalg::c64;
 use std::fmt;
 
 /// The label of a special point of a branch of orbits (AUTO's conventions).
@@ -64,40 +65,33 @@ impl fmt::Display for OrbitSpecialKind {
 /// The names of the three test functions, in the order of [`test_values`].
 pub const TEST_NAMES: [&str; 3] = ["LP", "PD", "NS"];
 
-/// The product of two complex numbers `(re, im)`.
-pub(crate) fn cmul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
-}
-
 /// `(psi_LP, psi_PD, psi_NS)` from the multipliers (see the module doc). The imaginary parts of
 /// the products cancel between conjugates; the real parts are returned.
-pub fn test_values(multipliers: &[(f64, f64)]) -> [f64; 3] {
-    let mut lp = (1.0, 0.0);
-    let mut pd = (1.0, 0.0);
-    let mut ns = (1.0, 0.0);
+pub fn test_values(multipliers: &[c64]) -> [f64; 3] {
+    let mut lp = c64::ONE;
+    let mut pd = c64::ONE;
+    let mut ns = c64::ONE;
     for (i, &mi) in multipliers.iter().enumerate() {
-        lp = cmul(lp, (mi.0 - 1.0, mi.1));
-        pd = cmul(pd, (mi.0 + 1.0, mi.1));
+        lp *= mi - 1.0;
+        pd *= mi + 1.0;
         for &mj in &multipliers[i + 1..] {
-            let p = cmul(mi, mj);
-            ns = cmul(ns, (p.0 - 1.0, p.1));
+            ns *= mi * mj - 1.0;
         }
     }
-    [lp.0, pd.0, ns.0]
+    [lp.re, pd.re, ns.re]
 }
 
 /// Is the smallest factor `|mu_i mu_j - 1|` that of a complex-conjugate pair (a genuine
 /// Neimark-Sacker point rather than a neutral saddle)? `rel_im` is the smallest `|Im mu| / |mu|`
 /// that counts as complex.
-pub fn is_neimark_sacker(multipliers: &[(f64, f64)], rel_im: f64) -> bool {
+pub fn is_neimark_sacker(multipliers: &[c64], rel_im: f64) -> bool {
     let mut best = (f64::INFINITY, false);
     for (i, &mi) in multipliers.iter().enumerate() {
         for &mj in &multipliers[i + 1..] {
-            let p = cmul(mi, mj);
-            let d = (p.0 - 1.0).hypot(p.1);
-            let conjugate = (mi.0 - mj.0).abs() <= 1e-8 * (1.0 + mi.0.abs())
-                && (mi.1 + mj.1).abs() <= 1e-8 * (1.0 + mi.1.abs())
-                && mi.1.abs() > rel_im * mi.0.hypot(mi.1);
+            let d = (mi * mj - 1.0).norm();
+            let conjugate = (mi.re - mj.re).abs() <= 1e-8 * (1.0 + mi.re.abs())
+                && (mi.im + mj.im).abs() <= 1e-8 * (1.0 + mi.im.abs())
+                && mi.im.abs() > rel_im * mi.norm();
             if d < best.0 {
                 best = (d, conjugate);
             }
@@ -107,10 +101,10 @@ pub fn is_neimark_sacker(multipliers: &[(f64, f64)], rel_im: f64) -> bool {
 }
 
 /// The multiplier closest to `target` (a real number, +1 or -1), with its distance.
-pub fn closest_multiplier(multipliers: &[(f64, f64)], target: f64) -> Option<((f64, f64), f64)> {
+pub fn closest_multiplier(multipliers: &[c64], target: f64) -> Option<(c64, f64)> {
     multipliers
         .iter()
-        .map(|&m| (m, (m.0 - target).hypot(m.1)))
+        .map(|&m| (m, (m - target).norm()))
         .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
@@ -122,17 +116,40 @@ mod tests {
     fn test_values_see_every_crossing() {
         // A lightly damped complex pair near the unit circle and a real multiplier at -1.1:
         // psi_PD is negative whatever the pair does.
-        let m = [(0.0, 0.999), (0.0, -0.999), (-1.1, 0.0), (0.2, 0.0)];
+        let m = [
+            c64::new(0.0, 0.999),
+            c64::new(0.0, -0.999),
+            c64::new(-1.1, 0.0),
+            c64::new(0.2, 0.0),
+        ];
         let [lp, pd, ns] = test_values(&m);
         assert!(pd < 0.0 && lp > 0.0, "{lp} {pd}");
-        let m2 = [(0.0, 0.999), (0.0, -0.999), (-0.9, 0.0), (0.2, 0.0)];
+        let m2 = [
+            c64::new(0.0, 0.999),
+            c64::new(0.0, -0.999),
+            c64::new(-0.9, 0.0),
+            c64::new(0.2, 0.0),
+        ];
         assert!(test_values(&m2)[1] > 0.0);
         // |mu|^2 - 1 for the pair changes sign across 1.
-        let m3 = [(0.0, 1.001), (0.0, -1.001), (-0.9, 0.0), (0.2, 0.0)];
+        let m3 = [
+            c64::new(0.0, 1.001),
+            c64::new(0.0, -1.001),
+            c64::new(-0.9, 0.0),
+            c64::new(0.2, 0.0),
+        ];
         assert!(ns.signum() != test_values(&m3)[2].signum());
-        assert!(is_neimark_sacker(&[(0.6, 0.8), (0.6, -0.8), (0.1, 0.0)], 1e-6));
+        assert!(is_neimark_sacker(
+            &[c64::new(0.6, 0.8), c64::new(0.6, -0.8), c64::new(0.1, 0.0)],
+            1e-6
+        ));
         assert!(!is_neimark_sacker(
-            &[(2.0, 0.0), (0.5, 0.0), (0.1, 0.3), (0.1, -0.3)],
+            &[
+                c64::new(2.0, 0.0),
+                c64::new(0.5, 0.0),
+                c64::new(0.1, 0.3),
+                c64::new(0.1, -0.3)
+            ],
             1e-6
         ));
     }

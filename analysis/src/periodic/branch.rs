@@ -45,6 +45,7 @@ use super::problem::OrbitProblem;
 use super::shooting::find_orbit;
 use crate::continuation::{BranchEnd, ContinuationOptions, SpecialKind, continue_branch};
 use crate::integrate::Tolerances;
+use crate::linalg::c64;
 use crate::newton::NewtonOptions;
 use crate::parameter::parameter_index;
 use sleigh_generated::Model;
@@ -160,7 +161,7 @@ pub struct OrbitBranchPoint {
     /// The orbit's state at the section time `t0`: a fixed point of the stroboscopic map.
     pub state0: Vec<f64>,
     /// `(re, im)`, by decreasing modulus.
-    pub multipliers: Vec<(f64, f64)>,
+    pub multipliers: Vec<c64>,
     /// Every multiplier strictly inside the unit circle.
     pub stable: bool,
     /// The relative Liouville defect `|det Phi exp(-int tr J) - 1|`, a check of the monodromy (see
@@ -184,7 +185,7 @@ pub struct OrbitSpecialPoint {
     /// The orbit's state at the section time there.
     pub state0: Vec<f64>,
     /// Its Floquet multipliers, `(re, im)` by decreasing modulus.
-    pub multipliers: Vec<(f64, f64)>,
+    pub multipliers: Vec<c64>,
     /// Every multiplier strictly inside the unit circle.
     pub stable: bool,
     /// Signed pseudo-arclength from the start orbit, which orders it among the points.

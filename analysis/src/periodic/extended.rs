@@ -43,6 +43,7 @@
 use super::error::OrbitError;
 use super::problem::OrbitProblem;
 use crate::continuation::ContinuationProblem;
+use crate::linalg::c64;
 use crate::linalg::dense;
 use crate::linalg::{Lu, eigen};
 use sleigh_generated::Model;
@@ -103,7 +104,7 @@ pub(crate) fn monodromy(jac: &[f64], n: usize, m1: usize) -> Vec<f64> {
 }
 
 /// An eigenvalue `(re, im)` with the real and imaginary parts of its eigenvector.
-pub(crate) type Eigenpair = ((f64, f64), Vec<f64>, Vec<f64>);
+pub(crate) type Eigenpair = (c64, Vec<f64>, Vec<f64>);
 
 /// The eigenvalue of `a` with the smallest `distance` (eigenvalues where it is `None` are
 /// passed over) and the real and imaginary parts of its eigenvector; `None` when no eigenvalue
@@ -112,7 +113,7 @@ pub(crate) fn eigenpair_nearest(
     a: &[f64],
     n: usize,
     what: &str,
-    distance: impl Fn((f64, f64)) -> Option<f64>,
+    distance: impl Fn(c64) -> Option<f64>,
 ) -> Result<Option<Eigenpair>, OrbitError> {
     let evd = eigen(a, n).map_err(|error| OrbitError::Linalg {
         context: format!("eigenvectors for {what}"),
@@ -125,7 +126,7 @@ pub(crate) fn eigenpair_nearest(
         .filter_map(|(k, &v)| distance(v).map(|d| (k, d)))
         .min_by(|x, y| x.1.total_cmp(&y.1));
     Ok(best.map(|(k, _)| {
-        let (re, im) = evd.vectors[k].iter().copied().unzip();
+        let (re, im) = evd.vectors[k].iter().map(|c| (c.re, c.im)).unzip();
         (evd.values[k], re, im)
     }))
 }
@@ -134,7 +135,7 @@ pub(crate) fn eigenpair_nearest(
 /// eigenvalue the solver's vector is real up to a complex phase: the larger of its real and
 /// imaginary parts is taken).
 fn real_eigenvector(a: &[f64], n: usize, target: f64) -> Result<Vec<f64>, OrbitError> {
-    let (_, re, im) = eigenpair_nearest(a, n, "the bordering vectors", |v| Some((v.0 - target).hypot(v.1)))?
+    let (_, re, im) = eigenpair_nearest(a, n, "the bordering vectors", |v| Some((v - target).norm()))?
         .ok_or_else(|| OrbitError::invalid("no eigenvalues"))?;
     let nr: f64 = re.iter().map(|x| x * x).sum();
     let ni: f64 = im.iter().map(|x| x * x).sum();

@@ -33,14 +33,14 @@
 //! part first.
 
 use super::error::OrbitError;
-use crate::linalg::eigenvalues;
+use crate::linalg::{c64, eigenvalues};
 use std::cmp::Ordering;
 
 /// Floquet multipliers and their diagnostics.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Floquet {
-    /// `(re, im)`, by decreasing modulus.
-    pub multipliers: Vec<(f64, f64)>,
+    /// The multipliers, by decreasing modulus.
+    pub multipliers: Vec<c64>,
     /// Every `|mu| < 1`.
     pub stable: bool,
     /// `|det Phi exp(-int tr J) - 1|`.
@@ -54,9 +54,11 @@ pub struct Floquet {
 }
 
 /// Decreasing modulus, then decreasing imaginary part.
-fn multiplier_order(a: &(f64, f64), b: &(f64, f64)) -> Ordering {
-    let (ma, mb) = (a.0.hypot(a.1), b.0.hypot(b.1));
-    mb.total_cmp(&ma).then(b.1.total_cmp(&a.1)).then(b.0.total_cmp(&a.0))
+fn multiplier_order(a: &c64, b: &c64) -> Ordering {
+    b.norm()
+        .total_cmp(&a.norm())
+        .then(b.im.total_cmp(&a.im))
+        .then(b.re.total_cmp(&a.re))
 }
 
 /// The multipliers of the row-major `n x n` monodromy `phi`, with the (relative) Liouville
@@ -75,7 +77,7 @@ pub fn floquet(
         error,
     })?;
     multipliers.sort_by(multiplier_order);
-    let moduli: Vec<f64> = multipliers.iter().map(|m| m.0.hypot(m.1)).collect();
+    let moduli: Vec<f64> = multipliers.iter().map(|m| m.norm()).collect();
     let max = moduli.iter().copied().fold(0.0, f64::max);
     let min = moduli.iter().copied().fold(f64::INFINITY, f64::min);
     let spread = if n == 0 {
@@ -120,11 +122,11 @@ pub fn checked_liouville_defect(relative: f64, trace_integral: f64) -> f64 {
 impl Floquet {
     /// `|mu_i|`, in the order of [`Floquet::multipliers`].
     pub fn moduli(&self) -> Vec<f64> {
-        self.multipliers.iter().map(|m| m.0.hypot(m.1)).collect()
+        self.multipliers.iter().map(|m| m.norm()).collect()
     }
 
     /// The multipliers as `[re, im]` pairs (the layout of the command line's JSON).
     pub fn pairs(&self) -> Vec<[f64; 2]> {
-        self.multipliers.iter().map(|m| [m.0, m.1]).collect()
+        crate::linalg::pairs(&self.multipliers)
     }
 }

@@ -29,7 +29,8 @@
 
 use super::error::OrbitError;
 use super::extended::{ShootingJacobian, monodromy};
-use crate::normal_form::{Shifted, cmul, conj, critical_pair, cubic_bracket};
+use crate::linalg::c64;
+use crate::normal_form::{Shifted, critical_pair, cubic_bracket};
 
 /// `d`, the real part of the critical normal form coefficient, at the fixed point `y = (x,
 /// params)` of `source` whose multipliers include the pair `e^(+-i theta)`, `cos theta =
@@ -47,11 +48,10 @@ pub fn ns_lyapunov_coefficient<S: ShootingJacobian + ?Sized>(
         context: "the first Lyapunov coefficient of the Neimark-Sacker point".into(),
         error,
     };
-    let pair = critical_pair(&phi, n, (kappa, sin)).map_err(lin)?;
-    let r = pair.lambda.0.hypot(pair.lambda.1);
-    let e = (pair.lambda.0 / r, pair.lambda.1 / r);
-    let a: Vec<f64> = pair.q.iter().map(|c| c.0).collect();
-    let b: Vec<f64> = pair.q.iter().map(|c| c.1).collect();
+    let pair = critical_pair(&phi, n, c64::new(kappa, sin)).map_err(lin)?;
+    let e = pair.lambda / pair.lambda.norm();
+    let a: Vec<f64> = pair.q.iter().map(|c| c.re).collect();
+    let b: Vec<f64> = pair.q.iter().map(|c| c.im).collect();
     let scale = 1.0 + y[..n].iter().fold(0.0, |m: f64, v| m.max(v.abs()));
     let h = 1e-3 * scale;
     let mut shifted = |dir: &[f64], sign: f64| -> Result<Vec<f64>, OrbitError> {
@@ -75,7 +75,6 @@ pub fn ns_lyapunov_coefficient<S: ShootingJacobian + ?Sized>(
         minus_b: &mb,
         h,
     };
-    let bracket = cubic_bracket(&matrices, &pair, (1.0, 0.0), cmul(e, e)).map_err(lin)?;
-    let c1 = cmul(conj(e), bracket);
-    Ok(0.5 * c1.0)
+    let bracket = cubic_bracket(&matrices, &pair, c64::ONE, e * e).map_err(lin)?;
+    Ok(0.5 * (e.conj() * bracket).re)
 }

@@ -36,6 +36,7 @@
 use super::error::OrbitError;
 use super::extended::{ShootingJacobian, eigenpair_nearest, monodromy};
 use crate::linalg::Lu;
+use crate::linalg::c64;
 use crate::linalg::dense;
 
 /// A located NS point.
@@ -71,11 +72,11 @@ fn orthonormal(u: &[f64], v: &[f64]) -> Option<[Vec<f64>; 2]> {
 /// The real invariant plane (real and imaginary parts of the eigenvector) of the eigenvalue
 /// of `a` with positive imaginary part closest to the unit circle, and its `cos theta`.
 fn critical_plane(a: &[f64], n: usize) -> Result<([Vec<f64>; 2], f64), OrbitError> {
-    let upper = |v: (f64, f64)| (v.1 > 0.0).then(|| (v.0.hypot(v.1) - 1.0).abs());
+    let upper = |v: c64| (v.im > 0.0).then(|| (v.norm() - 1.0).abs());
     let (mu, re, im) = eigenpair_nearest(a, n, "the Neimark-Sacker borders", upper)?
         .ok_or_else(|| OrbitError::invalid("no complex pair of multipliers: not a Neimark-Sacker point"))?;
     let plane = orthonormal(&re, &im).ok_or_else(|| OrbitError::invalid("degenerate eigenvector of a complex pair"))?;
-    Ok((plane, mu.0 / mu.0.hypot(mu.1)))
+    Ok((plane, mu.re / mu.norm()))
 }
 
 /// `G` (row-major 2 x 2) of the bordered system for `phi` and `kappa`.
@@ -445,9 +446,9 @@ fn confirmed<S: ShootingJacobian + ?Sized>(source: &mut S, found: NeimarkSacker)
         context: "the multipliers at the Neimark-Sacker root".into(),
         error,
     })?;
-    let on_circle = values.iter().any(|&(re, im)| {
-        let r = re.hypot(im);
-        im > 0.0 && (r - 1.0).abs() < 1e-7 && (re / r - found.kappa).abs() < 1e-6
+    let on_circle = values.iter().any(|v| {
+        let r = v.norm();
+        v.im > 0.0 && (r - 1.0).abs() < 1e-7 && (v.re / r - found.kappa).abs() < 1e-6
     });
     if on_circle {
         Ok(found)

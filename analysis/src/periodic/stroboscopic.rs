@@ -442,8 +442,8 @@ impl Stroboscopic {
         let cut = -8.0 / span.abs().max(f64::MIN_POSITIVE);
         let rho = values
             .iter()
-            .filter(|l| l.0 >= cut)
-            .map(|l| l.0.hypot(l.1))
+            .filter(|l| l.re >= cut)
+            .map(|l| l.norm())
             .fold(0.0, f64::max);
         let kappa = (362_880.0 * self.integration.tol.rtol.max(1e-16))
             .powf(1.0 / 9.0)

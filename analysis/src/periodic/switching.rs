@@ -22,6 +22,7 @@ use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
 use super::stroboscopic::Stroboscopic;
 use crate::continuation::corrector::correct;
+use crate::linalg::c64;
 use crate::linalg::dense;
 use crate::linalg::eigen;
 use crate::newton::NewtonOptions;
@@ -55,12 +56,12 @@ pub(crate) fn flip_vector(phi: &[f64], n: usize) -> Result<Vec<f64>, OrbitError>
         .values
         .iter()
         .enumerate()
-        .map(|(k, m)| (k, (m.0 + 1.0).hypot(m.1)))
+        .map(|(k, m)| (k, (m + 1.0).norm()))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .ok_or_else(|| OrbitError::invalid("no multipliers"))?;
     let v = &evd.vectors[k];
-    let re: Vec<f64> = v.iter().map(|c| c.0).collect();
-    let im: Vec<f64> = v.iter().map(|c| c.1).collect();
+    let re: Vec<f64> = v.iter().map(|c| c.re).collect();
+    let im: Vec<f64> = v.iter().map(|c| c.im).collect();
     let pick = if re.iter().map(|x| x * x).sum::<f64>() >= im.iter().map(|x| x * x).sum::<f64>() {
         re
     } else {
@@ -216,16 +217,19 @@ fn is_the_flip(bp: &OrbitSpecialPoint, pd: &OrbitSpecialPoint) -> bool {
 /// parameter, and the multipliers of `P^2` there (the squares of those of `P`).
 fn birth_point(bp: &OrbitSpecialPoint, pd: &OrbitSpecialPoint) -> OrbitSpecialPoint {
     // (+ 0.0 makes the imaginary part of a squared real multiplier +0, not -0.)
-    let multipliers: Vec<(f64, f64)> = pd
+    let multipliers: Vec<c64> = pd
         .multipliers
         .iter()
-        .map(|&(a, b)| (a * a - b * b, 2.0 * a * b + 0.0))
+        .map(|m| {
+            let square = m * m;
+            c64::new(square.re, square.im + 0.0)
+        })
         .collect();
     OrbitSpecialPoint {
         kind: OrbitSpecialKind::BP,
         param: pd.param,
         state0: pd.state0.clone(),
-        stable: multipliers.iter().all(|m| m.0.hypot(m.1) < 1.0),
+        stable: multipliers.iter().all(|m| m.norm() < 1.0),
         multipliers,
         located: pd.located,
         polish_shift: None,

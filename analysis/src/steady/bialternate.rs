@@ -96,7 +96,7 @@ pub fn hopf_test(jac: &[f64], n: usize) -> Result<f64, LinalgError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linalg::eigenvalues;
+    use crate::linalg::{eigen_order, eigenvalues};
 
     #[test]
     fn eigenvalues_are_the_pairwise_sums() {
@@ -108,16 +108,15 @@ mod tests {
         let mut sums = Vec::new();
         for i in 0..4 {
             for j in i + 1..4 {
-                sums.push((lambda[i].0 + lambda[j].0, lambda[i].1 + lambda[j].1));
+                sums.push(lambda[i] + lambda[j]);
             }
         }
         let mut got = eigenvalues(&bialternate(&a, 4), 6).unwrap();
-        let order = |x: &(f64, f64), y: &(f64, f64)| y.0.total_cmp(&x.0).then(y.1.total_cmp(&x.1));
-        sums.sort_by(order);
-        got.sort_by(order);
+        sums.sort_by(eigen_order);
+        got.sort_by(eigen_order);
         for (s, g) in sums.iter().zip(&got) {
             assert!(
-                (s.0 - g.0).abs() < 1e-12 && (s.1 - g.1).abs() < 1e-12,
+                (s.re - g.re).abs() < 1e-12 && (s.im - g.im).abs() < 1e-12,
                 "{sums:?} vs {got:?}"
             );
         }
@@ -125,7 +124,7 @@ mod tests {
         let det = hopf_test(&a, 4).unwrap();
         let norm: f64 = a.iter().map(|v| v * v).sum::<f64>().sqrt();
         let prod = sums.iter().fold((1.0, 0.0), |acc, s| {
-            (acc.0 * s.0 - acc.1 * s.1, acc.0 * s.1 + acc.1 * s.0)
+            (acc.0 * s.re - acc.1 * s.im, acc.0 * s.im + acc.1 * s.re)
         });
         assert!((det - prod.0 / (2.0 * norm).powi(6)).abs() < 1e-12 * det.abs());
     }

@@ -18,6 +18,7 @@ use super::bialternate::wedge;
 use super::problem::SteadyProblem;
 use crate::continuation::ContinuationProblem;
 use crate::continuation::fold::solve_extended;
+use crate::linalg::c64;
 use crate::linalg::{eigen, eigenvalues};
 use sleigh_generated::Model;
 
@@ -34,12 +35,12 @@ pub enum PairKind {
 }
 
 /// The indices of the two eigenvalues with the sum nearest zero, and what they are.
-pub fn critical_pair_kind(eigenvalues: &[(f64, f64)]) -> Option<(usize, usize, PairKind)> {
+pub fn critical_pair_kind(eigenvalues: &[c64]) -> Option<(usize, usize, PairKind)> {
     let mut best: Option<(usize, usize, f64)> = None;
     for i in 0..eigenvalues.len() {
         for j in i + 1..eigenvalues.len() {
             let (a, b) = (eigenvalues[i], eigenvalues[j]);
-            let sum = (a.0 + b.0).hypot(a.1 + b.1);
+            let sum = (a.re + b.re).hypot(a.im + b.im);
             if best.is_none_or(|(_, _, s)| sum < s) {
                 best = Some((i, j, sum));
             }
@@ -47,10 +48,10 @@ pub fn critical_pair_kind(eigenvalues: &[(f64, f64)]) -> Option<(usize, usize, P
     }
     let (i, j, _) = best?;
     let (a, b) = (eigenvalues[i], eigenvalues[j]);
-    let scale = eigenvalues.iter().map(|(re, im)| re.hypot(*im)).fold(1e-300, f64::max);
-    let conjugate = a.1 != 0.0 && (a.1 + b.1).abs() <= 1e-10 * scale && (a.0 - b.0).abs() <= 1e-10 * scale;
+    let scale = eigenvalues.iter().map(|l| l.norm()).fold(1e-300, f64::max);
+    let conjugate = a.im != 0.0 && (a.im + b.im).abs() <= 1e-10 * scale && (a.re - b.re).abs() <= 1e-10 * scale;
     let kind = if conjugate {
-        PairKind::Hopf { omega: a.1.abs() }
+        PairKind::Hopf { omega: a.im.abs() }
     } else {
         PairKind::NeutralSaddle
     };
@@ -58,10 +59,10 @@ pub fn critical_pair_kind(eigenvalues: &[(f64, f64)]) -> Option<(usize, usize, P
 }
 
 /// `u_1 ^ u_2`, unit, for the critical plane of `a`: the eigenvalues nearest `pair`.
-fn plane_wedge(a: &[f64], n: usize, pair: [(f64, f64); 2], hopf: bool) -> Result<Vec<f64>, String> {
+fn plane_wedge(a: &[f64], n: usize, pair: [c64; 2], hopf: bool) -> Result<Vec<f64>, String> {
     let evd = eigen(a, n).map_err(|e| e.to_string())?;
-    let nearest = |target: (f64, f64), skip: Option<usize>| -> usize {
-        let d = |v: &(f64, f64)| (v.0 - target.0).hypot(v.1 - target.1);
+    let nearest = |target: c64, skip: Option<usize>| -> usize {
+        let d = |v: &c64| (v - target).norm();
         (0..evd.values.len())
             .filter(|k| Some(*k) != skip)
             .min_by(|&x, &y| d(&evd.values[x]).total_cmp(&d(&evd.values[y])))
@@ -69,15 +70,15 @@ fn plane_wedge(a: &[f64], n: usize, pair: [(f64, f64); 2], hopf: bool) -> Result
     };
     let i = nearest(pair[0], None);
     let j = nearest(pair[1], Some(i));
-    let real = |v: &[(f64, f64)]| -> Vec<f64> {
-        let re: Vec<f64> = v.iter().map(|c| c.0).collect();
-        let im: Vec<f64> = v.iter().map(|c| c.1).collect();
+    let real = |v: &[c64]| -> Vec<f64> {
+        let re: Vec<f64> = v.iter().map(|c| c.re).collect();
+        let im: Vec<f64> = v.iter().map(|c| c.im).collect();
         let norm = |x: &[f64]| x.iter().map(|t| t * t).sum::<f64>();
         if norm(&re) >= norm(&im) { re } else { im }
     };
     let (u1, u2) = if hopf {
         let q = &evd.vectors[i];
-        (q.iter().map(|c| c.0).collect(), q.iter().map(|c| c.1).collect())
+        (q.iter().map(|c| c.re).collect(), q.iter().map(|c| c.im).collect())
     } else {
         (real(&evd.vectors[i]), real(&evd.vectors[j]))
     };
@@ -98,7 +99,7 @@ pub fn hopf_borders(jac: &[f64], n: usize) -> Result<(Vec<f64>, Vec<f64>, PairKi
     let hopf = matches!(kind, PairKind::Hopf { .. });
     let (li, lj) = (values[i], values[j]);
     // For a Hopf pair the member with the positive imaginary part gives q.
-    let pair_values = if li.1 >= lj.1 { [li, lj] } else { [lj, li] };
+    let pair_values = if li.im >= lj.im { [li, lj] } else { [lj, li] };
     let c = plane_wedge(jac, n, pair_values, hopf)?;
     let mut jt = vec![0.0; n * n];
     for r in 0..n {

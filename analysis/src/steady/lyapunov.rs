@@ -22,6 +22,7 @@
 
 use super::augmented::JacobianAt;
 use super::problem::SteadyProblem;
+use crate::linalg::c64;
 
 /// Below this `|l1|` the sign is within the error of the differences: a degenerate Hopf point
 /// (a generalized Hopf point, or a centre such as an undamped oscillator's) as far as the
@@ -63,19 +64,19 @@ pub fn first_lyapunov_coefficient<M: Model + ?Sized>(
 pub fn lyapunov_of(jacobian: &mut JacobianAt, x: &[f64], omega: f64) -> Result<f64, String> {
     let n = x.len();
     let jac = jacobian(x)?;
-    let pair = critical_pair(&jac, n, (0.0, omega)).map_err(|e| format!("critical eigenvectors: {e}"))?;
-    let omega = pair.lambda.1;
+    let pair = critical_pair(&jac, n, c64::new(0.0, omega)).map_err(|e| format!("critical eigenvectors: {e}"))?;
+    let omega = pair.lambda.im;
     if omega.is_nan() || omega <= 0.0 {
         return Err("the critical pair is real (omega = 0): a Bogdanov-Takens point, l1 is undefined".into());
     }
     let scale = 1.0 + x.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
     let h = 1e-4 * scale;
-    let mut at = |part: fn(&(f64, f64)) -> f64, sign: f64| -> Result<Vec<f64>, String> {
+    let mut at = |part: fn(&c64) -> f64, sign: f64| -> Result<Vec<f64>, String> {
         let shifted: Vec<f64> = x.iter().zip(&pair.q).map(|(s, c)| s + sign * h * part(c)).collect();
         jacobian(&shifted)
     };
-    let (plus_a, minus_a) = (at(|c| c.0, 1.0)?, at(|c| c.0, -1.0)?);
-    let (plus_b, minus_b) = (at(|c| c.1, 1.0)?, at(|c| c.1, -1.0)?);
+    let (plus_a, minus_a) = (at(|c| c.re, 1.0)?, at(|c| c.re, -1.0)?);
+    let (plus_b, minus_b) = (at(|c| c.im, 1.0)?, at(|c| c.im, -1.0)?);
     let matrices = Shifted {
         zero: &jac,
         plus_a: &plus_a,
@@ -84,7 +85,7 @@ pub fn lyapunov_of(jacobian: &mut JacobianAt, x: &[f64], omega: f64) -> Result<f
         minus_b: &minus_b,
         h,
     };
-    let bracket = cubic_bracket(&matrices, &pair, (0.0, 0.0), (0.0, 2.0 * omega))
+    let bracket = cubic_bracket(&matrices, &pair, c64::ZERO, c64::new(0.0, 2.0 * omega))
         .map_err(|e| format!("the normal form is degenerate here (J or 2 i omega I - J singular: {e})"))?;
-    Ok(bracket.0 / (2.0 * omega))
+    Ok(bracket.re / (2.0 * omega))
 }

@@ -8,6 +8,7 @@
 //! equilibrium *non-hyperbolic* (linearly neutral) when none is on the right, *unstable*
 //! otherwise (a right eigenvalue makes it unstable whatever the axis holds).
 
+use crate::linalg::c64;
 use crate::linalg::{LinalgError, eigenvalues};
 
 /// The class of an equilibrium from its spectrum (see the module doc).
@@ -53,7 +54,7 @@ impl SteadyKind {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spectrum {
     /// `(re, im)`, by decreasing real part, then decreasing imaginary part.
-    pub eigenvalues: Vec<(f64, f64)>,
+    pub eigenvalues: Vec<c64>,
     /// Eigenvalues in the left half plane.
     pub left: usize,
     /// Eigenvalues on the imaginary axis (within the tolerance).
@@ -66,13 +67,13 @@ pub struct Spectrum {
 
 impl Spectrum {
     /// Classify sorted eigenvalues with the relative tolerance `tol`.
-    pub fn classify(eigenvalues: Vec<(f64, f64)>, tol: f64) -> Spectrum {
-        let scale = eigenvalues.iter().map(|(re, im)| re.hypot(*im)).fold(1.0, f64::max);
+    pub fn classify(eigenvalues: Vec<c64>, tol: f64) -> Spectrum {
+        let scale = eigenvalues.iter().map(|l| l.norm()).fold(1.0, f64::max);
         let threshold = tol * scale;
-        let left = eigenvalues.iter().filter(|(re, _)| *re < -threshold).count();
-        let right = eigenvalues.iter().filter(|(re, _)| *re > threshold).count();
+        let left = eigenvalues.iter().filter(|l| l.re < -threshold).count();
+        let right = eigenvalues.iter().filter(|l| l.re > threshold).count();
         let axis = eigenvalues.len() - left - right;
-        let complex = eigenvalues.iter().any(|(_, im)| *im != 0.0);
+        let complex = eigenvalues.iter().any(|l| l.im != 0.0);
         let kind = match (left, axis, right) {
             (_, 0, 0) if complex => SteadyKind::StableFocus,
             (_, 0, 0) => SteadyKind::StableNode,
@@ -103,15 +104,38 @@ mod tests {
 
     #[test]
     fn kinds_from_the_half_planes() {
-        let kind = |ev: &[(f64, f64)]| Spectrum::classify(ev.to_vec(), 1e-8).kind;
-        assert_eq!(kind(&[(-1.0, 0.0), (-2.0, 0.0)]), SteadyKind::StableNode);
-        assert_eq!(kind(&[(-1.0, 2.0), (-1.0, -2.0)]), SteadyKind::StableFocus);
-        assert_eq!(kind(&[(1.0, 0.0), (-2.0, 0.0)]), SteadyKind::Saddle);
-        assert_eq!(kind(&[(1.0, 2.0), (1.0, -2.0)]), SteadyKind::UnstableFocus);
-        assert_eq!(kind(&[(3.0, 0.0), (1.0, 0.0)]), SteadyKind::UnstableNode);
-        assert_eq!(kind(&[(0.0, 1.0), (0.0, -1.0), (-1.0, 0.0)]), SteadyKind::NonHyperbolic);
-        assert_eq!(kind(&[(1.0, 0.0), (0.0, 0.0)]), SteadyKind::Unstable);
-        let s = Spectrum::classify(vec![(2.0, 0.0), (1e-12, 1.0), (1e-12, -1.0), (-3.0, 0.0)], 1e-8);
+        let kind = |ev: &[c64]| Spectrum::classify(ev.to_vec(), 1e-8).kind;
+        assert_eq!(
+            kind(&[c64::new(-1.0, 0.0), c64::new(-2.0, 0.0)]),
+            SteadyKind::StableNode
+        );
+        assert_eq!(
+            kind(&[c64::new(-1.0, 2.0), c64::new(-1.0, -2.0)]),
+            SteadyKind::StableFocus
+        );
+        assert_eq!(kind(&[c64::new(1.0, 0.0), c64::new(-2.0, 0.0)]), SteadyKind::Saddle);
+        assert_eq!(
+            kind(&[c64::new(1.0, 2.0), c64::new(1.0, -2.0)]),
+            SteadyKind::UnstableFocus
+        );
+        assert_eq!(
+            kind(&[c64::new(3.0, 0.0), c64::new(1.0, 0.0)]),
+            SteadyKind::UnstableNode
+        );
+        assert_eq!(
+            kind(&[c64::new(0.0, 1.0), c64::new(0.0, -1.0), c64::new(-1.0, 0.0)]),
+            SteadyKind::NonHyperbolic
+        );
+        assert_eq!(kind(&[c64::new(1.0, 0.0), c64::new(0.0, 0.0)]), SteadyKind::Unstable);
+        let s = Spectrum::classify(
+            vec![
+                c64::new(2.0, 0.0),
+                c64::new(1e-12, 1.0),
+                c64::new(1e-12, -1.0),
+                c64::new(-3.0, 0.0),
+            ],
+            1e-8,
+        );
         assert_eq!((s.left, s.axis, s.right), (1, 2, 1));
     }
 }

@@ -2,6 +2,7 @@
 //! built from a small vector-field description ([`Field`]) through the public adapter [`Ode`].
 #![allow(dead_code)]
 
+use sleigh_analysis::linalg::c64;
 use sleigh_analysis::ode::Ode;
 use std::sync::Arc;
 
@@ -106,13 +107,13 @@ impl Oscillator {
     }
 
     /// The multipliers `exp(lambda T)`, `lambda = -c/2 +- i w`.
-    pub fn multipliers(p: &[f64], t: f64) -> [(f64, f64); 2] {
+    pub fn multipliers(p: &[f64], t: f64) -> [c64; 2] {
         let (c, k) = (p[0], p[1]);
         let w = (k - c * c / 4.0).sqrt();
         let e = (-c * t / 2.0).exp();
         [
-            (e * (w * t).cos(), e * (w * t).sin()),
-            (e * (w * t).cos(), -e * (w * t).sin()),
+            c64::new(e * (w * t).cos(), e * (w * t).sin()),
+            c64::new(e * (w * t).cos(), -e * (w * t).sin()),
         ]
     }
 }

@@ -2,6 +2,7 @@
 
 use super::kind::{CurveKind, CurveSpecialKind};
 use crate::continuation::ContinuationOptions;
+use crate::linalg::c64;
 use crate::newton::NewtonOptions;
 use crate::periodic::branch::{OrbitBranch, OrbitSpecialPoint};
 use crate::periodic::error::OrbitError;
@@ -108,7 +109,7 @@ pub struct CurvePoint {
     /// The critical orbit's state at the section time.
     pub state0: Vec<f64>,
     /// Its Floquet multipliers, `(re, im)`.
-    pub multipliers: Vec<(f64, f64)>,
+    pub multipliers: Vec<c64>,
     /// The relative Liouville defect `|det Phi exp(-int tr J) - 1|` of its monodromy.
     pub liouville_defect: f64,
     /// Signed arclength from the start (in `(x, p, q)`).
@@ -134,7 +135,7 @@ pub struct CurveSpecialPoint {
     /// The critical orbit's state at the section time there.
     pub state0: Vec<f64>,
     /// Its Floquet multipliers, `(re, im)`.
-    pub multipliers: Vec<(f64, f64)>,
+    pub multipliers: Vec<c64>,
     /// Signed arclength from the start, which orders it among the points.
     pub arclength: f64,
     /// The location met its tolerance (end points: true).

@@ -8,6 +8,7 @@ use super::kind::{CurveKind, CurveSpecialKind};
 use super::problem::CurveProblem;
 use crate::continuation::point::PointState;
 use crate::continuation::{ProblemLocation, TestLevel};
+use crate::linalg::c64;
 use crate::newton::{NewtonOptions, solve};
 use crate::periodic::error::OrbitError;
 use crate::periodic::extended::{ExtendedKind, ShootingJacobian, extended_eval, initial_borders, monodromy};
@@ -200,20 +201,16 @@ const NS_OTHER_ENTRIES_TOL: f64 = 1e-6;
 
 /// `prod (mu - target)` over the multipliers other than the critical pair nearest to
 /// `e^(+-i theta)`, `cos theta = kappa` (real: the others are real or conjugate pairs).
-pub(super) fn others_product(multipliers: &[(f64, f64)], kappa: f64, target: f64) -> f64 {
+pub(super) fn others_product(multipliers: &[c64], kappa: f64, target: f64) -> f64 {
     let sin = (1.0 - kappa * kappa).max(0.0).sqrt();
-    let mut rest: Vec<(f64, f64)> = multipliers.to_vec();
+    let mut rest: Vec<c64> = multipliers.to_vec();
     for im in [sin, -sin] {
         if let Some(k) = (0..rest.len()).min_by(|&a, &b| {
-            let d = |m: (f64, f64)| (m.0 - kappa).hypot(m.1 - im);
+            let d = |m: c64| (m - c64::new(kappa, im)).norm();
             d(rest[a]).total_cmp(&d(rest[b]))
         }) {
             rest.remove(k);
         }
     }
-    let (mut re, mut im) = (1.0, 0.0);
-    for (a, b) in rest {
-        (re, im) = (re * (a - target) - im * b, re * b + im * (a - target));
-    }
-    re
+    rest.into_iter().fold(c64::ONE, |acc, m| acc * (m - target)).re
 }

@@ -3,6 +3,7 @@
 
 use super::kind::{SteadyCurveKind, SteadyCurveSpecialKind};
 use crate::continuation::ContinuationOptions;
+use crate::linalg::c64;
 use crate::newton::NewtonOptions;
 use crate::steady::{SteadyError, SteadySpecialPoint};
 
@@ -101,7 +102,7 @@ pub struct SteadyCurvePoint {
     /// The equilibrium.
     pub state: Vec<f64>,
     /// The eigenvalues of `J`, as [`crate::steady::Spectrum`] orders them.
-    pub eigenvalues: Vec<(f64, f64)>,
+    pub eigenvalues: Vec<c64>,
     /// Signed arclength from the start (in `(x, p, q)`).
     pub arclength: f64,
     /// The values of the curve's test functions, in the order of
@@ -121,7 +122,7 @@ pub struct SteadyCurveSpecialPoint {
     /// The equilibrium there.
     pub state: Vec<f64>,
     /// The eigenvalues of `J` there.
-    pub eigenvalues: Vec<(f64, f64)>,
+    pub eigenvalues: Vec<c64>,
     /// Signed arclength from the start.
     pub arclength: f64,
     /// The test function there (0 for ends).

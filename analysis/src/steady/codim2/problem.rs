@@ -7,6 +7,7 @@ use super::kind::{SteadyCurveKind, SteadyCurveSpecialKind};
 use super::spectral;
 use crate::continuation::options::set_curve_params;
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
+use crate::linalg::c64;
 use crate::linalg::dense::transpose;
 use crate::linalg::eigen;
 use crate::steady::augmented::{Bordered, bordered_test, gradient};
@@ -46,8 +47,8 @@ fn null_vector(a: &[f64], n: usize) -> Result<Vec<f64>, String> {
         .first()
         .copied()
         .ok_or("no eigenvalues")?;
-    let re: Vec<f64> = evd.vectors[k].iter().map(|c| c.0).collect();
-    let im: Vec<f64> = evd.vectors[k].iter().map(|c| c.1).collect();
+    let re: Vec<f64> = evd.vectors[k].iter().map(|c| c.re).collect();
+    let im: Vec<f64> = evd.vectors[k].iter().map(|c| c.im).collect();
     let norm = |x: &[f64]| x.iter().map(|t| t * t).sum::<f64>();
     unit(if norm(&re) >= norm(&im) { &re } else { &im }).ok_or_else(|| "the null vector vanished".into())
 }
@@ -105,7 +106,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
 
     /// The eigenvalues outside the critical set at a point with spectrum `eigenvalues`, by
     /// index: the zero of a fold, the pair of a Hopf point (with what that pair is).
-    fn critical(&self, eigenvalues: &[(f64, f64)]) -> (Vec<usize>, Option<PairKind>) {
+    fn critical(&self, eigenvalues: &[c64]) -> (Vec<usize>, Option<PairKind>) {
         match self.kind {
             SteadyCurveKind::LP => (spectral::nearest_zero(eigenvalues), None),
             SteadyCurveKind::H => match critical_pair_kind(eigenvalues) {
@@ -118,7 +119,7 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
     /// Whether a zero of the test of `which` located at a point with spectrum `eigenvalues` is
     /// such a point: a zero of a product of pair sums is a ZH or HH point only if the pair is
     /// on the imaginary axis (otherwise a neutral saddle, no bifurcation).
-    pub(super) fn confirmed(&self, which: SteadyCurveSpecialKind, eigenvalues: &[(f64, f64)]) -> bool {
+    pub(super) fn confirmed(&self, which: SteadyCurveSpecialKind, eigenvalues: &[c64]) -> bool {
         let pair_sum_test = matches!(
             (self.kind, which),
             (SteadyCurveKind::LP, SteadyCurveSpecialKind::ZH) | (SteadyCurveKind::H, SteadyCurveSpecialKind::HH)

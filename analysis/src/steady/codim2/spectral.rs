@@ -19,13 +19,13 @@
 //! Every factor is divided by `2 max(1, max |lambda|)` (at most 1 in modulus), so the products
 //! cannot overflow; the divisor is positive, so the signs and zeros are those of the products.
 
-use crate::normal_form::cmul;
+use crate::linalg::c64;
 
-fn scale(eigenvalues: &[(f64, f64)]) -> f64 {
-    2.0 * eigenvalues.iter().map(|(re, im)| re.hypot(*im)).fold(1.0, f64::max)
+fn scale(eigenvalues: &[c64]) -> f64 {
+    2.0 * eigenvalues.iter().map(|l| l.norm()).fold(1.0, f64::max)
 }
 
-fn others(eigenvalues: &[(f64, f64)], critical: &[usize]) -> Vec<(f64, f64)> {
+fn others(eigenvalues: &[c64], critical: &[usize]) -> Vec<c64> {
     (0..eigenvalues.len())
         .filter(|k| !critical.contains(k))
         .map(|k| eigenvalues[k])
@@ -33,10 +33,10 @@ fn others(eigenvalues: &[(f64, f64)], critical: &[usize]) -> Vec<(f64, f64)> {
 }
 
 /// The index of the eigenvalue nearest zero (the fold's).
-pub fn nearest_zero(eigenvalues: &[(f64, f64)]) -> Vec<usize> {
+pub fn nearest_zero(eigenvalues: &[c64]) -> Vec<usize> {
     (0..eigenvalues.len())
         .min_by(|&a, &b| {
-            let m = |k: usize| eigenvalues[k].0.hypot(eigenvalues[k].1);
+            let m = |k: usize| eigenvalues[k].norm();
             m(a).total_cmp(&m(b))
         })
         .into_iter()
@@ -44,42 +44,42 @@ pub fn nearest_zero(eigenvalues: &[(f64, f64)]) -> Vec<usize> {
 }
 
 /// `prod lambda_k` over the eigenvalues not in `critical`, scaled (see the module doc).
-pub fn product(eigenvalues: &[(f64, f64)], critical: &[usize]) -> f64 {
+pub fn product(eigenvalues: &[c64], critical: &[usize]) -> f64 {
     let s = scale(eigenvalues);
     others(eigenvalues, critical)
         .into_iter()
-        .fold((1.0, 0.0), |acc, l| cmul(acc, (l.0 / s, l.1 / s)))
-        .0
+        .fold(c64::ONE, |acc, l| acc * (l / s))
+        .re
 }
 
 /// `prod_(i<j) (lambda_i + lambda_j)` over the eigenvalues not in `critical`, scaled.
-pub fn pair_sums(eigenvalues: &[(f64, f64)], critical: &[usize]) -> f64 {
+pub fn pair_sums(eigenvalues: &[c64], critical: &[usize]) -> f64 {
     let s = scale(eigenvalues);
     let rest = others(eigenvalues, critical);
-    let mut acc = (1.0, 0.0);
+    let mut acc = c64::ONE;
     for i in 0..rest.len() {
         for j in i + 1..rest.len() {
-            acc = cmul(acc, ((rest[i].0 + rest[j].0) / s, (rest[i].1 + rest[j].1) / s));
+            acc *= (rest[i] + rest[j]) / s;
         }
     }
-    acc.0
+    acc.re
 }
 
 /// `kappa = Re (lambda_i lambda_j)` of the critical pair `(i, j)`.
-pub fn kappa(eigenvalues: &[(f64, f64)], (i, j): (usize, usize)) -> f64 {
-    cmul(eigenvalues[i], eigenvalues[j]).0
+pub fn kappa(eigenvalues: &[c64], (i, j): (usize, usize)) -> f64 {
+    (eigenvalues[i] * eigenvalues[j]).re
 }
 
 /// Whether the eigenvalues not in `critical` have a pair `+- i omega`, `omega > 0`, on the axis
 /// (the zero of [`pair_sums`] is a Hopf pair, not a neutral saddle): the two with the sum nearest
 /// zero are conjugate and their real part is below `tol` of the spectral scale.
-pub fn axis_pair(eigenvalues: &[(f64, f64)], critical: &[usize], tol: f64) -> bool {
+pub fn axis_pair(eigenvalues: &[c64], critical: &[usize], tol: f64) -> bool {
     let rest = others(eigenvalues, critical);
     let s = scale(eigenvalues);
     let Some((_, _, kind)) = crate::steady::hopf::critical_pair_kind(&rest) else {
         return false;
     };
-    let near_axis = rest.iter().filter(|l| l.1 != 0.0).any(|l| l.0.abs() <= tol * s);
+    let near_axis = rest.iter().filter(|l| l.im != 0.0).any(|l| l.re.abs() <= tol * s);
     matches!(kind, crate::steady::hopf::PairKind::Hopf { .. }) && near_axis
 }
 
@@ -91,7 +91,13 @@ mod tests {
     fn products_leave_out_the_critical_eigenvalues() {
         // 0, +- 2i, -1, 3: on a fold curve a zero-Hopf point, on a Hopf curve (+- 2i critical) a
         // zero eigenvalue.
-        let ev = [(3.0, 0.0), (0.0, 2.0), (0.0, -2.0), (0.0, 0.0), (-1.0, 0.0)];
+        let ev = [
+            c64::new(3.0, 0.0),
+            c64::new(0.0, 2.0),
+            c64::new(0.0, -2.0),
+            c64::new(0.0, 0.0),
+            c64::new(-1.0, 0.0),
+        ];
         let s = 6.0;
         assert_eq!(nearest_zero(&ev), vec![3]);
         assert!(pair_sums(&ev, &[3]).abs() < 1e-15);
@@ -99,11 +105,16 @@ mod tests {
         assert!(product(&ev, &[1, 2]).abs() < 1e-15);
         assert!((kappa(&ev, (1, 2)) - 4.0).abs() < 1e-15);
         // Without the zero: 3 (-1) / s^2, and the pair sums (3 - 1) / s on their own.
-        let ev = [(3.0, 0.0), (0.0, 2.0), (0.0, -2.0), (-1.0, 0.0)];
+        let ev = [
+            c64::new(3.0, 0.0),
+            c64::new(0.0, 2.0),
+            c64::new(0.0, -2.0),
+            c64::new(-1.0, 0.0),
+        ];
         assert!((product(&ev, &[1, 2]) + 3.0 / (s * s)).abs() < 1e-15);
         assert!((pair_sums(&ev, &[1, 2]) - 2.0 / s).abs() < 1e-15);
         // A real pair summing to zero is a neutral saddle, not a Hopf pair.
-        let ev = [(2.0, 0.0), (0.0, 0.0), (-2.0, 0.0)];
+        let ev = [c64::new(2.0, 0.0), c64::new(0.0, 0.0), c64::new(-2.0, 0.0)];
         assert!(pair_sums(&ev, &[1]).abs() < 1e-15);
         assert!(!axis_pair(&ev, &[1], 1e-8));
     }
