@@ -94,10 +94,10 @@ fn the_restricted_multipliers_of_an_uncoupled_oscillator_are_its_rotation() {
     let f = &c.floquet;
     assert!(f.restricted.trivial_defect < 1e-8 && f.level_defect < 1e-8, "{f:?}");
     let mut pair = f.nontrivial();
-    pair.sort_by(|a, b| b.1.total_cmp(&a.1));
+    pair.sort_by(|a, b| b.im.total_cmp(&a.im));
     let (re, im) = ((w2 * t).cos(), (w2 * t).sin().abs());
     assert!(
-        (pair[0].0 - re).abs() < 1e-8 && (pair[0].1 - im).abs() < 1e-8 && (pair[1].1 + im).abs() < 1e-8,
+        (pair[0].re - re).abs() < 1e-8 && (pair[0].im - im).abs() < 1e-8 && (pair[1].im + im).abs() < 1e-8,
         "{pair:?} vs exp(+-i {})",
         w2 * t
     );

@@ -289,10 +289,10 @@ fn floquet_multipliers_of_a_chain_beyond_the_small_matrix_path() {
         let (j, d) = swapped
             .iter()
             .enumerate()
-            .map(|(j, y)| (j, (x.0 - y.0).hypot(x.1 - y.1)))
+            .map(|(j, y)| (j, (x - y).norm()))
             .fold((0, f64::INFINITY), |m, c| if c.1 < m.1 { c } else { m });
         assert!(
-            d < 1e-9 * x.0.hypot(x.1).max(1.0),
+            d < 1e-9 * x.norm().max(1.0),
             "{x:?}: {d:.1e} from the spectrum of Phi1 Phi2"
         );
         swapped.swap_remove(j);

@@ -90,7 +90,7 @@ fn the_symmetry_breaking_pitchfork_of_the_duffing_oscillator_is_located_and_swit
     let ev = periodic::half_map_eigenvalues(&m, &bp.state, &options).unwrap();
     let nearest = ev
         .iter()
-        .map(|&(re, im)| (re + 1.0).hypot(im))
+        .map(|m| (m.re + 1.0).hypot(m.im))
         .fold(f64::INFINITY, f64::min);
     assert!(nearest < 1e-9, "{ev:?}");
 
@@ -123,7 +123,7 @@ fn the_symmetry_breaking_pitchfork_of_the_duffing_oscillator_is_located_and_swit
     assert!(distance(&other.state0, second) < 1e-9, "{:?} {second:?}", other.state0);
     // The pitchfork is supercritical here: the pair is stable where the symmetric orbit is not.
     assert!(pair.first.stable() && pair.second.stable());
-    assert!((pair.first.floquet.multipliers[0].0 - pair.second.floquet.multipliers[0].0).abs() < 1e-8);
+    assert!((pair.first.floquet.multipliers[0].re - pair.second.floquet.multipliers[0].re).abs() < 1e-8);
 }
 
 /// `sleigh orbit --json` on the spec: `(symmetric, state0)`.

@@ -5,7 +5,7 @@
 use crate::arrays;
 use crate::core;
 use crate::errors;
-use crate::functions::{pairs, range, steady_special_dict};
+use crate::functions::{range, steady_special_dict};
 use crate::interrupt::{self, Interruptible};
 use crate::model::Model;
 use pyo3::exceptions::PyValueError;
@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use sleigh::cycle_start::CycleFrom;
 use sleigh_analysis::cycle::{Cycle, CyclePoint};
+use sleigh_analysis::linalg::pairs;
 use sleigh_generated::ModelInfo;
 
 fn params_dict<'py>(py: Python<'py>, info: &ModelInfo, values: &[f64]) -> PyResult<Bound<'py, PyDict>> {

@@ -16,14 +16,11 @@ use sleigh::continued::{self, Front};
 use sleigh::equilibrium_curve::CurveSettings;
 use sleigh::report::PointReport;
 use sleigh_analysis::equilibria::EquilibriumBranch;
+use sleigh_analysis::linalg::{c64, pairs};
 use sleigh_analysis::steady::{Spectrum, SteadyBranch, SteadySpecialPoint, SteadyState};
 
 pub(crate) fn range(r: (f64, f64), what: &str) -> PyResult<(f64, f64)> {
     continued::interval(r, Front::Python, what).map_err(PyValueError::new_err)
-}
-
-pub(crate) fn pairs(v: &[(f64, f64)]) -> Vec<[f64; 2]> {
-    v.iter().map(|c| [c.0, c.1]).collect()
 }
 
 /// `sleigh simulate`: the trajectory from `x0` (and the group coordinates `group0`) sampled at
@@ -293,7 +290,7 @@ pub fn equilibria<'py>(
 }
 
 /// One point of a branch of equilibria: the parameter, the state, stable or not, the eigenvalues.
-type PointRow<'a> = (f64, &'a [f64], bool, &'a [(f64, f64)]);
+type PointRow<'a> = (f64, &'a [f64], bool, &'a [c64]);
 
 /// A branch of equilibria as columns, one row per point: `params` (n,), `states` (n, dim),
 /// `stable` (n,) and `eigenvalues` (n, `eigenvalues` per point).

@@ -81,11 +81,7 @@ pub fn run(a: CycleArgs, energy: f64) -> Outcome {
         c.sigma
     )?;
     outln!("  state0 = {:?}", c.state0)?;
-    let moduli: Vec<String> = f
-        .nontrivial()
-        .iter()
-        .map(|v| format!("{:.6}", v.0.hypot(v.1)))
-        .collect();
+    let moduli: Vec<String> = f.nontrivial().iter().map(|v| format!("{:.6}", v.norm())).collect();
     outln!(
         "  |restricted multipliers| = [{}], along the flow 1 {:+.1e}, across the levels 1 {:+.1e}",
         moduli.join(", "),
@@ -175,9 +171,9 @@ fn hopf_point(
     let omega = h
         .eigenvalues
         .iter()
-        .filter(|v| v.1 > 0.0)
-        .min_by(|x, y| x.0.abs().total_cmp(&y.0.abs()))
-        .map(|v| v.1)
+        .filter(|v| v.im > 0.0)
+        .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs()))
+        .map(|v| v.im)
         .ok_or_else(|| Failure::Numerical(format!("the H point at {} = {} has no complex pair", a.param, h.param)))?;
     let level = match parameter {
         FamilyParameter::Model(i) => {

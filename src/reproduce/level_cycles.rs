@@ -67,9 +67,9 @@ pub fn hopf_families(cx: &mut Context) -> Result<String, ReproduceError> {
         let omega = h
             .eigenvalues
             .iter()
-            .filter(|v| v.1 > 0.0)
-            .min_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
-            .map_or(f64::NAN, |v| v.1);
+            .filter(|v| v.im > 0.0)
+            .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+            .map_or(f64::NAN, |v| v.im);
         m.set_param(eps, h.param);
         let point = LevelHopfPoint {
             state: h.state.clone(),
@@ -131,7 +131,7 @@ pub fn hopf_families(cx: &mut Context) -> Result<String, ReproduceError> {
             .iter()
             .enumerate()
             .filter(|&(k, _)| k != p.trivial)
-            .map(|(_, v)| v.0.hypot(v.1))
+            .map(|(_, v)| v.norm())
             .fold(0.0, f64::max);
         let mut row = vec![p.param, p.energy, p.period, modulus, p.sigma];
         row.extend(&p.state0);

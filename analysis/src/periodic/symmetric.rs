@@ -29,7 +29,7 @@ use super::error::OrbitError;
 use super::extended::{ExtendedKind, ShootingJacobian, refine_special};
 use super::options::OrbitOptions;
 use super::stroboscopic::Stroboscopic;
-use crate::linalg::{Lu, dense, eigenvalues};
+use crate::linalg::{Lu, c64, dense, eigenvalues};
 use sleigh_generated::{Model, Symmetry};
 
 /// A state this close to its image under `G` (relative to `1 + |x|`) is symmetric: far below
@@ -126,7 +126,7 @@ pub fn half_map_eigenvalues<M: Model + ?Sized>(
     model: &M,
     x: &[f64],
     options: &OrbitOptions,
-) -> Result<Vec<(f64, f64)>, OrbitError> {
+) -> Result<Vec<c64>, OrbitError> {
     let mut strobe = Stroboscopic::new(model, &options.clone().with_periods(1))?;
     let g = half_map(&mut strobe, model, x, None)?;
     eigenvalues(&g.jacobian, x.len()).map_err(|error| OrbitError::Linalg {

@@ -12,6 +12,7 @@ use crate::continuation::{Bound, BranchEnd, SpecialKind, continue_branch};
 use crate::cycle::branch::{CycleContinuationOptions, cycle_kind};
 use crate::equilibria::branch::Restore;
 use crate::equilibria::{FamilyParameter, StabilityKind};
+use crate::linalg::c64;
 use crate::periodic::bifurcation::is_neimark_sacker;
 use crate::periodic::{OrbitError, OrbitSpecialKind};
 use sleigh_generated::{Model, Parts};
@@ -31,7 +32,7 @@ pub struct LevelCyclePoint {
     pub sigma: f64,
     /// The `n - 1` multipliers on the level, by decreasing modulus, the flow's trivial one
     /// included.
-    pub multipliers: Vec<(f64, f64)>,
+    pub multipliers: Vec<c64>,
     /// Index of the flow's trivial multiplier.
     pub trivial: usize,
     /// `|mu_flow - 1|`.

@@ -26,7 +26,7 @@
 
 use crate::cycle::floquet::{CycleFloquet, cycle_floquet};
 use crate::equilibria::StabilityKind;
-use crate::linalg::null_space_of_row;
+use crate::linalg::{c64, null_space_of_row};
 use crate::periodic::{OrbitError, OrbitOptions};
 
 /// The multipliers of a cycle on its energy level.
@@ -51,7 +51,7 @@ pub const NEUTRAL_BAND: f64 = 1e-6;
 
 impl LevelFloquet {
     /// The `n - 2` restricted multipliers.
-    pub fn nontrivial(&self) -> Vec<(f64, f64)> {
+    pub fn nontrivial(&self) -> Vec<c64> {
         self.restricted.nontrivial()
     }
 }
@@ -82,7 +82,7 @@ pub(crate) fn level_floquet(
     let level_multiplier: f64 = (0..n)
         .map(|i| nu[i] * (0..n).map(|j| phi[i * n + j] * nu[j]).sum::<f64>())
         .sum();
-    let moduli: Vec<f64> = restricted.nontrivial().iter().map(|m| m.0.hypot(m.1)).collect();
+    let moduli: Vec<f64> = restricted.nontrivial().iter().map(|m| m.norm()).collect();
     let stability = if moduli.iter().any(|&m| !(m <= 1.0 + NEUTRAL_BAND)) {
         StabilityKind::Unstable
     } else if !moduli.is_empty() && moduli.iter().all(|&m| m < 1.0 - NEUTRAL_BAND) {

@@ -17,6 +17,7 @@ use super::problem::LevelCycleProblem;
 use crate::cycle::options::CycleOptions;
 use crate::equilibria::FamilyParameter;
 use crate::equilibria::branch::Restore;
+use crate::linalg::c64;
 use crate::normal_form::critical_pair;
 use crate::periodic::OrbitError;
 use sleigh_generated::{Model, Parts};
@@ -64,22 +65,22 @@ pub fn level_cycle_from_hopf<M: Model + ?Sized>(
     guard.model.set_parts(Parts::CONSERVATIVE);
     let mut jac = vec![0.0; n * n];
     guard.model.jacobian(0.0, &h.state, &mut jac);
-    let pair = critical_pair(&jac, n, (0.0, h.omega)).map_err(|error| OrbitError::Linalg {
+    let pair = critical_pair(&jac, n, c64::new(0.0, h.omega)).map_err(|error| OrbitError::Linalg {
         context: "the critical eigenvector at the Hopf point".into(),
         error,
     })?;
-    if !(pair.lambda.1 > 0.0 && pair.lambda.0.abs() <= 1e-6 * pair.lambda.1.max(1.0)) {
+    if !(pair.lambda.im > 0.0 && pair.lambda.re.abs() <= 1e-6 * pair.lambda.im.max(1.0)) {
         return Err(OrbitError::NoCycle {
             message: format!(
                 "the Jacobian at {:?} has no eigenvalue +-i {} (nearest: {:.6e}{:+.6e}i): not a Hopf point",
-                h.state, h.omega, pair.lambda.0, pair.lambda.1
+                h.state, h.omega, pair.lambda.re, pair.lambda.im
             ),
         });
     }
-    let re: Vec<f64> = pair.q.iter().map(|c| c.0).collect();
+    let re: Vec<f64> = pair.q.iter().map(|c| c.re).collect();
     let guess: Vec<f64> = h.state.iter().zip(&re).map(|(x, q)| x + amplitude * q).collect();
     check_level(&*guard.model, h.energy, &guess)?;
-    let period = 2.0 * PI / pair.lambda.1;
+    let period = 2.0 * PI / pair.lambda.im;
     let p0 = match h.parameter {
         FamilyParameter::Model(k) => guard.model.params()[k],
         FamilyParameter::Energy => h.energy,
