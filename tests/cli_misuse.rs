@@ -817,7 +817,9 @@ fn a_wider_shape_box_finds_what_the_default_box_finds() {
 fn an_empty_equilibria_answer_says_why() {
     for (line, why) in [
         (
-            "equilibria two_link_sleigh --energy 1e20 --json",
+            // The exact energy gradient finds the straight motions up to about E = 1e20 (at
+            // rounding-level residuals relative to |xi|^2); at 1e30 Newton cannot converge.
+            "equilibria two_link_sleigh --energy 1e30 --json",
             "converged from none of the",
         ),
         (

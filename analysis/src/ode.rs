@@ -42,8 +42,8 @@
 //! })?;
 //! let rest = find_equilibrium(&model, &[0.1, 0.0], &SteadyOptions::default())?;
 //! assert!(rest.state.iter().all(|x| x.abs() < 1e-12));
-//! for (re, im) in &rest.spectrum.eigenvalues {
-//!     assert!((re + 0.1).abs() < 1e-8 && (im.abs() - 0.99f64.sqrt()).abs() < 1e-8);
+//! for l in &rest.spectrum.eigenvalues {
+//!     assert!((l.re + 0.1).abs() < 1e-8 && (l.im.abs() - 0.99f64.sqrt()).abs() < 1e-8);
 //! }
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -180,7 +180,7 @@ pub enum NewTemplate {
 
 #[derive(Args, Debug)]
 pub struct NewChainArgs {
-    /// Number of links (1 to 16; generation time grows about as N^4).
+    /// Number of links, 1 to 64 (from 8 links on the spec is generated in the structured form).
     #[arg(long, allow_hyphen_values = true)]
     pub links: usize,
     /// Write the spec to this file instead of stdout.

@@ -85,7 +85,7 @@
 //! assert!((r - (-mu / s).sqrt()).abs() < 1e-10);
 //! assert!((cycle.period - 2.0 * std::f64::consts::PI).abs() < 1e-10);
 //! let others = cycle.floquet.nontrivial();
-//! assert!((others[0].0 - (-4.0 * std::f64::consts::PI * mu).exp()).abs() < 1e-9);
+//! assert!((others[0].re - (-4.0 * std::f64::consts::PI * mu).exp()).abs() < 1e-9);
 //! assert!(cycle.stable() && cycle.floquet.trivial_defect < 1e-9);
 //! # Ok::<(), sleigh_analysis::periodic::OrbitError>(())
 //! ```
