@@ -488,7 +488,7 @@ impl<P: Pieces> Structured<P> {
 
     /// The energy alone at `(t, state)` (group coordinates at zero): the `energy` of
     /// [`Structured::evaluate`], by the same operations, without the forces.
-    pub fn energy_of<T: Scalar>(&self, k: &[T], t: T, state: &[T]) -> T {
+    fn energy_of<T: Scalar>(&self, k: &[T], t: T, state: &[T]) -> T {
         let l = &self.layout;
         let n = l.coordinates;
         let group = vec![T::default(); l.group_coordinates.len()];

@@ -110,7 +110,9 @@ pub fn run(a: EquilibriaArgs) -> Outcome {
 /// Why a search found nothing, from what it did.
 fn why_none(report: &SearchReport, energy: f64) -> String {
     let what = if report.starts == 0 {
-        "no start lies on the level: it is below the energy of every shape in the box".to_string()
+        "no start lies on the level: it is below the energy of every shape in the box, or so far \
+         above it that the velocities reaching it overflow"
+            .to_string()
     } else if report.converged == 0 {
         format!(
             "Newton converged from none of the {} starts on the level (at very high or low energies the \
