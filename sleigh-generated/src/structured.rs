@@ -633,9 +633,7 @@ impl<P: Pieces> Structured<P> {
         let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
         let poses = run(pieces, l, Piece::Poses, &lift(&kd), th, &zh);
         let inertias = run(pieces, l, Piece::Inertias, k, t, z);
-        let weights = (0..rows)
-            .map(|r| inertias[2 * (r / 3) + usize::from(r % 3 == 2)])
-            .collect();
+        let weights = (0..rows).map(|r| weight(&inertias, r)).collect();
         Motion {
             js,
             accelerations: poses.iter().map(|p| p.eps.eps).collect(),

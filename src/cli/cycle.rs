@@ -207,16 +207,36 @@ pub fn run_continue(a: ContinueCycleArgs) -> Outcome {
         branch.points.len()
     )?;
     for s in &branch.special_points {
+        let stability = if s.point.stable { "stable" } else { "unstable" };
+        let p = &s.point;
         outln!(
-            "  {} at {} = {:.12} period {:.9} state0 {:?} ({}){}",
-            s.kind.label(),
-            a.param,
-            s.point.param,
-            s.point.period,
-            s.point.state0,
-            if s.point.stable { "stable" } else { "unstable" },
-            s.note.as_ref().map(|n| format!(": {n}")).unwrap_or_default()
+            "{}",
+            special_line(
+                s.kind.label(),
+                &a.param,
+                p.param,
+                p.period,
+                &p.state0,
+                stability,
+                &s.note
+            )
         )?;
     }
     Ok(())
+}
+
+/// The text line of a special point of a cycle branch.
+pub(super) fn special_line(
+    label: &str,
+    param: &str,
+    value: f64,
+    period: f64,
+    state0: &[f64],
+    stability: &str,
+    note: &Option<String>,
+) -> String {
+    format!(
+        "  {label} at {param} = {value:.12} period {period:.9} state0 {state0:?} ({stability}){}",
+        note.as_ref().map(|n| format!(": {n}")).unwrap_or_default()
+    )
 }

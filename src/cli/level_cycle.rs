@@ -4,6 +4,7 @@
 //! H point of the level's equilibria.
 
 use super::args::{ContinueCycleArgs, CycleArgs};
+use super::cycle::special_line;
 use super::equilibria::complex;
 use super::orbit::failure;
 use super::out::{note, outln};
@@ -278,16 +279,17 @@ pub fn run_continue(a: ContinueCycleArgs, energy: f64) -> Outcome {
         branch.points.len()
     )?;
     for s in &branch.special_points {
-        outln!(
-            "  {} at {} = {:.12} period {:.9} state0 {:?} ({}){}",
+        let p = &s.point;
+        let line = special_line(
             s.kind.label(),
-            a.param,
-            s.point.param,
-            s.point.period,
-            s.point.state0,
-            s.point.stability.label(),
-            s.note.as_ref().map(|n| format!(": {n}")).unwrap_or_default()
-        )?;
+            &a.param,
+            p.param,
+            p.period,
+            &p.state0,
+            p.stability.label(),
+            &s.note,
+        );
+        outln!("{line}")?;
     }
     Ok(())
 }
