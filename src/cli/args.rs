@@ -1,6 +1,6 @@
 //! Arguments of every command.
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -354,9 +354,13 @@ pub struct ContinueEquilibriumCurveArgs {
 
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
-    /// Output directory (created if missing).
-    #[arg(long, default_value = "reproduction")]
-    pub out: PathBuf,
+    /// Which study: `sleigh` (the two-link sleigh) or `serpentine` (gaits of many-link chains).
+    #[arg(long, value_enum, default_value_t = ReproduceTarget::Sleigh)]
+    pub target: ReproduceTarget,
+    /// Output directory (created if missing; default `reproduction`, `reproduction-serpentine`
+    /// for the serpentine target).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// No progress, and no final line naming the report.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -366,6 +370,15 @@ pub struct ReproduceArgs {
     /// Threads for the parallel sweeps (default: all cores).
     #[arg(long, value_parser = at_least_one, allow_negative_numbers = true)]
     pub threads: Option<usize>,
+}
+
+/// The studies of `sleigh reproduce`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReproduceTarget {
+    /// The two-link sleigh study.
+    Sleigh,
+    /// Serpentine gaits of N-link chains driven by a travelling wave.
+    Serpentine,
 }
 
 #[derive(Args, Debug)]

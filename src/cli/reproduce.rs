@@ -1,4 +1,5 @@
-//! `sleigh reproduce [--out DIR]`: the whole study on the shipped two-link sleigh. It draws
+//! `sleigh reproduce [--target T] [--out DIR]`: the whole study on the shipped two-link sleigh,
+//! or the serpentine gaits of many-link chains (`--target serpentine`). It draws
 //! figures, so it needs the feature `figures` (on by default); a build without it keeps the
 //! command, which then says how to get it.
 
@@ -7,6 +8,7 @@ use super::{Failure, Outcome};
 
 #[cfg(feature = "figures")]
 pub fn run(a: ReproduceArgs) -> Outcome {
+    use super::args::ReproduceTarget;
     use super::out::note;
     use sleigh::reproduce::{self, Options, ReproduceError};
     use std::io::IsTerminal;
@@ -14,12 +16,23 @@ pub fn run(a: ReproduceArgs) -> Outcome {
     let threads = a
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let out = a.out.clone().unwrap_or_else(|| {
+        match a.target {
+            ReproduceTarget::Sleigh => "reproduction",
+            ReproduceTarget::Serpentine => "reproduction-serpentine",
+        }
+        .into()
+    });
     let options = Options {
-        out: a.out.clone(),
+        out,
         progress: !a.quiet && (a.progress || std::io::stderr().is_terminal()),
         threads,
     };
-    match reproduce::run(&options) {
+    let written = match a.target {
+        ReproduceTarget::Sleigh => reproduce::run(&options),
+        ReproduceTarget::Serpentine => reproduce::serpentine::run(&options),
+    };
+    match written {
         Ok(report) => {
             if !a.quiet {
                 note!("report written to {}", report.display());

@@ -1,5 +1,7 @@
 //! `sleigh reproduce`: the study of the two-link sleigh (docs/model.md) end to end, and
-//! further. Every number in the report is computed in the run that writes it.
+//! further; `sleigh reproduce --target serpentine`: the serpentine gaits of many-link chains
+//! ([`serpentine`], docs/serpentine.md). Every number in a report is computed in the run that
+//! writes it.
 //!
 //! Each step is one file: it computes, writes its data (CSV/JSON under `data/`) and figures
 //! (PNG and SVG under `figures/`), and returns a section of `report.md`.
@@ -11,6 +13,7 @@ mod level_cycles;
 pub mod orbits;
 mod printed;
 mod report;
+pub mod serpentine;
 mod study;
 mod switching;
 mod torus;
