@@ -266,6 +266,25 @@ fn unit<T: Scalar>(z: &[T], slot: usize) -> Vec<Dual<T>> {
     zd
 }
 
+/// What an evaluation needs of `q` alone: `S` (n x k), `JS` (3B x k) and `S^T dV/dq` (k).
+struct Columns<T> {
+    s: Vec<T>,
+    js: Vec<T>,
+    dv_s: Vec<T>,
+}
+
+impl Columns<f64> {
+    /// The same values as constants of the scalar `T` (zero tangents).
+    fn lift<T: Scalar>(&self) -> Columns<T> {
+        let c = |v: &[f64]| v.iter().map(|&x| T::from_f64(x)).collect();
+        Columns {
+            s: c(&self.s),
+            js: c(&self.js),
+            dv_s: c(&self.dv_s),
+        }
+    }
+}
+
 /// The bodies' motion at one point, as the multipliers need it: `JS` (3B x k), and per row of
 /// the bodies' poses the acceleration at `nu' = 0`, `c`, and the weight (the mass, or the
 /// inertia on an angle row).
@@ -333,39 +352,21 @@ impl<P: Pieces> Structured<P> {
     /// other values than the zeros the model uses).
     pub fn evaluate<T: Scalar>(&self, k: &[T], t: T, state: &[T], group: &[T]) -> Evaluation<T> {
         let rest = vec![T::default(); self.layout.velocities];
-        self.evaluate_at::<T, VALUE_LANES>(k, t, state, group, &rest, true)
+        self.evaluate_at::<T, VALUE_LANES>(k, t, state, group, &rest, true, None)
     }
 
-    /// [`Structured::evaluate`] along the accelerations `nu' = nu_dot` (velocity order): the
-    /// conservative part is then `g_con - N_vv nu'`, from the bodies' accelerations
-    /// `JS_b nu' + c_b` in place of `c_b`, the residual of the equations of motion at `nu'`;
-    /// `N_vv` is formed only with `with_n` (else left empty). The derivatives of the
-    /// right-hand side are that residual's tangents at `nu' = r`:
-    /// `dr/dz = N^-1 d(g + f - N nu')/dz`, with no derivative of `N` formed.
-    fn evaluate_at<T: Scalar, const W: usize>(
-        &self,
-        k: &[T],
-        t: T,
-        state: &[T],
-        group: &[T],
-        nu_dot: &[T],
-        with_n: bool,
-    ) -> Evaluation<T> {
+    /// `S`, `JS` and `S^T dV/dq` at the piece inputs `z`, `W` columns of `S` per evaluation of
+    /// each piece (vector forward mode): the parts of an evaluation that depend on `q` alone.
+    fn columns<T: Scalar, const W: usize>(&self, k: &[T], t: T, z: &[T]) -> Columns<T> {
         let l = &self.layout;
-        let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
-        let rows = 3 * l.bodies;
+        let (n, kv, rows) = (l.coordinates, l.velocities, 3 * l.bodies);
         let pieces = &self.pieces;
-        let z = self.inputs(k, t, state, group);
-        let kd = lift(k);
         let one = T::from_f64(1.0);
-        // S (n x k), JS (3B x k) and the projections of the gradients of V and R on S, W
-        // columns per evaluation of each piece (vector forward mode).
         let (kl, tl) = (lanes::<T, W>(k), Lanes::constant(t));
-        let mut zl = lanes::<T, W>(&z);
+        let mut zl = lanes::<T, W>(z);
         let mut s = vec![T::default(); n * kv];
         let mut js = vec![T::default(); rows * kv];
         let mut dv_s = vec![T::default(); kv];
-        let mut dr_s = vec![T::default(); kv];
         let mut rates = vec![Lanes::default(); n];
         let mut poses = vec![Lanes::default(); rows];
         let mut scalar = [Lanes::default()];
@@ -389,13 +390,62 @@ impl<P: Pieces> Structured<P> {
             }
             run_into(pieces, Piece::Potential, &kl, tl, &zl, &mut scalar);
             dv_s[c0..c0 + w].copy_from_slice(&scalar[0].d[..w]);
-            clear_tangents(&mut zl);
+        }
+        Columns { s, js, dv_s }
+    }
+
+    /// `S^T dR/dq_dot` at the piece inputs `z`, `W` columns of `s` (n x k) per evaluation.
+    fn rayleigh_columns<T: Scalar, const W: usize>(&self, k: &[T], t: T, z: &[T], s: &[T]) -> Vec<T> {
+        let l = &self.layout;
+        let (n, kv) = (l.coordinates, l.velocities);
+        let (kl, tl) = (lanes::<T, W>(k), Lanes::constant(t));
+        let mut zl = lanes::<T, W>(z);
+        let mut dr_s = vec![T::default(); kv];
+        let mut scalar = [Lanes::default()];
+        for c0 in (0..kv).step_by(W) {
+            let w = W.min(kv - c0);
             for i in 0..n {
                 zl[n + i].d[..w].copy_from_slice(&s[i * kv + c0..i * kv + c0 + w]);
+                zl[n + i].d[w..].fill(T::default());
             }
-            run_into(pieces, Piece::Rayleigh, &kl, tl, &zl, &mut scalar);
+            run_into(&self.pieces, Piece::Rayleigh, &kl, tl, &zl, &mut scalar);
             dr_s[c0..c0 + w].copy_from_slice(&scalar[0].d[..w]);
         }
+        dr_s
+    }
+
+    /// [`Structured::evaluate`] along the accelerations `nu' = nu_dot` (velocity order): the
+    /// conservative part is then `g_con - N_vv nu'`, from the bodies' accelerations
+    /// `JS_b nu' + c_b` in place of `c_b`, the residual of the equations of motion at `nu'`;
+    /// `N_vv` is formed only with `with_n` (else left empty). The derivatives of the
+    /// right-hand side are that residual's tangents at `nu' = r`:
+    /// `dr/dz = N^-1 d(g + f - N nu')/dz`, with no derivative of `N` formed.
+    fn evaluate_at<T: Scalar, const W: usize>(
+        &self,
+        k: &[T],
+        t: T,
+        state: &[T],
+        group: &[T],
+        nu_dot: &[T],
+        with_n: bool,
+        columns: Option<&Columns<T>>,
+    ) -> Evaluation<T> {
+        let l = &self.layout;
+        let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
+        let rows = 3 * l.bodies;
+        let pieces = &self.pieces;
+        let z = self.inputs(k, t, state, group);
+        let kd = lift(k);
+        let one = T::from_f64(1.0);
+        let computed;
+        let Columns { s, js, dv_s } = match columns {
+            Some(c) => c,
+            None => {
+                computed = self.columns::<T, W>(k, t, &z);
+                &computed
+            }
+        };
+        let dr_s = self.rayleigh_columns::<T, W>(k, t, &z, s);
         // The drift a = dv/dq v + dv/dt, then u_b and the accelerations c_b + JS_b nu' along
         // q(t) = q + v t + (a + S nu') t^2 / 2.
         let mut zd = lift(&z);
@@ -450,12 +500,16 @@ impl<P: Pieces> Structured<P> {
         let zero = vec![T::default(); dim];
         let (mut conservative, mut dissipative, mut applied, mut time) =
             (zero.clone(), zero.clone(), zero.clone(), zero);
-        for (a, &at) in l.velocity_state.iter().enumerate() {
-            let mut bias = T::default();
-            for r in 0..rows {
-                bias = bias + weight(r) * js[r * kv + a] * poses[r].eps.eps;
+        // sum_r JS_r W_r acc_r, row by row of JS (contiguous), each column summed in row order.
+        let mut bias = vec![T::default(); kv];
+        for r in 0..rows {
+            let acc = weight(r) * poses[r].eps.eps;
+            for (b, &x) in bias.iter_mut().zip(&js[r * kv..(r + 1) * kv]) {
+                *b = *b + x * acc;
             }
-            conservative[at] = -bias - dv_s[a];
+        }
+        for (a, &at) in l.velocity_state.iter().enumerate() {
+            conservative[at] = -bias[a] - dv_s[a];
             dissipative[at] = -dr_s[a];
             let (mut app, mut timed) = (T::default(), T::default());
             for i in 0..n {
@@ -557,7 +611,14 @@ impl<P: Pieces> Structured<P> {
     }
 
     /// The residual at `nu' = r` over duals at `(k, state)`.
-    fn residual(&self, k: &[Dual<f64>], t: f64, state: &[Dual<f64>], r: &[f64]) -> Evaluation<Dual<f64>> {
+    fn residual(
+        &self,
+        k: &[Dual<f64>],
+        t: f64,
+        state: &[Dual<f64>],
+        r: &[f64],
+        columns: Option<&Columns<Dual<f64>>>,
+    ) -> Evaluation<Dual<f64>> {
         let group = vec![Dual::default(); self.layout.group_coordinates.len()];
         let nu_dot: Vec<Dual<f64>> = self
             .layout
@@ -565,14 +626,23 @@ impl<P: Pieces> Structured<P> {
             .iter()
             .map(|&i| Dual::new(r[i], 0.0))
             .collect();
-        self.evaluate_at::<_, DERIVATIVE_LANES>(k, Dual::new(t, 0.0), state, &group, &nu_dot, false)
+        self.evaluate_at::<_, DERIVATIVE_LANES>(k, Dual::new(t, 0.0), state, &group, &nu_dot, false, columns)
     }
 
-    /// The dual residual at `nu' = r` with the tangent seeded on state component `j`.
-    fn state_tangent(&self, t: f64, state: &[f64], r: &[f64], j: usize) -> Evaluation<Dual<f64>> {
+    /// The dual residual at `nu' = r` with the tangent seeded on state component `j`, with
+    /// `columns` when given (the velocity components: `q = q(g, s)` and with it `S(q)`, `JS`
+    /// and `S^T dV/dq` do not move along them).
+    fn state_tangent(
+        &self,
+        t: f64,
+        state: &[f64],
+        r: &[f64],
+        j: usize,
+        columns: Option<&Columns<Dual<f64>>>,
+    ) -> Evaluation<Dual<f64>> {
         let mut x = lift(&state[..self.layout.dim()]);
         x[j].eps = 1.0;
-        self.residual(&lift(&self.k), t, &x, r)
+        self.residual(&lift(&self.k), t, &x, r, columns)
     }
 
     /// The dual residual at `nu' = r` with the tangent seeded on parameter `j`.
@@ -580,13 +650,18 @@ impl<P: Pieces> Structured<P> {
         let mut p = lift(&self.params);
         p[j].eps = 1.0;
         let k = self.constants_of(&p);
-        self.residual(&k, t, &lift(&state[..self.layout.dim()]), r)
+        self.residual(&k, t, &lift(&state[..self.layout.dim()]), r, None)
     }
 
     fn state_columns(&self, t: f64, state: &[f64], lu: &[f64], piv: &[usize], r: &[f64], jac: &mut [f64]) {
-        let dim = self.layout.dim();
+        let l = &self.layout;
+        let dim = l.dim();
+        let group = vec![0.0; l.group_coordinates.len()];
+        let z = self.inputs(&self.k, t, &state[..dim], &group);
+        let fixed = self.columns::<f64, VALUE_LANES>(&self.k, t, &z).lift::<Dual<f64>>();
         for j in 0..dim {
-            let d = self.state_tangent(t, state, r, j);
+            let columns = l.velocity_state.contains(&j).then_some(&fixed);
+            let d = self.state_tangent(t, state, r, j, columns);
             self.column(&d, lu, piv, &mut jac[j..], dim);
         }
     }
