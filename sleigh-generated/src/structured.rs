@@ -49,8 +49,12 @@
 //! The columns of `S` and `JS` are the tangents of [`Lanes`] evaluations, a few columns per
 //! evaluation of a piece, so that every value and every sine and cosine of a piece is computed
 //! once per group of columns; `N` sums only the structural nonzeros of each row of `JS` (a
-//! chain body's pose depends only on the joints before it). The work arrays are still
-//! allocated on every call. BENCHMARKS.md ("Structured models") has what this costs.
+//! chain body's pose depends only on the joints before it). Along a velocity component of the
+//! state `q = q(g, s)` does not move, nor with it `S(q)`, `JS` and `S^T dV/dq`: the Jacobian's
+//! columns of the velocities reuse their values from one evaluation, and only the Rayleigh
+//! projection, the drift, the bodies' accelerations and the forces carry the tangent (about
+//! half of the state components of a chain). The work arrays are still allocated on every
+//! call. BENCHMARKS.md ("Structured models") has what this costs.
 
 use crate::assemble::{self, ForceParts};
 use crate::linalg::lu_solve_mapped;
@@ -249,16 +253,6 @@ fn total_energy<T: Scalar>(inertias: &[T], u: impl Fn(usize) -> T, rows: usize, 
     T::from_f64(0.5) * kinetic + potential
 }
 
-/// The inputs `z` as duals with the tangent of column `column` of `s` (n x `kv`) on the `n`
-/// slots from `slots` (0: `q`, n: `q_dot`).
-fn seeded<T: Scalar>(z: &[T], s: &[T], kv: usize, slots: usize, column: usize) -> Vec<Dual<T>> {
-    let mut zd = lift(z);
-    for (i, row) in s.chunks(kv).enumerate() {
-        zd[slots + i].eps = row[column];
-    }
-    zd
-}
-
 /// The inputs `z` as duals with a unit tangent on slot `slot`.
 fn unit<T: Scalar>(z: &[T], slot: usize) -> Vec<Dual<T>> {
     let mut zd = lift(z);
@@ -285,11 +279,10 @@ impl Columns<f64> {
     }
 }
 
-/// The bodies' motion at one point, as the multipliers need it: `JS` (3B x k), and per row of
-/// the bodies' poses the acceleration at `nu' = 0`, `c`, and the weight (the mass, or the
-/// inertia on an angle row).
+/// The bodies' motion at one point, as the multipliers need it besides `JS`: per row of the
+/// bodies' poses the acceleration at `nu' = 0`, `c`, and the weight (the mass, or the inertia
+/// on an angle row).
 struct Motion<T> {
-    js: Vec<T>,
     accelerations: Vec<T>,
     weights: Vec<T>,
 }
@@ -414,6 +407,34 @@ impl<P: Pieces> Structured<P> {
         dr_s
     }
 
+    /// The bodies' poses as hyper-duals along `q(t) = q + v t + (a + S nu') t^2 / 2` at the
+    /// piece inputs `z`, `a = dv/dq v + dv/dt` the drift: the `re.eps` of row `r` is the pose
+    /// rate `u_r`, its `eps.eps` the acceleration `(JS nu' + c)_r`.
+    fn pose_motion<T: Scalar>(&self, k: &[T], t: T, z: &[T], s: &[T], nu_dot: &[T]) -> Vec<Dual<Dual<T>>> {
+        let l = &self.layout;
+        let (n, kv) = (l.coordinates, l.velocities);
+        let kd = lift(k);
+        let one = T::from_f64(1.0);
+        let mut zd = lift(z);
+        for i in 0..n {
+            zd[i].eps = z[n + i];
+        }
+        let drift = run(&self.pieces, l, Piece::Rates, &kd, Dual::new(t, one), &zd);
+        let zh: Vec<Dual<Dual<T>>> = (0..z.len())
+            .map(|i| {
+                if i < n {
+                    let row = &s[i * kv..(i + 1) * kv];
+                    let q_ddot = row.iter().zip(nu_dot).fold(drift[i].eps, |sum, (&x, &y)| sum + x * y);
+                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], q_ddot))
+                } else {
+                    Dual::new(Dual::new(z[i], T::default()), Dual::default())
+                }
+            })
+            .collect();
+        let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
+        run(&self.pieces, l, Piece::Poses, &lift(&kd), th, &zh)
+    }
+
     /// [`Structured::evaluate`] along the accelerations `nu' = nu_dot` (velocity order): the
     /// conservative part is then `g_con - N_vv nu'`, from the bodies' accelerations
     /// `JS_b nu' + c_b` in place of `c_b`, the residual of the equations of motion at `nu'`;
@@ -446,30 +467,7 @@ impl<P: Pieces> Structured<P> {
             }
         };
         let dr_s = self.rayleigh_columns::<T, W>(k, t, &z, s);
-        // The drift a = dv/dq v + dv/dt, then u_b and the accelerations c_b + JS_b nu' along
-        // q(t) = q + v t + (a + S nu') t^2 / 2.
-        let mut zd = lift(&z);
-        for i in 0..n {
-            zd[i].eps = z[n + i];
-        }
-        let drift = run(pieces, l, Piece::Rates, &kd, Dual::new(t, one), &zd);
-        let q_ddot: Vec<T> = (0..n)
-            .map(|i| {
-                let row = &s[i * kv..(i + 1) * kv];
-                row.iter().zip(nu_dot).fold(drift[i].eps, |sum, (&x, &y)| sum + x * y)
-            })
-            .collect();
-        let zh: Vec<Dual<Dual<T>>> = (0..z.len())
-            .map(|i| {
-                if i < n {
-                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], q_ddot[i]))
-                } else {
-                    Dual::new(Dual::new(z[i], T::default()), Dual::default())
-                }
-            })
-            .collect();
-        let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
-        let poses = run(pieces, l, Piece::Poses, &lift(&kd), th, &zh);
+        let poses = self.pose_motion(k, t, &z, s, nu_dot);
         let inertias = run(pieces, l, Piece::Inertias, k, t, &z);
         let weight = |r: usize| weight(&inertias, r);
         // N = sum_r W_r JS_r^T JS_r over the span of nonzero entries of each row of JS (a
@@ -570,7 +568,12 @@ impl<P: Pieces> Structured<P> {
 
     /// The right-hand side into `out`, leaving the factored `N_vv` and its pivots.
     fn solve(&self, t: f64, state: &[f64], out: &mut [f64]) -> (Vec<f64>, Vec<usize>) {
-        let e = self.at(t, state);
+        self.solve_evaluation(&self.at(t, state), out)
+    }
+
+    /// The right-hand side of the evaluation `e` into `out`, leaving the factored `N_vv` and
+    /// its pivots.
+    fn solve_evaluation(&self, e: &Evaluation<f64>, out: &mut [f64]) -> (Vec<f64>, Vec<usize>) {
         let mut piv = vec![0; self.layout.velocities];
         let mut lu = e.n_vv.clone();
         let dim = self.layout.dim();
@@ -666,53 +669,16 @@ impl<P: Pieces> Structured<P> {
         }
     }
 
-    /// The bodies' motion at the piece inputs `z` (see the module docs).
-    fn motion<T: Scalar>(&self, k: &[T], t: T, z: &[T]) -> Motion<T> {
+    /// The bodies' motion at the piece inputs `z` (see the module docs): `JS` by the vector
+    /// forward mode of the right-hand side, `c` the accelerations at `nu' = 0`.
+    fn motion<T: Scalar>(&self, k: &[T], t: T, z: &[T], columns: &Columns<T>) -> Motion<T> {
         let l = &self.layout;
-        let (n, kv) = (l.coordinates, l.velocities);
-        let rows = 3 * l.bodies;
-        let pieces = &self.pieces;
-        let (kd, td) = (lift(k), Dual::new(t, T::default()));
-        let one = T::from_f64(1.0);
-        // S (n x k), column by column.
-        let mut s = vec![T::default(); n * kv];
-        for a in 0..kv {
-            let dv = run(pieces, l, Piece::Rates, &kd, td, &unit(z, 2 * n + a));
-            for i in 0..n {
-                s[i * kv + a] = dv[i].eps;
-            }
-        }
-        // JS (3B x k).
-        let mut js = vec![T::default(); rows * kv];
-        for a in 0..kv {
-            let poses = run(pieces, l, Piece::Poses, &kd, td, &seeded(z, &s, kv, 0, a));
-            for r in 0..rows {
-                js[r * kv + a] = poses[r].eps;
-            }
-        }
-        // The drift a = dv/dq v + dv/dt, then u_b and c_b along q(t) = q + v t + a t^2 / 2.
-        let mut zd = lift(z);
-        for i in 0..n {
-            zd[i].eps = z[n + i];
-        }
-        let drift = run(pieces, l, Piece::Rates, &kd, Dual::new(t, one), &zd);
-        let zh: Vec<Dual<Dual<T>>> = (0..z.len())
-            .map(|i| {
-                if i < n {
-                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], drift[i].eps))
-                } else {
-                    Dual::new(Dual::new(z[i], T::default()), Dual::default())
-                }
-            })
-            .collect();
-        let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
-        let poses = run(pieces, l, Piece::Poses, &lift(&kd), th, &zh);
-        let inertias = run(pieces, l, Piece::Inertias, k, t, z);
-        let weights = (0..rows).map(|r| weight(&inertias, r)).collect();
+        let rest = vec![T::default(); l.velocities];
+        let poses = self.pose_motion(k, t, z, &columns.s, &rest);
+        let inertias = run(&self.pieces, l, Piece::Inertias, k, t, z);
         Motion {
-            js,
             accelerations: poses.iter().map(|p| p.eps.eps).collect(),
-            weights,
+            weights: (0..3 * l.bodies).map(|r| weight(&inertias, r)).collect(),
         }
     }
 
@@ -729,8 +695,10 @@ impl<P: Pieces> Structured<P> {
             return;
         }
         let (k, pieces) = (&self.k, &self.pieces);
-        let z = self.inputs(k, t, &state[..l.dim()], &group[..l.group_coordinates.len()]);
-        let motion = self.motion(k, t, &z);
+        let (state, group) = (&state[..l.dim()], &group[..l.group_coordinates.len()]);
+        let z = self.inputs(k, t, state, group);
+        let columns = self.columns::<f64, VALUE_LANES>(k, t, &z);
+        let motion = self.motion(k, t, &z, &columns);
         let (kd, td) = (lift(k), Dual::new(t, 0.0));
         // Per coordinate: the coefficients of nu' (n x k) and the rest of r, by part.
         let mut inertial = vec![0.0; n * kv];
@@ -742,7 +710,7 @@ impl<P: Pieces> Structured<P> {
                 let jw = poses[r].eps * motion.weights[r];
                 conservative[i] += jw * motion.accelerations[r];
                 for a in 0..kv {
-                    inertial[i * kv + a] += jw * motion.js[r * kv + a];
+                    inertial[i * kv + a] += jw * columns.js[r * kv + a];
                 }
             }
             conservative[i] += run(pieces, l, Piece::Potential, &kd, td, &zq)[0].eps;
@@ -770,8 +738,12 @@ impl<P: Pieces> Structured<P> {
             applied: &a,
             time: &f,
         };
+        // The right-hand side from the same columns (at `group`: the reduced equations do not
+        // depend on it).
+        let rest = vec![0.0; kv];
+        let e = self.evaluate_at::<f64, VALUE_LANES>(k, t, state, group, &rest, true, Some(&columns));
         let mut rhs = vec![0.0; l.dim()];
-        self.rhs(t, state, &mut rhs);
+        self.solve_evaluation(&e, &mut rhs);
         let mut piv = vec![0; m];
         assemble::constraint_forces(
             &l.velocity_state,
