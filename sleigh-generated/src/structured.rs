@@ -344,8 +344,7 @@ impl<P: Pieces> Structured<P> {
     /// `group` (the reduced equations do not depend on them; the generator checks this with
     /// other values than the zeros the model uses).
     pub fn evaluate<T: Scalar>(&self, k: &[T], t: T, state: &[T], group: &[T]) -> Evaluation<T> {
-        let rest = vec![T::default(); self.layout.velocities];
-        self.evaluate_at::<T, VALUE_LANES>(k, t, state, group, &rest, true, None)
+        self.evaluate_at::<T, VALUE_LANES>(k, t, state, group, None, None)
     }
 
     /// `S`, `JS` and `S^T dV/dq` at the piece inputs `z`, `W` columns of `S` per evaluation of
@@ -435,11 +434,11 @@ impl<P: Pieces> Structured<P> {
         run(&self.pieces, l, Piece::Poses, &lift(&kd), th, &zh)
     }
 
-    /// [`Structured::evaluate`] along the accelerations `nu' = nu_dot` (velocity order): the
+    /// [`Structured::evaluate`], or along the accelerations `nu' = along` (velocity order): the
     /// conservative part is then `g_con - N_vv nu'`, from the bodies' accelerations
-    /// `JS_b nu' + c_b` in place of `c_b`, the residual of the equations of motion at `nu'`;
-    /// `N_vv` is formed only with `with_n` (else left empty). The derivatives of the
-    /// right-hand side are that residual's tangents at `nu' = r`:
+    /// `JS_b nu' + c_b` in place of `c_b`, the residual of the equations of motion at `nu'`,
+    /// and `N_vv` is left empty; `columns`, when given, are those of the point. The
+    /// derivatives of the right-hand side are that residual's tangents at `nu' = r`:
     /// `dr/dz = N^-1 d(g + f - N nu')/dz`, with no derivative of `N` formed.
     fn evaluate_at<T: Scalar, const W: usize>(
         &self,
@@ -447,17 +446,16 @@ impl<P: Pieces> Structured<P> {
         t: T,
         state: &[T],
         group: &[T],
-        nu_dot: &[T],
-        with_n: bool,
+        along: Option<&[T]>,
         columns: Option<&Columns<T>>,
     ) -> Evaluation<T> {
         let l = &self.layout;
         let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
+        let rest = vec![T::default(); if along.is_none() { kv } else { 0 }];
+        let (nu_dot, with_n) = (along.unwrap_or(&rest), along.is_none());
         let rows = 3 * l.bodies;
         let pieces = &self.pieces;
         let z = self.inputs(k, t, state, group);
-        let kd = lift(k);
-        let one = T::from_f64(1.0);
         let computed;
         let Columns { s, js, dv_s } = match columns {
             Some(c) => c,
@@ -629,7 +627,7 @@ impl<P: Pieces> Structured<P> {
             .iter()
             .map(|&i| Dual::new(r[i], 0.0))
             .collect();
-        self.evaluate_at::<_, DERIVATIVE_LANES>(k, Dual::new(t, 0.0), state, &group, &nu_dot, false, columns)
+        self.evaluate_at::<_, DERIVATIVE_LANES>(k, Dual::new(t, 0.0), state, &group, Some(&nu_dot), columns)
     }
 
     /// The dual residual at `nu' = r` with the tangent seeded on state component `j`, with
@@ -740,8 +738,7 @@ impl<P: Pieces> Structured<P> {
         };
         // The right-hand side from the same columns (at `group`: the reduced equations do not
         // depend on it).
-        let rest = vec![0.0; kv];
-        let e = self.evaluate_at::<f64, VALUE_LANES>(k, t, state, group, &rest, true, Some(&columns));
+        let e = self.evaluate_at::<f64, VALUE_LANES>(k, t, state, group, None, Some(&columns));
         let mut rhs = vec![0.0; l.dim()];
         self.solve_evaluation(&e, &mut rhs);
         let mut piv = vec![0; m];
