@@ -49,8 +49,12 @@
 //! The columns of `S` and `JS` are the tangents of [`Lanes`] evaluations, a few columns per
 //! evaluation of a piece, so that every value and every sine and cosine of a piece is computed
 //! once per group of columns; `N` sums only the structural nonzeros of each row of `JS` (a
-//! chain body's pose depends only on the joints before it). The work arrays are still
-//! allocated on every call. BENCHMARKS.md ("Structured models") has what this costs.
+//! chain body's pose depends only on the joints before it). Along a velocity component of the
+//! state `q = q(g, s)` does not move, nor with it `S(q)`, `JS` and `S^T dV/dq`: the Jacobian's
+//! columns of the velocities reuse their values from one evaluation, and only the Rayleigh
+//! projection, the drift, the bodies' accelerations and the forces carry the tangent (about
+//! half of the state components of a chain). The work arrays are still allocated on every
+//! call. BENCHMARKS.md ("Structured models") has what this costs.
 
 use crate::assemble::{self, ForceParts};
 use crate::linalg::lu_solve_mapped;
@@ -249,16 +253,6 @@ fn total_energy<T: Scalar>(inertias: &[T], u: impl Fn(usize) -> T, rows: usize, 
     T::from_f64(0.5) * kinetic + potential
 }
 
-/// The inputs `z` as duals with the tangent of column `column` of `s` (n x `kv`) on the `n`
-/// slots from `slots` (0: `q`, n: `q_dot`).
-fn seeded<T: Scalar>(z: &[T], s: &[T], kv: usize, slots: usize, column: usize) -> Vec<Dual<T>> {
-    let mut zd = lift(z);
-    for (i, row) in s.chunks(kv).enumerate() {
-        zd[slots + i].eps = row[column];
-    }
-    zd
-}
-
 /// The inputs `z` as duals with a unit tangent on slot `slot`.
 fn unit<T: Scalar>(z: &[T], slot: usize) -> Vec<Dual<T>> {
     let mut zd = lift(z);
@@ -266,11 +260,29 @@ fn unit<T: Scalar>(z: &[T], slot: usize) -> Vec<Dual<T>> {
     zd
 }
 
-/// The bodies' motion at one point, as the multipliers need it: `JS` (3B x k), and per row of
-/// the bodies' poses the acceleration at `nu' = 0`, `c`, and the weight (the mass, or the
-/// inertia on an angle row).
-struct Motion<T> {
+/// What an evaluation needs of `q` alone: `S` (n x k), `JS` (3B x k) and `S^T dV/dq` (k).
+struct Columns<T> {
+    s: Vec<T>,
     js: Vec<T>,
+    dv_s: Vec<T>,
+}
+
+impl Columns<f64> {
+    /// The same values as constants of the scalar `T` (zero tangents).
+    fn lift<T: Scalar>(&self) -> Columns<T> {
+        let c = |v: &[f64]| v.iter().map(|&x| T::from_f64(x)).collect();
+        Columns {
+            s: c(&self.s),
+            js: c(&self.js),
+            dv_s: c(&self.dv_s),
+        }
+    }
+}
+
+/// The bodies' motion at one point, as the multipliers need it besides `JS`: per row of the
+/// bodies' poses the acceleration at `nu' = 0`, `c`, and the weight (the mass, or the inertia
+/// on an angle row).
+struct Motion<T> {
     accelerations: Vec<T>,
     weights: Vec<T>,
 }
@@ -332,40 +344,21 @@ impl<P: Pieces> Structured<P> {
     /// `group` (the reduced equations do not depend on them; the generator checks this with
     /// other values than the zeros the model uses).
     pub fn evaluate<T: Scalar>(&self, k: &[T], t: T, state: &[T], group: &[T]) -> Evaluation<T> {
-        let rest = vec![T::default(); self.layout.velocities];
-        self.evaluate_at::<T, VALUE_LANES>(k, t, state, group, &rest, true)
+        self.evaluate_at::<T, VALUE_LANES>(k, t, state, group, None, None)
     }
 
-    /// [`Structured::evaluate`] along the accelerations `nu' = nu_dot` (velocity order): the
-    /// conservative part is then `g_con - N_vv nu'`, from the bodies' accelerations
-    /// `JS_b nu' + c_b` in place of `c_b`, the residual of the equations of motion at `nu'`;
-    /// `N_vv` is formed only with `with_n` (else left empty). The derivatives of the
-    /// right-hand side are that residual's tangents at `nu' = r`:
-    /// `dr/dz = N^-1 d(g + f - N nu')/dz`, with no derivative of `N` formed.
-    fn evaluate_at<T: Scalar, const W: usize>(
-        &self,
-        k: &[T],
-        t: T,
-        state: &[T],
-        group: &[T],
-        nu_dot: &[T],
-        with_n: bool,
-    ) -> Evaluation<T> {
+    /// `S`, `JS` and `S^T dV/dq` at the piece inputs `z`, `W` columns of `S` per evaluation of
+    /// each piece (vector forward mode): the parts of an evaluation that depend on `q` alone.
+    fn columns<T: Scalar, const W: usize>(&self, k: &[T], t: T, z: &[T]) -> Columns<T> {
         let l = &self.layout;
-        let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
-        let rows = 3 * l.bodies;
+        let (n, kv, rows) = (l.coordinates, l.velocities, 3 * l.bodies);
         let pieces = &self.pieces;
-        let z = self.inputs(k, t, state, group);
-        let kd = lift(k);
         let one = T::from_f64(1.0);
-        // S (n x k), JS (3B x k) and the projections of the gradients of V and R on S, W
-        // columns per evaluation of each piece (vector forward mode).
         let (kl, tl) = (lanes::<T, W>(k), Lanes::constant(t));
-        let mut zl = lanes::<T, W>(&z);
+        let mut zl = lanes::<T, W>(z);
         let mut s = vec![T::default(); n * kv];
         let mut js = vec![T::default(); rows * kv];
         let mut dv_s = vec![T::default(); kv];
-        let mut dr_s = vec![T::default(); kv];
         let mut rates = vec![Lanes::default(); n];
         let mut poses = vec![Lanes::default(); rows];
         let mut scalar = [Lanes::default()];
@@ -389,37 +382,90 @@ impl<P: Pieces> Structured<P> {
             }
             run_into(pieces, Piece::Potential, &kl, tl, &zl, &mut scalar);
             dv_s[c0..c0 + w].copy_from_slice(&scalar[0].d[..w]);
-            clear_tangents(&mut zl);
+        }
+        Columns { s, js, dv_s }
+    }
+
+    /// `S^T dR/dq_dot` at the piece inputs `z`, `W` columns of `s` (n x k) per evaluation.
+    fn rayleigh_columns<T: Scalar, const W: usize>(&self, k: &[T], t: T, z: &[T], s: &[T]) -> Vec<T> {
+        let l = &self.layout;
+        let (n, kv) = (l.coordinates, l.velocities);
+        let (kl, tl) = (lanes::<T, W>(k), Lanes::constant(t));
+        let mut zl = lanes::<T, W>(z);
+        let mut dr_s = vec![T::default(); kv];
+        let mut scalar = [Lanes::default()];
+        for c0 in (0..kv).step_by(W) {
+            let w = W.min(kv - c0);
             for i in 0..n {
                 zl[n + i].d[..w].copy_from_slice(&s[i * kv + c0..i * kv + c0 + w]);
+                zl[n + i].d[w..].fill(T::default());
             }
-            run_into(pieces, Piece::Rayleigh, &kl, tl, &zl, &mut scalar);
+            run_into(&self.pieces, Piece::Rayleigh, &kl, tl, &zl, &mut scalar);
             dr_s[c0..c0 + w].copy_from_slice(&scalar[0].d[..w]);
         }
-        // The drift a = dv/dq v + dv/dt, then u_b and the accelerations c_b + JS_b nu' along
-        // q(t) = q + v t + (a + S nu') t^2 / 2.
-        let mut zd = lift(&z);
+        dr_s
+    }
+
+    /// The bodies' poses as hyper-duals along `q(t) = q + v t + (a + S nu') t^2 / 2` at the
+    /// piece inputs `z`, `a = dv/dq v + dv/dt` the drift: the `re.eps` of row `r` is the pose
+    /// rate `u_r`, its `eps.eps` the acceleration `(JS nu' + c)_r`.
+    fn pose_motion<T: Scalar>(&self, k: &[T], t: T, z: &[T], s: &[T], nu_dot: &[T]) -> Vec<Dual<Dual<T>>> {
+        let l = &self.layout;
+        let (n, kv) = (l.coordinates, l.velocities);
+        let kd = lift(k);
+        let one = T::from_f64(1.0);
+        let mut zd = lift(z);
         for i in 0..n {
             zd[i].eps = z[n + i];
         }
-        let drift = run(pieces, l, Piece::Rates, &kd, Dual::new(t, one), &zd);
-        let q_ddot: Vec<T> = (0..n)
-            .map(|i| {
-                let row = &s[i * kv..(i + 1) * kv];
-                row.iter().zip(nu_dot).fold(drift[i].eps, |sum, (&x, &y)| sum + x * y)
-            })
-            .collect();
+        let drift = run(&self.pieces, l, Piece::Rates, &kd, Dual::new(t, one), &zd);
         let zh: Vec<Dual<Dual<T>>> = (0..z.len())
             .map(|i| {
                 if i < n {
-                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], q_ddot[i]))
+                    let row = &s[i * kv..(i + 1) * kv];
+                    let q_ddot = row.iter().zip(nu_dot).fold(drift[i].eps, |sum, (&x, &y)| sum + x * y);
+                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], q_ddot))
                 } else {
                     Dual::new(Dual::new(z[i], T::default()), Dual::default())
                 }
             })
             .collect();
         let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
-        let poses = run(pieces, l, Piece::Poses, &lift(&kd), th, &zh);
+        run(&self.pieces, l, Piece::Poses, &lift(&kd), th, &zh)
+    }
+
+    /// [`Structured::evaluate`], or along the accelerations `nu' = along` (velocity order): the
+    /// conservative part is then `g_con - N_vv nu'`, from the bodies' accelerations
+    /// `JS_b nu' + c_b` in place of `c_b`, the residual of the equations of motion at `nu'`,
+    /// and `N_vv` is left empty; `columns`, when given, are those of the point. The
+    /// derivatives of the right-hand side are that residual's tangents at `nu' = r`:
+    /// `dr/dz = N^-1 d(g + f - N nu')/dz`, with no derivative of `N` formed.
+    fn evaluate_at<T: Scalar, const W: usize>(
+        &self,
+        k: &[T],
+        t: T,
+        state: &[T],
+        group: &[T],
+        along: Option<&[T]>,
+        columns: Option<&Columns<T>>,
+    ) -> Evaluation<T> {
+        let l = &self.layout;
+        let (n, kv, dim) = (l.coordinates, l.velocities, l.dim());
+        let rest = vec![T::default(); if along.is_none() { kv } else { 0 }];
+        let (nu_dot, with_n) = (along.unwrap_or(&rest), along.is_none());
+        let rows = 3 * l.bodies;
+        let pieces = &self.pieces;
+        let z = self.inputs(k, t, state, group);
+        let computed;
+        let Columns { s, js, dv_s } = match columns {
+            Some(c) => c,
+            None => {
+                computed = self.columns::<T, W>(k, t, &z);
+                &computed
+            }
+        };
+        let dr_s = self.rayleigh_columns::<T, W>(k, t, &z, s);
+        let poses = self.pose_motion(k, t, &z, s, nu_dot);
         let inertias = run(pieces, l, Piece::Inertias, k, t, &z);
         let weight = |r: usize| weight(&inertias, r);
         // N = sum_r W_r JS_r^T JS_r over the span of nonzero entries of each row of JS (a
@@ -450,12 +496,16 @@ impl<P: Pieces> Structured<P> {
         let zero = vec![T::default(); dim];
         let (mut conservative, mut dissipative, mut applied, mut time) =
             (zero.clone(), zero.clone(), zero.clone(), zero);
-        for (a, &at) in l.velocity_state.iter().enumerate() {
-            let mut bias = T::default();
-            for r in 0..rows {
-                bias = bias + weight(r) * js[r * kv + a] * poses[r].eps.eps;
+        // sum_r JS_r W_r acc_r, row by row of JS (contiguous), each column summed in row order.
+        let mut bias = vec![T::default(); kv];
+        for r in 0..rows {
+            let acc = weight(r) * poses[r].eps.eps;
+            for (b, &x) in bias.iter_mut().zip(&js[r * kv..(r + 1) * kv]) {
+                *b = *b + x * acc;
             }
-            conservative[at] = -bias - dv_s[a];
+        }
+        for (a, &at) in l.velocity_state.iter().enumerate() {
+            conservative[at] = -bias[a] - dv_s[a];
             dissipative[at] = -dr_s[a];
             let (mut app, mut timed) = (T::default(), T::default());
             for i in 0..n {
@@ -516,7 +566,12 @@ impl<P: Pieces> Structured<P> {
 
     /// The right-hand side into `out`, leaving the factored `N_vv` and its pivots.
     fn solve(&self, t: f64, state: &[f64], out: &mut [f64]) -> (Vec<f64>, Vec<usize>) {
-        let e = self.at(t, state);
+        self.solve_evaluation(&self.at(t, state), out)
+    }
+
+    /// The right-hand side of the evaluation `e` into `out`, leaving the factored `N_vv` and
+    /// its pivots.
+    fn solve_evaluation(&self, e: &Evaluation<f64>, out: &mut [f64]) -> (Vec<f64>, Vec<usize>) {
         let mut piv = vec![0; self.layout.velocities];
         let mut lu = e.n_vv.clone();
         let dim = self.layout.dim();
@@ -557,7 +612,14 @@ impl<P: Pieces> Structured<P> {
     }
 
     /// The residual at `nu' = r` over duals at `(k, state)`.
-    fn residual(&self, k: &[Dual<f64>], t: f64, state: &[Dual<f64>], r: &[f64]) -> Evaluation<Dual<f64>> {
+    fn residual(
+        &self,
+        k: &[Dual<f64>],
+        t: f64,
+        state: &[Dual<f64>],
+        r: &[f64],
+        columns: Option<&Columns<Dual<f64>>>,
+    ) -> Evaluation<Dual<f64>> {
         let group = vec![Dual::default(); self.layout.group_coordinates.len()];
         let nu_dot: Vec<Dual<f64>> = self
             .layout
@@ -565,14 +627,23 @@ impl<P: Pieces> Structured<P> {
             .iter()
             .map(|&i| Dual::new(r[i], 0.0))
             .collect();
-        self.evaluate_at::<_, DERIVATIVE_LANES>(k, Dual::new(t, 0.0), state, &group, &nu_dot, false)
+        self.evaluate_at::<_, DERIVATIVE_LANES>(k, Dual::new(t, 0.0), state, &group, Some(&nu_dot), columns)
     }
 
-    /// The dual residual at `nu' = r` with the tangent seeded on state component `j`.
-    fn state_tangent(&self, t: f64, state: &[f64], r: &[f64], j: usize) -> Evaluation<Dual<f64>> {
+    /// The dual residual at `nu' = r` with the tangent seeded on state component `j`, with
+    /// `columns` when given (the velocity components: `q = q(g, s)` and with it `S(q)`, `JS`
+    /// and `S^T dV/dq` do not move along them).
+    fn state_tangent(
+        &self,
+        t: f64,
+        state: &[f64],
+        r: &[f64],
+        j: usize,
+        columns: Option<&Columns<Dual<f64>>>,
+    ) -> Evaluation<Dual<f64>> {
         let mut x = lift(&state[..self.layout.dim()]);
         x[j].eps = 1.0;
-        self.residual(&lift(&self.k), t, &x, r)
+        self.residual(&lift(&self.k), t, &x, r, columns)
     }
 
     /// The dual residual at `nu' = r` with the tangent seeded on parameter `j`.
@@ -580,64 +651,32 @@ impl<P: Pieces> Structured<P> {
         let mut p = lift(&self.params);
         p[j].eps = 1.0;
         let k = self.constants_of(&p);
-        self.residual(&k, t, &lift(&state[..self.layout.dim()]), r)
+        self.residual(&k, t, &lift(&state[..self.layout.dim()]), r, None)
     }
 
     fn state_columns(&self, t: f64, state: &[f64], lu: &[f64], piv: &[usize], r: &[f64], jac: &mut [f64]) {
-        let dim = self.layout.dim();
+        let l = &self.layout;
+        let dim = l.dim();
+        let group = vec![0.0; l.group_coordinates.len()];
+        let z = self.inputs(&self.k, t, &state[..dim], &group);
+        let fixed = self.columns::<f64, VALUE_LANES>(&self.k, t, &z).lift::<Dual<f64>>();
         for j in 0..dim {
-            let d = self.state_tangent(t, state, r, j);
+            let columns = l.velocity_state.contains(&j).then_some(&fixed);
+            let d = self.state_tangent(t, state, r, j, columns);
             self.column(&d, lu, piv, &mut jac[j..], dim);
         }
     }
 
-    /// The bodies' motion at the piece inputs `z` (see the module docs).
-    fn motion<T: Scalar>(&self, k: &[T], t: T, z: &[T]) -> Motion<T> {
+    /// The bodies' motion at the piece inputs `z` (see the module docs): `JS` by the vector
+    /// forward mode of the right-hand side, `c` the accelerations at `nu' = 0`.
+    fn motion<T: Scalar>(&self, k: &[T], t: T, z: &[T], columns: &Columns<T>) -> Motion<T> {
         let l = &self.layout;
-        let (n, kv) = (l.coordinates, l.velocities);
-        let rows = 3 * l.bodies;
-        let pieces = &self.pieces;
-        let (kd, td) = (lift(k), Dual::new(t, T::default()));
-        let one = T::from_f64(1.0);
-        // S (n x k), column by column.
-        let mut s = vec![T::default(); n * kv];
-        for a in 0..kv {
-            let dv = run(pieces, l, Piece::Rates, &kd, td, &unit(z, 2 * n + a));
-            for i in 0..n {
-                s[i * kv + a] = dv[i].eps;
-            }
-        }
-        // JS (3B x k).
-        let mut js = vec![T::default(); rows * kv];
-        for a in 0..kv {
-            let poses = run(pieces, l, Piece::Poses, &kd, td, &seeded(z, &s, kv, 0, a));
-            for r in 0..rows {
-                js[r * kv + a] = poses[r].eps;
-            }
-        }
-        // The drift a = dv/dq v + dv/dt, then u_b and c_b along q(t) = q + v t + a t^2 / 2.
-        let mut zd = lift(z);
-        for i in 0..n {
-            zd[i].eps = z[n + i];
-        }
-        let drift = run(pieces, l, Piece::Rates, &kd, Dual::new(t, one), &zd);
-        let zh: Vec<Dual<Dual<T>>> = (0..z.len())
-            .map(|i| {
-                if i < n {
-                    Dual::new(Dual::new(z[i], z[n + i]), Dual::new(z[n + i], drift[i].eps))
-                } else {
-                    Dual::new(Dual::new(z[i], T::default()), Dual::default())
-                }
-            })
-            .collect();
-        let th = Dual::new(Dual::new(t, one), Dual::new(one, T::default()));
-        let poses = run(pieces, l, Piece::Poses, &lift(&kd), th, &zh);
-        let inertias = run(pieces, l, Piece::Inertias, k, t, z);
-        let weights = (0..rows).map(|r| weight(&inertias, r)).collect();
+        let rest = vec![T::default(); l.velocities];
+        let poses = self.pose_motion(k, t, z, &columns.s, &rest);
+        let inertias = run(&self.pieces, l, Piece::Inertias, k, t, z);
         Motion {
-            js,
             accelerations: poses.iter().map(|p| p.eps.eps).collect(),
-            weights,
+            weights: (0..3 * l.bodies).map(|r| weight(&inertias, r)).collect(),
         }
     }
 
@@ -654,8 +693,10 @@ impl<P: Pieces> Structured<P> {
             return;
         }
         let (k, pieces) = (&self.k, &self.pieces);
-        let z = self.inputs(k, t, &state[..l.dim()], &group[..l.group_coordinates.len()]);
-        let motion = self.motion(k, t, &z);
+        let (state, group) = (&state[..l.dim()], &group[..l.group_coordinates.len()]);
+        let z = self.inputs(k, t, state, group);
+        let columns = self.columns::<f64, VALUE_LANES>(k, t, &z);
+        let motion = self.motion(k, t, &z, &columns);
         let (kd, td) = (lift(k), Dual::new(t, 0.0));
         // Per coordinate: the coefficients of nu' (n x k) and the rest of r, by part.
         let mut inertial = vec![0.0; n * kv];
@@ -667,7 +708,7 @@ impl<P: Pieces> Structured<P> {
                 let jw = poses[r].eps * motion.weights[r];
                 conservative[i] += jw * motion.accelerations[r];
                 for a in 0..kv {
-                    inertial[i * kv + a] += jw * motion.js[r * kv + a];
+                    inertial[i * kv + a] += jw * columns.js[r * kv + a];
                 }
             }
             conservative[i] += run(pieces, l, Piece::Potential, &kd, td, &zq)[0].eps;
@@ -695,8 +736,11 @@ impl<P: Pieces> Structured<P> {
             applied: &a,
             time: &f,
         };
+        // The right-hand side from the same columns (at `group`: the reduced equations do not
+        // depend on it).
+        let e = self.evaluate_at::<f64, VALUE_LANES>(k, t, state, group, None, Some(&columns));
         let mut rhs = vec![0.0; l.dim()];
-        self.rhs(t, state, &mut rhs);
+        self.solve_evaluation(&e, &mut rhs);
         let mut piv = vec![0; m];
         assemble::constraint_forces(
             &l.velocity_state,
