@@ -145,5 +145,6 @@ pub use summary::{
 pub use switching::{DoubledStart, continue_period_doubled, switch_at_flip};
 pub use symmetric::{
     AsymmetricPair, HalfMapEval, SYMMETRIC_TOLERANCE, SymmetricProblem, SymmetryBreaking, half_map,
-    half_map_eigenvalues, half_period_symmetry, is_symmetric, locate_symmetry_breaking, switch_at_symmetry_breaking,
+    half_map_eigenvalues, half_period_symmetry, is_symmetric, locate_symmetry_breaking, pitchforks_on_branch,
+    switch_at_symmetry_breaking,
 };

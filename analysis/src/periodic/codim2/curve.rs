@@ -7,12 +7,13 @@ use crate::newton::NewtonOptions;
 use crate::periodic::branch::{OrbitBranch, OrbitSpecialPoint};
 use crate::periodic::error::OrbitError;
 use crate::periodic::options::OrbitOptions;
+use crate::periodic::symmetric::SymmetryBreaking;
 
 /// Where a bifurcation curve starts: the point `state0` of kind `kind` at `value` of the
 /// parameter `param` (the model's other parameters as they are).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveStart {
-    /// Which curve: of LP, PD or NS points.
+    /// Which curve: of LP, PD, NS or (symmetry-breaking) BP points.
     pub kind: CurveKind,
     /// The name of the first parameter, in which the start is a special point of a branch.
     pub param: String,
@@ -37,6 +38,19 @@ impl CurveStart {
             value: special.param,
             state0: special.state0.clone(),
         })
+    }
+}
+
+impl CurveStart {
+    /// The start at the located symmetry-breaking pitchfork `bp` of the symmetric family in
+    /// the parameter `param` (see [`crate::periodic::pitchforks_on_branch`]).
+    pub fn pitchfork(param: &str, bp: &SymmetryBreaking) -> CurveStart {
+        CurveStart {
+            kind: CurveKind::BP,
+            param: param.into(),
+            value: bp.param,
+            state0: bp.state.clone(),
+        }
     }
 }
 
@@ -108,7 +122,8 @@ pub struct CurvePoint {
     pub param2: f64,
     /// The critical orbit's state at the section time.
     pub state0: Vec<f64>,
-    /// Its Floquet multipliers, `(re, im)`.
+    /// Its Floquet multipliers, `(re, im)` (on a pitchfork curve the squares of the
+    /// eigenvalues of `DG`, one of which is `-1`).
     pub multipliers: Vec<c64>,
     /// The relative Liouville defect `|det Phi exp(-int tr J) - 1|` of its monodromy.
     pub liouville_defect: f64,

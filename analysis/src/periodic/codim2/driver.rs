@@ -205,7 +205,14 @@ fn curve_of<M: Model + ?Sized>(problem: &mut CurveProblem<'_, M>, branch: Branch
             .find(|(r, _)| r.as_slice() == y)
             .map_or(f64::NAN, |d| d.1)
     };
-    let multipliers = |s: &Option<Stability>| s.as_ref().map(|s| s.eigenvalues.clone()).unwrap_or_default();
+    // On a pitchfork curve the problem's eigenvalues are those of DG: the Floquet multipliers
+    // are their squares (DP = DG^2 on a symmetric orbit).
+    let square = kind.half_map();
+    let multipliers = |s: &Option<Stability>| {
+        s.as_ref()
+            .map(|s| s.eigenvalues.iter().map(|&m| if square { m * m } else { m }).collect())
+            .unwrap_or_default()
+    };
     let points = branch
         .points
         .iter()

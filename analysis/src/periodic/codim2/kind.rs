@@ -70,23 +70,36 @@ pub enum CurveKind {
     PD,
     /// Neimark-Sacker points.
     NS,
+    /// Symmetry-breaking pitchforks of symmetric orbits: flips of the half-period map composed
+    /// with the reflection, `G` ([`crate::periodic::symmetric`]); the model's symmetry must
+    /// have a half-period shift.
+    BP,
 }
 
 impl CurveKind {
-    /// `"LP"`, `"PD"` or `"NS"`.
+    /// `"LP"`, `"PD"`, `"NS"` or `"BP"`.
     pub fn label(&self) -> &'static str {
         match self {
             CurveKind::LP => "LP",
             CurveKind::PD => "PD",
             CurveKind::NS => "NS",
+            CurveKind::BP => "BP",
         }
+    }
+
+    /// Whether the curve's system is shot on the half-period map `G` instead of the period
+    /// map `P`.
+    pub(crate) fn half_map(self) -> bool {
+        self == CurveKind::BP
     }
 
     /// The codimension-two points detected on the curve, in the order of its test functions.
     pub(crate) fn tests(self) -> &'static [CurveSpecialKind] {
         match self {
             CurveKind::LP => &FOLD_CURVE_TESTS,
-            CurveKind::PD => &FLIP_CURVE_TESTS,
+            // On a pitchfork curve, a flip of G: LPPD is where an eigenvalue of DG passes +1 too
+            // (a fold of the symmetric family on the pitchfork curve), R2 where -1 is double.
+            CurveKind::PD | CurveKind::BP => &FLIP_CURVE_TESTS,
             CurveKind::NS => &NS_CURVE_TESTS,
         }
     }
@@ -98,18 +111,20 @@ impl CurveKind {
         values.get(k).copied()
     }
 
-    /// The minimally augmented system of a fold or flip.
+    /// The minimally augmented system of a fold or flip (of `G` on a pitchfork curve).
     pub(crate) fn extended(self) -> Option<ExtendedKind> {
         match self {
             CurveKind::LP => Some(ExtendedKind::LP),
-            CurveKind::PD => Some(ExtendedKind::PD),
+            CurveKind::PD | CurveKind::BP => Some(ExtendedKind::PD),
             CurveKind::NS => None,
         }
     }
 }
 
 impl CurveKind {
-    /// The curve a special point of an orbit branch lies on (LP, PD, NS; none for BP, EP).
+    /// The curve a special point of an orbit branch lies on (LP, PD, NS; none for BP, EP: a
+    /// branch point of an orbit branch is no pitchfork of `G`, see
+    /// [`crate::periodic::pitchforks_on_branch`]).
     pub fn of(kind: OrbitSpecialKind) -> Option<CurveKind> {
         match kind {
             OrbitSpecialKind::LP => Some(CurveKind::LP),

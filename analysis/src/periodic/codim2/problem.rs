@@ -18,6 +18,7 @@ use crate::periodic::floquet::{Floquet, floquet};
 use crate::periodic::lyapunov::ns_lyapunov_coefficient;
 use crate::periodic::neimark_sacker::NsBorders;
 use crate::periodic::stroboscopic::Stroboscopic;
+use crate::periodic::symmetric::{HalfMapEval, half_map};
 use sleigh_generated::Model;
 
 /// The last shooting evaluation, by exact `Y`.
@@ -56,6 +57,22 @@ pub(super) struct CurveProblem<'a, M: Model + ?Sized> {
 }
 
 impl<M: Model + ?Sized> CurveProblem<'_, M> {
+    /// The map the curve's system is shot on at `x`, with the sensitivity to `param`: `P`, or
+    /// `G` on a pitchfork curve (the same flip system then defines a pitchfork).
+    fn shot(&mut self, x: &[f64], param: Option<usize>) -> Result<HalfMapEval, OrbitError> {
+        self.evaluations += 1;
+        if self.kind.half_map() {
+            return half_map(&mut self.strobe, &*self.model, x, param);
+        }
+        let e = self.strobe.map_with_variations(&*self.model, x, param)?;
+        Ok(HalfMapEval {
+            image: e.x1,
+            jacobian: e.monodromy,
+            dp: e.dp,
+            liouville_defect: e.liouville_defect,
+        })
+    }
+
     fn set_params(&mut self, y: &[f64]) -> Result<(), OrbitError> {
         set_curve_params(&mut *self.model, [self.p, self.q], self.window, &y[self.n..self.n + 2])
             .map_err(OrbitError::invalid)
@@ -119,21 +136,17 @@ impl<M: Model + ?Sized> ShootingJacobian for CurveProblem<'_, M> {
         }
         self.set_params(y)?;
         let x = &y[..n];
-        let first = self
-            .strobe
-            .map_with_variations(&*self.model, x, with_params.then_some(self.p))?;
-        self.evaluations += 1;
+        let first = self.shot(x, with_params.then_some(self.p))?;
         let second = if with_params {
-            self.evaluations += 1;
-            Some(self.strobe.map_with_variations(&*self.model, x, Some(self.q))?)
+            Some(self.shot(x, Some(self.q))?)
         } else {
             None
         };
         let m1 = n + 2;
         let mut jac = vec![0.0; n * m1];
-        let h: Vec<f64> = first.x1.iter().zip(x).map(|(a, b)| a - b).collect();
+        let h: Vec<f64> = first.image.iter().zip(x).map(|(a, b)| a - b).collect();
         for i in 0..n {
-            jac[i * m1..i * m1 + n].copy_from_slice(&first.monodromy[i * n..(i + 1) * n]);
+            jac[i * m1..i * m1 + n].copy_from_slice(&first.jacobian[i * n..(i + 1) * n]);
             jac[i * m1 + i] -= 1.0;
             if let Some(dp) = &first.dp {
                 jac[i * m1 + n] = dp[i];
@@ -293,7 +306,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                     lyapunov,
                 ])
             }
-            CurveKind::LP | CurveKind::PD => {
+            CurveKind::LP | CurveKind::PD | CurveKind::BP => {
                 let (quadratic, wv) = match &self.tests_at {
                     Some((ty, a, wv)) if ty.as_slice() == y => (*a, *wv),
                     _ => {
