@@ -228,7 +228,64 @@ fn the_reproduction_writes_its_report_and_its_data_agree_with_the_commands() {
     }
     study_table_agrees_with_the_commands(&dir, &report, eqs, &v);
     printed_n22_agrees_with_eval(&dir, &report);
+    gait_map_curves_are_located_bifurcations(&dir, &report);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The boundaries of the gait map are bifurcations of their kind: the middle point of every
+/// fold, flip and pitchfork curve in data/gait_map_curves.csv, moved off the curve in A and
+/// re-located at its own Omega (a fold or flip of the period map; a pitchfork on the flip
+/// system of the half map G), comes back to the curve's A; and the report says where the
+/// straight gait's pitchfork is.
+fn gait_map_curves_are_located_bifurcations(dir: &Path, report: &str) {
+    use sleigh::Model;
+    use sleigh::models::two_link_sleigh::TwoLinkSleigh;
+    use sleigh_analysis::periodic::{self, ExtendedKind, OrbitOptions, OrbitProblem};
+    const A: usize = 5;
+    const OMEGA: usize = 6;
+    assert!(
+        report.contains("a pitchfork of the straight gait"),
+        "the gait map finds the straight gait's pitchfork"
+    );
+    let rows = rows(&dir.join("data/gait_map_curves.csv"));
+    let options = OrbitOptions::default();
+    let mut checked = [0; 4];
+    let ids: std::collections::BTreeSet<u64> = rows.iter().map(|r| r[0] as u64).collect();
+    for id in ids {
+        let curve: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] as u64 == id).collect();
+        let r = curve[curve.len() / 2];
+        let kind = r[1] as usize;
+        let mut m = TwoLinkSleigh::default();
+        m.set_param(OMEGA, r[2]);
+        let mut y0 = r[4..8].to_vec();
+        y0.push(r[3] + 1e-4);
+        let a = match kind {
+            0 | 1 => {
+                m.set_param(A, y0[4]);
+                let extended = if kind == 0 { ExtendedKind::LP } else { ExtendedKind::PD };
+                let mut problem = OrbitProblem::new(&mut m, A, &options).unwrap();
+                periodic::refine_special(&mut problem, &y0, extended, 0.5).unwrap().y[4]
+            }
+            3 => {
+                let bp = periodic::locate_symmetry_breaking(&mut m, A, &y0, &options, 0.5).unwrap();
+                m.set_param(A, bp.param);
+                assert_eq!(periodic::is_symmetric(&m, &bp.state, &options).unwrap(), Some(true));
+                bp.param
+            }
+            _ => continue,
+        };
+        assert!(
+            (a - r[3]).abs() < 1e-8,
+            "curve {id} (kind {kind}) at Omega = {}: A = {} on the curve, {a} re-located",
+            r[2],
+            r[3]
+        );
+        checked[kind] += 1;
+    }
+    assert!(
+        checked[0] >= 1 && checked[3] >= 1,
+        "fold and pitchfork curves checked: {checked:?}"
+    );
 }
 
 /// `det` of the leading 3 x 3 block (the velocities) of a JSON matrix.

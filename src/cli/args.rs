@@ -468,7 +468,8 @@ pub struct ContinueBifurcationArgs {
     /// Second parameter of the curve.
     #[arg(long)]
     pub param2: String,
-    /// LP (fold), PD (flip) or NS (Neimark-Sacker).
+    /// LP (fold), PD (flip), NS (Neimark-Sacker) or BP (symmetry-breaking pitchfork of a
+    /// symmetric orbit, for a model with a half-period symmetry).
     #[arg(long = "type")]
     pub kind: String,
     /// The interval of P the branch is continued over to find the special point.

@@ -10,7 +10,9 @@ use sleigh::continued::{self, Front};
 use sleigh::forcing::{self, ForcingError};
 use sleigh::report::{self, ContinueBifurcationReport, ContinueOrbitReport, ObservablesReport, OrbitReport};
 use sleigh::{overrides, progress, source, sweep};
-use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from, continue_bifurcation_from_with_spare};
+use sleigh_analysis::periodic::{
+    CurveOptions, CurveStart, continue_bifurcation_with_spare, half_period_symmetry, pitchforks_on_branch,
+};
 use sleigh_analysis::periodic::{
     GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit_with_spare,
     find_orbit, find_orbit_multiple, is_symmetric,
@@ -315,11 +317,20 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
     let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
     let range2 = overrides::parse_range(&a.range2, "--range2").map_err(Failure::Input)?;
+    // None: the symmetry-breaking pitchfork, found on the branch by its own test.
     let wanted = match a.kind.as_str() {
-        "LP" => OrbitSpecialKind::LP,
-        "PD" => OrbitSpecialKind::PD,
-        "NS" => OrbitSpecialKind::NS,
-        other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, PD, NS"))),
+        "LP" => Some(OrbitSpecialKind::LP),
+        "PD" => Some(OrbitSpecialKind::PD),
+        "NS" => Some(OrbitSpecialKind::NS),
+        "BP" => {
+            half_period_symmetry(&*model).map_err(|e| Failure::Input(format!("--type BP: {e}")))?;
+            None
+        }
+        other => {
+            return Err(Failure::Input(format!(
+                "--type: `{other}` is not one of LP, PD, NS, BP"
+            )));
+        }
     };
     if a.param == a.param2 {
         return Err(Failure::Input(format!(
@@ -354,26 +365,35 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         curve_options.continuation.observer = observer;
         let branch = continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.param, &options)
             .map_err(failure)?;
-        let found = branch.special(wanted).count();
-        let Some(start) = branch.special(wanted).nth(a.special - 1) else {
-            return Err(Failure::Numerical(format!(
-                "--special {}: the branch in {} over [{}, {}] has {found} {} point(s): nothing to follow",
-                a.special, a.param, range.0, range.1, a.kind
-            )));
-        };
-        if !(curve_range.0 <= start.param && start.param <= curve_range.1) {
-            return Err(Failure::Input(format!(
-                "--curve-range {}:{} does not contain the {} point at {} = {}",
-                curve_range.0, curve_range.1, a.kind, a.param, start.param
-            )));
-        }
-        let curve = match spare.as_deref_mut() {
-            Some(spare) => {
-                continue_bifurcation_from_with_spare(&mut *model, spare, &branch, start, &a.param2, &curve_options)
-            }
-            None => continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options),
+        let starts = match wanted {
+            Some(kind) => branch
+                .special(kind)
+                .map(|special| CurveStart::at(&branch, special))
+                .collect::<Result<Vec<_>, _>>(),
+            None => pitchforks_on_branch(&mut *model, &branch, &curve_options.orbit)
+                .map(|found| found.iter().map(|bp| CurveStart::pitchfork(&a.param, bp)).collect()),
         }
         .map_err(failure)?;
+        let Some(start) = starts.get(a.special - 1) else {
+            return Err(Failure::Numerical(format!(
+                "--special {}: the branch in {} over [{}, {}] has {} {} point(s): nothing to follow",
+                a.special,
+                a.param,
+                range.0,
+                range.1,
+                starts.len(),
+                a.kind
+            )));
+        };
+        if !(curve_range.0 <= start.value && start.value <= curve_range.1) {
+            return Err(Failure::Input(format!(
+                "--curve-range {}:{} does not contain the {} point at {} = {}",
+                curve_range.0, curve_range.1, a.kind, a.param, start.value
+            )));
+        }
+        let curve =
+            continue_bifurcation_with_spare(&mut *model, spare.as_deref_mut(), start, &a.param2, &curve_options)
+                .map_err(failure)?;
         Ok((start.clone(), curve))
     })?;
     let r = ContinueBifurcationReport::new(&curve);
@@ -382,7 +402,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             "{} curve through {} = {:.12}: {} points in ({}, {})",
             a.kind,
             a.param,
-            start.param,
+            start.value,
             r.curve.len(),
             a.param,
             a.param2
@@ -403,7 +423,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         "type": curve.kind.label(),
         "param": a.param,
         "param2": a.param2,
-        "start": {"param": start.param, "state0": start.state0},
+        "start": {"param": start.value, "state0": start.state0},
         "curve": r.curve.iter().map(|p| {
             let mut v = json!({
                 "param": p.param, "param2": p.param2, "state0": p.state0, "multipliers": pairs(&p.multipliers),

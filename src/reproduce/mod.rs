@@ -7,6 +7,7 @@
 mod coexistence;
 mod context;
 mod equilibria;
+mod gait_map;
 mod level_cycles;
 pub mod orbits;
 mod printed;
@@ -58,6 +59,10 @@ pub fn run(options: &Options) -> Result<PathBuf, ReproduceError> {
             })?,
         );
         sections.push(cx.step("the study's printed N22, run", |cx| printed::printed_n22(cx, g))?);
+        sections.push(cx.step(
+            "where the turning gaits come from: the map of the gaits in (Omega, A)",
+            |cx| gait_map::gait_map(cx, g),
+        )?);
     }
     sections.push(cx.step("basins of the gaits", switching::basin)?);
     // First in the report: what a reader holding the study looks for.
