@@ -78,3 +78,59 @@ fn the_pitchfork_curve_of_the_duffing_oscillator_is_made_of_located_pitchforks()
             .any(|p| (p.param - bp.param).abs() < 1e-12 && (p.param2 - 5.0).abs() < 1e-12)
     );
 }
+
+/// `continue-bifurcation --type BP` starts at the pitchfork the library locates on the branch
+/// and reports a BP curve; a model without a half-period symmetry is refused with exit code 2.
+#[test]
+fn continue_bifurcation_follows_the_pitchfork_from_the_command_line() {
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/specs/duffing_symmetric.toml");
+    let run = |model: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_sleigh"))
+            .args([
+                "continue-bifurcation",
+                model,
+                "--guess",
+                "0.56,2.17",
+                "--set",
+                "Omega=1.3",
+                "--param",
+                "Omega",
+                "--param2",
+                "F",
+                "--type",
+                "BP",
+                "--range",
+                "1.2:1.3",
+                "--range2",
+                "4.5:5.5",
+                "--max-points",
+                "4",
+                "--json",
+                "--quiet",
+            ])
+            .output()
+            .unwrap()
+    };
+    let out = run(spec.to_str().unwrap());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["type"], "BP");
+    let mut m = duffing();
+    m.set_param(OMEGA, 1.25);
+    let options = OrbitOptions::default();
+    let start = periodic::find_orbit(&m, &[0.5, 2.15], &options).unwrap();
+    let mut y0 = start.state0.clone();
+    y0.push(1.25);
+    let bp = periodic::locate_symmetry_breaking(&mut m, OMEGA, &y0, &options, 0.5).unwrap();
+    let at = v["start"]["param"].as_f64().unwrap();
+    assert!(
+        (at - bp.param).abs() < 1e-9,
+        "the command starts at {at}, the pitchfork is at {}",
+        bp.param
+    );
+    assert!(v["curve"].as_array().unwrap().len() >= 5);
+
+    let out = run("duffing");
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("declares no symmetry"));
+}
