@@ -12,11 +12,13 @@
 //! its unstable partner.
 //!
 //! Both gaits are continued in Omega at A = 1 and in A at Omega = 21 over a window several
-//! times the study's; every point where either gait changes stability is followed as a curve in
+//! times the study's, and the straight gait in A near its resonance (Omega about 4.7, where
+//! its folds and its pitchfork lie); every point where either gait changes stability is followed as a curve in
 //! (Omega, A) (fold and flip curves of `P`, Neimark-Sacker curves, pitchfork curves: flips of
 //! `G`), so that every boundary of the map is computed by continuation. The regions are named
 //! along the two cuts, from the stable stretches of the four branches. The asymmetric branch
-//! born at each pitchfork is followed too, and compared with the turning gait of the study.
+//! born at each pitchfork is followed too, in Omega at the pitchfork's A, and compared at
+//! Omega = 21 with the turning family followed there in A.
 
 use super::context::{Context, ReproduceError, csv};
 use super::orbits::{Gaits, StableStretch, stable_stretches};
@@ -496,9 +498,10 @@ pub fn gait_map(cx: &mut Context, gaits: &Gaits) -> Result<String, ReproduceErro
         "Whether the turning gaits are born from the straight family is not settled here: an asymmetric branch born at \
          a pitchfork could not be followed to Ω = 21."
     } else {
-        "The turning gaits of the study are a family of their own: the asymmetric pairs born at the straight gait's \
-         pitchforks, followed in Ω, do not meet the turning family at Ω = 21; the turning family is bounded by its own \
-         fold curves."
+        "Along these paths the turning gaits of the study are not the pair born at the straight gait's pitchfork: \
+         the asymmetric orbits born there, followed in Ω at the pitchfork's A, do not meet the turning family at \
+         Ω = 21; the turning family is bounded in the plane by its own fold curves (below). This computation does not \
+         exclude a connection along another path of the plane."
     };
     let _ = writeln!(
         body,
