@@ -71,7 +71,7 @@ pub enum CurveKind {
     /// Neimark-Sacker points.
     NS,
     /// Symmetry-breaking pitchforks of symmetric orbits: flips of the half-period map composed
-    /// with the reflection, `G` ([`crate::periodic::symmetric`]); the model's symmetry must
+    /// with the reflection, `G` ([`crate::periodic::half_map`]); the model's symmetry must
     /// have a half-period shift.
     BP,
 }
