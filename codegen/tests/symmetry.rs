@@ -15,9 +15,12 @@ fn derive(text: &str) -> Result<sleigh_generated::ModelInfo, String> {
 
 /// The sleigh's reflection: u even, the rates and the joint angle odd, with half a period.
 fn sleigh_with(map: &str) -> String {
+    // The shipped spec declares the reflection itself: the one under test replaces it.
+    let shipped = spec_text("models/two_link_sleigh.toml");
+    let own = shipped.find("\n[[symmetry]]").unwrap_or(shipped.len());
     format!(
         "{}\n[[symmetry]]\nname = \"reflection\"\nmap = {map}\ntime_shift = \"half_period\"\n",
-        spec_text("models/two_link_sleigh.toml")
+        &shipped[..own]
     )
 }
 
