@@ -8,8 +8,8 @@
 use sleigh_analysis::linalg::pairs;
 use sleigh_analysis::lyapunov::Spectrum;
 use sleigh_analysis::periodic::{
-    BifurcationCurve, GaitObservables, Orbit, OrbitBranch, OrbitError, OrbitOptions, OrbitSpecialPoint, OrbitSummary,
-    SummaryOptions, summarize, summarize_branch_with_spare,
+    BifurcationCurve, GaitObservables, Orbit, OrbitBranch, OrbitError, OrbitOptions, OrbitSpecialKind,
+    OrbitSpecialPoint, OrbitSummary, SummaryOptions, UserZero, summarize, summarize_branch_with_spare,
 };
 use sleigh_generated::{Model, ModelInfo};
 
@@ -169,7 +169,7 @@ pub struct PointReport {
     pub observables: Option<GaitObservables>,
 }
 
-/// A special point of `continue-orbit` (`type`: LP, PD, NS, BP or EP).
+/// A special point of `continue-orbit` (`type`: LP, PD, NS, BP, EP or UZ).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpecialReport {
     /// The JSON field `type`.
@@ -184,6 +184,8 @@ pub struct SpecialReport {
     pub note: Option<String>,
     /// Extra: whether the location met its tolerance (ends: true); when not, the note says why.
     pub located: bool,
+    /// A user zero (`type` UZ): the observable's name and the value it takes there.
+    pub zero: Option<(String, f64)>,
 }
 
 impl SpecialReport {
@@ -195,6 +197,7 @@ impl SpecialReport {
             multipliers: pairs(&s.multipliers),
             note: s.note.clone(),
             located: s.located,
+            zero: None,
         }
     }
 }
@@ -225,6 +228,17 @@ impl ContinueOrbitReport {
                 .collect(),
             special_points: branch.special_points.iter().map(SpecialReport::new).collect(),
         }
+    }
+
+    /// This report with the user zeros of `branch` (the branch it was built from, its UZ points
+    /// located for `zeros`) named.
+    pub fn with_zeros(mut self, branch: &OrbitBranch, zeros: &[UserZero]) -> Self {
+        for (r, s) in self.special_points.iter_mut().zip(&branch.special_points) {
+            if let OrbitSpecialKind::UZ(i) = s.kind {
+                r.zero = zeros.get(i).map(|z| (z.name.clone(), z.value));
+            }
+        }
+        self
     }
 
     /// The gait observables of every point of `branch` (the branch this report was built from,

@@ -41,6 +41,10 @@ pub enum Command {
     /// Follow a fold or flip of an orbit branch as a curve in two parameters.
     #[command(name = "continue-bifurcation")]
     ContinueBifurcation(ContinueBifurcationArgs),
+    /// Follow a user zero of an orbit branch (an observable at a value, e.g. the slip boundary
+    /// friction_utilisation=1) as a curve in two parameters.
+    #[command(name = "continue-zero")]
+    ContinueZero(ContinueZeroArgs),
     /// Which gait each initial condition of a grid reaches (a sharded, parallel sweep).
     Basin(BasinArgs),
     /// Redo the two-link sleigh study end to end: data, figures and report.md in DIR.
@@ -415,6 +419,13 @@ pub struct OrbitArgs {
     /// unstable or contracting orbits.
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub segments: usize,
+    #[command(flatten)]
+    pub friction: FrictionArgs,
+}
+
+/// The friction check: a contact of friction coefficient mu under the normal load N.
+#[derive(Args, Debug)]
+pub struct FrictionArgs {
     /// The friction coefficient mu of the friction check (with --normal-load): a positive
     /// number or the name of a parameter.
     #[arg(long, requires = "normal_load", allow_hyphen_values = true)]
@@ -454,6 +465,13 @@ pub struct ContinueOrbitArgs {
     /// the special points and computes the summaries on two. The results are the same.
     #[arg(long, default_value_t = 0, value_parser = whole_number, allow_negative_numbers = true)]
     pub threads: usize,
+    /// A user zero NAME=VALUE (repeatable): where the observable NAME (param, a state
+    /// component, mean_speed, heading_change, ..., output_means.X, constraint_force_max.C,
+    /// friction_utilisation) equals VALUE, located as a special point UZ.
+    #[arg(long = "zero", allow_hyphen_values = true)]
+    pub zero: Vec<String>,
+    #[command(flatten)]
+    pub friction: FrictionArgs,
 }
 
 #[derive(Args, Debug)]
@@ -500,6 +518,52 @@ pub struct ContinueBifurcationArgs {
     /// branch and of the curve and locates the special points on two. The results are the same.
     #[arg(long, default_value_t = 0, value_parser = whole_number, allow_negative_numbers = true)]
     pub threads: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueZeroArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: String,
+    /// First parameter: the branch is continued in it to find the user zero.
+    #[arg(long)]
+    pub param: String,
+    /// Second parameter of the curve.
+    #[arg(long)]
+    pub param2: String,
+    /// The user zero NAME=VALUE to follow (the names of continue-orbit --zero).
+    #[arg(long = "zero", allow_hyphen_values = true)]
+    pub zero: String,
+    /// The interval of P the branch is continued over to find the zero.
+    #[arg(long, allow_hyphen_values = true)]
+    pub range: String,
+    #[arg(long, allow_hyphen_values = true)]
+    pub range2: String,
+    /// The interval of P that bounds the curve (default: --range).
+    #[arg(long = "curve-range", allow_hyphen_values = true)]
+    pub curve_range: Option<String>,
+    /// Start from the K-th zero on the branch, by arclength (1: the first).
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub special: usize,
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub periods: usize,
+    #[arg(long = "forcing-param")]
+    pub forcing_param: Option<String>,
+    /// The weight in the cost of transport: a positive number or the name of a parameter.
+    #[arg(long, default_value = "1")]
+    pub weight: String,
+    #[command(flatten)]
+    pub friction: FrictionArgs,
+    /// Largest number of points per direction of the curve.
+    #[arg(long = "max-points", default_value_t = 300, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub max_points: usize,
+    /// Largest number of points per direction of the branch the zero is found on.
+    #[arg(long = "branch-max-points", default_value_t = 400, value_parser = at_least_one, allow_negative_numbers = true)]
+    pub branch_max_points: usize,
+    /// No progress line on stderr (drawn only when stderr is a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 #[derive(Args, Debug)]

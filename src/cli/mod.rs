@@ -20,6 +20,7 @@ mod regime;
 mod reproduce;
 mod simulate;
 mod steady;
+mod zero;
 
 use clap::Parser;
 use out::note;
@@ -91,6 +92,7 @@ where
         args::Command::Orbit(a) => orbit::run(a),
         args::Command::ContinueOrbit(a) => orbit::run_continue(a),
         args::Command::ContinueBifurcation(a) => orbit::run_bifurcation(a),
+        args::Command::ContinueZero(a) => zero::run(a),
         args::Command::Basin(a) => basin::run(a),
         args::Command::Reproduce(a) => reproduce::run(a),
         args::Command::Equilibria(a) => equilibria::run(a),

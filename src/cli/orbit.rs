@@ -2,7 +2,7 @@
 //! system as fixed points of the stroboscopic map, their Floquet multipliers, their branches in a
 //! parameter, and curves of folds and flips in two parameters.
 
-use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, OrbitArgs};
+use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, FrictionArgs, OrbitArgs};
 use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
@@ -12,8 +12,8 @@ use sleigh::report::{self, ContinueBifurcationReport, ContinueOrbitReport, Obser
 use sleigh::{overrides, progress, source, sweep};
 use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from, continue_bifurcation_from_with_spare};
 use sleigh_analysis::periodic::{
-    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit_with_spare,
-    find_orbit, find_orbit_multiple, is_symmetric,
+    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, SummaryOptions, UserZero,
+    continue_orbit_with_spare, find_orbit, find_orbit_multiple, is_symmetric, locate_user_zeros, parse_zero,
 };
 use sleigh_generated::{Model, ModelInfo};
 
@@ -24,7 +24,7 @@ pub(super) fn failure(e: OrbitError) -> Failure {
     }
 }
 
-fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
+pub(super) fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
     let mut loaded = source::load(model)?;
     let params = overrides::apply_set(loaded.model.info(), loaded.model.params(), set).map_err(Failure::Input)?;
     loaded.model.set_params(&params);
@@ -46,7 +46,7 @@ fn spare(model: &str, set: &str, threads: usize) -> Result<Option<Box<dyn Model>
     }
 }
 
-fn orbit_options(
+pub(super) fn orbit_options(
     model: &dyn Model,
     guess: &[f64],
     periods: usize,
@@ -63,12 +63,12 @@ pub fn forcing_failure(e: ForcingError) -> Failure {
 }
 
 /// `--weight`, as a number.
-fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
+pub(super) fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
     report::weight(model, text, "--weight").map_err(Failure::Input)
 }
 
 /// `--friction MU --normal-load N`: `(mu, N)`, for a model with constraints.
-fn friction(model: &dyn Model, a: &OrbitArgs) -> Result<Option<(f64, f64)>, Failure> {
+pub(super) fn friction(model: &dyn Model, a: &FrictionArgs) -> Result<Option<(f64, f64)>, Failure> {
     let (Some(mu), Some(load)) = (&a.friction, &a.normal_load) else {
         return Ok(None);
     };
@@ -128,6 +128,21 @@ fn observables(info: &ModelInfo, o: &GaitObservables, weight: f64) -> Value {
     Value::Object(v)
 }
 
+/// `--zero NAME=VALUE`, each as a user zero (the cost of transport at `weight`, the friction
+/// utilisation at `friction`).
+pub(super) fn user_zeros(
+    model: &dyn Model,
+    texts: &[String],
+    weight: f64,
+    friction: Option<(f64, f64)>,
+) -> Result<Vec<UserZero>, Failure> {
+    let limit = friction.map(|(mu, load)| mu * load);
+    texts
+        .iter()
+        .map(|t| parse_zero(model.info(), t, weight, limit, "--zero").map_err(Failure::Input))
+        .collect()
+}
+
 pub(super) fn pairs(v: &[[f64; 2]]) -> Value {
     Value::Array(v.iter().map(|c| json!([c[0], c[1]])).collect())
 }
@@ -136,7 +151,7 @@ pub fn run(a: OrbitArgs) -> Outcome {
     let model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
     let weight = weight(&*model, &a.weight)?;
-    let friction = friction(&*model, &a)?;
+    let friction = friction(&*model, &a.friction)?;
     let options = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let orbit = if a.segments > 1 {
         find_orbit_multiple(&*model, &guess, a.segments, &options)
@@ -234,10 +249,16 @@ fn continue_report(info: &ModelInfo, r: &ContinueOrbitReport, weight: f64) -> Va
             }
             v
         }).collect::<Vec<_>>(),
-        "special_points": r.special_points.iter().map(|s| json!({
-            "type": s.kind, "param": s.param, "state0": s.state0, "multipliers": pairs(&s.multipliers), "note": s.note,
-            "located": s.located,
-        })).collect::<Vec<_>>(),
+        "special_points": r.special_points.iter().map(|s| {
+            let mut v = json!({
+                "type": s.kind, "param": s.param, "state0": s.state0, "multipliers": pairs(&s.multipliers),
+                "note": s.note, "located": s.located,
+            });
+            if let Some((name, value)) = &s.zero {
+                v["zero"] = json!({"name": name, "value": value});
+            }
+            v
+        }).collect::<Vec<_>>(),
     })
 }
 
@@ -256,18 +277,21 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     )
     .map_err(Failure::Input)?;
     let weight = weight(&*model, &a.weight)?;
+    let friction = friction(&*model, &a.friction)?;
+    let zeros = user_zeros(&*model, &a.zero, weight, friction)?;
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let mut options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
         .with_range(range.0, range.1);
     options.continuation.max_points = a.max_points;
     let mut spare = spare(&a.model.model, &a.model.set, a.threads)?;
-    let branch = progress::observed("continue-orbit", a.quiet, |observer| {
+    let mut branch = progress::observed("continue-orbit", a.quiet, |observer| {
         options.continuation.observer = observer;
         continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.param, &options)
     })
     .map_err(failure)?;
-    let mut r = ContinueOrbitReport::new(&branch);
+    locate_user_zeros(&mut *model, &mut branch, &zeros, &options, &SummaryOptions::default()).map_err(failure)?;
+    let mut r = ContinueOrbitReport::new(&branch).with_zeros(&branch, &zeros);
     if !a.model.json {
         outln!(
             "{} points of the branch in {} over [{}, {}]",
@@ -282,8 +306,12 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
                 .iter()
                 .map(|m| format!("{:.6}", m[0].hypot(m[1])))
                 .collect();
+            let zero = s
+                .zero
+                .as_ref()
+                .map_or(String::new(), |(name, value)| format!(" ({name} = {value})"));
             outln!(
-                "  {:<2} at {} = {:.12}, |multipliers| {}",
+                "  {:<2} at {} = {:.12}{zero}, |multipliers| {}",
                 s.kind,
                 a.param,
                 s.param,

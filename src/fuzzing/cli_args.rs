@@ -74,6 +74,13 @@ fn check_values(command: &Command) {
         Command::ContinueOrbit(a) => {
             model_values(&a.model, &[("--guess", &a.guess)]);
             range("--range", &a.range);
+            zero_values(&a.model, &a.zero);
+        }
+        Command::ContinueZero(a) => {
+            model_values(&a.model, &[("--guess", &a.guess)]);
+            range("--range", &a.range);
+            range("--range2", &a.range2);
+            zero_values(&a.model, std::slice::from_ref(&a.zero));
         }
         Command::ContinueEquilibriumCurve(a) => {
             model_values(&a.model, &[("--start", &a.start)]);
@@ -126,6 +133,18 @@ fn check_values(command: &Command) {
         | Command::New(_)
         | Command::Reproduce(_)
         | Command::Merge(_) => {}
+    }
+}
+
+/// `--zero NAME=VALUE` against a compiled model (a spec path is left to the command).
+fn zero_values(model: &ModelArgs, zeros: &[String]) {
+    let Some(compiled) = crate::models::by_name(&model.model) else {
+        return;
+    };
+    for text in zeros {
+        if let Err(e) = sleigh_analysis::periodic::parse_zero(compiled.info(), text, 1.0, Some(1.0), "--zero") {
+            check_refusal("--zero", &e);
+        }
     }
 }
 

@@ -41,10 +41,13 @@ pub enum OrbitSpecialKind {
     BP,
     /// End point of the computed branch.
     EP,
+    /// A user zero: the observable of the `i`-th of the user's tests takes its value
+    /// ([`super::zeros`]).
+    UZ(usize),
 }
 
 impl OrbitSpecialKind {
-    /// The AUTO-07p label: `"LP"`, `"PD"`, `"NS"`, `"BP"` or `"EP"`.
+    /// The AUTO-07p label: `"LP"`, `"PD"`, `"NS"`, `"BP"`, `"EP"` or `"UZ"`.
     pub fn label(&self) -> &'static str {
         match self {
             OrbitSpecialKind::LP => "LP",
@@ -52,6 +55,7 @@ impl OrbitSpecialKind {
             OrbitSpecialKind::NS => "NS",
             OrbitSpecialKind::BP => "BP",
             OrbitSpecialKind::EP => "EP",
+            OrbitSpecialKind::UZ(_) => "UZ",
         }
     }
 }

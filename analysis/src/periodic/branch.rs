@@ -598,6 +598,6 @@ fn recorded<M: Model + ?Sized>(problem: &mut OrbitProblem<'_, M>, y: &[f64]) -> 
 
 /// A sign change from `a` to `b`: `a` strictly non-zero and `b` opposite or zero (so a test
 /// that is exactly zero at a point is reported once).
-fn crosses(a: f64, b: f64) -> bool {
+pub(super) fn crosses(a: f64, b: f64) -> bool {
     a.is_finite() && b.is_finite() && ((a > 0.0 && b <= 0.0) || (a < 0.0 && b >= 0.0))
 }

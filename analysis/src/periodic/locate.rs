@@ -233,6 +233,40 @@ pub fn locate_on_arclength<M: Model + ?Sized>(
     max_evaluations: usize,
     corrector: &NewtonOptions,
 ) -> Located {
+    let multiplier_test = |problem: &mut OrbitProblem<'_, M>, y: &[f64]| -> Result<f64, String> {
+        let fl = problem.floquet_at(y).map_err(|e| e.to_string())?;
+        Ok(test_values(&fl.multipliers)[which])
+    };
+    locate_zero_on_arclength(
+        problem,
+        a,
+        t_a,
+        b,
+        (psi_a, psi_b),
+        multiplier_test,
+        tol,
+        max_evaluations,
+        corrector,
+    )
+}
+
+/// The zero of any continuous function `test` of the orbit `y = (x, p)` (the multiplier tests,
+/// a user's observable minus a value) between `a` and `b`, which it takes the values `psi` at,
+/// on the pseudo-arclength `t_a . (y - a) = s` (`t_a` a unit vector along the branch at `a`: its
+/// tangent, or the chord to `b`), by the Illinois method, every trial corrected onto the
+/// branch before `test` sees it.
+#[allow(clippy::too_many_arguments)]
+pub fn locate_zero_on_arclength<M: Model + ?Sized>(
+    problem: &mut OrbitProblem<'_, M>,
+    a: &[f64],
+    t_a: &[f64],
+    b: &[f64],
+    (psi_a, psi_b): (f64, f64),
+    mut test: impl FnMut(&mut OrbitProblem<'_, M>, &[f64]) -> Result<f64, String>,
+    tol: f64,
+    max_evaluations: usize,
+    corrector: &NewtonOptions,
+) -> Located {
     let before = problem.evaluations;
     let level_a: f64 = t_a.iter().zip(a).map(|(t, y)| t * y).sum();
     let s_b: f64 = t_a.iter().zip(b).map(|(t, y)| t * y).sum::<f64>() - level_a;
@@ -252,8 +286,7 @@ pub fn locate_on_arclength<M: Model + ?Sized>(
                 _ => a.to_vec(),
             };
             let sol = correct(&mut *problem, &start, t_a, level_a + s, corrector).map_err(|e| e.to_string())?;
-            let fl = problem.floquet_at(&sol.x).map_err(|e| e.to_string())?;
-            let psi = test_values(&fl.multipliers)[which];
+            let psi = test(&mut *problem, &sol.x)?;
             known.push((s, sol.x.clone()));
             Ok((psi, sol.x))
         },

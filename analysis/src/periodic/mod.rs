@@ -32,6 +32,10 @@
 //!   resonances, fold-NS and flip-NS points on NS curves ([`codim2`](continue_bifurcation)).
 //! - Summaries ([`summary`](summarize), [`path`](reconstruct_path)): energy range, time averages, turning rate, gait class,
 //!   and the path in the plane from the reconstruction equations.
+//! - User zeros ([`zeros`](locate_user_zeros)): where an observable of the orbits (a gait
+//!   observable, a constraint force, the friction utilisation, a state component) takes a
+//!   given value along a branch (AUTO's `UZ`), and its curve in two parameters
+//!   ([`zero_curve`](continue_zero)), e.g. the slip boundary of a gait.
 //!
 //! # Example: the forced, damped linear oscillator
 //!
@@ -113,6 +117,8 @@ mod stroboscopic;
 mod summary;
 pub(crate) mod switching;
 mod symmetric;
+mod zero_curve;
+mod zeros;
 
 pub use average::settled_mean;
 pub use bifurcation::{OrbitSpecialKind, test_values};
@@ -128,7 +134,7 @@ pub use codim2::{
 pub use error::OrbitError;
 pub use extended::{Borders, ExtendedKind, bordered_test, initial_borders, refine_special};
 pub use floquet::{Floquet, checked_liouville_defect, floquet};
-pub use locate::{Located, locate_extended, locate_neimark_sacker, locate_on_arclength};
+pub use locate::{Located, locate_extended, locate_neimark_sacker, locate_on_arclength, locate_zero_on_arclength};
 pub use lyapunov::ns_lyapunov_coefficient;
 pub use multiple::{find_orbit_multiple, find_orbit_multiple_from};
 pub use neimark_sacker::{NeimarkSacker, refine_neimark_sacker};
@@ -147,3 +153,5 @@ pub use symmetric::{
     AsymmetricPair, HalfMapEval, SYMMETRIC_TOLERANCE, SymmetricProblem, SymmetryBreaking, half_map,
     half_map_eigenvalues, half_period_symmetry, is_symmetric, locate_symmetry_breaking, switch_at_symmetry_breaking,
 };
+pub use zero_curve::{ZeroCurve, ZeroCurveEnd, ZeroCurvePoint, ZeroStart, continue_zero};
+pub use zeros::{GAIT_OBSERVABLES, Observable, UserZero, locate_user_zeros, parse_zero};

@@ -109,13 +109,13 @@ impl CurveKind {
 }
 
 impl CurveKind {
-    /// The curve a special point of an orbit branch lies on (LP, PD, NS; none for BP, EP).
+    /// The curve a special point of an orbit branch lies on (LP, PD, NS; none for BP, EP, UZ).
     pub fn of(kind: OrbitSpecialKind) -> Option<CurveKind> {
         match kind {
             OrbitSpecialKind::LP => Some(CurveKind::LP),
             OrbitSpecialKind::PD => Some(CurveKind::PD),
             OrbitSpecialKind::NS => Some(CurveKind::NS),
-            OrbitSpecialKind::BP | OrbitSpecialKind::EP => None,
+            OrbitSpecialKind::BP | OrbitSpecialKind::EP | OrbitSpecialKind::UZ(_) => None,
         }
     }
 }

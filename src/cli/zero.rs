@@ -1,0 +1,115 @@
+//! `sleigh continue-zero`: a user zero of an orbit branch (an observable at a value, the slip
+//! boundary `friction_utilisation=1` among them) followed as a curve in two parameters.
+
+use super::args::ContinueZeroArgs;
+use super::orbit::{failure, friction, orbit_options, pairs, prepare, user_zeros, weight};
+use super::out::outln;
+use super::{Failure, Outcome, json};
+use serde_json::json;
+use sleigh::continued::{self, Front};
+use sleigh::{overrides, progress};
+use sleigh_analysis::linalg::pairs as complex_pairs;
+use sleigh_analysis::periodic::{
+    CurveOptions, OrbitContinuationOptions, OrbitSpecialKind, SummaryOptions, ZeroStart, continue_orbit, continue_zero,
+    locate_user_zeros,
+};
+
+pub fn run(a: ContinueZeroArgs) -> Outcome {
+    let mut model = prepare(&a.model.model, &a.model.set)?;
+    let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
+    let range2 = overrides::parse_range(&a.range2, "--range2").map_err(Failure::Input)?;
+    if a.param == a.param2 {
+        return Err(Failure::Input(format!(
+            "--param and --param2 are both `{}`: a curve needs two different parameters",
+            a.param
+        )));
+    }
+    for (name, r, spelled) in [
+        (&a.param, range, ("--param", "--range")),
+        (&a.param2, range2, ("--param2", "--range2")),
+    ] {
+        continued::parameter_in_range(model.info(), model.params(), name, r, Front::Cli, spelled, ("", ""))
+            .map_err(Failure::Input)?;
+    }
+    let curve_range = match &a.curve_range {
+        Some(text) => overrides::parse_range(text, "--curve-range").map_err(Failure::Input)?,
+        None => range,
+    };
+    let weight = weight(&*model, &a.weight)?;
+    let friction = friction(&*model, &a.friction)?;
+    let zeros = user_zeros(&*model, std::slice::from_ref(&a.zero), weight, friction)?;
+    let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
+    let mut options = OrbitContinuationOptions::default()
+        .with_orbit(orbit.clone())
+        .with_range(range.0, range.1);
+    options.continuation.max_points = a.branch_max_points;
+    let mut curve_options = CurveOptions::default()
+        .with_orbit(orbit)
+        .with_ranges(curve_range, range2);
+    curve_options.continuation.max_points = a.max_points;
+    let summary = SummaryOptions::default();
+    // One progress line for both runs: the branch, then the curve from its zero.
+    let (start, curve) = progress::observed("continue-zero", a.quiet, |observer| {
+        options.continuation.observer = observer.clone();
+        curve_options.continuation.observer = observer;
+        let mut branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+        locate_user_zeros(&mut *model, &mut branch, &zeros, &options, &summary).map_err(failure)?;
+        let found = branch.special(OrbitSpecialKind::UZ(0)).count();
+        let Some(special) = branch.special(OrbitSpecialKind::UZ(0)).nth(a.special - 1) else {
+            return Err(Failure::Numerical(format!(
+                "--special {}: the branch in {} over [{}, {}] has {found} point(s) where {} = {}: nothing to follow",
+                a.special, a.param, range.0, range.1, zeros[0].name, zeros[0].value
+            )));
+        };
+        if !(curve_range.0 <= special.param && special.param <= curve_range.1) {
+            return Err(Failure::Input(format!(
+                "--curve-range {}:{} does not contain the zero at {} = {}",
+                curve_range.0, curve_range.1, a.param, special.param
+            )));
+        }
+        let start = ZeroStart::at(&branch, special).map_err(failure)?;
+        let curve =
+            continue_zero(&mut *model, &start, &a.param2, &zeros[0], &curve_options, &summary).map_err(failure)?;
+        Ok((start, curve))
+    })?;
+    let zero = &zeros[0];
+    if !a.model.json {
+        outln!(
+            "curve of {} = {} through {} = {:.12}: {} points in ({}, {})",
+            zero.name,
+            zero.value,
+            a.param,
+            start.value,
+            curve.points.len(),
+            a.param,
+            a.param2
+        )?;
+        for e in &curve.ends {
+            outln!(
+                "  end at {} = {:.9}, {} = {:.9}: {}",
+                a.param,
+                e.param,
+                a.param2,
+                e.param2,
+                e.note.as_deref().unwrap_or("")
+            )?;
+        }
+        return Ok(());
+    }
+    json::print(&json!({
+        "param": a.param,
+        "param2": a.param2,
+        "state_names": model.info().state_names,
+        "zero": {"name": zero.name, "value": zero.value},
+        "start": {"param": start.value, "state0": start.state0},
+        "curve": curve.points.iter().map(|p| json!({
+            "param": p.param, "param2": p.param2, "state0": p.state0, "observable": p.observable,
+            "multipliers": pairs(&complex_pairs(&p.multipliers)), "stable": p.stable,
+        })).collect::<Vec<_>>(),
+        "ends": curve.ends.iter().map(|e| json!({
+            "param": e.param, "param2": e.param2, "state0": e.state0, "note": e.note,
+        })).collect::<Vec<_>>(),
+    }))?;
+    Ok(())
+}
