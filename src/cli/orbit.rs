@@ -12,8 +12,9 @@ use sleigh::report::{self, ContinueBifurcationReport, ContinueOrbitReport, Obser
 use sleigh::{overrides, progress, source, sweep};
 use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from, continue_bifurcation_from_with_spare};
 use sleigh_analysis::periodic::{
-    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, SummaryOptions, UserZero,
-    continue_orbit_with_spare, find_orbit, find_orbit_multiple, is_symmetric, locate_user_zeros, parse_zero,
+    GaitObservables, OrbitBranch, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind,
+    OrbitSpecialPoint, SummaryOptions, UserZero, continue_orbit_with_spare, find_orbit, find_orbit_multiple,
+    is_symmetric, locate_user_zeros, parse_zero,
 };
 use sleigh_generated::{Model, ModelInfo};
 
@@ -338,34 +339,79 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     Ok(())
 }
 
+/// The intervals of a curve in `params = (P, Q)` given as `ranges` (`--range`, `--range2`) and
+/// `--curve-range` (default: `--range`): `[range, range2, curve_range]`, each parameter a
+/// parameter of `model` whose current value lies in its interval.
+pub(super) fn curve_ranges(
+    model: &dyn Model,
+    params: (&str, &str),
+    ranges: (&str, &str),
+    curve_range: Option<&str>,
+) -> Result<[(f64, f64); 3], Failure> {
+    let range = overrides::parse_range(ranges.0, "--range").map_err(Failure::Input)?;
+    let range2 = overrides::parse_range(ranges.1, "--range2").map_err(Failure::Input)?;
+    if params.0 == params.1 {
+        return Err(Failure::Input(format!(
+            "--param and --param2 are both `{}`: a curve needs two different parameters",
+            params.0
+        )));
+    }
+    for (name, r, spelled) in [
+        (params.0, range, ("--param", "--range")),
+        (params.1, range2, ("--param2", "--range2")),
+    ] {
+        continued::parameter_in_range(model.info(), model.params(), name, r, Front::Cli, spelled, ("", ""))
+            .map_err(Failure::Input)?;
+    }
+    let curve_range = match curve_range {
+        Some(text) => overrides::parse_range(text, "--curve-range").map_err(Failure::Input)?,
+        None => range,
+    };
+    Ok([range, range2, curve_range])
+}
+
+/// The `special`-th point of kind `wanted` (called `what`) of `branch`, continued over
+/// `range`, where a curve starts: within `curve_range`.
+pub(super) fn curve_start<'b>(
+    branch: &'b OrbitBranch,
+    wanted: OrbitSpecialKind,
+    what: &str,
+    special: usize,
+    range: (f64, f64),
+    curve_range: (f64, f64),
+) -> Result<&'b OrbitSpecialPoint, Failure> {
+    let found = branch.special(wanted).count();
+    let param = &branch.param_name;
+    let Some(start) = branch.special(wanted).nth(special - 1) else {
+        return Err(Failure::Numerical(format!(
+            "--special {special}: the branch in {param} over [{}, {}] has {found} {what} point(s): nothing to follow",
+            range.0, range.1
+        )));
+    };
+    if !(curve_range.0 <= start.param && start.param <= curve_range.1) {
+        return Err(Failure::Input(format!(
+            "--curve-range {}:{} does not contain the {what} point at {param} = {}",
+            curve_range.0, curve_range.1, start.param
+        )));
+    }
+    Ok(start)
+}
+
 pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     let mut model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
-    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
-    let range2 = overrides::parse_range(&a.range2, "--range2").map_err(Failure::Input)?;
     let wanted = match a.kind.as_str() {
         "LP" => OrbitSpecialKind::LP,
         "PD" => OrbitSpecialKind::PD,
         "NS" => OrbitSpecialKind::NS,
         other => return Err(Failure::Input(format!("--type: `{other}` is not one of LP, PD, NS"))),
     };
-    if a.param == a.param2 {
-        return Err(Failure::Input(format!(
-            "--param and --param2 are both `{}`: a curve needs two different parameters",
-            a.param
-        )));
-    }
-    for (name, r, spelled) in [
-        (&a.param, range, ("--param", "--range")),
-        (&a.param2, range2, ("--param2", "--range2")),
-    ] {
-        continued::parameter_in_range(model.info(), model.params(), name, r, Front::Cli, spelled, ("", ""))
-            .map_err(Failure::Input)?;
-    }
-    let curve_range = match &a.curve_range {
-        Some(text) => overrides::parse_range(text, "--curve-range").map_err(Failure::Input)?,
-        None => range,
-    };
+    let [range, range2, curve_range] = curve_ranges(
+        &*model,
+        (&a.param, &a.param2),
+        (&a.range, &a.range2),
+        a.curve_range.as_deref(),
+    )?;
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let mut options = OrbitContinuationOptions::default()
         .with_orbit(orbit.clone())
@@ -382,19 +428,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         curve_options.continuation.observer = observer;
         let branch = continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.param, &options)
             .map_err(failure)?;
-        let found = branch.special(wanted).count();
-        let Some(start) = branch.special(wanted).nth(a.special - 1) else {
-            return Err(Failure::Numerical(format!(
-                "--special {}: the branch in {} over [{}, {}] has {found} {} point(s): nothing to follow",
-                a.special, a.param, range.0, range.1, a.kind
-            )));
-        };
-        if !(curve_range.0 <= start.param && start.param <= curve_range.1) {
-            return Err(Failure::Input(format!(
-                "--curve-range {}:{} does not contain the {} point at {} = {}",
-                curve_range.0, curve_range.1, a.kind, a.param, start.param
-            )));
-        }
+        let start = curve_start(&branch, wanted, &a.kind, a.special, range, curve_range)?;
         let curve = match spare.as_deref_mut() {
             Some(spare) => {
                 continue_bifurcation_from_with_spare(&mut *model, spare, &branch, start, &a.param2, &curve_options)
@@ -402,7 +436,7 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             None => continue_bifurcation_from(&mut *model, &branch, start, &a.param2, &curve_options),
         }
         .map_err(failure)?;
-        Ok((start.clone(), curve))
+        Ok::<_, Failure>((start.clone(), curve))
     })?;
     let r = ContinueBifurcationReport::new(&curve);
     if !a.model.json {

@@ -2,11 +2,10 @@
 //! boundary `friction_utilisation=1` among them) followed as a curve in two parameters.
 
 use super::args::ContinueZeroArgs;
-use super::orbit::{failure, friction, orbit_options, pairs, prepare, user_zeros, weight};
+use super::orbit::{curve_ranges, curve_start, failure, friction, orbit_options, pairs, prepare, user_zeros, weight};
 use super::out::outln;
 use super::{Failure, Outcome, json};
 use serde_json::json;
-use sleigh::continued::{self, Front};
 use sleigh::{overrides, progress};
 use sleigh_analysis::linalg::pairs as complex_pairs;
 use sleigh_analysis::periodic::{
@@ -17,25 +16,12 @@ use sleigh_analysis::periodic::{
 pub fn run(a: ContinueZeroArgs) -> Outcome {
     let mut model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
-    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
-    let range2 = overrides::parse_range(&a.range2, "--range2").map_err(Failure::Input)?;
-    if a.param == a.param2 {
-        return Err(Failure::Input(format!(
-            "--param and --param2 are both `{}`: a curve needs two different parameters",
-            a.param
-        )));
-    }
-    for (name, r, spelled) in [
-        (&a.param, range, ("--param", "--range")),
-        (&a.param2, range2, ("--param2", "--range2")),
-    ] {
-        continued::parameter_in_range(model.info(), model.params(), name, r, Front::Cli, spelled, ("", ""))
-            .map_err(Failure::Input)?;
-    }
-    let curve_range = match &a.curve_range {
-        Some(text) => overrides::parse_range(text, "--curve-range").map_err(Failure::Input)?,
-        None => range,
-    };
+    let [range, range2, curve_range] = curve_ranges(
+        &*model,
+        (&a.param, &a.param2),
+        (&a.range, &a.range2),
+        a.curve_range.as_deref(),
+    )?;
     let weight = weight(&*model, &a.weight)?;
     let friction = friction(&*model, &a.friction)?;
     let zeros = user_zeros(&*model, std::slice::from_ref(&a.zero), weight, friction)?;
@@ -55,23 +41,12 @@ pub fn run(a: ContinueZeroArgs) -> Outcome {
         curve_options.continuation.observer = observer;
         let mut branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
         locate_user_zeros(&mut *model, &mut branch, &zeros, &options, &summary).map_err(failure)?;
-        let found = branch.special(OrbitSpecialKind::UZ(0)).count();
-        let Some(special) = branch.special(OrbitSpecialKind::UZ(0)).nth(a.special - 1) else {
-            return Err(Failure::Numerical(format!(
-                "--special {}: the branch in {} over [{}, {}] has {found} point(s) where {} = {}: nothing to follow",
-                a.special, a.param, range.0, range.1, zeros[0].name, zeros[0].value
-            )));
-        };
-        if !(curve_range.0 <= special.param && special.param <= curve_range.1) {
-            return Err(Failure::Input(format!(
-                "--curve-range {}:{} does not contain the zero at {} = {}",
-                curve_range.0, curve_range.1, a.param, special.param
-            )));
-        }
+        let what = format!("UZ ({} = {})", zeros[0].name, zeros[0].value);
+        let special = curve_start(&branch, OrbitSpecialKind::UZ(0), &what, a.special, range, curve_range)?;
         let start = ZeroStart::at(&branch, special).map_err(failure)?;
         let curve =
             continue_zero(&mut *model, &start, &a.param2, &zeros[0], &curve_options, &summary).map_err(failure)?;
-        Ok((start, curve))
+        Ok::<_, Failure>((start, curve))
     })?;
     let zero = &zeros[0];
     if !a.model.json {

@@ -42,7 +42,7 @@ pub enum OrbitSpecialKind {
     /// End point of the computed branch.
     EP,
     /// A user zero: the observable of the `i`-th of the user's tests takes its value
-    /// ([`super::zeros`]).
+    /// ([`locate_user_zeros`](crate::periodic::locate_user_zeros)).
     UZ(usize),
 }
 
