@@ -370,6 +370,26 @@ pub(super) fn curve_ranges(
     Ok([range, range2, curve_range])
 }
 
+/// The settings of the branch a curve starts on (over `range`, at most `branch_max_points`
+/// points per direction) and of the curve (over `curve_range` and `range2`, at most
+/// `max_points`), both with the map settings `orbit`.
+pub(super) fn curve_run_options(
+    orbit: OrbitOptions,
+    [range, range2, curve_range]: [(f64, f64); 3],
+    branch_max_points: usize,
+    max_points: usize,
+) -> (OrbitContinuationOptions, CurveOptions) {
+    let mut options = OrbitContinuationOptions::default()
+        .with_orbit(orbit.clone())
+        .with_range(range.0, range.1);
+    options.continuation.max_points = branch_max_points;
+    let mut curve_options = CurveOptions::default()
+        .with_orbit(orbit)
+        .with_ranges(curve_range, range2);
+    curve_options.continuation.max_points = max_points;
+    (options, curve_options)
+}
+
 /// The `special`-th point of kind `wanted` (called `what`) of `branch`, continued over
 /// `range`, where a curve starts: within `curve_range`.
 pub(super) fn curve_start<'b>(
@@ -413,14 +433,8 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         a.curve_range.as_deref(),
     )?;
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let mut options = OrbitContinuationOptions::default()
-        .with_orbit(orbit.clone())
-        .with_range(range.0, range.1);
-    options.continuation.max_points = a.branch_max_points;
-    let mut curve_options = CurveOptions::default()
-        .with_orbit(orbit)
-        .with_ranges(curve_range, range2);
-    curve_options.continuation.max_points = a.max_points;
+    let (mut options, mut curve_options) =
+        curve_run_options(orbit, [range, range2, curve_range], a.branch_max_points, a.max_points);
     let mut spare = spare(&a.model.model, &a.model.set, a.threads)?;
     // One progress line for both runs: the branch, then the curve from its special point.
     let (start, curve) = progress::observed("continue-bifurcation", a.quiet, |observer| {

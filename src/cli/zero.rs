@@ -2,15 +2,16 @@
 //! boundary `friction_utilisation=1` among them) followed as a curve in two parameters.
 
 use super::args::ContinueZeroArgs;
-use super::orbit::{curve_ranges, curve_start, failure, friction, orbit_options, pairs, prepare, user_zeros, weight};
+use super::orbit::{
+    curve_ranges, curve_run_options, curve_start, failure, friction, orbit_options, pairs, prepare, user_zeros, weight,
+};
 use super::out::outln;
 use super::{Failure, Outcome, json};
 use serde_json::json;
 use sleigh::{overrides, progress};
 use sleigh_analysis::linalg::pairs as complex_pairs;
 use sleigh_analysis::periodic::{
-    CurveOptions, OrbitContinuationOptions, OrbitSpecialKind, SummaryOptions, ZeroStart, continue_orbit, continue_zero,
-    locate_user_zeros,
+    OrbitSpecialKind, SummaryOptions, ZeroStart, continue_orbit, continue_zero, locate_user_zeros,
 };
 
 pub fn run(a: ContinueZeroArgs) -> Outcome {
@@ -26,14 +27,8 @@ pub fn run(a: ContinueZeroArgs) -> Outcome {
     let friction = friction(&*model, &a.friction)?;
     let zeros = user_zeros(&*model, std::slice::from_ref(&a.zero), weight, friction)?;
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let mut options = OrbitContinuationOptions::default()
-        .with_orbit(orbit.clone())
-        .with_range(range.0, range.1);
-    options.continuation.max_points = a.branch_max_points;
-    let mut curve_options = CurveOptions::default()
-        .with_orbit(orbit)
-        .with_ranges(curve_range, range2);
-    curve_options.continuation.max_points = a.max_points;
+    let (mut options, mut curve_options) =
+        curve_run_options(orbit, [range, range2, curve_range], a.branch_max_points, a.max_points);
     let summary = SummaryOptions::default();
     // One progress line for both runs: the branch, then the curve from its zero.
     let (start, curve) = progress::observed("continue-zero", a.quiet, |observer| {
