@@ -2,7 +2,7 @@
 //! system as fixed points of the stroboscopic map, their Floquet multipliers, their branches in a
 //! parameter, and curves of folds and flips in two parameters.
 
-use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, OrbitArgs};
+use super::args::{ContinueBifurcationArgs, ContinueOrbitArgs, FrictionArgs, OrbitArgs};
 use super::out::{note, outln};
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
@@ -14,8 +14,8 @@ use sleigh_analysis::periodic::{
     CurveOptions, CurveStart, continue_bifurcation_with_spare, half_period_symmetry, pitchforks_on_branch,
 };
 use sleigh_analysis::periodic::{
-    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit_with_spare,
-    find_orbit, find_orbit_multiple, is_symmetric,
+    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, SummaryOptions, UserZero,
+    continue_orbit_with_spare, find_orbit, find_orbit_multiple, is_symmetric, locate_user_zeros, parse_zero,
 };
 use sleigh_generated::{Model, ModelInfo};
 
@@ -26,7 +26,7 @@ pub(super) fn failure(e: OrbitError) -> Failure {
     }
 }
 
-fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
+pub(super) fn prepare(model: &str, set: &str) -> Result<Box<dyn Model>, Failure> {
     let mut loaded = source::load(model)?;
     let params = overrides::apply_set(loaded.model.info(), loaded.model.params(), set).map_err(Failure::Input)?;
     loaded.model.set_params(&params);
@@ -48,7 +48,7 @@ fn spare(model: &str, set: &str, threads: usize) -> Result<Option<Box<dyn Model>
     }
 }
 
-fn orbit_options(
+pub(super) fn orbit_options(
     model: &dyn Model,
     guess: &[f64],
     periods: usize,
@@ -65,12 +65,12 @@ pub fn forcing_failure(e: ForcingError) -> Failure {
 }
 
 /// `--weight`, as a number.
-fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
+pub(super) fn weight(model: &dyn Model, text: &str) -> Result<f64, Failure> {
     report::weight(model, text, "--weight").map_err(Failure::Input)
 }
 
 /// `--friction MU --normal-load N`: `(mu, N)`, for a model with constraints.
-fn friction(model: &dyn Model, a: &OrbitArgs) -> Result<Option<(f64, f64)>, Failure> {
+pub(super) fn friction(model: &dyn Model, a: &FrictionArgs) -> Result<Option<(f64, f64)>, Failure> {
     let (Some(mu), Some(load)) = (&a.friction, &a.normal_load) else {
         return Ok(None);
     };
@@ -130,6 +130,21 @@ fn observables(info: &ModelInfo, o: &GaitObservables, weight: f64) -> Value {
     Value::Object(v)
 }
 
+/// `--zero NAME=VALUE`, each as a user zero (the cost of transport at `weight`, the friction
+/// utilisation at `friction`).
+pub(super) fn user_zeros(
+    model: &dyn Model,
+    texts: &[String],
+    weight: f64,
+    friction: Option<(f64, f64)>,
+) -> Result<Vec<UserZero>, Failure> {
+    let limit = friction.map(|(mu, load)| mu * load);
+    texts
+        .iter()
+        .map(|t| parse_zero(model.info(), t, weight, limit, "--zero").map_err(Failure::Input))
+        .collect()
+}
+
 pub(super) fn pairs(v: &[[f64; 2]]) -> Value {
     Value::Array(v.iter().map(|c| json!([c[0], c[1]])).collect())
 }
@@ -138,7 +153,7 @@ pub fn run(a: OrbitArgs) -> Outcome {
     let model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
     let weight = weight(&*model, &a.weight)?;
-    let friction = friction(&*model, &a)?;
+    let friction = friction(&*model, &a.friction)?;
     let options = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let orbit = if a.segments > 1 {
         find_orbit_multiple(&*model, &guess, a.segments, &options)
@@ -236,10 +251,16 @@ fn continue_report(info: &ModelInfo, r: &ContinueOrbitReport, weight: f64) -> Va
             }
             v
         }).collect::<Vec<_>>(),
-        "special_points": r.special_points.iter().map(|s| json!({
-            "type": s.kind, "param": s.param, "state0": s.state0, "multipliers": pairs(&s.multipliers), "note": s.note,
-            "located": s.located,
-        })).collect::<Vec<_>>(),
+        "special_points": r.special_points.iter().map(|s| {
+            let mut v = json!({
+                "type": s.kind, "param": s.param, "state0": s.state0, "multipliers": pairs(&s.multipliers),
+                "note": s.note, "located": s.located,
+            });
+            if let Some((name, value)) = &s.zero {
+                v["zero"] = json!({"name": name, "value": value});
+            }
+            v
+        }).collect::<Vec<_>>(),
     })
 }
 
@@ -258,18 +279,21 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     )
     .map_err(Failure::Input)?;
     let weight = weight(&*model, &a.weight)?;
+    let friction = friction(&*model, &a.friction)?;
+    let zeros = user_zeros(&*model, &a.zero, weight, friction)?;
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let mut options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
         .with_range(range.0, range.1);
     options.continuation.max_points = a.max_points;
     let mut spare = spare(&a.model.model, &a.model.set, a.threads)?;
-    let branch = progress::observed("continue-orbit", a.quiet, |observer| {
+    let mut branch = progress::observed("continue-orbit", a.quiet, |observer| {
         options.continuation.observer = observer;
         continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.param, &options)
     })
     .map_err(failure)?;
-    let mut r = ContinueOrbitReport::new(&branch);
+    locate_user_zeros(&mut *model, &mut branch, &zeros, &options, &SummaryOptions::default()).map_err(failure)?;
+    let mut r = ContinueOrbitReport::new(&branch).with_zeros(&branch, &zeros);
     if !a.model.json {
         outln!(
             "{} points of the branch in {} over [{}, {}]",
@@ -284,8 +308,12 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
                 .iter()
                 .map(|m| format!("{:.6}", m[0].hypot(m[1])))
                 .collect();
+            let zero = s
+                .zero
+                .as_ref()
+                .map_or(String::new(), |(name, value)| format!(" ({name} = {value})"));
             outln!(
-                "  {:<2} at {} = {:.12}, |multipliers| {}",
+                "  {:<2} at {} = {:.12}{zero}, |multipliers| {}",
                 s.kind,
                 a.param,
                 s.param,
@@ -312,11 +340,91 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     Ok(())
 }
 
+/// The intervals of a curve in `params = (P, Q)` given as `ranges` (`--range`, `--range2`) and
+/// `--curve-range` (default: `--range`): `[range, range2, curve_range]`, each parameter a
+/// parameter of `model` whose current value lies in its interval.
+pub(super) fn curve_ranges(
+    model: &dyn Model,
+    params: (&str, &str),
+    ranges: (&str, &str),
+    curve_range: Option<&str>,
+) -> Result<[(f64, f64); 3], Failure> {
+    let range = overrides::parse_range(ranges.0, "--range").map_err(Failure::Input)?;
+    let range2 = overrides::parse_range(ranges.1, "--range2").map_err(Failure::Input)?;
+    if params.0 == params.1 {
+        return Err(Failure::Input(format!(
+            "--param and --param2 are both `{}`: a curve needs two different parameters",
+            params.0
+        )));
+    }
+    for (name, r, spelled) in [
+        (params.0, range, ("--param", "--range")),
+        (params.1, range2, ("--param2", "--range2")),
+    ] {
+        continued::parameter_in_range(model.info(), model.params(), name, r, Front::Cli, spelled, ("", ""))
+            .map_err(Failure::Input)?;
+    }
+    let curve_range = match curve_range {
+        Some(text) => overrides::parse_range(text, "--curve-range").map_err(Failure::Input)?,
+        None => range,
+    };
+    Ok([range, range2, curve_range])
+}
+
+/// The settings of the branch a curve starts on (over `range`, at most `branch_max_points`
+/// points per direction) and of the curve (over `curve_range` and `range2`, at most
+/// `max_points`), both with the map settings `orbit`.
+pub(super) fn curve_run_options(
+    orbit: OrbitOptions,
+    [range, range2, curve_range]: [(f64, f64); 3],
+    branch_max_points: usize,
+    max_points: usize,
+) -> (OrbitContinuationOptions, CurveOptions) {
+    let mut options = OrbitContinuationOptions::default()
+        .with_orbit(orbit.clone())
+        .with_range(range.0, range.1);
+    options.continuation.max_points = branch_max_points;
+    let mut curve_options = CurveOptions::default()
+        .with_orbit(orbit)
+        .with_ranges(curve_range, range2);
+    curve_options.continuation.max_points = max_points;
+    (options, curve_options)
+}
+
+/// The `special`-th point of kind `wanted` (called `what`) of `branch`, continued over
+/// `range`, where a curve starts: within `curve_range`.
+/// The `special`-th (from 1) of a branch's candidate starts of a curve, `values` their values of
+/// the branch parameter `param`, which must lie in `curve_range` (`what` names their kind in the
+/// messages; `range` is the branch's).
+pub(super) fn nth_start(
+    param: &str,
+    values: &[f64],
+    what: &str,
+    special: usize,
+    range: (f64, f64),
+    curve_range: (f64, f64),
+) -> Result<usize, Failure> {
+    let index = special - 1;
+    let Some(&value) = values.get(index) else {
+        return Err(Failure::Numerical(format!(
+            "--special {special}: the branch in {param} over [{}, {}] has {} {what} point(s): nothing to follow",
+            range.0,
+            range.1,
+            values.len()
+        )));
+    };
+    if !(curve_range.0 <= value && value <= curve_range.1) {
+        return Err(Failure::Input(format!(
+            "--curve-range {}:{} does not contain the {what} point at {param} = {value}",
+            curve_range.0, curve_range.1
+        )));
+    }
+    Ok(index)
+}
+
 pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     let mut model = prepare(&a.model.model, &a.model.set)?;
     let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
-    let range = overrides::parse_range(&a.range, "--range").map_err(Failure::Input)?;
-    let range2 = overrides::parse_range(&a.range2, "--range2").map_err(Failure::Input)?;
     // None: the symmetry-breaking pitchfork, found on the branch by its own test.
     let wanted = match a.kind.as_str() {
         "LP" => Some(OrbitSpecialKind::LP),
@@ -332,32 +440,15 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
             )));
         }
     };
-    if a.param == a.param2 {
-        return Err(Failure::Input(format!(
-            "--param and --param2 are both `{}`: a curve needs two different parameters",
-            a.param
-        )));
-    }
-    for (name, r, spelled) in [
-        (&a.param, range, ("--param", "--range")),
-        (&a.param2, range2, ("--param2", "--range2")),
-    ] {
-        continued::parameter_in_range(model.info(), model.params(), name, r, Front::Cli, spelled, ("", ""))
-            .map_err(Failure::Input)?;
-    }
-    let curve_range = match &a.curve_range {
-        Some(text) => overrides::parse_range(text, "--curve-range").map_err(Failure::Input)?,
-        None => range,
-    };
+    let [range, range2, curve_range] = curve_ranges(
+        &*model,
+        (&a.param, &a.param2),
+        (&a.range, &a.range2),
+        a.curve_range.as_deref(),
+    )?;
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let mut options = OrbitContinuationOptions::default()
-        .with_orbit(orbit.clone())
-        .with_range(range.0, range.1);
-    options.continuation.max_points = a.branch_max_points;
-    let mut curve_options = CurveOptions::default()
-        .with_orbit(orbit)
-        .with_ranges(curve_range, range2);
-    curve_options.continuation.max_points = a.max_points;
+    let (mut options, mut curve_options) =
+        curve_run_options(orbit, [range, range2, curve_range], a.branch_max_points, a.max_points);
     let mut spare = spare(&a.model.model, &a.model.set, a.threads)?;
     // One progress line for both runs: the branch, then the curve from its special point.
     let (start, curve) = progress::observed("continue-bifurcation", a.quiet, |observer| {
@@ -374,27 +465,12 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
                 .map(|found| found.iter().map(|bp| CurveStart::pitchfork(&a.param, bp)).collect()),
         }
         .map_err(failure)?;
-        let Some(start) = starts.get(a.special - 1) else {
-            return Err(Failure::Numerical(format!(
-                "--special {}: the branch in {} over [{}, {}] has {} {} point(s): nothing to follow",
-                a.special,
-                a.param,
-                range.0,
-                range.1,
-                starts.len(),
-                a.kind
-            )));
-        };
-        if !(curve_range.0 <= start.value && start.value <= curve_range.1) {
-            return Err(Failure::Input(format!(
-                "--curve-range {}:{} does not contain the {} point at {} = {}",
-                curve_range.0, curve_range.1, a.kind, a.param, start.value
-            )));
-        }
+        let values: Vec<f64> = starts.iter().map(|start| start.value).collect();
+        let start = &starts[nth_start(&a.param, &values, &a.kind, a.special, range, curve_range)?];
         let curve =
             continue_bifurcation_with_spare(&mut *model, spare.as_deref_mut(), start, &a.param2, &curve_options)
                 .map_err(failure)?;
-        Ok((start.clone(), curve))
+        Ok::<_, Failure>((start.clone(), curve))
     })?;
     let r = ContinueBifurcationReport::new(&curve);
     if !a.model.json {

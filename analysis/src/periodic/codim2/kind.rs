@@ -122,15 +122,15 @@ impl CurveKind {
 }
 
 impl CurveKind {
-    /// The curve a special point of an orbit branch lies on (LP, PD, NS; none for BP, EP: a
-    /// branch point of an orbit branch is no pitchfork of `G`, see
+    /// The curve a special point of an orbit branch lies on (LP, PD, NS; none for EP, UZ, and
+    /// for BP: a branch point of an orbit branch is no pitchfork of `G`, see
     /// [`crate::periodic::pitchforks_on_branch`]).
     pub fn of(kind: OrbitSpecialKind) -> Option<CurveKind> {
         match kind {
             OrbitSpecialKind::LP => Some(CurveKind::LP),
             OrbitSpecialKind::PD => Some(CurveKind::PD),
             OrbitSpecialKind::NS => Some(CurveKind::NS),
-            OrbitSpecialKind::BP | OrbitSpecialKind::EP => None,
+            OrbitSpecialKind::BP | OrbitSpecialKind::EP | OrbitSpecialKind::UZ(_) => None,
         }
     }
 }
