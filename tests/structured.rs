@@ -73,7 +73,19 @@ fn structured_and_expanded_chains_agree_on_every_output() {
 #[test]
 fn shipped_models_agree_or_are_refused_with_the_reason() {
     let mut covered = 0;
-    for spec in shipped() {
+    for mut spec in shipped() {
+        if spec.symmetry.is_some() {
+            let refused = codegen::interpret_with(&spec, Strategy::Structured)
+                .err()
+                .map(|d| d.to_string());
+            assert!(
+                refused.as_deref().is_some_and(|d| d.contains("[[symmetry]]")),
+                "{}: a declared symmetry is refused by the structured form, with the reason: {refused:?}",
+                spec.name
+            );
+            // The rest of the spec is still in the structured form's reach.
+            spec.symmetry = None;
+        }
         let mut expanded = codegen::interpret_with(&spec, Strategy::Expanded).unwrap();
         match codegen::interpret_with(&spec, Strategy::Structured) {
             Ok(mut structured) => {
@@ -107,8 +119,24 @@ fn root() -> PathBuf {
 
 const CHAINS: [usize; 3] = [4, 8, 32];
 
+/// The shipped two-link sleigh without its `[[symmetry]]` table (its last), with the comment
+/// lines before it: the structured form never builds `N` symbolically, so it cannot prove a
+/// symmetry and refuses a spec that declares one.
+fn two_link_sleigh_without_symmetry() -> String {
+    let text = std::fs::read_to_string(root().join("models/two_link_sleigh.toml")).unwrap();
+    let (head, table) = text
+        .split_once("\n[[symmetry]]")
+        .expect("the shipped sleigh declares its reflection");
+    assert!(!table.contains("\n["), "the [[symmetry]] table is the spec's last");
+    let mut lines: Vec<&str> = head.lines().collect();
+    while lines.last().is_some_and(|l| l.starts_with('#') || l.trim().is_empty()) {
+        lines.pop();
+    }
+    lines.join("\n") + "\n"
+}
+
 fn compiled_specs() -> Vec<PathBuf> {
-    let mut specs = vec![root().join("models/two_link_sleigh.toml")];
+    let mut specs = vec![root().join("tests/structured/two_link_sleigh.toml")];
     specs.extend(
         CHAINS
             .iter()
@@ -130,6 +158,15 @@ fn the_compiled_structured_models_are_what_the_generator_writes() {
         );
     }
     let bless = std::env::var_os("SLEIGH_BLESS").is_some();
+    let copy = root().join("tests/structured/two_link_sleigh.toml");
+    if bless {
+        std::fs::write(&copy, two_link_sleigh_without_symmetry()).unwrap();
+    }
+    assert_eq!(
+        std::fs::read_to_string(&copy).unwrap(),
+        two_link_sleigh_without_symmetry(),
+        "tests/structured/two_link_sleigh.toml is not the shipped spec without its [[symmetry]]; bless with SLEIGH_BLESS=1"
+    );
     let out = if bless {
         root().join("tests/structured")
     } else {

@@ -48,6 +48,23 @@ pub fn run(a: CheckArgs) -> Outcome {
             group.join(", ")
         )?;
     }
+    if let Some(r) = &derived.symmetry {
+        outln!(
+            "  discrete symmetry: `{}`, ({}) -> ({}){}: N, g and f commute with it identically",
+            r.name,
+            state.join(", "),
+            r.matrix
+                .iter()
+                .map(|row| image(row, &state))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if r.time_shift == 0.5 {
+                " with t -> t + half a forcing period"
+            } else {
+                ""
+            }
+        )?;
+    }
     outln!("  N nonsingular at the parameter defaults")?;
     if let Some(example) = codegen::mechanics::not_positive_definite(&derived) {
         note!(
@@ -72,4 +89,27 @@ pub fn run(a: CheckArgs) -> Outcome {
     }
     outln!("  E = {}", show(&eq.energy))?;
     Ok(())
+}
+
+/// A row of a symmetry's matrix as a combination of the state names (`-w1`, `x - 2*y`).
+fn image(row: &[codegen::symbolic::Rational], state: &[String]) -> String {
+    let mut text = String::new();
+    for (c, name) in row.iter().zip(state) {
+        let c = c.to_string();
+        if c == "0" {
+            continue;
+        }
+        let negative = c.starts_with('-');
+        let sign = match (negative, text.is_empty()) {
+            (true, true) => "-",
+            (true, false) => " - ",
+            (false, true) => "",
+            (false, false) => " + ",
+        };
+        match c.trim_start_matches('-') {
+            "1" => text.push_str(&format!("{sign}{name}")),
+            magnitude => text.push_str(&format!("{sign}{magnitude}*{name}")),
+        }
+    }
+    if text.is_empty() { "0".into() } else { text }
 }
