@@ -167,6 +167,8 @@ pub struct PointReport {
     pub stable: bool,
     /// The gait observables, once [`ContinueOrbitReport::observe`] has computed them.
     pub observables: Option<GaitObservables>,
+    /// Whether the orbit is symmetric (`None`: the model declares no half-period symmetry).
+    pub symmetric: Option<bool>,
 }
 
 /// A special point of `continue-orbit` (`type`: LP, PD, NS, BP or EP).
@@ -184,6 +186,8 @@ pub struct SpecialReport {
     pub note: Option<String>,
     /// Extra: whether the location met its tolerance (ends: true); when not, the note says why.
     pub located: bool,
+    /// A BP that is the symmetry-breaking pitchfork of a symmetric family.
+    pub symmetry_breaking: bool,
 }
 
 impl SpecialReport {
@@ -195,6 +199,7 @@ impl SpecialReport {
             multipliers: pairs(&s.multipliers),
             note: s.note.clone(),
             located: s.located,
+            symmetry_breaking: s.symmetry_breaking,
         }
     }
 }
@@ -206,6 +211,11 @@ pub struct ContinueOrbitReport {
     pub points: Vec<PointReport>,
     /// The special points, by arclength, end points included.
     pub special_points: Vec<SpecialReport>,
+    /// Where the branch left the symmetric family with no pitchfork located (the parameter at
+    /// the first asymmetric point of each departure).
+    pub left_symmetric_family: Vec<f64>,
+    /// The branch was continued on the symmetric subspace.
+    pub symmetric_subspace: bool,
 }
 
 impl ContinueOrbitReport {
@@ -221,9 +231,12 @@ impl ContinueOrbitReport {
                     multipliers: pairs(&p.multipliers),
                     stable: p.stable,
                     observables: None,
+                    symmetric: p.symmetric,
                 })
                 .collect(),
             special_points: branch.special_points.iter().map(SpecialReport::new).collect(),
+            left_symmetric_family: branch.left_symmetric_family.clone(),
+            symmetric_subspace: branch.symmetric_subspace,
         }
     }
 

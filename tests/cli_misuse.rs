@@ -214,6 +214,22 @@ const CASES: &[(&str, &str)] = &[
     ("continue-orbit two_link_sleigh --guess 0.5,0,0,0 --param eps --range 1:1 --json", "--range"),
     ("continue-orbit two_link_sleigh --guess 0.5,0,0,0 --param eps --range 2:1 --json", "--range"),
     ("continue-orbit two_link_sleigh --guess 0.5,0,0,0 --param eps --range a:b --json", "--range"),
+    // The symmetric subspace and the switch at a pitchfork need a half-period symmetry, a
+    // symmetric start and orbits of one forcing period.
+    ("continue-orbit duffing --guess 0.5,0 --param A --range 0:1 --symmetric --json", "--symmetric"),
+    ("continue-orbit duffing --guess 0.5,0 --param A --range 0:1 --switch-at 1 --json", "--switch-at"),
+    (
+        "continue-orbit tests/specs/duffing_symmetric.toml --set Omega=1.25 --guess -0.73,2.12 --param Omega --range 1.2:1.3 --symmetric --json",
+        "not symmetric",
+    ),
+    (
+        "continue-orbit tests/specs/duffing_symmetric.toml --guess 0.56,2.17 --param Omega --range 0.5:1.5 --periods 2 --symmetric --json",
+        "--periods",
+    ),
+    (
+        "continue-orbit tests/specs/duffing_symmetric.toml --guess 0.56,2.17 --param Omega --range 0.5:1.5 --switch-at 1 --switch-offset 0 --json",
+        "--switch-offset",
+    ),
     ("continue-bifurcation two_link_sleigh --guess 1,2 --param eps --param2 c --type LP --range 0.1:0.2 --range2 0:1 --json", "--guess"),
     ("continue-bifurcation no_such_model --guess 0.5,0,0,0 --param eps --param2 c --type LP --range 0.1:0.2 --range2 0:1 --json", "no_such_model"),
     ("continue-bifurcation two_link_sleigh --guess 0.5,0,0,0 --param zz --param2 c --type LP --range 0.1:0.2 --range2 0:1 --json", "zz"),

@@ -167,3 +167,155 @@ fn orbit_json_tells_symmetric_orbits_from_asymmetric_ones() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["symmetric"].is_null(), "a model without a declared symmetry");
 }
+
+/// The symmetric family of the Duffing oscillator over [1.2, 1.35] in Omega from its stable
+/// symmetric orbit at 1.3 (unrestricted, or on the symmetric subspace).
+fn symmetric_branch(m: &mut codegen::Interpreted, subspace: bool) -> periodic::OrbitBranch {
+    m.set_param(OMEGA, 1.3);
+    let options = periodic::OrbitContinuationOptions::default()
+        .with_range(1.2, 1.35)
+        .on_symmetric_subspace(subspace);
+    periodic::continue_orbit(m, &[0.56, 2.17], "Omega", &options).unwrap()
+}
+
+/// The one symmetry-breaking BP of `branch`, located.
+fn the_pitchfork(branch: &periodic::OrbitBranch) -> &periodic::OrbitSpecialPoint {
+    let found: Vec<_> = branch
+        .special(periodic::OrbitSpecialKind::BP)
+        .filter(|s| s.symmetry_breaking)
+        .collect();
+    assert_eq!(found.len(), 1, "{:?}", branch.special_points);
+    assert!(found[0].located, "{:?}", found[0]);
+    found[0]
+}
+
+#[test]
+fn continue_orbit_detects_the_pitchfork_by_its_own_test_and_locates_it() {
+    let mut m = duffing();
+    let branch = symmetric_branch(&mut m, false);
+    // Every orbit of the branch is symmetric (it passes the pitchfork on its family), and the
+    // branch point of P's fold test in the pitchfork's step is not reported a second time.
+    assert!(branch.points.iter().all(|p| p.symmetric == Some(true)));
+    assert!(branch.left_symmetric_family.is_empty());
+    assert_eq!(branch.special(periodic::OrbitSpecialKind::BP).count(), 1);
+    let bp = the_pitchfork(&branch);
+    // P has the multiplier +1 there.
+    assert!(
+        (bp.multipliers[0].re - 1.0).abs() < 1e-9 && bp.multipliers[0].im == 0.0,
+        "{bp:?}"
+    );
+
+    // The independent oracle: the root of the full period map's bordered fold test, on
+    // orbits found by full-period shooting (no symmetry used).
+    let options = OrbitOptions::default();
+    m.set_param(OMEGA, 1.25);
+    let phi = periodic::find_orbit(&m, &bp.state0, &options).unwrap().monodromy;
+    let borders = periodic::initial_borders(&phi, 2, periodic::ExtendedKind::LP).unwrap();
+    let root = full_period_root(&mut m, bp.param, &bp.state0, &borders);
+    assert!(
+        (root - bp.param).abs() < 1e-10,
+        "the branch's pitchfork at {} and P's fold test at {root}",
+        bp.param
+    );
+}
+
+#[test]
+fn the_symmetric_subspace_branch_is_the_unrestricted_one() {
+    let mut m = duffing();
+    let full = symmetric_branch(&mut m, false);
+    let half = symmetric_branch(&mut m, true);
+    assert!(half.symmetric_subspace && half.points.iter().all(|p| p.symmetric == Some(true)));
+    // The pitchfork is the flip of G on the subspace: the same point as on P's branch.
+    let (a, b) = (the_pitchfork(&full), the_pitchfork(&half));
+    assert!((a.param - b.param).abs() < 1e-10, "{} {}", a.param, b.param);
+    assert!(distance(&a.state0, &b.state0) < 1e-9);
+    // Every point of the restricted branch is a fixed point of P with P's multipliers (the
+    // squares of DG's eigenvalues): full-period shooting from it at its parameter, at the
+    // tolerances of the branch points, stays there.
+    let tol = periodic::OrbitContinuationOptions::default().point_tolerances();
+    let options = OrbitOptions::default().with_tol(tol.rtol, tol.atol);
+    for p in &half.points {
+        m.set_param(OMEGA, p.param);
+        let orbit = periodic::find_orbit(&m, &p.state0, &options).unwrap();
+        assert!(
+            distance(&orbit.state0, &p.state0) < 1e-9,
+            "{} {:?} {:?}",
+            p.param,
+            orbit.state0,
+            p.state0
+        );
+        for (mu, nu) in orbit.floquet.multipliers.iter().zip(&p.multipliers) {
+            assert!((mu - nu).norm() < 1e-9, "{} {mu} {nu}", p.param);
+        }
+    }
+    // Both branches trace the same family: each restricted point is within the unrestricted
+    // branch's parameter interval.
+    let (lo, hi) = full
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+            (l.min(p.param), h.max(p.param))
+        });
+    assert!(half.points.iter().all(|p| p.param >= lo && p.param <= hi));
+}
+
+/// `sleigh continue-orbit` on the symmetric Duffing spec with `extra` arguments: the JSON.
+fn continue_json(extra: &[&str]) -> serde_json::Value {
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/specs/duffing_symmetric.toml");
+    let mut args = vec![
+        "continue-orbit",
+        spec.to_str().unwrap(),
+        "--set",
+        "Omega=1.3",
+        "--guess",
+        "0.56,2.17",
+        "--param",
+        "Omega",
+        "--range",
+        "1.2:1.35",
+        "--json",
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh"))
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+#[test]
+fn switch_at_continues_the_asymmetric_branch_and_reports_its_partner() {
+    let v = continue_json(&["--switch-at", "1"]);
+    let points = v["points"].as_array().unwrap();
+    assert!(points.len() > 3 && points.iter().all(|p| p["symmetric"] == serde_json::json!(false)));
+    let s = &v["switch"];
+    let (first, partner) = (numbers(&s["state0"]), numbers(&s["partner"]["state0"]));
+    let omega = s["param"].as_f64().unwrap();
+    // The partner is G of the orbit and the orbit G of the partner: the pair maps onto itself.
+    let mut m = duffing();
+    m.set_param(OMEGA, omega);
+    let options = OrbitOptions::default();
+    let mut strobe = periodic::Stroboscopic::new(&m, &options).unwrap();
+    let mut image = |x: &[f64]| periodic::half_map(&mut strobe, &m, x, None).unwrap().image;
+    assert!(distance(&first, &partner) > 1e-2);
+    assert!(distance(&image(&first), &partner) < 1e-9);
+    assert!(distance(&image(&partner), &first) < 1e-9);
+    // The asymmetric branch runs into the pitchfork it was born at (from one orbit of the pair
+    // to the other): located there from that side, at the same parameter.
+    let from = s["from"]["param"].as_f64().unwrap();
+    let seen: Vec<f64> = v["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["symmetry_breaking"] == serde_json::json!(true))
+        .map(|p| p["param"].as_f64().unwrap())
+        .collect();
+    assert_eq!(seen.len(), 1, "{seen:?}");
+    assert!((seen[0] - from).abs() < 1e-10, "{} {from}", seen[0]);
+}

@@ -454,6 +454,18 @@ pub struct ContinueOrbitArgs {
     /// the special points and computes the summaries on two. The results are the same.
     #[arg(long, default_value_t = 0, value_parser = whole_number, allow_negative_numbers = true)]
     pub threads: usize,
+    /// Continue on the symmetric subspace of a model with a half-period symmetry: solve
+    /// G(x) = x (G the half-period map composed with the reflection) instead of P(x) = x.
+    #[arg(long)]
+    pub symmetric: bool,
+    /// Switch at the K-th symmetry-breaking BP of the branch (1: the first) onto the
+    /// asymmetric pair, and continue that branch instead.
+    #[arg(long = "switch-at", value_parser = at_least_one, allow_negative_numbers = true)]
+    pub switch_at: Option<usize>,
+    /// The offset along the antisymmetric direction (a unit vector) where --switch-at meets
+    /// the asymmetric branch.
+    #[arg(long = "switch-offset", default_value_t = 0.05, allow_negative_numbers = true)]
+    pub switch_offset: f64,
 }
 
 #[derive(Args, Debug)]

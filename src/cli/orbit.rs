@@ -10,11 +10,12 @@ use sleigh::continued::{self, Front};
 use sleigh::forcing::{self, ForcingError};
 use sleigh::report::{self, ContinueBifurcationReport, ContinueOrbitReport, ObservablesReport, OrbitReport};
 use sleigh::{overrides, progress, source, sweep};
-use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from, continue_bifurcation_from_with_spare};
 use sleigh_analysis::periodic::{
-    GaitObservables, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind, continue_orbit_with_spare,
-    find_orbit, find_orbit_multiple, is_symmetric,
+    AsymmetricPair, GaitObservables, OrbitBranch, OrbitContinuationOptions, OrbitError, OrbitOptions, OrbitSpecialKind,
+    SymmetryBreaking, continue_orbit_from, continue_orbit_with_spare, find_orbit, find_orbit_multiple,
+    half_period_symmetry, is_symmetric, locate_symmetry_breaking, switch_at_symmetry_breaking,
 };
+use sleigh_analysis::periodic::{CurveOptions, continue_bifurcation_from, continue_bifurcation_from_with_spare};
 use sleigh_generated::{Model, ModelInfo};
 
 pub(super) fn failure(e: OrbitError) -> Failure {
@@ -228,6 +229,7 @@ fn continue_report(info: &ModelInfo, r: &ContinueOrbitReport, weight: f64) -> Va
         "points": r.points.iter().map(|p| {
             let mut v = json!({
                 "param": p.param, "state0": p.state0, "multipliers": pairs(&p.multipliers), "stable": p.stable,
+                "symmetric": p.symmetric,
             });
             if let Some(o) = &p.observables {
                 v["observables"] = observables(info, o, weight);
@@ -236,8 +238,65 @@ fn continue_report(info: &ModelInfo, r: &ContinueOrbitReport, weight: f64) -> Va
         }).collect::<Vec<_>>(),
         "special_points": r.special_points.iter().map(|s| json!({
             "type": s.kind, "param": s.param, "state0": s.state0, "multipliers": pairs(&s.multipliers), "note": s.note,
-            "located": s.located,
+            "located": s.located, "symmetry_breaking": s.symmetry_breaking,
         })).collect::<Vec<_>>(),
+        "left_symmetric_family": r.left_symmetric_family,
+        "symmetric_subspace": r.symmetric_subspace,
+    })
+}
+
+/// The asymmetric branch of `--switch-at`, with the orbit it starts from and its partner.
+struct Switched {
+    branch: OrbitBranch,
+    /// The pitchfork switched at.
+    bp: SymmetryBreaking,
+    pair: AsymmetricPair,
+    /// The heading change per period of the start orbit and of its partner (null without a
+    /// heading).
+    heading_change: (Option<f64>, Option<f64>),
+}
+
+/// `--switch-at K`: the asymmetric branch born at the K-th symmetry-breaking BP of `branch`,
+/// reached `offset` along the antisymmetric direction and continued over the same range.
+fn switch(
+    model: &mut dyn Model,
+    branch: &OrbitBranch,
+    k: usize,
+    offset: f64,
+    options: &OrbitContinuationOptions,
+) -> Result<Switched, Failure> {
+    let found: Vec<_> = branch
+        .special(OrbitSpecialKind::BP)
+        .filter(|s| s.symmetry_breaking && s.located)
+        .collect();
+    let Some(start) = found.get(k - 1) else {
+        return Err(Failure::Numerical(format!(
+            "--switch-at {k}: the branch has {} located symmetry-breaking BP point(s): nothing to switch at",
+            found.len()
+        )));
+    };
+    let index = branch.param_index;
+    let mut y = start.state0.clone();
+    y.push(start.param);
+    let saved = model.params().to_vec();
+    // The pitchfork again, for its antisymmetric direction (Newton starts at the root).
+    let bp = locate_symmetry_breaking(&mut *model, index, &y, &options.orbit, 1e-3).map_err(failure)?;
+    let pair = switch_at_symmetry_breaking(&mut *model, index, &bp, offset, &options.orbit).map_err(failure)?;
+    model.set_param(index, pair.param);
+    let heading = |orbit| {
+        OrbitReport::compute(&*model, orbit)
+            .map(|r| r.observables.heading_change)
+            .map_err(failure)
+    };
+    let heading_change = (heading(&pair.first)?, heading(&pair.second)?);
+    let along = options.clone().on_symmetric_subspace(false);
+    let asymmetric = continue_orbit_from(&mut *model, &pair.first.state0, &branch.param_name, &along);
+    model.set_params(&saved);
+    Ok(Switched {
+        branch: asymmetric.map_err(failure)?,
+        bp,
+        pair,
+        heading_change,
     })
 }
 
@@ -259,15 +318,39 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
     let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
     let mut options = OrbitContinuationOptions::default()
         .with_orbit(orbit)
-        .with_range(range.0, range.1);
+        .with_range(range.0, range.1)
+        .on_symmetric_subspace(a.symmetric);
     options.continuation.max_points = a.max_points;
+    if a.switch_at.is_some() && !(a.switch_offset.is_finite() && a.switch_offset != 0.0) {
+        return Err(Failure::Input(format!(
+            "--switch-offset {}: the offset along the antisymmetric direction must be a finite nonzero number",
+            a.switch_offset
+        )));
+    }
+    if a.symmetric || a.switch_at.is_some() {
+        // Before any shooting: a model without the symmetry has no subspace and no pitchfork.
+        let spelled = if a.symmetric { "--symmetric" } else { "--switch-at" };
+        half_period_symmetry(&*model).map_err(|e| Failure::Input(format!("{spelled}: {e}")))?;
+        if a.periods != 1 {
+            return Err(Failure::Input(format!(
+                "{spelled} with --periods {}: the symmetric orbits are those of one forcing period (their half-period \
+                 map composed with the reflection is the symmetry); use --periods 1",
+                a.periods
+            )));
+        }
+    }
     let mut spare = spare(&a.model.model, &a.model.set, a.threads)?;
     let branch = progress::observed("continue-orbit", a.quiet, |observer| {
         options.continuation.observer = observer;
         continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.param, &options)
     })
     .map_err(failure)?;
-    let mut r = ContinueOrbitReport::new(&branch);
+    let switched = match a.switch_at {
+        Some(k) => Some(switch(&mut *model, &branch, k, a.switch_offset, &options)?),
+        None => None,
+    };
+    let branch = switched.as_ref().map_or(&branch, |s| &s.branch);
+    let mut r = ContinueOrbitReport::new(branch);
     if !a.model.json {
         outln!(
             "{} points of the branch in {} over [{}, {}]",
@@ -283,18 +366,52 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
                 .map(|m| format!("{:.6}", m[0].hypot(m[1])))
                 .collect();
             outln!(
-                "  {:<2} at {} = {:.12}, |multipliers| {}",
+                "  {:<2} at {} = {:.12}, |multipliers| {}{}",
                 s.kind,
                 a.param,
                 s.param,
-                moduli.join(", ")
+                moduli.join(", "),
+                if s.symmetry_breaking {
+                    " (symmetry-breaking)"
+                } else {
+                    ""
+                }
+            )?;
+        }
+        for p in &r.left_symmetric_family {
+            outln!(
+                "  the branch left the symmetric family at {} = {p:.12} with no pitchfork located",
+                a.param
+            )?;
+        }
+        if let Some(s) = &switched {
+            outln!(
+                "  switched at the symmetry-breaking BP at {} = {:.12} onto the asymmetric orbit at {} = {:.12}; its partner G(x): {:?}",
+                a.param,
+                s.bp.param,
+                a.param,
+                s.pair.param,
+                s.pair.second.state0
             )?;
         }
         return Ok(());
     }
-    r.observe(&mut *model, spare.as_deref_mut(), &branch, &options.orbit)
+    r.observe(&mut *model, spare.as_deref_mut(), branch, &options.orbit)
         .map_err(failure)?;
     let mut v = continue_report(model.info(), &r, weight);
+    v["switch"] = switched.as_ref().map_or(Value::Null, |s| {
+        json!({
+            "from": {"param": s.bp.param, "state0": s.bp.state},
+            "param": s.pair.param,
+            "state0": s.pair.first.state0,
+            "heading_change": s.heading_change.0,
+            "partner": {
+                "state0": s.pair.second.state0,
+                "multipliers": pairs(&sleigh_analysis::linalg::pairs(&s.pair.second.floquet.multipliers)),
+                "heading_change": s.heading_change.1,
+            },
+        })
+    });
     v["param"] = json!(a.param);
     v["state_names"] = json!(model.info().state_names);
     v["max_liouville_defect"] = json!(branch.max_liouville_defect());

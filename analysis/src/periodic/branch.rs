@@ -39,10 +39,13 @@ use super::bifurcation::{OrbitSpecialKind, TEST_NAMES, is_neimark_sacker, test_v
 use super::error::OrbitError;
 use super::extended::ExtendedKind;
 use super::floquet::Floquet;
-use super::locate::{locate_extended, locate_neimark_sacker, locate_on_arclength};
+use super::floquet::squares;
+use super::locate::{hermite, locate_extended, locate_neimark_sacker, locate_on_arclength, within_step};
 use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
 use super::shooting::find_orbit;
+use super::symmetric::{half_period_symmetry, is_symmetric, locate_symmetry_breaking};
+use super::symmetric_branch::{classify, departures};
 use crate::continuation::{
     BranchEnd, BranchPoint, ContinuationOptions, SpecialKind, continue_branch, continue_branch_parallel,
 };
@@ -77,6 +80,9 @@ pub struct OrbitContinuationOptions {
     /// The corrector of the location trials (tighter than the continuation's own, whose
     /// points only need to be accurate enough to step on).
     pub location_corrector: NewtonOptions,
+    /// Continue on the symmetric subspace: solve `G(x) = x` instead of `P(x) = x`
+    /// ([`OrbitProblem::on_symmetric_subspace`]); the start must be a symmetric orbit.
+    pub symmetric_subspace: bool,
 }
 
 impl Default for OrbitContinuationOptions {
@@ -114,6 +120,7 @@ impl Default for OrbitContinuationOptions {
                 damped: false,
                 max_backtracks: 0,
             },
+            symmetric_subspace: false,
         }
     }
 }
@@ -148,6 +155,12 @@ impl OrbitContinuationOptions {
         })
     }
 
+    /// These options with the continuation restricted to the symmetric subspace (or not).
+    pub fn on_symmetric_subspace(mut self, on: bool) -> Self {
+        self.symmetric_subspace = on;
+        self
+    }
+
     /// These options with the initial, minimal and maximal arclength steps.
     pub fn with_steps(mut self, initial: f64, min: f64, max: f64) -> Self {
         self.continuation = self.continuation.with_steps(initial, min, max);
@@ -173,8 +186,11 @@ pub struct OrbitBranchPoint {
     pub liouville_defect_absolute: f64,
     /// Signed pseudo-arclength from the start orbit.
     pub arclength: f64,
-    /// `|P(x) - x|_inf`.
+    /// `|P(x) - x|_inf` (`|G(x) - x|_inf` on the symmetric subspace).
     pub residual: f64,
+    /// For a model with a half-period symmetry: whether the orbit is symmetric
+    /// ([`super::is_symmetric`]); `None` for a model without one.
+    pub symmetric: Option<bool>,
 }
 
 /// A special point of the branch.
@@ -201,6 +217,9 @@ pub struct OrbitSpecialPoint {
     pub polish_shift: Option<f64>,
     /// How it was located, or why the branch ended there (EP).
     pub note: Option<String>,
+    /// A BP that is the symmetry-breaking pitchfork of a symmetric family, detected by its
+    /// own test function `det(DG + I)` ([`super::symmetric_branch`]).
+    pub symmetry_breaking: bool,
 }
 
 /// A branch of orbits in one parameter.
@@ -222,6 +241,13 @@ pub struct OrbitBranch {
     pub start_index: usize,
     /// Variational runs of the map (the cost of the run).
     pub map_evaluations: usize,
+    /// The parameter values where the branch left the symmetric family without a located
+    /// pitchfork: at each, the first asymmetric point after a symmetric one, walking away
+    /// from the start ([`super::symmetric_branch`]). Empty for a model without a half-period
+    /// symmetry.
+    pub left_symmetric_family: Vec<f64>,
+    /// The branch was continued on the symmetric subspace (`G(x) = x`).
+    pub symmetric_subspace: bool,
 }
 
 impl OrbitBranch {
@@ -343,10 +369,24 @@ fn follow<M: Model + ?Sized>(
         f64::INFINITY
     };
     let margin = c.max_step + 0.1 * width;
+    let half = options.symmetric_subspace;
+    if half {
+        half_period_symmetry(&*model)?;
+        if is_symmetric(&*model, state0, &options.orbit)? != Some(true) {
+            return Err(OrbitError::invalid(format!(
+                "the start orbit at {param_name} = {p0} (state {state0:?}) is not symmetric (G(x) != x): the \
+                 continuation on the symmetric subspace starts from a symmetric orbit; start from one, or continue \
+                 without the restriction"
+            )));
+        }
+    }
     let problem_of = |model| -> Result<OrbitProblem<'_, M>, OrbitError> {
         let mut problem = OrbitProblem::new(model, k, &options.orbit)?
             .with_window(c.param_min - margin, c.param_max + margin)
             .with_engine_tests(false);
+        if half {
+            problem = problem.on_symmetric_subspace()?;
+        }
         problem.set_tolerances(options.point_tolerances());
         Ok(problem)
     };
@@ -366,20 +406,38 @@ fn follow<M: Model + ?Sized>(
         None => continue_branch(&mut problem, &y0, &copts)?,
     };
 
+    // The tests see the multipliers of the problem's own map (those of `DG` on the symmetric
+    // subspace); the points report those of `P`.
+    let mut tests = Vec::with_capacity(branch.points.len());
     let mut points = Vec::with_capacity(branch.points.len());
     for bp in &branch.points {
         let fl = recorded(&mut problem, &bp.y);
+        let own = fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default();
+        tests.push(test_values(&own));
         points.push(OrbitBranchPoint {
             param: bp.param,
             state0: bp.y[..n].to_vec(),
-            multipliers: fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default(),
+            multipliers: period_multipliers(half, own),
             stable: fl.as_ref().is_some_and(|f| f.stable),
             liouville_defect: fl.as_ref().map_or(f64::NAN, |f| f.liouville_defect),
             liouville_defect_absolute: fl.as_ref().map_or(f64::NAN, |f| f.liouville_defect_absolute),
             arclength: bp.arclength,
             residual: bp.residual,
+            symmetric: half.then_some(true),
         });
     }
+    // Off the symmetric subspace, a model with a half-period symmetry: each point's symmetry
+    // and the pitchfork test `det(DG + I)` where it is symmetric.
+    let symmetry = if !half && half_period_symmetry(&*problem.model()).is_ok() && options.orbit.periods == 1 {
+        let ys: Vec<Vec<f64>> = branch.points.iter().map(|bp| bp.y.clone()).collect();
+        let sym = classify(problem.model_mut(), k, &ys, &options.orbit, options.point_tolerances())?;
+        for (p, s) in points.iter_mut().zip(&sym) {
+            p.symmetric = Some(s.symmetric);
+        }
+        Some(sym)
+    } else {
+        None
+    };
 
     let mut specials: Vec<OrbitSpecialPoint> = Vec::new();
     // End points and the engine's branch points.
@@ -394,13 +452,14 @@ fn follow<M: Model + ?Sized>(
             kind,
             param: sp.param,
             state0: sp.y[..n].to_vec(),
-            multipliers: fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default(),
+            multipliers: period_multipliers(half, fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default()),
             stable: fl.as_ref().is_some_and(|f| f.stable),
             arclength: sp.arclength,
             test_value: sp.test_value,
             located: sp.converged,
             polish_shift: None,
             note: sp.note.clone(),
+            symmetry_breaking: false,
         });
     }
     // Sign changes of the multiplier tests between consecutive points, located at the
@@ -408,8 +467,28 @@ fn follow<M: Model + ?Sized>(
     let mut jobs = Vec::new();
     for (i, pair) in branch.points.windows(2).enumerate() {
         let (a, b) = (&pair[0], &pair[1]);
-        let psi_a = test_values(&points[i].multipliers);
-        let psi_b = test_values(&points[i + 1].multipliers);
+        let (psi_a, psi_b) = (tests[i], tests[i + 1]);
+        // The pitchfork test between two symmetric points, and a step that leaves (or joins)
+        // the symmetric family: the pitchfork is looked for from its symmetric end.
+        let pitchfork = symmetry.as_ref().and_then(|sym| {
+            let (sa, sb) = (sym[i], sym[i + 1]);
+            match (sa.psi, sb.psi) {
+                (Some(ga), Some(gb)) if crosses(ga, gb) => Some(PitchforkStart::Crossing(ga, gb)),
+                (Some(_), None) => Some(PitchforkStart::From(a.y.clone())),
+                (None, Some(_)) => Some(PitchforkStart::From(b.y.clone())),
+                _ => None,
+            }
+        });
+        let crossing = matches!(pitchfork, Some(PitchforkStart::Crossing(..)));
+        if let Some(start) = pitchfork {
+            jobs.push(Crossing {
+                step: i,
+                which: 0,
+                kind: OrbitSpecialKind::BP,
+                psi: (psi_a[0], psi_b[0]),
+                pitchfork: Some(start),
+            });
+        }
         for (which, label) in TEST_NAMES.iter().enumerate() {
             if !crosses(psi_a[which], psi_b[which]) {
                 continue;
@@ -417,7 +496,11 @@ fn follow<M: Model + ?Sized>(
             let turns = a.tangent[n] * b.tangent[n] <= 0.0;
             let kind = match (*label, turns) {
                 ("LP", true) => OrbitSpecialKind::LP,
+                // The pitchfork's own job covers the branch point of P in its step.
+                ("LP", false) if crossing => continue,
                 ("LP", false) => OrbitSpecialKind::BP,
+                // On the symmetric subspace a flip of G is the pitchfork.
+                ("PD", _) if half => OrbitSpecialKind::BP,
                 ("PD", _) => OrbitSpecialKind::PD,
                 _ => OrbitSpecialKind::NS,
             };
@@ -426,13 +509,40 @@ fn follow<M: Model + ?Sized>(
                 which,
                 kind,
                 psi: (psi_a[which], psi_b[which]),
+                pitchfork: None,
             });
+        }
+    }
+    if symmetry.is_some() {
+        // The engine's branch points (a sign change of det [dH/dy; t^T]) include the
+        // pitchfork crossed between the two orbits of an asymmetric pair, whose multipliers
+        // are equal, so that no multiplier test changes sign: looked for from each.
+        for sp in branch
+            .special_points
+            .iter()
+            .filter(|sp| matches!(sp.kind, SpecialKind::BP))
+        {
+            let step = branch.points.windows(2).position(|w| {
+                let (a, b) = (w[0].arclength, w[1].arclength);
+                a.min(b) <= sp.arclength && sp.arclength <= a.max(b)
+            });
+            if let Some(i) = step {
+                jobs.push(Crossing {
+                    step: i,
+                    which: 0,
+                    kind: OrbitSpecialKind::BP,
+                    psi: (tests[i][0], tests[i + 1][0]),
+                    pitchfork: Some(PitchforkStart::From(sp.y.clone())),
+                });
+            }
         }
     }
     let context = Context {
         steps: &branch.points,
         points: &points,
         options,
+        half,
+        pitchforks: symmetry.is_some(),
     };
     problem.set_tolerances(options.orbit.integration.tol);
     let located: Vec<Option<OrbitSpecialPoint>> = match &mut second {
@@ -463,7 +573,7 @@ fn follow<M: Model + ?Sized>(
         None => jobs.iter().map(|job| context.locate(&mut problem, job)).collect(),
     };
     for (job, found) in jobs.iter().zip(located) {
-        if job.kind == OrbitSpecialKind::BP {
+        if job.kind == OrbitSpecialKind::BP && found.is_some() {
             // The engine's determinant test may have found this branch point already, but
             // with the continuation's loose corrector (a few iterations, the parameter off
             // by up to the step): it is located again here on psi_LP, like the folds' and
@@ -477,7 +587,39 @@ fn follow<M: Model + ?Sized>(
     if let Some(second) = &mut second {
         problem.absorb_records(second);
     }
+    // A step where the pitchfork was located reports it once: not also as the branch point
+    // of P's fold test (found in a step that leaves the family).
+    let pitchfork_steps: Vec<(f64, f64)> = specials
+        .iter()
+        .filter(|s| s.symmetry_breaking)
+        .filter_map(|s| {
+            points
+                .windows(2)
+                .map(|w| (w[0].arclength, w[1].arclength))
+                .find(|&(a, b)| a.min(b) <= s.arclength && s.arclength <= a.max(b))
+        })
+        .collect();
+    specials.retain(|s| {
+        s.kind != OrbitSpecialKind::BP
+            || s.symmetry_breaking
+            || !pitchfork_steps
+                .iter()
+                .any(|&(a, b)| a.min(b) <= s.arclength && s.arclength <= a.max(b))
+    });
     specials.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
+    let left_symmetric_family = symmetry.map_or_else(Vec::new, |sym| {
+        let explained = |i: usize| {
+            let (a, b) = (points[i].arclength, points[i + 1].arclength);
+            let (lo, hi) = (a.min(b), a.max(b));
+            specials
+                .iter()
+                .any(|s| s.symmetry_breaking && s.located && s.arclength >= lo && s.arclength <= hi)
+        };
+        departures(&sym, branch.start_index, explained)
+            .into_iter()
+            .map(|j| points[j].param)
+            .collect()
+    });
     Ok(OrbitBranch {
         param_name,
         param_index: k,
@@ -487,6 +629,8 @@ fn follow<M: Model + ?Sized>(
         ends: branch.ends,
         start_index: branch.start_index,
         map_evaluations: problem.evaluations,
+        left_symmetric_family,
+        symmetric_subspace: half,
     })
 }
 
@@ -497,6 +641,17 @@ struct Crossing {
     kind: OrbitSpecialKind,
     /// The test's values at the two points.
     psi: (f64, f64),
+    /// A symmetry-breaking pitchfork of `P`'s branch: where its location starts.
+    pitchfork: Option<PitchforkStart>,
+}
+
+/// Where the location of a symmetry-breaking pitchfork in a step starts.
+enum PitchforkStart {
+    /// `det(DG + I)` changes sign from the first value to the second between two symmetric
+    /// points: at its secant zero.
+    Crossing(f64, f64),
+    /// The step leaves (or joins) the symmetric family: from its symmetric end `(x, p)`.
+    From(Vec<f64>),
 }
 
 /// What every location reads: the engine's points and the orbit points made from them.
@@ -504,6 +659,11 @@ struct Context<'b> {
     steps: &'b [BranchPoint],
     points: &'b [OrbitBranchPoint],
     options: &'b OrbitContinuationOptions,
+    /// The branch is on the symmetric subspace (its problem is `G(x) - x`).
+    half: bool,
+    /// The model has a half-period symmetry and the branch is `P`'s: a branch point may be
+    /// its pitchfork, crossed between two asymmetric points (the pair on either side).
+    pitchforks: bool,
 }
 
 impl Context<'_> {
@@ -519,7 +679,21 @@ impl Context<'_> {
         let (a, b) = (&self.steps[job.step], &self.steps[job.step + 1]);
         let (kind, which, (pa, pb)) = (job.kind, job.which, job.psi);
         let (ya, ta, yb, tb) = (&a.y, &a.tangent, &b.y, &b.tangent);
+        // On the symmetric subspace, a zero of the PD test of G is the pitchfork.
+        let symmetry_breaking = job.pitchfork.is_some() || (self.half && which == 1);
+        let mut pitchfork_failure = None;
+        if let Some(start) = &job.pitchfork {
+            match self.locate_pitchfork(problem, job, start) {
+                Ok(found) => return Some(found),
+                // Only a sign change of the test is a pitchfork to report when the location
+                // fails (then on the arclength, on P's fold test); a step off the family
+                // without one is reported as a departure.
+                Err(_) if matches!(start, PitchforkStart::From(_)) => return None,
+                Err(e) => pitchfork_failure = Some(format!("the pitchfork's system: {e}")),
+            }
+        }
         let attempt = match kind {
+            _ if job.pitchfork.is_some() => None,
             OrbitSpecialKind::LP | OrbitSpecialKind::PD => {
                 let ext = if kind == OrbitSpecialKind::LP {
                     ExtendedKind::LP
@@ -527,6 +701,9 @@ impl Context<'_> {
                     ExtendedKind::PD
                 };
                 Some(locate_extended(problem, ya, ta, yb, tb, pa, pb, ext))
+            }
+            OrbitSpecialKind::BP if symmetry_breaking => {
+                Some(locate_extended(problem, ya, ta, yb, tb, pa, pb, ExtendedKind::PD))
             }
             // Only a complex pair can be an NS point (the test also vanishes at neutral
             // saddles, real multipliers with product 1).
@@ -540,8 +717,8 @@ impl Context<'_> {
         };
         let (located, failure) = match attempt {
             Some(Ok(l)) => (Some(l), None),
-            Some(Err(e)) => (None, Some(e.to_string())),
-            None => (None, None),
+            Some(Err(e)) => (None, Some(format!("extended system: {e}"))),
+            None => (None, pitchfork_failure),
         };
         let located = match located {
             Some(l) => l,
@@ -559,17 +736,25 @@ impl Context<'_> {
                     &options.location_corrector,
                 );
                 if let Some(f) = failure {
-                    l.note = format!("{} (extended system: {f})", l.note);
+                    l.note = format!("{} ({f})", l.note);
                 }
                 l
             }
         };
+        if kind == OrbitSpecialKind::BP && !symmetry_breaking && self.pitchforks {
+            // An asymmetric branch through the pitchfork passes from one orbit of the pair to
+            // the other without a symmetric point: a branch point there is the pitchfork.
+            if let Ok(found) = self.locate_pitchfork(problem, job, &PitchforkStart::From(located.y.clone())) {
+                return Some(found);
+            }
+        }
         let fl = problem.floquet_at(&located.y).ok();
-        let multipliers = fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default();
-        if kind == OrbitSpecialKind::NS && !is_neimark_sacker(&multipliers, options.ns_rel_im) {
+        let own = fl.as_ref().map(|f| f.multipliers.clone()).unwrap_or_default();
+        if kind == OrbitSpecialKind::NS && !is_neimark_sacker(&own, options.ns_rel_im) {
             // A neutral saddle: two real multipliers with product 1, no bifurcation.
             return None;
         }
+        let multipliers = period_multipliers(self.half, own);
         Some(OrbitSpecialPoint {
             kind,
             param: located.y[n],
@@ -581,8 +766,57 @@ impl Context<'_> {
             located: located.converged,
             polish_shift: located.last_param_step,
             note: Some(located.note),
+            symmetry_breaking,
         })
     }
+
+    /// The symmetry-breaking pitchfork of `job` on `P`'s branch, by Newton on the minimally
+    /// augmented system of a flip of `G` ([`locate_symmetry_breaking`]) from `start`; it must
+    /// land in the step.
+    fn locate_pitchfork<M: Model + ?Sized>(
+        &self,
+        problem: &mut OrbitProblem<'_, M>,
+        job: &Crossing,
+        start: &PitchforkStart,
+    ) -> Result<OrbitSpecialPoint, OrbitError> {
+        let (a, b) = (&self.steps[job.step], &self.steps[job.step + 1]);
+        let y0 = match start {
+            PitchforkStart::Crossing(ga, gb) => {
+                let theta = ga / (ga - gb);
+                hermite(&a.y, &a.tangent, &b.y, &b.tangent, theta)
+            }
+            PitchforkStart::From(y) => y.clone(),
+        };
+        let k = problem.param();
+        let bp = locate_symmetry_breaking(problem.model_mut(), k, &y0, &self.options.orbit, f64::INFINITY)?;
+        let mut y = bp.state.clone();
+        y.push(bp.param);
+        let fraction = within_step(&y, &a.y, &b.y)?;
+        let fl = problem.floquet_at(&y)?;
+        Ok(OrbitSpecialPoint {
+            kind: OrbitSpecialKind::BP,
+            param: bp.param,
+            state0: bp.state,
+            multipliers: fl.multipliers,
+            stable: fl.stable,
+            arclength: a.arclength + fraction * (b.arclength - a.arclength),
+            test_value: bp.test,
+            located: true,
+            polish_shift: None,
+            note: Some(format!(
+                "symmetry-breaking pitchfork (an eigenvalue -1 of DG): minimally augmented system of G's flip, {} \
+                 Newton iterations",
+                bp.iterations
+            )),
+            symmetry_breaking: true,
+        })
+    }
+}
+
+/// The multipliers of `P` from the eigenvalues `own` of the problem's map: their squares on
+/// the symmetric subspace (`P = G^2`), themselves otherwise.
+fn period_multipliers(half: bool, own: Vec<c64>) -> Vec<c64> {
+    if half { squares(&own) } else { own }
 }
 
 /// The Floquet analysis recorded for `y` during the run (or a fresh one).

@@ -112,6 +112,22 @@ pub fn floquet(
     })
 }
 
+/// The squares of `multipliers`, in the order of [`floquet()`] (decreasing modulus, then
+/// decreasing imaginary part): the multipliers of `P^2` from those of `P`, or of `P = G^2`
+/// from the eigenvalues of `DG`.
+pub(crate) fn squares(multipliers: &[c64]) -> Vec<c64> {
+    // (+ 0.0 makes the imaginary part of a squared real multiplier +0, not -0.)
+    let mut squared: Vec<c64> = multipliers
+        .iter()
+        .map(|m| {
+            let square = m * m;
+            c64::new(square.re, square.im + 0.0)
+        })
+        .collect();
+    squared.sort_by(multiplier_order);
+    squared
+}
+
 /// The Liouville defect that accuracy limits apply to: the relative defect times
 /// `min(1, exp(int tr J))`, i.e. the smaller of the relative and the absolute one (see the
 /// module doc). An unknown (NaN) trace integral leaves the relative defect.

@@ -208,7 +208,7 @@ pub fn locate_neimark_sacker<M: Model + ?Sized>(
 
 /// The position of `y` along the step from `a` to `b`, or an error when an extended system
 /// converged to a point that belongs to another step.
-fn within_step(y: &[f64], a: &[f64], b: &[f64]) -> Result<f64, OrbitError> {
+pub(super) fn within_step(y: &[f64], a: &[f64], b: &[f64]) -> Result<f64, OrbitError> {
     let (frac, dist) = fraction(y, a, b);
     if !(-0.5..=1.5).contains(&frac) || dist > 1.0 {
         return Err(OrbitError::invalid(format!(

@@ -113,6 +113,7 @@ mod stroboscopic;
 mod summary;
 pub(crate) mod switching;
 mod symmetric;
+mod symmetric_branch;
 
 pub use average::settled_mean;
 pub use bifurcation::{OrbitSpecialKind, test_values};

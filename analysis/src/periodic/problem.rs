@@ -16,6 +16,7 @@ use super::error::OrbitError;
 use super::floquet::{Floquet, floquet};
 use super::options::OrbitOptions;
 use super::stroboscopic::{MapEval, Stroboscopic};
+use super::symmetric::{half_map, half_period_symmetry};
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
 use crate::integrate::Tolerances;
 use sleigh_generated::Model;
@@ -45,6 +46,9 @@ pub struct OrbitProblem<'a, M: Model + ?Sized> {
     /// Whether the engine sees the multiplier test functions (off when the caller detects and
     /// locates them itself, as [`super::branch`] does).
     engine_tests: bool,
+    /// Whether the problem is `G(x) - x` on the symmetric subspace instead of `P(x) - x`
+    /// ([`OrbitProblem::on_symmetric_subspace`]).
+    half: bool,
     /// Map evaluations done (variational runs).
     pub evaluations: usize,
 }
@@ -72,8 +76,36 @@ impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
             records: Vec::new(),
             window: (f64::NEG_INFINITY, f64::INFINITY),
             engine_tests: true,
+            half: false,
             evaluations: 0,
         })
+    }
+
+    /// The problem restricted to the symmetric subspace: `H(x, p) = G(x; p) - x`, `G` the
+    /// half-period map composed with the model's reflection ([`super::symmetric`]), whose
+    /// roots are the symmetric orbits, at half the integration of `P(x) - x` per evaluation.
+    /// Its Jacobian is `[DG - I | dG/dp]`, and its Floquet analysis ([`Self::floquet_at`]) is
+    /// that of `DG`: the eigenvalues `lambda` whose squares are the multipliers of `P = G^2`,
+    /// with `lambda = -1` the symmetry-breaking pitchfork. Needs a half-period symmetry and
+    /// the period of one forcing period.
+    pub fn on_symmetric_subspace(mut self) -> Result<Self, OrbitError> {
+        half_period_symmetry(&*self.model)?;
+        if self.strobe.periods() != 1 {
+            return Err(OrbitError::invalid(format!(
+                "the symmetric subspace is that of orbits of one forcing period, not {}: the half-period map \
+                 of a {}-periodic orbit is not its symmetry",
+                self.strobe.periods(),
+                self.strobe.periods()
+            )));
+        }
+        self.half = true;
+        self.cache = None;
+        Ok(self)
+    }
+
+    /// Whether the problem is `G(x) - x` ([`Self::on_symmetric_subspace`]).
+    pub fn is_half(&self) -> bool {
+        self.half
     }
 
     /// Refuse parameter values outside `[lo, hi]`.
@@ -159,9 +191,22 @@ impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
             if self.model.params()[self.param] != p {
                 self.model.set_param(self.param, p);
             }
-            let eval = self
-                .strobe
-                .map_with_variations(&*self.model, &y[..n], Some(self.param))?;
+            let eval = if self.half {
+                let g = half_map(&mut self.strobe, &*self.model, &y[..n], Some(self.param))?;
+                MapEval {
+                    x0: y[..n].to_vec(),
+                    x1: g.image,
+                    monodromy: g.jacobian,
+                    dp: g.dp,
+                    trace_integral: g.trace_integral,
+                    liouville_defect: g.liouville_defect,
+                    steps: g.steps,
+                    refinements: 0,
+                }
+            } else {
+                self.strobe
+                    .map_with_variations(&*self.model, &y[..n], Some(self.param))?
+            };
             self.evaluations += 1;
             self.cache = Some(Cached {
                 y: y.to_vec(),

@@ -18,11 +18,11 @@
 use super::bifurcation::{OrbitSpecialKind, closest_multiplier};
 use super::branch::{OrbitBranch, OrbitContinuationOptions, OrbitSpecialPoint, continue_orbit_from};
 use super::error::OrbitError;
+use super::floquet::squares;
 use super::options::OrbitOptions;
 use super::problem::OrbitProblem;
 use super::stroboscopic::Stroboscopic;
 use crate::continuation::corrector::correct;
-use crate::linalg::c64;
 use crate::linalg::dense;
 use crate::linalg::eigen;
 use crate::newton::NewtonOptions;
@@ -216,15 +216,7 @@ fn is_the_flip(bp: &OrbitSpecialPoint, pd: &OrbitSpecialPoint) -> bool {
 /// The branch point at the flip, as the flip located on the primary branch: its state and
 /// parameter, and the multipliers of `P^2` there (the squares of those of `P`).
 fn birth_point(bp: &OrbitSpecialPoint, pd: &OrbitSpecialPoint) -> OrbitSpecialPoint {
-    // (+ 0.0 makes the imaginary part of a squared real multiplier +0, not -0.)
-    let multipliers: Vec<c64> = pd
-        .multipliers
-        .iter()
-        .map(|m| {
-            let square = m * m;
-            c64::new(square.re, square.im + 0.0)
-        })
-        .collect();
+    let multipliers = squares(&pd.multipliers);
     OrbitSpecialPoint {
         kind: OrbitSpecialKind::BP,
         param: pd.param,

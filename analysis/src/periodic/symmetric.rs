@@ -45,6 +45,12 @@ pub struct HalfMapEval {
     pub jacobian: Vec<f64>,
     /// `dG/dp` for the requested parameter.
     pub dp: Option<Vec<f64>>,
+    /// `int tr J dt` over the half period.
+    pub trace_integral: f64,
+    /// `|det Phi exp(-int tr J) - 1|` of the half-period flow `Phi` (`DG = R Phi`).
+    pub liouville_defect: f64,
+    /// Accepted integration steps.
+    pub steps: usize,
 }
 
 /// The declared symmetry of `model` with a half-period shift, or why there is none to use.
@@ -95,6 +101,9 @@ pub fn half_map<M: Model + ?Sized>(
         image: symmetry.apply(&flow.x),
         jacobian: dense::matmul(r, &flow.phi, n),
         dp: dp.map(|d| symmetry.apply(&d)),
+        trace_integral: flow.trace_integral,
+        liouville_defect: flow.liouville_defect().abs(),
+        steps: flow.stats.accepted_steps,
     })
 }
 
