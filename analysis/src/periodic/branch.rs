@@ -428,7 +428,7 @@ fn follow<M: Model + ?Sized>(
     }
     // Off the symmetric subspace, a model with a half-period symmetry: each point's symmetry
     // and the pitchfork test `det(DG + I)` where it is symmetric.
-    let symmetry = if !half && half_period_symmetry(&*problem.model()).is_ok() && options.orbit.periods == 1 {
+    let symmetry = if !half && half_period_symmetry(problem.model()).is_ok() && options.orbit.periods == 1 {
         let ys: Vec<Vec<f64>> = branch.points.iter().map(|bp| bp.y.clone()).collect();
         let sym = classify(problem.model_mut(), k, &ys, &options.orbit, options.point_tolerances())?;
         for (p, s) in points.iter_mut().zip(&sym) {
