@@ -218,7 +218,7 @@ pub struct OrbitSpecialPoint {
     /// How it was located, or why the branch ended there (EP).
     pub note: Option<String>,
     /// A BP that is the symmetry-breaking pitchfork of a symmetric family, detected by its
-    /// own test function `det(DG + I)` ([`super::symmetric_branch`]).
+    /// own test function `det(DG + I)` (the module `periodic::symmetric_branch`).
     pub symmetry_breaking: bool,
 }
 
@@ -243,7 +243,7 @@ pub struct OrbitBranch {
     pub map_evaluations: usize,
     /// The parameter values where the branch left the symmetric family without a located
     /// pitchfork: at each, the first asymmetric point after a symmetric one, walking away
-    /// from the start ([`super::symmetric_branch`]). Empty for a model without a half-period
+    /// from the start (the module `periodic::symmetric_branch`). Empty for a model without a half-period
     /// symmetry.
     pub left_symmetric_family: Vec<f64>,
     /// The branch was continued on the symmetric subspace (`G(x) = x`).

@@ -82,7 +82,7 @@ impl<'a, M: Model + ?Sized> OrbitProblem<'a, M> {
     }
 
     /// The problem restricted to the symmetric subspace: `H(x, p) = G(x; p) - x`, `G` the
-    /// half-period map composed with the model's reflection ([`super::symmetric`]), whose
+    /// half-period map composed with the model's reflection ([`half_map`](crate::periodic::half_map)), whose
     /// roots are the symmetric orbits, at half the integration of `P(x) - x` per evaluation.
     /// Its Jacobian is `[DG - I | dG/dp]`, and its Floquet analysis ([`Self::floquet_at`]) is
     /// that of `DG`: the eigenvalues `lambda` whose squares are the multipliers of `P = G^2`,
