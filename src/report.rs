@@ -167,6 +167,8 @@ pub struct PointReport {
     pub stable: bool,
     /// The gait observables, once [`ContinueOrbitReport::observe`] has computed them.
     pub observables: Option<GaitObservables>,
+    /// Whether the orbit is symmetric (`None`: the model declares no half-period symmetry).
+    pub symmetric: Option<bool>,
 }
 
 /// A special point of `continue-orbit` (`type`: LP, PD, NS, BP, EP or UZ).
@@ -186,6 +188,8 @@ pub struct SpecialReport {
     pub located: bool,
     /// A user zero (`type` UZ): the observable's name and the value it takes there.
     pub zero: Option<(String, f64)>,
+    /// A BP that is the symmetry-breaking pitchfork of a symmetric family.
+    pub symmetry_breaking: bool,
 }
 
 impl SpecialReport {
@@ -198,6 +202,7 @@ impl SpecialReport {
             note: s.note.clone(),
             located: s.located,
             zero: None,
+            symmetry_breaking: s.symmetry_breaking,
         }
     }
 }
@@ -209,6 +214,11 @@ pub struct ContinueOrbitReport {
     pub points: Vec<PointReport>,
     /// The special points, by arclength, end points included.
     pub special_points: Vec<SpecialReport>,
+    /// Where the branch left the symmetric family with no pitchfork located (the parameter at
+    /// the first asymmetric point of each departure).
+    pub left_symmetric_family: Vec<f64>,
+    /// The branch was continued on the symmetric subspace.
+    pub symmetric_subspace: bool,
 }
 
 impl ContinueOrbitReport {
@@ -224,9 +234,12 @@ impl ContinueOrbitReport {
                     multipliers: pairs(&p.multipliers),
                     stable: p.stable,
                     observables: None,
+                    symmetric: p.symmetric,
                 })
                 .collect(),
             special_points: branch.special_points.iter().map(SpecialReport::new).collect(),
+            left_symmetric_family: branch.left_symmetric_family.clone(),
+            symmetric_subspace: branch.symmetric_subspace,
         }
     }
 

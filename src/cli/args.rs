@@ -485,6 +485,18 @@ pub struct ContinueOrbitArgs {
     pub zero: Vec<String>,
     #[command(flatten)]
     pub friction: FrictionArgs,
+    /// Continue on the symmetric subspace of a model with a half-period symmetry: solve
+    /// G(x) = x (G the half-period map composed with the reflection) instead of P(x) = x.
+    #[arg(long)]
+    pub symmetric: bool,
+    /// Switch at the K-th symmetry-breaking BP of the branch (1: the first) onto the
+    /// asymmetric pair, and continue that branch instead.
+    #[arg(long = "switch-at", value_parser = at_least_one, allow_negative_numbers = true)]
+    pub switch_at: Option<usize>,
+    /// The offset along the antisymmetric direction (a unit vector) where --switch-at meets
+    /// the asymmetric branch.
+    #[arg(long = "switch-offset", default_value_t = 0.05, allow_negative_numbers = true)]
+    pub switch_offset: f64,
 }
 
 #[derive(Args, Debug)]

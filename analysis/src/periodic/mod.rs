@@ -117,6 +117,7 @@ mod stroboscopic;
 mod summary;
 pub(crate) mod switching;
 mod symmetric;
+mod symmetric_branch;
 mod zero_curve;
 mod zeros;
 

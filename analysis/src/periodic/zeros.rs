@@ -329,6 +329,7 @@ fn scan<M: Model + ?Sized>(
                 test_value: located.test_value,
                 located: located.converged,
                 polish_shift: None,
+                symmetry_breaking: false,
                 note: Some(format!("{} = {}: {}", zero.name, zero.value, located.note)),
             });
         }

@@ -69,7 +69,9 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
             image: e.x1,
             jacobian: e.monodromy,
             dp: e.dp,
+            trace_integral: e.trace_integral,
             liouville_defect: e.liouville_defect,
+            steps: e.steps,
         })
     }
 
