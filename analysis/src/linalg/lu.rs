@@ -13,6 +13,13 @@
 //!
 //! The determinant is `det A = sign(P) prod U_ii`; its sign and `log |det A|` are kept apart so
 //! that neither overflows for large `n` (the sign is what branch-point detection needs).
+//!
+//! Up to order [`SMALL`] the factors are computed here, on the stack, by the unblocked
+//! right-looking elimination of LAPACK's `dgetf2` (Golub and Van Loan, Matrix Computations, 4th
+//! ed., Algorithm 3.4.1: at step `k` the row with the largest `|a_ik|`, `i >= k`, the first on
+//! ties, is swapped into place): the same pivoting as faer's, whose blocked routine is used above
+//! that order. At the sizes of Newton and bordered systems (4 to 8 unknowns) faer's dispatch and
+//! workspace cost far more than the `n^3 / 3` multiply-adds.
 
 use super::error::{LinalgError, check_finite, check_len};
 use faer::linalg::solvers::{PartialPivLu, SolveCore};
@@ -20,6 +27,9 @@ use faer::{Conj, MatMut, MatRef};
 
 /// Below this estimated reciprocal condition number a matrix is treated as singular.
 pub const SINGULAR_RCOND: f64 = f64::EPSILON;
+
+/// The largest order factored on the stack (see the module doc).
+pub const SMALL: usize = 8;
 
 /// What the factorization says about the matrix.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,9 +48,19 @@ pub struct LuReport {
 #[derive(Clone, Debug)]
 pub struct Lu {
     n: usize,
-    // `None` only for `n = 0`, where faer is not called.
-    lu: Option<PartialPivLu<f64>>,
+    factors: Factors,
     report: LuReport,
+}
+
+#[derive(Clone, Debug)]
+enum Factors {
+    /// `n <= SMALL` (`n = 0` included): the unit lower `L` below the diagonal and `U` on and
+    /// above it, row-major with stride `n`; step `k` swapped rows `k` and `piv[k]`.
+    Small {
+        lu: [f64; SMALL * SMALL],
+        piv: [u8; SMALL],
+    },
+    Faer(PartialPivLu<f64>),
 }
 
 impl Lu {
@@ -51,22 +71,20 @@ impl Lu {
     pub fn factor(a: &[f64], n: usize) -> Result<Lu, LinalgError> {
         check_len("matrix", a, n * n)?;
         check_finite("matrix", a)?;
-        if n == 0 {
-            let report = LuReport {
-                rcond: 1.0,
-                singular: false,
-                det_sign: 1.0,
-                log_abs_det: 0.0,
-            };
-            return Ok(Lu { n, lu: None, report });
-        }
-        let lu = MatRef::from_row_major_slice(a, n, n).partial_piv_lu();
-        let u = lu.U();
-        let mut det_sign = permutation_sign(lu.P().arrays().0);
+        let (factors, mut det_sign) = if n <= SMALL {
+            factor_small(a, n)
+        } else {
+            let lu = MatRef::from_row_major_slice(a, n, n).partial_piv_lu();
+            let sign = permutation_sign(lu.P().arrays().0);
+            (Factors::Faer(lu), sign)
+        };
         let mut log_abs_det = 0.0;
         let mut zero_pivot = false;
         for i in 0..n {
-            let d = u[(i, i)];
+            let d = match &factors {
+                Factors::Small { lu, .. } => lu[i * n + i],
+                Factors::Faer(lu) => lu.U()[(i, i)],
+            };
             if d == 0.0 {
                 zero_pivot = true;
             }
@@ -75,7 +93,7 @@ impl Lu {
         }
         let mut lu = Lu {
             n,
-            lu: Some(lu),
+            factors,
             report: LuReport {
                 rcond: 0.0,
                 singular: true,
@@ -83,7 +101,10 @@ impl Lu {
                 log_abs_det,
             },
         };
-        if zero_pivot {
+        if n == 0 {
+            lu.report.rcond = 1.0;
+            lu.report.singular = false;
+        } else if zero_pivot {
             lu.report.det_sign = 0.0;
             lu.report.log_abs_det = f64::NEG_INFINITY;
         } else {
@@ -158,12 +179,15 @@ impl Lu {
     /// The triangular solves without checks (used by the condition estimate, where the matrix
     /// is known to have non-zero pivots).
     fn raw_solve(&self, b: &mut [f64], transpose: bool) {
-        if let Some(lu) = &self.lu {
-            let rhs = MatMut::from_column_major_slice_mut(b, self.n, 1);
-            if transpose {
-                lu.solve_transpose_in_place_with_conj(Conj::No, rhs);
-            } else {
-                lu.solve_in_place_with_conj(Conj::No, rhs);
+        match &self.factors {
+            Factors::Small { lu, piv } => solve_small(lu, piv, self.n, b, transpose),
+            Factors::Faer(lu) => {
+                let rhs = MatMut::from_column_major_slice_mut(b, self.n, 1);
+                if transpose {
+                    lu.solve_transpose_in_place_with_conj(Conj::No, rhs);
+                } else {
+                    lu.solve_in_place_with_conj(Conj::No, rhs);
+                }
             }
         }
     }
@@ -171,7 +195,7 @@ impl Lu {
     /// Hager-Higham estimate of `||A^-1||_1` (see the module doc).
     fn inverse_norm1_estimate(&self) -> f64 {
         let n = self.n;
-        let mut x = vec![1.0 / n as f64; n];
+        let mut x = Scratch::filled(n, 1.0 / n as f64);
         let mut estimate = 0.0;
         let mut last_j = usize::MAX;
         for round in 0..5 {
@@ -184,7 +208,12 @@ impl Lu {
                 break;
             }
             estimate = y_norm;
-            let mut z: Vec<f64> = x.iter().map(|v| if *v >= 0.0 { 1.0 } else { -1.0 }).collect();
+            let mut z = Scratch::filled(n, 1.0);
+            for (zi, xi) in z.iter_mut().zip(x.iter()) {
+                if *xi < 0.0 {
+                    *zi = -1.0;
+                }
+            }
             self.raw_solve(&mut z, true);
             // `z^T x` for the current vertex or centre: the ascent stops when no vertex beats it.
             let (j, zj) = z.iter().enumerate().fold(
@@ -207,12 +236,11 @@ impl Lu {
             x[j] = 1.0;
         }
         // Higham's alternating test vector.
-        let mut alt: Vec<f64> = (0..n)
-            .map(|i| {
-                let s = if i % 2 == 0 { 1.0 } else { -1.0 };
-                s * (1.0 + if n > 1 { i as f64 / (n - 1) as f64 } else { 0.0 })
-            })
-            .collect();
+        let mut alt = Scratch::filled(n, 0.0);
+        for (i, v) in alt.iter_mut().enumerate() {
+            let s = if i % 2 == 0 { 1.0 } else { -1.0 };
+            *v = s * (1.0 + if n > 1 { i as f64 / (n - 1) as f64 } else { 0.0 });
+        }
         self.raw_solve(&mut alt, false);
         let alt_norm: f64 = alt.iter().map(|v| v.abs()).sum::<f64>() * 2.0 / (3.0 * n as f64);
         if alt_norm.is_nan() {
@@ -228,6 +256,113 @@ pub fn solve(a: &[f64], n: usize, b: &mut [f64]) -> Result<LuReport, LinalgError
     let lu = Lu::factor(a, n)?;
     lu.solve(b)?;
     Ok(lu.report())
+}
+
+/// `P A = L U` of a row-major `n x n` matrix, `n <= SMALL` (see the module doc), with the sign
+/// of `P`. A zero pivot (only for an exactly singular column) skips its elimination step, as
+/// `dgetf2` does; the caller reports it.
+fn factor_small(a: &[f64], n: usize) -> (Factors, f64) {
+    let mut lu = [0.0; SMALL * SMALL];
+    lu[..n * n].copy_from_slice(a);
+    let mut piv = [0u8; SMALL];
+    let mut sign = 1.0;
+    for k in 0..n {
+        let mut p = k;
+        let mut best = lu[k * n + k].abs();
+        for i in k + 1..n {
+            let v = lu[i * n + k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        // `p < n <= SMALL = 8` fits a byte.
+        piv[k] = p as u8;
+        if p != k {
+            for j in 0..n {
+                lu.swap(k * n + j, p * n + j);
+            }
+            sign = -sign;
+        }
+        let d = lu[k * n + k];
+        if d == 0.0 {
+            continue;
+        }
+        for i in k + 1..n {
+            let l = lu[i * n + k] / d;
+            lu[i * n + k] = l;
+            for j in k + 1..n {
+                lu[i * n + j] -= l * lu[k * n + j];
+            }
+        }
+    }
+    (Factors::Small { lu, piv }, sign)
+}
+
+/// Solve with the factors of [`factor_small`]: `A x = b` is `L U x = P b`; `A^T x = b` is
+/// `U^T L^T (P x) = b` (`A^T = U^T L^T P`), the interchanges undone in reverse order.
+fn solve_small(lu: &[f64], piv: &[u8], n: usize, b: &mut [f64], transpose: bool) {
+    if !transpose {
+        for k in 0..n {
+            b.swap(k, piv[k] as usize);
+        }
+        for i in 0..n {
+            let s = (0..i).fold(b[i], |s, j| s - lu[i * n + j] * b[j]);
+            b[i] = s;
+        }
+        for i in (0..n).rev() {
+            let s = (i + 1..n).fold(b[i], |s, j| s - lu[i * n + j] * b[j]);
+            b[i] = s / lu[i * n + i];
+        }
+    } else {
+        for i in 0..n {
+            let s = (0..i).fold(b[i], |s, j| s - lu[j * n + i] * b[j]);
+            b[i] = s / lu[i * n + i];
+        }
+        for i in (0..n).rev() {
+            let s = (i + 1..n).fold(b[i], |s, j| s - lu[j * n + i] * b[j]);
+            b[i] = s;
+        }
+        for k in (0..n).rev() {
+            b.swap(k, piv[k] as usize);
+        }
+    }
+}
+
+/// A work vector of the condition estimate: on the stack up to [`SMALL`], so that a small
+/// factorization allocates nothing.
+enum Scratch {
+    Stack([f64; SMALL], usize),
+    Heap(Vec<f64>),
+}
+
+impl Scratch {
+    fn filled(n: usize, value: f64) -> Scratch {
+        if n <= SMALL {
+            Scratch::Stack([value; SMALL], n)
+        } else {
+            Scratch::Heap(vec![value; n])
+        }
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        match self {
+            Scratch::Stack(a, n) => &a[..*n],
+            Scratch::Heap(v) => v,
+        }
+    }
+}
+
+impl std::ops::DerefMut for Scratch {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        match self {
+            Scratch::Stack(a, n) => &mut a[..*n],
+            Scratch::Heap(v) => v,
+        }
+    }
 }
 
 /// The 1-norm (maximum absolute column sum) of a row-major `n x n` matrix.
@@ -297,5 +432,98 @@ mod tests {
         assert!(matches!(lu.solve(&mut b), Err(LinalgError::Singular { .. })));
         assert!(Lu::factor(&[f64::NAN], 1).is_err());
         assert!(Lu::factor(&[1.0, 2.0], 2).is_err());
+    }
+
+    /// A Vandermonde matrix `a_ij = x_i^j` with nodes out of order (so that the elimination
+    /// pivots), whose determinant is `prod_{i < j} (x_j - x_i)`.
+    fn vandermonde(nodes: &[f64]) -> Vec<f64> {
+        let n = nodes.len();
+        (0..n * n).map(|k| nodes[k / n].powi((k % n) as i32)).collect()
+    }
+
+    fn residual(a: &[f64], n: usize, x: &[f64], b: &[f64], transpose: bool) -> f64 {
+        (0..n)
+            .map(|i| {
+                let ax: f64 = (0..n)
+                    .map(|j| if transpose { a[j * n + i] } else { a[i * n + j] } * x[j])
+                    .sum();
+                (ax - b[i]).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Both paths (the stack one up to `SMALL`, faer's above) against the oracles: the residual
+    /// of `A x = b` and `A^T x = b`, the Vandermonde determinant, and the condition estimate
+    /// against the exact `1 / (||A||_1 ||A^-1||_1)` from the inverse (it is a lower bound of
+    /// `||A^-1||_1`, so `rcond >=` the exact value, and within a factor 3 here).
+    #[test]
+    fn small_and_large_paths_meet_the_oracles() {
+        for nodes in [
+            vec![0.3, -1.1, 0.9, -0.2, 1.4],
+            vec![0.5, -0.7, 1.2, -1.3, 0.1, 0.8, -0.4, 1.0],
+            vec![0.5, -0.7, 1.2, -1.3, 0.1, 0.8, -0.4, 1.0, -0.9],
+            vec![0.2, -0.6, 1.1, -1.2, 0.0, 0.7, -0.3, 0.9, -1.0, 1.3],
+        ] {
+            let n = nodes.len();
+            let a = vandermonde(&nodes);
+            let lu = Lu::factor(&a, n).unwrap_or_else(|e| panic!("{e}"));
+            let mut det = 1.0;
+            for i in 0..n {
+                for j in i + 1..n {
+                    det *= nodes[j] - nodes[i];
+                }
+            }
+            assert_eq!(lu.det_sign(), det.signum(), "n = {n}");
+            assert!((lu.log_abs_det() - det.abs().ln()).abs() < 1e-12, "n = {n}");
+            let b: Vec<f64> = (0..n).map(|i| 1.0 + i as f64 * 0.25).collect();
+            for transpose in [false, true] {
+                let mut x = b.clone();
+                if transpose {
+                    lu.solve_transpose(&mut x)
+                } else {
+                    lu.solve(&mut x)
+                }
+                .unwrap_or_else(|e| panic!("{e}"));
+                let scale = x.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                assert!(residual(&a, n, &x, &b, transpose) < 1e-13 * scale, "n = {n}");
+            }
+            let mut inverse_norm = 0.0_f64;
+            for j in 0..n {
+                let mut e = vec![0.0; n];
+                e[j] = 1.0;
+                lu.solve(&mut e).unwrap_or_else(|e| panic!("{e}"));
+                inverse_norm = inverse_norm.max(e.iter().map(|v| v.abs()).sum());
+            }
+            let exact = 1.0 / (norm1(&a, n) * inverse_norm);
+            assert!(lu.rcond() >= exact * (1.0 - 1e-10), "n = {n}");
+            assert!(lu.rcond() <= 3.0 * exact, "n = {n}");
+        }
+    }
+
+    /// The determinant sign of permutation matrices, row interchanges only: a 5-cycle is even,
+    /// a 4-cycle odd; and a zero column is an exactly zero pivot on both paths.
+    #[test]
+    fn permutations_and_zero_pivots() {
+        for (forward, sign) in [(vec![1, 2, 3, 4, 0], 1.0), (vec![1, 2, 3, 0, 4], -1.0)] {
+            let n = forward.len();
+            let mut a = vec![0.0; n * n];
+            for (i, &j) in forward.iter().enumerate() {
+                a[i * n + j] = 1.0;
+            }
+            let lu = Lu::factor(&a, n).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(lu.det_sign(), sign);
+            assert_eq!(lu.log_abs_det(), 0.0);
+            assert_eq!(lu.rcond(), 1.0);
+        }
+        for n in [6, 12] {
+            let a: Vec<f64> = (0..n * n)
+                .map(|k| if k % n == 2 { 0.0 } else { ((k * 7 % 11) as f64).sin() })
+                .collect();
+            let lu = Lu::factor(&a, n).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!((lu.det_sign(), lu.rcond()), (0.0, 0.0), "n = {n}");
+            assert!(lu.is_singular() && lu.log_abs_det() == f64::NEG_INFINITY);
+        }
+        let empty = Lu::factor(&[], 0).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!empty.is_singular() && empty.det_sign() == 1.0);
     }
 }
