@@ -6,6 +6,7 @@
 //!             [ E(xi) - E0              ]           [ grad E^T        0      ]
 //! ```
 
+use crate::linalg::dense::Work;
 use sleigh_generated::Model;
 
 /// Evaluate `F` (length `n + 1`) and, when asked, `dF` (row-major `(n + 1) x (n + 1)`).
@@ -23,15 +24,16 @@ pub fn level_system<M: Model + ?Sized>(
     }
     let xi = &z[..n];
     let mu = z[n];
-    let mut grad = vec![0.0; n];
+    // On the stack up to 8 x 8: this runs in every Newton step of thousands of starts.
+    let mut grad = Work::<8>::filled(n, 0.0);
     model.energy_gradient(xi, &mut grad);
     let e = model.energy(xi);
     match jac {
         None => model.rhs(0.0, xi, &mut f[..n]),
         Some(jac) => {
-            let mut j = vec![0.0; n * n];
+            let mut j = Work::<64>::filled(n * n, 0.0);
             model.rhs_and_jacobian(0.0, xi, &mut f[..n], &mut j);
-            let mut hess = vec![0.0; n * n];
+            let mut hess = Work::<64>::filled(n * n, 0.0);
             if mu != 0.0 {
                 model.energy_hessian(xi, &mut hess);
             }

@@ -55,3 +55,40 @@ mod tests {
         assert_eq!(norm(&[3.0, 4.0]), 5.0);
     }
 }
+
+/// A work vector of `len` reals, on the stack when `len <= N`: the small systems of Newton
+/// iterations and condition estimates then allocate nothing.
+pub(crate) enum Work<const N: usize> {
+    Stack([f64; N], usize),
+    Heap(Vec<f64>),
+}
+
+impl<const N: usize> Work<N> {
+    /// `len` copies of `value`.
+    pub(crate) fn filled(len: usize, value: f64) -> Self {
+        if len <= N {
+            Work::Stack([value; N], len)
+        } else {
+            Work::Heap(vec![value; len])
+        }
+    }
+}
+
+impl<const N: usize> std::ops::Deref for Work<N> {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        match self {
+            Work::Stack(a, len) => &a[..*len],
+            Work::Heap(v) => v,
+        }
+    }
+}
+
+impl<const N: usize> std::ops::DerefMut for Work<N> {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        match self {
+            Work::Stack(a, len) => &mut a[..*len],
+            Work::Heap(v) => v,
+        }
+    }
+}

@@ -21,6 +21,7 @@
 //! that order. At the sizes of Newton and bordered systems (4 to 8 unknowns) faer's dispatch and
 //! workspace cost far more than the `n^3 / 3` multiply-adds.
 
+use super::dense::Work;
 use super::error::{LinalgError, check_finite, check_len};
 use faer::linalg::solvers::{PartialPivLu, SolveCore};
 use faer::{Conj, MatMut, MatRef};
@@ -195,7 +196,7 @@ impl Lu {
     /// Hager-Higham estimate of `||A^-1||_1` (see the module doc).
     fn inverse_norm1_estimate(&self) -> f64 {
         let n = self.n;
-        let mut x = Scratch::filled(n, 1.0 / n as f64);
+        let mut x = Work::<SMALL>::filled(n, 1.0 / n as f64);
         let mut estimate = 0.0;
         let mut last_j = usize::MAX;
         for round in 0..5 {
@@ -208,7 +209,7 @@ impl Lu {
                 break;
             }
             estimate = y_norm;
-            let mut z = Scratch::filled(n, 1.0);
+            let mut z = Work::<SMALL>::filled(n, 1.0);
             for (zi, xi) in z.iter_mut().zip(x.iter()) {
                 if *xi < 0.0 {
                     *zi = -1.0;
@@ -236,7 +237,7 @@ impl Lu {
             x[j] = 1.0;
         }
         // Higham's alternating test vector.
-        let mut alt = Scratch::filled(n, 0.0);
+        let mut alt = Work::<SMALL>::filled(n, 0.0);
         for (i, v) in alt.iter_mut().enumerate() {
             let s = if i % 2 == 0 { 1.0 } else { -1.0 };
             *v = s * (1.0 + if n > 1 { i as f64 / (n - 1) as f64 } else { 0.0 });
@@ -302,65 +303,35 @@ fn factor_small(a: &[f64], n: usize) -> (Factors, f64) {
 /// Solve with the factors of [`factor_small`]: `A x = b` is `L U x = P b`; `A^T x = b` is
 /// `U^T L^T (P x) = b` (`A^T = U^T L^T P`), the interchanges undone in reverse order.
 fn solve_small(lu: &[f64], piv: &[u8], n: usize, b: &mut [f64], transpose: bool) {
+    // Rows of `L` and `U` are contiguous (`A x = b`), their columns strided by `n` (`A^T x = b`).
+    let row = |i: usize, cols: std::ops::Range<usize>| &lu[i * n + cols.start..i * n + cols.end];
+    let column = |i: usize, rows: std::ops::Range<usize>| lu[i..].iter().step_by(n).skip(rows.start).take(rows.len());
     if !transpose {
         for k in 0..n {
             b.swap(k, piv[k] as usize);
         }
         for i in 0..n {
-            let s = (0..i).fold(b[i], |s, j| s - lu[i * n + j] * b[j]);
+            let s = row(i, 0..i).iter().zip(&b[..i]).fold(b[i], |s, (l, x)| s - l * x);
             b[i] = s;
         }
         for i in (0..n).rev() {
-            let s = (i + 1..n).fold(b[i], |s, j| s - lu[i * n + j] * b[j]);
+            let s = row(i, i + 1..n)
+                .iter()
+                .zip(&b[i + 1..])
+                .fold(b[i], |s, (u, x)| s - u * x);
             b[i] = s / lu[i * n + i];
         }
     } else {
         for i in 0..n {
-            let s = (0..i).fold(b[i], |s, j| s - lu[j * n + i] * b[j]);
+            let s = column(i, 0..i).zip(&b[..i]).fold(b[i], |s, (u, x)| s - u * x);
             b[i] = s / lu[i * n + i];
         }
         for i in (0..n).rev() {
-            let s = (i + 1..n).fold(b[i], |s, j| s - lu[j * n + i] * b[j]);
+            let s = column(i, i + 1..n).zip(&b[i + 1..]).fold(b[i], |s, (l, x)| s - l * x);
             b[i] = s;
         }
         for k in (0..n).rev() {
             b.swap(k, piv[k] as usize);
-        }
-    }
-}
-
-/// A work vector of the condition estimate: on the stack up to [`SMALL`], so that a small
-/// factorization allocates nothing.
-enum Scratch {
-    Stack([f64; SMALL], usize),
-    Heap(Vec<f64>),
-}
-
-impl Scratch {
-    fn filled(n: usize, value: f64) -> Scratch {
-        if n <= SMALL {
-            Scratch::Stack([value; SMALL], n)
-        } else {
-            Scratch::Heap(vec![value; n])
-        }
-    }
-}
-
-impl std::ops::Deref for Scratch {
-    type Target = [f64];
-    fn deref(&self) -> &[f64] {
-        match self {
-            Scratch::Stack(a, n) => &a[..*n],
-            Scratch::Heap(v) => v,
-        }
-    }
-}
-
-impl std::ops::DerefMut for Scratch {
-    fn deref_mut(&mut self) -> &mut [f64] {
-        match self {
-            Scratch::Stack(a, n) => &mut a[..*n],
-            Scratch::Heap(v) => v,
         }
     }
 }

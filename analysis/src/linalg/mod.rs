@@ -6,7 +6,8 @@
 //!   of each for the crate.
 //! - [`lu`](Lu): `P A = L U` with partial pivoting, a Hager-Higham estimate of the reciprocal
 //!   condition number, and the determinant as sign and logarithm; singular systems are refused
-//!   with the estimate rather than solved into garbage.
+//!   with the estimate rather than solved into garbage. Up to 8 x 8 (Newton and bordered
+//!   systems) on the stack by our own elimination, faer's blocked routine above.
 //! - [`eigen`](fn@eigen): eigenvalues (and unit right eigenvectors) of a real matrix by the real Schur
 //!   form, sorted deterministically (decreasing real part, then decreasing imaginary part).
 //! - [`francis`]: eigenvalues alone of small matrices (up to 12 x 12) by Hessenberg reduction
