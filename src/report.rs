@@ -5,6 +5,7 @@
 //! keyword otherwise), its label the string to print. Serialization is the command line's; the
 //! Python front builds its results from the same reports, so both give the same numbers.
 
+use sleigh_analysis::integrate::Tolerances;
 use sleigh_analysis::linalg::pairs;
 use sleigh_analysis::lyapunov::Spectrum;
 use sleigh_analysis::periodic::{
@@ -228,16 +229,23 @@ impl ContinueOrbitReport {
     }
 
     /// The gait observables of every point of `branch` (the branch this report was built from,
-    /// computed with the settings `orbit`); half of them on `spare`, a copy of `model` with the
-    /// same parameters, in a second thread, when it is given (the same numbers either way).
+    /// computed with the settings `orbit`), integrated at `tol`, the tolerances of the branch
+    /// points ([`OrbitContinuationOptions::point_tolerances`](sleigh_analysis::periodic::OrbitContinuationOptions::point_tolerances)):
+    /// a point is only known to its corrector's residual (`1e-9` by default), so a tighter
+    /// integration of its period would not make its observables more accurate. Half of them
+    /// on `spare`, a copy of `model` with the same parameters, in a second thread, when it is
+    /// given (the same numbers either way).
     pub fn observe<M: Model + ?Sized>(
         &mut self,
         model: &mut M,
         spare: Option<&mut M>,
         branch: &OrbitBranch,
         orbit: &OrbitOptions,
+        tol: Tolerances,
     ) -> Result<(), OrbitError> {
-        let summaries = summarize_branch_with_spare(model, spare, branch, orbit, &SummaryOptions::default())?;
+        let mut options = SummaryOptions::default();
+        options.integration.tol = tol;
+        let summaries = summarize_branch_with_spare(model, spare, branch, orbit, &options)?;
         for (p, s) in self.points.iter_mut().zip(summaries) {
             p.observables = Some(s.observables);
         }

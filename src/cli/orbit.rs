@@ -292,8 +292,14 @@ pub fn run_continue(a: ContinueOrbitArgs) -> Outcome {
         }
         return Ok(());
     }
-    r.observe(&mut *model, spare.as_deref_mut(), &branch, &options.orbit)
-        .map_err(failure)?;
+    r.observe(
+        &mut *model,
+        spare.as_deref_mut(),
+        &branch,
+        &options.orbit,
+        options.point_tolerances(),
+    )
+    .map_err(failure)?;
     let mut v = continue_report(model.info(), &r, weight);
     v["param"] = json!(a.param);
     v["state_names"] = json!(model.info().state_names);
