@@ -303,31 +303,25 @@ fn factor_small(a: &[f64], n: usize) -> (Factors, f64) {
 /// Solve with the factors of [`factor_small`]: `A x = b` is `L U x = P b`; `A^T x = b` is
 /// `U^T L^T (P x) = b` (`A^T = U^T L^T P`), the interchanges undone in reverse order.
 fn solve_small(lu: &[f64], piv: &[u8], n: usize, b: &mut [f64], transpose: bool) {
-    // Rows of `L` and `U` are contiguous (`A x = b`), their columns strided by `n` (`A^T x = b`).
-    let row = |i: usize, cols: std::ops::Range<usize>| &lu[i * n + cols.start..i * n + cols.end];
-    let column = |i: usize, rows: std::ops::Range<usize>| lu[i..].iter().step_by(n).skip(rows.start).take(rows.len());
     if !transpose {
         for k in 0..n {
             b.swap(k, piv[k] as usize);
         }
         for i in 0..n {
-            let s = row(i, 0..i).iter().zip(&b[..i]).fold(b[i], |s, (l, x)| s - l * x);
+            let s = (0..i).fold(b[i], |s, j| s - lu[i * n + j] * b[j]);
             b[i] = s;
         }
         for i in (0..n).rev() {
-            let s = row(i, i + 1..n)
-                .iter()
-                .zip(&b[i + 1..])
-                .fold(b[i], |s, (u, x)| s - u * x);
+            let s = (i + 1..n).fold(b[i], |s, j| s - lu[i * n + j] * b[j]);
             b[i] = s / lu[i * n + i];
         }
     } else {
         for i in 0..n {
-            let s = column(i, 0..i).zip(&b[..i]).fold(b[i], |s, (u, x)| s - u * x);
+            let s = (0..i).fold(b[i], |s, j| s - lu[j * n + i] * b[j]);
             b[i] = s / lu[i * n + i];
         }
         for i in (0..n).rev() {
-            let s = column(i, i + 1..n).zip(&b[i + 1..]).fold(b[i], |s, (l, x)| s - l * x);
+            let s = (i + 1..n).fold(b[i], |s, j| s - lu[j * n + i] * b[j]);
             b[i] = s;
         }
         for k in (0..n).rev() {
