@@ -38,24 +38,6 @@ pub fn norm(a: &[f64]) -> f64 {
     a.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn products_transposes_and_norms_of_small_matrices() {
-        let (a, b) = ([1.0, 2.0, 3.0, 4.0], [0.0, 1.0, -1.0, 0.5]);
-        assert_eq!(matmul(&a, &b, 2), vec![-2.0, 2.0, -4.0, 5.0]);
-        // (a b)^T = b^T a^T.
-        assert_eq!(
-            transpose(&matmul(&a, &b, 2), 2),
-            matmul(&transpose(&b, 2), &transpose(&a, 2), 2)
-        );
-        assert_eq!(dot(&a, &b), 1.0);
-        assert_eq!(norm(&[3.0, 4.0]), 5.0);
-    }
-}
-
 /// A work vector of `len` reals, on the stack when `len <= N`: the small systems of Newton
 /// iterations and condition estimates then allocate nothing.
 pub(crate) enum Work<const N: usize> {
@@ -90,5 +72,23 @@ impl<const N: usize> std::ops::DerefMut for Work<N> {
             Work::Stack(a, len) => &mut a[..*len],
             Work::Heap(v) => v,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn products_transposes_and_norms_of_small_matrices() {
+        let (a, b) = ([1.0, 2.0, 3.0, 4.0], [0.0, 1.0, -1.0, 0.5]);
+        assert_eq!(matmul(&a, &b, 2), vec![-2.0, 2.0, -4.0, 5.0]);
+        // (a b)^T = b^T a^T.
+        assert_eq!(
+            transpose(&matmul(&a, &b, 2), 2),
+            matmul(&transpose(&b, 2), &transpose(&a, 2), 2)
+        );
+        assert_eq!(dot(&a, &b), 1.0);
+        assert_eq!(norm(&[3.0, 4.0]), 5.0);
     }
 }

@@ -53,6 +53,8 @@ pub struct Lu {
     report: LuReport,
 }
 
+// The small variant is inline on purpose: boxing it would bring back the allocation it avoids.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 enum Factors {
     /// `n <= SMALL` (`n = 0` included): the unit lower `L` below the diagonal and `U` on and
