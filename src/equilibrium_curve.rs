@@ -6,11 +6,20 @@
 //! *Numerical Methods for Bifurcations of Dynamical Equilibria*, SIAM 2000, Ch. 4, with the
 //! codimension-two points CP, BT, GH, ZH, HH located on the way). Each parameter must be the
 //! model's and its range must contain its current value, where the branch and the curve start.
+//!
+//! With an energy level ([`level_equilibrium_curve`]) the same for the equilibria of the
+//! conservative part on that level: the family through the guess in the first parameter at the
+//! fixed level, its first LP or H point of the restricted spectrum, and the curve in (the first
+//! parameter, the second), either of which may be the energy ([`continue_level_curve`]).
 
 use crate::continued::{self, Front};
+use sleigh_analysis::continuation::SpecialKind;
+use sleigh_analysis::equilibria::{
+    EquilibriumError, EquilibriumSpecialPoint, FamilyOptions, continue_equilibrium, polish_equilibrium,
+};
 use sleigh_analysis::steady::{
     BranchOptions, SteadyCurve, SteadyCurveOptions, SteadyError, SteadyOptions, SteadySpecialKind, SteadySpecialPoint,
-    continue_steady, continue_steady_curve_from, find_equilibrium,
+    continue_level_curve, continue_steady, continue_steady_curve_from, find_equilibrium,
 };
 use sleigh_generated::Model;
 
@@ -43,27 +52,90 @@ pub struct CurveSettings<'a> {
     pub range2: (f64, f64),
 }
 
-/// The point the curve starts from (on the branch in `param`) and the curve.
-pub fn equilibrium_curve(
-    model: &mut dyn Model,
-    s: &CurveSettings<'_>,
-    front: Front,
-) -> Result<(SteadySpecialPoint, SteadyCurve), CurveError> {
-    let (kind, param, param2, range, range2) = match front {
-        Front::Cli => ("--type", "--param", "--param2", "--range", "--range2"),
-        Front::Python => ("kind", "param", "param2", "range", "range2"),
+/// How each front spells `param`, `param2`, `range`, `range2`.
+fn spellings(front: Front) -> (&'static str, &'static str, &'static str, &'static str) {
+    match front {
+        Front::Cli => ("--param", "--param2", "--range", "--range2"),
+        Front::Python => ("param", "param2", "range", "range2"),
+    }
+}
+
+/// `LP` or `H`, with the two parameters checked to differ.
+fn checked_kind<'a>(s: &CurveSettings<'a>, front: Front) -> Result<&'a str, CurveError> {
+    let kind = match front {
+        Front::Cli => "--type",
+        Front::Python => "kind",
     };
-    let wanted = match s.kind {
-        "LP" => SteadySpecialKind::LP,
-        "H" => SteadySpecialKind::H,
-        other => return Err(CurveError::Input(format!("{kind}: `{other}` is not one of LP, H"))),
-    };
+    let (param, param2, _, _) = spellings(front);
+    if !matches!(s.kind, "LP" | "H") {
+        return Err(CurveError::Input(format!("{kind}: `{}` is not one of LP, H", s.kind)));
+    }
     if s.param == s.param2 {
         return Err(CurveError::Input(format!(
             "{param} and {param2} are both `{}`: a curve needs two different parameters",
             s.param
         )));
     }
+    Ok(s.kind)
+}
+
+fn level_error(e: EquilibriumError) -> CurveError {
+    match e {
+        EquilibriumError::InvalidInput { message } => CurveError::Input(format!("equilibria: {message}")),
+        other => CurveError::Numerical(other.to_string()),
+    }
+}
+
+/// The point the curve of level equilibria starts from (on the family through `s.start` in
+/// `param` on the level `energy`) and the curve; either parameter may be `energy` (its range
+/// then contains `energy`).
+pub fn level_equilibrium_curve(
+    model: &mut dyn Model,
+    s: &CurveSettings<'_>,
+    energy: f64,
+    front: Front,
+) -> Result<(EquilibriumSpecialPoint, SteadyCurve), CurveError> {
+    let (param, param2, range, range2) = spellings(front);
+    let wanted = match checked_kind(s, front)? {
+        "LP" => SpecialKind::LP,
+        _ => SpecialKind::User("H".into()),
+    };
+    if !energy.is_finite() {
+        return Err(CurveError::Input(format!("energy: {energy} is not a finite number")));
+    }
+    for (name, r, spelled) in [
+        (s.param, s.range, (param, range)),
+        (s.param2, s.range2, (param2, range2)),
+    ] {
+        continued::family_parameter(&*model, energy, name, r, front, spelled).map_err(CurveError::Input)?;
+    }
+    let options = FamilyOptions::default().with_range(s.range.0, s.range.1);
+    let eq =
+        polish_equilibrium(model, s.start, energy, &Default::default(), options.stability_tol).map_err(level_error)?;
+    let branch = continue_equilibrium(model, &eq.state, energy, s.param, &options).map_err(level_error)?;
+    let Some(start) = branch.special_points.iter().find(|p| p.kind == wanted) else {
+        return Err(CurveError::Numerical(format!(
+            "no {} point on the family of equilibria of the level E = {energy} in {} over [{}, {}]: \
+             nothing to follow",
+            s.kind, s.param, s.range.0, s.range.1
+        )));
+    };
+    let curve_options = SteadyCurveOptions::on_levels().with_ranges(s.range, s.range2);
+    let curve = continue_level_curve(model, &branch, start, s.param2, &curve_options).map_err(CurveError::Steady)?;
+    Ok((start.clone(), curve))
+}
+
+/// The point the curve starts from (on the branch in `param`) and the curve.
+pub fn equilibrium_curve(
+    model: &mut dyn Model,
+    s: &CurveSettings<'_>,
+    front: Front,
+) -> Result<(SteadySpecialPoint, SteadyCurve), CurveError> {
+    let (param, param2, range, range2) = spellings(front);
+    let wanted = match checked_kind(s, front)? {
+        "LP" => SteadySpecialKind::LP,
+        _ => SteadySpecialKind::H,
+    };
     let mut k = 0;
     for (name, r, spelled) in [
         (s.param2, s.range2, (param2, range2)),

@@ -511,7 +511,7 @@ pub fn continue_equilibrium_curve<'py>(
     let eig: Vec<&[[f64; 2]]> = eig.iter().map(Vec::as_slice).collect();
     d.set_item("eigenvalues", arrays::complex_rows(py, &eig, dim)?)?;
     let tests = PyDict::new(py);
-    for (i, t) in curve.kind.tests().iter().enumerate() {
+    for (i, t) in curve.tests.iter().enumerate() {
         tests.set_item(
             t.label(),
             arrays::vector(

@@ -350,6 +350,10 @@ pub struct ContinueEquilibriumCurveArgs {
     /// The interval LO:HI of the second parameter; it must contain the current value.
     #[arg(long, allow_hyphen_values = true)]
     pub range2: String,
+    /// The equilibria of the conservative part on this energy level (fixed, unless a parameter
+    /// is `energy`): their LP or H points of the spectrum restricted to the level.
+    #[arg(long, allow_hyphen_values = true)]
+    pub energy: Option<f64>,
 }
 
 #[derive(Args, Debug)]

@@ -10,7 +10,7 @@ use super::out::outln;
 use super::{Failure, Outcome, json};
 use serde_json::{Value, json};
 use sleigh::continued::{self, Front};
-use sleigh::equilibrium_curve::{CurveError, CurveSettings, equilibrium_curve};
+use sleigh::equilibrium_curve::{CurveError, CurveSettings, equilibrium_curve, level_equilibrium_curve};
 use sleigh::{overrides, source};
 use sleigh_analysis::steady::lyapunov::criticality;
 use sleigh_analysis::steady::{
@@ -204,11 +204,21 @@ pub fn run_curve(a: ContinueEquilibriumCurveArgs) -> Outcome {
         range,
         range2,
     };
-    let (start, curve) = equilibrium_curve(&mut **m, &settings, Front::Cli).map_err(|e| match e {
+    let error = |e| match e {
         CurveError::Steady(e) => failure(e),
         CurveError::Input(m) => Failure::Input(m),
         CurveError::Numerical(m) => Failure::Numerical(m),
-    })?;
+    };
+    let ((param, state), curve) = match a.energy {
+        None => {
+            let (start, curve) = equilibrium_curve(&mut **m, &settings, Front::Cli).map_err(error)?;
+            ((start.param, start.state), curve)
+        }
+        Some(energy) => {
+            let (start, curve) = level_equilibrium_curve(&mut **m, &settings, energy, Front::Cli).map_err(error)?;
+            ((start.param, start.state), curve)
+        }
+    };
     let info = m.info();
     if !a.model.json {
         outln!(
@@ -216,7 +226,7 @@ pub fn run_curve(a: ContinueEquilibriumCurveArgs) -> Outcome {
             a.kind,
             info.name,
             a.param,
-            start.param,
+            param,
             curve.points.len(),
             a.param,
             a.param2
@@ -239,8 +249,7 @@ pub fn run_curve(a: ContinueEquilibriumCurveArgs) -> Outcome {
         .iter()
         .map(|p| {
             let tests: serde_json::Map<String, Value> = curve
-                .kind
-                .tests()
+                .tests
                 .iter()
                 .zip(&p.tests)
                 .map(|(t, v)| (t.label().to_string(), json!(v)))
@@ -270,16 +279,20 @@ pub fn run_curve(a: ContinueEquilibriumCurveArgs) -> Outcome {
             })
         })
         .collect();
-    json::print(&json!({
+    let mut out = json!({
         "model": info.name,
         "state_names": info.state_names,
         "params": json::params(info, m.params()),
         "type": curve.kind.label(),
         "param": a.param,
         "param2": a.param2,
-        "start": {"param": start.param, "state": start.state},
+        "start": {"param": param, "state": state},
         "curve": points,
         "special_points": specials,
-    }))?;
+    });
+    if let Some(energy) = a.energy {
+        out["energy"] = json!(energy);
+    }
+    json::print(&out)?;
     Ok(())
 }

@@ -44,6 +44,34 @@ impl FamilyParameter {
     }
 }
 
+/// The column of the unfolded system's Jacobian for `parameter` at `xi` (where the right-hand
+/// side is `rhs` and the multiplier `mu`): `d rhs/dp + mu d grad E/dp` into `column`, and the
+/// derivative of `E(xi) - E0` returned (`dE/dp`, or `-1` for the energy itself).
+pub(crate) fn parameter_column<M: Model + ?Sized>(
+    model: &mut M,
+    parameter: FamilyParameter,
+    xi: &[f64],
+    rhs: &[f64],
+    mu: f64,
+    column: &mut [f64],
+) -> f64 {
+    match parameter {
+        FamilyParameter::Model(k) => {
+            let mut d_grad = vec![0.0; xi.len()];
+            model.param_derivative(0.0, xi, rhs, k, column);
+            let de = param_derivatives_into(model, k, xi, &mut d_grad);
+            for (c, d) in column.iter_mut().zip(&d_grad) {
+                *c += mu * d;
+            }
+            de
+        }
+        FamilyParameter::Energy => {
+            column.fill(0.0);
+            -1.0
+        }
+    }
+}
+
 /// The name of the energy level as a continuation parameter.
 pub const ENERGY: &str = "energy";
 
@@ -152,22 +180,15 @@ impl<M: Model + ?Sized> ContinuationProblem for EquilibriumFamily<'_, M> {
         if mu != 0.0 {
             self.model.energy_hessian(xi, &mut hess);
         }
-        let mut d_rhs = vec![0.0; n];
-        let mut d_grad = vec![0.0; n];
-        let de = match self.parameter {
-            FamilyParameter::Model(k) => {
-                self.model.param_derivative(0.0, xi, &rhs, k, &mut d_rhs);
-                param_derivatives_into(&mut *self.model, k, xi, &mut d_grad)
-            }
-            FamilyParameter::Energy => -1.0,
-        };
+        let mut column = vec![0.0; n];
+        let de = parameter_column(&mut *self.model, self.parameter, xi, &rhs, mu, &mut column);
         for r in 0..n {
             h[r] = rhs[r] + mu * grad[r];
             for c in 0..n {
                 jac[r * n2 + c] = j[r * n + c] + mu * hess[r * n + c];
             }
             jac[r * n2 + n] = grad[r];
-            jac[r * n2 + n1] = d_rhs[r] + mu * d_grad[r];
+            jac[r * n2 + n1] = column[r];
             jac[n * n2 + r] = grad[r];
         }
         h[n] = self.model.energy(xi) - e0;

@@ -54,7 +54,7 @@ pub(crate) mod branch;
 pub(crate) mod energy;
 mod equilibrium;
 mod error;
-mod family;
+pub(crate) mod family;
 mod search;
 mod stability;
 pub mod starts;

@@ -88,10 +88,28 @@ pub fn gradient(
     test: &Bordered,
 ) -> Result<Vec<f64>, String> {
     let scale = 1.0 + y.iter().fold(0.0, |a: f64, t| a.max(t.abs()));
-    let step = 6e-6 * scale;
+    gradient_with_steps(kind, jacobian, y, n, test, &vec![6e-6 * scale; y.len()])
+}
+
+/// [`gradient`] with the difference step of each component of `y` given: `steps[k] = 0` for
+/// a component the matrix does not depend on (its derivative is 0, and `jacobian` is not
+/// called for it). A problem whose unknowns have very different scales (a state of order 10,
+/// a parameter of order 0.1, an energy of order 1e3) chooses each step on its own scale.
+pub fn gradient_with_steps(
+    kind: Singular,
+    jacobian: &mut JacobianAt,
+    y: &[f64],
+    n: usize,
+    test: &Bordered,
+    steps: &[f64],
+) -> Result<Vec<f64>, String> {
     let m = test.v.len();
     let mut out = Vec::with_capacity(y.len());
-    for k in 0..y.len() {
+    for (k, &step) in steps.iter().enumerate().take(y.len()) {
+        if step == 0.0 {
+            out.push(0.0);
+            continue;
+        }
         let mut plus = y.to_vec();
         let mut minus = y.to_vec();
         plus[k] += step;

@@ -38,7 +38,9 @@
 //!
 //! Folds and Hopf points continued in a second parameter by the same minimally augmented
 //! systems ([`augmented`]), with the cusp, Bogdanov-Takens, generalized Hopf, zero-Hopf and
-//! Hopf-Hopf points on them.
+//! Hopf-Hopf points on them; and for the equilibria of a conservative model on energy levels
+//! ([`crate::equilibria`]), the curves of their folds and Hopf points of the restricted spectrum
+//! in a parameter and the energy ([`continue_level_curve`]).
 
 pub mod augmented;
 pub mod autonomy;
@@ -57,7 +59,8 @@ pub use branch::{
 };
 pub use codim2::{
     SteadyCurve, SteadyCurveKind, SteadyCurveOptions, SteadyCurvePoint, SteadyCurveSpecialKind,
-    SteadyCurveSpecialPoint, SteadyCurveStart, continue_steady_curve, continue_steady_curve_from,
+    SteadyCurveSpecialPoint, SteadyCurveStart, continue_level_curve, continue_steady_curve, continue_steady_curve_from,
+    level_tests,
 };
 pub use equilibrium::{SteadyOptions, SteadyState, find_equilibrium};
 pub use error::SteadyError;

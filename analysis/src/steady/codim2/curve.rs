@@ -84,6 +84,20 @@ impl Default for SteadyCurveOptions {
 }
 
 impl SteadyCurveOptions {
+    /// The defaults of curves of equilibria on energy levels
+    /// ([`continue_level_curve`](super::continue_level_curve)): the undamped corrector of the
+    /// families of level equilibria, which stops on a small Newton step where the residual
+    /// reaches its rounding floor (`|rhs|` and `E` of order `1e2`-`1e3` leave `|H|` near
+    /// `1e-12`, where a damped step can no longer decrease it), and steps up to 1 (the energy,
+    /// of order `1e2` for the sleigh, dominates the arclength; steps of `0.1` in it would take
+    /// thousands of points).
+    pub fn on_levels() -> Self {
+        let mut options = SteadyCurveOptions::default();
+        options.continuation.corrector = NewtonOptions::corrector();
+        options.continuation.max_step = 1.0;
+        options
+    }
+
     /// The same options with the ranges of both parameters.
     pub fn with_ranges(mut self, range: (f64, f64), range2: (f64, f64)) -> Self {
         self.range = range;
@@ -106,7 +120,7 @@ pub struct SteadyCurvePoint {
     /// Signed arclength from the start (in `(x, p, q)`).
     pub arclength: f64,
     /// The values of the curve's test functions, in the order of
-    /// [`SteadyCurveKind::tests`] (see the [`steady`](crate::steady) module doc for what each is).
+    /// [`SteadyCurve::tests`] (see the [`steady`](crate::steady) module doc for what each is).
     pub tests: Vec<f64>,
 }
 
@@ -138,6 +152,9 @@ pub struct SteadyCurveSpecialPoint {
 pub struct SteadyCurve {
     /// Fold or Hopf curve.
     pub kind: SteadyCurveKind,
+    /// The codimension-two points detected on it, in the order of each point's `tests`
+    /// ([`SteadyCurveKind::tests`] for a curve of the full system; fewer on an energy level).
+    pub tests: Vec<SteadyCurveSpecialKind>,
     /// The name of the first parameter.
     pub param_name: String,
     /// The name of the second parameter.
@@ -156,7 +173,7 @@ impl SteadyCurve {
 
     /// The value of the test function of `which` at `point`, if the curve has that test.
     pub fn test_value(&self, point: &SteadyCurvePoint, which: SteadyCurveSpecialKind) -> Option<f64> {
-        let k = self.kind.tests().iter().position(|&t| t == which)?;
+        let k = self.tests.iter().position(|&t| t == which)?;
         point.tests.get(k).copied()
     }
 }

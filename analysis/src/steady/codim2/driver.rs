@@ -1,9 +1,11 @@
 //! The run of a curve of equilibria: the start (borders from the critical eigenvectors), the
 //! continuation driver with both parameters bounded, and the curve read off its branch.
 
+use super::borders::Borders;
 use super::curve::{SteadyCurve, SteadyCurveOptions, SteadyCurvePoint, SteadyCurveSpecialPoint, SteadyCurveStart};
-use super::kind::SteadyCurveSpecialKind;
+use super::kind::{SteadyCurveKind, SteadyCurveSpecialKind};
 use super::problem::CurveProblem;
+use super::spectral;
 use crate::continuation::options::evaluation_window;
 use crate::continuation::{Branch, SpecialKind, continue_branch};
 use crate::parameter::parameter_index;
@@ -93,14 +95,12 @@ fn run_curve<M: Model + ?Sized>(
         p,
         q,
         n,
-        b: Vec::new(),
-        c: Vec::new(),
+        borders: Borders::default(),
         window: [
             evaluation_window(options.range, copts.max_step),
             evaluation_window(options.range2, copts.max_step),
         ],
         stability_tol: options.stability_tol,
-        start: None,
     };
     let mut y0 = start.state.clone();
     y0.extend([p0, q0]);
@@ -109,22 +109,27 @@ fn run_curve<M: Model + ?Sized>(
         .map_err(|e| invalid(format!("the {} start: {e}", start.kind.label())))?;
     let copts = copts.for_curve(n, options.range, options.range2);
     let branch = continue_branch(&mut problem, &y0, &copts)?;
-    Ok(curve_of(&problem, branch))
+    Ok(curve_of(start.kind, start.kind.tests(), branch, n, n))
 }
 
-/// The curve from the driver's branch; zeros of a pair-sum test that are neutral saddles left
-/// out.
-fn curve_of<M: Model + ?Sized>(problem: &CurveProblem<'_, M>, branch: Branch) -> SteadyCurve {
-    let n = problem.n;
-    let kind = problem.kind;
+/// The curve of `kind` with the tests `tests` from the driver's branch, whose points have the
+/// state in `y[..n]` and the two parameters at `y[params]`, `y[params + 1]`; zeros of a
+/// pair-sum test that are neutral saddles left out.
+pub(super) fn curve_of(
+    kind: SteadyCurveKind,
+    tests: &[SteadyCurveSpecialKind],
+    branch: Branch,
+    n: usize,
+    params: usize,
+) -> SteadyCurve {
     let eigenvalues =
         |s: &Option<crate::continuation::Stability>| s.as_ref().map(|s| s.eigenvalues.clone()).unwrap_or_default();
     let points = branch
         .points
         .iter()
         .map(|bp| SteadyCurvePoint {
-            param: bp.y[n],
-            param2: bp.y[n + 1],
+            param: bp.y[params],
+            param2: bp.y[params + 1],
             state: bp.y[..n].to_vec(),
             eigenvalues: eigenvalues(&bp.stability),
             arclength: bp.arclength,
@@ -138,10 +143,10 @@ fn curve_of<M: Model + ?Sized>(problem: &CurveProblem<'_, M>, branch: Branch) ->
             let ev = eigenvalues(&sp.stability);
             let which = match &sp.kind {
                 SpecialKind::EP => SteadyCurveSpecialKind::EP,
-                SpecialKind::User(label) => *kind.tests().iter().find(|k| k.label() == label)?,
+                SpecialKind::User(label) => *tests.iter().find(|k| k.label() == label)?,
                 SpecialKind::LP | SpecialKind::BP => return None,
             };
-            if !problem.confirmed(which, &ev) {
+            if !spectral::confirmed(kind, which, &ev) {
                 return None;
             }
             let note = match (&sp.kind, sp.note) {
@@ -153,8 +158,8 @@ fn curve_of<M: Model + ?Sized>(problem: &CurveProblem<'_, M>, branch: Branch) ->
             };
             Some(SteadyCurveSpecialPoint {
                 kind: which,
-                param: sp.y[n],
-                param2: sp.y[n + 1],
+                param: sp.y[params],
+                param2: sp.y[params + 1],
                 state: sp.y[..n].to_vec(),
                 eigenvalues: ev,
                 arclength: sp.arclength,
@@ -166,6 +171,7 @@ fn curve_of<M: Model + ?Sized>(problem: &CurveProblem<'_, M>, branch: Branch) ->
         .collect();
     SteadyCurve {
         kind,
+        tests: tests.to_vec(),
         param_name: String::new(),
         param2_name: String::new(),
         points,

@@ -25,7 +25,8 @@
 //! with `kappa = omega^2` as an unknown: it is the same system that already locates the H
 //! points of a branch ([`super::hopf`]), it has the shape of the fold curve's (one scalar `g`,
 //! `n + 2` unknowns, so the two kinds share this problem), and it needs no starting `omega`.
-//! Its price is `m = n (n - 1) / 2` rows (up to [`super::problem::MAX_HOPF_DIM`] states), and
+//! Its price is `m = n (n - 1) / 2` rows (a bordered LU of that order per corrector iteration,
+//! which grows as `n^6`: beyond some tens of states these curves are slow), and
 //! that it vanishes at neutral saddles too, which is why the curve ends where the critical pair
 //! stops being `+- i omega` (past a BT point).
 //!
@@ -49,15 +50,20 @@
 //! # The files
 //!
 //! `kind`: the kinds of curves and of their special points; `curve`: the settings and the
-//! output; `spectral`: the tests from the eigenvalues; `problem`: the curve as a continuation
-//! problem; `driver`: the run.
+//! output; `spectral`: the tests from the eigenvalues; `borders`: the borders of the bordered
+//! test and their upkeep; `problem`: the curve as a continuation problem; `driver`: the run;
+//! `level`: the same curves for the equilibria of a conservative model on energy levels (the
+//! unfolded system with the restricted spectrum, in a parameter and the energy).
 
+mod borders;
 mod curve;
 mod driver;
 mod kind;
+mod level;
 mod problem;
 mod spectral;
 
 pub use curve::{SteadyCurve, SteadyCurveOptions, SteadyCurvePoint, SteadyCurveSpecialPoint, SteadyCurveStart};
 pub use driver::{continue_steady_curve, continue_steady_curve_from};
 pub use kind::{SteadyCurveKind, SteadyCurveSpecialKind};
+pub use level::{continue_level_curve, level_tests};

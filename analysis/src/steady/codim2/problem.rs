@@ -3,15 +3,13 @@
 //! the test functions of its codimension-two points, and the driver's hooks (see
 //! [`crate::continuation::hooks`]).
 
-use super::kind::{SteadyCurveKind, SteadyCurveSpecialKind};
+use super::borders::{Borders, unit};
+use super::kind::SteadyCurveKind;
 use super::spectral;
 use crate::continuation::options::set_curve_params;
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
-use crate::linalg::c64;
-use crate::linalg::dense::transpose;
-use crate::linalg::eigen;
-use crate::steady::augmented::{Bordered, bordered_test, gradient};
-use crate::steady::hopf::{PairKind, critical_pair_kind, hopf_borders};
+use crate::steady::augmented::{Bordered, gradient};
+use crate::steady::hopf::PairKind;
 use crate::steady::lyapunov::lyapunov_of;
 use crate::steady::spectrum::Spectrum;
 use sleigh_generated::Model;
@@ -23,34 +21,11 @@ pub(super) struct CurveProblem<'a, M: Model + ?Sized> {
     pub(super) p: usize,
     pub(super) q: usize,
     pub(super) n: usize,
-    /// The borders of the bordered `M(J)`: `b` for its left null vector, `c` for its right one.
-    pub(super) b: Vec<f64>,
-    pub(super) c: Vec<f64>,
+    /// The borders of the bordered `M(J)`.
+    pub(super) borders: Borders,
     /// Far outside these the model is not evaluated (a corrector running away).
     pub(super) window: [(f64, f64); 2],
     pub(super) stability_tol: f64,
-    /// The first accepted point (the start) and the borders it was accepted with: the driver
-    /// starts its second side there, and the start's test values have that orientation of
-    /// `v`, `w`, not the one the borders reached at the end of the first side.
-    pub(super) start: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
-}
-
-fn unit(v: &[f64]) -> Option<Vec<f64>> {
-    let s = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    (s > 0.0 && s.is_finite()).then(|| v.iter().map(|x| x / s).collect())
-}
-
-/// The real unit eigenvector of `a` for its eigenvalue nearest zero.
-fn null_vector(a: &[f64], n: usize) -> Result<Vec<f64>, String> {
-    let evd = eigen(a, n).map_err(|e| e.to_string())?;
-    let k = spectral::nearest_zero(&evd.values)
-        .first()
-        .copied()
-        .ok_or("no eigenvalues")?;
-    let re: Vec<f64> = evd.vectors[k].iter().map(|c| c.re).collect();
-    let im: Vec<f64> = evd.vectors[k].iter().map(|c| c.im).collect();
-    let norm = |x: &[f64]| x.iter().map(|t| t * t).sum::<f64>();
-    unit(if norm(&re) >= norm(&im) { &re } else { &im }).ok_or_else(|| "the null vector vanished".into())
 }
 
 impl<M: Model + ?Sized> CurveProblem<'_, M> {
@@ -79,52 +54,15 @@ impl<M: Model + ?Sized> CurveProblem<'_, M> {
     /// `J` and the bordered test at `y`.
     fn test(&mut self, y: &[f64]) -> Result<(Vec<f64>, Bordered), ProblemError> {
         let jac = self.jacobian(y)?;
-        let (matrix, m) = self.kind.singular().matrix(&jac, self.n);
-        let test = bordered_test(&matrix, m, &self.b, &self.c)?;
+        let test = self.borders.test(self.kind, &jac, self.n)?;
         Ok((jac, test))
     }
 
-    /// Borders from the critical eigenvectors at `y`: the null vectors of `J` and `J^T` on a
-    /// fold curve, the wedges of the critical planes on a Hopf curve (which must have a pair
-    /// `+- i omega` there).
+    /// Borders from the critical eigenvectors of `J` at `y` (see [`Borders::initial`]).
     pub(super) fn initial_borders(&mut self, y: &[f64]) -> Result<(), String> {
-        let n = self.n;
         let jac = self.jacobian(y).map_err(|e| e.to_string())?;
-        let (b, c) = match self.kind {
-            SteadyCurveKind::LP => (null_vector(&transpose(&jac, n), n)?, null_vector(&jac, n)?),
-            SteadyCurveKind::H => match hopf_borders(&jac, n)? {
-                (b, c, PairKind::Hopf { .. }) => (b, c),
-                (_, _, PairKind::NeutralSaddle) => {
-                    return Err("the start has no pair +- i omega: a neutral saddle, not a Hopf point".into());
-                }
-            },
-        };
-        self.b = b;
-        self.c = c;
+        self.borders = Borders::initial(self.kind, &jac, self.n)?;
         Ok(())
-    }
-
-    /// The eigenvalues outside the critical set at a point with spectrum `eigenvalues`, by
-    /// index: the zero of a fold, the pair of a Hopf point (with what that pair is).
-    fn critical(&self, eigenvalues: &[c64]) -> (Vec<usize>, Option<PairKind>) {
-        match self.kind {
-            SteadyCurveKind::LP => (spectral::nearest_zero(eigenvalues), None),
-            SteadyCurveKind::H => match critical_pair_kind(eigenvalues) {
-                Some((i, j, kind)) => (vec![i, j], Some(kind)),
-                None => (Vec::new(), None),
-            },
-        }
-    }
-
-    /// Whether a zero of the test of `which` located at a point with spectrum `eigenvalues` is
-    /// such a point: a zero of a product of pair sums is a ZH or HH point only if the pair is
-    /// on the imaginary axis (otherwise a neutral saddle, no bifurcation).
-    pub(super) fn confirmed(&self, which: SteadyCurveSpecialKind, eigenvalues: &[c64]) -> bool {
-        let pair_sum_test = matches!(
-            (self.kind, which),
-            (SteadyCurveKind::LP, SteadyCurveSpecialKind::ZH) | (SteadyCurveKind::H, SteadyCurveSpecialKind::HH)
-        );
-        !pair_sum_test || spectral::axis_pair(eigenvalues, &self.critical(eigenvalues).0, 1e-6)
     }
 
     /// `w^T B(v, v)` for the unit null vectors `v`, `w` of `J`: `B(v, v) = D_v J v` by a central
@@ -176,8 +114,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
             jac[r * n2 + n + 1] = dq[r];
         }
         ProblemError::unless_finite("model", h.iter().chain(jac.iter()))?;
-        let (matrix, m) = self.kind.singular().matrix(&j, n);
-        let test = bordered_test(&matrix, m, &self.b, &self.c)?;
+        let test = self.borders.test(self.kind, &j, n)?;
         h[n] = test.g;
         let kind = self.kind.singular();
         let mut jacobian = |z: &[f64]| self.jacobian(z).map_err(|e| e.to_string());
@@ -210,7 +147,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
         let eigenvalues = Spectrum::of_jacobian(&jac, n, self.stability_tol)
             .map_err(|e| ProblemError::new(e.to_string()))?
             .eigenvalues;
-        let (critical, pair) = self.critical(&eigenvalues);
+        let (critical, pair) = spectral::critical(self.kind, &eigenvalues);
         match self.kind {
             SteadyCurveKind::LP => {
                 let v = unit(&test.v).ok_or_else(|| ProblemError::new("the fold's null vector vanished"))?;
@@ -223,10 +160,7 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
                 ])
             }
             SteadyCurveKind::H => {
-                let kappa = match critical[..] {
-                    [i, j] => spectral::kappa(&eigenvalues, (i, j)),
-                    _ => f64::NAN,
-                };
+                let kappa = spectral::critical_kappa(&eigenvalues);
                 // Where the pair is no longer on the axis (past a Bogdanov-Takens point, the
                 // step that ends the curve) there is no Lyapunov coefficient: NaN, which no sign
                 // change matches.
@@ -266,37 +200,16 @@ impl<M: Model + ?Sized> ContinuationProblem for CurveProblem<'_, M> {
         if self.kind != SteadyCurveKind::H {
             return None;
         }
-        let eigenvalues = self.stability(y).ok()??.eigenvalues;
-        let (critical, pair) = self.critical(&eigenvalues);
-        if matches!(pair, Some(PairKind::Hopf { .. })) {
-            return None;
-        }
-        let kappa = match critical[..] {
-            [i, j] => spectral::kappa(&eigenvalues, (i, j)),
-            _ => f64::NAN,
-        };
-        Some(format!(
-            "the critical pair became real (kappa = omega^2 = {kappa:.3e} at the next point): past a \
-             Bogdanov-Takens point the system follows neutral saddles, and the Hopf curve ends"
-        ))
+        spectral::hopf_curve_end(&self.stability(y).ok()??.eigenvalues)
     }
 
     fn accept(&mut self, y: &[f64]) -> Result<(), ProblemError> {
-        match &self.start {
-            None => self.start = Some((y.to_vec(), self.b.clone(), self.c.clone())),
-            Some((y0, b, c)) if y0.as_slice() == y => (self.b, self.c) = (b.clone(), c.clone()),
-            Some(_) => {}
-        }
-        let (_, test) = self.test(y)?;
-        match (unit(&test.w), unit(&test.v)) {
-            (Some(b), Some(c)) => {
-                self.b = b;
-                self.c = c;
-                Ok(())
-            }
-            _ => Err(ProblemError::new(
-                "the bordering vectors could not be updated (the critical kernel is no longer simple?)",
-            )),
-        }
+        let mut borders = std::mem::take(&mut self.borders);
+        let result = borders.accept(y, |b| {
+            let jac = self.jacobian(y)?;
+            Ok(b.test(self.kind, &jac, self.n)?)
+        });
+        self.borders = borders;
+        result
     }
 }

@@ -19,7 +19,9 @@
 //! Every factor is divided by `2 max(1, max |lambda|)` (at most 1 in modulus), so the products
 //! cannot overflow; the divisor is positive, so the signs and zeros are those of the products.
 
+use super::kind::{SteadyCurveKind, SteadyCurveSpecialKind};
 use crate::linalg::c64;
+use crate::steady::hopf::{PairKind, critical_pair_kind};
 
 fn scale(eigenvalues: &[c64]) -> f64 {
     2.0 * eigenvalues.iter().map(|l| l.norm()).fold(1.0, f64::max)
@@ -81,6 +83,51 @@ pub fn axis_pair(eigenvalues: &[c64], critical: &[usize], tol: f64) -> bool {
     };
     let near_axis = rest.iter().filter(|l| l.im != 0.0).any(|l| l.re.abs() <= tol * s);
     matches!(kind, crate::steady::hopf::PairKind::Hopf { .. }) && near_axis
+}
+
+/// The eigenvalues in the critical set of a point of a curve of `kind` with spectrum
+/// `eigenvalues`, by index: the zero of a fold, the pair of a Hopf point (with what that pair
+/// is).
+pub fn critical(kind: SteadyCurveKind, eigenvalues: &[c64]) -> (Vec<usize>, Option<PairKind>) {
+    match kind {
+        SteadyCurveKind::LP => (nearest_zero(eigenvalues), None),
+        SteadyCurveKind::H => match critical_pair_kind(eigenvalues) {
+            Some((i, j, pair)) => (vec![i, j], Some(pair)),
+            None => (Vec::new(), None),
+        },
+    }
+}
+
+/// Whether a zero of the test of `which` located on a curve of `kind` at a point with spectrum
+/// `eigenvalues` is such a point: a zero of a product of pair sums is a ZH or HH point only if
+/// the pair is on the imaginary axis (otherwise a neutral saddle, no bifurcation).
+pub fn confirmed(kind: SteadyCurveKind, which: SteadyCurveSpecialKind, eigenvalues: &[c64]) -> bool {
+    let pair_sum_test = matches!(
+        (kind, which),
+        (SteadyCurveKind::LP, SteadyCurveSpecialKind::ZH) | (SteadyCurveKind::H, SteadyCurveSpecialKind::HH)
+    );
+    !pair_sum_test || axis_pair(eigenvalues, &critical(kind, eigenvalues).0, 1e-6)
+}
+
+/// `kappa` of the critical pair of a Hopf curve's point (NaN without a pair).
+pub fn critical_kappa(eigenvalues: &[c64]) -> f64 {
+    match critical(SteadyCurveKind::H, eigenvalues).0[..] {
+        [i, j] => kappa(eigenvalues, (i, j)),
+        _ => f64::NAN,
+    }
+}
+
+/// Why a Hopf curve ends before a point with spectrum `eigenvalues`: its critical pair is no
+/// longer `+- i omega` (past a Bogdanov-Takens point the system follows neutral saddles).
+pub fn hopf_curve_end(eigenvalues: &[c64]) -> Option<String> {
+    if matches!(critical(SteadyCurveKind::H, eigenvalues).1, Some(PairKind::Hopf { .. })) {
+        return None;
+    }
+    Some(format!(
+        "the critical pair became real (kappa = omega^2 = {:.3e} at the next point): past a \
+         Bogdanov-Takens point the system follows neutral saddles, and the Hopf curve ends",
+        critical_kappa(eigenvalues)
+    ))
 }
 
 #[cfg(test)]
