@@ -316,3 +316,98 @@ fn time_dependent_rhs_and_hopeless_guess_are_refused() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A chain of `N = 25` unit masses between fixed walls, unit springs (stiffness `K`,
+/// tridiagonal `2, -1`), damping `C = c I + (p - c) phi phi^T` with `phi` the lowest mode
+/// (`phi_i = sqrt(2/(N+1)) sin(i pi/(N+1))`): 50 states, above the bialternate product's limit
+/// of 40. The modes decouple (`phi` is an eigenvector of `K`): the lowest obeys
+/// `lambda^2 + p lambda + omega_1^2 = 0`, `omega_1 = 2 sin(pi/(2(N+1)))`, the others
+/// `lambda^2 + c lambda + omega_j^2 = 0`, so the pair of the lowest mode crosses the axis at
+/// `p = 0` with frequency `omega_1`, and no other pair does for `c > 0`.
+struct Chain;
+
+const CHAIN: usize = 25;
+
+fn chain_mode() -> Vec<f64> {
+    let k = (2.0 / (CHAIN as f64 + 1.0)).sqrt();
+    (1..=CHAIN)
+        .map(|i| k * (i as f64 * std::f64::consts::PI / (CHAIN as f64 + 1.0)).sin())
+        .collect()
+}
+
+impl Field for Chain {
+    fn name(&self) -> &'static str {
+        "chain"
+    }
+    fn states(&self) -> &'static [&'static str] {
+        let names: Vec<&'static str> = (0..CHAIN)
+            .map(|i| &*Box::leak(format!("x{i}").into_boxed_str()))
+            .chain((0..CHAIN).map(|i| &*Box::leak(format!("v{i}").into_boxed_str())))
+            .collect();
+        Box::leak(names.into_boxed_slice())
+    }
+    fn params(&self) -> &'static [&'static str] {
+        &["p", "c"]
+    }
+    fn rhs(&self, p: &[f64], t: f64, x: &[f64], out: &mut [f64]) {
+        let mut j = vec![0.0; 4 * CHAIN * CHAIN];
+        self.jac(p, t, x, &mut j);
+        let n = 2 * CHAIN;
+        for r in 0..n {
+            out[r] = (0..n).map(|c| j[r * n + c] * x[c]).sum();
+        }
+    }
+    fn jac(&self, p: &[f64], _t: f64, _x: &[f64], out: &mut [f64]) {
+        let (n, phi) = (2 * CHAIN, chain_mode());
+        out.fill(0.0);
+        for i in 0..CHAIN {
+            out[i * n + CHAIN + i] = 1.0;
+            let row = (CHAIN + i) * n;
+            out[row + i] = -2.0;
+            if i > 0 {
+                out[row + i - 1] = 1.0;
+            }
+            if i + 1 < CHAIN {
+                out[row + i + 1] = 1.0;
+            }
+            for k in 0..CHAIN {
+                let damping = (p[0] - p[1]) * phi[i] * phi[k] + if i == k { p[1] } else { 0.0 };
+                out[row + CHAIN + k] = -damping;
+            }
+        }
+    }
+    fn pjac(&self, _p: &[f64], _t: f64, x: &[f64], out: &mut [f64]) {
+        let phi = chain_mode();
+        let modal: f64 = phi.iter().zip(&x[CHAIN..]).map(|(a, v)| a * v).sum();
+        out.fill(0.0);
+        for i in 0..CHAIN {
+            out[(CHAIN + i) * 2] = -phi[i] * modal;
+            out[(CHAIN + i) * 2 + 1] = -(x[CHAIN + i] - phi[i] * modal);
+        }
+    }
+    fn energy(&self, _p: &[f64], _x: &[f64]) -> f64 {
+        0.0
+    }
+    fn power(&self, _p: &[f64], _t: f64, _x: &[f64]) -> f64 {
+        0.0
+    }
+}
+
+#[test]
+fn hopf_point_of_a_fifty_state_chain_with_negative_modal_damping() {
+    let mut m = ode(Chain, &[-0.2, 0.05]);
+    assert_eq!(m.dim(), 50);
+    let branch = continue_steady(&mut m, &[0.0; 50], 0, (-0.2, 0.1), &BranchOptions::default()).unwrap();
+    let h: Vec<_> = branch
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SteadySpecialKind::H)
+        .collect();
+    assert_eq!(h.len(), 1, "{:?}", branch.special_points);
+    assert!(h[0].converged && h[0].param.abs() < 1e-10, "H at p = {}", h[0].param);
+    let omega = 2.0 * (std::f64::consts::PI / (2.0 * (CHAIN as f64 + 1.0))).sin();
+    let hopf = h[0].hopf.as_ref().unwrap();
+    assert!((hopf.frequency - omega).abs() < 1e-10, "{} vs {omega}", hopf.frequency);
+    let note = h[0].note.as_deref().unwrap_or_default();
+    assert!(note.contains("arclength") && note.contains("1225 rows"), "{note}");
+}

@@ -26,7 +26,7 @@
 //! the divisor is positive and continuous, so the sign and the zeros are those of the
 //! determinant.
 
-use crate::linalg::{LinalgError, Lu};
+use crate::linalg::{LinalgError, Lu, c64};
 
 /// The index of `e_p ^ e_q` (`p > q`) in the basis: pairs ordered by `p`, then `q`.
 fn pair_index(p: usize, q: usize) -> usize {
@@ -93,10 +93,78 @@ pub fn hopf_test(jac: &[f64], n: usize) -> Result<f64, LinalgError> {
     Ok(lu.det_sign() * (lu.log_abs_det() - log_scale).exp().max(f64::MIN_POSITIVE))
 }
 
+/// The Hopf test above the bialternate product's size, from the eigenvalues of `J`: the sign of
+/// `prod_(i<j) (lambda_i + lambda_j)` (real: the factors come in conjugate pairs) times the
+/// smallest `abs(lambda_i + lambda_j)`. It vanishes, and changes sign, exactly where the product
+/// does, is continuous, and near a simple zero is the critical sum itself (up to its sign); the
+/// product of `n (n - 1) / 2` factors would underflow or overflow.
+pub fn hopf_test_of_eigenvalues(eigenvalues: &[c64]) -> f64 {
+    let (mut phase, mut smallest) = (c64::ONE, f64::INFINITY);
+    for i in 0..eigenvalues.len() {
+        for j in i + 1..eigenvalues.len() {
+            let f = eigenvalues[i] + eigenvalues[j];
+            let size = f.norm();
+            if size == 0.0 {
+                return 0.0;
+            }
+            phase *= f / size;
+            smallest = smallest.min(size);
+        }
+    }
+    if smallest.is_finite() {
+        phase.re.signum() * smallest
+    } else {
+        1.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::linalg::{eigen_order, eigenvalues};
+
+    #[test]
+    fn the_eigenvalue_test_has_the_determinants_sign_and_its_smallest_sum() {
+        // Block triangular, eigenvalues 1 + a +- 2i, 3, -0.5, -(1 + a): the pair crosses the axis
+        // at a = -1, and -(1 + a) - 0.5 vanishes at a = -1.5 (a neutral saddle).
+        for a in [-1.3, -1.01, -0.99, -0.5, 0.4] {
+            let m = [
+                1.0 + a,
+                -2.0,
+                0.3,
+                0.1,
+                0.2,
+                2.0,
+                1.0 + a,
+                -0.2,
+                0.4,
+                0.0,
+                0.0,
+                0.0,
+                3.0,
+                0.7,
+                0.1,
+                0.0,
+                0.0,
+                0.0,
+                -0.5,
+                0.3,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -(1.0 + a),
+            ];
+            let lambda = eigenvalues(&m, 5).unwrap();
+            let from_eigenvalues = hopf_test_of_eigenvalues(&lambda);
+            assert_eq!(from_eigenvalues.signum(), hopf_test(&m, 5).unwrap().signum(), "a = {a}");
+            let smallest = (0..5)
+                .flat_map(|i| (i + 1..5).map(move |j| (i, j)))
+                .map(|(i, j)| (lambda[i] + lambda[j]).norm())
+                .fold(f64::INFINITY, f64::min);
+            assert!((from_eigenvalues.abs() - smallest).abs() < 1e-14, "a = {a}");
+        }
+    }
 
     #[test]
     fn eigenvalues_are_the_pairwise_sums() {

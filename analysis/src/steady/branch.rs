@@ -19,7 +19,8 @@ pub struct BranchOptions {
     pub continuation: ContinuationOptions,
     /// Relative tolerance of the half planes (see [`spectrum`](crate::steady::Spectrum)).
     pub stability_tol: f64,
-    /// Detect Hopf points and neutral saddles (up to [`super::problem::MAX_HOPF_DIM`] states).
+    /// Detect Hopf points and neutral saddles (above [`super::problem::MAX_HOPF_DIM`] states
+    /// from the eigenvalues and located on the arclength only).
     pub hopf: bool,
 }
 
@@ -248,7 +249,17 @@ fn hopf_point<M: Model + ?Sized>(
     tol: f64,
 ) -> SteadySpecialPoint {
     use crate::continuation::ContinuationProblem;
-    let (y, kind, test_value, note) = match refine_hopf(problem, &s.y) {
+    let refined = if problem.bialternate_hopf() {
+        refine_hopf(problem, &s.y)
+    } else {
+        Err(format!(
+            "not refined: its bordered bialternate system would have n (n - 1) / 2 = {} rows, above {} \
+             states",
+            n * (n - 1) / 2,
+            super::problem::MAX_HOPF_DIM
+        ))
+    };
+    let (y, kind, test_value, note) = match refined {
         Ok(r) => (
             r.y,
             Some(r.kind),

@@ -1,15 +1,22 @@
 //! Equilibria of the full right-hand side in one model parameter as a continuation problem:
 //! `y = (x, p)`, `H(y) = rhs(0, x; p)` (`n` equations, `n + 1` unknowns), with the Jacobian
 //! `[J | d rhs/dp]` from the model, the whole spectrum of `J` as the stability, and the one test
-//! function `"H"`, the scaled `det(2J (.) I)` of [`super::bialternate`], above
-//! [`MAX_HOPF_DIM`] states left out (its matrix has `n (n - 1) / 2` rows).
+//! function `"H"`, `det(2J (.) I) = prod_(i<j) (lambda_i + lambda_j)` (scaled): by the LU of the
+//! bialternate product ([`super::bialternate`]) up to [`MAX_HOPF_DIM`] states, and above, where
+//! that matrix (`n (n - 1) / 2` rows) is too large to factor at every point, from the eigenvalues
+//! of `J`: the sign of the same product times its smallest factor
+//! ([`super::bialternate::hopf_test_of_eigenvalues`]), whose sign changes and zeros are the
+//! determinant's.
 
-use super::bialternate::hopf_test;
+use super::bialternate::{hopf_test, hopf_test_of_eigenvalues};
 use super::spectrum::Spectrum;
 use crate::continuation::{ContinuationProblem, ProblemError, Stability};
 use sleigh_generated::Model;
 
-/// Largest state dimension with Hopf detection (a 780 x 780 determinant per point).
+/// Largest state dimension whose Hopf test is the determinant of the bialternate product (a
+/// 780 x 780 LU per point), and whose Hopf points are refined by its bordered system; above it
+/// the test is the product of the eigenvalues' pair sums, and the points are located on the
+/// arclength.
 pub const MAX_HOPF_DIM: usize = 40;
 
 /// The label of the Hopf test function.
@@ -25,7 +32,7 @@ pub struct SteadyProblem<'a, M: Model + ?Sized> {
 }
 
 impl<'a, M: Model + ?Sized> SteadyProblem<'a, M> {
-    /// Hopf detection on when asked and `n <= MAX_HOPF_DIM`.
+    /// Hopf detection on when asked.
     pub fn new(model: &'a mut M, param: usize, stability_tol: f64, hopf: bool) -> Self {
         let n = model.dim();
         SteadyProblem {
@@ -33,7 +40,7 @@ impl<'a, M: Model + ?Sized> SteadyProblem<'a, M> {
             param,
             n,
             stability_tol,
-            hopf: hopf && n <= MAX_HOPF_DIM,
+            hopf,
         }
     }
 
@@ -66,10 +73,15 @@ impl<'a, M: Model + ?Sized> SteadyProblem<'a, M> {
         Spectrum::of_jacobian(&jac, self.n, self.stability_tol).map_err(|e| ProblemError::new(e.to_string()))
     }
 
-    /// Whether the Hopf test function is evaluated: asked for at construction, and at most
-    /// [`MAX_HOPF_DIM`] states.
+    /// Whether the Hopf test function is evaluated (asked for at construction).
     pub fn hopf_detection(&self) -> bool {
         self.hopf
+    }
+
+    /// Whether the Hopf test and the refinement use the bialternate product (at most
+    /// [`MAX_HOPF_DIM`] states; see the module doc).
+    pub fn bialternate_hopf(&self) -> bool {
+        self.n <= MAX_HOPF_DIM
     }
 }
 
@@ -117,6 +129,9 @@ impl<M: Model + ?Sized> ContinuationProblem for SteadyProblem<'_, M> {
     fn test_functions(&mut self, y: &[f64], _tangent: &[f64]) -> Result<Vec<f64>, ProblemError> {
         if !self.hopf {
             return Ok(Vec::new());
+        }
+        if !self.bialternate_hopf() {
+            return Ok(vec![hopf_test_of_eigenvalues(&self.spectrum(y)?.eigenvalues)]);
         }
         let jac = self.jacobian(y)?;
         Ok(vec![
