@@ -188,6 +188,16 @@ fn refusals_and_their_exit_codes() {
     let scaled = spec("van_der_pol_scaled");
     let (code, _, err) = sleigh(&["cycle", scaled.to_str().unwrap(), "--guess", "0,1", "--period", "6"]);
     assert_eq!(code, 1, "{err}");
+    // A guess far out, on van der Pol's fast, stiff transient: the search for the first return
+    // runs out of steps, which is said as what it means for the guess (not as integrator settings
+    // the command line does not have).
+    let (code, _, err) = sleigh(&["cycle", p, "--guess", "100,100"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("first return") && err.contains("far from any cycle") && err.contains("--period"),
+        "{err}"
+    );
+    assert!(!err.contains("max_steps"), "{err}");
     // Neither or both starts; a second H point that is not there.
     let (code, _, err) = sleigh(&["continue-cycle", p, "--param", "mu", "--range=0:2"]);
     assert_eq!(code, 2, "{err}");
