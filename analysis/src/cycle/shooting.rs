@@ -298,7 +298,7 @@ pub(crate) fn first_return<M: Model + ?Sized>(
             // command line does not have; what the user can change is the guess.
             crate::integrate::IntegrationError::MaxStepsExceeded { t, x, max_steps } => OrbitError::NoCycle {
                 message: format!(
-                    "the trajectory from {:?}, followed to its first return to the section through it (the \
+                    "the trajectory from {:?}, followed to the first return to the section through it (the \
                      hyperplane normal to the flow there, to guess the period), took {max_steps} steps up to \
                      t = {t} without returning (it was at {x:?}): the guess is far from any cycle, or on a fast \
                      or stiff transient; give a state on the cycle (e.g. the end of `sleigh simulate` after the \
