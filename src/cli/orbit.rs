@@ -14,8 +14,7 @@ use sleigh_analysis::periodic::{
     AsymmetricPair, CurveOptions, CurveStart, GaitObservables, OrbitBranch, OrbitContinuationOptions, OrbitError,
     OrbitOptions, OrbitSpecialKind, SummaryOptions, SymmetryBreaking, UserZero, continue_bifurcation_with_spare,
     continue_orbit_from, continue_orbit_with_spare, find_orbit, find_orbit_multiple, half_period_symmetry,
-    is_symmetric, locate_symmetry_breaking, locate_user_zeros, parse_zero, pitchforks_on_branch,
-    switch_at_symmetry_breaking,
+    is_symmetric, locate_user_zeros, parse_zero, pitchforks_on_branch, switch_at_symmetry_breaking,
 };
 use sleigh_generated::{Model, ModelInfo};
 
@@ -287,22 +286,16 @@ fn switch(
     offset: f64,
     options: &OrbitContinuationOptions,
 ) -> Result<(OrbitBranch, Switched), Failure> {
-    let found: Vec<_> = branch
-        .special(OrbitSpecialKind::BP)
-        .filter(|s| s.symmetry_breaking && s.located)
-        .collect();
-    let Some(start) = found.get(k - 1) else {
+    // The pitchforks again, for their antisymmetric directions (Newton starts at the roots).
+    let found = pitchforks_on_branch(&mut *model, branch, &options.orbit).map_err(failure)?;
+    let Some(bp) = found.get(k - 1).cloned() else {
         return Err(Failure::Numerical(format!(
             "--switch-at {k}: the branch has {} located symmetry-breaking BP point(s): nothing to switch at",
             found.len()
         )));
     };
     let index = branch.param_index;
-    let mut y = start.state0.clone();
-    y.push(start.param);
     let saved = model.params().to_vec();
-    // The pitchfork again, for its antisymmetric direction (Newton starts at the root).
-    let bp = locate_symmetry_breaking(&mut *model, index, &y, &options.orbit, 1e-3).map_err(failure)?;
     let pair = switch_at_symmetry_breaking(&mut *model, index, &bp, offset, &options.orbit).map_err(failure)?;
     model.set_param(index, pair.param);
     let heading = |orbit| {

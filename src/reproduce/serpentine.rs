@@ -141,7 +141,7 @@ pub fn lag_branch<M: Model + ?Sized>(
         .map_err(|e| e.to_string())?;
     let mut report = ContinueOrbitReport::new(&branch);
     report
-        .observe(model, spare, &branch, &options.orbit)
+        .observe(model, spare, &branch, &options.orbit, options.point_tolerances())
         .map_err(|e| e.to_string())?;
     Ok((branch, report))
 }

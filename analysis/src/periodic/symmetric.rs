@@ -237,14 +237,12 @@ pub fn locate_symmetry_breaking<M: Model + ?Sized>(
     })
 }
 
-/// The symmetry-breaking pitchforks between adjacent symmetric points of `branch` (a branch
-/// of forced orbits of `model` in a parameter of its): where `det(DG + I)`, the product of the
-/// eigenvalues of `DG` plus one, changes sign between two points that are both symmetric,
-/// a real eigenvalue of `DG` has passed through `-1` (module doc). Each is located by
-/// [`locate_symmetry_breaking`] from the point nearer to it (by the size of the test) and must
-/// land between the two points. This uses the points' states only, not the branch's own
-/// special points: a pitchfork of `P` is not generic, and the period map's branch point test
-/// need not see it.
+/// The symmetry-breaking pitchforks of `branch` (a branch of forced orbits of `model` in a
+/// parameter of its), with their antisymmetric directions: its located `BP` points with
+/// `symmetry_breaking` (the branch found them by the sign of `det(DG + I)` between symmetric
+/// points and located them, see [`super::continue_orbit`]), each polished once more by
+/// [`locate_symmetry_breaking`] from where the branch located it (Newton starts at the root), in
+/// the order of the branch.
 pub fn pitchforks_on_branch<M: Model + ?Sized>(
     model: &mut M,
     branch: &super::OrbitBranch,
@@ -253,53 +251,18 @@ pub fn pitchforks_on_branch<M: Model + ?Sized>(
     half_period_symmetry(&*model)?;
     let param = branch.param_index;
     let saved = model.params().to_vec();
-    let result = (|| {
-        let mut strobe = Stroboscopic::new(&*model, &options.clone().with_periods(1))?;
-        // (param, state, det(DG + I)) of the symmetric points; None for an asymmetric one.
-        let mut tests = Vec::with_capacity(branch.points.len());
-        for point in &branch.points {
-            model.set_param(param, point.param);
-            let g = half_map(&mut strobe, &*model, &point.state0, None)?;
-            let symmetric = distance(&g.image, &point.state0) <= SYMMETRIC_TOLERANCE * (1.0 + norm(&point.state0));
-            let test = if symmetric {
-                let ev = eigenvalues(&g.jacobian, point.state0.len()).map_err(|error| OrbitError::Linalg {
-                    context: "the eigenvalues of the half-period map".into(),
-                    error,
-                })?;
-                Some(ev.iter().fold(c64::ONE, |acc, &l| acc * (l + 1.0)).re)
-            } else {
-                None
-            };
-            tests.push(test);
-        }
-        let mut found = Vec::new();
-        for i in 1..branch.points.len() {
-            let (Some(ta), Some(tb)) = (tests[i - 1], tests[i]) else {
-                continue;
-            };
-            if ta * tb >= 0.0 {
-                continue;
-            }
-            let (near, far) = if ta.abs() <= tb.abs() { (i - 1, i) } else { (i, i - 1) };
-            let (pn, pf) = (branch.points[near].param, branch.points[far].param);
-            let mut y0 = branch.points[near].state0.clone();
-            y0.push(pn);
-            model.set_param(param, pn);
-            let bp = locate_symmetry_breaking(&mut *model, param, &y0, options, 0.5)?;
-            let gap = (pf - pn).abs();
-            if (bp.param - pn.min(pf)) < -gap || (bp.param - pn.max(pf)) > gap {
-                return Err(OrbitError::invalid(format!(
-                    "the pitchfork test det(DG + I) changes sign between {} = {pn} and {pf}, but its location \
-                     landed at {}: refine the branch (a smaller maximal step)",
-                    branch.param_name, bp.param
-                )));
-            }
-            found.push(bp);
-        }
-        Ok(found)
-    })();
+    let found = branch
+        .special(super::OrbitSpecialKind::BP)
+        .filter(|s| s.symmetry_breaking && s.located)
+        .map(|s| {
+            let mut y0 = s.state0.clone();
+            y0.push(s.param);
+            model.set_param(param, s.param);
+            locate_symmetry_breaking(&mut *model, param, &y0, options, 1e-3)
+        })
+        .collect();
     model.set_params(&saved);
-    result
+    found
 }
 
 fn norm(x: &[f64]) -> f64 {
