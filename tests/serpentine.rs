@@ -4,7 +4,7 @@
 #![cfg(feature = "figures")]
 
 use serde_json::Value;
-use sleigh::reproduce::serpentine::{gait, lag_for, wave_chain};
+use sleigh::reproduce::serpentine::{gait, gait_by_amplitude, lag_for, wave_chain};
 use sleigh_analysis::integrate::{Integrator, Options};
 use sleigh_analysis::linalg::c64;
 use sleigh_generated::Model;
@@ -125,4 +125,21 @@ fn the_study_gait_equals_a_direct_orbit_run() {
     assert_eq!(v["observables"]["forward_speed"], printed!(g.speed()));
     assert_eq!(v["liouville_defect"], printed!(g.report.liouville_defect));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The two ways the study reaches a gait, single shooting from rest and continuation in the
+/// amplitude from nearly rest, meet at the same orbit where both work (4 links).
+#[test]
+fn the_gait_by_amplitude_continuation_is_the_gait_from_rest() {
+    let (_, from_rest) = four_link_gait();
+    let mut m = wave_chain(LINKS).unwrap();
+    let by_amplitude = gait_by_amplitude(&mut *m, LINKS, lag_for(LINKS)).unwrap();
+    let (a, b) = (&from_rest.orbit.state0, &by_amplitude.orbit.state0);
+    let scale = 1.0 + a.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+    let gap = a.iter().zip(b).fold(0.0, |m: f64, (x, y)| m.max((x - y).abs()));
+    assert!(
+        gap <= 1e-9 * scale,
+        "the two gaits differ by {gap:e}: {a:?} against {b:?}"
+    );
+    assert_eq!(m.params()[m.info().parameter_index("A").unwrap()], 1.0, "A is restored");
 }

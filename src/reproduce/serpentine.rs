@@ -10,7 +10,11 @@
 //! The speed of a gait is the speed of its averaged motion in the plane over a period
 //! (`observables.forward_speed` of `sleigh orbit --json`). The steps:
 //!
-//! - the gaits from rest at the reference lag of each N (`sleigh orbit` with its defaults);
+//! - the gaits from rest at the reference lag of each N (`sleigh orbit` with its defaults); from
+//!   [`BY_AMPLITUDE_FROM`] links on, where single shooting from rest at `A = 1` does not converge
+//!   (the forward speed grows as `A^2` with a multiplier near 1, so rest is a poor guess long
+//!   before `A = 1`), by continuation in the amplitude from nearly rest, `A = 1e-3`, where the
+//!   gait is nearly rest (`sleigh continue-orbit --param A`), then one shooting at `A = 1`;
 //! - the speed against the lag for N = 4 and 8: the branch of the gait continued in `lag` by
 //!   pseudo-arclength (`sleigh continue-orbit`), with its folds (LP) and branch points (BP);
 //! - the speed against N at a fixed total wave `(N - 1) lag = PHI` along the body: the chains
@@ -39,9 +43,15 @@ use std::time::Instant;
 /// chains of every length are compared (the 4-link chain at `lag = 0.5`).
 pub const TOTAL_WAVE: f64 = 1.5;
 
-/// The chains of the comparison in N. The 16-link gait takes minutes from rest on a loaded
-/// 2-core machine (BENCHMARKS.md), beyond the couple of minutes this study is meant to take.
-pub const LINKS: [usize; 6] = [2, 3, 4, 5, 6, 8];
+/// The chains of the comparison in N.
+pub const LINKS: [usize; 7] = [2, 3, 4, 5, 6, 8, 16];
+
+/// From this many links on the gait is reached by [`gait_by_amplitude`]: single shooting from
+/// rest does not converge at 16 links (BENCHMARKS.md, "Serpentine study").
+pub const BY_AMPLITUDE_FROM: usize = 9;
+
+/// The amplitude where [`gait_by_amplitude`] starts, the gait there within about `1e-3` of rest.
+const NEAR_REST: f64 = 1e-3;
 
 /// The chains whose gait is continued in the lag, with the range of the lag: both directions
 /// of the wave for 4 links; for 8 links the stable stretch through the gait of the total wave
@@ -124,6 +134,43 @@ pub fn gait(model: &mut dyn Model, links: usize, lag: f64) -> Result<Gait, Strin
     })
 }
 
+/// The gait of `model` at the phase lag `lag` and its amplitude `A`, by continuation in `A` from
+/// [`NEAR_REST`] (from rest there) up to `A`, then single shooting at `A` from the end of that
+/// branch: `sleigh continue-orbit SPEC --guess 0,...,0 --set A=0.001,lag=LAG --param A --range
+/// 0.001:A`, then `sleigh orbit SPEC --guess END --set lag=LAG`. The time includes both.
+pub fn gait_by_amplitude(model: &mut dyn Model, links: usize, lag: f64) -> Result<Gait, String> {
+    set(model, "lag", lag)?;
+    let a = model
+        .info()
+        .parameter_index("A")
+        .ok_or_else(|| format!("model `{}` has no amplitude `A`", model.info().name))?;
+    let amplitude = model.params()[a];
+    let t0 = Instant::now();
+    set(model, "A", NEAR_REST)?;
+    let options = orbit_options(model)?;
+    let along = OrbitContinuationOptions::default()
+        .with_orbit(options.clone())
+        .with_range(NEAR_REST, amplitude);
+    let branch = continue_orbit_with_spare(model, None, &vec![0.0; model.dim()], "A", &along);
+    set(model, "A", amplitude)?;
+    let branch = branch.map_err(|e| format!("the branch in A from {NEAR_REST}: {e}"))?;
+    let end = branch
+        .special(OrbitSpecialKind::EP)
+        .find(|s| (s.param - amplitude).abs() <= 1e-9 * amplitude.abs().max(1.0))
+        .ok_or_else(|| format!("the branch in A from {NEAR_REST} ended before A = {amplitude}"))?;
+    let orbit = find_orbit(&*model, &end.state0, &options).map_err(|e| e.to_string())?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let report = OrbitReport::compute(&*model, &orbit).map_err(|e| e.to_string())?;
+    Ok(Gait {
+        links,
+        lag,
+        orbit,
+        report,
+        seconds,
+        options,
+    })
+}
+
 /// The branch of `gait` continued in the lag over `range`, with the observables of its points:
 /// `sleigh continue-orbit SPEC --guess STATE0 --set lag=LAG --param lag --range LO:HI --json`.
 pub fn lag_branch<M: Model + ?Sized>(
@@ -168,14 +215,21 @@ fn orbit_command(g: &Gait) -> String {
 fn gaits(cx: &mut Context, models: &mut [(usize, Box<dyn Model>)]) -> Result<(String, Vec<Gait>), ReproduceError> {
     let mut gaits = Vec::new();
     for (links, model) in models.iter_mut() {
-        let g = gait(&mut **model, *links, lag_for(*links)).map_err(|e| cx.fail(format!("{links} links: {e}")))?;
+        let found = if *links >= BY_AMPLITUDE_FROM {
+            gait_by_amplitude(&mut **model, *links, lag_for(*links))
+        } else {
+            gait(&mut **model, *links, lag_for(*links))
+        };
+        let g = found.map_err(|e| cx.fail(format!("{links} links: {e}")))?;
         gaits.push(g);
     }
     let mut s = String::new();
     let _ = writeln!(
         s,
         "Each gait by single shooting from rest (`sleigh orbit` with its defaults: DOP853 at rtol = atol = \
-         1e-12, damped Newton to |P(x) - x| <= 1e-11) at the total wave (N - 1) lag = {TOTAL_WAVE}. Speed: the \
+         1e-12, damped Newton to |P(x) - x| <= 1e-11) at the total wave (N - 1) lag = {TOTAL_WAVE}; from \
+         {BY_AMPLITUDE_FROM} links on by continuation in A from {NEAR_REST} (nearly rest) to 1, then one shooting at \
+         A = 1 (its Newton column counts only that shooting, its time both). Speed: the \
          speed of the averaged motion of the knife edge; displacement: per period T = 2π/Ω. The Liouville \
          defect is |det Φ exp(-∫ tr J dt) - 1| of the monodromy Φ. Time: the shooting and the multipliers, \
          interpreted (structured from 8 links), in this run.\n"
@@ -245,7 +299,7 @@ fn gaits(cx: &mut Context, models: &mut [(usize, Box<dyn Model>)]) -> Result<(St
         );
     }
     let mut plane = Figure::complex_plane("Floquet multipliers of the serpentine gaits");
-    for (i, g) in gaits.iter().enumerate().filter(|(_, g)| [4, 8].contains(&g.links)) {
+    for (i, g) in gaits.iter().enumerate().filter(|(_, g)| [4, 8, 16].contains(&g.links)) {
         let pts = g.report.multipliers.iter().map(|m| (m[0], m[1])).collect();
         plane = plane.with(Series::dots(format!("N = {}", g.links), pts, i));
     }
@@ -253,7 +307,7 @@ fn gaits(cx: &mut Context, models: &mut [(usize, Box<dyn Model>)]) -> Result<(St
     s += &cx.figure(
         "serpentine_multipliers",
         &plane,
-        "Floquet multipliers of the gaits of 4 and 8 links at the total wave 1.5 rad",
+        "Floquet multipliers of the gaits of 4, 8 and 16 links at the total wave 1.5 rad",
     )?;
     let mut speed = Figure::new(
         format!("Speed against the number of links at (N - 1) lag = {TOTAL_WAVE}"),
