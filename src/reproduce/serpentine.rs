@@ -135,7 +135,7 @@ pub fn gait(model: &mut dyn Model, links: usize, lag: f64) -> Result<Gait, Strin
 }
 
 /// The gait of `model` at the phase lag `lag` and its amplitude `A`, by continuation in `A` from
-/// [`NEAR_REST`] (from rest there) up to `A`, then single shooting at `A` from the end of that
+/// `A = 0.001` (from rest there) up to `A`, then single shooting at `A` from the end of that
 /// branch: `sleigh continue-orbit SPEC --guess 0,...,0 --set A=0.001,lag=LAG --param A --range
 /// 0.001:A`, then `sleigh orbit SPEC --guess END --set lag=LAG`. The time includes both.
 pub fn gait_by_amplitude(model: &mut dyn Model, links: usize, lag: f64) -> Result<Gait, String> {
