@@ -109,6 +109,27 @@ pub struct Gait {
 }
 
 impl Gait {
+    /// The gait `orbit` of `model`, found since `t0` with `options`, with its report.
+    fn found(
+        model: &dyn Model,
+        links: usize,
+        lag: f64,
+        orbit: Orbit,
+        t0: Instant,
+        options: OrbitOptions,
+    ) -> Result<Gait, String> {
+        let seconds = t0.elapsed().as_secs_f64();
+        let report = OrbitReport::compute(model, &orbit).map_err(|e| e.to_string())?;
+        Ok(Gait {
+            links,
+            lag,
+            orbit,
+            report,
+            seconds,
+            options,
+        })
+    }
+
     /// The forward speed of the averaged motion.
     pub fn speed(&self) -> f64 {
         self.report.observables.forward_speed.unwrap_or(f64::NAN)
@@ -122,16 +143,7 @@ pub fn gait(model: &mut dyn Model, links: usize, lag: f64) -> Result<Gait, Strin
     let options = orbit_options(model)?;
     let t0 = Instant::now();
     let orbit = find_orbit(&*model, &vec![0.0; model.dim()], &options).map_err(|e| e.to_string())?;
-    let seconds = t0.elapsed().as_secs_f64();
-    let report = OrbitReport::compute(&*model, &orbit).map_err(|e| e.to_string())?;
-    Ok(Gait {
-        links,
-        lag,
-        orbit,
-        report,
-        seconds,
-        options,
-    })
+    Gait::found(model, links, lag, orbit, t0, options)
 }
 
 /// The gait of `model` at the phase lag `lag` and its amplitude `A`, by continuation in `A` from
@@ -159,16 +171,7 @@ pub fn gait_by_amplitude(model: &mut dyn Model, links: usize, lag: f64) -> Resul
         .find(|s| (s.param - amplitude).abs() <= 1e-9 * amplitude.abs().max(1.0))
         .ok_or_else(|| format!("the branch in A from {NEAR_REST} ended before A = {amplitude}"))?;
     let orbit = find_orbit(&*model, &end.state0, &options).map_err(|e| e.to_string())?;
-    let seconds = t0.elapsed().as_secs_f64();
-    let report = OrbitReport::compute(&*model, &orbit).map_err(|e| e.to_string())?;
-    Ok(Gait {
-        links,
-        lag,
-        orbit,
-        report,
-        seconds,
-        options,
-    })
+    Gait::found(model, links, lag, orbit, t0, options)
 }
 
 /// The branch of `gait` continued in the lag over `range`, with the observables of its points:
