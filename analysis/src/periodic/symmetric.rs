@@ -126,7 +126,13 @@ pub fn is_symmetric<M: Model + ?Sized>(
         let mut strobe = Stroboscopic::new(model, &options.clone().with_periods(1))?;
         half_map(&mut strobe, model, x, None)?.image
     };
-    Ok(Some(distance(&image, x) <= SYMMETRIC_TOLERANCE * (1.0 + norm(x))))
+    Ok(Some(is_own_image(&image, x)))
+}
+
+/// Whether `x` is its own image `image` under the symmetry, to [`SYMMETRIC_TOLERANCE`]
+/// relative to `1 + |x|` (max norms).
+pub(super) fn is_own_image(image: &[f64], x: &[f64]) -> bool {
+    distance(image, x) <= SYMMETRIC_TOLERANCE * (1.0 + norm(x))
 }
 
 /// The eigenvalues `(re, im)` of `DG` at `x`: their squares are the Floquet multipliers of a

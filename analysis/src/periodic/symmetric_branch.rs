@@ -26,7 +26,7 @@ use super::bifurcation::test_values;
 use super::error::OrbitError;
 use super::options::OrbitOptions;
 use super::stroboscopic::Stroboscopic;
-use super::symmetric::{SYMMETRIC_TOLERANCE, half_map};
+use super::symmetric::{half_map, is_own_image};
 use crate::integrate::Tolerances;
 use crate::linalg::eigenvalues;
 use sleigh_generated::Model;
@@ -58,9 +58,7 @@ pub(super) fn classify<M: Model + ?Sized>(
             model.set_param(param, y[n]);
             let x = &y[..n];
             let g = half_map(&mut strobe, &*model, x, None)?;
-            let scale = 1.0 + x.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
-            let gap = g.image.iter().zip(x).fold(0.0, |m: f64, (a, b)| m.max((a - b).abs()));
-            let symmetric = gap <= SYMMETRIC_TOLERANCE * scale;
+            let symmetric = is_own_image(&g.image, x);
             let psi = if symmetric {
                 let lambda = eigenvalues(&g.jacobian, n).map_err(|error| OrbitError::Linalg {
                     context: "the eigenvalues of the half-period map".into(),
