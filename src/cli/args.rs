@@ -503,23 +503,19 @@ pub struct ContinueOrbitArgs {
     pub switch_offset: f64,
 }
 
+/// What `continue-bifurcation` and `continue-zero` share: the branch in P that the curve's
+/// start is found on, and the curve's ranges and sizes.
 #[derive(Args, Debug)]
-pub struct ContinueBifurcationArgs {
-    #[command(flatten)]
-    pub model: ModelArgs,
+pub struct CurveArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub guess: String,
-    /// First parameter: the branch is continued in it to find the special point.
+    /// First parameter: the branch is continued in it to find the curve's start.
     #[arg(long)]
     pub param: String,
     /// Second parameter of the curve.
     #[arg(long)]
     pub param2: String,
-    /// LP (fold), PD (flip), NS (Neimark-Sacker) or BP (symmetry-breaking pitchfork of a
-    /// symmetric orbit, for a model with a half-period symmetry).
-    #[arg(long = "type")]
-    pub kind: String,
-    /// The interval of P the branch is continued over to find the special point.
+    /// The interval of P the branch is continued over to find the curve's start.
     #[arg(long, allow_hyphen_values = true)]
     pub range: String,
     #[arg(long, allow_hyphen_values = true)]
@@ -527,8 +523,8 @@ pub struct ContinueBifurcationArgs {
     /// The interval of P that bounds the curve (default: --range).
     #[arg(long = "curve-range", allow_hyphen_values = true)]
     pub curve_range: Option<String>,
-    /// Start from the K-th point of --type on the branch, in the order of its special points
-    /// (1: the first).
+    /// Start from the K-th candidate on the branch (a point of --type, or a zero), in the
+    /// branch's order (1: the first).
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     pub special: usize,
     #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
@@ -538,12 +534,24 @@ pub struct ContinueBifurcationArgs {
     /// Largest number of points per direction of the curve.
     #[arg(long = "max-points", default_value_t = 300, value_parser = at_least_one, allow_negative_numbers = true)]
     pub max_points: usize,
-    /// Largest number of points per direction of the branch the special point is found on.
+    /// Largest number of points per direction of the branch the start is found on.
     #[arg(long = "branch-max-points", default_value_t = 400, value_parser = at_least_one, allow_negative_numbers = true)]
     pub branch_max_points: usize,
     /// No progress line on stderr (drawn only when stderr is a terminal).
     #[arg(long, short = 'q')]
     pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueBifurcationArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub curve: CurveArgs,
+    /// LP (fold), PD (flip), NS (Neimark-Sacker) or BP (symmetry-breaking pitchfork of a
+    /// symmetric orbit, for a model with a half-period symmetry).
+    #[arg(long = "type")]
+    pub kind: String,
     /// Threads: 1 computes on one; 2 or more (0: all cores) traces the two directions of the
     /// branch and of the curve and locates the special points on two. The results are the same.
     #[arg(long, default_value_t = 0, value_parser = whole_number, allow_negative_numbers = true)]
@@ -554,46 +562,16 @@ pub struct ContinueBifurcationArgs {
 pub struct ContinueZeroArgs {
     #[command(flatten)]
     pub model: ModelArgs,
-    #[arg(long, allow_hyphen_values = true)]
-    pub guess: String,
-    /// First parameter: the branch is continued in it to find the user zero.
-    #[arg(long)]
-    pub param: String,
-    /// Second parameter of the curve.
-    #[arg(long)]
-    pub param2: String,
+    #[command(flatten)]
+    pub curve: CurveArgs,
     /// The user zero NAME=VALUE to follow (the names of continue-orbit --zero).
     #[arg(long = "zero", allow_hyphen_values = true)]
     pub zero: String,
-    /// The interval of P the branch is continued over to find the zero.
-    #[arg(long, allow_hyphen_values = true)]
-    pub range: String,
-    #[arg(long, allow_hyphen_values = true)]
-    pub range2: String,
-    /// The interval of P that bounds the curve (default: --range).
-    #[arg(long = "curve-range", allow_hyphen_values = true)]
-    pub curve_range: Option<String>,
-    /// Start from the K-th zero on the branch, by arclength (1: the first).
-    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
-    pub special: usize,
-    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
-    pub periods: usize,
-    #[arg(long = "forcing-param")]
-    pub forcing_param: Option<String>,
     /// The weight in the cost of transport: a positive number or the name of a parameter.
     #[arg(long, default_value = "1")]
     pub weight: String,
     #[command(flatten)]
     pub friction: FrictionArgs,
-    /// Largest number of points per direction of the curve.
-    #[arg(long = "max-points", default_value_t = 300, value_parser = at_least_one, allow_negative_numbers = true)]
-    pub max_points: usize,
-    /// Largest number of points per direction of the branch the zero is found on.
-    #[arg(long = "branch-max-points", default_value_t = 400, value_parser = at_least_one, allow_negative_numbers = true)]
-    pub branch_max_points: usize,
-    /// No progress line on stderr (drawn only when stderr is a terminal).
-    #[arg(long, short = 'q')]
-    pub quiet: bool,
 }
 
 #[derive(Args, Debug)]

@@ -545,7 +545,7 @@ pub(super) fn nth_start(
 
 pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     let mut model = prepare(&a.model.model, &a.model.set)?;
-    let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let guess = overrides::parse_state(model.info(), &a.curve.guess, "--guess").map_err(Failure::Input)?;
     // None: the symmetry-breaking pitchfork, found on the branch by its own test.
     let wanted = match a.kind.as_str() {
         "LP" => Some(OrbitSpecialKind::LP),
@@ -563,34 +563,47 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     };
     let [range, range2, curve_range] = curve_ranges(
         &*model,
-        (&a.param, &a.param2),
-        (&a.range, &a.range2),
-        a.curve_range.as_deref(),
+        (&a.curve.param, &a.curve.param2),
+        (&a.curve.range, &a.curve.range2),
+        a.curve.curve_range.as_deref(),
     )?;
-    let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let (mut options, mut curve_options) =
-        curve_run_options(orbit, [range, range2, curve_range], a.branch_max_points, a.max_points);
+    let orbit = orbit_options(&*model, &guess, a.curve.periods, a.curve.forcing_param.as_deref())?;
+    let (mut options, mut curve_options) = curve_run_options(
+        orbit,
+        [range, range2, curve_range],
+        a.curve.branch_max_points,
+        a.curve.max_points,
+    );
     let mut spare = spare(&a.model.model, &a.model.set, a.threads)?;
     // One progress line for both runs: the branch, then the curve from its special point.
-    let (start, curve) = progress::observed("continue-bifurcation", a.quiet, |observer| {
+    let (start, curve) = progress::observed("continue-bifurcation", a.curve.quiet, |observer| {
         options.continuation.observer = observer.clone();
         curve_options.continuation.observer = observer;
-        let branch = continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.param, &options)
+        let branch = continue_orbit_with_spare(&mut *model, spare.as_deref_mut(), &guess, &a.curve.param, &options)
             .map_err(failure)?;
         let starts = match wanted {
             Some(kind) => branch
                 .special(kind)
                 .map(|special| CurveStart::at(&branch, special))
                 .collect::<Result<Vec<_>, _>>(),
-            None => pitchforks_on_branch(&mut *model, &branch, &curve_options.orbit)
-                .map(|found| found.iter().map(|bp| CurveStart::pitchfork(&a.param, bp)).collect()),
+            None => pitchforks_on_branch(&mut *model, &branch, &curve_options.orbit).map(|found| {
+                found
+                    .iter()
+                    .map(|bp| CurveStart::pitchfork(&a.curve.param, bp))
+                    .collect()
+            }),
         }
         .map_err(failure)?;
         let values: Vec<f64> = starts.iter().map(|start| start.value).collect();
-        let start = &starts[nth_start(&a.param, &values, &a.kind, a.special, range, curve_range)?];
-        let curve =
-            continue_bifurcation_with_spare(&mut *model, spare.as_deref_mut(), start, &a.param2, &curve_options)
-                .map_err(failure)?;
+        let start = &starts[nth_start(&a.curve.param, &values, &a.kind, a.curve.special, range, curve_range)?];
+        let curve = continue_bifurcation_with_spare(
+            &mut *model,
+            spare.as_deref_mut(),
+            start,
+            &a.curve.param2,
+            &curve_options,
+        )
+        .map_err(failure)?;
         Ok::<_, Failure>((start.clone(), curve))
     })?;
     let r = ContinueBifurcationReport::new(&curve);
@@ -598,19 +611,19 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
         outln!(
             "{} curve through {} = {:.12}: {} points in ({}, {})",
             a.kind,
-            a.param,
+            a.curve.param,
             start.value,
             r.curve.len(),
-            a.param,
-            a.param2
+            a.curve.param,
+            a.curve.param2
         )?;
         for s in &r.special_points {
             outln!(
                 "  {} at {} = {:.9}, {} = {:.9}",
                 s.kind,
-                a.param,
+                a.curve.param,
                 s.param,
-                a.param2,
+                a.curve.param2,
                 s.param2
             )?;
         }
@@ -618,8 +631,8 @@ pub fn run_bifurcation(a: ContinueBifurcationArgs) -> Outcome {
     }
     json::print(&json!({
         "type": curve.kind.label(),
-        "param": a.param,
-        "param2": a.param2,
+        "param": a.curve.param,
+        "param2": a.curve.param2,
         "start": {"param": start.value, "state0": start.state0},
         "curve": r.curve.iter().map(|p| {
             let mut v = json!({

@@ -16,33 +16,44 @@ use sleigh_analysis::periodic::{
 
 pub fn run(a: ContinueZeroArgs) -> Outcome {
     let mut model = prepare(&a.model.model, &a.model.set)?;
-    let guess = overrides::parse_state(model.info(), &a.guess, "--guess").map_err(Failure::Input)?;
+    let guess = overrides::parse_state(model.info(), &a.curve.guess, "--guess").map_err(Failure::Input)?;
     let [range, range2, curve_range] = curve_ranges(
         &*model,
-        (&a.param, &a.param2),
-        (&a.range, &a.range2),
-        a.curve_range.as_deref(),
+        (&a.curve.param, &a.curve.param2),
+        (&a.curve.range, &a.curve.range2),
+        a.curve.curve_range.as_deref(),
     )?;
     let weight = weight(&*model, &a.weight)?;
     let friction = friction(&*model, &a.friction)?;
     let zeros = user_zeros(&*model, std::slice::from_ref(&a.zero), weight, friction)?;
-    let orbit = orbit_options(&*model, &guess, a.periods, a.forcing_param.as_deref())?;
-    let (mut options, mut curve_options) =
-        curve_run_options(orbit, [range, range2, curve_range], a.branch_max_points, a.max_points);
+    let orbit = orbit_options(&*model, &guess, a.curve.periods, a.curve.forcing_param.as_deref())?;
+    let (mut options, mut curve_options) = curve_run_options(
+        orbit,
+        [range, range2, curve_range],
+        a.curve.branch_max_points,
+        a.curve.max_points,
+    );
     let summary = SummaryOptions::default();
     // One progress line for both runs: the branch, then the curve from its zero.
-    let (start, curve) = progress::observed("continue-zero", a.quiet, |observer| {
+    let (start, curve) = progress::observed("continue-zero", a.curve.quiet, |observer| {
         options.continuation.observer = observer.clone();
         curve_options.continuation.observer = observer;
-        let mut branch = continue_orbit(&mut *model, &guess, &a.param, &options).map_err(failure)?;
+        let mut branch = continue_orbit(&mut *model, &guess, &a.curve.param, &options).map_err(failure)?;
         locate_user_zeros(&mut *model, &mut branch, &zeros, &options, &summary).map_err(failure)?;
         let what = format!("UZ ({} = {})", zeros[0].name, zeros[0].value);
         let candidates: Vec<_> = branch.special(OrbitSpecialKind::UZ(0)).collect();
         let values: Vec<f64> = candidates.iter().map(|special| special.param).collect();
-        let special = candidates[nth_start(&a.param, &values, &what, a.special, range, curve_range)?];
+        let special = candidates[nth_start(&a.curve.param, &values, &what, a.curve.special, range, curve_range)?];
         let start = ZeroStart::at(&branch, special).map_err(failure)?;
-        let curve =
-            continue_zero(&mut *model, &start, &a.param2, &zeros[0], &curve_options, &summary).map_err(failure)?;
+        let curve = continue_zero(
+            &mut *model,
+            &start,
+            &a.curve.param2,
+            &zeros[0],
+            &curve_options,
+            &summary,
+        )
+        .map_err(failure)?;
         Ok::<_, Failure>((start, curve))
     })?;
     let zero = &zeros[0];
@@ -51,18 +62,18 @@ pub fn run(a: ContinueZeroArgs) -> Outcome {
             "curve of {} = {} through {} = {:.12}: {} points in ({}, {})",
             zero.name,
             zero.value,
-            a.param,
+            a.curve.param,
             start.value,
             curve.points.len(),
-            a.param,
-            a.param2
+            a.curve.param,
+            a.curve.param2
         )?;
         for e in &curve.ends {
             outln!(
                 "  end at {} = {:.9}, {} = {:.9}: {}",
-                a.param,
+                a.curve.param,
                 e.param,
-                a.param2,
+                a.curve.param2,
                 e.param2,
                 e.note.as_deref().unwrap_or("")
             )?;
@@ -70,8 +81,8 @@ pub fn run(a: ContinueZeroArgs) -> Outcome {
         return Ok(());
     }
     json::print(&json!({
-        "param": a.param,
-        "param2": a.param2,
+        "param": a.curve.param,
+        "param2": a.curve.param2,
         "state_names": model.info().state_names,
         "zero": {"name": zero.name, "value": zero.value},
         "start": {"param": start.value, "state0": start.state0},

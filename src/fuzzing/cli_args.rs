@@ -77,9 +77,9 @@ fn check_values(command: &Command) {
             zero_values(&a.model, &a.zero);
         }
         Command::ContinueZero(a) => {
-            model_values(&a.model, &[("--guess", &a.guess)]);
-            range("--range", &a.range);
-            range("--range2", &a.range2);
+            model_values(&a.model, &[("--guess", &a.curve.guess)]);
+            range("--range", &a.curve.range);
+            range("--range2", &a.curve.range2);
             zero_values(&a.model, std::slice::from_ref(&a.zero));
         }
         Command::ContinueEquilibriumCurve(a) => {
@@ -88,9 +88,9 @@ fn check_values(command: &Command) {
             range("--range2", &a.range2);
         }
         Command::ContinueBifurcation(a) => {
-            model_values(&a.model, &[("--guess", &a.guess)]);
-            range("--range", &a.range);
-            range("--range2", &a.range2);
+            model_values(&a.model, &[("--guess", &a.curve.guess)]);
+            range("--range", &a.curve.range);
+            range("--range2", &a.curve.range2);
         }
         Command::Basin(a) => {
             model_values(&a.model, &[("--base", &a.base)]);
